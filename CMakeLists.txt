@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(RasterFlow VERSION 0.1.0 LANGUAGES C CXX)
+
+option(RASTERFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RASTERFLOW_BUILD_BENCH "Build the Google Benchmark cases" ON)
+option(RASTERFLOW_WITH_VTK "Build the VTK sink, probes and viewer" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The CLI, the core library and every plugin land in one folder: plugins are found next to
+# the executable.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_BUILD_RPATH "$ORIGIN")
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(RasterflowHelpers)
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+if(RASTERFLOW_WITH_VTK)
+  # VTK 9.1's config needs MPI's C component found first on Debian.
+  find_package(MPI COMPONENTS C)
+  find_package(VTK COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
+               RenderingOpenGL2 RenderingAnnotation RenderingContextOpenGL2 ChartsCore
+               ViewsContext2D InteractionStyle RenderingFreeType InteractionWidgets)
+  if(NOT VTK_FOUND)
+    message(WARNING "VTK not found: building without sink.vtk, probes to VTK files and the viewer")
+    set(RASTERFLOW_WITH_VTK OFF)
+  endif()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(nodes)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+if(RASTERFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RASTERFLOW_BUILD_BENCH)
+  find_package(benchmark)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,53 @@
+#include "core/Values.h"
+
+#include <sstream>
+
+namespace rf {
+
+std::string LightSet::describe() const {
+    std::ostringstream s;
+    s << "lights: ambient (" << ambient.x << ", " << ambient.y << ", " << ambient.z << "), "
+      << lights.size() << " light(s)";
+    return s.str();
+}
+
+std::string Mesh::describe() const {
+    std::ostringstream s;
+    s << "mesh@" << spaceName(space) << ": " << vertexCount() << " vertices, " << triangleCount()
+      << " triangles" << (normals.empty() ? "" : ", vertex normals")
+      << (faceNormals.empty() ? "" : ", face normals") << (colors.empty() ? "" : ", colours");
+    return s.str();
+}
+
+std::string Lines::describe() const {
+    return "lines@" + std::string(spaceName(space)) + ": " + std::to_string(segmentCount()) +
+           " segments";
+}
+
+std::string Points::describe() const {
+    return "points@" + std::string(spaceName(space)) + ": " + std::to_string(positions.size()) +
+           " points";
+}
+
+std::string Camera::describe() const {
+    std::ostringstream s;
+    s << "camera: " << (projection == ProjectionKind::Perspective ? "perspective" : "orthographic")
+      << ", eye (" << eye.x << ", " << eye.y << ", " << eye.z << "), near " << near << ", far "
+      << far << ", " << width << "x" << height;
+    return s.str();
+}
+
+Framebuffer::Framebuffer(int w, int h, Vec3f background)
+    : width(w), height(h), color(size_t(w) * size_t(h), background),
+      depth(size_t(w) * size_t(h), 1.0), primId(size_t(w) * size_t(h), -1) {}
+
+std::string Framebuffer::describe() const {
+    return "framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
+           " (colour, depth, primitive id)";
+}
+
+std::string Image::describe() const {
+    return "image: " + std::to_string(width) + "x" + std::to_string(height) + " RGBA8";
+}
+
+} // namespace rf

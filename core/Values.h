@@ -1,0 +1,161 @@
+// The payloads that travel on ports. Values are immutable once published and shared as
+// shared_ptr<const T>, so probes and caches keep them without copying.
+#pragma once
+
+#include "core/Math.h"
+#include "core/Space.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rf {
+
+/// Base of every port payload.
+struct Value {
+    virtual ~Value() = default;
+    virtual PortType type() const = 0;
+    /// One line for logs, `explain` and probes.
+    virtual std::string describe() const = 0;
+};
+using ValuePtr = std::shared_ptr<const Value>;
+
+/// Phong material of the lecture: I = Ia·ka + Σ Ip·[kd(N·L) + ks(R·V)^q].
+/// @brief Defaults: ka 0.1, kd 0.7, ks 0.3 (grey), shininess 32.
+struct Material {
+    Vec3 ka{0.1};
+    Vec3 kd{0.7};
+    Vec3 ks{0.3};
+    double shininess = 32.0;
+};
+
+enum class LightType { Point, Directional };
+
+/// A point light at `position`, or a directional light shining along `direction`.
+struct Light {
+    LightType type = LightType::Point;
+    Vec3 position{0.0};
+    Vec3 direction{0.0, 0.0, -1.0};
+    Vec3 intensity{1.0};
+};
+
+enum class ReflectionModel { Phong, Blinn };
+enum class ShadingMode { None, Flat, Gouraud, Phong };
+
+struct LightSet : Value {
+    Vec3 ambient{0.0};
+    std::vector<Light> lights;
+    PortType type() const override { return {PayloadKind::Lights, Space::None}; }
+    std::string describe() const override;
+};
+
+/// What a rasterizer needs to light each pixel itself (Phong shading): the lights, the eye
+/// and the options of the shade.lighting node that asked for it. Positions and normals are
+/// the mesh's `shadePositions` / `shadeNormals`, in world space.
+struct PixelLighting {
+    LightSet lights;
+    Vec3 eye{0.0};
+    ReflectionModel model = ReflectionModel::Phong;
+    bool clamp = true;
+    bool markOverflow = false;
+    Precision precision = Precision::Float32;
+};
+
+/// A triangle mesh as structure-of-arrays. Per-vertex arrays are empty or have one entry per
+/// position; per-face arrays are empty or have one entry per triangle.
+struct Mesh : Value {
+    Space space = Space::Object;
+    std::vector<Vec4> positions;       ///< w = 1 until clip space
+    std::vector<Vec3> normals;         ///< per vertex, in `space` (until camera space)
+    std::vector<Vec3> colors;          ///< per vertex RGB (lit colour once shaded)
+    std::vector<Vec3> shadePositions;  ///< per vertex world position, for per-pixel lighting
+    std::vector<Vec3> shadeNormals;    ///< per vertex world normal, for per-pixel lighting
+    std::vector<uint32_t> indices;     ///< three per triangle
+    std::vector<uint32_t> faceIds;     ///< per triangle: id of the source triangle
+    std::vector<Vec3> faceNormals;     ///< per triangle, in `space`
+    std::vector<Vec3> faceColors;      ///< per triangle lit colour (flat shading)
+    std::vector<uint32_t> faceMaterials; ///< per triangle index into `materials` (empty: 0)
+    std::vector<Material> materials{Material{}};
+    ShadingMode shading = ShadingMode::None;
+    std::shared_ptr<const PixelLighting> pixelLighting; ///< set for Phong shading
+
+    size_t vertexCount() const { return positions.size(); }
+    size_t triangleCount() const { return indices.size() / 3; }
+    const Material& materialOf(size_t face) const {
+        return materials[faceMaterials.empty() ? 0 : faceMaterials[face]];
+    }
+    PortType type() const override { return {PayloadKind::Mesh, space}; }
+    std::string describe() const override;
+};
+
+/// Line segments: two points per segment, with a colour and a label per segment.
+struct Lines : Value {
+    Space space = Space::Screen;
+    std::vector<Vec4> points;          ///< two per segment
+    std::vector<Vec3> colors;          ///< per segment
+    std::vector<uint32_t> ids;         ///< per segment: id of the source segment
+    std::vector<std::string> labels;   ///< per segment (may be empty)
+    size_t segmentCount() const { return points.size() / 2; }
+    PortType type() const override { return {PayloadKind::Lines, space}; }
+    std::string describe() const override;
+};
+
+struct Points : Value {
+    Space space = Space::Screen;
+    std::vector<Vec4> positions;
+    std::vector<Vec3> colors;
+    std::vector<uint32_t> ids;
+    PortType type() const override { return {PayloadKind::Points, space}; }
+    std::string describe() const override;
+};
+
+enum class ProjectionKind { Perspective, Orthographic };
+
+/// A camera with its derived basis and matrices.
+/// @brief cameraFromWorld uses the look-at basis u, v, n (n points from the target to the eye,
+/// so the camera looks down −n); clipFromCamera is the normalizing projection.
+struct Camera : Value {
+    Vec3 eye{0.0, 0.0, 5.0};
+    Vec3 target{0.0};
+    Vec3 up{0.0, 1.0, 0.0};
+    ProjectionKind projection = ProjectionKind::Perspective;
+    double fovyDeg = 45.0;
+    double d = 0.0;                    ///< projection-plane distance; 0 when fovy is used
+    double near = 0.1;
+    double far = 100.0;
+    double left = -1, right = 1, bottom = -1, top = 1; ///< window on the near/projection plane
+    int width = 640;
+    int height = 480;
+    Vec3 u{1, 0, 0}, v{0, 1, 0}, n{0, 0, 1};
+    Mat4 cameraFromWorld{1.0};
+    Mat4 clipFromCamera{1.0};
+    PortType type() const override { return {PayloadKind::Camera, Space::None}; }
+    std::string describe() const override;
+};
+
+/// Colour, depth and primitive id per pixel, all width × height, row 0 at the top.
+struct Framebuffer : Value {
+    int width = 0;
+    int height = 0;
+    std::vector<Vec3f> color;          ///< linear RGB in [0,1]
+    std::vector<double> depth;         ///< stored depth, decoded to [0,1] (1 = far)
+    std::vector<int32_t> primId;       ///< face id of the visible triangle, −1 for none
+    std::vector<uint8_t> overflow;     ///< 1 where lighting exceeded 1 before clamping
+    Framebuffer() = default;
+    Framebuffer(int w, int h, Vec3f background = Vec3f(0.0f));
+    size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
+    PortType type() const override { return {PayloadKind::Framebuffer, Space::None}; }
+    std::string describe() const override;
+};
+
+/// An 8-bit RGBA image, row 0 at the top.
+struct Image : Value {
+    int width = 0;
+    int height = 0;
+    std::vector<uint8_t> rgba;
+    PortType type() const override { return {PayloadKind::Image, Space::None}; }
+    std::string describe() const override;
+};
+
+} // namespace rf

@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
+add_executable(rasterflow_tests ${test_sources})
+target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings
+                      GTest::gtest_main OpenMeshCore)
+target_compile_definitions(rasterflow_tests PRIVATE
+  RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+gtest_discover_tests(rasterflow_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     DISCOVERY_TIMEOUT 60)
