@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
-add_executable(rasterflow_tests ${test_sources})
+add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp)
 target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings
                       GTest::gtest_main OpenMeshCore)
 target_compile_definitions(rasterflow_tests PRIVATE

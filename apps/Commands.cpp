@@ -1,0 +1,232 @@
+#include "apps/Commands.h"
+
+#include "apps/Probes.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace rf::cli {
+
+std::filesystem::path executableDir() {
+    std::error_code ec;
+    auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::filesystem::current_path() : exe.parent_path();
+}
+
+void loadPlugins(Registry& registry, const std::vector<std::string>& extra) {
+    loadDefaultPlugins(registry, executableDir());
+    for (auto& file : extra)
+        loadPlugin(registry, file);
+}
+
+PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options) {
+    std::vector<Diagnostic> diagnostics;
+    PreparedGraph prepared{loadGraph(options.graph, diagnostics), {}};
+    for (auto& swap : options.swaps)
+        applySwap(prepared.graph, registry, swap, diagnostics);
+    for (auto& set : options.sets)
+        applySet(prepared.graph, set, diagnostics);
+    validateGraph(prepared.graph, registry, diagnostics);
+    if (diagnostics.empty())
+        prepared.plan =
+            planGraph(prepared.graph, registry, options.probes, options.noPrune, diagnostics);
+    throwIfAny(diagnostics);
+    return prepared;
+}
+
+namespace {
+
+/// A folder next to `target` that becomes `target` only when the run succeeds.
+class StagingDir {
+public:
+    explicit StagingDir(std::filesystem::path target) : target_(std::move(target)) {
+        auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
+        std::filesystem::create_directories(parent);
+        staging_ = parent / ("." + target_.filename().string() + ".partial-" +
+                             std::to_string(::getpid()));
+        std::filesystem::remove_all(staging_);
+        std::filesystem::create_directories(staging_);
+    }
+    ~StagingDir() {
+        std::error_code ec;
+        if (!committed_)
+            std::filesystem::remove_all(staging_, ec);
+    }
+    const std::filesystem::path& path() const { return staging_; }
+    void commit() {
+        std::filesystem::remove_all(target_);
+        std::filesystem::rename(staging_, target_);
+        committed_ = true;
+    }
+
+private:
+    std::filesystem::path target_;
+    std::filesystem::path staging_;
+    bool committed_ = false;
+};
+
+} // namespace
+
+int runCommand(const RunOptions& options, std::ostream& out) {
+    Registry registry;
+    loadPlugins(registry, options.plugins);
+    PreparedGraph prepared = prepareGraph(registry, options);
+    const Graph& graph = prepared.graph;
+
+    std::filesystem::path outDir =
+        options.outDir.empty() ? std::filesystem::path("out") / graph.name
+                               : std::filesystem::path(options.outDir);
+    StagingDir staging(outDir);
+    ExecOptions exec;
+    exec.threads = options.threads;
+    exec.repeat = options.repeat;
+    exec.outputDir = staging.path();
+    RunResult result = executeGraph(graph, registry, prepared.plan, exec);
+
+    for (auto& probe : prepared.plan.probes)
+        writeProbe(*result.values.at(probe.str()), probe.str(), staging.path() / "probes");
+    std::ofstream(staging.path() / "stats.json") << statsJson(graph, prepared.plan, result).dump(2)
+                                                 << "\n";
+    staging.commit();
+    if (!options.quiet) {
+        out << "wrote " << outDir.string() << "/ (";
+        bool first = true;
+        for (auto& entry : std::filesystem::directory_iterator(outDir)) {
+            out << (first ? "" : ", ") << entry.path().filename().string();
+            first = false;
+        }
+        out << ") in " << std::fixed << std::setprecision(1) << median(result.totalMs) << " ms\n";
+    }
+    return 0;
+}
+
+int validateCommand(const GraphOptions& options, std::ostream& out) {
+    Registry registry;
+    loadPlugins(registry, options.plugins);
+    PreparedGraph prepared = prepareGraph(registry, options);
+    out << options.graph << ": ok (" << prepared.graph.nodes.size() << " nodes, "
+        << prepared.graph.links.size() << " links)\n";
+    return 0;
+}
+
+int explainCommand(const GraphOptions& options, bool dot, std::ostream& out) {
+    Registry registry;
+    loadPlugins(registry, options.plugins);
+    PreparedGraph prepared = prepareGraph(registry, options);
+    const Graph& graph = prepared.graph;
+    const Plan& plan = prepared.plan;
+    if (dot) {
+        out << graph.dot();
+        return 0;
+    }
+    auto types = resolveOutputTypes(graph, registry);
+    out << graph.file << ": " << graph.nodes.size() << " nodes, " << graph.links.size()
+        << " links\n\nruns, in this order:\n";
+    int step = 0;
+    for (int i : plan.order) {
+        if (!plan.runs[size_t(i)])
+            continue;
+        const GraphNode& node = graph.nodes[size_t(i)];
+        out << "  " << std::setw(2) << ++step << ". " << node.id << " (" << node.type << ")";
+        std::string outs;
+        for (auto& [port, type] : types)
+            if (port.rfind(node.id + ".", 0) == 0)
+                outs += (outs.empty() ? "" : ", ") + port.substr(node.id.size() + 1) + ": " +
+                        type.str();
+        if (!outs.empty())
+            out << " -> " << outs;
+        out << "  [" << plan.reasons[size_t(i)] << "]\n";
+        for (auto& note : node.swapNotes)
+            out << "      note: " << note << "\n";
+    }
+    bool header = false;
+    for (size_t i = 0; i < graph.nodes.size(); ++i) {
+        if (plan.runs[i])
+            continue;
+        if (!header)
+            out << "\ndoes not run:\n";
+        header = true;
+        out << "  " << graph.nodes[i].id << " (" << graph.nodes[i].type << "): " << plan.reasons[i]
+            << "\n";
+    }
+    if (!plan.probes.empty()) {
+        out << "\nprobes:\n";
+        for (auto& p : plan.probes)
+            out << "  " << p.str() << "\n";
+    }
+    return 0;
+}
+
+namespace {
+
+Json declJson(const NodeDecl& decl, const Registry& registry) {
+    auto ports = [](const std::vector<PortDecl>& list) {
+        Json out = Json::array();
+        for (auto& p : list) {
+            Json port = {{"name", p.name},       {"type", p.type.str()},
+                         {"kind", payloadName(p.type.kind)},
+                         {"optional", p.optional}, {"repeatable", p.repeatable},
+                         {"doc", p.doc}};
+            if (p.type.isGeometry())
+                port["space"] = spaceName(p.type.space);
+            if (!p.spaceFrom.empty())
+                port["space_from"] = p.spaceFrom;
+            out.push_back(port);
+        }
+        return out;
+    };
+    Json params = Json::array();
+    for (auto& p : decl.params) {
+        Json param = {{"name", p.name},
+                      {"type", p.typeName()},
+                      {"default", p.defaultValue},
+                      {"doc", p.doc}};
+        if (p.type == ParamType::Choice)
+            param["choices"] = p.choices;
+        else if (!p.rangeText().empty())
+            param["range"] = p.rangeText();
+        params.push_back(param);
+    }
+    return {{"type", decl.type},       {"doc", decl.brief},
+            {"sink", decl.sink},       {"plugin", registry.originOf(decl.type)},
+            {"inputs", ports(decl.inputs)}, {"outputs", ports(decl.outputs)},
+            {"params", params}};
+}
+
+} // namespace
+
+int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostream& out) {
+    Registry registry;
+    loadPlugins(registry, plugins);
+    if (json) {
+        Json all = Json::array();
+        for (auto* decl : registry.all())
+            all.push_back(declJson(*decl, registry));
+        out << Json{{"format", kGraphFormat}, {"nodes", all}}.dump(2) << "\n";
+        return 0;
+    }
+    for (auto* decl : registry.all()) {
+        out << decl->type << " — " << decl->brief << "\n";
+        for (auto& p : decl->inputs)
+            out << "    in   " << std::left << std::setw(12) << p.name << std::setw(16)
+                << p.type.str() << p.doc << (p.optional ? " (optional)" : "")
+                << (p.repeatable ? " (repeatable)" : "") << "\n";
+        for (auto& p : decl->outputs)
+            out << "    out  " << std::left << std::setw(12) << p.name << std::setw(16)
+                << p.type.str() << p.doc << "\n";
+        for (auto& p : decl->params) {
+            std::string range = p.rangeText();
+            out << "    param " << std::left << std::setw(16) << p.name << p.typeName()
+                << (range.empty() ? "" : " " + range) << ", default " << p.defaultValue.dump()
+                << ": " << p.doc << "\n";
+        }
+        out << "\n";
+    }
+    return 0;
+}
+
+} // namespace rf::cli

@@ -1,0 +1,50 @@
+// The verbs of the rasterflow command line, callable from main and from tests.
+#pragma once
+
+#include "core/engine/Executor.h"
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace rf::cli {
+
+/// Options shared by the verbs that read a graph.
+struct GraphOptions {
+    std::string graph;
+    std::vector<std::string> sets;
+    std::vector<std::string> swaps;
+    std::vector<std::string> probes;
+    std::vector<std::string> plugins;
+    bool noPrune = false;
+};
+
+struct RunOptions : GraphOptions {
+    std::string outDir;
+    int threads = 1;
+    int repeat = 1;
+    bool quiet = false;
+};
+
+/// Loads the built-in plugin and every plugin found next to the executable, in
+/// RASTERFLOW_PLUGIN_PATH and given with --plugin.
+void loadPlugins(Registry& registry, const std::vector<std::string>& extra);
+
+/// A loaded, overridden and validated graph with its plan; throws InputError with every
+/// problem found.
+struct PreparedGraph {
+    Graph graph;
+    Plan plan;
+};
+PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options);
+
+int runCommand(const RunOptions& options, std::ostream& out);
+int validateCommand(const GraphOptions& options, std::ostream& out);
+int explainCommand(const GraphOptions& options, bool dot, std::ostream& out);
+int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostream& out);
+
+/// The folder the running executable is in.
+std::filesystem::path executableDir();
+
+} // namespace rf::cli

@@ -1,0 +1,100 @@
+// rasterflow: run, check, explain and list RasterFlow graphs.
+#include "apps/Commands.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+namespace {
+
+void addGraphOptions(CLI::App* cmd, rf::cli::GraphOptions& o, bool overrides) {
+    cmd->add_option("GRAPH", o.graph, "graph file (JSON, format rasterflow/1)")->required();
+    if (overrides) {
+        cmd->add_option("--set", o.sets,
+                        "override a param: NODE.PARAM=JSON (a bare word is a string), repeatable");
+        cmd->add_option("--swap", o.swaps,
+                        "replace a node's type: NODE=TYPE (its ports must fit the links)");
+        cmd->add_option("--probe", o.probes,
+                        "also save the value on NODE.PORT (into DIR/probes/), repeatable");
+        cmd->add_flag("--no-prune", o.noPrune, "run every node, even those nothing reads");
+    }
+    cmd->add_option("--plugin", o.plugins, "load a plugin library FILE (repeatable)");
+}
+
+/// Messages that carry no "error:" tag yet (no location) get one.
+std::string withErrorTag(const std::string& message) {
+    return message.find("error: ") == std::string::npos ? "error: " + message : message;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"RasterFlow: the classic 3-D graphics pipeline as a graph of nodes.\n"
+                 "Exit codes: 0 success, 2 bad input (graph, params, mesh file, command line),\n"
+                 "1 failure while running.",
+                 "rasterflow"};
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "help for every verb");
+
+    rf::cli::RunOptions run;
+    auto* runCmd = app.add_subcommand("run", "run a graph: write what its sinks and probes "
+                                             "produce, and stats.json, into DIR");
+    addGraphOptions(runCmd, run, true);
+    runCmd->add_option("-o,--output", run.outDir, "output folder (default out/<graph name>/)");
+    runCmd->add_option("--threads", run.threads, "worker threads for the stages that split work")
+        ->check(CLI::Range(1, 256));
+    runCmd->add_option("--repeat", run.repeat, "run N times; stats.json gives median times")
+        ->check(CLI::Range(1, 10000));
+    runCmd->add_flag("-q,--quiet", run.quiet, "print nothing on success");
+
+    rf::cli::GraphOptions validate;
+    auto* validateCmd = app.add_subcommand(
+        "validate", "check a graph (types, params, links, spaces, cycles) without running it");
+    addGraphOptions(validateCmd, validate, true);
+
+    rf::cli::GraphOptions explain;
+    bool dot = false;
+    auto* explainCmd = app.add_subcommand(
+        "explain", "print the execution order, and which nodes do not run and why");
+    addGraphOptions(explainCmd, explain, true);
+    explainCmd->add_flag("--dot", dot, "print the graph as Graphviz DOT instead");
+
+    std::vector<std::string> nodePlugins;
+    bool json = false;
+    auto* nodesCmd =
+        app.add_subcommand("nodes", "list every node type with its ports and params");
+    nodesCmd->add_flag("--json", json, "as JSON");
+    nodesCmd->add_option("--plugin", nodePlugins, "load a plugin library FILE (repeatable)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+
+    try {
+        if (*runCmd)
+            return rf::cli::runCommand(run, std::cout);
+        if (*validateCmd)
+            return rf::cli::validateCommand(validate, std::cout);
+        if (*explainCmd)
+            return rf::cli::explainCommand(explain, dot, std::cout);
+        if (*nodesCmd)
+            return rf::cli::nodesCommand(nodePlugins, json, std::cout);
+    } catch (const rf::InputError& e) {
+        std::cerr << withErrorTag(e.what()) << "\n";
+        return 2;
+    } catch (const rf::RunError& e) {
+        std::cerr << withErrorTag(e.what()) << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    }
+    return 2;
+}

@@ -1,0 +1,345 @@
+#include "core/engine/Json.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace rf {
+
+std::string jsonPointerEscape(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
+    }
+    return out;
+}
+
+SourceLoc LocatedJson::locOf(const std::string& pointer) const {
+    std::string p = pointer;
+    while (true) {
+        auto it = positions.find(p);
+        if (it != positions.end())
+            return {file, it->second.first, it->second.second};
+        if (p.empty())
+            return {file, 0, 0};
+        p = p.substr(0, p.rfind('/'));
+    }
+}
+
+SourceLoc LocatedJson::keyLocOf(const std::string& pointer) const {
+    auto it = positions.find(pointer + "#key");
+    if (it != positions.end())
+        return {file, it->second.first, it->second.second};
+    return locOf(pointer);
+}
+
+namespace {
+
+constexpr int kMaxDepth = 256;
+
+class Parser {
+public:
+    Parser(const std::string& text, LocatedJson& out) : text_(text), out_(out) {}
+
+    void parseDocument() {
+        skipSpace();
+        out_.value = parseValue("", 0);
+        skipSpace();
+        if (pos_ < text_.size())
+            fail("unexpected text after the JSON document");
+    }
+
+private:
+    const std::string& text_;
+    LocatedJson& out_;
+    size_t pos_ = 0;
+    int line_ = 1;
+    int col_ = 1;
+
+    [[noreturn]] void fail(const std::string& message) const {
+        throw InputError(std::vector<Diagnostic>{{{out_.file, line_, col_}, message}});
+    }
+
+    char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
+    bool atEnd() const { return pos_ >= text_.size(); }
+
+    void advance() {
+        if (text_[pos_] == '\n') {
+            ++line_;
+            col_ = 1;
+        } else if ((static_cast<unsigned char>(text_[pos_]) & 0xC0) != 0x80) {
+            ++col_; // count UTF-8 code points, not continuation bytes
+        }
+        ++pos_;
+    }
+
+    void skipSpace() {
+        while (!atEnd()) {
+            char c = peek();
+            if (c == ' ' || c == '\t' || c == '\n' || c == '\r')
+                advance();
+            else
+                break;
+        }
+    }
+
+    void expect(char c, const char* what) {
+        if (peek() != c)
+            fail(std::string("expected ") + what + (atEnd() ? ", got end of file" : ", got '" +
+                                                                     std::string(1, peek()) + "'"));
+        advance();
+    }
+
+    void mark(const std::string& pointer) { out_.positions[pointer] = {line_, col_}; }
+
+    Json parseValue(const std::string& pointer, int depth) {
+        if (depth > kMaxDepth)
+            fail("JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        mark(pointer);
+        char c = peek();
+        if (atEnd())
+            fail("expected a value, got end of file");
+        if (c == '{')
+            return parseObject(pointer, depth);
+        if (c == '[')
+            return parseArray(pointer, depth);
+        if (c == '"')
+            return Json(parseString());
+        if (c == '-' || (c >= '0' && c <= '9'))
+            return parseNumber();
+        if (text_.compare(pos_, 4, "true") == 0)
+            return literal(4, Json(true));
+        if (text_.compare(pos_, 5, "false") == 0)
+            return literal(5, Json(false));
+        if (text_.compare(pos_, 4, "null") == 0)
+            return literal(4, Json(nullptr));
+        fail(std::string("expected a value, got '") + c + "'");
+    }
+
+    Json literal(int length, Json value) {
+        for (int i = 0; i < length; ++i)
+            advance();
+        return value;
+    }
+
+    Json parseObject(const std::string& pointer, int depth) {
+        Json object = Json::object();
+        advance(); // '{'
+        skipSpace();
+        if (peek() == '}') {
+            advance();
+            return object;
+        }
+        while (true) {
+            skipSpace();
+            if (peek() != '"')
+                fail(atEnd() ? "expected a key string, got end of file"
+                             : "expected a key string in double quotes");
+            int keyLine = line_, keyCol = col_;
+            std::string key = parseString();
+            std::string child = pointer + "/" + jsonPointerEscape(key);
+            if (object.contains(key)) {
+                line_ = keyLine;
+                col_ = keyCol;
+                fail("duplicate key \"" + key + "\"");
+            }
+            out_.positions[child + "#key"] = {keyLine, keyCol};
+            skipSpace();
+            expect(':', "':' after the key");
+            skipSpace();
+            object[key] = parseValue(child, depth + 1);
+            skipSpace();
+            if (peek() == ',') {
+                advance();
+                continue;
+            }
+            if (peek() == '}') {
+                advance();
+                return object;
+            }
+            fail(atEnd() ? "unterminated object: expected ',' or '}', got end of file"
+                         : "expected ',' or '}' in object");
+        }
+    }
+
+    Json parseArray(const std::string& pointer, int depth) {
+        Json array = Json::array();
+        advance(); // '['
+        skipSpace();
+        if (peek() == ']') {
+            advance();
+            return array;
+        }
+        for (size_t index = 0;; ++index) {
+            skipSpace();
+            array.push_back(parseValue(pointer + "/" + std::to_string(index), depth + 1));
+            skipSpace();
+            if (peek() == ',') {
+                advance();
+                continue;
+            }
+            if (peek() == ']') {
+                advance();
+                return array;
+            }
+            fail(atEnd() ? "unterminated array: expected ',' or ']', got end of file"
+                         : "expected ',' or ']' in array");
+        }
+    }
+
+    static void appendUtf8(std::string& s, unsigned cp) {
+        if (cp < 0x80) {
+            s += char(cp);
+        } else if (cp < 0x800) {
+            s += char(0xC0 | (cp >> 6));
+            s += char(0x80 | (cp & 0x3F));
+        } else if (cp < 0x10000) {
+            s += char(0xE0 | (cp >> 12));
+            s += char(0x80 | ((cp >> 6) & 0x3F));
+            s += char(0x80 | (cp & 0x3F));
+        } else {
+            s += char(0xF0 | (cp >> 18));
+            s += char(0x80 | ((cp >> 12) & 0x3F));
+            s += char(0x80 | ((cp >> 6) & 0x3F));
+            s += char(0x80 | (cp & 0x3F));
+        }
+    }
+
+    unsigned parseHex4() {
+        unsigned v = 0;
+        for (int i = 0; i < 4; ++i) {
+            char c = peek();
+            unsigned d;
+            if (c >= '0' && c <= '9')
+                d = unsigned(c - '0');
+            else if (c >= 'a' && c <= 'f')
+                d = unsigned(c - 'a' + 10);
+            else if (c >= 'A' && c <= 'F')
+                d = unsigned(c - 'A' + 10);
+            else
+                fail("expected four hex digits after \\u");
+            v = v * 16 + d;
+            advance();
+        }
+        return v;
+    }
+
+    std::string parseString() {
+        advance(); // opening quote
+        std::string s;
+        while (true) {
+            if (atEnd())
+                fail("unterminated string");
+            char c = peek();
+            if (c == '"') {
+                advance();
+                return s;
+            }
+            if (static_cast<unsigned char>(c) < 0x20)
+                fail("control character in string (write it as an escape)");
+            if (c != '\\') {
+                s += c;
+                advance();
+                continue;
+            }
+            advance();
+            char e = peek();
+            switch (e) {
+            case '"': s += '"'; break;
+            case '\\': s += '\\'; break;
+            case '/': s += '/'; break;
+            case 'b': s += '\b'; break;
+            case 'f': s += '\f'; break;
+            case 'n': s += '\n'; break;
+            case 'r': s += '\r'; break;
+            case 't': s += '\t'; break;
+            case 'u': {
+                advance();
+                unsigned cp = parseHex4();
+                if (cp >= 0xD800 && cp <= 0xDBFF && peek() == '\\') {
+                    advance();
+                    expect('u', "\\u of a surrogate pair");
+                    unsigned low = parseHex4();
+                    cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
+                }
+                appendUtf8(s, cp);
+                continue;
+            }
+            default: fail(std::string("unknown escape \\") + e);
+            }
+            advance();
+        }
+    }
+
+    Json parseNumber() {
+        size_t start = pos_;
+        bool isInteger = true;
+        if (peek() == '-')
+            advance();
+        if (!(peek() >= '0' && peek() <= '9'))
+            fail("expected a digit");
+        while (peek() >= '0' && peek() <= '9')
+            advance();
+        if (peek() == '.') {
+            isInteger = false;
+            advance();
+            if (!(peek() >= '0' && peek() <= '9'))
+                fail("expected a digit after the decimal point");
+            while (peek() >= '0' && peek() <= '9')
+                advance();
+        }
+        if (peek() == 'e' || peek() == 'E') {
+            isInteger = false;
+            advance();
+            if (peek() == '+' || peek() == '-')
+                advance();
+            if (!(peek() >= '0' && peek() <= '9'))
+                fail("expected a digit in the exponent");
+            while (peek() >= '0' && peek() <= '9')
+                advance();
+        }
+        std::string token = text_.substr(start, pos_ - start);
+        if (isInteger && token.size() < 18)
+            return Json(std::stoll(token));
+        double v = std::strtod(token.c_str(), nullptr);
+        if (!std::isfinite(v))
+            fail("number " + token + " is out of range");
+        return Json(v);
+    }
+};
+
+} // namespace
+
+LocatedJson parseLocatedJson(const std::string& text, const std::string& file) {
+    LocatedJson out;
+    out.file = file;
+    Parser(text, out).parseDocument();
+    return out;
+}
+
+LocatedJson readLocatedJson(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw InputError(std::vector<Diagnostic>{{{path, 0, 0}, "cannot open file"}});
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad())
+        throw InputError(std::vector<Diagnostic>{{{path, 0, 0}, "cannot read file"}});
+    return parseLocatedJson(buffer.str(), path);
+}
+
+std::string jsonBrief(const Json& value) {
+    if (value.is_array())
+        return "[" + std::to_string(value.size()) + " items]";
+    if (value.is_object())
+        return "{...}";
+    std::string s = value.dump();
+    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
+} // namespace rf

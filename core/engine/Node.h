@@ -1,0 +1,168 @@
+// The node contract: a node type declares its ports and params once; the engine checks
+// graphs against the declaration, prints it, and hands the node a NodeContext to run.
+#pragma once
+
+#include "core/Error.h"
+#include "core/Math.h"
+#include "core/Space.h"
+#include "core/Values.h"
+#include "core/engine/Json.h"
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rf {
+
+/// A port: name, type (with space), whether it may stay unconnected or take several links.
+struct PortDecl {
+    std::string name;
+    PortType type;
+    std::string doc;
+    bool optional = false;
+    bool repeatable = false;
+    /// For outputs declared `@any`: the input port whose space this output takes.
+    std::string spaceFrom;
+};
+
+enum class ParamType { Bool, Int, Number, String, Choice, Vector2, Vector3, Structured };
+
+/// A param: name, type, default, accepted range and a one-line doc.
+struct ParamDecl {
+    std::string name;
+    ParamType type = ParamType::Number;
+    Json defaultValue;
+    std::string doc;
+    std::optional<double> min, max;
+    bool minExclusive = false;
+    bool maxExclusive = false;
+    std::vector<std::string> choices;
+    /// For Json params: returns "" when the value is acceptable, else "expected ...".
+    std::function<std::string(const Json&)> check;
+    std::string jsonSchemaHint; ///< for Json params: what `nodes` prints as the type
+
+    static ParamDecl boolean(std::string name, bool def, std::string doc);
+    static ParamDecl integer(std::string name, long long def, std::string doc);
+    static ParamDecl number(std::string name, double def, std::string doc);
+    static ParamDecl string(std::string name, std::string def, std::string doc);
+    static ParamDecl choice(std::string name, std::string def, std::vector<std::string> choices,
+                            std::string doc);
+    static ParamDecl vec2(std::string name, Vec2 def, std::string doc);
+    static ParamDecl vec3(std::string name, Vec3 def, std::string doc);
+    static ParamDecl json(std::string name, Json def, std::string hint, std::string doc,
+                          std::function<std::string(const Json&)> check);
+
+    ParamDecl&& atLeast(double v) && { min = v; return std::move(*this); }
+    ParamDecl&& above(double v) && { min = v; minExclusive = true; return std::move(*this); }
+    ParamDecl&& atMost(double v) && { max = v; return std::move(*this); }
+    ParamDecl&& below(double v) && { max = v; maxExclusive = true; return std::move(*this); }
+
+    /// "" when `value` fits this declaration, else what was expected ("expected number > 0").
+    std::string validate(const Json& value) const;
+    std::string typeName() const;
+    std::string rangeText() const;
+};
+
+class NodeContext;
+using ExecuteFn = std::function<void(NodeContext&)>;
+
+/// Everything the engine knows about a node type.
+struct NodeDecl {
+    std::string type;
+    std::string brief; ///< one line naming the spaces it maps
+    std::vector<PortDecl> inputs;
+    std::vector<PortDecl> outputs;
+    std::vector<ParamDecl> params;
+    bool sink = false; ///< runs whenever it is in the graph (writes files)
+    ExecuteFn execute;
+    /// Optional checks across params, run by the validator; returns messages.
+    std::function<std::vector<std::string>(const Json& params)> checkParams;
+
+    const PortDecl* findInput(const std::string& name) const;
+    const PortDecl* findOutput(const std::string& name) const;
+    const ParamDecl* findParam(const std::string& name) const;
+};
+
+PortDecl inPort(std::string name, const char* type, std::string doc);
+PortDecl optionalIn(std::string name, const char* type, std::string doc);
+PortDecl repeatableIn(std::string name, const char* type, std::string doc);
+PortDecl outPort(std::string name, const char* type, std::string doc,
+                 std::string spaceFrom = "");
+
+/// What a running node sees: its params (defaults filled in), its inputs, where to put its
+/// outputs and counters.
+class NodeContext {
+public:
+    NodeContext(std::string nodeId, const NodeDecl& decl, Json params,
+                std::map<std::string, std::vector<ValuePtr>> inputs, int threads,
+                std::filesystem::path graphDir, std::filesystem::path outputDir);
+
+    const std::string& nodeId() const { return nodeId_; }
+    const NodeDecl& decl() const { return decl_; }
+    int threads() const { return threads_; }
+    const Json& params() const { return params_; }
+
+    bool boolean(const std::string& name) const;
+    long long integer(const std::string& name) const;
+    double number(const std::string& name) const;
+    std::string string(const std::string& name) const;
+    Vec2 vec2(const std::string& name) const;
+    Vec3 vec3(const std::string& name) const;
+    const Json& json(const std::string& name) const;
+    Precision precision() const; ///< the `precision` param, float32 when absent
+
+    bool hasInput(const std::string& port) const;
+    ValuePtr inputValue(const std::string& port) const;
+    std::vector<ValuePtr> inputValues(const std::string& port) const;
+    template <class T> std::shared_ptr<const T> input(const std::string& port) const {
+        return checkedCast<T>(inputValue(port), port);
+    }
+    template <class T> std::vector<std::shared_ptr<const T>> inputs(const std::string& port) const {
+        std::vector<std::shared_ptr<const T>> out;
+        for (auto& v : inputValues(port))
+            out.push_back(checkedCast<T>(v, port));
+        return out;
+    }
+
+    void setOutput(const std::string& port, ValuePtr value);
+    const std::map<std::string, ValuePtr>& outputs() const { return outputs_; }
+
+    /// Adds to a counter reported in stats.json.
+    void count(const std::string& name, double amount) { counters_[name] += amount; }
+    const std::map<std::string, double>& counters() const { return counters_; }
+    /// A decision the node took about the work it skipped or did (shown by explain/stats).
+    void note(std::string decision) { notes_.push_back(std::move(decision)); }
+    const std::vector<std::string>& notes() const { return notes_; }
+
+    /// Resolves a path written in the graph against the graph file's folder.
+    std::filesystem::path resolvePath(const std::string& path) const;
+    /// The run's output folder (sinks write here).
+    const std::filesystem::path& outputDir() const { return outputDir_; }
+
+private:
+    template <class T> std::shared_ptr<const T> checkedCast(const ValuePtr& v,
+                                                           const std::string& port) const {
+        auto typed = std::dynamic_pointer_cast<const T>(v);
+        if (!typed)
+            throw RunError("node \"" + nodeId_ + "\": input \"" + port +
+                           "\" holds a value of the wrong kind");
+        return typed;
+    }
+
+    std::string nodeId_;
+    const NodeDecl& decl_;
+    Json params_;
+    std::map<std::string, std::vector<ValuePtr>> inputs_;
+    std::map<std::string, ValuePtr> outputs_;
+    std::map<std::string, double> counters_;
+    std::vector<std::string> notes_;
+    int threads_;
+    std::filesystem::path graphDir_;
+    std::filesystem::path outputDir_;
+};
+
+} // namespace rf

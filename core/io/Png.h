@@ -1,0 +1,25 @@
+// PNG files and the conversion of framebuffer planes to viewable images.
+#pragma once
+
+#include "core/Values.h"
+
+#include <filesystem>
+
+namespace rf {
+
+/// Writes an RGBA8 PNG. Failure (folder missing, disk full) throws RunError naming the file.
+void writePng(const std::filesystem::path& file, const Image& image);
+/// Reads a PNG as RGBA8; a missing or broken file throws InputError naming it.
+Image readPng(const std::filesystem::path& file);
+
+enum class FramebufferPlane { Color, Depth, PrimitiveId, Overflow };
+
+/// Colour: round(255·c) per channel (linear, no gamma). Depth: grey, near = white, far and
+/// empty = black, stretched over the depth range present. Primitive id: a distinct colour per
+/// id, black where nothing was drawn. Overflow: the colour, with overflowed pixels magenta.
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane);
+
+/// A stable, well-spread colour for an integer id.
+Vec3f idColor(int32_t id);
+
+} // namespace rf

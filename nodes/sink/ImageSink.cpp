@@ -1,0 +1,80 @@
+// framebuffer or image → PNG file: colour, depth, primitive id or overflow plane.
+#include "nodes/sink/ImageSink.h"
+
+#include "core/io/Png.h"
+
+#include <fstream>
+
+namespace rf::nodes {
+
+namespace {
+
+std::string checkFileName(const Json& v) {
+    if (!v.is_string() || v.get<std::string>().empty())
+        return "expected a file name ending in .png";
+    std::filesystem::path p(v.get<std::string>());
+    if (p.is_absolute() || p.extension() != ".png" ||
+        p.lexically_normal().string().rfind("..", 0) == 0)
+        return "expected a relative file name ending in .png, inside the output folder";
+    return "";
+}
+
+FramebufferPlane parsePlane(const std::string& name) {
+    if (name == "depth")
+        return FramebufferPlane::Depth;
+    if (name == "id")
+        return FramebufferPlane::PrimitiveId;
+    if (name == "overflow")
+        return FramebufferPlane::Overflow;
+    return FramebufferPlane::Color;
+}
+
+void writeRaw(const std::filesystem::path& file, const Framebuffer& fb) {
+    // Little-endian planes after a one-line text header, for scripts that want exact values.
+    std::ofstream out(file, std::ios::binary);
+    out << "RFBUF1 " << fb.width << " " << fb.height << " depth:f64 primid:i32\n";
+    out.write(reinterpret_cast<const char*>(fb.depth.data()),
+              std::streamsize(fb.depth.size() * sizeof(double)));
+    out.write(reinterpret_cast<const char*>(fb.primId.data()),
+              std::streamsize(fb.primId.size() * sizeof(int32_t)));
+    if (!out)
+        throw RunError(file.string() + ": cannot write");
+}
+
+} // namespace
+
+void registerImageSink(Registry& registry) {
+    NodeDecl d;
+    d.type = "sink.image";
+    d.brief = "framebuffer or image → PNG in the output folder (colour, depth, id or overflow)";
+    d.sink = true;
+    d.inputs = {inPort("image", "any", "a framebuffer or an image")};
+    d.params = {
+        ParamDecl::json("file", "image.png", "file name", "PNG file name inside the output folder",
+                        checkFileName),
+        ParamDecl::choice("buffer", "color", {"color", "depth", "id", "overflow"},
+                          "which plane of a framebuffer to write (depth and id in false colour)"),
+        ParamDecl::boolean("raw", false,
+                           "also write FILE.raw with the exact depth (f64) and id (i32) planes"),
+    };
+    d.execute = [](NodeContext& ctx) {
+        auto value = ctx.inputValue("image");
+        auto file = ctx.outputDir() / ctx.string("file");
+        std::filesystem::create_directories(file.parent_path());
+        if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
+            writePng(file, imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer"))));
+            if (ctx.boolean("raw"))
+                writeRaw(file.string() + ".raw", *fb);
+            ctx.count("pixels", double(fb->width) * fb->height);
+        } else if (auto image = std::dynamic_pointer_cast<const Image>(value)) {
+            writePng(file, *image);
+            ctx.count("pixels", double(image->width) * image->height);
+        } else {
+            throw InputError("expected a framebuffer or an image on \"image\", got " +
+                             value->type().str());
+        }
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes
