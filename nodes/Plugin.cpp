@@ -3,7 +3,19 @@
 
 namespace {
 void registerBuiltins(rf::Registry& registry) {
-    rf::nodes::registerImageSink(registry);
+    using namespace rf::nodes;
+    registerMeshSource(registry);
+    registerModelTransform(registry);
+    registerMerge(registry);
+    registerNormals(registry);
+    registerCamera(registry);
+    registerLights(registry);
+    registerLighting(registry);
+    registerViewTransform(registry);
+    registerProjectionTransform(registry);
+    registerViewportTransform(registry);
+    registerZBuffer(registry);
+    registerImageSink(registry);
 }
 } // namespace
 

@@ -9,3 +9,14 @@ target_compile_definitions(rasterflow_tests PRIVATE
   RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 gtest_discover_tests(rasterflow_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      DISCOVERY_TIMEOUT 60)
+
+# Plugins the plugin tests load: kept out of bin/ so the CLI never picks them up.
+foreach(plugin BadAbiPlugin NotAPlugin)
+  add_library(${plugin} MODULE plugins/${plugin}.cpp)
+  set_target_properties(${plugin} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+                        ${PROJECT_BINARY_DIR}/testplugins)
+  target_link_libraries(${plugin} PRIVATE RasterFlow::core)
+  add_dependencies(rasterflow_tests ${plugin})
+endforeach()
+add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example)
+target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}")

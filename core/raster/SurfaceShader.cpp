@@ -1,0 +1,33 @@
+#include "core/raster/SurfaceShader.h"
+
+#include "core/Error.h"
+#include "core/shade/Lighting.h"
+
+namespace rf {
+
+FragmentShader surfaceShader(const Mesh& mesh) {
+    if (mesh.shading != ShadingMode::Phong || !mesh.pixelLighting)
+        return defaultFragmentShader(mesh);
+    if (mesh.shadePositions.size() != mesh.vertexCount() ||
+        mesh.shadeNormals.size() != mesh.vertexCount())
+        throw InputError("a Phong-shaded mesh needs shadePositions and shadeNormals per vertex");
+    const bool vertexKd = mesh.colors.size() == mesh.vertexCount();
+    return [&mesh, vertexKd](size_t face, double b0, double b1, double b2, bool* overflow) {
+        const uint32_t* v = &mesh.indices[face * 3];
+        // Attributes interpolated with the fragment's perspective-correct weights.
+        Vec3 pWorld = b0 * mesh.shadePositions[v[0]] + b1 * mesh.shadePositions[v[1]] +
+                      b2 * mesh.shadePositions[v[2]];
+        Vec3 nWorld = b0 * mesh.shadeNormals[v[0]] + b1 * mesh.shadeNormals[v[1]] +
+                      b2 * mesh.shadeNormals[v[2]];
+        const Material& base = mesh.materialOf(face);
+        Vec3 c = vertexKd ? shadePixel(*mesh.pixelLighting,
+                                       materialWithKd(base, b0 * mesh.colors[v[0]] +
+                                                                b1 * mesh.colors[v[1]] +
+                                                                b2 * mesh.colors[v[2]]),
+                                       pWorld, nWorld, overflow)
+                          : shadePixel(*mesh.pixelLighting, base, pWorld, nWorld, overflow);
+        return Vec3f(c);
+    };
+}
+
+} // namespace rf

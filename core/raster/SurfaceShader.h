@@ -1,0 +1,14 @@
+// The colour of a visible fragment for every shading mode, shared by the visibility stages.
+#pragma once
+
+#include "core/raster/ZBuffer.h"
+
+namespace rf {
+
+/// Flat and Gouraud meshes: their face or vertex colours (defaultFragmentShader). Phong
+/// meshes: the lighting of shade.lighting evaluated per fragment with shadePositions and
+/// shadeNormals interpolated by the fragment's weights (vertex colours, if any, as kd).
+/// Keeps a reference to `mesh`; safe to call from several threads.
+FragmentShader surfaceShader(const Mesh& mesh);
+
+} // namespace rf

@@ -1,0 +1,23 @@
+// Small helpers the built-in stages share: common params and JSON shape checks.
+#pragma once
+
+#include "core/engine/Node.h"
+
+#include <string>
+
+namespace rf::nodes {
+
+/// The `precision` param every geometry stage takes.
+inline ParamDecl precisionParam() {
+    return ParamDecl::choice("precision", "float32", {"float32", "float64"},
+                             "arithmetic of this stage (float32 rounds every operation)");
+}
+
+/// "" when `v` is an array of three finite numbers, each within [lo, hi].
+std::string checkVec3In(const Json& v, double lo, double hi);
+
+inline Vec3 toVec3(const Json& v) {
+    return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+}
+
+} // namespace rf::nodes

@@ -1,0 +1,111 @@
+// → camera: eye/target/up basis u, v, n; perspective (fovy or d) or orthographic; viewport.
+#include "nodes/scene/CameraNode.h"
+
+#include "core/geometry/CameraMath.h"
+#include "nodes/Common.h"
+
+#include <cmath>
+
+namespace rf::nodes {
+
+namespace {
+
+// A framebuffer holds colour (12 B), depth (8 B), id (4 B) and overflow (1 B) per pixel.
+constexpr double kMaxPixels = 64.0 * 1024 * 1024;
+
+std::string checkWindow(const Json& v) {
+    if (v.is_null())
+        return "";
+    if (!v.is_array() || v.size() != 4)
+        return "expected null (automatic) or [left, right, bottom, top]";
+    for (auto& c : v)
+        if (!c.is_number() || !std::isfinite(c.get<double>()))
+            return "expected null (automatic) or [left, right, bottom, top] of finite numbers";
+    return "";
+}
+
+Camera cameraFromParams(const Json& p) {
+    Camera camera;
+    camera.eye = toVec3(p["eye"]);
+    camera.target = toVec3(p["target"]);
+    camera.up = toVec3(p["up"]);
+    camera.projection = p["projection"] == "orthographic" ? ProjectionKind::Orthographic
+                                                          : ProjectionKind::Perspective;
+    camera.fovyDeg = p["fovy_deg"].get<double>();
+    camera.d = p["d"].get<double>();
+    camera.near = p["near"].get<double>();
+    camera.far = p["far"].get<double>();
+    camera.width = p["width"].get<int>();
+    camera.height = p["height"].get<int>();
+    double aspect = double(camera.width) / double(camera.height);
+    if (!p["window"].is_null()) {
+        camera.left = p["window"][0].get<double>();
+        camera.right = p["window"][1].get<double>();
+        camera.bottom = p["window"][2].get<double>();
+        camera.top = p["window"][3].get<double>();
+    } else if (camera.projection == ProjectionKind::Orthographic) {
+        // Automatic: the box the perspective view would show at the target's distance.
+        double distance = glm::length(camera.target - camera.eye);
+        camera.top = distance * std::tan(glm::radians(camera.fovyDeg) / 2);
+        camera.bottom = -camera.top;
+        camera.right = camera.top * aspect;
+        camera.left = -camera.right;
+    } else if (camera.d > 0) {
+        camera.top = camera.d * std::tan(glm::radians(camera.fovyDeg) / 2);
+        camera.bottom = -camera.top;
+        camera.right = camera.top * aspect;
+        camera.left = -camera.right;
+    }
+    finalizeCamera(camera);
+    return camera;
+}
+
+} // namespace
+
+void registerCamera(Registry& registry) {
+    NodeDecl d;
+    d.type = "scene.camera";
+    d.brief = "→ camera: basis n = (eye − target)/|…|, u = up × n, v = n × u; perspective by "
+              "fovy or by projection-plane distance d (x_p = x/(z/d)), or orthographic";
+    d.outputs = {outPort("camera", "camera", "the camera with its matrices and viewport")};
+    d.params = {
+        ParamDecl::vec3("eye", Vec3(0, 0, 5), "centre of projection, world space"),
+        ParamDecl::vec3("target", Vec3(0.0), "the point looked at"),
+        ParamDecl::vec3("up", Vec3(0, 1, 0), "up direction (not parallel to target − eye)"),
+        ParamDecl::choice("projection", "perspective", {"perspective", "orthographic"},
+                          "projection type"),
+        ParamDecl::number("fovy_deg", 45.0, "vertical field of view").above(0).below(180),
+        ParamDecl::number("d", 0.0,
+                          "projection-plane distance; 0 = use fovy_deg (perspective only)")
+            .atLeast(0),
+        ParamDecl::number("near", 0.1, "near plane distance (> 0 for perspective)"),
+        ParamDecl::number("far", 100.0, "far plane distance (> near)"),
+        ParamDecl::json("window", nullptr, "null | [l, r, b, t]",
+                        "window on the projection plane (orthographic box, or the d plane); "
+                        "null = from fovy_deg and the aspect ratio",
+                        checkWindow),
+        ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1).atMost(32768),
+        ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1).atMost(32768),
+    };
+    d.checkParams = [](const Json& p) {
+        std::vector<std::string> problems;
+        double pixels = p["width"].get<double>() * p["height"].get<double>();
+        if (pixels > kMaxPixels)
+            problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() +
+                               " needs " + std::to_string(int(pixels * 25 / (1 << 20))) +
+                               " MiB of framebuffer; the limit is " +
+                               std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels");
+        try {
+            cameraFromParams(p);
+        } catch (const InputError& e) {
+            problems.push_back(e.what());
+        }
+        return problems;
+    };
+    d.execute = [](NodeContext& ctx) {
+        ctx.setOutput("camera", std::make_shared<Camera>(cameraFromParams(ctx.params())));
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes

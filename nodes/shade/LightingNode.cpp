@@ -1,0 +1,53 @@
+// world → world: I = Ia·ka + Σ Ip·[kd(N·L) + ks(R·V)^q], per face, per vertex or per pixel.
+#include "nodes/shade/LightingNode.h"
+
+#include "core/shade/Lighting.h"
+#include "nodes/Common.h"
+
+namespace rf::nodes {
+
+void registerLighting(Registry& registry) {
+    NodeDecl d;
+    d.type = "shade.lighting";
+    d.brief = "world → world: I = Ia·ka + Σ Ip·[kd(N·L) + ks(R·V)^q] per RGB channel, "
+              "R = 2N(N·L) − L; flat, Gouraud or Phong (per-pixel) shading";
+    d.inputs = {inPort("mesh", "mesh@world", "the mesh to light (normals computed if missing)"),
+                inPort("lights", "lights", "ambient and light sources"),
+                inPort("camera", "camera", "the viewer (V = eye − p)")};
+    d.outputs = {outPort("mesh", "mesh@world", "lit mesh: face colours, vertex colours or "
+                                               "per-pixel lighting data")};
+    d.params = {
+        ParamDecl::choice("shading", "gouraud", {"flat", "gouraud", "phong"},
+                          "flat: per face; gouraud: per vertex, colours interpolated; phong: "
+                          "normals interpolated, lit per pixel"),
+        ParamDecl::choice("model", "phong", {"phong", "blinn"},
+                          "specular term (R·V)^q or Blinn's (N·H)^q"),
+        ParamDecl::boolean("clamp", true, "clamp colours to [0, 1] (OpenGL's rule)"),
+        ParamDecl::boolean("mark_overflow", false, "paint colours that exceeded 1 magenta"),
+        precisionParam(),
+    };
+    d.execute = [](NodeContext& ctx) {
+        auto mesh = ctx.input<Mesh>("mesh");
+        auto lights = ctx.input<LightSet>("lights");
+        auto camera = ctx.input<Camera>("camera");
+        std::string shading = ctx.string("shading");
+        ShadingMode mode = shading == "flat"      ? ShadingMode::Flat
+                           : shading == "phong"   ? ShadingMode::Phong
+                                                  : ShadingMode::Gouraud;
+        ReflectionModel model =
+            ctx.string("model") == "blinn" ? ReflectionModel::Blinn : ReflectionModel::Phong;
+        LightingCounters counters;
+        Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
+                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
+        ctx.count("evaluations", double(counters.evaluations));
+        ctx.count("diffuse_terms", double(counters.diffuseTerms));
+        ctx.count("specular_terms", double(counters.specularTerms));
+        ctx.count("overflows", double(counters.overflows));
+        if (mode == ShadingMode::Phong)
+            ctx.note("per-pixel lighting: evaluated by the visibility stage");
+        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes

@@ -1,0 +1,100 @@
+// → mesh@object: a mesh file (OBJ, OFF, PLY, STL) or a procedural shape, with a material.
+#include "nodes/source/MeshSource.h"
+
+#include "core/geometry/MeshIO.h"
+#include "core/geometry/Procedural.h"
+#include "nodes/Common.h"
+
+namespace rf::nodes {
+
+namespace {
+
+std::string checkSegments(const Json& v) {
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer() ||
+        v[0].get<long long>() < 3 || v[1].get<long long>() < 3 || v[0].get<long long>() > 4096 ||
+        v[1].get<long long>() > 4096)
+        return "expected [u, v], integers in [3, 4096]";
+    return "";
+}
+
+std::string checkRadii(const Json& v) {
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+        !(v[0].get<double>() > 0) || !(v[1].get<double>() > 0))
+        return "expected [R, r], both > 0";
+    return "";
+}
+
+} // namespace
+
+void registerMeshSource(Registry& registry) {
+    NodeDecl d;
+    d.type = "source.mesh";
+    d.brief = "→ mesh@object: a mesh file (OBJ/OFF/PLY/STL via OpenMesh) or a procedural shape";
+    d.outputs = {outPort("mesh", "mesh@object", "triangles, face ids 0..F−1, one material")};
+    d.params = {
+        ParamDecl::choice("shape", "cube", {"file", "cube", "icosphere", "grid", "torus", "soup"},
+                          "where the triangles come from"),
+        ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file"),
+        ParamDecl::number("size", 2.0, "edge of the cube, side of the grid").above(0),
+        ParamDecl::number("radius", 1.0, "icosphere radius").above(0),
+        ParamDecl::integer("level", 3, "icosphere subdivision level").atLeast(0).atMost(8),
+        ParamDecl::integer("n", 8, "grid: n×n quads").atLeast(1).atMost(4096),
+        ParamDecl::json("radii", Json::array({1.0, 0.35}), "[R, r]",
+                        "torus: ring radius R and tube radius r", checkRadii),
+        ParamDecl::json("segments", Json::array({48, 24}), "[u, v]",
+                        "torus: segments around the ring and around the tube", checkSegments),
+        ParamDecl::integer("count", 1000, "soup: number of triangles").atLeast(1).atMost(50000000),
+        ParamDecl::integer("seed", 1, "soup: random seed").atLeast(0),
+        ParamDecl::number("extent", 1.0, "soup: triangles lie in [−extent, extent]³").above(0),
+        ParamDecl::json("ka", Json::array({0.1, 0.1, 0.1}), "[r, g, b]", "ambient coefficient",
+                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        ParamDecl::json("kd", Json::array({0.7, 0.7, 0.7}), "[r, g, b]", "diffuse coefficient",
+                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        ParamDecl::json("ks", Json::array({0.3, 0.3, 0.3}), "[r, g, b]", "specular coefficient",
+                        [](const Json& v) { return checkVec3In(v, 0, 1e6); }),
+        ParamDecl::number("shininess", 32.0, "Phong exponent q").atLeast(0).atMost(1e9),
+    };
+    d.checkParams = [](const Json& p) {
+        std::vector<std::string> problems;
+        bool isFile = p["shape"] == "file";
+        if (isFile && p["path"].get<std::string>().empty())
+            problems.push_back("shape \"file\" needs a \"path\"");
+        if (!isFile && !p["path"].get<std::string>().empty())
+            problems.push_back("\"path\" is only read when shape is \"file\" (shape is " +
+                               p["shape"].dump() + ")");
+        return problems;
+    };
+    d.execute = [](NodeContext& ctx) {
+        const std::string shape = ctx.string("shape");
+        Mesh mesh;
+        if (shape == "file") {
+            mesh = readMeshFile(ctx.resolvePath(ctx.string("path")).string());
+        } else if (shape == "cube") {
+            mesh = makeCube(ctx.number("size"));
+        } else if (shape == "icosphere") {
+            mesh = makeIcosphere(int(ctx.integer("level")), ctx.number("radius"));
+        } else if (shape == "grid") {
+            mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"));
+        } else if (shape == "torus") {
+            auto radii = ctx.json("radii"), segments = ctx.json("segments");
+            mesh = makeTorus(radii[0].get<double>(), radii[1].get<double>(),
+                             segments[0].get<int>(), segments[1].get<int>());
+        } else {
+            mesh = makeTriangleSoup(uint64_t(ctx.integer("count")), uint64_t(ctx.integer("seed")),
+                                    ctx.number("extent"));
+        }
+        Material material;
+        material.ka = toVec3(ctx.json("ka"));
+        material.kd = toVec3(ctx.json("kd"));
+        material.ks = toVec3(ctx.json("ks"));
+        material.shininess = ctx.number("shininess");
+        mesh.materials = {material};
+        mesh.faceMaterials.clear();
+        ctx.count("vertices", double(mesh.vertexCount()));
+        ctx.count("triangles", double(mesh.triangleCount()));
+        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(mesh)));
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes
