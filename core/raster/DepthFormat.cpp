@@ -1,0 +1,88 @@
+#include "core/raster/DepthFormat.h"
+
+#include <bit>
+#include <cmath>
+
+namespace rf {
+
+namespace {
+
+constexpr double kUnorm16Max = 65535.0;
+constexpr double kUnorm24Max = 16777215.0;
+
+double clampDepth(double d) {
+    if (!(d > 0.0)) // NaN → far; −0 and below → +0, so float bits order like integers
+        return std::isnan(d) ? 1.0 : 0.0;
+    return d > 1.0 ? 1.0 : d;
+}
+
+double floatSpacing(float f) { // distance to the next float up
+    return double(std::nextafter(f, 2.0f)) - double(f);
+}
+
+} // namespace
+
+const char* depthFormatName(DepthFormat format) {
+    switch (format) {
+    case DepthFormat::Unorm16: return "unorm16";
+    case DepthFormat::Unorm24: return "unorm24";
+    case DepthFormat::Float32: return "float32";
+    case DepthFormat::Float32Reversed: return "float32_reversed";
+    }
+    return "?";
+}
+
+std::optional<DepthFormat> parseDepthFormat(std::string_view name) {
+    for (DepthFormat f : {DepthFormat::Unorm16, DepthFormat::Unorm24, DepthFormat::Float32,
+                          DepthFormat::Float32Reversed})
+        if (name == depthFormatName(f))
+            return f;
+    return std::nullopt;
+}
+
+const char* depthCompareName(DepthCompare compare) {
+    return compare == DepthCompare::Less ? "less" : "lequal";
+}
+
+std::optional<DepthCompare> parseDepthCompare(std::string_view name) {
+    if (name == "less")
+        return DepthCompare::Less;
+    if (name == "lequal")
+        return DepthCompare::LessEqual;
+    return std::nullopt;
+}
+
+uint32_t encodeDepth(DepthFormat format, double depth) {
+    const double d = clampDepth(depth);
+    switch (format) {
+    case DepthFormat::Unorm16: return uint32_t(std::lround(d * kUnorm16Max));
+    case DepthFormat::Unorm24: return uint32_t(std::lround(d * kUnorm24Max));
+    case DepthFormat::Float32: return std::bit_cast<uint32_t>(float(d));
+    // 1 − d is exact in double for d ∈ [0.5, 1] (Sterbenz), so only the float rounding remains.
+    case DepthFormat::Float32Reversed: return std::bit_cast<uint32_t>(float(1.0 - d));
+    }
+    return 0;
+}
+
+double decodeDepth(DepthFormat format, uint32_t stored) {
+    switch (format) {
+    case DepthFormat::Unorm16: return double(stored) / kUnorm16Max;
+    case DepthFormat::Unorm24: return double(stored) / kUnorm24Max;
+    case DepthFormat::Float32: return double(std::bit_cast<float>(stored));
+    case DepthFormat::Float32Reversed: return 1.0 - double(std::bit_cast<float>(stored));
+    }
+    return 1.0;
+}
+
+double depthStep(DepthFormat format, double depth) {
+    const double d = clampDepth(depth);
+    switch (format) {
+    case DepthFormat::Unorm16: return 1.0 / kUnorm16Max;
+    case DepthFormat::Unorm24: return 1.0 / kUnorm24Max;
+    case DepthFormat::Float32: return floatSpacing(float(d));
+    case DepthFormat::Float32Reversed: return floatSpacing(float(1.0 - d));
+    }
+    return 0.0;
+}
+
+} // namespace rf

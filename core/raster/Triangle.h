@@ -1,0 +1,191 @@
+// screen space → fragments: triangle coverage by fixed-point edge functions with the top-left
+// fill rule, screen-linear depth and perspective-correct barycentric weights.
+#pragma once
+
+#include "core/Math.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rf {
+
+/// A half-open rectangle of pixels [x0, x1) × [y0, y1), row 0 at the top.
+struct PixelRect {
+    int x0 = 0;
+    int y0 = 0;
+    int x1 = 0;
+    int y1 = 0;
+
+    static PixelRect ofSize(int width, int height) { return {0, 0, width, height}; }
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    int width() const { return std::max(0, x1 - x0); }
+    int height() const { return std::max(0, y1 - y0); }
+    PixelRect intersect(const PixelRect& o) const {
+        return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
+    }
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+    bool operator==(const PixelRect&) const = default;
+};
+
+/// @brief Rasterizer options. Defaults: 8 subpixel bits (vertices snap to 1/256 pixel),
+/// perspective-correct weights, no scissor (the caller's rectangle alone limits pixels).
+struct RasterSettings {
+    /// Vertex x, y are snapped to multiples of 2^-subpixelBits pixel; 0..16.
+    int subpixelBits = 8;
+    /// Weights are perspective-correct (affine in camera space) rather than screen-linear.
+    bool perspectiveCorrect = true;
+    /// Further limits the pixels drawn (intersected with the framebuffer by the callers).
+    std::optional<PixelRect> scissor;
+};
+
+/// Orientation as seen on screen (the image as displayed, row 0 at the top). A mesh whose
+/// front faces are counter-clockwise seen from outside (OpenGL's convention, CCW in NDC)
+/// shows its front faces CounterClockwise. Degenerate: zero area after snapping.
+enum class Winding { CounterClockwise, Clockwise, Degenerate };
+
+const char* windingName(Winding winding);
+
+/// Largest |x|, |y| (pixels) the int64 edge functions take for `subpixelBits` s:
+/// 2^(29−s) − 2^(16−s), i.e. s = 0: 536805376, 4: 33550336, 8: 2096896, 16: 8191.
+/// Beyond it the kernel switches to 128-bit products (see rasterWideLimit).
+double rasterFastLimit(int subpixelBits);
+/// Largest |x|, |y| (pixels) accepted at all: 2^(59−s) − 2^(16−s) (s = 0: ≈ 5.8e17,
+/// s = 8: ≈ 2.25e15, s = 16: ≈ 8.8e12). Beyond it setupTriangle throws InputError.
+double rasterWideLimit(int subpixelBits);
+
+/// A triangle prepared for scanning: snapped vertices in units of 2^-(s+1) pixel (vertices
+/// lie on even units, pixel centres (px + ½) on odd ones), oriented so that the doubled area
+/// is positive, plus the values interpolated per fragment.
+struct TriangleSetup {
+    Winding winding = Winding::Degenerate;
+    bool wide = false;      ///< coordinates beyond rasterFastLimit: 128-bit edge functions
+    bool swapped = false;   ///< vertices 1 and 2 were exchanged to make the area positive
+    bool perspective = true;
+    int subpixelBits = 8;
+    int64_t x[3] = {0, 0, 0};
+    int64_t y[3] = {0, 0, 0};
+    double z[3] = {0, 0, 0};
+    double invW[3] = {1, 1, 1};
+    /// Pixels whose centres lie in the snapped bounding box (inclusive, may be huge).
+    int64_t pxMin = 0, pyMin = 0, pxMax = -1, pyMax = -1;
+
+    bool degenerate() const { return winding == Winding::Degenerate; }
+    /// The inclusive pixel bounds clamped to `rect`, as a half-open rect (maybe empty).
+    PixelRect boundsIn(const PixelRect& rect) const;
+};
+
+/// Snaps and validates a screen-space triangle (x, y in pixels, z = depth, w = clip w).
+/// Throws InputError for non-finite values, w ≤ 0 (behind the eye: clip first), subpixelBits
+/// outside 0..16, or coordinates beyond rasterWideLimit.
+TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings);
+
+/// What rasterTriangle did.
+struct RasterResult {
+    Winding winding = Winding::Degenerate;
+    uint64_t fragments = 0;
+};
+
+namespace detail {
+
+__extension__ typedef __int128 Int128;
+
+inline int64_t floorDiv(int64_t a, int64_t b) { // b > 0
+    int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/// The scan loop in integer type T (int64_t, or Int128 for wide coordinates).
+template <class T, class F>
+uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment) {
+    const int s = t.subpixelBits;
+    const int64_t step = int64_t(1) << (s + 1); // one pixel in units
+    const int64_t half = int64_t(1) << s;       // half a pixel in units
+    // Edge i runs from vertex a = i+1 to b = i+2 (opposite vertex i):
+    // E_i(p) = (xb − xa)(py − ya) − (yb − ya)(px − xa) ≥ 0 inside (positive area).
+    T e[3], dEx[3], dEy[3];
+    T bias[3];
+    const int64_t cx0 = int64_t(r.x0) * step + half; // centre of the first pixel, in units
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        e[i] = T(dx) * T(cy0 - t.y[a]) - T(dy) * T(cx0 - t.x[a]);
+        dEx[i] = -T(dy) * T(step);
+        dEy[i] = T(dx) * T(step);
+        // Top-left rule (y down, positive area): a left edge goes up (dy < 0), a top edge is
+        // horizontal going right. Centres exactly on other edges are left to the neighbour.
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        bias[i] = topLeft ? T(0) : T(1);
+        e[i] -= bias[i]; // inside ⇔ E − bias ≥ 0
+    }
+    const double area = double(e[0] + bias[0] + e[1] + bias[1] + e[2] + bias[2]);
+    const double invArea = 1.0 / area;
+    uint64_t count = 0;
+    for (int py = r.y0; py < r.y1; ++py) {
+        T w0 = e[0], w1 = e[1], w2 = e[2];
+        for (int px = r.x0; px < r.x1; ++px) {
+            if ((w0 | w1 | w2) >= 0) {
+                // Screen-linear weights λ_i = E_i / 2A, exact integers until this division.
+                double l0 = double(w0 + bias[0]) * invArea;
+                double l1 = double(w1 + bias[1]) * invArea;
+                double l2 = double(w2 + bias[2]) * invArea;
+                // z/w is affine in screen space: depth = Σ λ_i z_i.
+                const double depth = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+                if (t.perspective) {
+                    // Perspective-correct: b_i = (λ_i / w_i) / Σ_j (λ_j / w_j).
+                    const double q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
+                    const double inv = 1.0 / (q0 + q1 + q2);
+                    l0 = q0 * inv;
+                    l1 = q1 * inv;
+                    l2 = q2 * inv;
+                }
+                if (t.swapped)
+                    onFragment(px, py, depth, l0, l2, l1);
+                else
+                    onFragment(px, py, depth, l0, l1, l2);
+                ++count;
+            }
+            w0 += dEx[0];
+            w1 += dEx[1];
+            w2 += dEx[2];
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    return count;
+}
+
+} // namespace detail
+
+/// Calls onFragment(int x, int y, double depth, double b0, double b1, double b2) for every
+/// pixel of `clipRect` whose centre the prepared triangle covers, row by row from the top,
+/// left to right. b* are the weights of the caller's vertices 0, 1, 2 (perspective-correct
+/// when the setup asks for it, else screen-linear); depth is screen-linear. A pixel centre on
+/// an edge shared by two triangles is covered by exactly one of them (top-left rule).
+template <class F>
+RasterResult rasterTriangle(const TriangleSetup& t, const PixelRect& clipRect, F&& onFragment) {
+    RasterResult result;
+    result.winding = t.winding;
+    if (t.degenerate())
+        return result;
+    const PixelRect r = t.boundsIn(clipRect);
+    if (r.empty())
+        return result;
+    result.fragments = t.wide ? detail::scanTriangle<detail::Int128>(t, r, onFragment)
+                              : detail::scanTriangle<int64_t>(t, r, onFragment);
+    return result;
+}
+
+/// setupTriangle + rasterTriangle. The scissor of `settings` is not applied here: pass the
+/// rectangle to draw in as `clipRect` (callers intersect it with the scissor).
+template <class F>
+RasterResult rasterTriangle(const Vec4 v[3], const PixelRect& clipRect,
+                            const RasterSettings& settings, F&& onFragment) {
+    const TriangleSetup t = setupTriangle(v, settings);
+    return rasterTriangle(t, clipRect, onFragment);
+}
+
+} // namespace rf

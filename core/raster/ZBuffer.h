@@ -1,0 +1,67 @@
+// mesh@screen → framebuffer: Catmull's z-buffer over the shared triangle kernel, with a
+// choice of stored depth format and compare, back-face culling and banded threads.
+#pragma once
+
+#include "core/Values.h"
+#include "core/raster/DepthFormat.h"
+#include "core/raster/Triangle.h"
+
+#include <cstdint>
+#include <functional>
+
+namespace rf {
+
+/// @brief Defaults: 8 subpixel bits, perspective-correct, float32 depth, `less`, no culling,
+/// one thread. Back faces are those whose screen winding differs from `frontFace`.
+struct ZBufferSettings {
+    RasterSettings raster;
+    DepthFormat format = DepthFormat::Float32;
+    DepthCompare compare = DepthCompare::Less;
+    bool cullBackFaces = false;
+    Winding frontFace = Winding::CounterClockwise;
+    int threads = 1; ///< ≥ 1; 0 = one per hardware thread
+};
+
+/// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,
+/// rasterized; every fragment is depth-clipped or depth-tested.
+struct ZBufferCounters {
+    uint64_t trianglesIn = 0;
+    uint64_t culled = 0;        ///< back faces removed (cullBackFaces)
+    uint64_t degenerate = 0;    ///< zero area after snapping to the subpixel grid
+    uint64_t offscreen = 0;     ///< bounding box misses the framebuffer/scissor rect
+    uint64_t rasterized = 0;    ///< scanned
+    uint64_t fragments = 0;     ///< covered pixel centres inside the rect
+    uint64_t depthClipped = 0;  ///< fragments with depth outside [0,1] (unclipped near/far)
+    uint64_t depthTests = 0;
+    uint64_t depthPassed = 0;
+    uint64_t overdraw = 0;      ///< passed fragments over a pixel already written by this call
+    ZBufferCounters& operator+=(const ZBufferCounters& o);
+    bool operator==(const ZBufferCounters&) const = default;
+};
+
+/// Colour of a visible fragment of mesh triangle `face` with (perspective-correct) weights
+/// b0, b1, b2 of its vertices; sets *overflow when lighting exceeded 1 before clamping
+/// (it is false on entry). Called only for fragments that pass the depth test, concurrently
+/// from several threads when threads > 1, so it must not mutate shared state.
+using FragmentShader =
+    std::function<Vec3f(size_t face, double b0, double b1, double b2, bool* overflow)>;
+
+/// faceColors[face] when the mesh has face colours, else Σ b_i · colors[v_i] when it has
+/// vertex colours, else white. Keeps a reference to `mesh`. Throws InputError when a colour
+/// array's size does not match the mesh.
+FragmentShader defaultFragmentShader(const Mesh& mesh);
+
+/// Draws the triangles of `screenMesh` (positions: x, y pixels, z depth in [0,1], w clip w)
+/// into `fb` in mesh order: a fragment is kept when depthPasses(format, compare, encoded
+/// depth, stored depth) holds; then colour = shade(...), depth = the decoded stored value,
+/// primId = faceIds[face] (the face index when faceIds is empty), overflow = the shader's
+/// flag. The depth buffer starts from fb.depth (encoded in `format`), so a cleared
+/// framebuffer (depth 1) starts at the far plane. Pixels are split into horizontal bands,
+/// each owned by one thread and drawn in mesh order, so the result is the same bytes for
+/// every thread count. `counters` is overwritten. Throws InputError for bad indices, faceIds
+/// of the wrong size, non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose
+/// arrays do not match its size.
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const FragmentShader& shade, ZBufferCounters& counters);
+
+} // namespace rf
