@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -93,12 +94,13 @@ int runCommand(const RunOptions& options, std::ostream& out) {
                                                  << "\n";
     staging.commit();
     if (!options.quiet) {
+        std::vector<std::string> names;
+        for (auto& entry : std::filesystem::directory_iterator(outDir))
+            names.push_back(entry.path().filename().string());
+        std::sort(names.begin(), names.end());
         out << "wrote " << outDir.string() << "/ (";
-        bool first = true;
-        for (auto& entry : std::filesystem::directory_iterator(outDir)) {
-            out << (first ? "" : ", ") << entry.path().filename().string();
-            first = false;
-        }
+        for (size_t i = 0; i < names.size(); ++i)
+            out << (i ? ", " : "") << names[i];
         out << ") in " << std::fixed << std::setprecision(1) << median(result.totalMs) << " ms\n";
     }
     return 0;

@@ -39,7 +39,8 @@ std::string Camera::describe() const {
 
 Framebuffer::Framebuffer(int w, int h, Vec3f background)
     : width(w), height(h), color(size_t(w) * size_t(h), background),
-      depth(size_t(w) * size_t(h), 1.0), primId(size_t(w) * size_t(h), -1) {}
+      depth(size_t(w) * size_t(h), 1.0), primId(size_t(w) * size_t(h), -1),
+      overflow(size_t(w) * size_t(h), 0) {}
 
 std::string Framebuffer::describe() const {
     return "framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +

@@ -40,7 +40,6 @@ void registerZBuffer(Registry& registry) {
         settings.threads = ctx.threads();
         auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
                                                 Vec3f(toVec3(ctx.json("background"))));
-        fb->overflow.assign(fb->color.size(), 0);
         ZBufferCounters counters;
         renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh), counters);
         ctx.count("triangles_in", double(counters.trianglesIn));
