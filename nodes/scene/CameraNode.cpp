@@ -98,7 +98,11 @@ void registerCamera(Registry& registry) {
         try {
             cameraFromParams(p);
         } catch (const InputError& e) {
-            problems.push_back(e.what());
+            std::string message = e.what();
+            // finalizeCamera says "camera: ..."; the validator already names the node.
+            if (message.rfind("camera: ", 0) == 0)
+                message = message.substr(8);
+            problems.push_back(message);
         }
         return problems;
     };
