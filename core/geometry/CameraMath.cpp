@@ -1,0 +1,163 @@
+// world → camera → clip: the look-at basis u, v, n and the normalizing projection matrices.
+#include "core/geometry/CameraMath.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+namespace rf {
+
+namespace {
+
+std::string str(const Vec3& v) {
+    std::ostringstream s;
+    s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+    return s.str();
+}
+
+std::string str(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+}
+
+[[noreturn]] void fail(const std::string& message) { throw InputError("camera: " + message); }
+
+struct Basis {
+    Vec3 u, v, n;
+};
+
+Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
+    if (!isFinite(eye) || !isFinite(target) || !isFinite(up))
+        fail("eye, target and up must be finite, got eye " + str(eye) + ", target " +
+             str(target) + ", up " + str(up));
+    const Vec3 back = eye - target;
+    const double dist = glm::length(back);
+    if (!(dist > 0.0))
+        fail("eye and target are the same point " + str(eye) + "; there is no view direction");
+    const double upLen = glm::length(up);
+    if (!(upLen > 0.0))
+        fail("up must not be the zero vector");
+    const Vec3 n = back / dist;
+    const Vec3 side = glm::cross(up / upLen, n);
+    const double sideLen = glm::length(side);
+    // |up × n| = sin of the angle between them; below ~1e-9 rad the basis is meaningless.
+    if (!(sideLen > 1e-9))
+        fail("up " + str(up) + " is parallel to the view direction (target − eye = " +
+             str(-back) + "); choose an up vector that is not along the view direction");
+    Basis b;
+    b.n = n;
+    b.u = side / sideLen;
+    b.v = glm::cross(b.n, b.u);
+    return b;
+}
+
+Mat4 cameraFromBasis(const Basis& b, const Vec3& eye) {
+    // Rows u, v, n (GLM is column-major: m[column][row]); translation −(u·eye, v·eye, n·eye).
+    Mat4 m(1.0);
+    for (int c = 0; c < 3; ++c) {
+        m[c][0] = b.u[c];
+        m[c][1] = b.v[c];
+        m[c][2] = b.n[c];
+    }
+    m[3] = Vec4(-glm::dot(b.u, eye), -glm::dot(b.v, eye), -glm::dot(b.n, eye), 1.0);
+    return m;
+}
+
+} // namespace
+
+Mat4 lookAtMatrix(const Vec3& eye, const Vec3& target, const Vec3& up) {
+    return cameraFromBasis(lookAtBasis(eye, target, up), eye);
+}
+
+Mat4 frustumMatrix(double l, double r, double b, double t, double n, double f) {
+    Mat4 m(0.0);
+    m[0][0] = 2.0 * n / (r - l);
+    m[1][1] = 2.0 * n / (t - b);
+    m[2][0] = (r + l) / (r - l);
+    m[2][1] = (t + b) / (t - b);
+    m[2][2] = -(f + n) / (f - n);
+    m[2][3] = -1.0;
+    m[3][2] = -2.0 * f * n / (f - n);
+    return m;
+}
+
+Mat4 orthographicMatrix(double l, double r, double b, double t, double n, double f) {
+    Mat4 m(1.0);
+    m[0][0] = 2.0 / (r - l);
+    m[1][1] = 2.0 / (t - b);
+    m[2][2] = -2.0 / (f - n);
+    m[3][0] = -(r + l) / (r - l);
+    m[3][1] = -(t + b) / (t - b);
+    m[3][2] = -(f + n) / (f - n);
+    return m;
+}
+
+void finalizeCamera(Camera& camera) {
+    if (camera.width < 1 || camera.height < 1)
+        fail("viewport size must be at least 1 × 1, got " + std::to_string(camera.width) + " × " +
+             std::to_string(camera.height));
+    const Basis basis = lookAtBasis(camera.eye, camera.target, camera.up);
+    for (double x : {camera.near, camera.far, camera.fovyDeg, camera.d, camera.left, camera.right,
+                     camera.bottom, camera.top})
+        if (!std::isfinite(x))
+            fail("near, far, fovy, d and the window must be finite");
+    if (!(camera.near < camera.far))
+        fail("near (" + str(camera.near) + ") must be smaller than far (" + str(camera.far) + ")");
+    const double aspect = double(camera.width) / double(camera.height);
+    if (camera.projection == ProjectionKind::Perspective) {
+        if (!(camera.near > 0.0))
+            fail("near must be > 0 for a perspective projection, got " + str(camera.near));
+        if (camera.d < 0.0)
+            fail("projection-plane distance d must be > 0 (or 0 to use fovy), got " +
+                 str(camera.d));
+        if (camera.d == 0.0) {
+            if (!(camera.fovyDeg > 0.0 && camera.fovyDeg < 180.0))
+                fail("fovy must be in (0, 180) degrees, got " + str(camera.fovyDeg));
+            const double halfAngle = 0.5 * camera.fovyDeg * (std::numbers::pi / 180.0);
+            camera.top = camera.near * std::tan(halfAngle);
+            camera.bottom = -camera.top;
+            camera.right = camera.top * aspect;
+            camera.left = -camera.right;
+        }
+    }
+    if (!(camera.left != camera.right) || !(camera.bottom != camera.top))
+        fail("the window [left, right] × [bottom, top] = [" + str(camera.left) + ", " +
+             str(camera.right) + "] × [" + str(camera.bottom) + ", " + str(camera.top) +
+             "] is empty");
+
+    camera.u = basis.u;
+    camera.v = basis.v;
+    camera.n = basis.n;
+    camera.cameraFromWorld = cameraFromBasis(basis, camera.eye);
+    if (camera.projection == ProjectionKind::Orthographic) {
+        camera.clipFromCamera = orthographicMatrix(camera.left, camera.right, camera.bottom,
+                                                   camera.top, camera.near, camera.far);
+    } else if (camera.d == 0.0) {
+        camera.clipFromCamera = frustumMatrix(camera.left, camera.right, camera.bottom,
+                                              camera.top, camera.near, camera.far);
+    } else {
+        // The window on the plane at d, scaled by near/d onto the near plane (similar
+        // triangles), gives the same rays; the frustum matrix then maps it to [−1, 1]².
+        const double s = camera.near / camera.d;
+        camera.clipFromCamera = frustumMatrix(s * camera.left, s * camera.right, s * camera.bottom,
+                                              s * camera.top, camera.near, camera.far);
+    }
+}
+
+Vec3 projectToPlane(const Vec3& pCamera, double d) {
+    if (!(d > 0.0) || !std::isfinite(d))
+        throw InputError("projection: plane distance d must be a finite number > 0, got " + str(d));
+    if (!isFinite(pCamera))
+        throw InputError("projection: point " + str(pCamera) + " is not finite");
+    if (pCamera.z == 0.0)
+        throw InputError("projection: point " + str(pCamera) +
+                         " lies in the plane of the eye (z = 0) and has no perspective projection");
+    const double depth = -pCamera.z / d; // the lecture's z/d, with z measured along −z
+    return Vec3(pCamera.x / depth, pCamera.y / depth, -d);
+}
+
+} // namespace rf

@@ -1,0 +1,187 @@
+// → mesh@object: procedural shapes, counter-clockwise seen from outside.
+#include "core/geometry/Procedural.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <unordered_map>
+
+namespace rf {
+
+namespace {
+
+void requirePositive(const char* shape, const char* param, double value) {
+    if (!std::isfinite(value) || !(value > 0.0))
+        throw InputError(std::string(shape) + ": " + param + " must be a finite number > 0, got " +
+                         std::to_string(value));
+}
+
+void requireRange(const char* shape, const char* param, long long value, long long lo,
+                  long long hi) {
+    if (value < lo || value > hi)
+        throw InputError(std::string(shape) + ": " + param + " must be in [" + std::to_string(lo) +
+                         ", " + std::to_string(hi) + "], got " + std::to_string(value));
+}
+
+void numberFaces(Mesh& mesh) {
+    mesh.faceIds.resize(mesh.triangleCount());
+    for (size_t f = 0; f < mesh.faceIds.size(); ++f)
+        mesh.faceIds[f] = uint32_t(f);
+}
+
+void addTriangle(Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
+    mesh.indices.insert(mesh.indices.end(), {a, b, c});
+}
+
+} // namespace
+
+Mesh makeCube(double size) {
+    requirePositive("cube", "size", size);
+    const double h = 0.5 * size;
+    Mesh mesh;
+    // Corner k has x = ±h by bit 0, y by bit 1, z by bit 2.
+    for (int k = 0; k < 8; ++k)
+        mesh.positions.emplace_back(k & 1 ? h : -h, k & 2 ? h : -h, k & 4 ? h : -h, 1.0);
+    // Each face as a quad (a, b, c, d), counter-clockwise seen from outside.
+    const uint32_t quads[6][4] = {
+        {0, 2, 3, 1}, // z = −h
+        {4, 5, 7, 6}, // z = +h
+        {0, 1, 5, 4}, // y = −h
+        {2, 6, 7, 3}, // y = +h
+        {0, 4, 6, 2}, // x = −h
+        {1, 3, 7, 5}, // x = +h
+    };
+    for (const auto& q : quads) {
+        addTriangle(mesh, q[0], q[1], q[2]);
+        addTriangle(mesh, q[0], q[2], q[3]);
+    }
+    numberFaces(mesh);
+    return mesh;
+}
+
+Mesh makeIcosphere(int level, double radius) {
+    requireRange("icosphere", "level", level, 0, kMaxIcosphereLevel);
+    requirePositive("icosphere", "radius", radius);
+    // Icosahedron: the cyclic permutations of (0, ±1, ±φ).
+    const double phi = std::numbers::phi;
+    std::vector<Vec3> dirs = {{-1, phi, 0}, {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0},
+                              {0, -1, phi}, {0, 1, phi},  {0, -1, -phi}, {0, 1, -phi},
+                              {phi, 0, -1}, {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
+    for (auto& d : dirs)
+        d = glm::normalize(d);
+    std::vector<uint32_t> tris = {0, 11, 5, 0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11,
+                                  1, 5,  9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+                                  3, 9,  4, 3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
+                                  4, 9,  5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8,  1};
+    for (int l = 0; l < level; ++l) {
+        // Midpoint of each edge, shared by its two triangles (key: smaller index first).
+        std::unordered_map<uint64_t, uint32_t> midpoints;
+        auto midpoint = [&](uint32_t a, uint32_t b) {
+            uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+            auto [it, inserted] = midpoints.try_emplace(key, uint32_t(dirs.size()));
+            if (inserted)
+                dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
+            return it->second;
+        };
+        std::vector<uint32_t> next;
+        next.reserve(tris.size() * 4);
+        for (size_t t = 0; t < tris.size(); t += 3) {
+            uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
+            uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+            next.insert(next.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+        }
+        tris.swap(next);
+    }
+    Mesh mesh;
+    mesh.positions.reserve(dirs.size());
+    for (const auto& d : dirs) {
+        mesh.positions.emplace_back(radius * d, 1.0);
+        mesh.normals.push_back(d);
+    }
+    mesh.indices = std::move(tris);
+    numberFaces(mesh);
+    return mesh;
+}
+
+Mesh makeGrid(int n, double size) {
+    requireRange("grid", "n", n, 1, kMaxGridCells);
+    requirePositive("grid", "size", size);
+    Mesh mesh;
+    const uint32_t row = uint32_t(n) + 1;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+            mesh.positions.emplace_back(size * (double(i) / n - 0.5), size * (double(j) / n - 0.5),
+                                        0.0, 1.0);
+    mesh.normals.assign(mesh.positions.size(), Vec3(0, 0, 1));
+    for (uint32_t j = 0; j < uint32_t(n); ++j)
+        for (uint32_t i = 0; i < uint32_t(n); ++i) {
+            uint32_t a = j * row + i; // (i, j); b = (i+1, j), c = (i+1, j+1), d = (i, j+1)
+            uint32_t b = a + 1, c = a + row + 1, d = a + row;
+            addTriangle(mesh, a, b, c);
+            addTriangle(mesh, a, c, d);
+        }
+    numberFaces(mesh);
+    return mesh;
+}
+
+Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
+    requirePositive("torus", "R", R);
+    requirePositive("torus", "r", r);
+    if (!(r < R))
+        throw InputError("torus: tube radius r (" + std::to_string(r) +
+                         ") must be smaller than R (" + std::to_string(R) +
+                         "), otherwise the surface intersects itself");
+    requireRange("torus", "segmentsU", segmentsU, 3, kMaxTorusSegments);
+    requireRange("torus", "segmentsV", segmentsV, 3, kMaxTorusSegments);
+    Mesh mesh;
+    const double twoPi = 2.0 * std::numbers::pi;
+    // p(θ, φ) = ((R + r cos φ) cos θ, (R + r cos φ) sin θ, r sin φ),
+    // n(θ, φ) = (cos φ cos θ, cos φ sin θ, sin φ).
+    for (int i = 0; i < segmentsU; ++i) {
+        const double theta = twoPi * i / segmentsU;
+        for (int j = 0; j < segmentsV; ++j) {
+            const double phi = twoPi * j / segmentsV;
+            Vec3 normal(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta),
+                        std::sin(phi));
+            Vec3 centre(R * std::cos(theta), R * std::sin(theta), 0.0);
+            mesh.positions.emplace_back(centre + r * normal, 1.0);
+            mesh.normals.push_back(normal);
+        }
+    }
+    auto at = [&](int i, int j) {
+        return uint32_t((i % segmentsU) * segmentsV + (j % segmentsV));
+    };
+    // ∂p/∂θ × ∂p/∂φ points along +n, so (θ, φ) → (θ+1, φ) → (θ+1, φ+1) is counter-clockwise.
+    for (int i = 0; i < segmentsU; ++i)
+        for (int j = 0; j < segmentsV; ++j) {
+            addTriangle(mesh, at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            addTriangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
+    numberFaces(mesh);
+    return mesh;
+}
+
+Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent) {
+    if (count < 1 || count > kMaxSoupTriangles)
+        throw InputError("triangle soup: count must be in [1, " +
+                         std::to_string(kMaxSoupTriangles) + "], got " + std::to_string(count));
+    requirePositive("triangle soup", "extent", extent);
+    SplitMix64 rng(seed);
+    Mesh mesh;
+    mesh.positions.reserve(3 * count);
+    mesh.indices.reserve(3 * count);
+    for (uint64_t v = 0; v < 3 * count; ++v) {
+        // x = extent·(2u − 1), u uniform in [0, 1); drawn in the order x, y, z.
+        double x = extent * (2.0 * rng.uniform() - 1.0);
+        double y = extent * (2.0 * rng.uniform() - 1.0);
+        double z = extent * (2.0 * rng.uniform() - 1.0);
+        mesh.positions.emplace_back(x, y, z, 1.0);
+        mesh.indices.push_back(uint32_t(v));
+    }
+    numberFaces(mesh);
+    return mesh;
+}
+
+} // namespace rf

@@ -1,0 +1,98 @@
+// clip → screen: perspective divide, then window-to-viewport (translate · scale · translate).
+#include "core/geometry/Viewport.h"
+
+#include "core/Error.h"
+#include "core/geometry/Transform.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace rf {
+
+namespace {
+
+std::string str(const Vec4& p) {
+    std::ostringstream s;
+    s << "(" << p.x << ", " << p.y << ", " << p.z << ", " << p.w << ")";
+    return s.str();
+}
+
+void requireSize(int width, int height) {
+    if (width < 1 || height < 1)
+        throw InputError("viewport: size must be at least 1 × 1, got " + std::to_string(width) +
+                         " × " + std::to_string(height));
+}
+
+/// Why a clip-space vertex cannot be divided; empty when it can.
+std::string divideProblem(const Vec4& pClip) {
+    if (!isFinite(pClip))
+        return "has a non-finite coordinate " + str(pClip);
+    if (!(pClip.w > 0.0))
+        return "has w = " + std::to_string(pClip.w) + " ≤ 0 " + str(pClip) +
+               " (at or behind the eye); clip the mesh before the viewport transform "
+               "(add a clip.* node)";
+    return {};
+}
+
+/// Window-to-viewport of NDC to pixels, the divide done first: the three steps in closed form.
+template <typename T>
+glm::tvec4<T, glm::defaultp> toScreen(const glm::tvec4<T, glm::defaultp>& pClip, T width,
+                                      T height) {
+    const T invW = T(1) / pClip.w;
+    const T xNdc = pClip.x * invW, yNdc = pClip.y * invW, zNdc = pClip.z * invW;
+    // u = 0 + (x + 1)·W/2, v = H + (y + 1)·(0 − H)/2, depth = (z + 1)/2.
+    return {(xNdc + T(1)) * (width * T(0.5)), height - (yNdc + T(1)) * (height * T(0.5)),
+            (zNdc + T(1)) * T(0.5), pClip.w};
+}
+
+} // namespace
+
+Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin,
+                      double umax, double vmin, double vmax) {
+    for (double x : {xmin, xmax, ymin, ymax, umin, umax, vmin, vmax})
+        if (!std::isfinite(x))
+            throw InputError("window-to-viewport: bounds must be finite");
+    if (xmin == xmax || ymin == ymax)
+        throw InputError("window-to-viewport: the window [" + std::to_string(xmin) + ", " +
+                         std::to_string(xmax) + "] × [" + std::to_string(ymin) + ", " +
+                         std::to_string(ymax) + "] is empty");
+    // Translate the window to the origin, scale it to the viewport's size, move it to
+    // (umin, vmin).
+    const Mat4 toOrigin = translationMatrix(Vec3(-xmin, -ymin, 0.0));
+    const Mat4 scale =
+        scaleMatrix(Vec3((umax - umin) / (xmax - xmin), (vmax - vmin) / (ymax - ymin), 1.0));
+    const Mat4 toViewport = translationMatrix(Vec3(umin, vmin, 0.0));
+    return toViewport * scale * toOrigin;
+}
+
+Vec4 screenFromClip(const Vec4& pClip, int width, int height) {
+    requireSize(width, height);
+    if (std::string problem = divideProblem(pClip); !problem.empty())
+        throw InputError("viewport: vertex " + problem);
+    return toScreen<double>(pClip, double(width), double(height));
+}
+
+Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision) {
+    requireSize(width, height);
+    Mesh screen = clip;
+    screen.space = Space::Screen;
+    for (size_t i = 0; i < screen.positions.size(); ++i) {
+        const Vec4& p = clip.positions[i];
+        if (std::string problem = divideProblem(p); !problem.empty())
+            throw InputError("viewport: vertex " + std::to_string(i) + " " + problem);
+        if (precision == Precision::Float64) {
+            screen.positions[i] = toScreen<double>(p, double(width), double(height));
+        } else {
+            const glm::vec4 r = toScreen<float>(glm::vec4(p), float(width), float(height));
+            if (!(r.w > 0.0f)) // w rounded to 0 in float
+                throw InputError("viewport: vertex " + std::to_string(i) + " has w = " +
+                                 std::to_string(p.w) +
+                                 ", which is 0 in float32; clip the mesh first or use float64");
+            screen.positions[i] = Vec4(r);
+        }
+    }
+    return screen;
+}
+
+} // namespace rf

@@ -1,0 +1,28 @@
+// clip → screen: perspective divide, then window-to-viewport (translate · scale · translate).
+#pragma once
+
+#include "core/Values.h"
+
+namespace rf {
+
+/// The lecture's window-to-viewport map as a product of three matrices:
+/// M = T(umin, vmin) · S((umax − umin)/(xmax − xmin), (vmax − vmin)/(ymax − ymin)) ·
+///     T(−xmin, −ymin), i.e. u = umin + (x − xmin)·(umax − umin)/(xmax − xmin), likewise v;
+/// z and w pass through. umin > umax (or vmin > vmax) is allowed and flips that axis.
+/// Throws InputError for an empty window (xmin == xmax or ymin == ymax) or non-finite bounds.
+Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin,
+                      double umax, double vmin, double vmax);
+
+/// pNdc = pClip.xyz / pClip.w, then NDC [−1, 1]² → pixels [0, W] × [0, H] with y flipped
+/// (windowToViewport(−1, 1, −1, 1, 0, W, H, 0)), so NDC y = +1 is row 0 at the top.
+/// Returns (x_pixels, y_pixels, depth = (z_ndc + 1)/2 ∈ [0, 1] inside the frustum, w_clip):
+/// w_clip is kept for perspective-correct interpolation.
+/// Throws InputError when w ≤ 0 (the vertex is at or behind the eye: the mesh must be clipped
+/// first) or a coordinate is not finite.
+Vec4 screenFromClip(const Vec4& pClip, int width, int height);
+
+/// screenFromClip for every vertex (in `precision`); the mesh moves to Space::Screen and keeps
+/// everything else. Errors name the vertex.
+Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision);
+
+} // namespace rf
