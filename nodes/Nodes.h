@@ -1,12 +1,20 @@
 // Every built-in stage's header, for the plugin entry point.
 #pragma once
 
+#include "nodes/clip/FrustumClip.h"
+#include "nodes/clip/GuardBandClip.h"
+#include "nodes/clip/HomogeneousClip.h"
+#include "nodes/clip/LineClip2DNode.h"
+#include "nodes/clip/LineClipNode.h"
+#include "nodes/clip/NoClip.h"
 #include "nodes/geometry/NormalsNode.h"
+#include "nodes/raster/LinesRaster.h"
 #include "nodes/scene/CameraNode.h"
 #include "nodes/scene/LightsNode.h"
 #include "nodes/scene/Merge.h"
 #include "nodes/shade/LightingNode.h"
 #include "nodes/sink/ImageSink.h"
+#include "nodes/source/LinesSource.h"
 #include "nodes/source/MeshSource.h"
 #include "nodes/transform/ModelTransform.h"
 #include "nodes/transform/ProjectionTransform.h"

@@ -15,6 +15,14 @@ void registerBuiltins(rf::Registry& registry) {
     registerProjectionTransform(registry);
     registerViewportTransform(registry);
     registerZBuffer(registry);
+    registerHomogeneousClip(registry);
+    registerFrustumClip(registry);
+    registerGuardBandClip(registry);
+    registerNoClip(registry);
+    registerLinesSource(registry);
+    registerLineClip(registry);
+    registerLineClip2D(registry);
+    registerLinesRaster(registry);
     registerImageSink(registry);
 }
 } // namespace

@@ -358,6 +358,15 @@ std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Reg
                     break;
                 }
             }
+            if (!out.spaceParam.empty()) {
+                const ParamDecl* param = decl->findParam(out.spaceParam);
+                const Json& value = node.params.contains(out.spaceParam)
+                                        ? node.params[out.spaceParam]
+                                        : param->defaultValue;
+                if (auto space = value.is_string() ? parseSpace(value.get<std::string>())
+                                                   : std::nullopt)
+                    t.space = *space;
+            }
             types[node.id + "." + out.name] = t;
         }
     }

@@ -208,16 +208,17 @@ PortType mustParse(const char* type) {
 } // namespace
 
 PortDecl inPort(std::string name, const char* type, std::string doc) {
-    return {std::move(name), mustParse(type), std::move(doc), false, false, ""};
+    return {std::move(name), mustParse(type), std::move(doc), false, false, "", ""};
 }
 PortDecl optionalIn(std::string name, const char* type, std::string doc) {
-    return {std::move(name), mustParse(type), std::move(doc), true, false, ""};
+    return {std::move(name), mustParse(type), std::move(doc), true, false, "", ""};
 }
 PortDecl repeatableIn(std::string name, const char* type, std::string doc) {
-    return {std::move(name), mustParse(type), std::move(doc), false, true, ""};
+    return {std::move(name), mustParse(type), std::move(doc), false, true, "", ""};
 }
 PortDecl outPort(std::string name, const char* type, std::string doc, std::string spaceFrom) {
-    return {std::move(name), mustParse(type), std::move(doc), false, false, std::move(spaceFrom)};
+    return {std::move(name), mustParse(type), std::move(doc), false, false, std::move(spaceFrom),
+            ""};
 }
 
 NodeContext::NodeContext(std::string nodeId, const NodeDecl& decl, Json params,

@@ -27,6 +27,8 @@ struct PortDecl {
     bool repeatable = false;
     /// For outputs declared `@any`: the input port whose space this output takes.
     std::string spaceFrom;
+    /// For outputs declared `@any`: the param (a space name) that sets this output's space.
+    std::string spaceParam;
 };
 
 enum class ParamType { Bool, Int, Number, String, Choice, Vector2, Vector3, Structured };

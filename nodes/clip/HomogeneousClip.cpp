@@ -1,0 +1,27 @@
+// clip space → clip space: Sutherland–Hodgman against the six planes −w ≤ x,y,z ≤ w.
+#include "nodes/clip/HomogeneousClip.h"
+
+#include "nodes/Common.h"
+#include "nodes/clip/ClipCommon.h"
+
+namespace rf::nodes {
+
+void registerHomogeneousClip(Registry& registry) {
+    NodeDecl d;
+    d.type = "clip.homogeneous";
+    d.brief = "clip space → clip space: Sutherland–Hodgman against the six planes −w ≤ x,y,z ≤ w "
+              "(and w ≥ ε), before the divide; every attribute interpolated";
+    d.inputs = {inPort("mesh", "mesh@clip", "projected triangles")};
+    d.outputs = {outPort("mesh", "mesh@clip", "triangles inside the view volume, face ids kept")};
+    d.params = {precisionParam()};
+    d.execute = [](NodeContext& ctx) {
+        ClipCounters counters;
+        Mesh out = clipMeshHomogeneous(*ctx.input<Mesh>("mesh"), ClipMethod::SutherlandHodgman,
+                                       1.0, ctx.precision(), counters);
+        countClip(ctx, counters);
+        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes

@@ -1,0 +1,31 @@
+// clip space → clip space: segments against −w ≤ x,y,z ≤ w (Cohen–Sutherland 3-D / Liang–Barsky).
+#include "nodes/clip/LineClipNode.h"
+
+#include "nodes/Common.h"
+#include "nodes/clip/ClipCommon.h"
+
+namespace rf::nodes {
+
+void registerLineClip(Registry& registry) {
+    NodeDecl d;
+    d.type = "clip.lines";
+    d.brief = "clip space → clip space: segments against the six planes −w ≤ x,y,z ≤ w with six "
+              "outcodes (Cohen–Sutherland 3-D) or parametrically (Liang–Barsky)";
+    d.inputs = {inPort("lines", "lines@clip", "projected segments")};
+    d.outputs = {outPort("lines", "lines@clip", "the visible parts")};
+    d.params = {ParamDecl::choice("algorithm", "cohen_sutherland",
+                                  {"cohen_sutherland", "liang_barsky"}, "line clipper"),
+                precisionParam()};
+    d.execute = [](NodeContext& ctx) {
+        ClipCounters counters;
+        auto method = ctx.string("algorithm") == "liang_barsky" ? LineClipMethod::LiangBarsky
+                                                                : LineClipMethod::CohenSutherland;
+        Lines out = clipLinesHomogeneous(*ctx.input<Lines>("lines"), method, ctx.precision(),
+                                         counters);
+        countClip(ctx, counters);
+        ctx.setOutput("lines", std::make_shared<Lines>(std::move(out)));
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes

@@ -1,0 +1,67 @@
+// screen → framebuffer: segments drawn one pixel per major-axis step, DDA or Bresenham.
+#include "nodes/raster/LinesRaster.h"
+
+#include "core/raster/Lines.h"
+#include "nodes/Common.h"
+
+namespace rf::nodes {
+
+void registerLinesRaster(Registry& registry) {
+    NodeDecl d;
+    d.type = "raster.lines";
+    d.brief = "screen → framebuffer: DDA (x += 1, y += m, round) or Bresenham (midpoint, integers "
+              "only), all octants, with a depth test";
+    d.inputs = {repeatableIn("lines", "lines@screen", "segments in pixels, drawn in link order"),
+                optionalIn("camera", "camera", "gives the framebuffer size (else width/height)")};
+    d.outputs = {outPort("framebuffer", "framebuffer", "colour, depth and segment id")};
+    d.params = {
+        ParamDecl::choice("algorithm", "bresenham", {"dda", "bresenham"}, "line algorithm"),
+        ParamDecl::boolean("depth_test", true,
+                           "keep the nearer pixel (lequal) where segments overlap"),
+        ParamDecl::integer("width", 640, "framebuffer width without a camera").atLeast(1).atMost(16384),
+        ParamDecl::integer("height", 480, "framebuffer height without a camera").atLeast(1).atMost(16384),
+        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
+                        "colour where nothing is drawn",
+                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+    };
+    d.execute = [](NodeContext& ctx) {
+        int width = int(ctx.integer("width")), height = int(ctx.integer("height"));
+        if (ctx.hasInput("camera")) {
+            auto camera = ctx.input<Camera>("camera");
+            width = camera->width;
+            height = camera->height;
+        }
+        auto fb = std::make_shared<Framebuffer>(width, height, Vec3f(toVec3(ctx.json("background"))));
+        const bool dda = ctx.string("algorithm") == "dda";
+        const bool depthTest = ctx.boolean("depth_test");
+        double pixels = 0, drawn = 0, ties = 0;
+        for (auto& lines : ctx.inputs<Lines>("lines")) {
+            for (size_t s = 0; s < lines->segmentCount(); ++s) {
+                Vec3 p0(lines->points[2 * s]), p1(lines->points[2 * s + 1]);
+                auto line = dda ? rasterLineDDA(p0, p1) : rasterLineBresenham(p0, p1);
+                ties += countTieColumns(p0, p1);
+                Vec3f color = lines->colors.empty() ? Vec3f(1.0f) : Vec3f(lines->colors[s]);
+                int32_t id = lines->ids.empty() ? int32_t(s) : int32_t(lines->ids[s]);
+                for (auto& px : line) {
+                    ++pixels;
+                    if (px.x < 0 || px.y < 0 || px.x >= width || px.y >= height)
+                        continue; // scissor: outside the framebuffer
+                    size_t i = fb->index(px.x, px.y);
+                    if (depthTest && px.depth > fb->depth[i])
+                        continue;
+                    fb->color[i] = color;
+                    fb->depth[i] = px.depth;
+                    fb->primId[i] = id;
+                    ++drawn;
+                }
+            }
+        }
+        ctx.count("pixels", pixels);
+        ctx.count("pixels_written", drawn);
+        ctx.count("tie_columns", ties);
+        ctx.setOutput("framebuffer", fb);
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes
