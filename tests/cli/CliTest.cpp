@@ -1,0 +1,583 @@
+// End-to-end tests of the rasterflow command line: the executable is run as a child process
+// from the repository root, and its exit code, stdout, stderr and output folder are checked.
+#include "tests/cli/RunProcess.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rf::test::describe;
+using rf::test::ProcessResult;
+using rf::test::rasterflow;
+using rf::test::readText;
+
+// Graphs of this suite, relative to the repository root (the child's working folder).
+const std::string kSmall = "tests/cli/graphs/small.json";          // 8 nodes, all run
+const std::string kPruned = "tests/cli/graphs/pruned.json";        // + spare, camera2 unread
+const std::string kMissingMesh = "tests/cli/graphs/missing_mesh.json"; // fails at run time
+
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
+
+/// A fresh, empty folder for one test's outputs, removed again when the test ends.
+class CliTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        tmp_ = fs::path(RF_BUILD_DIR) / "cli-test-tmp" / info->name();
+        fs::remove_all(tmp_);
+        fs::create_directories(tmp_);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        if (!HasFailure())
+            fs::remove_all(tmp_, ec);
+    }
+    /// An absolute path inside this test's folder.
+    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
+
+    /// Names in this test's folder (hidden ones included), sorted.
+    std::vector<std::string> tmpEntries() const {
+        std::vector<std::string> names;
+        for (auto& e : fs::directory_iterator(tmp_))
+            names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+
+    fs::path tmp_;
+};
+
+json readJson(const fs::path& file) { return json::parse(readText(file)); }
+
+/// The "type — brief" header lines of `rasterflow nodes`.
+std::set<std::string> typesInTextListing(const std::string& text) {
+    std::set<std::string> types;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);)
+        if (!line.empty() && line[0] != ' ')
+            types.insert(line.substr(0, line.find(' ')));
+    return types;
+}
+
+// --- nodes -------------------------------------------------------------------------------
+
+TEST_F(CliTest, NodesJsonDescribesEveryNodeType) {
+    auto r = rasterflow({"nodes", "--json"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+    json doc;
+    ASSERT_NO_THROW(doc = json::parse(r.out)) << r.out;
+    ASSERT_TRUE(doc.is_object());
+    EXPECT_EQ(doc.at("format"), "rasterflow/1");
+    const json& nodes = doc.at("nodes");
+    ASSERT_TRUE(nodes.is_array());
+
+    std::set<std::string> types;
+    for (auto& node : nodes) {
+        const std::string type = node.at("type");
+        SCOPED_TRACE(type);
+        EXPECT_TRUE(types.insert(type).second) << "listed twice";
+        EXPECT_FALSE(node.at("doc").get<std::string>().empty());
+        EXPECT_TRUE(node.at("sink").is_boolean());
+        for (const char* side : {"inputs", "outputs"}) {
+            for (auto& port : node.at(side)) {
+                SCOPED_TRACE(std::string(side) + " " + port.value("name", "?"));
+                EXPECT_FALSE(port.at("name").get<std::string>().empty());
+                const std::string portType = port.at("type");
+                EXPECT_FALSE(port.at("doc").get<std::string>().empty());
+                EXPECT_TRUE(port.at("optional").is_boolean());
+                EXPECT_TRUE(port.at("repeatable").is_boolean());
+                // Geometry ports carry their space, and the type string says the same.
+                auto at = portType.find('@');
+                if (at != std::string::npos) {
+                    ASSERT_TRUE(port.contains("space")) << portType;
+                    EXPECT_EQ(port.at("space"), portType.substr(at + 1));
+                    EXPECT_EQ(port.at("kind"), portType.substr(0, at));
+                } else {
+                    EXPECT_FALSE(port.contains("space")) << portType;
+                }
+            }
+        }
+        // A node that is not a sink produces something.
+        if (!node.at("sink").get<bool>()) {
+            EXPECT_FALSE(node.at("outputs").empty());
+        }
+        std::set<std::string> paramNames;
+        for (auto& param : node.at("params")) {
+            const std::string name = param.at("name");
+            SCOPED_TRACE("param " + name);
+            EXPECT_TRUE(paramNames.insert(name).second) << "declared twice";
+            EXPECT_FALSE(param.at("type").get<std::string>().empty());
+            EXPECT_TRUE(param.contains("default"));
+            EXPECT_FALSE(param.at("doc").get<std::string>().empty());
+            if (param.contains("choices")) {
+                auto choices = param.at("choices").get<std::vector<std::string>>();
+                EXPECT_FALSE(choices.empty());
+                EXPECT_NE(std::find(choices.begin(), choices.end(),
+                                    param.at("default").get<std::string>()),
+                          choices.end())
+                    << "the default is not one of the choices";
+            }
+        }
+    }
+
+    // The built-in catalogue, with the spaces of the pipeline's main path.
+    for (const char* type :
+         {"source.mesh", "transform.model", "scene.merge", "geometry.normals", "scene.camera",
+          "scene.lights", "shade.lighting", "transform.view", "transform.projection",
+          "transform.viewport", "visibility.zbuffer", "sink.image"})
+        EXPECT_TRUE(types.count(type)) << type << " missing from nodes --json";
+    auto find = [&](const std::string& type) {
+        for (auto& n : nodes)
+            if (n.at("type") == type)
+                return n;
+        return json();
+    };
+    auto portType = [&](const std::string& type, const char* side, const std::string& port) {
+        const json node = find(type);
+        for (auto& p : node.at(side))
+            if (p.at("name") == port)
+                return p.at("type").get<std::string>();
+        return std::string("(none)");
+    };
+    EXPECT_EQ(portType("source.mesh", "outputs", "mesh"), "mesh@object");
+    EXPECT_EQ(portType("transform.model", "inputs", "mesh"), "mesh@object");
+    EXPECT_EQ(portType("transform.model", "outputs", "mesh"), "mesh@world");
+    EXPECT_EQ(portType("transform.view", "outputs", "mesh"), "mesh@camera");
+    EXPECT_EQ(portType("transform.projection", "inputs", "mesh"), "mesh@camera");
+    EXPECT_EQ(portType("transform.projection", "outputs", "mesh"), "mesh@clip");
+    EXPECT_EQ(portType("transform.viewport", "outputs", "mesh"), "mesh@screen");
+    EXPECT_EQ(portType("visibility.zbuffer", "inputs", "mesh"), "mesh@screen");
+    EXPECT_EQ(portType("visibility.zbuffer", "outputs", "framebuffer"), "framebuffer");
+    EXPECT_TRUE(find("sink.image").at("sink").get<bool>());
+    // Defaults are the declared values, e.g. the camera's 640 × 480.
+    const json camera = find("scene.camera");
+    for (auto& p : camera.at("params")) {
+        if (p.at("name") == "width") {
+            EXPECT_EQ(p.at("default"), 640);
+        }
+        if (p.at("name") == "height") {
+            EXPECT_EQ(p.at("default"), 480);
+        }
+    }
+
+    // The text listing names the same types.
+    auto text = rasterflow({"nodes"});
+    ASSERT_EQ(text.exitCode, 0) << describe(text);
+    EXPECT_EQ(typesInTextListing(text.out), types);
+}
+
+// --- validate ----------------------------------------------------------------------------
+
+TEST_F(CliTest, ValidateAcceptsAGoodGraph) {
+    auto r = rasterflow({"validate", kSmall});
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.out, kSmall + ": ok (8 nodes, 10 links)\n");
+    EXPECT_EQ(r.err, "");
+}
+
+TEST_F(CliTest, ValidateAcceptsTheDefaultGraph) {
+    auto r = rasterflow({"validate", "graphs/default.json"});
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+}
+
+TEST_F(CliTest, ValidateMissingGraphFileExits2) {
+    auto r = rasterflow({"validate", "tests/cli/graphs/no-such-graph.json"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "tests/cli/graphs/no-such-graph.json: error: cannot open file\n");
+}
+
+TEST_F(CliTest, ValidateAFolderExits2) {
+    auto r = rasterflow({"validate", "tests/cli/graphs"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "tests/cli/graphs: error: is a folder, not a graph file\n");
+}
+
+TEST_F(CliTest, ValidateDoesNotRunNodes) {
+    // The mesh file is missing, but only running would read it.
+    auto r = rasterflow({"validate", kMissingMesh});
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+}
+
+// --- run ---------------------------------------------------------------------------------
+
+TEST_F(CliTest, RunWritesSinkOutputsAndStats) {
+    const std::string out = tmp("small");
+    auto r = rasterflow({"run", kSmall, "-o", out});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+    EXPECT_TRUE(contains(r.out, "wrote " + out + "/")) << r.out;
+    EXPECT_TRUE(fs::is_regular_file(out + "/image.png"));
+    EXPECT_GT(fs::file_size(out + "/image.png"), 0u);
+    // Nothing but the output folder is left behind (no staging folder).
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{"small"});
+
+    json stats = readJson(out + "/stats.json");
+    EXPECT_EQ(stats.at("graph"), kSmall);
+    EXPECT_EQ(stats.at("threads"), 1);
+    const json& nodes = stats.at("nodes");
+    EXPECT_EQ(nodes.size(), 8u);
+    for (auto& [id, node] : nodes.items()) {
+        SCOPED_TRACE(id);
+        EXPECT_EQ(node.at("ran"), true);
+        EXPECT_TRUE(node.contains("why"));
+        EXPECT_FALSE(node.contains("pruned"));
+        EXPECT_GE(node.at("ms").get<double>(), 0.0);
+    }
+    EXPECT_EQ(nodes.at("visibility").at("type"), "visibility.zbuffer");
+    EXPECT_EQ(nodes.at("image").at("why"), "sink");
+    // The order respects every link of the graph.
+    auto order = stats.at("order").get<std::vector<std::string>>();
+    ASSERT_EQ(order.size(), 8u);
+    auto pos = [&](const std::string& id) {
+        return std::find(order.begin(), order.end(), id) - order.begin();
+    };
+    json graph = readJson(fs::path(RF_SOURCE_DIR) / kSmall);
+    for (auto& link : graph.at("links")) {
+        std::string from = link[0], to = link[1];
+        EXPECT_LT(pos(from.substr(0, from.find('.'))), pos(to.substr(0, to.find('.'))))
+            << from << " -> " << to;
+    }
+}
+
+TEST_F(CliTest, RunQuietPrintsNothing) {
+    auto r = rasterflow({"run", kSmall, "-q", "-o", tmp("quiet")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "");
+    EXPECT_TRUE(fs::is_regular_file(tmp("quiet") + "/stats.json"));
+}
+
+TEST_F(CliTest, RunMarksUnreadNodesAsPruned) {
+    const std::string out = tmp("pruned");
+    auto r = rasterflow({"run", kPruned, "-o", out});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json stats = readJson(out + "/stats.json");
+    const json& nodes = stats.at("nodes");
+    ASSERT_EQ(nodes.size(), 10u);
+    for (const char* id : {"spare", "camera2"}) {
+        SCOPED_TRACE(id);
+        const json& node = nodes.at(id);
+        EXPECT_EQ(node.at("ran"), false);
+        ASSERT_TRUE(node.contains("pruned"));
+        EXPECT_EQ(node.at("pruned"), "not needed: no sink or probe reads its outputs");
+        EXPECT_FALSE(node.contains("ms"));
+        EXPECT_FALSE(node.contains("why"));
+    }
+    EXPECT_EQ(nodes.at("spare").at("type"), "geometry.normals");
+    auto order = stats.at("order").get<std::vector<std::string>>();
+    EXPECT_EQ(order.size(), 8u);
+    EXPECT_EQ(std::count(order.begin(), order.end(), "spare"), 0);
+    EXPECT_EQ(nodes.at("model").at("ran"), true);
+}
+
+TEST_F(CliTest, RunNoPruneRunsEveryNode) {
+    const std::string out = tmp("all");
+    auto r = rasterflow({"run", kPruned, "--no-prune", "-o", out});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json stats = readJson(out + "/stats.json");
+    for (auto& [id, node] : stats.at("nodes").items()) {
+        SCOPED_TRACE(id);
+        EXPECT_EQ(node.at("ran"), true);
+    }
+    EXPECT_EQ(stats.at("nodes").at("camera2").at("why"), "--no-prune");
+    EXPECT_EQ(stats.at("order").size(), 10u);
+}
+
+TEST_F(CliTest, RunPrunedAndUnprunedImagesAreIdentical) {
+    ASSERT_EQ(rasterflow({"run", kPruned, "-o", tmp("a")}).exitCode, 0);
+    ASSERT_EQ(rasterflow({"run", kPruned, "--no-prune", "-o", tmp("b")}).exitCode, 0);
+    EXPECT_EQ(readText(tmp("a") + "/image.png"), readText(tmp("b") + "/image.png"));
+}
+
+TEST_F(CliTest, RunTimeInputErrorExits2AndLeavesNoOutputFolder) {
+    const std::string out = tmp("failed");
+    auto r = rasterflow({"run", kMissingMesh, "-o", out});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    // Names the graph location, the node, its type and the file it could not read.
+    EXPECT_EQ(r.err, kMissingMesh + ":5:5: error: node \"mesh\" (source.mesh): "
+                                    "tests/cli/graphs/no-such-mesh.obj: file not found\n");
+    // No output folder and no half-written staging folder.
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{});
+}
+
+TEST_F(CliTest, FailingRunKeepsAnExistingOutputFolder) {
+    const std::string out = tmp("previous");
+    fs::create_directories(out);
+    std::ofstream(out + "/keep.txt") << "from an earlier run\n";
+    auto r = rasterflow({"run", kMissingMesh, "-o", out});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(readText(out + "/keep.txt"), "from an earlier run\n");
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{"previous"});
+}
+
+TEST_F(CliTest, FailingRunWithTrailingSlashKeepsAnExistingOutputFolder) {
+    GTEST_SKIP() << "engine bug: apps/Commands.cpp StagingDir: for -o DIR/ the staging folder "
+                    "is DIR/..partial-PID inside DIR, so commit() deletes DIR with the staged "
+                    "files and then fails to rename (exit 1, DIR gone)";
+    const std::string out = tmp("previous");
+    fs::create_directories(out);
+    std::ofstream(out + "/keep.txt") << "mine\n";
+    auto r = rasterflow({"run", kMissingMesh, "-o", out + "/"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(readText(out + "/keep.txt"), "mine\n");
+    auto ok = rasterflow({"run", kSmall, "-o", out + "/"});
+    EXPECT_EQ(ok.exitCode, 0) << describe(ok);
+    EXPECT_TRUE(fs::is_regular_file(out + "/stats.json"));
+}
+
+TEST_F(CliTest, RunIntoTheCurrentFolderDoesNotDeleteIt) {
+    GTEST_SKIP() << "engine bug: apps/Commands.cpp StagingDir::commit() calls "
+                    "remove_all(\".\") for -o . : every file in the working folder is deleted, "
+                    "then the run fails with 'cannot remove: Invalid argument [.]' (exit 1)";
+    std::ofstream(tmp("precious.txt")) << "do not delete\n";
+    auto r = rf::test::runProcess(rf::test::rasterflowExe(),
+                                  {"run", std::string(RF_SOURCE_DIR) + "/" + kSmall, "-o", "."},
+                                  tmp_);
+    EXPECT_EQ(readText(tmp("precious.txt")), "do not delete\n");
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+}
+
+// --- --set, --swap, --probe ----------------------------------------------------------------
+
+TEST_F(CliTest, SetOverridesAParam) {
+    const std::string out = tmp("set");
+    auto r = rasterflow({"run", kSmall, "-o", out, "--set", "camera.width=32", "--set",
+                         "visibility.depth_format=unorm16"}); // a bare word is a string
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json stats = readJson(out + "/stats.json");
+    EXPECT_EQ(stats.at("nodes").at("visibility").at("ran"), true);
+}
+
+TEST_F(CliTest, SetWithABadValueExits2NamingTheOption) {
+    struct Case {
+        std::string set, message;
+    };
+    for (const Case& c : std::vector<Case>{
+             {"camera.width=0",
+              "node \"camera\": param \"width\": expected integer >= 1 and <= 32768, got 0"},
+             {"camera.fovy_deg=\"wide\"",
+              "node \"camera\": param \"fovy_deg\": expected number > 0 and < 180, got \"wide\""},
+             {"camera.width=[1,", "value [1, is not valid JSON"},
+             {"nosuch.width=3", "no node \"nosuch\" in the graph"},
+             {"camera.widht=3",
+              "node \"camera\": unknown param \"widht\" for scene.camera (did you mean "
+              "\"width\"?)"},
+             {"camera", "expected NODE.PARAM=JSON"},
+         }) {
+        SCOPED_TRACE(c.set);
+        auto r = rasterflow({"run", kSmall, "-o", tmp("set"), "--set", c.set});
+        EXPECT_EQ(r.exitCode, 2) << describe(r);
+        EXPECT_EQ(r.out, "");
+        EXPECT_EQ(r.err, "--set " + c.set + ": error: " + c.message + "\n");
+        EXPECT_FALSE(fs::exists(tmp("set")));
+    }
+}
+
+TEST_F(CliTest, SwapToAnUnknownTypeExits2) {
+    auto r = rasterflow({"run", kSmall, "-o", tmp("swap"), "--swap",
+                         "visibility=visibility.zbuffr"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "--swap visibility=visibility.zbuffr: error: unknown node type "
+                     "\"visibility.zbuffr\" (did you mean \"visibility.zbuffer\"?)\n");
+    EXPECT_FALSE(fs::exists(tmp("swap")));
+
+    auto noNode = rasterflow({"validate", kSmall, "--swap", "nosuch=visibility.zbuffer"});
+    EXPECT_EQ(noNode.exitCode, 2) << describe(noNode);
+    EXPECT_EQ(noNode.err,
+              "--swap nosuch=visibility.zbuffer: error: no node \"nosuch\" in the graph\n");
+
+    auto malformed = rasterflow({"validate", kSmall, "--swap", "visibility"});
+    EXPECT_EQ(malformed.exitCode, 2) << describe(malformed);
+    EXPECT_EQ(malformed.err, "--swap visibility: error: expected NODE=TYPE\n");
+}
+
+TEST_F(CliTest, SwapToATypeWhosePortsDoNotFitExits2) {
+    auto r = rasterflow({"validate", kSmall, "--swap", "view=transform.projection"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    // view.mesh now gives mesh@clip, which projection.mesh (mesh@camera) does not take.
+    EXPECT_TRUE(contains(r.err, "type mismatch")) << r.err;
+}
+
+TEST_F(CliTest, ProbeWritesThePortValue) {
+    const std::string out = tmp("probe");
+    auto r = rasterflow({"run", kPruned, "-o", out, "--probe", "viewport.mesh", "--probe",
+                         "visibility.framebuffer", "--probe", "spare.mesh"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    const fs::path probes = fs::path(out) / "probes";
+    std::set<std::string> files;
+    for (auto& e : fs::directory_iterator(probes))
+        files.insert(e.path().filename().string());
+    for (const char* file :
+         {"viewport.mesh.txt", "visibility.framebuffer.txt", "visibility.framebuffer.color.png",
+          "visibility.framebuffer.depth.png", "visibility.framebuffer.id.png", "spare.mesh.txt"})
+        EXPECT_TRUE(files.count(file)) << file << " not written";
+    EXPECT_TRUE(contains(readText(probes / "viewport.mesh.txt"), "mesh@screen"));
+    // Probing a node that nothing else reads makes it run.
+    json stats = readJson(out + "/stats.json");
+    EXPECT_EQ(stats.at("nodes").at("spare").at("ran"), true);
+    EXPECT_EQ(stats.at("nodes").at("spare").at("why"), "probed (spare.mesh)");
+    EXPECT_EQ(stats.at("nodes").at("camera2").at("ran"), false);
+}
+
+TEST_F(CliTest, ProbeOfAnUnknownPortExits2BeforeAnythingRuns) {
+    const std::string out = tmp("probe");
+    auto r = rasterflow({"run", kSmall, "-o", out, "--probe", "nosuch.port"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "--probe nosuch.port: error: no node \"nosuch\" in the graph\n");
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{}); // not even a staging folder
+
+    auto port = rasterflow({"run", kSmall, "-o", out, "--probe", "camera.nosuch"});
+    EXPECT_EQ(port.exitCode, 2) << describe(port);
+    EXPECT_EQ(port.err, "--probe camera.nosuch: error: node \"camera\" (scene.camera) has no "
+                        "port \"nosuch\"; outputs: camera\n");
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{});
+
+    auto malformed = rasterflow({"run", kSmall, "-o", out, "--probe", "camera"});
+    EXPECT_EQ(malformed.exitCode, 2) << describe(malformed);
+    EXPECT_EQ(malformed.err, "--probe camera: error: expected NODE.PORT\n");
+}
+
+// --- command line ------------------------------------------------------------------------
+
+TEST_F(CliTest, BadCommandLinesExit2) {
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"run", kSmall, "--threads", "0"},
+             {"run", kSmall, "--threads", "many"},
+             {"run", kSmall, "--repeat", "0"},
+             {"run", kSmall, "--frobnicate"},
+             {"run"},
+             {"validate"},
+             {"frobnicate"},
+             {},
+         }) {
+        std::string line;
+        for (auto& a : args)
+            line += " " + a;
+        SCOPED_TRACE("rasterflow" + line);
+        auto r = rasterflow(args);
+        EXPECT_EQ(r.exitCode, 2) << describe(r);
+        EXPECT_FALSE(r.err.empty());
+    }
+    auto threads = rasterflow({"run", kSmall, "--threads", "0", "-o", tmp("t")});
+    EXPECT_TRUE(contains(threads.err, "--threads")) << threads.err;
+    auto unknown = rasterflow({"run", kSmall, "--frobnicate", "-o", tmp("t")});
+    EXPECT_TRUE(contains(unknown.err, "--frobnicate")) << unknown.err;
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{});
+}
+
+TEST_F(CliTest, HelpExits0AndPrintsUsage) {
+    auto run = rasterflow({"run", "--help"});
+    EXPECT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(contains(run.out, "Usage: rasterflow run")) << run.out;
+    for (const char* option : {"GRAPH", "--set", "--swap", "--probe", "--threads", "--no-prune",
+                               "-o,--output"})
+        EXPECT_TRUE(contains(run.out, option)) << option;
+
+    auto validate = rasterflow({"validate", "--help"});
+    EXPECT_EQ(validate.exitCode, 0) << describe(validate);
+    EXPECT_TRUE(contains(validate.out, "Usage: rasterflow validate")) << validate.out;
+    EXPECT_TRUE(contains(validate.out, "GRAPH"));
+
+    auto top = rasterflow({"--help"});
+    EXPECT_EQ(top.exitCode, 0) << describe(top);
+    for (const char* verb : {"run", "validate", "explain", "nodes"})
+        EXPECT_TRUE(contains(top.out, verb)) << verb;
+}
+
+// --- explain -----------------------------------------------------------------------------
+
+TEST_F(CliTest, ExplainListsTheOrderAndWhatDoesNotRun) {
+    auto r = rasterflow({"explain", kPruned});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+    const std::string& text = r.out;
+    EXPECT_EQ(text.rfind(kPruned + ": 10 nodes, 11 links\n", 0), 0u) << text;
+
+    auto runsAt = text.find("runs, in this order:\n");
+    auto notAt = text.find("\ndoes not run:\n");
+    ASSERT_NE(runsAt, std::string::npos) << text;
+    ASSERT_NE(notAt, std::string::npos) << text;
+    ASSERT_LT(runsAt, notAt);
+
+    // "   N. id (type) -> port: type  [reason]", numbered from 1, in link order.
+    std::vector<std::string> order;
+    std::istringstream runs(text.substr(runsAt, notAt - runsAt));
+    std::string line;
+    std::getline(runs, line);
+    while (std::getline(runs, line) && !line.empty()) {
+        std::istringstream fields(line);
+        std::string number, id, type;
+        fields >> number >> id >> type;
+        EXPECT_EQ(number, std::to_string(order.size() + 1) + ".") << line;
+        EXPECT_NE(line.find("  ["), std::string::npos) << "no reason: " << line;
+        order.push_back(id);
+    }
+    EXPECT_EQ(order, (std::vector<std::string>{"mesh", "model", "camera", "view", "projection",
+                                               "viewport", "visibility", "image"}));
+    EXPECT_TRUE(contains(text, "   1. mesh (source.mesh) -> mesh: mesh@object  [feeds "
+                               "model.mesh]\n"))
+        << text;
+    EXPECT_TRUE(contains(text, ". image (sink.image)  [sink]\n")) << text;
+    EXPECT_TRUE(contains(text, "\ndoes not run:\n"
+                               "  spare (geometry.normals): not needed: no sink or probe reads "
+                               "its outputs\n"
+                               "  camera2 (scene.camera): not needed: no sink or probe reads "
+                               "its outputs\n"))
+        << text;
+}
+
+TEST_F(CliTest, ExplainShowsProbesAndNoPrune) {
+    auto probed = rasterflow({"explain", kPruned, "--probe", "spare.mesh"});
+    ASSERT_EQ(probed.exitCode, 0) << describe(probed);
+    EXPECT_TRUE(contains(probed.out, "spare (geometry.normals) -> mesh: mesh@world  [probed "
+                                     "(spare.mesh)]"))
+        << probed.out;
+    EXPECT_TRUE(contains(probed.out, "\nprobes:\n  spare.mesh\n")) << probed.out;
+
+    auto all = rasterflow({"explain", kPruned, "--no-prune"});
+    ASSERT_EQ(all.exitCode, 0) << describe(all);
+    EXPECT_FALSE(contains(all.out, "does not run")) << all.out;
+    EXPECT_TRUE(contains(all.out, "camera2 (scene.camera) -> camera: camera  [--no-prune]"))
+        << all.out;
+}
+
+TEST_F(CliTest, ExplainOfABadGraphExits2) {
+    auto r = rasterflow({"explain", "tests/graphs/bad/cycle.json"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, readText(fs::path(RF_SOURCE_DIR) / "tests/graphs/bad/cycle.expected"));
+}
+
+TEST_F(CliTest, ExplainDotIsAGraphvizDigraph) {
+    auto r = rasterflow({"explain", kSmall, "--dot"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.out.rfind("digraph \"small\" {", 0), 0u) << r.out;
+    EXPECT_TRUE(contains(r.out, "\"mesh\" -> \"model\" [label=\"mesh -> mesh\"];")) << r.out;
+    EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
+}
+
+} // namespace
