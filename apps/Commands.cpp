@@ -41,16 +41,35 @@ PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options
 
 namespace {
 
-/// A folder next to `target` that becomes `target` only when the run succeeds.
+/// A folder next to `target` that becomes `target` only when the run succeeds. The target
+/// must be new, empty, or an earlier run's output (it has a stats.json): a run never replaces
+/// a folder of other files, nor the working folder or one of its parents.
 class StagingDir {
 public:
-    explicit StagingDir(std::filesystem::path target) : target_(std::move(target)) {
-        auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
-        std::filesystem::create_directories(parent);
-        staging_ = parent / ("." + target_.filename().string() + ".partial-" +
-                             std::to_string(::getpid()));
-        std::filesystem::remove_all(staging_);
-        std::filesystem::create_directories(staging_);
+    explicit StagingDir(const std::filesystem::path& target) {
+        namespace fs = std::filesystem;
+        target_ = fs::absolute(target).lexically_normal();
+        if (!target_.has_filename()) // "out/" normalizes to "…/out/"
+            target_ = target_.parent_path();
+        auto cwd = fs::current_path().lexically_normal();
+        auto rel = cwd.lexically_relative(target_);
+        if (target_ == target_.root_path() || (!rel.empty() && *rel.begin() != ".."))
+            throw InputError(target.string() + ": error: the output folder must not be the "
+                             "working folder or one of its parents");
+        std::error_code ec;
+        if (fs::exists(target_, ec)) {
+            if (!fs::is_directory(target_, ec))
+                throw InputError(target.string() + ": error: output path exists and is not a "
+                                 "folder");
+            if (!fs::is_empty(target_, ec) && !fs::exists(target_ / "stats.json", ec))
+                throw InputError(target.string() + ": error: output folder holds files that are "
+                                 "not a RasterFlow run (no stats.json); choose another -o DIR");
+        }
+        fs::create_directories(target_.parent_path());
+        staging_ = target_.parent_path() /
+                   ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
+        fs::remove_all(staging_);
+        fs::create_directories(staging_);
     }
     ~StagingDir() {
         std::error_code ec;
@@ -101,7 +120,7 @@ int runCommand(const RunOptions& options, std::ostream& out) {
         out << "wrote " << outDir.string() << "/ (";
         for (size_t i = 0; i < names.size(); ++i)
             out << (i ? ", " : "") << names[i];
-        out << ") in " << std::fixed << std::setprecision(1) << median(result.totalMs) << " ms\n";
+        out << ") in " << std::fixed << std::setprecision(1) << result.wallMs << " ms\n";
     }
     return 0;
 }
@@ -222,7 +241,8 @@ int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostrea
                 << p.type.str() << p.doc << "\n";
         for (auto& p : decl->params) {
             std::string range = p.rangeText();
-            out << "    param " << std::left << std::setw(16) << p.name << p.typeName()
+            out << "    param " << std::left << std::setw(16) << p.name
+                << (p.name.size() >= 16 ? " " : "") << p.typeName()
                 << (range.empty() ? "" : " " + range) << ", default " << p.defaultValue.dump()
                 << ": " << p.doc << "\n";
         }

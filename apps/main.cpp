@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
+        std::cerr << "error: " << e.what() << "\n(rasterflow --help, or rasterflow VERB --help)\n";
         return 2;
     }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <functional>
 #include <new>
 
 namespace rf {
@@ -100,6 +102,26 @@ Plan planGraph(const Graph& graph, const Registry& registry,
     return plan;
 }
 
+std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry) {
+    std::vector<std::string> keys(graph.nodes.size());
+    for (int i : topologicalOrder(graph)) {
+        const GraphNode& node = graph.nodes[size_t(i)];
+        const NodeDecl* decl = registry.find(node.type);
+        std::string text = node.type + "\n" +
+                           (decl ? effectiveParams(node, *decl) : node.params).dump() + "\n";
+        for (auto& link : graph.links) // links in file order: repeatable inputs keep their order
+            if (link.to.node == node.id)
+                text += link.to.port + "<-" + keys[size_t(graph.findNode(link.from.node))] + "." +
+                        link.from.port + "\n";
+        // Paths resolve against the graph's folder: the same params elsewhere are another input.
+        text += graph.dir.string();
+        char hex[17];
+        std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(text));
+        keys[size_t(i)] = hex;
+    }
+    return keys;
+}
+
 RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan& plan,
                        const ExecOptions& options) {
     RunResult result;
@@ -113,25 +135,49 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         run.notes = graph.nodes[i].swapNotes;
         result.nodes.push_back(std::move(run));
     }
+    std::vector<std::string> keys;
+    if (options.cache)
+        keys = nodeKeys(graph, registry);
     using Clock = std::chrono::steady_clock;
-    for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
-        std::map<std::string, ValuePtr> values;
-        auto runStart = Clock::now();
-        for (int i : plan.order) {
-            if (!plan.runs[size_t(i)])
+    auto runStart = Clock::now();
+    std::map<std::string, ValuePtr>& values = result.values;
+    for (int i : plan.order) {
+        if (!plan.runs[size_t(i)])
+            continue;
+        const GraphNode& node = graph.nodes[size_t(i)];
+        const NodeDecl* decl = registry.find(node.type);
+        NodeRun& run = result.nodes[size_t(i)];
+        auto publish = [&](const std::map<std::string, ValuePtr>& outputs) {
+            for (auto& [port, value] : outputs) {
+                values[node.id + "." + port] = value;
+                run.outputs.push_back(port + ": " + value->describe());
+            }
+        };
+        if (options.cache && !decl->sink) {
+            auto hit = options.cache->entries.find(keys[size_t(i)]);
+            if (hit != options.cache->entries.end()) {
+                run.cached = true;
+                run.ms = hit->second.ms;
+                run.counters = hit->second.counters;
+                run.notes.insert(run.notes.end(), hit->second.notes.begin(),
+                                 hit->second.notes.end());
+                publish(hit->second.outputs);
                 continue;
-            const GraphNode& node = graph.nodes[size_t(i)];
-            const NodeDecl* decl = registry.find(node.type);
-            std::map<std::string, std::vector<ValuePtr>> inputs;
-            for (auto& link : graph.links)
-                if (link.to.node == node.id)
-                    inputs[link.to.port].push_back(values.at(link.from.str()));
-            NodeContext ctx(node.id, *decl, effectiveParams(node, *decl), std::move(inputs),
-                            options.threads, graph.dir, options.outputDir);
-            std::string who = "node \"" + node.id + "\" (" + node.type + "): ";
-            auto fail = [&](const std::string& message) {
-                return std::vector<Diagnostic>{{node.loc, who + message}};
-            };
+            }
+        }
+        std::string who = "node \"" + node.id + "\" (" + node.type + "): ";
+        auto fail = [&](const std::string& message) {
+            return std::vector<Diagnostic>{{node.loc, who + message}};
+        };
+        std::map<std::string, std::vector<ValuePtr>> inputs;
+        for (auto& link : graph.links)
+            if (link.to.node == node.id)
+                inputs[link.to.port].push_back(values.at(link.from.str()));
+        const Json params = effectiveParams(node, *decl);
+        std::map<std::string, ValuePtr> outputs;
+        for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
+            NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,
+                            options.outputDir);
             auto start = Clock::now();
             try {
                 decl->execute(ctx);
@@ -142,25 +188,26 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             } catch (const std::exception& e) {
                 throw RunError(fail(e.what()).front().str());
             }
-            double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+            run.ms.push_back(
+                std::chrono::duration<double, std::milli>(Clock::now() - start).count());
             for (auto& out : decl->outputs)
                 if (!ctx.outputs().count(out.name))
-                    throw RunError(who + "did not produce its output \"" + out.name + "\"");
-            NodeRun& run = result.nodes[size_t(i)];
-            run.ms.push_back(ms);
+                    throw RunError(fail("did not produce its output \"" + out.name + "\"")
+                                       .front()
+                                       .str());
             if (repeat == 0) {
                 run.counters = ctx.counters();
                 run.notes.insert(run.notes.end(), ctx.notes().begin(), ctx.notes().end());
-                for (auto& [port, value] : ctx.outputs())
-                    run.outputs.push_back(port + ": " + value->describe());
             }
-            for (auto& [port, value] : ctx.outputs())
-                values[node.id + "." + port] = value;
+            outputs = ctx.outputs();
         }
-        result.totalMs.push_back(
-            std::chrono::duration<double, std::milli>(Clock::now() - runStart).count());
-        result.values = std::move(values);
+        publish(outputs);
+        if (options.cache && !decl->sink)
+            options.cache->entries[keys[size_t(i)]] = {outputs, run.counters, run.notes, run.ms};
     }
+    result.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - runStart).count();
+    for (auto& run : result.nodes)
+        result.totalMs += median(run.ms);
     return result;
 }
 
@@ -168,8 +215,8 @@ Json statsJson(const Graph& graph, const Plan& plan, const RunResult& result) {
     Json stats = Json::object();
     stats["graph"] = graph.file;
     stats["threads"] = result.threads;
-    stats["repeat"] = result.totalMs.size();
-    stats["total_ms"] = median(result.totalMs);
+    stats["total_ms"] = result.totalMs;
+    stats["wall_ms"] = result.wallMs;
     Json order = Json::array();
     for (int i : plan.order)
         if (plan.runs[size_t(i)])
@@ -184,6 +231,9 @@ Json statsJson(const Graph& graph, const Plan& plan, const RunResult& result) {
         if (run.ran) {
             node["ms"] = median(run.ms);
             node["ms_min"] = run.ms.empty() ? 0.0 : *std::min_element(run.ms.begin(), run.ms.end());
+            node["runs"] = run.ms.size();
+            if (run.cached)
+                node["cached"] = true;
         }
         Json counters = Json::object();
         for (auto& [name, value] : run.counters)

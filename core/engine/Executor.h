@@ -24,10 +24,29 @@ Plan planGraph(const Graph& graph, const Registry& registry,
                const std::vector<std::string>& probes, bool noPrune,
                std::vector<Diagnostic>& diagnostics);
 
+/// What a node produced, kept so that another run with the same node key reuses it.
+struct CachedNode {
+    std::map<std::string, ValuePtr> outputs;
+    std::map<std::string, double> counters;
+    std::vector<std::string> notes;
+    std::vector<double> ms;
+};
+
+/// Results of earlier runs, by node key (type, params and the keys of its inputs), so stages
+/// upstream of what changed between two runs run once (compare). Sinks are never cached.
+struct ValueCache {
+    std::map<std::string, CachedNode> entries;
+};
+
+/// A key per node (by index): equal keys mean equal outputs. It hashes the node's type, its
+/// effective params and, recursively, the keys and ports of its inputs.
+std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry);
+
 struct ExecOptions {
     int threads = 1;
-    int repeat = 1;
+    int repeat = 1;            ///< each node that runs runs this many times (for timing)
     std::filesystem::path outputDir;
+    ValueCache* cache = nullptr;
 };
 
 struct NodeRun {
@@ -36,6 +55,7 @@ struct NodeRun {
     bool ran = false;
     std::string reason;
     std::vector<double> ms;            ///< one per repeat
+    bool cached = false;               ///< reused from the cache, not run
     std::map<std::string, double> counters;
     std::vector<std::string> notes;
     std::vector<std::string> outputs;  ///< describe() of each output
@@ -44,7 +64,8 @@ struct NodeRun {
 struct RunResult {
     std::vector<NodeRun> nodes;        ///< file order
     std::map<std::string, ValuePtr> values; ///< by "node.port", from the last repeat
-    std::vector<double> totalMs;       ///< one per repeat
+    double totalMs = 0;                ///< sum over nodes of their median time
+    double wallMs = 0;                 ///< the whole execution, repeats included
     int threads = 1;
 };
 

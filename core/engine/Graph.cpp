@@ -419,13 +419,23 @@ void validateGraph(const Graph& graph, const Registry& registry,
             }
         }
         if (paramsOk && decl->checkParams)
-            for (auto& message : decl->checkParams(effectiveParams(node, *decl)))
-                error(node.loc, "node \"" + node.id + "\": " + message);
+            for (auto& message : decl->checkParams(effectiveParams(node, *decl))) {
+                // A message that starts with `param "NAME": ` points at that param if written.
+                SourceLoc loc = node.loc;
+                if (message.rfind("param \"", 0) == 0) {
+                    std::string name = message.substr(7, message.find('"', 7) - 7);
+                    if (node.paramLocs.count(name))
+                        loc = node.paramLocs.at(name);
+                }
+                error(loc, "node \"" + node.id + "\": " + message);
+            }
     }
 
     auto types = resolveOutputTypes(graph, registry);
     std::map<std::string, const GraphLink*> inputLinks;
     std::set<std::string> connected; // inputs with a link, even a broken one
+    Graph validLinks = graph;        // the cycle check ignores links already reported
+    validLinks.links.clear();
     for (auto& link : graph.links) {
         std::string where = "link \"" + link.from.str() + "\" -> \"" + link.to.str() + "\": ";
         int from = graph.findNode(link.from.node), to = graph.findNode(link.to.node);
@@ -439,6 +449,8 @@ void validateGraph(const Graph& graph, const Registry& registry,
             continue;
         const NodeDecl* fromDecl = registry.find(graph.nodes[size_t(from)].type);
         const NodeDecl* toDecl = registry.find(graph.nodes[size_t(to)].type);
+        if (!toDecl || toDecl->findInput(link.to.port))
+            connected.insert(link.to.str()); // no follow-on "not connected" for this input
         if (!fromDecl || !toDecl)
             continue;
         const PortDecl* out = fromDecl->findOutput(link.from.port);
@@ -461,10 +473,9 @@ void validateGraph(const Graph& graph, const Registry& registry,
                                      : suggestion(link.to.port, names)) +
                                 "; inputs: " + quoteList(names));
         }
-        if (in)
-            connected.insert(link.to.str());
         if (!out || !in)
             continue;
+        validLinks.links.push_back(link);
         auto previous = inputLinks.find(link.to.str());
         if (previous != inputLinks.end() && !in->repeatable) {
             error(link.loc, where + "input \"" + link.to.str() + "\" is already connected (at " +
@@ -492,7 +503,7 @@ void validateGraph(const Graph& graph, const Registry& registry,
     }
 
     std::string cycle;
-    if (!graph.nodes.empty() && topologicalOrder(graph, &cycle).empty()) {
+    if (!graph.nodes.empty() && topologicalOrder(validLinks, &cycle).empty()) {
         auto first = cycle.substr(0, cycle.find(' '));
         error(graph.nodes[size_t(graph.findNode(first))].loc, "cycle: " + cycle);
     }

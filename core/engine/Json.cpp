@@ -1,5 +1,6 @@
 #include "core/engine/Json.h"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -103,7 +104,8 @@ private:
         mark(pointer);
         char c = peek();
         if (atEnd())
-            fail("expected a value, got end of file");
+            fail(pos_ == 0 ? "the file is empty: expected a JSON object"
+                           : "expected a value, got end of file");
         if (c == '{')
             return parseObject(pointer, depth);
         if (c == '[')
@@ -118,7 +120,12 @@ private:
             return literal(5, Json(false));
         if (text_.compare(pos_, 4, "null") == 0)
             return literal(4, Json(nullptr));
-        fail(std::string("expected a value, got '") + c + "'");
+        size_t end = pos_;
+        while (end < text_.size() && end - pos_ < 12 && std::isalnum((unsigned char)text_[end]))
+            ++end;
+        std::string word = end > pos_ ? text_.substr(pos_, end - pos_) : std::string(1, c);
+        fail("expected a value, got '" + word + "'" +
+             (std::isalpha((unsigned char)c) ? " (JSON literals are true, false and null)" : ""));
     }
 
     Json literal(int length, Json value) {
@@ -138,15 +145,19 @@ private:
         while (true) {
             skipSpace();
             if (peek() != '"')
-                fail(atEnd() ? "expected a key string, got end of file"
-                             : "expected a key string in double quotes");
+                fail(atEnd()          ? "expected a key string, got end of file"
+                     : peek() == '}' ? "expected a key string after ',', got '}' (trailing comma)"
+                                     : "expected a key string in double quotes");
             int keyLine = line_, keyCol = col_;
             std::string key = parseString();
             std::string child = pointer + "/" + jsonPointerEscape(key);
             if (object.contains(key)) {
+                auto first = out_.positions[child + "#key"];
                 line_ = keyLine;
                 col_ = keyCol;
-                fail("duplicate key \"" + key + "\"");
+                fail(std::string(pointer == "/nodes" ? "duplicate node id \"" : "duplicate key \"") +
+                     key + "\" (first at " + std::to_string(first.first) + ":" +
+                     std::to_string(first.second) + ")");
             }
             out_.positions[child + "#key"] = {keyLine, keyCol};
             skipSpace();
@@ -230,16 +241,21 @@ private:
     }
 
     std::string parseString() {
+        int openLine = line_, openCol = col_;
         advance(); // opening quote
         std::string s;
         while (true) {
             if (atEnd())
-                fail("unterminated string");
+                fail("unterminated string (opened at " + std::to_string(openLine) + ":" +
+                     std::to_string(openCol) + ")");
             char c = peek();
             if (c == '"') {
                 advance();
                 return s;
             }
+            if (c == '\n' || c == '\r')
+                fail("unterminated string (opened at " + std::to_string(openLine) + ":" +
+                     std::to_string(openCol) + "): the line ends before the closing quote");
             if (static_cast<unsigned char>(c) < 0x20)
                 fail("control character in string (write it as an escape)");
             if (c != '\\') {

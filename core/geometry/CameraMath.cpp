@@ -14,7 +14,8 @@ namespace {
 
 std::string str(const Vec3& v) {
     std::ostringstream s;
-    s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+    // + 0.0 turns −0 into 0 for printing.
+    s << "(" << v.x + 0.0 << ", " << v.y + 0.0 << ", " << v.z + 0.0 << ")";
     return s.str();
 }
 

@@ -24,6 +24,17 @@ std::string checkWindow(const Json& v) {
     return "";
 }
 
+/// `param "NAME": ` for the param a finalizeCamera message is about, so the validator points
+/// at it ("" when it is about several).
+std::string paramOfCameraError(const std::string& message) {
+    for (auto [prefix, param] : {std::pair{"eye and target", "target"}, {"up", "up"},
+                                 {"near", "near"}, {"fovy", "fovy_deg"},
+                                 {"projection-plane", "d"}, {"the window", "window"}})
+        if (message.rfind(prefix, 0) == 0)
+            return std::string("param \"") + param + "\": ";
+    return "";
+}
+
 Camera cameraFromParams(const Json& p) {
     Camera camera;
     camera.eye = toVec3(p["eye"]);
@@ -84,17 +95,22 @@ void registerCamera(Registry& registry) {
                         "window on the projection plane (orthographic box, or the d plane); "
                         "null = from fovy_deg and the aspect ratio",
                         checkWindow),
-        ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1).atMost(32768),
-        ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1).atMost(32768),
+        ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1),
+        ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1),
     };
     d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
         double pixels = p["width"].get<double>() * p["height"].get<double>();
-        if (pixels > kMaxPixels)
-            problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() +
-                               " needs " + std::to_string(int(pixels * 25 / (1 << 20))) +
-                               " MiB of framebuffer; the limit is " +
-                               std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels");
+        if (pixels > kMaxPixels) {
+            problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() + " = " +
+                               std::to_string((long long)(pixels / (1 << 20))) +
+                               " Mpixels needs " +
+                               std::to_string((long long)(pixels * 25 / (1 << 20))) +
+                               " MiB of framebuffer memory; the limit is " +
+                               std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels (" +
+                               std::to_string(int(kMaxPixels * 25 / (1 << 20))) + " MiB)");
+            return problems; // the camera checks below would only repeat the size
+        }
         try {
             cameraFromParams(p);
         } catch (const InputError& e) {
@@ -102,7 +118,7 @@ void registerCamera(Registry& registry) {
             // finalizeCamera says "camera: ..."; the validator already names the node.
             if (message.rfind("camera: ", 0) == 0)
                 message = message.substr(8);
-            problems.push_back(message);
+            problems.push_back(paramOfCameraError(message) + message);
         }
         return problems;
     };

@@ -58,9 +58,9 @@ void registerMeshSource(Registry& registry) {
         std::vector<std::string> problems;
         bool isFile = p["shape"] == "file";
         if (isFile && p["path"].get<std::string>().empty())
-            problems.push_back("shape \"file\" needs a \"path\"");
+            problems.push_back("param \"shape\": shape \"file\" needs a \"path\"");
         if (!isFile && !p["path"].get<std::string>().empty())
-            problems.push_back("\"path\" is only read when shape is \"file\" (shape is " +
+            problems.push_back("param \"path\": only read when shape is \"file\" (shape is " +
                                p["shape"].dump() + ")");
         return problems;
     };

@@ -58,7 +58,7 @@ void registerModelTransform(Registry& registry) {
         std::vector<std::string> problems;
         for (auto& c : p["scale"])
             if (c.get<double>() == 0)
-                problems.push_back("scale components must not be 0 (the mesh would be flat)");
+                problems.push_back("param \"scale\": components must not be 0 (the mesh would be flat)");
         return problems;
     };
     d.execute = [](NodeContext& ctx) {

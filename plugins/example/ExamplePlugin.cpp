@@ -15,7 +15,7 @@ void registerNodes(rf::Registry& registry) {
         std::vector<std::string> problems;
         for (auto& c : params["tint"])
             if (c.get<double>() < 0)
-                problems.push_back("tint components must be >= 0");
+                problems.push_back("param \"tint\": components must be >= 0");
         return problems;
     };
     d.execute = [](rf::NodeContext& ctx) {

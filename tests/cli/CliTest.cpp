@@ -332,30 +332,35 @@ TEST_F(CliTest, FailingRunKeepsAnExistingOutputFolder) {
 }
 
 TEST_F(CliTest, FailingRunWithTrailingSlashKeepsAnExistingOutputFolder) {
-    GTEST_SKIP() << "engine bug: apps/Commands.cpp StagingDir: for -o DIR/ the staging folder "
-                    "is DIR/..partial-PID inside DIR, so commit() deletes DIR with the staged "
-                    "files and then fails to rename (exit 1, DIR gone)";
     const std::string out = tmp("previous");
     fs::create_directories(out);
     std::ofstream(out + "/keep.txt") << "mine\n";
     auto r = rasterflow({"run", kMissingMesh, "-o", out + "/"});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_EQ(readText(out + "/keep.txt"), "mine\n");
-    auto ok = rasterflow({"run", kSmall, "-o", out + "/"});
+    // A folder of someone else's files is never replaced, even by a run that succeeds.
+    auto refused = rasterflow({"run", kSmall, "-o", out + "/"});
+    EXPECT_EQ(refused.exitCode, 2) << describe(refused);
+    EXPECT_NE(refused.err.find("not a RasterFlow run"), std::string::npos) << describe(refused);
+    EXPECT_EQ(readText(out + "/keep.txt"), "mine\n");
+    // A trailing slash names the same folder; an earlier run's output is replaced.
+    const std::string fresh = tmp("fresh");
+    auto ok = rasterflow({"run", kSmall, "-o", fresh + "/"});
     EXPECT_EQ(ok.exitCode, 0) << describe(ok);
-    EXPECT_TRUE(fs::is_regular_file(out + "/stats.json"));
+    EXPECT_TRUE(fs::is_regular_file(fresh + "/stats.json"));
+    auto again = rasterflow({"run", kSmall, "-o", fresh + "/"});
+    EXPECT_EQ(again.exitCode, 0) << describe(again);
+    EXPECT_EQ(tmpEntries(), (std::vector<std::string>{"fresh", "previous"}));
 }
 
 TEST_F(CliTest, RunIntoTheCurrentFolderDoesNotDeleteIt) {
-    GTEST_SKIP() << "engine bug: apps/Commands.cpp StagingDir::commit() calls "
-                    "remove_all(\".\") for -o . : every file in the working folder is deleted, "
-                    "then the run fails with 'cannot remove: Invalid argument [.]' (exit 1)";
     std::ofstream(tmp("precious.txt")) << "do not delete\n";
     auto r = rf::test::runProcess(rf::test::rasterflowExe(),
                                   {"run", std::string(RF_SOURCE_DIR) + "/" + kSmall, "-o", "."},
                                   tmp_);
     EXPECT_EQ(readText(tmp("precious.txt")), "do not delete\n");
-    EXPECT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("must not be the working folder"), std::string::npos) << describe(r);
 }
 
 // --- --set, --swap, --probe ----------------------------------------------------------------
@@ -375,7 +380,7 @@ TEST_F(CliTest, SetWithABadValueExits2NamingTheOption) {
     };
     for (const Case& c : std::vector<Case>{
              {"camera.width=0",
-              "node \"camera\": param \"width\": expected integer >= 1 and <= 32768, got 0"},
+              "node \"camera\": param \"width\": expected integer >= 1, got 0"},
              {"camera.fovy_deg=\"wide\"",
               "node \"camera\": param \"fovy_deg\": expected number > 0 and < 180, got \"wide\""},
              {"camera.width=[1,", "value [1, is not valid JSON"},

@@ -147,7 +147,7 @@ TEST_F(GraphTest, DuplicateNodeIdIsAnError) {
   "nodes": {"a": {"type": "test.source"},
             "a": {"type": "test.sink"}}})");
     ASSERT_EQ(messages.size(), 1u);
-    EXPECT_EQ(messages[0], "test.json:3:13: error: duplicate key \"a\"");
+    EXPECT_EQ(messages[0], "test.json:3:13: error: duplicate node id \"a\" (first at 2:13)");
 }
 
 TEST_F(GraphTest, CrossParamCheckRuns) {
