@@ -20,4 +20,7 @@
 #include "nodes/transform/ProjectionTransform.h"
 #include "nodes/transform/ViewTransform.h"
 #include "nodes/transform/ViewportTransform.h"
+#include "nodes/visibility/BspNode.h"
+#include "nodes/visibility/PainterNode.h"
+#include "nodes/visibility/RaycastNode.h"
 #include "nodes/visibility/ZBufferNode.h"

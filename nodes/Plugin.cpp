@@ -15,6 +15,9 @@ void registerBuiltins(rf::Registry& registry) {
     registerProjectionTransform(registry);
     registerViewportTransform(registry);
     registerZBuffer(registry);
+    registerPainter(registry);
+    registerRaycast(registry);
+    registerBsp(registry);
     registerHomogeneousClip(registry);
     registerFrustumClip(registry);
     registerGuardBandClip(registry);

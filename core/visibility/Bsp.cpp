@@ -1,0 +1,338 @@
+#include "core/visibility/Bsp.h"
+
+#include "core/Error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rf {
+
+namespace {
+
+struct PolyVertex {
+    Vec4 p;
+    Vec3 bary;
+};
+
+// The split vertex where edge a→b (behind-distances da, db of opposite signs) meets the plane.
+PolyVertex splitPoint(const PolyVertex& a, const PolyVertex& b, double da, double db) {
+    // t = da / (da − db): the behind-distance is affine in screen space along the edge.
+    const double t = da / (da - db);
+    PolyVertex r;
+    r.p.x = a.p.x + t * (b.p.x - a.p.x);
+    r.p.y = a.p.y + t * (b.p.y - a.p.y);
+    r.p.z = a.p.z + t * (b.p.z - a.p.z);
+    // 1/w is affine in screen space; the camera-space parameter is t' = (t/w1) / (1/w).
+    const double ia = 1.0 / a.p.w, ib = 1.0 / b.p.w;
+    const double invW = (1.0 - t) * ia + t * ib;
+    r.p.w = 1.0 / invW;
+    const double tc = (t * ib) / invW;
+    r.bary = a.bary + tc * (b.bary - a.bary);
+    return r;
+}
+
+// The line where the split plane meets the source face's plane, as a half-plane keeping the
+// far side (L ≥ 0) or the near side (L < 0): L(x, y) = faceDepth(x, y) − splitDepth(x, y).
+HalfPlane splitLine(const DepthPlane& face, const DepthPlane& split, bool keepBack) {
+    HalfPlane h;
+    h.x0 = split.x0;
+    h.y0 = split.y0;
+    h.a = face.a - split.a;
+    h.b = face.b - split.b;
+    h.c = face.at(split.x0, split.y0) - split.z0;
+    h.keepNonNegative = keepBack;
+    return h;
+}
+
+} // namespace
+
+std::vector<uint32_t> BspTree::backToFront() const {
+    std::vector<uint32_t> order;
+    order.reserve(nodePieces.size());
+    // In-order walk with an explicit stack: back subtree, the node's pieces, front subtree.
+    std::vector<std::pair<int32_t, bool>> stack; // (node, back subtree already done)
+    if (root >= 0)
+        stack.push_back({root, false});
+    while (!stack.empty()) {
+        auto [n, backDone] = stack.back();
+        stack.pop_back();
+        const BspNode& node = nodes[size_t(n)];
+        if (!backDone) {
+            stack.push_back({n, true});
+            if (node.back >= 0)
+                stack.push_back({node.back, false});
+            continue;
+        }
+        // Coplanar pieces in reverse list order: the earliest face is painted last and wins,
+        // as with a `less` z-buffer.
+        for (uint32_t k = node.pieceCount; k-- > 0;)
+            order.push_back(nodePieces[node.firstPiece + k]);
+        if (node.front >= 0)
+            stack.push_back({node.front, false});
+    }
+    return order;
+}
+
+BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
+    BspTree tree;
+    std::vector<DepthPlane> facePlane(mesh.triangleCount());
+    std::vector<uint32_t> list;
+    list.reserve(faces.size());
+    for (uint32_t f : faces) {
+        Vec4 v[3];
+        gatherTriangle(mesh, f, v);
+        if (!depthPlaneOf(v, facePlane[f]))
+            throw InputError("bsp: triangle " + std::to_string(f) + " has zero screen area");
+        BspPiece p;
+        p.face = f;
+        for (int k = 0; k < 3; ++k) {
+            p.v[k] = v[k];
+            p.bary[k] = Vec3(0.0);
+            p.bary[k][k] = 1.0;
+        }
+        list.push_back(uint32_t(tree.pieces.size()));
+        tree.pieces.push_back(p);
+    }
+
+    struct Work {
+        int32_t parent; // −1: the root
+        bool front;
+        uint64_t depth;
+        std::vector<uint32_t> list;
+    };
+    std::vector<Work> stack;
+    if (!list.empty())
+        stack.push_back({-1, false, 1, std::move(list)});
+    while (!stack.empty()) {
+        Work w = std::move(stack.back());
+        stack.pop_back();
+        const int32_t id = int32_t(tree.nodes.size());
+        if (w.parent < 0)
+            tree.root = id;
+        else if (w.front)
+            tree.nodes[size_t(w.parent)].front = id;
+        else
+            tree.nodes[size_t(w.parent)].back = id;
+        tree.maxDepth = std::max(tree.maxDepth, w.depth);
+        const uint32_t splitterFace = tree.pieces[w.list[0]].face;
+        const DepthPlane plane = facePlane[splitterFace];
+        BspNode node;
+        node.plane = plane;
+        node.firstPiece = uint32_t(tree.nodePieces.size());
+        std::vector<uint32_t> frontList, backList;
+        for (uint32_t pi : w.list) {
+            const BspPiece piece = tree.pieces[pi]; // copy: pieces may grow below
+            if (piece.face == splitterFace) {
+                tree.nodePieces.push_back(pi);
+                continue;
+            }
+            double d[3];
+            int side[3];
+            bool anyFront = false, anyBack = false;
+            for (int k = 0; k < 3; ++k) {
+                d[k] = plane.behind(piece.v[k]);
+                const double tol = plane.tolerance(piece.v[k]);
+                side[k] = d[k] > tol ? 1 : (d[k] < -tol ? -1 : 0);
+                anyBack = anyBack || side[k] > 0;
+                anyFront = anyFront || side[k] < 0;
+            }
+            if (!anyFront && !anyBack) {
+                tree.nodePieces.push_back(pi);
+            } else if (!anyFront) {
+                backList.push_back(pi);
+            } else if (!anyBack) {
+                frontList.push_back(pi);
+            } else {
+                // Sutherland–Hodgman against the plane: a polygon on each side (≤ 4 vertices).
+                ++tree.splits;
+                PolyVertex sides[2][4];
+                int counts[2] = {0, 0}; // 0: back, 1: front
+                for (int k = 0; k < 3; ++k) {
+                    const int j = (k + 1) % 3;
+                    const PolyVertex a{piece.v[k], piece.bary[k]};
+                    const PolyVertex b{piece.v[j], piece.bary[j]};
+                    if (side[k] >= 0)
+                        sides[0][counts[0]++] = a;
+                    if (side[k] <= 0)
+                        sides[1][counts[1]++] = a;
+                    if (side[k] * side[j] < 0) {
+                        const PolyVertex s = splitPoint(a, b, d[k], d[j]);
+                        sides[0][counts[0]++] = s;
+                        sides[1][counts[1]++] = s;
+                    }
+                }
+                const DepthPlane& fp = facePlane[piece.face];
+                for (int s = 0; s < 2; ++s) {
+                    const PolyVertex* poly = sides[s];
+                    const int n = counts[s];
+                    std::vector<uint32_t>& dest = s == 0 ? backList : frontList;
+                    // Fan from vertex 0; a quad's diagonal 0–2 splits it by a half-plane
+                    // L = (v2 − v0) × (p − v0), kept on v1's side by the first triangle.
+                    HalfPlane diag;
+                    if (n == 4) {
+                        diag.x0 = poly[0].p.x;
+                        diag.y0 = poly[0].p.y;
+                        diag.a = -(poly[2].p.y - poly[0].p.y);
+                        diag.b = poly[2].p.x - poly[0].p.x;
+                        diag.c = 0.0;
+                        diag.keepNonNegative = diag.value(poly[1].p.x, poly[1].p.y) >= 0.0;
+                    }
+                    for (int t = 0; t + 2 < n; ++t) {
+                        BspPiece child;
+                        child.face = piece.face;
+                        const int idx[3] = {0, t + 1, t + 2};
+                        for (int k = 0; k < 3; ++k) {
+                            child.v[k] = poly[idx[k]].p;
+                            child.bary[k] = poly[idx[k]].bary;
+                        }
+                        child.clipBegin = uint32_t(tree.halfPlanes.size());
+                        for (uint32_t h = 0; h < piece.clipCount; ++h)
+                            tree.halfPlanes.push_back(tree.halfPlanes[piece.clipBegin + h]);
+                        tree.halfPlanes.push_back(splitLine(fp, plane, s == 0));
+                        if (n == 4) {
+                            HalfPlane hd = diag;
+                            if (t == 1)
+                                hd.keepNonNegative = !diag.keepNonNegative;
+                            tree.halfPlanes.push_back(hd);
+                        }
+                        child.clipCount = uint32_t(tree.halfPlanes.size()) - child.clipBegin;
+                        dest.push_back(uint32_t(tree.pieces.size()));
+                        tree.pieces.push_back(child);
+                    }
+                }
+            }
+        }
+        node.pieceCount = uint32_t(tree.nodePieces.size()) - node.firstPiece;
+        tree.nodes.push_back(node);
+        std::vector<uint32_t>().swap(w.list);
+        if (!backList.empty())
+            stack.push_back({id, false, w.depth + 1, std::move(backList)});
+        if (!frontList.empty())
+            stack.push_back({id, true, w.depth + 1, std::move(frontList)});
+    }
+    return tree;
+}
+
+Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
+    Mesh out;
+    out.space = Space::Screen;
+    out.materials = mesh.materials;
+    out.shading = mesh.shading;
+    out.pixelLighting = mesh.pixelLighting;
+    const size_t nv = mesh.vertexCount();
+    const bool hasN = mesh.normals.size() == nv && nv > 0;
+    const bool hasC = mesh.colors.size() == nv && nv > 0;
+    const bool hasSP = mesh.shadePositions.size() == nv && nv > 0;
+    const bool hasSN = mesh.shadeNormals.size() == nv && nv > 0;
+    const size_t nf = mesh.triangleCount();
+    for (uint32_t pi : tree.backToFront()) {
+        const BspPiece& p = tree.pieces[pi];
+        const uint32_t* src = &mesh.indices[3 * size_t(p.face)];
+        const auto mix = [&](const std::vector<Vec3>& a, const Vec3& w) {
+            return w.x * a[src[0]] + w.y * a[src[1]] + w.z * a[src[2]];
+        };
+        for (int k = 0; k < 3; ++k) {
+            out.indices.push_back(uint32_t(out.positions.size()));
+            out.positions.push_back(p.v[k]);
+            if (hasN)
+                out.normals.push_back(mix(mesh.normals, p.bary[k]));
+            if (hasC)
+                out.colors.push_back(mix(mesh.colors, p.bary[k]));
+            if (hasSP)
+                out.shadePositions.push_back(mix(mesh.shadePositions, p.bary[k]));
+            if (hasSN)
+                out.shadeNormals.push_back(mix(mesh.shadeNormals, p.bary[k]));
+        }
+        out.faceIds.push_back(uint32_t(primIdOf(mesh, p.face)));
+        if (mesh.faceNormals.size() == nf)
+            out.faceNormals.push_back(mesh.faceNormals[p.face]);
+        if (mesh.faceColors.size() == nf)
+            out.faceColors.push_back(mesh.faceColors[p.face]);
+        if (mesh.faceMaterials.size() == nf)
+            out.faceMaterials.push_back(mesh.faceMaterials[p.face]);
+    }
+    return out;
+}
+
+void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
+               const FragmentShader& shade, BspCounters& counters) {
+    checkScreenMesh("bsp", mesh, fb);
+    const int threads = resolveThreads("bsp", settings.threads);
+    if (!shade)
+        throw InputError("bsp: no fragment shader given");
+    PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
+    if (settings.raster.scissor)
+        rect = rect.intersect(*settings.raster.scissor);
+    BspCounters c;
+    const size_t nf = mesh.triangleCount();
+    c.trianglesIn = nf;
+    std::vector<uint32_t> faces;
+    std::vector<PixelRect> faceBounds(nf);
+    for (size_t f = 0; f < nf; ++f) {
+        Vec4 v[3];
+        gatherTriangle(mesh, f, v);
+        TriangleSetup t;
+        try {
+            t = setupTriangle(v, settings.raster);
+        } catch (const InputError& e) {
+            throw InputError("bsp: triangle " + std::to_string(f) + ": " + e.what());
+        }
+        DepthPlane plane;
+        if (t.degenerate() || !depthPlaneOf(v, plane)) {
+            ++c.degenerate;
+            continue;
+        }
+        if (settings.cullBackFaces && t.winding != settings.frontFace) {
+            ++c.culled;
+            continue;
+        }
+        faceBounds[f] = t.boundsIn(rect);
+        if (faceBounds[f].empty()) {
+            ++c.offscreen;
+            continue;
+        }
+        faces.push_back(uint32_t(f));
+    }
+    c.inTree = faces.size();
+    const BspTree tree = buildBsp(mesh, faces);
+    c.nodes = tree.nodes.size();
+    c.splits = tree.splits;
+    c.pieces = tree.nodePieces.size();
+    c.maxDepth = tree.maxDepth;
+
+    std::vector<DrawItem> items;
+    items.reserve(tree.nodePieces.size());
+    for (uint32_t pi : tree.backToFront()) {
+        const BspPiece& p = tree.pieces[pi];
+        DrawItem item;
+        item.face = p.face;
+        item.clipBegin = p.clipBegin;
+        item.clipCount = p.clipCount;
+        item.bounds = faceBounds[p.face];
+        if (p.clipCount > 0) {
+            // The piece's own box, one pixel wider than its centres (snapping moves edges).
+            double x0 = p.v[0].x, x1 = x0, y0 = p.v[0].y, y1 = y0;
+            for (int k = 1; k < 3; ++k) {
+                x0 = std::min(x0, p.v[k].x);
+                x1 = std::max(x1, p.v[k].x);
+                y0 = std::min(y0, p.v[k].y);
+                y1 = std::max(y1, p.v[k].y);
+            }
+            const auto px = [](double m) { return int(std::floor(std::clamp(m, -1e9, 1e9))); };
+            const PixelRect box{px(x0) - 1, px(y0) - 1, px(x1) + 2, px(y1) + 2};
+            item.bounds = item.bounds.intersect(box);
+        }
+        if (item.bounds.empty())
+            continue;
+        items.push_back(item);
+    }
+    c.drawn = items.size();
+    OrderedDrawCounters dc;
+    drawInOrder(mesh, fb, items, tree.halfPlanes, settings.raster, threads, shade, dc);
+    c.fragments = dc.fragments;
+    c.depthClipped = dc.depthClipped;
+    c.overdraw = dc.overdraw;
+    counters = c;
+}
+
+} // namespace rf

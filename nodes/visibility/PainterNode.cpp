@@ -1,0 +1,80 @@
+// screen → framebuffer: the painter's algorithm, depth sort far to near with no depth test.
+#include "nodes/visibility/PainterNode.h"
+
+#include "core/raster/SurfaceShader.h"
+#include "core/visibility/Painter.h"
+#include "nodes/Common.h"
+
+namespace rf::nodes {
+
+void registerPainter(Registry& registry) {
+    NodeDecl d;
+    d.type = "visibility.painter";
+    d.brief = "screen → framebuffer: sort triangles by depth and paint far to near with no "
+              "depth test; counts the pairs the sort cannot order (cyclic overlaps)";
+    d.inputs = {inPort("mesh", "mesh@screen", "triangles in pixels with depth and w"),
+                inPort("camera", "camera", "gives the framebuffer size")};
+    d.outputs = {outPort("framebuffer", "framebuffer",
+                         "colour, depth (of the last painted triangle) and primitive id")};
+    d.params = {
+        ParamDecl::choice("key", "max", {"max", "min", "centroid"},
+                          "depth of a triangle for the sort: farthest vertex, nearest vertex "
+                          "or centroid"),
+        ParamDecl::integer("subpixel_bits", 8, "vertex snapping: 2^-bits pixel").atLeast(0).atMost(16),
+        ParamDecl::boolean("perspective_correct", true,
+                           "interpolate attributes perspective-correctly (off shows the artefact)"),
+        ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen"),
+        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
+                        "colour of pixels no triangle covers",
+                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        ParamDecl::boolean("analyze", true,
+                           "find the pairs the sort cannot order (ambiguous, cyclic, misordered)"),
+        ParamDecl::integer("max_pair_tests", 20000000,
+                           "candidate pairs the analysis examines before it stops (capped)")
+            .atLeast(0),
+    };
+    d.execute = [](NodeContext& ctx) {
+        auto mesh = ctx.input<Mesh>("mesh");
+        auto camera = ctx.input<Camera>("camera");
+        PainterSettings settings;
+        settings.key = *parsePainterKey(ctx.string("key"));
+        settings.raster.subpixelBits = int(ctx.integer("subpixel_bits"));
+        settings.raster.perspectiveCorrect = ctx.boolean("perspective_correct");
+        settings.cullBackFaces = ctx.boolean("cull_backfaces");
+        settings.analyze = ctx.boolean("analyze");
+        settings.maxPairTests = uint64_t(ctx.integer("max_pair_tests"));
+        settings.threads = ctx.threads();
+        auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
+                                                Vec3f(toVec3(ctx.json("background"))));
+        PainterCounters c;
+        renderPainter(*mesh, *fb, settings, surfaceShader(*mesh), c);
+        ctx.count("triangles_in", double(c.trianglesIn));
+        ctx.count("culled", double(c.culled));
+        ctx.count("degenerate", double(c.degenerate));
+        ctx.count("offscreen", double(c.offscreen));
+        ctx.count("drawn", double(c.drawn));
+        ctx.count("fragments", double(c.fragments));
+        ctx.count("depth_clipped", double(c.depthClipped));
+        ctx.count("overdraw", double(c.overdraw));
+        if (settings.analyze) {
+            ctx.count("pair_tests", double(c.pairTests));
+            ctx.count("overlapping_pairs", double(c.overlappingPairs));
+            ctx.count("depth_overlap_pairs", double(c.depthOverlapPairs));
+            ctx.count("ambiguous_pairs", double(c.ambiguousPairs));
+            ctx.count("misordered_pairs", double(c.misorderedPairs));
+            ctx.count("cyclic_pairs", double(c.cyclicPairs));
+            ctx.count("cyclic_triples", double(c.cyclicTriples));
+            ctx.count("cyclic_overlaps", double(c.cyclicOverlaps()));
+            ctx.count("analysis_capped", c.capped ? 1.0 : 0.0);
+            if (c.capped)
+                ctx.note("overlap analysis stopped at its work cap (max_pair_tests): the pair "
+                         "and cycle counts are partial");
+        } else {
+            ctx.note("overlap analysis off (analyze = false)");
+        }
+        ctx.setOutput("framebuffer", fb);
+    };
+    registry.add(std::move(d));
+}
+
+} // namespace rf::nodes
