@@ -39,57 +39,44 @@ PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options
     return prepared;
 }
 
-namespace {
-
-/// A folder next to `target` that becomes `target` only when the run succeeds. The target
-/// must be new, empty, or an earlier run's output (it has a stats.json): a run never replaces
-/// a folder of other files, nor the working folder or one of its parents.
-class StagingDir {
-public:
-    explicit StagingDir(const std::filesystem::path& target) {
-        namespace fs = std::filesystem;
-        target_ = fs::absolute(target).lexically_normal();
-        if (!target_.has_filename()) // "out/" normalizes to "…/out/"
-            target_ = target_.parent_path();
-        auto cwd = fs::current_path().lexically_normal();
-        auto rel = cwd.lexically_relative(target_);
-        if (target_ == target_.root_path() || (!rel.empty() && *rel.begin() != ".."))
-            throw InputError(target.string() + ": error: the output folder must not be the "
-                             "working folder or one of its parents");
-        std::error_code ec;
-        if (fs::exists(target_, ec)) {
-            if (!fs::is_directory(target_, ec))
-                throw InputError(target.string() + ": error: output path exists and is not a "
-                                 "folder");
-            if (!fs::is_empty(target_, ec) && !fs::exists(target_ / "stats.json", ec))
-                throw InputError(target.string() + ": error: output folder holds files that are "
-                                 "not a RasterFlow run (no stats.json); choose another -o DIR");
-        }
-        fs::create_directories(target_.parent_path());
-        staging_ = target_.parent_path() /
-                   ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
-        fs::remove_all(staging_);
-        fs::create_directories(staging_);
+StagingDir::StagingDir(const std::filesystem::path& target) {
+    namespace fs = std::filesystem;
+    target_ = fs::absolute(target).lexically_normal();
+    if (!target_.has_filename()) // "out/" normalizes to "…/out/"
+        target_ = target_.parent_path();
+    auto cwd = fs::current_path().lexically_normal();
+    auto rel = cwd.lexically_relative(target_);
+    if (target_ == target_.root_path() || (!rel.empty() && *rel.begin() != ".."))
+        throw InputError(target.string() + ": error: the output folder must not be the "
+                         "working folder or one of its parents");
+    std::error_code ec;
+    if (fs::exists(target_, ec)) {
+        if (!fs::is_directory(target_, ec))
+            throw InputError(target.string() + ": error: output path exists and is not a "
+                             "folder");
+        if (!fs::is_empty(target_, ec) && !fs::exists(target_ / "stats.json", ec) &&
+            !fs::exists(target_ / "compare.json", ec))
+            throw InputError(target.string() + ": error: output folder holds files that are "
+                             "not a RasterFlow run (no stats.json); choose another -o DIR");
     }
-    ~StagingDir() {
-        std::error_code ec;
-        if (!committed_)
-            std::filesystem::remove_all(staging_, ec);
-    }
-    const std::filesystem::path& path() const { return staging_; }
-    void commit() {
-        std::filesystem::remove_all(target_);
-        std::filesystem::rename(staging_, target_);
-        committed_ = true;
-    }
+    fs::create_directories(target_.parent_path());
+    staging_ = target_.parent_path() /
+               ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
+    fs::remove_all(staging_);
+    fs::create_directories(staging_);
+}
 
-private:
-    std::filesystem::path target_;
-    std::filesystem::path staging_;
-    bool committed_ = false;
-};
+StagingDir::~StagingDir() {
+    std::error_code ec;
+    if (!committed_)
+        std::filesystem::remove_all(staging_, ec);
+}
 
-} // namespace
+void StagingDir::commit() {
+    std::filesystem::remove_all(target_);
+    std::filesystem::rename(staging_, target_);
+    committed_ = true;
+}
 
 int runCommand(const RunOptions& options, std::ostream& out) {
     Registry registry;

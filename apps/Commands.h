@@ -39,6 +39,26 @@ struct PreparedGraph {
 };
 PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options);
 
+/// A folder next to `target` that becomes `target` only when commit() is called; otherwise it
+/// is removed. The target must be new, empty, or an earlier run's output (it has a
+/// stats.json or compare.json): a run never replaces a folder of other files, nor the working folder or one
+/// of its parents (InputError).
+class StagingDir {
+public:
+    explicit StagingDir(const std::filesystem::path& target);
+    ~StagingDir();
+    StagingDir(const StagingDir&) = delete;
+    StagingDir& operator=(const StagingDir&) = delete;
+    const std::filesystem::path& path() const { return staging_; }
+    const std::filesystem::path& target() const { return target_; }
+    void commit();
+
+private:
+    std::filesystem::path target_;
+    std::filesystem::path staging_;
+    bool committed_ = false;
+};
+
 int runCommand(const RunOptions& options, std::ostream& out);
 int validateCommand(const GraphOptions& options, std::ostream& out);
 int explainCommand(const GraphOptions& options, bool dot, std::ostream& out);

@@ -1,5 +1,6 @@
 // rasterflow: run, check, explain and list RasterFlow graphs.
 #include "apps/Commands.h"
+#include "apps/Compare.h"
 
 #include <CLI/CLI.hpp>
 
@@ -66,6 +67,32 @@ int main(int argc, char** argv) {
     nodesCmd->add_flag("--json", json, "as JSON");
     nodesCmd->add_option("--plugin", nodePlugins, "load a plugin library FILE (repeatable)");
 
+    rf::cli::CompareOptions compare;
+    auto* compareCmd = app.add_subcommand(
+        "compare", "run every variant of a graph on the same inputs; time each and measure it "
+                   "against a reference (compare.csv, compare.json, diff/, tradeoff.png)");
+    compareCmd->add_option("GRAPH", compare.graph, "graph file")->required();
+    compareCmd->add_option("--swap", compare.swaps,
+                           "NODE=TYPE_A,TYPE_B,...: one variant per type (repeatable: the "
+                           "variants are the product of every --swap and --set)");
+    compareCmd->add_option("--set", compare.sets,
+                           "NODE.PARAM=V1,V2,...: one variant per value (JSON or a bare word)");
+    compareCmd->add_option("--reference", compare.reference,
+                           "\"exact\" (default: float64, analytic clipping, ray casting, "
+                           "per-pixel shading) or a variant's number or label");
+    compareCmd->add_option("--metric", compare.metric,
+                           "error plotted in tradeoff.png: auto, id_mismatch_percent or "
+                           "color_mean_error")
+        ->check(CLI::IsMember({"auto", "id_mismatch_percent", "color_mean_error"}));
+    compareCmd->add_option("--repeat", compare.repeat,
+                           "runs of each stage a variant changes; times are medians")
+        ->check(CLI::Range(1, 1000));
+    compareCmd->add_option("--threads", compare.threads, "worker threads")
+        ->check(CLI::Range(1, 256));
+    compareCmd->add_option("-o,--output", compare.outDir,
+                           "output folder (default out/<graph name>-compare/)");
+    compareCmd->add_option("--plugin", compare.plugins, "load a plugin library FILE (repeatable)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -84,6 +111,8 @@ int main(int argc, char** argv) {
             return rf::cli::validateCommand(validate, std::cout);
         if (*explainCmd)
             return rf::cli::explainCommand(explain, dot, std::cout);
+        if (*compareCmd)
+            return rf::cli::compareCommand(compare, std::cout);
         if (*nodesCmd)
             return rf::cli::nodesCommand(nodePlugins, json, std::cout);
     } catch (const rf::InputError& e) {
