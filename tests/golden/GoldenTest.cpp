@@ -85,7 +85,7 @@ TEST_P(GoldenTest, MatchesGoldenImagesForEveryThreadCount) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Graphs, GoldenTest, ::testing::ValuesIn(graphNames()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& graph) { return graph.param; });
 
 } // namespace
 } // namespace rf
