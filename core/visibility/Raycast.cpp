@@ -22,6 +22,8 @@ struct RayTriangle {
     PixelRect bounds; // pixels whose centres lie in the bounding box (unclamped in brute force)
     uint32_t face = 0;
     bool swapped = false;
+    bool constZ = false; // the three depths are equal
+    bool constW = false; // the three w are equal
 };
 
 bool lexLess(const Vec4& a, const Vec4& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
@@ -54,6 +56,8 @@ bool prepare(const Vec4 in[3], uint32_t face, RayTriangle& t, double& area2) {
         t.z[i] = v[i].z;
         t.invW[i] = 1.0 / v[i].w;
     }
+    t.constZ = t.z[0] == t.z[1] && t.z[1] == t.z[2];
+    t.constW = t.invW[0] == t.invW[1] && t.invW[1] == t.invW[2];
     const double x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
     const double y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
     // Pixel p is a candidate when its centre p + ½ lies in [min, max]; clamp before int.
@@ -83,19 +87,22 @@ inline int hitOf(const RayTriangle& t, double px, double py, RayHit& h) {
     if (!(sum > 0.0) || !std::isfinite(sum))
         return 0;
     const double l0 = e[0] / sum, l1 = e[1] / sum, l2 = e[2] / sum;
-    const double depth = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+    // A value equal at the three vertices is taken as is, so a constant depth or w (an
+    // orthographic camera) compares exactly rather than through the rounding of Σ λ_i = 1.
+    const double depth = t.constZ ? t.z[0] : l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
     if (!(depth >= 0.0 && depth <= 1.0))
         return 2;
     // 1/w is affine in screen space; perspective-correct b_i = (λ_i / w_i) / Σ λ_j / w_j.
     const double q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
-    const double invW = q0 + q1 + q2;
+    const double invW = t.constW ? t.invW[0] : q0 + q1 + q2;
     h.hit = true;
     h.face = t.face;
     h.depth = depth;
     h.invW = invW;
-    h.b[0] = q0 / invW;
-    h.b[1] = t.swapped ? q2 / invW : q1 / invW;
-    h.b[2] = t.swapped ? q1 / invW : q2 / invW;
+    const double sumQ = q0 + q1 + q2;
+    h.b[0] = q0 / sumQ;
+    h.b[1] = (t.swapped ? q2 : q1) / sumQ;
+    h.b[2] = (t.swapped ? q1 : q2) / sumQ;
     return 1;
 }
 
