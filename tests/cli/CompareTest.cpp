@@ -1,0 +1,172 @@
+// rasterflow compare end to end: variants, shared stages, error measures checked against
+// counts computed here from the raw buffers of separate runs, output files, bad input.
+#include "tests/cli/RunProcess.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rf::test::describe;
+using rf::test::rasterflow;
+
+const std::string kZfight = "tests/cli/graphs/zfight.json"; // two planes 0.02 apart, far away
+
+class CompareTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        tmp_ = fs::path(RF_BUILD_DIR) / "compare-test-tmp" /
+               ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        fs::remove_all(tmp_);
+        fs::create_directories(tmp_);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        if (!HasFailure())
+            fs::remove_all(tmp_, ec);
+    }
+    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
+    fs::path tmp_;
+};
+
+json readJson(const fs::path& file) {
+    std::ifstream in(file);
+    return json::parse(in);
+}
+
+/// The primitive-id plane of a `sink.image` raw file (header line, f64 depth, i32 ids).
+std::vector<int32_t> readIds(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::string header;
+    std::getline(in, header);
+    std::istringstream words(header);
+    std::string magic;
+    int width = 0, height = 0;
+    words >> magic >> width >> height;
+    EXPECT_EQ(magic, "RFBUF1");
+    size_t n = size_t(width) * size_t(height);
+    in.seekg(std::streamoff(n * sizeof(double)), std::ios::cur);
+    std::vector<int32_t> ids(n);
+    in.read(reinterpret_cast<char*>(ids.data()), std::streamsize(n * sizeof(int32_t)));
+    EXPECT_TRUE(in.good());
+    return ids;
+}
+
+TEST_F(CompareTest, IdenticalVariantsReportZeroError) {
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.subpixel_bits=8,8",
+                         "--reference", "1", "--repeat", "1", "-o", tmp("same")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json j = readJson(tmp("same") + "/compare.json");
+    ASSERT_EQ(j["variants"].size(), 2u);
+    json image = j["variants"][1]["sinks"]["image"];
+    EXPECT_EQ(image["id_mismatch_pixels"], 0);
+    EXPECT_EQ(image["color_max_error"], 0.0);
+    EXPECT_EQ(image["depth_max_error"], 0.0);
+    EXPECT_EQ(image["coverage_xor"], 0);
+    EXPECT_EQ(image["psnr_db"], "inf");
+    // The second variant is the first again: every stage but the sink is shared.
+    for (auto& [id, node] : j["variants"][1]["nodes"].items())
+        EXPECT_EQ(node["shared"].get<bool>(), id != "image") << id;
+}
+
+TEST_F(CompareTest, MismatchCountEqualsAnIndependentCount) {
+    // The two depth formats rendered by separate runs, ids compared here.
+    for (std::string format : {"float32", "unorm16"}) {
+        auto r = rasterflow({"run", kZfight, "--set", "visibility.depth_format=" + format,
+                             "--set", "image.raw=true", "-o", tmp(format)});
+        ASSERT_EQ(r.exitCode, 0) << describe(r);
+    }
+    auto a = readIds(tmp("float32") + "/image.png.raw");
+    auto b = readIds(tmp("unorm16") + "/image.png.raw");
+    ASSERT_EQ(a.size(), b.size());
+    size_t expected = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        expected += a[i] != b[i];
+    // The scene is built so that unorm16 loses the front plane in places.
+    ASSERT_GT(expected, 0u);
+
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=float32,unorm16",
+                         "--reference", "visibility.depth_format=float32", "--repeat", "2", "-o",
+                         tmp("cmp")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json j = readJson(tmp("cmp") + "/compare.json");
+    ASSERT_EQ(j["variants"].size(), 2u);
+    EXPECT_EQ(j["reference"], "visibility.depth_format=float32");
+    EXPECT_EQ(j["variants"][1]["sinks"]["image"]["id_mismatch_pixels"], expected);
+    EXPECT_DOUBLE_EQ(j["variants"][1]["sinks"]["image"]["id_mismatch_percent"].get<double>(),
+                     100.0 * double(expected) / double(a.size()));
+    // Stages upstream of the visibility node ran once, in the first variant.
+    EXPECT_FALSE(j["variants"][0]["nodes"]["viewport"]["shared"].get<bool>());
+    EXPECT_TRUE(j["variants"][1]["nodes"]["viewport"]["shared"].get<bool>());
+    EXPECT_FALSE(j["variants"][1]["nodes"]["visibility"]["shared"].get<bool>());
+}
+
+TEST_F(CompareTest, WritesTheDocumentedFiles) {
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16,float32",
+                         "--repeat", "1", "-o", tmp("files")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    std::ifstream csv(tmp("files") + "/compare.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "variant,label,reference,total_ms_median,total_ms_min,id_mismatch_pixels,"
+                      "id_mismatch_percent,color_max_error,color_mean_error,psnr_db,"
+                      "depth_max_error,depth_mean_error,coverage_xor,coverage_delta,pareto");
+    int rows = 0;
+    for (std::string line; std::getline(csv, line);)
+        ++rows;
+    EXPECT_EQ(rows, 3); // the exact reference and two variants
+    json j = readJson(tmp("files") + "/compare.json");
+    EXPECT_EQ(j["reference"], "exact reference");
+    for (auto& v : j["variants"])
+        for (const char* key : {"label", "total_ms_median", "total_ms_min", "pareto", "nodes"})
+            EXPECT_TRUE(v.contains(key)) << key;
+    EXPECT_TRUE(fs::exists(tmp("files") + "/diff/2-visibility.depth_format_unorm16.png"));
+    EXPECT_TRUE(fs::exists(tmp("files") + "/variants/3-visibility.depth_format_float32/image.png"));
+}
+
+TEST_F(CompareTest, WritesTheTradeoffPlotUnderXvfb) {
+    std::string xvfb = "/usr/bin/xvfb-run";
+    if (!fs::exists(xvfb))
+        GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs it)";
+    auto r = rf::test::runProcess(xvfb, {"-a", rf::test::rasterflowExe(), "compare", kZfight,
+                                         "--set", "visibility.depth_format=unorm16,float32",
+                                         "--repeat", "1", "-o", tmp("plot")},
+                                  RF_SOURCE_DIR);
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    fs::path plot = tmp("plot") + "/tradeoff.png";
+    ASSERT_TRUE(fs::exists(plot)) << describe(r);
+    EXPECT_GT(fs::file_size(plot), 5000u); // axes, labels and points, not an empty canvas
+}
+
+TEST_F(CompareTest, BadSwapsAreRefusedBeforeAnythingRuns) {
+    auto r = rasterflow({"compare", kZfight, "--swap", "nosuch=visibility.zbuffer", "-o",
+                         tmp("bad")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("--swap nosuch=visibility.zbuffer: error: variant "
+                         "\"nosuch=visibility.zbuffer\": no node \"nosuch\" in the graph"),
+              std::string::npos)
+        << r.err;
+    // A type whose ports do not fit the node's links.
+    r = rasterflow({"compare", kZfight, "--swap", "visibility=visibility.zbuffer,transform.view",
+                    "-o", tmp("bad")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("variant \"visibility=transform.view\""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("type mismatch"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp("bad")));
+    r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16,", "-o",
+                    tmp("bad")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    r = rasterflow({"compare", kZfight, "--reference", "7", "-o", tmp("bad")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("--reference 7: error: no such variant"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp("bad")));
+}
+
+} // namespace
