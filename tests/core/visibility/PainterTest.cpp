@@ -137,7 +137,12 @@ TEST_P(PainterKeys, CulledSphereEqualsZBuffer) {
     renderZBuffer(m, zb, zs, defaultFragmentShader(m), zc);
     EXPECT_EQ(fb.primId, zb.primId);
     EXPECT_EQ(c.culled, zc.culled);
-    EXPECT_EQ(c.overlappingPairs, 0u);
+    // Front faces of a convex mesh do not overlap, except near-edge-on silhouette slivers
+    // whose snapped winding kept them: they overlap a neighbour by a sliver holding no pixel
+    // centre (the ids above are equal), whatever order the sort gives them.
+    EXPECT_LE(c.overlappingPairs, 8u);
+    EXPECT_LE(c.misorderedPairs, c.overlappingPairs);
+    EXPECT_EQ(c.cyclicOverlaps(), 0u);
     EXPECT_EQ(c.overdraw, 0u);
 }
 
