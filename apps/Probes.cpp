@@ -5,6 +5,10 @@
 
 #include <fstream>
 
+#if RF_WITH_VTK
+#include "apps/VtkData.h"
+#endif
+
 namespace rf::cli {
 
 std::vector<std::filesystem::path> writeProbe(const Value& value, const std::string& name,
@@ -27,7 +31,15 @@ std::vector<std::filesystem::path> writeProbe(const Value& value, const std::str
         writePng(file, *image);
         files.push_back(file);
     }
+#if RF_WITH_VTK
+    if (auto file = vtk::writeVtkValue(value, name, dir / name)) {
+        files.push_back(*file);
+        vtk::writeRunPvd(dir.has_parent_path() ? dir.parent_path() : dir);
+    }
+#endif
     return files;
 }
+
+bool probesWriteVtk() { return RF_WITH_VTK != 0; }
 
 } // namespace rf::cli

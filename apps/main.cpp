@@ -1,5 +1,6 @@
 // rasterflow: run, check, explain and list RasterFlow graphs.
 #include "apps/Commands.h"
+#include "apps/VtkCommands.h"
 #include "apps/Compare.h"
 
 #include <CLI/CLI.hpp>
@@ -93,6 +94,25 @@ int main(int argc, char** argv) {
                            "output folder (default out/<graph name>-compare/)");
     compareCmd->add_option("--plugin", compare.plugins, "load a plugin library FILE (repeatable)");
 
+    auto addWindowOptions = [](CLI::App* cmd, rf::cli::WindowArgs& w) {
+        cmd->add_option("--screenshot", w.screenshot,
+                        "render off-screen into FILE.png and exit (headless: under xvfb-run -a)");
+        cmd->add_option("--size", w.size, "window size WxH in pixels, e.g. 1600x500");
+    };
+
+    rf::cli::ViewOptions view;
+    auto* viewCmd = app.add_subcommand(
+        "view", "show a .vtp, .vti, .pvd or a run folder in a VTK window (needs VTK)");
+    viewCmd->add_option("PATH", view.path, "a VTK file, a run.pvd or a run folder")->required();
+    addWindowOptions(viewCmd, view);
+
+    rf::cli::InspectOptions inspect;
+    auto* inspectCmd = app.add_subcommand(
+        "inspect", "run a graph and show its stages side by side: object, world, camera, clip "
+                   "and screen geometry and the framebuffer (needs VTK)");
+    addGraphOptions(inspectCmd, inspect, true);
+    addWindowOptions(inspectCmd, inspect);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -115,6 +135,10 @@ int main(int argc, char** argv) {
             return rf::cli::compareCommand(compare, std::cout);
         if (*nodesCmd)
             return rf::cli::nodesCommand(nodePlugins, json, std::cout);
+        if (*viewCmd)
+            return rf::cli::viewCommand(view, std::cout, std::cerr);
+        if (*inspectCmd)
+            return rf::cli::inspectCommand(inspect, std::cout, std::cerr);
     } catch (const rf::InputError& e) {
         std::cerr << withErrorTag(e.what()) << "\n";
         return 2;
