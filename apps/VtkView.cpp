@@ -639,13 +639,14 @@ std::string buildImage(vtkRenderer* renderer, const Panel& panel, vtkImageData* 
     cam->SetViewUp(0, 1, 0);
     cam->ParallelProjectionOn();
     // Leave room for the title above and the caption below; the depth bar on the right.
-    double usableW = px.width * (depthTable ? 0.78 : 0.96), usableH = px.height * 0.72;
+    double usableW = px.width * (depthTable ? 0.7 : 0.96), usableH = px.height * 0.72;
     double scale = 0.5 * std::max(double(dims[1]), double(dims[0]) * usableH / usableW) *
                    (px.height / usableH);
     cam->SetParallelScale(scale);
     if (depthTable) {
         // Shift the picture left so the colour bar has the right edge.
-        double shift = 0.5 * (px.width - usableW) * (2 * scale / px.height);
+        // The picture's centre at 40 % of the panel's width (world units per pixel: 2·scale/H).
+        double shift = (0.5 - 0.4) * px.width * (2 * scale / px.height);
         cam->SetFocalPoint(center.x + shift, center.y, 0);
         cam->SetPosition(center.x + shift, center.y, 1000);
         auto bar = vtkSmartPointer<vtkScalarBarActor>::New();

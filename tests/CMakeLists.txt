@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
+list(FILTER test_sources EXCLUDE REGEX "/vtk/") # tests/vtk links VTK: its own executable
 add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp)
 target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings
                       GTest::gtest_main OpenMeshCore)
@@ -20,3 +21,7 @@ foreach(plugin BadAbiPlugin NotAPlugin)
 endforeach()
 add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example)
 target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}")
+
+if(RASTERFLOW_WITH_VTK)
+  add_subdirectory(vtk)
+endif()

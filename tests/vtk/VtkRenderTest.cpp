@@ -1,0 +1,113 @@
+// The viewer's screenshots (run under xvfb-run by ctest): written, not blank, and different
+// for different stages.
+#include "core/io/Png.h"
+#include "tests/cli/RunProcess.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+namespace {
+
+namespace fs = std::filesystem;
+using rf::test::describe;
+using rf::test::rasterflow;
+
+const std::string kDefault = "graphs/default.json";
+
+class VtkRenderTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        if (std::getenv("RF_NO_XVFB"))
+            GTEST_SKIP() << "xvfb-run not found: install xvfb (and xauth) to run the rendering "
+                            "tests headless";
+        if (!std::getenv("DISPLAY"))
+            GTEST_SKIP() << "no X display: run this suite under xvfb-run -a";
+        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        tmp_ = fs::path(RF_BUILD_DIR) / "vtk-test-tmp" / (std::string("render.") + info->name());
+        fs::remove_all(tmp_);
+        fs::create_directories(tmp_);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        if (!HasFailure() && !tmp_.empty())
+            fs::remove_all(tmp_, ec);
+    }
+    fs::path tmp_;
+};
+
+size_t distinctColors(const rf::Image& image) {
+    std::set<uint32_t> colors;
+    for (size_t i = 0; i + 3 < image.rgba.size(); i += 4)
+        colors.insert(uint32_t(image.rgba[i]) << 16 | uint32_t(image.rgba[i + 1]) << 8 |
+                      image.rgba[i + 2]);
+    return colors.size();
+}
+
+/// Fraction of pixels whose colour differs by more than 8 in some channel.
+double differingFraction(const rf::Image& a, const rf::Image& b) {
+    if (a.width != b.width || a.height != b.height)
+        return 1.0;
+    size_t differ = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + size_t(c)]) - int(b.rgba[i + size_t(c)])) > 8) {
+                ++differ;
+                break;
+            }
+    return double(differ) / double(a.rgba.size() / 4);
+}
+
+TEST_F(VtkRenderTest, InspectScreenshotIsWrittenAtTheAskedSizeAndIsNotBlank) {
+    auto shot = tmp_ / "inspect.png";
+    auto r = rasterflow({"inspect", kDefault, "--screenshot", shot.string(), "--size", "1200x400"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_TRUE(rf::test::describe(r).find("mesh.mesh") != std::string::npos) << describe(r);
+    rf::Image image = rf::readPng(shot);
+    EXPECT_EQ(image.width, 1200);
+    EXPECT_EQ(image.height, 400);
+    EXPECT_GT(distinctColors(image), size_t(2000)) << "a blank or flat screenshot";
+}
+
+TEST_F(VtkRenderTest, ViewScreenshotsOfDifferentStagesDiffer) {
+    auto run = rasterflow({"run", kDefault, "-q", "-o", (tmp_ / "run").string(), "--probe",
+                           "mesh.mesh", "--probe", "projection.mesh", "--probe", "viewport.mesh",
+                           "--probe", "visibility.framebuffer", "--probe", "camera.camera"});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    std::vector<std::string> files{"mesh.mesh.vtp", "projection.mesh.vtp", "viewport.mesh.vtp",
+                                   "visibility.framebuffer.vti", "camera.camera.vtp"};
+    std::vector<rf::Image> shots;
+    for (auto& f : files) {
+        SCOPED_TRACE(f);
+        auto shot = tmp_ / (f + ".png");
+        auto r = rasterflow({"view", (tmp_ / "run/probes" / f).string(), "--screenshot",
+                             shot.string(), "--size", "480x360"});
+        ASSERT_EQ(r.exitCode, 0) << describe(r);
+        shots.push_back(rf::readPng(shot));
+        EXPECT_EQ(shots.back().width, 480);
+        EXPECT_GT(distinctColors(shots.back()), size_t(300)) << "blank screenshot";
+    }
+    for (size_t i = 0; i < shots.size(); ++i)
+        for (size_t j = i + 1; j < shots.size(); ++j)
+            EXPECT_GT(differingFraction(shots[i], shots[j]), 0.02)
+                << files[i] << " and " << files[j] << " look the same";
+    // The whole run folder (through run.pvd) in one window.
+    auto folder = rasterflow({"view", (tmp_ / "run").string(), "--screenshot",
+                              (tmp_ / "run.png").string(), "--size", "1200x400"});
+    ASSERT_EQ(folder.exitCode, 0) << describe(folder);
+    EXPECT_GT(distinctColors(rf::readPng(tmp_ / "run.png")), size_t(1000));
+}
+
+TEST_F(VtkRenderTest, InspectOfSwappedStagesGivesADifferentPicture) {
+    auto a = rasterflow({"inspect", kDefault, "--screenshot", (tmp_ / "a.png").string(), "--size",
+                         "800x400"});
+    auto b = rasterflow({"inspect", kDefault, "--set", "model.rotate_deg=[0,90,0]", "--screenshot",
+                         (tmp_ / "b.png").string(), "--size", "800x400"});
+    ASSERT_EQ(a.exitCode, 0) << describe(a);
+    ASSERT_EQ(b.exitCode, 0) << describe(b);
+    EXPECT_GT(differingFraction(rf::readPng(tmp_ / "a.png"), rf::readPng(tmp_ / "b.png")), 0.02);
+}
+
+} // namespace
