@@ -92,6 +92,7 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     exec.threads = options.threads;
     exec.repeat = options.repeat;
     exec.outputDir = staging.path();
+    exec.noPrune = options.noPrune;
     RunResult result = executeGraph(graph, registry, prepared.plan, exec);
 
     for (auto& probe : prepared.plan.probes)
@@ -121,7 +122,7 @@ int validateCommand(const GraphOptions& options, std::ostream& out) {
     return 0;
 }
 
-int explainCommand(const GraphOptions& options, bool dot, std::ostream& out) {
+int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::ostream& out) {
     Registry registry;
     loadPlugins(registry, options.plugins);
     PreparedGraph prepared = prepareGraph(registry, options);
@@ -160,6 +161,37 @@ int explainCommand(const GraphOptions& options, bool dot, std::ostream& out) {
         header = true;
         out << "  " << graph.nodes[i].id << " (" << graph.nodes[i].type << "): " << plan.reasons[i]
             << "\n";
+    }
+    if (!staticOnly) {
+        // The data-dependent rules decide while the graph runs: run it where nothing is kept.
+        auto scratch = std::filesystem::temp_directory_path() /
+                       ("rasterflow-explain-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(scratch);
+        ExecOptions exec;
+        exec.outputDir = scratch;
+        exec.noPrune = options.noPrune;
+        RunResult result;
+        try {
+            result = executeGraph(graph, registry, plan, exec);
+        } catch (...) {
+            std::filesystem::remove_all(scratch);
+            throw;
+        }
+        std::filesystem::remove_all(scratch);
+        out << "\ndecisions while running (the picture is the same with --no-prune):\n";
+        bool any = false;
+        for (auto& run : result.nodes) {
+            if (!run.shortcut.empty()) {
+                out << "  " << run.id << " (" << run.type << "): " << run.shortcut << "\n";
+                any = true;
+            }
+            for (auto& note : run.notes) {
+                out << "  " << run.id << " (" << run.type << "): " << note << "\n";
+                any = true;
+            }
+        }
+        if (!any)
+            out << "  none: every stage that runs does its full work\n";
     }
     if (!plan.probes.empty()) {
         out << "\nprobes:\n";

@@ -61,7 +61,9 @@ private:
 
 int runCommand(const RunOptions& options, std::ostream& out);
 int validateCommand(const GraphOptions& options, std::ostream& out);
-int explainCommand(const GraphOptions& options, bool dot, std::ostream& out);
+/// Prints the plan; unless `staticOnly`, also runs the graph (outputs discarded) to report the
+/// planner's data-dependent decisions.
+int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::ostream& out);
 int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostream& out);
 
 /// The folder the running executable is in.

@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
         "explain", "print the execution order, and which nodes do not run and why");
     addGraphOptions(explainCmd, explain, true);
     explainCmd->add_flag("--dot", dot, "print the graph as Graphviz DOT instead");
+    bool staticOnly = false;
+    explainCmd->add_flag("--static", staticOnly,
+                         "do not run the graph: omit the decisions that depend on its data");
 
     std::vector<std::string> nodePlugins;
     bool json = false;
@@ -130,7 +133,7 @@ int main(int argc, char** argv) {
         if (*validateCmd)
             return rf::cli::validateCommand(validate, std::cout);
         if (*explainCmd)
-            return rf::cli::explainCommand(explain, dot, std::cout);
+            return rf::cli::explainCommand(explain, dot, staticOnly, std::cout);
         if (*compareCmd)
             return rf::cli::compareCommand(compare, std::cout);
         if (*nodesCmd)

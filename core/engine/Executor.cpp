@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <new>
+#include <optional>
 
 namespace rf {
 
@@ -122,6 +123,33 @@ std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry) 
     return keys;
 }
 
+namespace {
+/// The running nodes that read `id`'s outputs, with the inputs of theirs already computed.
+std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
+                                  const std::string& id,
+                                  const std::map<std::string, ValuePtr>& values) {
+    std::vector<Consumer> consumers;
+    for (auto& link : graph.links) {
+        if (link.from.node != id)
+            continue;
+        int index = graph.findNode(link.to.node);
+        if (!plan.runs[size_t(index)])
+            continue;
+        const GraphNode& node = graph.nodes[size_t(index)];
+        const NodeDecl* decl = registry.find(node.type);
+        Consumer c{node.id, node.type, link.to.port, effectiveParams(node, *decl), {}};
+        for (auto& in : graph.links)
+            if (in.to.node == node.id) {
+                auto it = values.find(in.from.str());
+                if (it != values.end())
+                    c.inputs[in.to.port] = it->second;
+            }
+        consumers.push_back(std::move(c));
+    }
+    return consumers;
+}
+} // namespace
+
 RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan& plan,
                        const ExecOptions& options) {
     RunResult result;
@@ -174,13 +202,22 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             if (link.to.node == node.id)
                 inputs[link.to.port].push_back(values.at(link.from.str()));
         const Json params = effectiveParams(node, *decl);
+        std::vector<Consumer> consumers;
+        if (decl->shortcut && !options.noPrune)
+            consumers = consumersOf(graph, registry, plan, node.id, values);
         std::map<std::string, ValuePtr> outputs;
         for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
             NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,
                             options.outputDir);
             auto start = Clock::now();
             try {
-                decl->execute(ctx);
+                std::optional<std::string> reason;
+                if (decl->shortcut && !options.noPrune)
+                    reason = decl->shortcut(ctx, consumers);
+                if (reason)
+                    run.shortcut = *reason;
+                else
+                    decl->execute(ctx);
             } catch (const InputError& e) {
                 throw InputError(fail(e.what()));
             } catch (const std::bad_alloc&) {
@@ -234,6 +271,8 @@ Json statsJson(const Graph& graph, const Plan& plan, const RunResult& result) {
             node["runs"] = run.ms.size();
             if (run.cached)
                 node["cached"] = true;
+            if (!run.shortcut.empty())
+                node["shortcut"] = run.shortcut;
         }
         Json counters = Json::object();
         for (auto& [name, value] : run.counters)

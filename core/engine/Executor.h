@@ -47,6 +47,7 @@ struct ExecOptions {
     int repeat = 1;            ///< each node that runs runs this many times (for timing)
     std::filesystem::path outputDir;
     ValueCache* cache = nullptr;
+    bool noPrune = false;      ///< never take a planner shortcut
 };
 
 struct NodeRun {
@@ -56,6 +57,7 @@ struct NodeRun {
     std::string reason;
     std::vector<double> ms;            ///< one per repeat
     bool cached = false;               ///< reused from the cache, not run
+    std::string shortcut;              ///< the planner's reason, when a shortcut replaced the work
     std::map<std::string, double> counters;
     std::vector<std::string> notes;
     std::vector<std::string> outputs;  ///< describe() of each output

@@ -288,19 +288,23 @@ std::vector<int> topologicalOrder(const Graph& graph, std::string* cycle) {
         consumers[size_t(from)].push_back(to);
         ++indegree[size_t(to)];
     }
-    // Kahn's algorithm, always taking the ready node that comes first in the file.
-    std::set<int> ready;
+    // Kahn's algorithm, taking sources first (their values are then known to the planner's
+    // rules before the stages that use them run), then the ready node first in the file.
+    std::vector<int> hasInputs(n);
+    for (size_t i = 0; i < n; ++i)
+        hasInputs[i] = indegree[i] > 0;
+    std::set<std::pair<int, int>> ready;
     for (size_t i = 0; i < n; ++i)
         if (indegree[i] == 0)
-            ready.insert(int(i));
+            ready.insert({hasInputs[i], int(i)});
     std::vector<int> order;
     while (!ready.empty()) {
-        int i = *ready.begin();
+        int i = ready.begin()->second;
         ready.erase(ready.begin());
         order.push_back(i);
         for (int c : consumers[size_t(i)])
             if (--indegree[size_t(c)] == 0)
-                ready.insert(c);
+                ready.insert({hasInputs[size_t(c)], c});
     }
     if (order.size() == n)
         return order;

@@ -72,7 +72,7 @@ Json effectiveParams(const GraphNode& node, const NodeDecl& decl);
 /// Resolved type of every output port, by "node.port" (spaces of `@any` outputs resolved).
 std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Registry& registry);
 
-/// Node indices in dependency order (stable: file order among independent nodes). Empty
+/// Node indices in dependency order: sources first, then file order among ready nodes. Empty
 /// when there is a cycle, which `cycle` then describes.
 std::vector<int> topologicalOrder(const Graph& graph, std::string* cycle = nullptr);
 

@@ -72,6 +72,21 @@ struct ParamDecl {
 class NodeContext;
 using ExecuteFn = std::function<void(NodeContext&)>;
 
+/// A node that reads one of this node's outputs, as the planner sees it when this node runs.
+struct Consumer {
+    std::string id;
+    std::string type;
+    std::string port;                        ///< the consumer's input port
+    Json params;                             ///< defaults filled in
+    std::map<std::string, ValuePtr> inputs;  ///< its input values already computed, by port
+};
+
+/// A planner rule: when the result cannot depend on the work `execute` would do, it sets the
+/// outputs by a cheaper path and returns the reason; otherwise it returns nullopt and leaves
+/// the context alone. `--no-prune` never calls it.
+using ShortcutFn =
+    std::function<std::optional<std::string>(NodeContext&, const std::vector<Consumer>&)>;
+
 /// Everything the engine knows about a node type.
 struct NodeDecl {
     std::string type;
@@ -83,6 +98,8 @@ struct NodeDecl {
     ExecuteFn execute;
     /// Optional checks across params, run by the validator; returns messages.
     std::function<std::vector<std::string>(const Json& params)> checkParams;
+    /// Optional planner rule (see ShortcutFn).
+    ShortcutFn shortcut;
 
     const PortDecl* findInput(const std::string& name) const;
     const PortDecl* findOutput(const std::string& name) const;

@@ -5,14 +5,17 @@
 
 namespace rf {
 
-FragmentShader surfaceShader(const Mesh& mesh) {
+FragmentShader surfaceShader(const Mesh& mesh, std::atomic<uint64_t>* evaluations) {
     if (mesh.shading != ShadingMode::Phong || !mesh.pixelLighting)
         return defaultFragmentShader(mesh);
     if (mesh.shadePositions.size() != mesh.vertexCount() ||
         mesh.shadeNormals.size() != mesh.vertexCount())
         throw InputError("a Phong-shaded mesh needs shadePositions and shadeNormals per vertex");
     const bool vertexKd = mesh.colors.size() == mesh.vertexCount();
-    return [&mesh, vertexKd](size_t face, double b0, double b1, double b2, bool* overflow) {
+    return [&mesh, vertexKd, evaluations](size_t face, double b0, double b1, double b2,
+                                          bool* overflow) {
+        if (evaluations)
+            evaluations->fetch_add(1, std::memory_order_relaxed);
         const uint32_t* v = &mesh.indices[face * 3];
         // Attributes interpolated with the fragment's perspective-correct weights.
         Vec3 pWorld = b0 * mesh.shadePositions[v[0]] + b1 * mesh.shadePositions[v[1]] +

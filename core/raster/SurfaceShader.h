@@ -3,12 +3,15 @@
 
 #include "core/raster/ZBuffer.h"
 
+#include <atomic>
+
 namespace rf {
 
 /// Flat and Gouraud meshes: their face or vertex colours (defaultFragmentShader). Phong
 /// meshes: the lighting of shade.lighting evaluated per fragment with shadePositions and
 /// shadeNormals interpolated by the fragment's weights (vertex colours, if any, as kd).
-/// Keeps a reference to `mesh`; safe to call from several threads.
-FragmentShader surfaceShader(const Mesh& mesh);
+/// Keeps a reference to `mesh`; safe to call from several threads. Counts the per-pixel
+/// lighting evaluations in *evaluations when given.
+FragmentShader surfaceShader(const Mesh& mesh, std::atomic<uint64_t>* evaluations = nullptr);
 
 } // namespace rf

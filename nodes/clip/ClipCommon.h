@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/clip/BatchClip.h"
+#include "core/clip/VolumeTest.h"
 #include "core/engine/Node.h"
 
 namespace rf::nodes {
@@ -13,6 +14,33 @@ inline void countClip(NodeContext& ctx, const ClipCounters& c) {
     ctx.count("clipped", double(c.clipped));
     ctx.count("clipped_away", double(c.clippedAway));
     ctx.count("primitives_out", double(c.primitivesOut));
+}
+
+/// The planner's rule for clippers: a mesh entirely inside the volume passes through without
+/// per-primitive tests; one entirely outside a single plane gives an empty mesh.
+inline std::optional<std::string> clipShortcut(NodeContext& ctx, const Mesh& mesh,
+                                               VolumeTest test) {
+    if (test == VolumeTest::Straddles)
+        return std::nullopt;
+    ClipCounters c;
+    c.primitivesIn = mesh.triangleCount();
+    if (test == VolumeTest::Inside) {
+        c.triviallyAccepted = c.primitivesOut = mesh.triangleCount();
+        countClip(ctx, c);
+        ctx.setOutput("mesh", ctx.inputValue("mesh"));
+        return "every vertex is inside the view volume: passed through without "
+               "per-primitive tests";
+    }
+    c.triviallyRejected = mesh.triangleCount();
+    countClip(ctx, c);
+    auto empty = std::make_shared<Mesh>();
+    empty->space = mesh.space;
+    empty->materials = mesh.materials;
+    empty->shading = mesh.shading;
+    empty->pixelLighting = mesh.pixelLighting;
+    ctx.setOutput("mesh", empty);
+    return "every vertex is outside the same plane of the view volume: nothing downstream "
+           "has anything to draw";
 }
 
 } // namespace rf::nodes

@@ -29,6 +29,11 @@ void registerFrustumClip(Registry& registry) {
                 inPort("camera", "camera", "gives the frustum")};
     d.outputs = {outPort("mesh", "mesh@camera", "triangles inside the frustum, face ids kept")};
     d.params = {precisionParam()};
+    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
+        auto mesh = ctx.input<Mesh>("mesh");
+        return clipShortcut(ctx, *mesh,
+                            classifyFrustum(*mesh, frustumOf(*ctx.input<Camera>("camera"))));
+    };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
         Mesh out = clipMeshFrustum(*ctx.input<Mesh>("mesh"), frustumOf(*ctx.input<Camera>("camera")),

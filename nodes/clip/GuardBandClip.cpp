@@ -18,6 +18,10 @@ void registerGuardBandClip(Registry& registry) {
                     .atLeast(1)
                     .atMost(1e6),
                 precisionParam()};
+    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
+        auto mesh = ctx.input<Mesh>("mesh");
+        return clipShortcut(ctx, *mesh, classifyClipSpace(*mesh));
+    };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
         Mesh out = clipMeshHomogeneous(*ctx.input<Mesh>("mesh"), ClipMethod::GuardBand,

@@ -14,6 +14,10 @@ void registerHomogeneousClip(Registry& registry) {
     d.inputs = {inPort("mesh", "mesh@clip", "projected triangles")};
     d.outputs = {outPort("mesh", "mesh@clip", "triangles inside the view volume, face ids kept")};
     d.params = {precisionParam()};
+    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
+        auto mesh = ctx.input<Mesh>("mesh");
+        return clipShortcut(ctx, *mesh, classifyClipSpace(*mesh));
+    };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
         Mesh out = clipMeshHomogeneous(*ctx.input<Mesh>("mesh"), ClipMethod::SutherlandHodgman,

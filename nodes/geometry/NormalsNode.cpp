@@ -19,6 +19,25 @@ void registerNormals(Registry& registry) {
         ParamDecl::boolean("orient", true,
                            "flip the winding of a closed mesh whose normals point inward"),
     };
+    // Planner rule: lit only by ambient light, no consumer needs normals.
+    d.shortcut = [](NodeContext& ctx,
+                    const std::vector<Consumer>& consumers) -> std::optional<std::string> {
+        if (consumers.empty())
+            return std::nullopt;
+        for (auto& c : consumers) {
+            auto lights = c.inputs.count("lights")
+                              ? std::dynamic_pointer_cast<const LightSet>(c.inputs.at("lights"))
+                              : nullptr;
+            if (c.type != "shade.lighting" || !lights || !lights->lights.empty())
+                return std::nullopt;
+        }
+        auto out = std::make_shared<Mesh>(*ctx.input<Mesh>("mesh"));
+        if (ctx.boolean("orient"))
+            ctx.count("faces_flipped", double(orientOutward(*out)));
+        ctx.setOutput("mesh", out);
+        return std::string("no lights but ambient downstream: colour = Ia·ka needs no normals") +
+               (ctx.boolean("orient") ? " (orientation still fixed)" : "");
+    };
     d.execute = [](NodeContext& ctx) {
         auto in = ctx.input<Mesh>("mesh");
         if (in->space == Space::Clip || in->space == Space::Ndc || in->space == Space::Screen)

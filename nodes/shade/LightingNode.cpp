@@ -6,6 +6,15 @@
 
 namespace rf::nodes {
 
+namespace {
+void countLighting(NodeContext& ctx, const LightingCounters& counters) {
+    ctx.count("evaluations", double(counters.evaluations));
+    ctx.count("diffuse_terms", double(counters.diffuseTerms));
+    ctx.count("specular_terms", double(counters.specularTerms));
+    ctx.count("overflows", double(counters.overflows));
+}
+} // namespace
+
 void registerLighting(Registry& registry) {
     NodeDecl d;
     d.type = "shade.lighting";
@@ -26,6 +35,26 @@ void registerLighting(Registry& registry) {
         ParamDecl::boolean("mark_overflow", false, "paint colours that exceeded 1 magenta"),
         precisionParam(),
     };
+    // Planner rule: with ambient light only, I = Ia·ka does not depend on normals, and for
+    // flat or per-pixel shading it is one value per face: Phong becomes one evaluation per face.
+    d.shortcut = [](NodeContext& ctx,
+                    const std::vector<Consumer>&) -> std::optional<std::string> {
+        auto lights = ctx.input<LightSet>("lights");
+        if (!lights->lights.empty())
+            return std::nullopt;
+        const bool gouraud = ctx.string("shading") == "gouraud";
+        LightingCounters counters;
+        Mesh out = shadeMesh(*ctx.input<Mesh>("mesh"), *lights, ctx.input<Camera>("camera")->eye,
+                             gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
+                             ReflectionModel::Phong, ctx.boolean("clamp"),
+                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
+        countLighting(ctx, counters);
+        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+        return std::string("no lights but ambient: colour = Ia·ka, no normals, no diffuse or "
+                           "specular terms") +
+               (ctx.string("shading") == "phong" ? "; one evaluation per face, not per pixel"
+                                                 : "");
+    };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto lights = ctx.input<LightSet>("lights");
@@ -39,10 +68,18 @@ void registerLighting(Registry& registry) {
         LightingCounters counters;
         Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
                              ctx.boolean("mark_overflow"), ctx.precision(), counters);
-        ctx.count("evaluations", double(counters.evaluations));
-        ctx.count("diffuse_terms", double(counters.diffuseTerms));
-        ctx.count("specular_terms", double(counters.specularTerms));
-        ctx.count("overflows", double(counters.overflows));
+        countLighting(ctx, counters);
+        bool anyKs = false, anyKd = false;
+        for (auto& m : mesh->materials) {
+            anyKs |= m.ks != Vec3(0.0);
+            anyKd |= m.kd != Vec3(0.0) || !mesh->colors.empty();
+        }
+        if (!anyKs)
+            ctx.note("every material has ks = 0: no specular term evaluated");
+        if (!anyKd)
+            ctx.note("every material has kd = 0: no diffuse term evaluated");
+        if (mode == ShadingMode::Flat)
+            ctx.note("flat shading: one lighting evaluation per face, not per vertex");
         if (mode == ShadingMode::Phong)
             ctx.note("per-pixel lighting: evaluated by the visibility stage");
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));

@@ -41,7 +41,12 @@ void registerZBuffer(Registry& registry) {
         auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
                                                 Vec3f(toVec3(ctx.json("background"))));
         ZBufferCounters counters;
-        renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh), counters);
+        std::atomic<uint64_t> pixelLighting{0};
+        renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh, &pixelLighting), counters);
+        ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
+        if (settings.cullBackFaces)
+            ctx.note("back-face culling: " + std::to_string(counters.culled) +
+                     " triangles dropped before rasterization");
         ctx.count("triangles_in", double(counters.trianglesIn));
         ctx.count("culled", double(counters.culled));
         ctx.count("degenerate", double(counters.degenerate));

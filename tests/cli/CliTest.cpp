@@ -541,7 +541,8 @@ TEST_F(CliTest, ExplainListsTheOrderAndWhatDoesNotRun) {
         EXPECT_NE(line.find("  ["), std::string::npos) << "no reason: " << line;
         order.push_back(id);
     }
-    EXPECT_EQ(order, (std::vector<std::string>{"mesh", "model", "camera", "view", "projection",
+    // Sources first (their data is known to the planner before it is used), then link order.
+    EXPECT_EQ(order, (std::vector<std::string>{"mesh", "camera", "model", "view", "projection",
                                                "viewport", "visibility", "image"}));
     EXPECT_TRUE(contains(text, "   1. mesh (source.mesh) -> mesh: mesh@object  [feeds "
                                "model.mesh]\n"))

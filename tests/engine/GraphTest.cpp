@@ -74,8 +74,8 @@ TEST_F(GraphTest, NoPruneRunsEverything) {
     Graph graph = graphFromText(kChain, diagnostics);
     Plan plan = planGraph(graph, registry, {}, true, diagnostics);
     executeGraph(graph, registry, plan, {});
-    // Kahn's order, taking the earliest ready node in file order.
-    EXPECT_EQ(executionLog(), (std::vector<std::string>{"src", "model", "sink", "spare"}));
+    // Kahn's order: sources first, then the earliest ready node in file order.
+    EXPECT_EQ(executionLog(), (std::vector<std::string>{"src", "spare", "model", "sink"}));
 }
 
 TEST_F(GraphTest, ReportsEveryProblemWithItsLocation) {

@@ -1,0 +1,116 @@
+// The planner's rules: where a rule applies the image is byte-identical with and without
+// --no-prune and stats.json shows the work skipped; where it does not apply, nothing is skipped.
+#include "tests/cli/RunProcess.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rf::test::describe;
+using rf::test::rasterflow;
+using rf::test::readText;
+
+struct Runs {
+    json pruned;   ///< stats.json of the normal run
+    json full;     ///< stats.json with --no-prune
+    bool sameImage = false;
+};
+
+Runs runBoth(const std::string& name) {
+    fs::path out = fs::path(RF_BUILD_DIR) / "planner-test-tmp" / name;
+    fs::remove_all(out);
+    std::string graph = "tests/planner/graphs/" + name + ".json";
+    Runs runs;
+    for (bool noPrune : {false, true}) {
+        std::string dir = (out / (noPrune ? "full" : "pruned")).string();
+        std::vector<std::string> args{"run", graph, "-q", "-o", dir};
+        if (noPrune)
+            args.push_back("--no-prune");
+        auto r = rasterflow(args);
+        EXPECT_EQ(r.exitCode, 0) << describe(r);
+        std::ifstream in(dir + "/stats.json");
+        (noPrune ? runs.full : runs.pruned) = json::parse(in);
+    }
+    runs.sameImage = readText(out / "pruned" / "image.png") == readText(out / "full" / "image.png");
+    return runs;
+}
+
+double counter(const json& stats, const std::string& node, const std::string& name) {
+    return stats["nodes"][node]["counters"].value(name, -1.0);
+}
+bool shortcut(const json& stats, const std::string& node) {
+    return stats["nodes"][node].contains("shortcut");
+}
+
+TEST(Planner, AmbientOnlySkipsNormalsAndPerPixelLighting) {
+    Runs r = runBoth("ambient_only");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_TRUE(shortcut(r.pruned, "normals"));
+    EXPECT_TRUE(shortcut(r.pruned, "lighting"));
+    // One evaluation per face (icosphere level 2: 320 faces), none per pixel.
+    EXPECT_EQ(counter(r.pruned, "lighting", "evaluations"), 320);
+    EXPECT_EQ(counter(r.pruned, "visibility", "pixel_lighting_evaluations"), 0);
+    // The full pipeline lights every covered pixel.
+    EXPECT_FALSE(shortcut(r.full, "lighting"));
+    EXPECT_GT(counter(r.full, "visibility", "pixel_lighting_evaluations"), 320);
+}
+
+TEST(Planner, LitSceneIsNotShortCut) {
+    Runs r = runBoth("lit");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_FALSE(shortcut(r.pruned, "normals"));
+    EXPECT_FALSE(shortcut(r.pruned, "lighting"));
+    EXPECT_GT(counter(r.pruned, "lighting", "specular_terms"), 0);
+}
+
+TEST(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
+    Runs r = runBoth("no_specular");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_EQ(counter(r.pruned, "lighting", "specular_terms"), 0);
+    EXPECT_GT(counter(r.pruned, "lighting", "diffuse_terms"), 0);
+    EXPECT_EQ(r.pruned["nodes"]["lighting"]["notes"][0],
+              "every material has ks = 0: no specular term evaluated");
+}
+
+TEST(Planner, MeshInsideTheVolumeIsNotClipped) {
+    Runs r = runBoth("inside");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_TRUE(shortcut(r.pruned, "clip"));
+    EXPECT_EQ(counter(r.pruned, "clip", "trivially_accepted"), 320);
+    EXPECT_FALSE(shortcut(r.full, "clip"));
+}
+
+TEST(Planner, MeshCrossingTheVolumeIsClipped) {
+    Runs r = runBoth("straddles");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_FALSE(shortcut(r.pruned, "clip"));
+    EXPECT_GT(counter(r.pruned, "clip", "clipped"), 0);
+}
+
+TEST(Planner, MeshOutsideTheVolumeDrawsNothing) {
+    Runs r = runBoth("outside");
+    EXPECT_TRUE(r.sameImage);
+    EXPECT_TRUE(shortcut(r.pruned, "clip"));
+    EXPECT_EQ(counter(r.pruned, "clip", "primitives_out"), 0);
+    EXPECT_EQ(counter(r.pruned, "visibility", "rasterized"), 0);
+    EXPECT_EQ(counter(r.pruned, "visibility", "triangles_in"), 0);
+}
+
+TEST(Planner, CulledTrianglesNeverReachTheRasterizer) {
+    Runs r = runBoth("culled");
+    EXPECT_TRUE(r.sameImage);
+    double culled = counter(r.pruned, "visibility", "culled");
+    EXPECT_GT(culled, 0);
+    EXPECT_EQ(counter(r.pruned, "visibility", "rasterized") + culled +
+                  counter(r.pruned, "visibility", "degenerate") +
+                  counter(r.pruned, "visibility", "offscreen"),
+              counter(r.pruned, "visibility", "triangles_in"));
+}
+
+} // namespace
