@@ -219,6 +219,10 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
         if (auto cam = std::dynamic_pointer_cast<const Camera>(
                 result.values.at(inspect.camera->str())))
             camera = vtk::cameraInfoFrom(*cam);
+    std::shared_ptr<const Framebuffer> fb;
+    if (inspect.framebuffer)
+        fb = std::dynamic_pointer_cast<const Framebuffer>(
+            result.values.at(inspect.framebuffer->str()));
     std::vector<vtk::Panel> panels;
     int step = 0;
     auto addPanels = [&](const Endpoint& e) {
@@ -230,6 +234,8 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
             panel.camera = camera;
             if (camera)
                 panel.viewportWidth = camera->width, panel.viewportHeight = camera->height;
+            else if (fb)
+                panel.viewportWidth = fb->width, panel.viewportHeight = fb->height;
             if (value.type().isGeometry()) {
                 panel.title = std::to_string(++step) + ". " + spaceName(value.type().space) +
                               " space";

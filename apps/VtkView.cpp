@@ -582,8 +582,16 @@ vtkSmartPointer<vtkImageData> planeImage(vtkImageData* fb, Plane plane,
             }
         if (!(lo <= hi))
             lo = 0, hi = 1;
-        if (hi - lo < 1e-12)
-            hi = lo + 1e-12;
+        if (hi - lo < 1e-9) {
+            // One depth everywhere (2-D lines, a flat quad facing the eye): no scale to show.
+            for (vtkIdType i = 0; depth && i < n; ++i)
+                if (drawn(i))
+                    for (int k = 0; k < 3; ++k)
+                        rgb->SetComponent(i, k, 230);
+            caption = "every drawn pixel has depth " + num(lo);
+            out->GetPointData()->SetScalars(rgb);
+            return out;
+        }
         auto lut = vtkSmartPointer<vtkLookupTable>::New();
         lut->SetTableRange(lo, hi);
         lut->SetHueRange(0.0, 0.66); // near red, far blue
