@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace rf::cli {
@@ -282,10 +283,17 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     };
     std::string metric = options.metric;
     if (metric == "auto") {
+        // Id mismatches when they tell the variants apart, else the colour error.
         metric = "color_mean_error";
-        for (auto& p : prepared)
-            if (idPercent(p) > 0)
+        std::optional<double> first;
+        for (size_t i = 0; i < prepared.size(); ++i) {
+            if (int(i) == referenceIndex)
+                continue;
+            double id = idPercent(prepared[i]);
+            if (first && id != *first)
                 metric = "id_mismatch_percent";
+            first = id;
+        }
     }
     auto errorOf = [&](const PreparedVariant& p) {
         return metric == "id_mismatch_percent" ? idPercent(p) : colorMean(p);

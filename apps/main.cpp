@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
                            "\"exact\" (default: float64, analytic clipping, ray casting, "
                            "per-pixel shading) or a variant's number or label");
     compareCmd->add_option("--metric", compare.metric,
-                           "error plotted in tradeoff.png: auto, id_mismatch_percent or "
-                           "color_mean_error")
+                           "error plotted in tradeoff.png: auto (id mismatches when they differ "
+                           "between variants, else colour), id_mismatch_percent or color_mean_error")
         ->check(CLI::IsMember({"auto", "id_mismatch_percent", "color_mean_error"}));
     compareCmd->add_option("--repeat", compare.repeat,
                            "runs of each stage a variant changes; times are medians")

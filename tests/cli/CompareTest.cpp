@@ -140,6 +140,8 @@ TEST_F(CompareTest, WritesTheTradeoffPlotUnderXvfb) {
                                          "--repeat", "1", "-o", tmp("plot")},
                                   RF_SOURCE_DIR);
     ASSERT_EQ(r.exitCode, 0) << describe(r);
+    if (r.err.find("built without VTK") != std::string::npos)
+        GTEST_SKIP() << "this build has no VTK, so no plot: " << r.err;
     fs::path plot = tmp("plot") + "/tradeoff.png";
     ASSERT_TRUE(fs::exists(plot)) << describe(r);
     EXPECT_GT(fs::file_size(plot), 5000u); // axes, labels and points, not an empty canvas
