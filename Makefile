@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -24,6 +24,10 @@ test: build
 
 bench: build
 	$(BUILD)/bin/rasterflow_bench
+
+# Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/).
+tradeoffs: build
+	BUILD=$(BUILD) scripts/tradeoffs.sh
 
 clean:
 	rm -rf $(BUILD) out
