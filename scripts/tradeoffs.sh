@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the "What accuracy costs" tables and plots: runs `rasterflow compare` on every
-# graphs/tradeoff_*.json and writes docs/tradeoffs/NAME.png (the plot) and
-# docs/tradeoffs/tables.md (one Markdown table per graph), which README.md includes.
+# graphs/tradeoff_*.json, writes docs/tradeoffs/NAME.png (the plot) and puts one Markdown
+# table per graph into README.md between the tradeoffs:begin and tradeoffs:end markers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BUILD:-build}/bin/rasterflow
@@ -9,8 +9,8 @@ repeat=${REPEAT:-5}
 run=()
 if [ -z "${DISPLAY:-}" ]; then run=(xvfb-run -a); fi
 mkdir -p docs/tradeoffs
-tables=docs/tradeoffs/tables.md
-: > "$tables"
+tables=$(mktemp)
+trap 'rm -f "$tables"' EXIT
 
 compare() { # NAME TITLE ARGS...
   local name=$1 title=$2
@@ -33,7 +33,7 @@ compare() { # NAME TITLE ARGS...
       if ($NF == 1) label = label " ★";
       printf "| %s | %.2f | %d (%.3f%%) | %.5f | %s | %.2g |\n", label, $4, $6, $7, $9, $10, $11 }'
     echo
-    echo "![$title](tradeoffs/$name.png)"
+    echo "![$title](docs/tradeoffs/$name.png)"
     echo
   } >> "$tables"
 }
@@ -49,4 +49,10 @@ compare tradeoff_clipping "Analytic clipping, guard band and scissoring across t
   --swap clip=clip.homogeneous,clip.guardband,clip.none
 compare tradeoff_precision "Float vs double transforms 10^6 units from the origin" \
   --set model.precision=float32,float64 --set view.precision=float32,float64
-echo "wrote $tables and docs/tradeoffs/*.png" >&2
+# Splice the tables into README.md.
+awk -v tables="$tables" '
+  /<!-- tradeoffs:begin -->/ { print; while ((getline line < tables) > 0) print line; skip = 1; next }
+  /<!-- tradeoffs:end -->/ { skip = 0 }
+  !skip { print }' README.md > README.md.new
+mv README.md.new README.md
+echo "updated README.md and docs/tradeoffs/*.png" >&2
