@@ -23,6 +23,8 @@ void registerBuiltins(rf::Registry& registry) {
     registerGuardBandClip(registry);
     registerNoClip(registry);
     registerLinesSource(registry);
+    registerPointsSource(registry);
+    registerPointClip(registry);
     registerLineClip(registry);
     registerLineClip2D(registry);
     registerLinesRaster(registry);

@@ -4,6 +4,8 @@
 #include "core/raster/Lines.h"
 #include "nodes/Common.h"
 
+#include <cmath>
+
 namespace rf::nodes {
 
 void registerLinesRaster(Registry& registry) {
@@ -12,7 +14,9 @@ void registerLinesRaster(Registry& registry) {
     d.brief = "screen → framebuffer: DDA (x += 1, y += m, round) or Bresenham (midpoint, integers "
               "only), all octants, with a depth test";
     d.inputs = {repeatableIn("lines", "lines@screen", "segments in pixels, drawn in link order"),
-                optionalIn("camera", "camera", "gives the framebuffer size (else width/height)")};
+                optionalIn("camera", "camera", "gives the framebuffer size (else width/height)"),
+                PortDecl{"points", *PortType::parse("points@screen"),
+                         "points drawn as 3×3 dots after the lines", true, true, "", ""}};
     d.outputs = {outPort("framebuffer", "framebuffer", "colour, depth and segment id")};
     d.params = {
         ParamDecl::choice("algorithm", "bresenham", {"dda", "bresenham"}, "line algorithm"),
@@ -23,6 +27,22 @@ void registerLinesRaster(Registry& registry) {
         ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
                         "colour where nothing is drawn",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),
+    };
+    d.checkParams = [](const Json& p) {
+        // Each param is in range, but 16384 × 16384 is 256 Mpixels (6.4 GiB of framebuffer):
+        // refused here, with the memory it would take, as scene.camera refuses its viewport.
+        constexpr double kMaxPixels = 64.0 * 1024 * 1024;
+        constexpr double kBytesPerPixel = 25; // colour, depth, id, overflow
+        std::vector<std::string> problems;
+        const double pixels = p["width"].get<double>() * p["height"].get<double>();
+        if (pixels > kMaxPixels)
+            problems.push_back("framebuffer " + p["width"].dump() + "x" + p["height"].dump() +
+                               " = " + std::to_string((long long)(pixels / (1 << 20))) +
+                               " Mpixels needs " +
+                               std::to_string((long long)(pixels * kBytesPerPixel / (1 << 20))) +
+                               " MiB of memory; the limit is " +
+                               std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels");
+        return problems;
     };
     d.execute = [](NodeContext& ctx) {
         int width = int(ctx.integer("width")), height = int(ctx.integer("height"));
@@ -55,6 +75,23 @@ void registerLinesRaster(Registry& registry) {
                     ++drawn;
                 }
             }
+        }
+        for (auto& points : ctx.inputs<Points>("points")) {
+            for (size_t i = 0; i < points->positions.size(); ++i) {
+                // The pixel whose centre is nearest, as for line endpoints: floor(v + 0.5).
+                int cx = int(std::floor(points->positions[i].x + 0.5));
+                int cy = int(std::floor(points->positions[i].y + 0.5));
+                Vec3f color = points->colors.empty() ? Vec3f(1.0f) : Vec3f(points->colors[i]);
+                for (int y = cy - 1; y <= cy + 1; ++y)
+                    for (int x = cx - 1; x <= cx + 1; ++x)
+                        if (x >= 0 && y >= 0 && x < width && y < height) {
+                            size_t k = fb->index(x, y);
+                            fb->color[k] = color;
+                            fb->primId[k] = points->ids.empty() ? int32_t(i)
+                                                                : int32_t(points->ids[i]);
+                        }
+            }
+            ctx.count("points", double(points->positions.size()));
         }
         ctx.count("pixels", pixels);
         ctx.count("pixels_written", drawn);
