@@ -3,7 +3,7 @@
 
 #include "core/raster/SurfaceShader.h"
 #include "core/visibility/Bsp.h"
-#include "nodes/Common.h"
+#include "nodes/visibility/VisibilityCommon.h"
 
 namespace rf::nodes {
 
@@ -12,29 +12,22 @@ void registerBsp(Registry& registry) {
     d.type = "visibility.bsp";
     d.brief = "screen → framebuffer: BSP tree over the triangles in (x, y, depth), splitting "
               "the ones a plane cuts, painted back to front (exact, cycles included)";
-    d.inputs = {inPort("mesh", "mesh@screen", "triangles in pixels with depth and w"),
-                inPort("camera", "camera", "gives the framebuffer size")};
+    d.inputs = visibilityInputs();
     d.outputs = {outPort("framebuffer", "framebuffer",
                          "colour, depth (of the last painted piece) and primitive id")};
     d.params = {
-        ParamDecl::integer("subpixel_bits", 8, "vertex snapping: 2^-bits pixel").atLeast(0).atMost(16),
-        ParamDecl::boolean("perspective_correct", true,
-                           "interpolate attributes perspective-correctly (off shows the artefact)"),
-        ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen"),
-        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
-                        "colour of pixels no triangle covers",
-                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        subpixelBitsParam(),
+        perspectiveCorrectParam(),
+        cullBackfacesParam(),
+        backgroundParam(),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
-        auto camera = ctx.input<Camera>("camera");
         BspSettings settings;
-        settings.raster.subpixelBits = int(ctx.integer("subpixel_bits"));
-        settings.raster.perspectiveCorrect = ctx.boolean("perspective_correct");
+        settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
-                                                Vec3f(toVec3(ctx.json("background"))));
+        auto fb = clearedFramebuffer(ctx);
         BspCounters c;
         renderBsp(*mesh, *fb, settings, surfaceShader(*mesh), c);
         ctx.count("triangles_in", double(c.trianglesIn));

@@ -3,7 +3,7 @@
 
 #include "core/raster/SurfaceShader.h"
 #include "core/visibility/Painter.h"
-#include "nodes/Common.h"
+#include "nodes/visibility/VisibilityCommon.h"
 
 namespace rf::nodes {
 
@@ -12,21 +12,17 @@ void registerPainter(Registry& registry) {
     d.type = "visibility.painter";
     d.brief = "screen → framebuffer: sort triangles by depth and paint far to near with no "
               "depth test; counts the pairs the sort cannot order (cyclic overlaps)";
-    d.inputs = {inPort("mesh", "mesh@screen", "triangles in pixels with depth and w"),
-                inPort("camera", "camera", "gives the framebuffer size")};
+    d.inputs = visibilityInputs();
     d.outputs = {outPort("framebuffer", "framebuffer",
                          "colour, depth (of the last painted triangle) and primitive id")};
     d.params = {
         ParamDecl::choice("key", "max", {"max", "min", "centroid"},
                           "depth of a triangle for the sort: farthest vertex, nearest vertex "
                           "or centroid"),
-        ParamDecl::integer("subpixel_bits", 8, "vertex snapping: 2^-bits pixel").atLeast(0).atMost(16),
-        ParamDecl::boolean("perspective_correct", true,
-                           "interpolate attributes perspective-correctly (off shows the artefact)"),
-        ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen"),
-        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
-                        "colour of pixels no triangle covers",
-                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        subpixelBitsParam(),
+        perspectiveCorrectParam(),
+        cullBackfacesParam(),
+        backgroundParam(),
         ParamDecl::boolean("analyze", true,
                            "find the pairs the sort cannot order (ambiguous, cyclic, misordered)"),
         ParamDecl::integer("max_pair_tests", 20000000,
@@ -35,17 +31,14 @@ void registerPainter(Registry& registry) {
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
-        auto camera = ctx.input<Camera>("camera");
         PainterSettings settings;
         settings.key = *parsePainterKey(ctx.string("key"));
-        settings.raster.subpixelBits = int(ctx.integer("subpixel_bits"));
-        settings.raster.perspectiveCorrect = ctx.boolean("perspective_correct");
+        settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.analyze = ctx.boolean("analyze");
         settings.maxPairTests = uint64_t(ctx.integer("max_pair_tests"));
         settings.threads = ctx.threads();
-        auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
-                                                Vec3f(toVec3(ctx.json("background"))));
+        auto fb = clearedFramebuffer(ctx);
         PainterCounters c;
         renderPainter(*mesh, *fb, settings, surfaceShader(*mesh), c);
         ctx.count("triangles_in", double(c.trianglesIn));

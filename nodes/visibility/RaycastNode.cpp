@@ -3,7 +3,7 @@
 
 #include "core/raster/SurfaceShader.h"
 #include "core/visibility/Raycast.h"
-#include "nodes/Common.h"
+#include "nodes/visibility/VisibilityCommon.h"
 
 namespace rf::nodes {
 
@@ -12,27 +12,22 @@ void registerRaycast(Registry& registry) {
     d.type = "visibility.raycast";
     d.brief = "screen → framebuffer: per pixel centre, the nearest triangle hit by the ray in "
               "double (image precision), over a uniform grid";
-    d.inputs = {inPort("mesh", "mesh@screen", "triangles in pixels with depth and w"),
-                inPort("camera", "camera", "gives the framebuffer size")};
+    d.inputs = visibilityInputs();
     d.outputs = {outPort("framebuffer", "framebuffer",
                          "colour, depth (unquantized) and primitive id")};
     d.params = {
-        ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen"),
-        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
-                        "colour of pixels no triangle covers",
-                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        cullBackfacesParam(),
+        backgroundParam(),
         ParamDecl::integer("cell_size", 0, "grid cell side in pixels; 0 = automatic")
             .atLeast(0).atMost(4096),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
-        auto camera = ctx.input<Camera>("camera");
         RaycastSettings settings;
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.cellSize = int(ctx.integer("cell_size"));
         settings.threads = ctx.threads();
-        auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
-                                                Vec3f(toVec3(ctx.json("background"))));
+        auto fb = clearedFramebuffer(ctx);
         RaycastCounters c;
         renderRaycast(*mesh, *fb, settings, surfaceShader(*mesh), c);
         ctx.count("triangles_in", double(c.trianglesIn));

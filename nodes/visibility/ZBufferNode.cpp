@@ -3,7 +3,7 @@
 
 #include "core/raster/SurfaceShader.h"
 #include "core/raster/ZBuffer.h"
-#include "nodes/Common.h"
+#include "nodes/visibility/VisibilityCommon.h"
 
 namespace rf::nodes {
 
@@ -12,34 +12,27 @@ void registerZBuffer(Registry& registry) {
     d.type = "visibility.zbuffer";
     d.brief = "screen → framebuffer: per pixel keep the nearest fragment (z-buffer), edge "
               "functions in fixed point, top-left rule";
-    d.inputs = {inPort("mesh", "mesh@screen", "triangles in pixels with depth and w"),
-                inPort("camera", "camera", "gives the framebuffer size")};
+    d.inputs = visibilityInputs();
     d.outputs = {outPort("framebuffer", "framebuffer", "colour, depth and primitive id")};
     d.params = {
         ParamDecl::choice("depth_format", "float32",
                           {"unorm16", "unorm24", "float32", "float32_reversed"},
                           "how depth is stored (reversed: 1 − z in float, compare greater)"),
         ParamDecl::choice("compare", "less", {"less", "lequal"}, "depth test"),
-        ParamDecl::integer("subpixel_bits", 8, "vertex snapping: 2^-bits pixel").atLeast(0).atMost(16),
-        ParamDecl::boolean("perspective_correct", true,
-                           "interpolate attributes perspective-correctly (off shows the artefact)"),
-        ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen"),
-        ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
-                        "colour of pixels no triangle covers",
-                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
+        subpixelBitsParam(),
+        perspectiveCorrectParam(),
+        cullBackfacesParam(),
+        backgroundParam(),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
-        auto camera = ctx.input<Camera>("camera");
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
         settings.compare = *parseDepthCompare(ctx.string("compare"));
-        settings.raster.subpixelBits = int(ctx.integer("subpixel_bits"));
-        settings.raster.perspectiveCorrect = ctx.boolean("perspective_correct");
+        settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        auto fb = std::make_shared<Framebuffer>(camera->width, camera->height,
-                                                Vec3f(toVec3(ctx.json("background"))));
+        auto fb = clearedFramebuffer(ctx);
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
         renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh, &pixelLighting), counters);
