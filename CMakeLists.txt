@@ -21,6 +21,7 @@ set(CMAKE_BUILD_RPATH "$ORIGIN")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(RasterflowHelpers)
+include(Sanitizers) # RASTERFLOW_SANITIZE, RASTERFLOW_FUZZ
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

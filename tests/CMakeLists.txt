@@ -25,3 +25,6 @@ target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINA
 if(RASTERFLOW_WITH_VTK)
   add_subdirectory(vtk)
 endif()
+if(RASTERFLOW_FUZZ)
+  add_subdirectory(fuzz) # libFuzzer targets, `make fuzz`
+endif()

@@ -4,6 +4,7 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 namespace rf {
 
@@ -75,6 +76,22 @@ int Graph::findNode(const std::string& id) const {
             return int(i);
     return -1;
 }
+
+namespace {
+/// Node index by id, for the passes over every link (findNode is linear: a graph of 10,000
+/// nodes made those passes quadratic).
+std::unordered_map<std::string, int> nodeIndex(const Graph& graph) {
+    std::unordered_map<std::string, int> index;
+    index.reserve(graph.nodes.size());
+    for (size_t i = 0; i < graph.nodes.size(); ++i)
+        index.emplace(graph.nodes[i].id, int(i));
+    return index;
+}
+int lookup(const std::unordered_map<std::string, int>& index, const std::string& id) {
+    auto it = index.find(id);
+    return it == index.end() ? -1 : it->second;
+}
+} // namespace
 
 Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     Graph graph;
@@ -281,8 +298,9 @@ std::vector<int> topologicalOrder(const Graph& graph, std::string* cycle) {
     const size_t n = graph.nodes.size();
     std::vector<std::vector<int>> consumers(n);
     std::vector<int> indegree(n, 0);
+    const auto index = nodeIndex(graph);
     for (auto& link : graph.links) {
-        int from = graph.findNode(link.from.node), to = graph.findNode(link.to.node);
+        int from = lookup(index, link.from.node), to = lookup(index, link.to.node);
         if (from < 0 || to < 0)
             continue;
         consumers[size_t(from)].push_back(to);
@@ -341,6 +359,10 @@ std::vector<int> topologicalOrder(const Graph& graph, std::string* cycle) {
 
 std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Registry& registry) {
     std::map<std::string, PortType> types;
+    // The first link (in file order) into each input "node.port".
+    std::unordered_map<std::string, const GraphLink*> firstLinkTo;
+    for (auto& link : graph.links)
+        firstLinkTo.emplace(link.to.str(), &link);
     std::vector<int> order = topologicalOrder(graph);
     if (order.empty())
         for (size_t i = 0; i < graph.nodes.size(); ++i)
@@ -353,13 +375,11 @@ std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Reg
         for (auto& out : decl->outputs) {
             PortType t = out.type;
             if (!out.spaceFrom.empty()) {
-                for (auto& link : graph.links) {
-                    if (link.to.node != node.id || link.to.port != out.spaceFrom)
-                        continue;
-                    auto it = types.find(link.from.str());
+                auto link = firstLinkTo.find(node.id + "." + out.spaceFrom);
+                if (link != firstLinkTo.end()) {
+                    auto it = types.find(link->second->from.str());
                     if (it != types.end() && it->second.isGeometry())
                         t.space = it->second.space;
-                    break;
                 }
             }
             if (!out.spaceParam.empty()) {
@@ -440,9 +460,10 @@ void validateGraph(const Graph& graph, const Registry& registry,
     std::set<std::string> connected; // inputs with a link, even a broken one
     Graph validLinks = graph;        // the cycle check ignores links already reported
     validLinks.links.clear();
+    const auto index = nodeIndex(graph);
     for (auto& link : graph.links) {
         std::string where = "link \"" + link.from.str() + "\" -> \"" + link.to.str() + "\": ";
-        int from = graph.findNode(link.from.node), to = graph.findNode(link.to.node);
+        int from = lookup(index, link.from.node), to = lookup(index, link.to.node);
         if (from < 0)
             error(link.loc, where + "no node \"" + link.from.node + "\"" +
                                 suggestion(link.from.node, ids));

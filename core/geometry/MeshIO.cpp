@@ -496,46 +496,40 @@ void scanStl(const std::string& path, const std::string& text) {
 }
 
 /// Sends OpenMesh's omerr/omlog/omout into a string for the lifetime of the object, so a
-/// failed read shows our message only. OpenMesh's streams are process-wide: callers hold
-/// the read mutex.
+/// failed read shows our message only. OpenMesh's streams are process-wide and write to
+/// std::cerr, std::clog and std::cout; their buffers are swapped for ours meanwhile (callers
+/// hold the read mutex; nodes run one at a time, so nothing else prints during a read).
+/// The streams are not disconnected and reconnected: OpenMesh's mostream::disconnect never
+/// deletes the target that connect allocated, which leaked three objects per read.
 class CaptureOpenMeshOutput {
 public:
     CaptureOpenMeshOutput() {
-        for (int s = 0; s < 3; ++s) {
-            OpenMesh::mostream& stream = streamAt(s);
-            hadCerr_[s] = stream.disconnect(std::cerr);
-            hadCout_[s] = stream.disconnect(std::cout);
-            hadClog_[s] = stream.disconnect(std::clog);
-            stream.connect(text_);
-        }
+        for (int s = 0; s < 3; ++s)
+            saved_[s] = streamAt(s).rdbuf(text_.rdbuf());
     }
     ~CaptureOpenMeshOutput() {
-        for (int s = 0; s < 3; ++s) {
-            OpenMesh::mostream& stream = streamAt(s);
-            stream.flush();
-            stream.disconnect(text_);
-            if (hadCerr_[s])
-                stream.connect(std::cerr);
-            if (hadCout_[s])
-                stream.connect(std::cout);
-            if (hadClog_[s])
-                stream.connect(std::clog);
-        }
+        flushOpenMesh();
+        for (int s = 0; s < 3; ++s)
+            streamAt(s).rdbuf(saved_[s]);
     }
     CaptureOpenMeshOutput(const CaptureOpenMeshOutput&) = delete;
     CaptureOpenMeshOutput& operator=(const CaptureOpenMeshOutput&) = delete;
     std::string text() {
-        for (int s = 0; s < 3; ++s)
-            streamAt(s).flush();
+        flushOpenMesh();
         return text_.str();
     }
 
 private:
-    static OpenMesh::mostream& streamAt(int s) {
-        return s == 0 ? ::omerr() : s == 1 ? ::omlog() : ::omout();
+    static std::ostream& streamAt(int s) {
+        return s == 0 ? std::cerr : s == 1 ? std::clog : std::cout;
+    }
+    static void flushOpenMesh() {
+        ::omerr().flush();
+        ::omlog().flush();
+        ::omout().flush();
     }
     std::ostringstream text_;
-    bool hadCerr_[3] = {}, hadCout_[3] = {}, hadClog_[3] = {};
+    std::streambuf* saved_[3] = {};
 };
 
 std::string firstLine(const std::string& text) {

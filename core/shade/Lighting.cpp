@@ -4,6 +4,7 @@
 #include "core/Error.h"
 #include "core/geometry/Normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -13,11 +14,18 @@ namespace {
 
 template <typename T> using V3 = glm::tvec3<T, glm::defaultp>;
 
-/// v/|v|, or nullopt-like zero flag when |v| is 0 or not finite.
+/// v/|v|; false when v is 0 or not finite. |v|² overflows in float32 once a component
+/// passes ~1.8e19 (a scene at 1e30) and underflows below ~1e-19: then v is first divided by
+/// its largest |component|, which is exact up to rounding and keeps the direction.
 template <typename T> bool normalizeInPlace(V3<T>& v) {
-    const T len = glm::length(v);
-    if (!(len > T(0)) || !std::isfinite(len))
-        return false;
+    T len = glm::length(v);
+    if (!(len > T(0)) || !std::isfinite(len)) {
+        const T largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+        if (!(largest > T(0)) || !std::isfinite(largest))
+            return false;
+        v /= largest;
+        len = glm::length(v);
+    }
     v /= len;
     return true;
 }

@@ -1,0 +1,187 @@
+// Mesh files that are empty, truncated, binary garbage, with NaN/inf, with out-of-range or
+// negative indices, with absurd counts, or with zero-area faces only, in every format
+// source.mesh reads. Each run exits 2 naming the file and the problem and leaves no output,
+// except zero-area faces, which render an image of background only.
+#include "tests/bad-input/BadInput.h"
+
+#include "core/io/Png.h"
+
+#include <random>
+
+namespace rf::test {
+namespace {
+
+struct BadMesh {
+    std::string file;  ///< name, its extension picks the reader
+    std::string bytes; ///< contents
+    std::string problem;
+};
+
+std::string binaryStl(const std::vector<std::array<float, 9>>& triangles, uint32_t declared) {
+    std::string s(80, ' ');
+    s.append(reinterpret_cast<const char*>(&declared), 4);
+    for (const auto& t : triangles) {
+        float normal[3] = {0, 0, 1};
+        s.append(reinterpret_cast<const char*>(normal), 12);
+        s.append(reinterpret_cast<const char*>(t.data()), 36);
+        s.append(2, '\0');
+    }
+    return s;
+}
+
+std::string binaryPly(const std::vector<float>& xyz, const std::vector<int32_t>& faceIndices,
+                      int vertexCount, int faceCount) {
+    std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                    std::to_string(vertexCount) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                    std::to_string(faceCount) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+    s.append(reinterpret_cast<const char*>(xyz.data()), xyz.size() * sizeof(float));
+    for (size_t f = 0; f + 2 < faceIndices.size(); f += 3) {
+        s += char(3);
+        s.append(reinterpret_cast<const char*>(&faceIndices[f]), 12);
+    }
+    return s;
+}
+
+const std::string kTriObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+const std::string kPlyHeader = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                               "property float y\nproperty float z\nelement face 1\n"
+                               "property list uchar int vertex_indices\nend_header\n";
+
+std::vector<BadMesh> badMeshes() {
+    std::vector<BadMesh> cases{
+        // empty
+        {"empty.obj", "", "empty"},
+        {"empty.off", "", "empty"},
+        {"empty.ply", "", "empty"},
+        {"empty.stl", "", "empty"},
+        {"blank.off", "\n\n  \n# only a comment\n", "empty"},
+        {"only_vertices.obj", kTriObj, "no faces"},
+        {"zero_triangles.stl", binaryStl({}, 0), "no faces"},
+        // truncated
+        {"truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1", "needs 3 coordinates"},
+        {"truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n", "truncated"},
+        {"truncated_faces.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "truncated"},
+        {"truncated.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1", "truncated"},
+        {"no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "end_header"},
+        {"truncated_binary.ply", binaryPly({0, 0, 0, 1, 0, 0, 0, 1}, {}, 3, 1), "truncated"},
+        {"truncated_binary.stl",
+         binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 2), "truncated"},
+        {"truncated.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n",
+         "truncated"},
+        // absurd counts: refused before anything is allocated
+        {"huge_counts.off", "OFF\n353535235358 6 0\n0 0 0\n", "invalid vertex/face counts"},
+        {"huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
+                           "property float y\nproperty float z\nend_header\n0 0 0\n",
+         "truncated"},
+        {"huge_list.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n200 0 1 2\n", "truncated"},
+        {"huge_count.stl", binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 0xFFFFFFFFu),
+         "truncated or corrupt binary STL"},
+        // NaN and inf
+        {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+        {"inf.obj", "v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n", "non-finite"},
+        {"overflow.obj", "v 0 0 0\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+        {"nan.off", "OFF\n3 1 0\n0 0 0\nNaN 0 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+        {"inf.ply", kPlyHeader + "0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+        {"nan_binary.ply",
+         binaryPly({0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 1, 0}, {0, 1, 2},
+                   3, 1),
+         "non-finite"},
+        {"inf.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                    "vertex 0 inf 0\nendloop\nendfacet\nendsolid t\n",
+         "non-finite"},
+        {"nan_binary.stl",
+         binaryStl({{0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::infinity(), 0}}, 1),
+         "non-finite"},
+        // out-of-range and negative indices
+        {"out_of_range.obj", kTriObj + "f 1 2 4\n", "out of range"},
+        {"zero_index.obj", kTriObj + "f 0 1 2\n", "index 0"},
+        {"negative.obj", kTriObj + "f -1 -2 -4\n", "before the first vertex"},
+        {"huge_index.obj", kTriObj + "f 1 2 99999999999999999999\n", "not an integer"},
+        {"out_of_range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "out of range"},
+        {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "out of range"},
+        {"out_of_range.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "out of range"},
+        {"negative.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "out of range"},
+        {"negative_binary.ply", binaryPly({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, -7, 2}, 3, 1),
+         "out of range"},
+        {"short_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "≥ 3"},
+        // not the format the extension says
+        {"not_ply.ply", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not a PLY file"},
+        {"not_off.off", kTriObj + "f 1 2 3\n", "not an OFF file"},
+        {"text.stl", "hello, this is not a mesh\n", "not an STL file"},
+    };
+    // Binary garbage: the same random bytes under every extension.
+    std::mt19937 random(9);
+    std::string garbage(4096, '\0');
+    for (auto& c : garbage)
+        c = char(random() & 0xFF);
+    for (const char* ext : {".obj", ".off", ".ply", ".stl"})
+        cases.push_back({std::string("garbage") + ext, garbage, ""});
+    return cases;
+}
+
+class BadInputMesh : public BadInputTest {};
+
+TEST_F(BadInputMesh, EveryBadMeshIsRefusedNamingTheFileAndTheProblem) {
+    for (const auto& c : badMeshes()) {
+        SCOPED_TRACE(c.file);
+        const std::string mesh = writeFile(c.file, c.bytes);
+        const std::string graph =
+            writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}}));
+        expectRunRefused(graph, c.file, c.problem);
+    }
+}
+
+TEST_F(BadInputMesh, RelativePathsAreNamedAsWritten) {
+    writeFile("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string graph =
+        writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", "nan.obj"}}));
+    expectRunRefused(graph, "nan.obj:2: vertex 2 has a non-finite coordinate", "");
+}
+
+TEST_F(BadInputMesh, MissingFileAndFolderAreRefused) {
+    fs::create_directories(tmp_ / "folder.obj");
+    expectRunRefused(writeGraph("g1.json", meshPipeline({{"shape", "file"}, {"path", tmp("nope.obj")}})),
+                     "nope.obj", "not found");
+    expectRunRefused(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", tmp("folder.obj")}})),
+                     "folder.obj", "not a regular file");
+}
+
+/// Every pixel of a PNG has the colour of its first pixel.
+void expectUniform(const std::string& png) {
+    Image image = readPng(png);
+    ASSERT_GT(image.width, 0);
+    size_t different = 0;
+    for (size_t i = 0; i < image.rgba.size(); i += 4)
+        different += !std::equal(image.rgba.begin() + long(i), image.rgba.begin() + long(i) + 4,
+                                 image.rgba.begin());
+    EXPECT_EQ(different, 0u) << png << " is not background only";
+}
+
+// Zero-area triangles (three distinct collinear vertices, or all three at one point) cover
+// no pixel centre: the image is the background only. A face naming one vertex twice is
+// dropped while reading, so a file of only those has no faces at all.
+TEST_F(BadInputMesh, ZeroAreaFacesOnlyRenderTheBackground) {
+    const std::string collinear =
+        "v -1 -1 0\nv 0 0 0\nv 1 1 0\nv 0.5 0.5 0\nv 0.5 0.5 0\nv 0.5 0.5 0\n"
+        "f 1 2 3\nf 3 2 1\nf 4 5 6\n";
+    const std::string mesh = writeFile("flat.obj", collinear);
+    auto r = expectRuns(writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}})));
+    expectUniform(tmp("out/image.png"));
+
+    // The same through the OFF and PLY readers.
+    fs::remove_all(tmp("out"));
+    writeFile("flat.off", "OFF\n3 1 0\n-1 -1 0\n0 0 0\n1 1 0\n3 0 1 2\n");
+    expectRuns(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", tmp("flat.off")}})));
+    expectUniform(tmp("out/image.png"));
+}
+
+TEST_F(BadInputMesh, FacesWithARepeatedVertexOnlyAreRefusedAsHavingNoFaces) {
+    const std::string mesh = writeFile("repeated.obj", kTriObj + "f 1 1 2\nf 3 3 3\n");
+    expectRunRefused(writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}})),
+                     "repeated.obj", "no faces");
+}
+
+} // namespace
+} // namespace rf::test
