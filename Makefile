@@ -1,10 +1,22 @@
 # make demo: install what is missing, build, render graphs/default.json.
-# make test: install what is missing, build, run the whole test suite.
+# make test: install what is missing, build, run the whole test suite, then the same suite
+#            again in an AddressSanitizer + UndefinedBehaviorSanitizer build (test-sanitize).
+# make fuzz: the libFuzzer targets (clang), each for FUZZ_SECONDS.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# The sanitizer build: every target (core, plugins, CLI, tests) with the same flags, so the
+# plugins dlopen'ed by the CLI and the tests share the executable's sanitizer runtime.
+SAN_BUILD ?= build-san
+SAN_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS=-O1 -DRASTERFLOW_SANITIZE=ON \
+                  -DRASTERFLOW_WITH_VTK=OFF -DRASTERFLOW_BUILD_BENCH=OFF
+SAN_ENV = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1 \
+          UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test bench tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz bench tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -19,8 +31,32 @@ demo: build
 	$(BUILD)/bin/rasterflow run graphs/default.json -o out/default
 	@echo "image: $(CURDIR)/out/default/image.png"
 
-test: build
+test: test-normal
+	@$(MAKE) --no-print-directory test-sanitize
+
+test-normal: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-sanitize: deps
+	@cmake -S . -B $(SAN_BUILD) $(SAN_CMAKE_FLAGS) > /dev/null
+	@cmake --build $(SAN_BUILD) -j $(JOBS)
+	cd $(SAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS)
+
+# Each target runs FUZZ_SECONDS from the seed corpus in tests/fuzz/corpus/<target>; new inputs
+# go to $(FUZZ_BUILD)/corpus/<target>, a crashing input to $(FUZZ_BUILD)/artifacts/ (copy it to
+# tests/fuzz/regressions/<target>/ with the fix).
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DRASTERFLOW_FUZZ=ON $(SAN_CMAKE_FLAGS) > /dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts; \
+	  echo "fuzz_$$t: $(FUZZ_SECONDS) s"; \
+	  $(SAN_ENV) $(FUZZ_BUILD)/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	    -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
+	    $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t || exit 1; \
+	done
 
 bench: build
 	$(BUILD)/bin/rasterflow_bench

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev xvfb xauth libgl1-mesa-dri
   assimp-testmodels
+  clang libclang-rt-14-dev  # make fuzz: clang with libFuzzer
 )
 
 missing=()
