@@ -97,8 +97,11 @@ int runCommand(const RunOptions& options, std::ostream& out) {
 
     for (auto& probe : prepared.plan.probes)
         writeProbe(*result.values.at(probe.str()), probe.str(), staging.path() / "probes");
-    std::ofstream(staging.path() / "stats.json") << statsJson(graph, prepared.plan, result).dump(2)
-                                                 << "\n";
+    // The graph's file name comes from the command line and need not be UTF-8: replaced
+    // (U+FFFD) rather than thrown on by dump().
+    std::ofstream(staging.path() / "stats.json")
+        << statsJson(graph, prepared.plan, result).dump(2, ' ', false, Json::error_handler_t::replace)
+        << "\n";
     staging.commit();
     if (!options.quiet) {
         std::vector<std::string> names;

@@ -380,7 +380,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         list.push_back(entry);
     }
     json["variants"] = list;
-    std::ofstream(staging.path() / "compare.json") << json.dump(2) << "\n";
+    std::ofstream(staging.path() / "compare.json")
+        << json.dump(2, ' ', false, Json::error_handler_t::replace) << "\n"; // file names need not be UTF-8
 
     std::vector<TradeoffPoint> points;
     for (size_t i = 0; i < prepared.size(); ++i)

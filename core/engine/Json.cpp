@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -221,6 +222,38 @@ private:
         }
     }
 
+    /// Length of the well-formed UTF-8 sequence starting at `pos` (RFC 3629: no overlong
+    /// forms, no surrogates, nothing above U+10FFFF), or 0 when it is not one.
+    size_t utf8SequenceLength(size_t pos) const {
+        auto byte = [&](size_t k) {
+            return pos + k < text_.size() ? static_cast<unsigned char>(text_[pos + k]) : 0u;
+        };
+        const unsigned b0 = byte(0);
+        size_t n;
+        unsigned cp;
+        if (b0 >= 0xC2 && b0 <= 0xDF) {
+            n = 2;
+            cp = b0 & 0x1F;
+        } else if (b0 >= 0xE0 && b0 <= 0xEF) {
+            n = 3;
+            cp = b0 & 0x0F;
+        } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+            n = 4;
+            cp = b0 & 0x07;
+        } else {
+            return 0; // a continuation byte, an overlong lead (C0, C1) or F5..FF
+        }
+        for (size_t k = 1; k < n; ++k) {
+            if ((byte(k) & 0xC0) != 0x80)
+                return 0;
+            cp = (cp << 6) | (byte(k) & 0x3F);
+        }
+        const unsigned least[5] = {0, 0, 0x80, 0x800, 0x10000};
+        if (cp < least[n] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF)
+            return 0;
+        return n;
+    }
+
     unsigned parseHex4() {
         unsigned v = 0;
         for (int i = 0; i < 4; ++i) {
@@ -258,6 +291,21 @@ private:
                      std::to_string(openCol) + "): the line ends before the closing quote");
             if (static_cast<unsigned char>(c) < 0x20)
                 fail("control character in string (write it as an escape)");
+            if (static_cast<unsigned char>(c) >= 0x80) {
+                // JSON text is UTF-8 (RFC 8259): refused here, every later dump() would throw.
+                const size_t n = utf8SequenceLength(pos_);
+                if (n == 0) {
+                    char hex[8];
+                    std::snprintf(hex, sizeof hex, "0x%02X", unsigned(static_cast<unsigned char>(c)));
+                    fail(std::string("invalid UTF-8 in string (byte ") + hex +
+                         "): the file must be UTF-8");
+                }
+                for (size_t k = 0; k < n; ++k) {
+                    s += peek();
+                    advance();
+                }
+                continue;
+            }
             if (c != '\\') {
                 s += c;
                 advance();
@@ -277,10 +325,16 @@ private:
             case 'u': {
                 advance();
                 unsigned cp = parseHex4();
-                if (cp >= 0xD800 && cp <= 0xDBFF && peek() == '\\') {
+                if (cp >= 0xDC00 && cp <= 0xDFFF)
+                    fail("\\u escape: a low surrogate without a high surrogate before it");
+                if (cp >= 0xD800 && cp <= 0xDBFF) {
+                    if (peek() != '\\')
+                        fail("\\u escape: a high surrogate must be followed by a \\u low surrogate");
                     advance();
                     expect('u', "\\u of a surrogate pair");
                     unsigned low = parseHex4();
+                    if (low < 0xDC00 || low > 0xDFFF)
+                        fail("\\u escape: a high surrogate must be followed by a \\u low surrogate");
                     cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
                 }
                 appendUtf8(s, cp);

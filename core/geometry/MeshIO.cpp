@@ -36,7 +36,10 @@ namespace {
 struct ReadTraits : OpenMesh::DefaultTraits {
     typedef OpenMesh::Vec3d Point;
     typedef OpenMesh::Vec3d Normal;
-    typedef OpenMesh::Vec3uc Color;
+    // Float colours: OpenMesh's float → unsigned char cast of a colour component outside
+    // [0, 1] (an OBJ "v x y z 1 2 3", a PLY float colour of 510.5) is undefined behaviour;
+    // float → float is a copy, and bytes → float is k/255. The range is checked below.
+    typedef OpenMesh::Vec3f Color;
 };
 using ReadMesh = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
 
@@ -196,6 +199,11 @@ std::string scanOff(const std::string& path, const std::string& text) {
             return {}; // binary OFF: OpenMesh checks it, the post-read checks catch the rest
     const int dims = header.find('4') != std::string::npos ? 4 : 3;
     words.erase(words.begin());
+    // Counts on the header line ("OFF 8 6 0") are read here, but OpenMesh reads its counts
+    // from the line after the header (and took the next vertex for them, then reserved
+    // gigabytes): the clean text gets the counts on a line of their own.
+    if (!words.empty())
+        clean = header + "\n" + clean.substr(header.size() + 1);
     if (words.empty() && !nextWords(words))
         fail(path, "truncated: no vertex/face counts after the OFF header");
     if (words.size() < 2)
@@ -409,6 +417,17 @@ void scanPly(const std::string& path, const std::string& text) {
                         !std::isfinite(value))
                         fail(path, "vertex " + std::to_string(i) +
                                        " has a non-finite coordinate (" + p.name + ")");
+                    // Float colours are fractions; OpenMesh casts them to bytes, which is
+                    // undefined outside [0, 1].
+                    if (e.name == "vertex" &&
+                        (p.name == "red" || p.name == "green" || p.name == "blue" ||
+                         p.name == "alpha") &&
+                        (p.valueType == "float" || p.valueType == "float32" ||
+                         p.valueType == "double" || p.valueType == "float64") &&
+                        !(value >= 0.0 && value <= 1.0))
+                        fail(path, "vertex " + std::to_string(i) + " has colour component " +
+                                       p.name + " = " + std::to_string(value) +
+                                       ": components must be in [0, 1]");
                     continue;
                 }
                 double count = body.read(p.countType, what);
@@ -608,7 +627,18 @@ Mesh readMeshFile(const std::string& path) {
         mesh.colors.reserve(om.n_vertices());
         for (auto vh : om.vertices()) {
             const auto& c = om.color(vh);
-            mesh.colors.emplace_back(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+            Vec3 rgb;
+            for (int k = 0; k < 3; ++k) {
+                const float f = c[k];
+                if (!(f >= 0.0f && f <= 1.0f))
+                    fail(path, "vertex " + std::to_string(vh.idx()) + " has colour (" +
+                                   std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " +
+                                   std::to_string(c[2]) + "): components must be in [0, 1]");
+                // A byte colour b arrives as b · (1/255) in float: give it as the exact b/255.
+                const double byte = std::round(double(f) * 255.0);
+                rgb[k] = float(byte) * (1.0f / 255.0f) == f ? byte / 255.0 : double(f);
+            }
+            mesh.colors.push_back(rgb);
         }
     }
     std::vector<uint32_t> ring;

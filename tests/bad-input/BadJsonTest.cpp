@@ -48,7 +48,20 @@ std::vector<Malformed> malformedCases() {
         {"binary_garbage", std::string("\xff\xfe\x00\x01garbage\x7f", 12), "expected a value"},
         {"nul_inside_string", std::string("{\"format\": \"raster\0flow/1\"}", 27), ""},
         {"bad_escape", R"({"format": "rasterflow/1", "description": "\q"})", ""},
-        {"lone_surrogate", R"({"format": "rasterflow/1", "description": "\ud800"})", ""},
+        {"lone_surrogate", R"({"format": "rasterflow/1", "description": "\ud800"})", "surrogate"},
+        {"high_surrogate_then_letter",
+         R"({"format": "rasterflow/1", "description": "\ud800\u0041"})", "surrogate"},
+        {"lone_low_surrogate", R"({"format": "rasterflow/1", "description": "\udc00"})",
+         "low surrogate"},
+        // Raw bytes that are not UTF-8 inside strings (found by fuzz_graph: every later dump()
+        // of the value threw nlohmann's type_error, exit 1).
+        {"invalid_utf8", "{\"format\": \"rasterflow/\xC9\"}", "invalid UTF-8"},
+        {"overlong_utf8", "{\"format\": \"rasterflow/1\", \"description\": \"\xC0\xAF\"}",
+         "invalid UTF-8"},
+        {"utf8_surrogate", "{\"format\": \"rasterflow/1\", \"description\": \"\xED\xA0\x80\"}",
+         "invalid UTF-8"},
+        {"truncated_utf8", "{\"format\": \"rasterflow/1\", \"nodes\": {\"m\": {\"type\": \"\xE2\x82\"}}}",
+         "invalid UTF-8"},
         {"number_overflow",
          R"({"format": "rasterflow/1", "nodes": {"m": {"type": "source.mesh", "params": {"size": 1e400}}}})",
          "out of range"},
@@ -95,6 +108,21 @@ TEST_F(BadInputJson, MalformedDocumentsAreRefusedWithLocationAndProblem) {
 TEST_F(BadInputJson, RunOfAMalformedGraphLeavesNoOutput) {
     const std::string graph = writeFile("truncated.json", R"({"format": "rasterflow/1", "nod)");
     expectRunRefused(graph, "truncated.json", "");
+}
+
+TEST_F(BadInputJson, ValidUtf8IsKept) {
+    const std::string graph = writeFile(
+        "utf8.json", "{\"format\": \"rasterflow/1\", \"description\": \"\xC3\xA9 \xE2\x82\xAC "
+                     "\xF0\x9F\x98\x80 \\ud83d\\ude00\", \"nodes\": {}}");
+    auto r = cli({"validate", graph});
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+}
+
+TEST_F(BadInputJson, GraphFileNameThatIsNotUtf8Runs) {
+    // The name goes into stats.json, which must still be written (not exit 1 from dump()).
+    const std::string graph = writeGraph("bad\xFFname.json", meshPipeline({{"shape", "cube"}}));
+    expectRuns(graph);
+    EXPECT_TRUE(fs::exists(tmp("out/stats.json")));
 }
 
 TEST_F(BadInputJson, SetWithMalformedJsonIsRefusedNamingTheOption) {

@@ -106,6 +106,18 @@ std::vector<BadMesh> badMeshes() {
         {"negative_binary.ply", binaryPly({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, -7, 2}, 3, 1),
          "out of range"},
         {"short_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "≥ 3"},
+        // vertex colours outside [0, 1] (found by fuzz_mesh: OpenMesh's float → byte cast of
+        // them was undefined behaviour)
+        {"colour_out_of_range.obj", "v 0 0 0 1 2 3\nv 1 0 0 0 0 0\nv 0 1 0 0 0 0\nf 1 2 3\n",
+         "components must be in [0, 1]"},
+        {"colour_negative.obj", "v 0 0 0 -0.5 0 0\nv 1 0 0 0 0 0\nv 0 1 0 0 0 0\nf 1 2 3\n",
+         "components must be in [0, 1]"},
+        {"float_colour_out_of_range.ply",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
+         "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0 510.5 0 0\n1 0 0 0 0 0\n0 1 0 0 0 0\n3 0 1 2\n",
+         "components must be in [0, 1]"},
         // not the format the extension says
         {"not_ply.ply", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not a PLY file"},
         {"not_off.off", kTriObj + "f 1 2 3\n", "not an OFF file"},
@@ -175,6 +187,23 @@ TEST_F(BadInputMesh, ZeroAreaFacesOnlyRenderTheBackground) {
     writeFile("flat.off", "OFF\n3 1 0\n-1 -1 0\n0 0 0\n1 1 0\n3 0 1 2\n");
     expectRuns(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", tmp("flat.off")}})));
     expectUniform(tmp("out/image.png"));
+}
+
+// "OFF 3 1 0" with the counts on the header line (found by fuzz_mesh: OpenMesh read its
+// counts from the next line, a vertex, and reserved gigabytes for what it took for a count).
+TEST_F(BadInputMesh, OffCountsOnTheHeaderLineAreRead) {
+    const std::string mesh = writeFile("header_counts.off",
+                                       "OFF 3 1 0\n-1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n");
+    expectRuns(writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}})));
+    Image image = readPng(tmp("out/image.png"));
+    // The triangle covers the centre of the view.
+    const size_t centre = 4 * (size_t(image.height / 2) * size_t(image.width) + size_t(image.width / 2));
+    EXPECT_FALSE(std::equal(image.rgba.begin() + long(centre), image.rgba.begin() + long(centre) + 4,
+                            image.rgba.begin()));
+    fs::remove_all(tmp("out"));
+    const std::string garbage = writeFile("header_zero.off", "OFF 0 0 0\nv 1 0 0\nv 0 1 0\n-f 1 0\n");
+    expectRunRefused(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", garbage}})),
+                     "header_zero.off", "no faces");
 }
 
 TEST_F(BadInputMesh, FacesWithARepeatedVertexOnlyAreRefusedAsHavingNoFaces) {
