@@ -366,8 +366,12 @@ void scanPly(const std::string& path, const std::string& text) {
             break;
         }
         if (words[0] == "format") {
-            if (words.size() < 2)
-                failAt(path, lineNo, "malformed format line");
+            // OpenMesh reads the version as a number; one that is not left its header loop
+            // spinning forever on the failed stream (found by fuzz_mesh).
+            if (words.size() != 3 || !parseNumber(words[2]))
+                failAt(path, lineNo, "malformed format line '" + line +
+                                         "' (expected 'format ascii|binary_little_endian|"
+                                         "binary_big_endian 1.0')");
             format = words[1];
         } else if (words[0] == "element") {
             if (words.size() != 3)

@@ -118,6 +118,13 @@ std::vector<BadMesh> badMeshes() {
          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
          "0 0 0 510.5 0 0\n1 0 0 0 0 0\n0 1 0 0 0 0\n3 0 1 2\n",
          "components must be in [0, 1]"},
+        // a PLY format version that is not a number (found by fuzz_mesh: OpenMesh's header
+        // loop spun forever on its failed stream)
+        {"format_version.ply", "ply\nformat ascii \xb5.0\nelement vertex 3\nproperty float x\n"
+                               "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+         "malformed format line"},
+        {"format_no_version.ply", "ply\nformat ascii\nelement vertex 0\nend_header\n",
+         "malformed format line"},
         // not the format the extension says
         {"not_ply.ply", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not a PLY file"},
         {"not_off.off", kTriObj + "f 1 2 3\n", "not an OFF file"},
