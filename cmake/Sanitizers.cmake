@@ -9,10 +9,12 @@ option(RASTERFLOW_SANITIZE "Build everything with -fsanitize=address,undefined" 
 option(RASTERFLOW_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
 
 if(RASTERFLOW_SANITIZE)
-  set(rf_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all
-      -fno-omit-frame-pointer)
+  # float-cast-overflow (a float → int conversion out of range) is part of clang's
+  # "undefined" group but not of GCC's: asked for explicitly.
+  set(rf_sanitize_flags -fsanitize=address,undefined,float-cast-overflow
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${rf_sanitize_flags} -g)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
   # GCC's -fsanitize=undefined adds code that trips -Wmaybe-uninitialized false positives.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-maybe-uninitialized)
