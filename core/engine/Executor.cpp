@@ -86,16 +86,12 @@ Plan planGraph(const Graph& graph, const Registry& registry,
         require(index, "probed (" + at.str() + ")");
     }
     // Everything upstream of a running node runs too.
+    const LinkIndex links = indexLinks(graph);
     while (!work.empty()) {
         int i = work.back();
         work.pop_back();
-        for (auto& link : graph.links) {
-            if (link.to.node != graph.nodes[size_t(i)].id)
-                continue;
-            int from = graph.findNode(link.from.node);
-            if (from >= 0)
-                require(from, "feeds " + link.to.str());
-        }
+        for (auto& in : links.incoming[size_t(i)])
+            require(in.from, "feeds " + in.link->to.str());
     }
     for (size_t i = 0; i < n; ++i)
         if (!plan.runs[i])
@@ -105,15 +101,15 @@ Plan planGraph(const Graph& graph, const Registry& registry,
 
 std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry) {
     std::vector<std::string> keys(graph.nodes.size());
+    const LinkIndex links = indexLinks(graph);
     for (int i : topologicalOrder(graph)) {
         const GraphNode& node = graph.nodes[size_t(i)];
         const NodeDecl* decl = registry.find(node.type);
         std::string text = node.type + "\n" +
                            (decl ? effectiveParams(node, *decl) : node.params).dump() + "\n";
-        for (auto& link : graph.links) // links in file order: repeatable inputs keep their order
-            if (link.to.node == node.id)
-                text += link.to.port + "<-" + keys[size_t(graph.findNode(link.from.node))] + "." +
-                        link.from.port + "\n";
+        for (auto& in : links.incoming[size_t(i)]) // file order: repeatable inputs keep theirs
+            text += in.link->to.port + "<-" + keys[size_t(in.from)] + "." + in.link->from.port +
+                    "\n";
         // Paths resolve against the graph's folder: the same params elsewhere are another input.
         text += graph.dir.string();
         char hex[17];
@@ -126,24 +122,20 @@ std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry) 
 namespace {
 /// The running nodes that read `id`'s outputs, with the inputs of theirs already computed.
 std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
-                                  const std::string& id,
+                                  const LinkIndex& links, int node,
                                   const std::map<std::string, ValuePtr>& values) {
     std::vector<Consumer> consumers;
-    for (auto& link : graph.links) {
-        if (link.from.node != id)
+    for (auto& out : links.outgoing[size_t(node)]) {
+        if (!plan.runs[size_t(out.to)])
             continue;
-        int index = graph.findNode(link.to.node);
-        if (!plan.runs[size_t(index)])
-            continue;
-        const GraphNode& node = graph.nodes[size_t(index)];
-        const NodeDecl* decl = registry.find(node.type);
-        Consumer c{node.id, node.type, link.to.port, effectiveParams(node, *decl), {}};
-        for (auto& in : graph.links)
-            if (in.to.node == node.id) {
-                auto it = values.find(in.from.str());
-                if (it != values.end())
-                    c.inputs[in.to.port] = it->second;
-            }
+        const GraphNode& reader = graph.nodes[size_t(out.to)];
+        const NodeDecl* decl = registry.find(reader.type);
+        Consumer c{reader.id, reader.type, out.link->to.port, effectiveParams(reader, *decl), {}};
+        for (auto& in : links.incoming[size_t(out.to)]) {
+            auto it = values.find(in.link->from.str());
+            if (it != values.end())
+                c.inputs[in.link->to.port] = it->second;
+        }
         consumers.push_back(std::move(c));
     }
     return consumers;
@@ -166,6 +158,7 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
     std::vector<std::string> keys;
     if (options.cache)
         keys = nodeKeys(graph, registry);
+    const LinkIndex links = indexLinks(graph);
     using Clock = std::chrono::steady_clock;
     auto runStart = Clock::now();
     std::map<std::string, ValuePtr>& values = result.values;
@@ -198,13 +191,12 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             return std::vector<Diagnostic>{{node.loc, who + message}};
         };
         std::map<std::string, std::vector<ValuePtr>> inputs;
-        for (auto& link : graph.links)
-            if (link.to.node == node.id)
-                inputs[link.to.port].push_back(values.at(link.from.str()));
+        for (auto& in : links.incoming[size_t(i)])
+            inputs[in.link->to.port].push_back(values.at(in.link->from.str()));
         const Json params = effectiveParams(node, *decl);
         std::vector<Consumer> consumers;
         if (decl->shortcut && !options.noPrune)
-            consumers = consumersOf(graph, registry, plan, node.id, values);
+            consumers = consumersOf(graph, registry, plan, links, i, values);
         std::map<std::string, ValuePtr> outputs;
         for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
             NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,

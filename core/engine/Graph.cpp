@@ -93,6 +93,21 @@ int lookup(const std::unordered_map<std::string, int>& index, const std::string&
 }
 } // namespace
 
+LinkIndex indexLinks(const Graph& graph) {
+    auto index = nodeIndex(graph);
+    LinkIndex links;
+    links.incoming.resize(graph.nodes.size());
+    links.outgoing.resize(graph.nodes.size());
+    for (auto& link : graph.links) {
+        int from = lookup(index, link.from.node), to = lookup(index, link.to.node);
+        if (from < 0 || to < 0)
+            continue;
+        links.incoming[size_t(to)].push_back({&link, from, to});
+        links.outgoing[size_t(from)].push_back({&link, from, to});
+    }
+    return links;
+}
+
 Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     Graph graph;
     graph.file = doc.file;

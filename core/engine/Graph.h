@@ -50,6 +50,21 @@ struct Graph {
     std::string dot() const;
 };
 
+/// A link with the indices of the nodes at its ends.
+struct IndexedLink {
+    const GraphLink* link;
+    int from;
+    int to;
+};
+
+/// The links by node index (each list in file order), built once for passes that would
+/// otherwise scan every link for every node. Links naming unknown nodes are left out.
+struct LinkIndex {
+    std::vector<std::vector<IndexedLink>> incoming;
+    std::vector<std::vector<IndexedLink>> outgoing;
+};
+LinkIndex indexLinks(const Graph& graph);
+
 /// Parses a graph file. Syntax errors throw InputError; structural problems (unknown keys,
 /// wrong shapes) are appended to `diagnostics` so they are reported with the validator's.
 Graph loadGraph(const std::string& path, std::vector<Diagnostic>& diagnostics);
