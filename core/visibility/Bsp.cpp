@@ -256,13 +256,8 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
 
 void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
                const FragmentShader& shade, BspCounters& counters) {
-    checkScreenMesh("bsp", mesh, fb);
+    const PixelRect rect = beginScreenDraw("bsp", mesh, fb, shade, settings.raster.scissor);
     const int threads = resolveThreads("bsp", settings.threads);
-    if (!shade)
-        throw InputError("bsp: no fragment shader given");
-    PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
-    if (settings.raster.scissor)
-        rect = rect.intersect(*settings.raster.scissor);
     BspCounters c;
     const size_t nf = mesh.triangleCount();
     c.trianglesIn = nf;

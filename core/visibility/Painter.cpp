@@ -274,13 +274,8 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
 
 void renderPainter(const Mesh& mesh, Framebuffer& fb, const PainterSettings& settings,
                    const FragmentShader& shade, PainterCounters& counters) {
-    checkScreenMesh("painter", mesh, fb);
+    const PixelRect rect = beginScreenDraw("painter", mesh, fb, shade, settings.raster.scissor);
     const int threads = resolveThreads("painter", settings.threads);
-    if (!shade)
-        throw InputError("painter: no fragment shader given");
-    PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
-    if (settings.raster.scissor)
-        rect = rect.intersect(*settings.raster.scissor);
 
     PainterCounters c;
     const size_t faces = mesh.triangleCount();

@@ -149,17 +149,14 @@ RayHit castRayBruteForce(const Mesh& mesh, int x, int y) {
 
 void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& settings,
                    const FragmentShader& shade, RaycastCounters& counters) {
-    checkScreenMesh("raycast", mesh, fb);
+    const PixelRect rect = beginScreenDraw("raycast", mesh, fb, shade);
     const int threads = resolveThreads("raycast", settings.threads);
-    if (!shade)
-        throw InputError("raycast: no fragment shader given");
     if (settings.cellSize < 0)
         throw InputError("raycast: cell size must be >= 0, got " +
                          std::to_string(settings.cellSize));
     RaycastCounters c;
     const size_t faces = mesh.triangleCount();
     c.trianglesIn = faces;
-    const PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
     std::vector<RayTriangle> tris;
     tris.reserve(faces);
     for (size_t f = 0; f < faces; ++f) {

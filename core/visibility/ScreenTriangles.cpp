@@ -67,6 +67,15 @@ bool depthPlaneOf(const Vec4 v[3], DepthPlane& plane) {
     return std::isfinite(plane.a) && std::isfinite(plane.b);
 }
 
+PixelRect beginScreenDraw(const char* who, const Mesh& screenMesh, Framebuffer& fb,
+                          const FragmentShader& shade, const std::optional<PixelRect>& scissor) {
+    checkScreenMesh(who, screenMesh, fb);
+    if (!shade)
+        throw InputError(std::string(who) + ": no fragment shader given");
+    PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
+    return scissor ? rect.intersect(*scissor) : rect;
+}
+
 int resolveThreads(const char* who, int threads) {
     if (threads < 0)
         throw InputError(std::string(who) + ": threads must be >= 0, got " +

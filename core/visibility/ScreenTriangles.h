@@ -4,6 +4,7 @@
 
 #include "core/Values.h"
 #include "core/raster/Triangle.h"
+#include "core/raster/ZBuffer.h"
 
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,13 @@ struct DepthPlane {
     }
 };
 bool depthPlaneOf(const Vec4 v[3], DepthPlane& plane);
+
+/// What every visibility method checks before drawing: the mesh and framebuffer
+/// (checkScreenMesh) and that a shader is given. Returns the pixels to draw: the framebuffer,
+/// limited by `scissor` when there is one.
+PixelRect beginScreenDraw(const char* who, const Mesh& screenMesh, Framebuffer& fb,
+                          const FragmentShader& shade,
+                          const std::optional<PixelRect>& scissor = std::nullopt);
 
 /// Number of hardware threads when `threads` is 0, else `threads` (must be ≥ 0).
 int resolveThreads(const char* who, int threads);
