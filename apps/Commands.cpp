@@ -232,6 +232,8 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
             param["choices"] = p.choices;
         else if (!p.rangeText().empty())
             param["range"] = p.rangeText();
+        if (!p.readWhenDoc.empty())
+            param["read_when"] = p.readWhenDoc;
         params.push_back(param);
     }
     return {{"type", decl.type},       {"doc", decl.brief},
@@ -266,7 +268,8 @@ int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostrea
             out << "    param " << std::left << std::setw(16) << p.name
                 << (p.name.size() >= 16 ? " " : "") << p.typeName()
                 << (range.empty() ? "" : " " + range) << ", default " << p.defaultValue.dump()
-                << ": " << p.doc << "\n";
+                << ": " << p.doc
+                << (p.readWhenDoc.empty() ? "" : " (read when " + p.readWhenDoc + ")") << "\n";
         }
         out << "\n";
     }

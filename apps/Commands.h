@@ -1,7 +1,7 @@
 // The verbs of the rasterflow command line, callable from main and from tests.
 #pragma once
 
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 
 #include <filesystem>
 #include <iosfwd>

@@ -3,6 +3,7 @@
 #include "apps/TradeoffPlot.h"
 #include "core/compare/FramebufferDiff.h"
 #include "core/io/Png.h"
+#include "core/io/TextFile.h"
 
 #include <unistd.h>
 
@@ -17,7 +18,7 @@
 
 namespace rf::cli {
 
-std::vector<std::string> splitTopLevel(const std::string& text) {
+std::vector<std::string> splitTopLevel(const std::string& text, char separator) {
     std::vector<std::string> parts;
     std::string current;
     int depth = 0;
@@ -35,7 +36,7 @@ std::vector<std::string> splitTopLevel(const std::string& text) {
             ++depth;
         } else if (c == ']' || c == '}') {
             --depth;
-        } else if (c == ',' && depth == 0) {
+        } else if (c == separator && depth == 0) {
             parts.push_back(current);
             current.clear();
             continue;
@@ -96,49 +97,78 @@ std::vector<Variant> expandVariants(const std::vector<std::string>& swaps,
 Variant exactVariant(const Graph& graph, const Registry& registry) {
     Variant exact;
     exact.label = "exact reference";
-    const bool haveRaycast = registry.find("visibility.raycast") != nullptr;
     for (auto& node : graph.nodes) {
-        std::string type = node.type;
-        if (type == "clip.none" || type == "clip.guardband") {
-            type = "clip.homogeneous";
-            exact.swaps.push_back(node.id + "=" + type);
-        } else if (type.rfind("visibility.", 0) == 0 && haveRaycast) {
-            type = "visibility.raycast";
-            if (node.type != type)
-                exact.swaps.push_back(node.id + "=" + type);
-        }
-        const NodeDecl* decl = registry.find(type);
+        const NodeDecl* decl = registry.find(node.type);
         if (!decl)
             continue;
-        if (decl->findParam("precision"))
-            exact.sets.push_back(node.id + ".precision=float64");
-        if (type == "shade.lighting")
-            exact.sets.push_back(node.id + ".shading=phong");
-        if (type == "visibility.zbuffer") {
-            exact.sets.push_back(node.id + ".depth_format=float32");
-            exact.sets.push_back(node.id + ".subpixel_bits=16");
-            exact.sets.push_back(node.id + ".perspective_correct=true");
+        // Follow the declared counterparts (each type names at most one other) to the end.
+        Json params = Json::object();
+        std::vector<std::string> seen{decl->type};
+        while (decl->exact) {
+            for (auto& [name, value] : decl->exact->params.items())
+                params[name] = value;
+            const NodeDecl* next =
+                decl->exact->type.empty() ? nullptr : registry.find(decl->exact->type);
+            if (!next || std::find(seen.begin(), seen.end(), next->type) != seen.end())
+                break;
+            seen.push_back(next->type);
+            decl = next;
         }
+        if (decl->type != node.type)
+            exact.swaps.push_back(node.id + "=" + decl->type);
+        for (auto& [name, value] : params.items())
+            if (decl->findParam(name))
+                exact.sets.push_back(node.id + "." + name + "=" + value.dump());
     }
     return exact;
+}
+
+std::optional<Variant> parseExplicitVariant(const std::string& text, std::vector<Diagnostic>& diagnostics) {
+    SourceLoc loc{"--variant " + text, 0, 0};
+    Variant v;
+    for (std::string item : splitTopLevel(text, ';')) {
+        while (!item.empty() && item.front() == ' ')
+            item.erase(item.begin());
+        while (!item.empty() && item.back() == ' ')
+            item.pop_back();
+        const auto eq = item.find('=');
+        if (item.empty() || eq == std::string::npos || eq == 0) {
+            diagnostics.push_back({loc, "expected NODE=TYPE or NODE.PARAM=JSON items separated "
+                                        "by ';', got \"" + item + "\""});
+            return std::nullopt;
+        }
+        // NODE=TYPE has no dot before the '='; NODE.PARAM=JSON has one.
+        const bool isSet = item.substr(0, eq).find('.') != std::string::npos;
+        (isSet ? v.sets : v.swaps).push_back(item);
+        v.label += (v.label.empty() ? "" : "; ") + item;
+    }
+    return v;
 }
 
 namespace {
 
 struct PreparedVariant {
+    int number = 0;                     ///< 0: the derived exact reference; else 1..N as listed
     Variant variant;
     Graph graph;
     Plan plan;
     RunResult result;
-    std::vector<std::string> sinks;    ///< sink ids fed by a framebuffer, in file order
-    std::vector<FramebufferDiff> diffs; ///< against the reference, per sink
+    std::string error;                  ///< why the variant failed to run ("" when it ran)
+    int exitCode = 0;                   ///< what `run` would have returned for it
+    std::vector<const Framebuffer*> framebuffers; ///< per reference sink (null: none)
+    std::vector<FramebufferDiff> diffs; ///< per reference sink, against the reference
+    std::vector<bool> pareto;           ///< per reference sink
     double minMs = 0;
-    bool pareto = false;
+    bool ok() const { return error.empty(); }
+    std::string name() const;           ///< "N-label", for file names
 };
 
 PreparedVariant prepareVariant(const Graph& base, const Registry& registry, const Variant& v,
-                               std::vector<Diagnostic>& diagnostics) {
-    PreparedVariant p{v, base, {}, {}, {}, {}, 0, false};
+                               int number, std::vector<Diagnostic>& diagnostics) {
+    PreparedVariant p;
+    p.number = number;
+    p.variant = v;
+    p.graph = base;
     std::vector<Diagnostic> own;
     for (auto& s : v.swaps)
         applySwap(p.graph, registry, s, own);
@@ -169,12 +199,24 @@ std::string fileSafe(const std::string& label) {
     return s.substr(0, 80);
 }
 
+std::string PreparedVariant::name() const { return std::to_string(number) + "-" + fileSafe(variant.label); }
+
 std::string number(double v, int precision = 6) {
     if (std::isinf(v))
         return "inf";
     std::ostringstream s;
     s << std::setprecision(precision) << v;
     return s.str();
+}
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, quote or line break; quotes doubled.
+std::string csvField(const std::string& text) {
+    if (text.find_first_of(",\"\r\n") == std::string::npos)
+        return text;
+    std::string out = "\"";
+    for (char c : text)
+        out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
 }
 
 } // namespace
@@ -187,32 +229,37 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     validateGraph(base, registry, diagnostics);
     throwIfAny(diagnostics);
 
-    std::vector<Variant> variants = expandVariants(options.swaps, options.sets, diagnostics);
+    std::vector<Variant> variants;
+    if (!options.swaps.empty() || !options.sets.empty() || options.variants.empty())
+        variants = expandVariants(options.swaps, options.sets, diagnostics);
+    for (auto& text : options.variants)
+        if (auto v = parseExplicitVariant(text, diagnostics))
+            variants.push_back(std::move(*v));
     throwIfAny(diagnostics);
-    // The reference: the derived exact variant, or one of the variants by number or label.
-    int referenceIndex = -1;
-    if (options.reference == "exact") {
-        variants.insert(variants.begin(), exactVariant(base, registry));
-        referenceIndex = 0;
-    } else {
-        for (size_t i = 0; i < variants.size(); ++i)
-            if (variants[i].label == options.reference ||
-                std::to_string(i + 1) == options.reference)
+    // Variants are numbered 1..N as listed, whatever the reference; the derived exact
+    // reference, when it is the reference, is variant 0. Every variant is validated before
+    // anything runs: a bad override is a bad command line.
+    std::vector<PreparedVariant> prepared;
+    if (options.reference == "exact")
+        prepared.push_back(
+            prepareVariant(base, registry, exactVariant(base, registry), 0, diagnostics));
+    for (size_t i = 0; i < variants.size(); ++i)
+        prepared.push_back(prepareVariant(base, registry, variants[i], int(i + 1), diagnostics));
+    throwIfAny(diagnostics);
+    int referenceIndex = options.reference == "exact" ? 0 : -1;
+    if (referenceIndex < 0) {
+        for (size_t i = 0; i < prepared.size(); ++i)
+            if (prepared[i].variant.label == options.reference ||
+                std::to_string(prepared[i].number) == options.reference)
                 referenceIndex = int(i);
         if (referenceIndex < 0) {
             std::string labels;
-            for (size_t i = 0; i < variants.size(); ++i)
-                labels += "\n  " + std::to_string(i + 1) + ": " + variants[i].label;
+            for (auto& p : prepared)
+                labels += "\n  " + std::to_string(p.number) + ": " + p.variant.label;
             throw InputError("--reference " + options.reference +
                              ": error: no such variant; use \"exact\" or one of:" + labels);
         }
     }
-
-    // Every variant is validated before anything runs.
-    std::vector<PreparedVariant> prepared;
-    for (auto& v : variants)
-        prepared.push_back(prepareVariant(base, registry, v, diagnostics));
-    throwIfAny(diagnostics);
 
     std::filesystem::path outDir = options.outDir.empty()
                                        ? std::filesystem::path("out") / (base.name + "-compare")
@@ -222,6 +269,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     ValueCache cache; // stages upstream of what a variant changes run once for all
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
+        if (!p.ok())
+            continue;
         if (progress)
             std::cerr << "\r[" << i + 1 << "/" << prepared.size() << "] " << p.variant.label
                       << "\033[K" << std::flush;
@@ -229,141 +278,178 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         exec.threads = options.threads;
         exec.repeat = options.repeat;
         exec.cache = &cache;
-        exec.outputDir = staging.path() / "variants" /
-                         (std::to_string(i + 1) + "-" + fileSafe(p.variant.label));
+        exec.outputDir = staging.path() / "variants" / p.name();
         std::filesystem::create_directories(exec.outputDir);
-        p.result = executeGraph(p.graph, registry, p.plan, exec);
+        // A variant that fails is reported in its row; the others still run.
+        try {
+            p.result = executeGraph(p.graph, registry, p.plan, exec);
+        } catch (const InputError& e) {
+            p.error = e.what();
+            p.exitCode = 2;
+            continue;
+        } catch (const std::exception& e) {
+            p.error = e.what();
+            p.exitCode = 1;
+            continue;
+        }
         for (auto& run : p.result.nodes)
             if (!run.ms.empty())
                 p.minMs += *std::min_element(run.ms.begin(), run.ms.end());
-        for (auto& node : p.graph.nodes) {
-            const NodeDecl* decl = registry.find(node.type);
-            if (decl && decl->sink && sinkFramebuffer(p, node.id))
-                p.sinks.push_back(node.id);
-        }
     }
     if (progress)
         std::cerr << "\r\033[K" << std::flush;
 
-    const PreparedVariant& reference = prepared[size_t(referenceIndex)];
-    if (reference.sinks.empty())
+    // The reference's sinks that receive a framebuffer, in file order: one row each.
+    PreparedVariant& reference = prepared[size_t(referenceIndex)];
+    std::vector<std::string> sinks;
+    if (reference.ok())
+        for (auto& node : reference.graph.nodes) {
+            const NodeDecl* decl = registry.find(node.type);
+            if (decl && decl->sink && sinkFramebuffer(reference, node.id))
+                sinks.push_back(node.id);
+        }
+    if (reference.ok() && sinks.empty())
         throw InputError(options.graph + ": error: no sink of the graph receives a framebuffer; "
                          "compare measures framebuffers");
+    const DiffThresholds thresholds{options.colorThreshold, options.depthThreshold};
     std::filesystem::create_directories(staging.path() / "diff");
-    for (size_t i = 0; i < prepared.size(); ++i) {
-        auto& p = prepared[i];
-        for (size_t s = 0; s < reference.sinks.size(); ++s) {
-            const Framebuffer* ref = sinkFramebuffer(reference, reference.sinks[s]);
-            const Framebuffer* var = sinkFramebuffer(p, reference.sinks[s]);
-            if (!var)
-                throw InputError("variant \"" + p.variant.label + "\": sink \"" +
-                                 reference.sinks[s] + "\" receives no framebuffer");
-            p.diffs.push_back(diffFramebuffers(*ref, *var));
-            writePng(staging.path() / "diff" /
-                         (std::to_string(i + 1) + "-" + fileSafe(p.variant.label) +
-                          (reference.sinks.size() > 1 ? "-" + reference.sinks[s] : "") + ".png"),
-                     diffImage(*ref, *var));
+    for (auto& p : prepared) {
+        if (!p.ok() || !reference.ok())
+            continue;
+        for (auto& sink : sinks) {
+            const Framebuffer* ref = sinkFramebuffer(reference, sink);
+            const Framebuffer* var = sinkFramebuffer(p, sink);
+            if (!var || var->width != ref->width || var->height != ref->height) {
+                p.error = "sink \"" + sink + "\" receives " +
+                          (var ? "a framebuffer of another size" : "no framebuffer") +
+                          " than the reference's";
+                p.exitCode = 2;
+                break;
+            }
+            p.framebuffers.push_back(var);
+            p.diffs.push_back(diffFramebuffers(*ref, *var, thresholds));
+            for (DiffPlane plane : {DiffPlane::Color, DiffPlane::Depth, DiffPlane::PrimitiveId})
+                writePng(staging.path() / "diff" /
+                             (p.name() + (sinks.size() > 1 ? "-" + sink : "") + "-" +
+                              diffPlaneName(plane) + ".png"),
+                         diffImage(*ref, *var, plane, thresholds));
+        }
+        if (!p.ok()) {
+            p.framebuffers.clear();
+            p.diffs.clear();
         }
     }
+    if (!reference.ok())
+        reference.error = "the reference failed: " + reference.error;
 
-    // The plotted error: id mismatches when any variant has some, else mean colour error.
-    auto idPercent = [](const PreparedVariant& p) {
-        uint64_t mismatches = 0, pixels = 0;
-        for (auto& d : p.diffs) {
-            mismatches += d.idMismatches;
-            pixels += d.pixels;
-        }
-        return pixels ? 100.0 * double(mismatches) / double(pixels) : 0.0;
-    };
-    auto colorMean = [](const PreparedVariant& p) {
-        double sum = 0;
-        for (auto& d : p.diffs)
-            sum += d.colorMeanError;
-        return p.diffs.empty() ? 0.0 : sum / double(p.diffs.size());
-    };
+    // The plotted error, per sink: id mismatches when they tell variants apart, else colour.
     std::string metric = options.metric;
     if (metric == "auto") {
-        // Id mismatches when they tell the variants apart, else the colour error.
         metric = "color_mean_error";
-        std::optional<double> first;
-        for (size_t i = 0; i < prepared.size(); ++i) {
-            if (int(i) == referenceIndex)
-                continue;
-            double id = idPercent(prepared[i]);
-            if (first && id != *first)
-                metric = "id_mismatch_percent";
-            first = id;
+        for (size_t s = 0; s < sinks.size(); ++s) {
+            std::optional<uint64_t> first;
+            for (size_t i = 0; i < prepared.size(); ++i) {
+                if (int(i) == referenceIndex || !prepared[i].ok())
+                    continue;
+                uint64_t id = prepared[i].diffs[s].idMismatches;
+                if (first && id != *first)
+                    metric = "id_mismatch_percent";
+                first = id;
+            }
         }
     }
-    auto errorOf = [&](const PreparedVariant& p) {
-        return metric == "id_mismatch_percent" ? idPercent(p) : colorMean(p);
+    auto errorOf = [&](const PreparedVariant& p, size_t s) {
+        return metric == "id_mismatch_percent" ? p.diffs[s].idMismatchPercent()
+                                               : p.diffs[s].colorMeanError;
     };
     for (auto& p : prepared) {
-        p.pareto = true;
-        for (auto& q : prepared)
-            if (&q != &p && q.result.totalMs <= p.result.totalMs && errorOf(q) <= errorOf(p) &&
-                (q.result.totalMs < p.result.totalMs || errorOf(q) < errorOf(p)))
-                p.pareto = false;
+        p.pareto.assign(sinks.size(), false);
+        if (!p.ok())
+            continue;
+        for (size_t s = 0; s < sinks.size(); ++s) {
+            bool front = true;
+            for (auto& q : prepared)
+                if (&q != &p && q.ok() && q.result.totalMs <= p.result.totalMs &&
+                    errorOf(q, s) <= errorOf(p, s) &&
+                    (q.result.totalMs < p.result.totalMs || errorOf(q, s) < errorOf(p, s)))
+                    front = false;
+            p.pareto[s] = front;
+        }
     }
 
-    // compare.csv and compare.json.
-    std::ofstream csv(staging.path() / "compare.csv");
-    csv << "variant,label,reference,total_ms_median,total_ms_min,id_mismatch_pixels,"
-           "id_mismatch_percent,color_max_error,color_mean_error,psnr_db,depth_max_error,"
-           "depth_mean_error,coverage_xor,coverage_delta,pareto\n";
+    // compare.csv (one row per variant and sink) and compare.json.
+    std::ostringstream csv;
+    csv << "variant,label,sink,reference,status,total_ms_median,total_ms_min,id_mismatch_pixels,"
+           "id_mismatch_percent,color_diff_pixels,color_max_error,color_mean_error,psnr_db,"
+           "depth_diff_pixels,depth_max_error,depth_mean_error,coverage_xor,coverage_delta,"
+           "pareto,error\n";
     Json json = Json::object();
     json["graph"] = options.graph;
     json["repeat"] = options.repeat;
     json["threads"] = options.threads;
     json["reference"] = reference.variant.label;
+    json["reference_variant"] = reference.number;
     json["metric"] = metric;
+    json["thresholds"] = {{"color_levels", thresholds.colorLevels},
+                          {"depth", thresholds.depth},
+                          {"legend",
+                           "diff/N-LABEL-{color,depth,id}.png: the reference dimmed, in red the "
+                           "pixels whose 8-bit colour differs by more than color_levels in a "
+                           "channel, whose depth (covered in both) differs by more than depth, "
+                           "or whose primitive id differs"}};
+    json["sinks"] = sinks;
     Json list = Json::array();
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
-        FramebufferDiff sum;
-        double psnrMin = std::numeric_limits<double>::infinity();
-        for (auto& d : p.diffs) {
-            sum.pixels += d.pixels;
-            sum.idMismatches += d.idMismatches;
-            sum.coverageXor += d.coverageXor;
-            sum.coverageDelta += d.coverageDelta;
-            sum.colorMaxError = std::max(sum.colorMaxError, d.colorMaxError);
-            sum.depthMaxError = std::max(sum.depthMaxError, d.depthMaxError);
-            psnrMin = std::min(psnrMin, d.psnr);
+        const bool isRef = int(i) == referenceIndex;
+        const std::string status = p.ok() ? "ok" : "failed";
+        for (size_t s = 0; s < std::max<size_t>(1, sinks.size()); ++s) {
+            csv << p.number << "," << csvField(p.variant.label) << ","
+                << csvField(s < sinks.size() ? sinks[s] : "") << "," << isRef << "," << status;
+            if (p.ok()) {
+                const FramebufferDiff& d = p.diffs[s];
+                csv << "," << number(p.result.totalMs) << "," << number(p.minMs) << ","
+                    << d.idMismatches << "," << number(d.idMismatchPercent()) << ","
+                    << d.colorDiffPixels << "," << number(d.colorMaxError) << ","
+                    << number(d.colorMeanError) << "," << number(d.psnr) << ","
+                    << d.depthDiffPixels << "," << number(d.depthMaxError) << ","
+                    << number(d.depthMeanError) << "," << d.coverageXor << "," << d.coverageDelta
+                    << "," << p.pareto[s] << ",";
+            } else {
+                csv << ",,,,,,,,,,,,,,," << csvField(p.error);
+            }
+            csv << "\n";
         }
-        double depthMean = 0;
-        for (auto& d : p.diffs)
-            depthMean += d.depthMeanError / double(p.diffs.size());
-        std::string label = p.variant.label;
-        std::replace(label.begin(), label.end(), ',', ';');
-        csv << i + 1 << ",\"" << label << "\"," << (int(i) == referenceIndex) << ","
-            << number(p.result.totalMs) << "," << number(p.minMs) << "," << sum.idMismatches
-            << "," << number(idPercent(p)) << "," << number(sum.colorMaxError) << ","
-            << number(colorMean(p)) << "," << number(psnrMin) << "," << number(sum.depthMaxError)
-            << "," << number(depthMean) << "," << sum.coverageXor << "," << sum.coverageDelta
-            << "," << p.pareto << "\n";
-        Json entry = {{"variant", i + 1},
+        Json entry = {{"variant", p.number},
                       {"label", p.variant.label},
                       {"swaps", p.variant.swaps},
                       {"sets", p.variant.sets},
-                      {"reference", int(i) == referenceIndex},
-                      {"total_ms_median", p.result.totalMs},
-                      {"total_ms_min", p.minMs},
-                      {"pareto", p.pareto}};
+                      {"reference", isRef},
+                      {"status", status}};
+        if (!p.ok()) {
+            entry["error"] = p.error;
+            list.push_back(entry);
+            continue;
+        }
+        entry["total_ms_median"] = p.result.totalMs;
+        entry["total_ms_min"] = p.minMs;
         Json perSink = Json::object();
-        for (size_t s = 0; s < p.diffs.size(); ++s) {
+        for (size_t s = 0; s < sinks.size(); ++s) {
             const auto& d = p.diffs[s];
-            perSink[reference.sinks[s]] = {
+            perSink[sinks[s]] = {
                 {"pixels", d.pixels},
                 {"id_mismatch_pixels", d.idMismatches},
                 {"id_mismatch_percent", d.idMismatchPercent()},
+                {"color_diff_pixels", d.colorDiffPixels},
                 {"color_max_error", d.colorMaxError},
                 {"color_mean_error", d.colorMeanError},
                 {"psnr_db", std::isinf(d.psnr) ? Json("inf") : Json(d.psnr)},
+                {"depth_diff_pixels", d.depthDiffPixels},
                 {"depth_max_error", d.depthMaxError},
                 {"depth_mean_error", d.depthMeanError},
                 {"coverage_xor", d.coverageXor},
-                {"coverage_delta", d.coverageDelta}};
+                {"coverage_delta", d.coverageDelta},
+                {"pareto", bool(p.pareto[s])}};
         }
         entry["sinks"] = perSink;
         Json nodes = Json::object();
@@ -375,58 +461,79 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                              {"ms_min", *std::min_element(run.ms.begin(), run.ms.end())},
                              {"shared", run.cached},
                              {"counters", run.counters}};
+            if (!run.shortcut.empty())
+                nodes[run.id]["shortcut"] = run.shortcut;
         }
         entry["nodes"] = nodes;
         list.push_back(entry);
     }
     json["variants"] = list;
-    std::ofstream(staging.path() / "compare.json")
-        << json.dump(2, ' ', false, Json::error_handler_t::replace) << "\n"; // file names need not be UTF-8
+    writeFileChecked(staging.path() / "compare.csv", csv.str());
+    // File names need not be UTF-8: invalid bytes are replaced rather than thrown on.
+    writeFileChecked(staging.path() / "compare.json",
+                     json.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
 
     std::vector<TradeoffPoint> points;
     for (size_t i = 0; i < prepared.size(); ++i)
-        points.push_back({prepared[i].variant.label, prepared[i].result.totalMs,
-                          errorOf(prepared[i]), prepared[i].pareto, int(i) == referenceIndex});
+        for (size_t s = 0; s < sinks.size() && prepared[i].ok(); ++s)
+            points.push_back({prepared[i].variant.label +
+                                  (sinks.size() > 1 ? " [" + sinks[s] + "]" : ""),
+                              prepared[i].result.totalMs, errorOf(prepared[i], s),
+                              bool(prepared[i].pareto[s]), int(i) == referenceIndex});
     std::string why;
-    bool plotted = writeTradeoffPlot(
-        points, base.name + ": error against time",
-        metric == "id_mismatch_percent" ? "primitive-id mismatches (% of pixels)"
-                                        : "mean colour error per channel",
-        staging.path() / "tradeoff.png", &why);
+    bool plotted = !points.empty() &&
+                   writeTradeoffPlot(points, base.name + ": error against time",
+                                     metric == "id_mismatch_percent"
+                                         ? "primitive-id mismatches (% of pixels)"
+                                         : "mean colour error per channel",
+                                     staging.path() / "tradeoff.png", &why);
     staging.commit();
 
-    // The table on stdout.
+    // The table on stdout: one row per variant and sink.
     int width = 12;
     for (auto& p : prepared)
         width = std::max(width, int(p.variant.label.size()) + 9);
     width = std::min(width, 90);
-    out << std::left << std::setw(4) << "#" << std::setw(width) << "variant" << std::right
-        << std::setw(11) << "ms" << std::setw(12) << "id mism %" << std::setw(12) << "colour err"
-        << std::setw(10) << "PSNR" << std::setw(12) << "depth err" << "\n";
+    out << std::left << std::setw(4) << "#" << std::setw(width) << "variant"
+        << (sinks.size() > 1 ? "sink        " : "") << std::right << std::setw(11) << "ms"
+        << std::setw(12) << "id mism %" << std::setw(12) << "colour err" << std::setw(10)
+        << "PSNR" << std::setw(12) << "depth err" << "\n";
+    int exitCode = 0;
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
-        double psnr = std::numeric_limits<double>::infinity(), depthMax = 0;
-        for (auto& d : p.diffs) {
-            psnr = std::min(psnr, d.psnr);
-            depthMax = std::max(depthMax, d.depthMaxError);
+        for (size_t s = 0; s < std::max<size_t>(1, sinks.size()); ++s) {
+            std::string label = p.variant.label + (int(i) == referenceIndex ? " (ref)" : "") +
+                                (p.ok() && p.pareto[s] ? " *" : "");
+            out << std::left << std::setw(4) << p.number << std::setw(width)
+                << label.substr(0, size_t(width) - 1);
+            if (sinks.size() > 1)
+                out << std::setw(12) << sinks[s].substr(0, 11);
+            if (!p.ok()) {
+                out << "failed: " << p.error.substr(0, p.error.find('\n')) << "\n";
+                break;
+            }
+            const FramebufferDiff& d = p.diffs[s];
+            out << std::right << std::fixed << std::setprecision(2) << std::setw(11)
+                << p.result.totalMs << std::setprecision(3) << std::setw(12)
+                << d.idMismatchPercent() << std::setprecision(5) << std::setw(12)
+                << d.colorMeanError << std::setprecision(1) << std::setw(10)
+                << (std::isinf(d.psnr) ? std::string("inf") : number(d.psnr, 4))
+                << std::scientific << std::setprecision(2) << std::setw(12) << d.depthMaxError
+                << std::defaultfloat << "\n";
         }
-        std::string label = p.variant.label + (int(i) == referenceIndex ? " (ref)" : "") +
-                            (p.pareto ? " *" : "");
-        out << std::left << std::setw(4) << i + 1 << std::setw(width)
-            << label.substr(0, size_t(width) - 1)
-            << std::right << std::fixed << std::setprecision(2) << std::setw(11)
-            << p.result.totalMs << std::setprecision(3) << std::setw(12) << idPercent(p)
-            << std::setprecision(5) << std::setw(12) << colorMean(p) << std::setprecision(1)
-            << std::setw(10) << (std::isinf(psnr) ? std::string("inf") : number(psnr, 4))
-            << std::scientific << std::setprecision(2) << std::setw(12) << depthMax
-            << std::defaultfloat << "\n";
+        if (!p.ok())
+            exitCode = std::max(exitCode, p.exitCode);
     }
     out << "* on the Pareto front. Wrote " << outDir.string()
         << "/ (compare.csv, compare.json, diff/, variants/" << (plotted ? ", tradeoff.png" : "")
         << ")\n";
-    if (!plotted)
+    if (!plotted && !points.empty())
         std::cerr << "note: tradeoff.png not written: " << why << "\n";
-    return 0;
+    for (auto& p : prepared)
+        if (!p.ok())
+            std::cerr << "error: variant " << p.number << " \"" << p.variant.label
+                      << "\" failed: " << p.error << "\n";
+    return exitCode;
 }
 
 } // namespace rf::cli

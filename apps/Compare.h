@@ -5,6 +5,7 @@
 #include "apps/Commands.h"
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,11 @@ struct CompareOptions {
     std::string graph;
     std::vector<std::string> swaps;    ///< NODE=TYPE_A,TYPE_B,...
     std::vector<std::string> sets;     ///< NODE.PARAM=V1,V2,...
+    std::vector<std::string> variants; ///< explicit: "NODE=TYPE; NODE.PARAM=JSON; ..."
     std::vector<std::string> plugins;
     std::string reference = "exact";   ///< "exact", a variant number (1-based) or label
+    int colorThreshold = 0;            ///< 8-bit levels a channel may differ by (diffs)
+    double depthThreshold = 0.0;       ///< depth difference still counted as equal (diffs)
     std::string outDir;
     std::string metric = "auto";       ///< y axis of tradeoff.png
     int repeat = 3;
@@ -29,17 +33,22 @@ struct Variant {
     std::vector<std::string> sets;     ///< NODE.PARAM=JSON
 };
 
-/// Splits "a,b,[1,2],{"k":3}" at the commas that are not inside brackets or strings.
-std::vector<std::string> splitTopLevel(const std::string& text);
+/// Splits "a,b,[1,2],{"k":3}" at the separators that are not inside brackets or strings.
+std::vector<std::string> splitTopLevel(const std::string& text, char separator = ',');
 
 /// The product of every --swap and --set list, in order (the last option varies fastest).
 std::vector<Variant> expandVariants(const std::vector<std::string>& swaps,
                                     const std::vector<std::string>& sets,
                                     std::vector<Diagnostic>& diagnostics);
 
-/// The exact variant of a graph: float64 everywhere, analytic clipping (clip.none and
-/// clip.guardband become clip.homogeneous), ray-cast visibility when that node is available
-/// (else a float32 z-buffer with 16 subpixel bits), per-pixel (Phong) shading.
+/// One explicit variant, "NODE=TYPE; NODE.PARAM=JSON; ...": swaps and sets that go together
+/// (a guard-band size only with clip.guardband). Problems go to diagnostics.
+std::optional<Variant> parseExplicitVariant(const std::string& text,
+                                            std::vector<Diagnostic>& diagnostics);
+
+/// The exact variant of a graph, from the exact counterpart each node type declares
+/// (NodeDecl::exact): with the built-in nodes, float64 everywhere, analytic clipping (clip.none
+/// and clip.guardband become clip.homogeneous), ray-cast visibility, per-pixel shading.
 Variant exactVariant(const Graph& graph, const Registry& registry);
 
 int compareCommand(const CompareOptions& options, std::ostream& out);

@@ -3,7 +3,11 @@
 #include "apps/VtkCommands.h"
 #include "apps/Compare.h"
 
+#include "core/engine/Suggest.h"
+
 #include <CLI/CLI.hpp>
+
+#include <algorithm>
 
 #include <iostream>
 
@@ -81,9 +85,22 @@ int main(int argc, char** argv) {
                            "variants are the product of every --swap and --set)");
     compareCmd->add_option("--set", compare.sets,
                            "NODE.PARAM=V1,V2,...: one variant per value (JSON or a bare word)");
+    compareCmd->add_option("--variant", compare.variants,
+                           "one explicit variant: \"NODE=TYPE; NODE.PARAM=JSON; ...\" (swaps and "
+                           "sets that go together), repeatable; added after the --swap/--set "
+                           "product (which is left out when only --variant is given)");
+    compareCmd->add_option("--color-threshold", compare.colorThreshold,
+                           "diff images and color_diff_pixels: 8-bit levels a channel may differ "
+                           "by and count as equal (default 0: the PNG value differs)")
+        ->check(CLI::Range(0, 255));
+    compareCmd->add_option("--depth-threshold", compare.depthThreshold,
+                           "diff images and depth_diff_pixels: depth difference counted as equal "
+                           "(default 0)")
+        ->check(CLI::Range(0.0, 1.0));
     compareCmd->add_option("--reference", compare.reference,
-                           "\"exact\" (default: float64, analytic clipping, ray casting, "
-                           "per-pixel shading) or a variant's number or label");
+                           "\"exact\" (default: variant 0, from each node type's exact "
+                           "counterpart: float64, analytic clipping, ray casting, per-pixel "
+                           "shading) or a variant's number (1..N, as listed) or label");
     compareCmd->add_option("--metric", compare.metric,
                            "error plotted in tradeoff.png: auto (id mismatches when they differ "
                            "between variants, else colour), id_mismatch_percent or color_mean_error")
@@ -116,6 +133,19 @@ int main(int argc, char** argv) {
     addGraphOptions(inspectCmd, inspect, true);
     addWindowOptions(inspectCmd, inspect);
 
+    if (argc > 1 && argv[1][0] != '-') {
+        std::vector<std::string> verbs;
+        for (auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
+            verbs.push_back(sub->get_name());
+        if (std::find(verbs.begin(), verbs.end(), argv[1]) == verbs.end()) {
+            std::string list;
+            for (auto& v : verbs)
+                list += (list.empty() ? "" : ", ") + v;
+            std::cerr << "error: unknown verb \"" << argv[1] << "\"" << rf::didYouMean(argv[1], verbs)
+                      << "; the verbs are " << list << "\n(rasterflow --help)\n";
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -1,6 +1,6 @@
 // The planner's rules on a scene of about 1M triangles: each case runs the same graph with the
 // rule (arg 0) and with --no-prune (arg 1), so the time saved is the difference.
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 
 #include <benchmark/benchmark.h>
 

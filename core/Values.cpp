@@ -51,4 +51,38 @@ std::string Image::describe() const {
     return "image: " + std::to_string(width) + "x" + std::to_string(height) + " RGBA8";
 }
 
+namespace {
+template <class V> size_t arrayBytes(const V& v) { return v.size() * sizeof(v[0]); }
+} // namespace
+
+size_t LightSet::bytes() const { return sizeof(*this) + arrayBytes(lights); }
+
+size_t Mesh::bytes() const {
+    return sizeof(*this) + arrayBytes(positions) + arrayBytes(normals) + arrayBytes(colors) +
+           arrayBytes(shadePositions) + arrayBytes(shadeNormals) + arrayBytes(indices) +
+           arrayBytes(faceIds) + arrayBytes(faceNormals) + arrayBytes(faceColors) +
+           arrayBytes(faceMaterials) + arrayBytes(materials) +
+           (pixelLighting ? sizeof(PixelLighting) + arrayBytes(pixelLighting->lights.lights) : 0);
+}
+
+size_t Lines::bytes() const {
+    size_t n = sizeof(*this) + arrayBytes(points) + arrayBytes(colors) + arrayBytes(ids);
+    for (auto& label : labels)
+        n += sizeof(label) + label.capacity();
+    return n;
+}
+
+size_t Points::bytes() const {
+    return sizeof(*this) + arrayBytes(positions) + arrayBytes(colors) + arrayBytes(ids);
+}
+
+size_t Camera::bytes() const { return sizeof(*this); }
+
+size_t Framebuffer::bytes() const {
+    return sizeof(*this) + arrayBytes(color) + arrayBytes(depth) + arrayBytes(primId) +
+           arrayBytes(overflow);
+}
+
+size_t Image::bytes() const { return sizeof(*this) + arrayBytes(rgba); }
+
 } // namespace rf

@@ -18,6 +18,8 @@ struct Value {
     virtual PortType type() const = 0;
     /// One line for logs, `explain` and probes.
     virtual std::string describe() const = 0;
+    /// Memory it holds, about (what the value cache counts against its bound).
+    virtual size_t bytes() const = 0;
 };
 using ValuePtr = std::shared_ptr<const Value>;
 
@@ -48,6 +50,7 @@ struct LightSet : Value {
     std::vector<Light> lights;
     PortType type() const override { return {PayloadKind::Lights, Space::None}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 /// What a rasterizer needs to light each pixel itself (Phong shading): the lights, the eye
@@ -87,6 +90,7 @@ struct Mesh : Value {
     }
     PortType type() const override { return {PayloadKind::Mesh, space}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 /// Line segments: two points per segment, with a colour and a label per segment.
@@ -99,6 +103,7 @@ struct Lines : Value {
     size_t segmentCount() const { return points.size() / 2; }
     PortType type() const override { return {PayloadKind::Lines, space}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 struct Points : Value {
@@ -108,6 +113,7 @@ struct Points : Value {
     std::vector<uint32_t> ids;
     PortType type() const override { return {PayloadKind::Points, space}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 enum class ProjectionKind { Perspective, Orthographic };
@@ -132,6 +138,7 @@ struct Camera : Value {
     Mat4 clipFromCamera{1.0};
     PortType type() const override { return {PayloadKind::Camera, Space::None}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 /// Colour, depth and primitive id per pixel, all width × height, row 0 at the top.
@@ -147,6 +154,7 @@ struct Framebuffer : Value {
     size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
     PortType type() const override { return {PayloadKind::Framebuffer, Space::None}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 /// An 8-bit RGBA image, row 0 at the top.
@@ -156,6 +164,7 @@ struct Image : Value {
     std::vector<uint8_t> rgba;
     PortType type() const override { return {PayloadKind::Image, Space::None}; }
     std::string describe() const override;
+    size_t bytes() const override;
 };
 
 } // namespace rf

@@ -13,6 +13,11 @@ inline ParamDecl precisionParam() {
                              "arithmetic of this stage (float32 rounds every operation)");
 }
 
+/// The exact counterpart of a stage with a `precision` param: `type` ("" = itself) in float64.
+inline ExactCounterpart float64Counterpart(std::string type = "") {
+    return {std::move(type), Json{{"precision", "float64"}}};
+}
+
 /// "" when `v` is an array of three finite numbers, each within [lo, hi].
 std::string checkVec3In(const Json& v, double lo, double hi);
 

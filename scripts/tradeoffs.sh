@@ -26,29 +26,34 @@ compare() { # NAME TITLE ARGS...
     echo
     echo "| variant | ms (median) | id mismatches | mean colour error | PSNR (dB) | max depth error |"
     echo "|---|---:|---:|---:|---:|---:|"
-    # compare.csv: variant,label,reference,total_ms_median,total_ms_min,id_mismatch_pixels,
-    # id_mismatch_percent,color_max_error,color_mean_error,psnr_db,depth_max_error,...,pareto
-    tail -n +2 "$out/compare.csv" | awk -F, '{
-      label = $2; gsub(/"/, "", label); if ($3 == 1) label = label " (reference)";
-      if ($NF == 1) label = label " ★";
-      printf "| %s | %.2f | %d (%.3f%%) | %.5f | %s | %.2g |\n", label, $4, $6, $7, $9, $10, $11 }'
+    # compare.csv is RFC 4180 (labels may hold quoted commas): read it with a CSV parser.
+    python3 - "$out/compare.csv" <<'PY'
+import csv, sys
+for r in csv.DictReader(open(sys.argv[1])):
+    label = r["label"] + (" (reference)" if r["reference"] == "1" else "")
+    if r["status"] != "ok":
+        print(f"| {label} | failed: {r['error']} | | | | |")
+        continue
+    if r["pareto"] == "1":
+        label += " ★"
+    print(f"| {label} | {float(r['total_ms_median']):.2f} | {r['id_mismatch_pixels']} "
+          f"({float(r['id_mismatch_percent']):.3f}%) | {float(r['color_mean_error']):.5f} | "
+          f"{r['psnr_db']} | {float(r['depth_max_error']):.2g} |")
+PY
     echo
     echo "![$title](docs/tradeoffs/$name.png)"
     echo
   } >> "$tables"
 }
 
-compare tradeoff_depth "Depth format on a deep scene" \
-  --set visibility.depth_format=unorm16,unorm24,float32,float32_reversed
-compare tradeoff_subpixel "Subpixel bits on slivers" --set visibility.subpixel_bits=0,4,8,16
-compare tradeoff_shading "Flat, Gouraud and Phong on a tight highlight" \
-  --set lighting.shading=flat,gouraud,phong
-compare tradeoff_visibility "Painter's, z-buffer, ray casting and BSP on interpenetrating objects" \
-  --swap visibility=visibility.painter,visibility.zbuffer,visibility.raycast,visibility.bsp
-compare tradeoff_clipping "Analytic clipping, guard band and scissoring across the near plane" \
-  --swap clip=clip.homogeneous,clip.guardband,clip.none
-compare tradeoff_precision "Float vs double transforms 10^6 units from the origin" \
-  --set model.precision=float32,float64 --set view.precision=float32,float64
+# graphs/tradeoffs.txt: GRAPH | TITLE | ARGS, one sweep a line.
+while IFS='|' read -r name title args <&3; do
+  name=$(echo "$name" | xargs)
+  case "$name" in ''|'#'*) continue ;; esac
+  title=$(echo "$title" | sed 's/^ *//; s/ *$//')
+  # shellcheck disable=SC2086 # the arguments are split at spaces on purpose
+  compare "$name" "$title" $args
+done 3< graphs/tradeoffs.txt
 # Splice the tables into README.md.
 awk -v tables="$tables" '
   /<!-- tradeoffs:begin -->/ { print; while ((getline line < tables) > 0) print line; skip = 1; next }

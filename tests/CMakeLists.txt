@@ -20,7 +20,8 @@ foreach(plugin BadAbiPlugin NotAPlugin)
   add_dependencies(rasterflow_tests ${plugin})
 endforeach()
 add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example)
-target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}")
+target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  RF_WITH_VTK=$<BOOL:${RASTERFLOW_WITH_VTK}>)
 
 if(RASTERFLOW_WITH_VTK)
   add_subdirectory(vtk)

@@ -1,6 +1,7 @@
 #include "core/compare/FramebufferDiff.h"
 
 #include "core/Error.h"
+#include "core/io/Png.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +16,30 @@ void checkSizes(const Framebuffer& a, const Framebuffer& b) {
                          std::to_string(a.height) + " and " + std::to_string(b.width) + "x" +
                          std::to_string(b.height));
 }
+
+bool colorDiffers(const Vec3f& a, const Vec3f& b, const DiffThresholds& t) {
+    for (int c = 0; c < 3; ++c)
+        if (std::abs(int(colorByte(a[c])) - int(colorByte(b[c]))) > t.colorLevels)
+            return true;
+    return false;
+}
+
+bool depthDiffers(const Framebuffer& a, const Framebuffer& b, size_t i, const DiffThresholds& t) {
+    return a.primId[i] >= 0 && b.primId[i] >= 0 && std::abs(a.depth[i] - b.depth[i]) > t.depth;
+}
 } // namespace
 
-FramebufferDiff diffFramebuffers(const Framebuffer& reference, const Framebuffer& variant) {
+const char* diffPlaneName(DiffPlane plane) {
+    switch (plane) {
+    case DiffPlane::Color: return "color";
+    case DiffPlane::Depth: return "depth";
+    case DiffPlane::PrimitiveId: return "id";
+    }
+    return "?";
+}
+
+FramebufferDiff diffFramebuffers(const Framebuffer& reference, const Framebuffer& variant,
+                                 const DiffThresholds& thresholds) {
     checkSizes(reference, variant);
     FramebufferDiff d;
     d.pixels = reference.color.size();
@@ -33,6 +55,8 @@ FramebufferDiff diffFramebuffers(const Framebuffer& reference, const Framebuffer
             absolute += e;
             squared += e * e;
         }
+        d.colorDiffPixels += colorDiffers(reference.color[i], variant.color[i], thresholds);
+        d.depthDiffPixels += depthDiffers(reference, variant, i, thresholds);
         if (inRef && inVar) {
             double e = std::abs(reference.depth[i] - variant.depth[i]);
             d.depthMaxError = std::max(d.depthMaxError, e);
@@ -49,15 +73,18 @@ FramebufferDiff diffFramebuffers(const Framebuffer& reference, const Framebuffer
     return d;
 }
 
-Image diffImage(const Framebuffer& reference, const Framebuffer& variant) {
+Image diffImage(const Framebuffer& reference, const Framebuffer& variant, DiffPlane plane,
+                const DiffThresholds& thresholds) {
     checkSizes(reference, variant);
     Image image;
     image.width = reference.width;
     image.height = reference.height;
     image.rgba.resize(reference.color.size() * 4);
     for (size_t i = 0; i < reference.color.size(); ++i) {
-        bool differs = reference.primId[i] != variant.primId[i] ||
-                       reference.color[i] != variant.color[i];
+        const bool differs =
+            plane == DiffPlane::Color   ? colorDiffers(reference.color[i], variant.color[i], thresholds)
+            : plane == DiffPlane::Depth ? depthDiffers(reference, variant, i, thresholds)
+                                        : reference.primId[i] != variant.primId[i];
         for (int c = 0; c < 3; ++c) {
             double grey = 0.25 * std::clamp(double(reference.color[i][c]), 0.0, 1.0);
             image.rgba[i * 4 + size_t(c)] =

@@ -1,11 +1,14 @@
 #include "core/engine/Executor.h"
 
+#include "core/engine/Validate.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
 #include <new>
 #include <optional>
+#include <set>
 
 namespace rf {
 
@@ -17,135 +20,45 @@ double median(std::vector<double> values) {
     return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
 }
 
-Plan planGraph(const Graph& graph, const Registry& registry,
-               const std::vector<std::string>& probes, bool noPrune,
-               std::vector<Diagnostic>& diagnostics) {
-    Plan plan;
-    const size_t n = graph.nodes.size();
-    plan.order = topologicalOrder(graph);
-    plan.runs.assign(n, false);
-    plan.reasons.assign(n, "");
-
-    std::vector<std::string> why(n);
-    std::vector<int> work;
-    auto require = [&](int i, const std::string& reason) {
-        if (plan.runs[size_t(i)])
-            return;
-        plan.runs[size_t(i)] = true;
-        plan.reasons[size_t(i)] = reason;
-        work.push_back(i);
-    };
-    for (size_t i = 0; i < n; ++i) {
-        const NodeDecl* decl = registry.find(graph.nodes[i].type);
-        if (decl && decl->sink)
-            require(int(i), "sink");
-        else if (noPrune)
-            require(int(i), "--no-prune");
-    }
-    for (auto& text : probes) {
-        SourceLoc loc{"--probe " + text, 0, 0};
-        auto dot = text.find('.');
-        if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
-            diagnostics.push_back({loc, "expected NODE.PORT"});
-            continue;
-        }
-        Endpoint at{text.substr(0, dot), text.substr(dot + 1)};
-        int index = graph.findNode(at.node);
-        if (index < 0) {
-            diagnostics.push_back({loc, "no node \"" + at.node + "\" in the graph"});
-            continue;
-        }
-        const NodeDecl* decl = registry.find(graph.nodes[size_t(index)].type);
-        if (!decl)
-            continue;
-        if (!decl->findOutput(at.port)) {
-            if (!decl->findInput(at.port)) {
-                std::string ports;
-                for (auto& p : decl->outputs)
-                    ports += (ports.empty() ? "" : ", ") + p.name;
-                diagnostics.push_back({loc, "node \"" + at.node + "\" (" + decl->type +
-                                                ") has no port \"" + at.port +
-                                                "\"; outputs: " + (ports.empty() ? "none" : ports)});
-                continue;
-            }
-            // An input port: probe the output linked to it.
-            bool found = false;
-            for (auto& link : graph.links)
-                if (link.to.node == at.node && link.to.port == at.port) {
-                    at = link.from;
-                    found = true;
-                    break;
-                }
-            if (!found) {
-                diagnostics.push_back({loc, "input \"" + text + "\" is not connected"});
-                continue;
-            }
-            index = graph.findNode(at.node);
-        }
-        plan.probes.push_back(at);
-        require(index, "probed (" + at.str() + ")");
-    }
-    // Everything upstream of a running node runs too.
-    const LinkIndex links = indexLinks(graph);
-    while (!work.empty()) {
-        int i = work.back();
-        work.pop_back();
-        for (auto& in : links.incoming[size_t(i)])
-            require(in.from, "feeds " + in.link->to.str());
-    }
-    for (size_t i = 0; i < n; ++i)
-        if (!plan.runs[i])
-            plan.reasons[i] = "not needed: no sink or probe reads its outputs";
-    return plan;
+uint64_t ValueCache::intern(const std::string& keyText) {
+    return ids_.emplace(keyText, ids_.size()).first->second;
 }
 
-std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry) {
-    std::vector<std::string> keys(graph.nodes.size());
-    const LinkIndex links = indexLinks(graph);
-    for (int i : topologicalOrder(graph)) {
-        const GraphNode& node = graph.nodes[size_t(i)];
-        const NodeDecl* decl = registry.find(node.type);
-        std::string text = node.type + "\n" +
-                           (decl ? effectiveParams(node, *decl) : node.params).dump() + "\n";
-        for (auto& in : links.incoming[size_t(i)]) // file order: repeatable inputs keep theirs
-            text += in.link->to.port + "<-" + keys[size_t(in.from)] + "." + in.link->from.port +
-                    "\n";
-        // Paths resolve against the graph's folder: the same params elsewhere are another input.
-        text += graph.dir.string();
-        char hex[17];
-        std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(text));
-        keys[size_t(i)] = hex;
-    }
-    return keys;
+const CachedNode* ValueCache::find(uint64_t key) {
+    auto it = entries_.find(key);
+    if (it == entries_.end())
+        return nullptr;
+    uses_.splice(uses_.begin(), uses_, it->second.use);
+    return &it->second.node;
 }
 
-namespace {
-/// The running nodes that read `id`'s outputs, with the inputs of theirs already computed.
-std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
-                                  const LinkIndex& links, int node,
-                                  const std::map<std::string, ValuePtr>& values) {
-    std::vector<Consumer> consumers;
-    for (auto& out : links.outgoing[size_t(node)]) {
-        if (!plan.runs[size_t(out.to)])
-            continue;
-        const GraphNode& reader = graph.nodes[size_t(out.to)];
-        const NodeDecl* decl = registry.find(reader.type);
-        Consumer c{reader.id, reader.type, out.link->to.port, effectiveParams(reader, *decl), {}};
-        for (auto& in : links.incoming[size_t(out.to)]) {
-            auto it = values.find(in.link->from.str());
-            if (it != values.end())
-                c.inputs[in.link->to.port] = it->second;
-        }
-        consumers.push_back(std::move(c));
+void ValueCache::store(uint64_t key, CachedNode node) {
+    size_t size = 0;
+    for (auto& [port, value] : node.outputs)
+        size += value ? value->bytes() : 0;
+    if (size > maxBytes_)
+        return; // would evict everything and still not fit
+    if (auto old = entries_.find(key); old != entries_.end()) {
+        bytes_ -= old->second.bytes;
+        uses_.erase(old->second.use);
+        entries_.erase(old);
     }
-    return consumers;
+    while (bytes_ + size > maxBytes_ && !uses_.empty()) {
+        auto victim = entries_.find(uses_.back());
+        bytes_ -= victim->second.bytes;
+        entries_.erase(victim);
+        uses_.pop_back();
+    }
+    uses_.push_front(key);
+    entries_[key] = Entry{std::move(node), size, uses_.begin()};
+    bytes_ += size;
 }
-} // namespace
 
 RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan& plan,
                        const ExecOptions& options) {
     RunResult result;
     result.threads = options.threads;
+    const LinkIndex links = indexLinks(graph);
     for (size_t i = 0; i < graph.nodes.size(); ++i) {
         NodeRun run;
         run.id = graph.nodes[i].id;
@@ -153,12 +66,23 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         run.ran = plan.runs[i];
         run.reason = plan.reasons[i];
         run.notes = graph.nodes[i].swapNotes;
+        // Params an override made unread (the validator let them through): say so.
+        if (const NodeDecl* decl = registry.find(run.type)) {
+            std::set<std::string> connected;
+            for (auto& in : links.incoming[i])
+                connected.insert(in.link->to.port);
+            const Json params = effectiveParams(graph.nodes[i], *decl);
+            for (auto& [name, value] : graph.nodes[i].params.items())
+                if (const ParamDecl* p = decl->findParam(name)) {
+                    std::string why = p->unread(params, connected);
+                    if (!why.empty() && !value.is_null())
+                        run.notes.push_back("param \"" + name + "\" left out: " + why);
+                }
+        }
         result.nodes.push_back(std::move(run));
     }
-    std::vector<std::string> keys;
-    if (options.cache)
-        keys = nodeKeys(graph, registry);
-    const LinkIndex links = indexLinks(graph);
+    // Each node's key: its own text plus the ids of its inputs' keys (see ValueCache).
+    std::vector<uint64_t> keys(graph.nodes.size(), 0);
     using Clock = std::chrono::steady_clock;
     auto runStart = Clock::now();
     std::map<std::string, ValuePtr>& values = result.values;
@@ -174,18 +98,6 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 run.outputs.push_back(port + ": " + value->describe());
             }
         };
-        if (options.cache && !decl->sink) {
-            auto hit = options.cache->entries.find(keys[size_t(i)]);
-            if (hit != options.cache->entries.end()) {
-                run.cached = true;
-                run.ms = hit->second.ms;
-                run.counters = hit->second.counters;
-                run.notes.insert(run.notes.end(), hit->second.notes.begin(),
-                                 hit->second.notes.end());
-                publish(hit->second.outputs);
-                continue;
-            }
-        }
         std::string who = "node \"" + node.id + "\" (" + node.type + "): ";
         auto fail = [&](const std::string& message) {
             return std::vector<Diagnostic>{{node.loc, who + message}};
@@ -194,22 +106,54 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         for (auto& in : links.incoming[size_t(i)])
             inputs[in.link->to.port].push_back(values.at(in.link->from.str()));
         const Json params = effectiveParams(node, *decl);
-        std::vector<Consumer> consumers;
-        if (decl->shortcut && !options.noPrune)
-            consumers = consumersOf(graph, registry, plan, links, i, values);
+        // The planner decides before the cache is asked: its decision is part of the key.
+        std::optional<Shortcut> shortcut;
+        {
+            NodeContext probe(node.id, *decl, params, inputs, options.threads, graph.dir,
+                              options.outputDir);
+            try {
+                std::vector<Consumer> consumers;
+                if (decl->shortcut && !options.noPrune)
+                    consumers = consumersOf(graph, registry, plan, links, i, values);
+                shortcut = decideShortcut(*decl, probe, consumers, options.noPrune);
+            } catch (const InputError& e) {
+                throw InputError(fail(e.what()));
+            } catch (const std::exception& e) {
+                throw RunError(fail(e.what()).front().str());
+            }
+        }
+        if (options.cache && !decl->sink) {
+            // Paths resolve against the graph's folder: the same params elsewhere are another
+            // input. Repeatable inputs keep their file order.
+            std::string text = node.type + "\n" + params.dump() + "\n" + graph.dir.string() +
+                               "\n" + (shortcut ? "shortcut: " + shortcut->reason : "full") +
+                               "\n";
+            for (auto& in : links.incoming[size_t(i)])
+                text += in.link->to.port + "<-" + std::to_string(keys[size_t(in.from)]) + "." +
+                        in.link->from.port + "\n";
+            keys[size_t(i)] = options.cache->intern(text);
+            if (const CachedNode* hit = options.cache->find(keys[size_t(i)])) {
+                run.cached = true;
+                run.ms = hit->ms;
+                run.counters = hit->counters;
+                run.shortcut = hit->shortcut;
+                run.notes.insert(run.notes.end(), hit->notes.begin(), hit->notes.end());
+                publish(hit->outputs);
+                continue;
+            }
+        }
         std::map<std::string, ValuePtr> outputs;
         for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
             NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,
                             options.outputDir);
             auto start = Clock::now();
             try {
-                std::optional<std::string> reason;
-                if (decl->shortcut && !options.noPrune)
-                    reason = decl->shortcut(ctx, consumers);
-                if (reason)
-                    run.shortcut = *reason;
-                else
+                if (shortcut) {
+                    run.shortcut = shortcut->reason;
+                    shortcut->apply(ctx);
+                } else {
                     decl->execute(ctx);
+                }
             } catch (const InputError& e) {
                 throw InputError(fail(e.what()));
             } catch (const std::bad_alloc&) {
@@ -232,7 +176,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         }
         publish(outputs);
         if (options.cache && !decl->sink)
-            options.cache->entries[keys[size_t(i)]] = {outputs, run.counters, run.notes, run.ms};
+            options.cache->store(keys[size_t(i)],
+                                 {outputs, run.counters, run.notes, run.ms, run.shortcut});
     }
     result.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - runStart).count();
     for (auto& run : result.nodes)

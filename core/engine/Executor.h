@@ -1,8 +1,11 @@
-// Planning (which nodes a sink or probe needs, in which order) and execution with timing and
-// counters per node.
+// Execution of a plan with timing and counters per node, and the value cache that lets
+// another run (a compare variant) reuse what an earlier run computed.
 #pragma once
 
-#include "core/engine/Graph.h"
+#include "core/engine/Planner.h"
+
+#include <cstdint>
+#include <list>
 
 #include <filesystem>
 #include <map>
@@ -11,36 +14,47 @@
 
 namespace rf {
 
-struct Plan {
-    std::vector<int> order;            ///< every node, dependency order
-    std::vector<bool> runs;            ///< by node index
-    std::vector<std::string> reasons;  ///< by node index: why it runs or why not
-    std::vector<Endpoint> probes;      ///< resolved to output ports
-};
-
-/// Decides what runs. A probe names NODE.PORT (an output, or an input: then the output linked
-/// to it). Unknown probe targets are diagnostics. `noPrune` runs every node.
-Plan planGraph(const Graph& graph, const Registry& registry,
-               const std::vector<std::string>& probes, bool noPrune,
-               std::vector<Diagnostic>& diagnostics);
-
 /// What a node produced, kept so that another run with the same node key reuses it.
 struct CachedNode {
     std::map<std::string, ValuePtr> outputs;
     std::map<std::string, double> counters;
     std::vector<std::string> notes;
     std::vector<double> ms;
+    std::string shortcut;
 };
 
-/// Results of earlier runs, by node key (type, params and the keys of its inputs), so stages
-/// upstream of what changed between two runs run once (compare). Sinks are never cached.
-struct ValueCache {
-    std::map<std::string, CachedNode> entries;
-};
+/// Results of earlier runs by node key, so stages upstream of what changed between two runs
+/// run once (compare). A key is the full text of everything a node's computation read: its
+/// type, effective params, graph folder, the planner's decision (a shortcut's reason, or
+/// "full") and the keys of its inputs. Key texts are compared in full: each distinct text gets
+/// an id on first sight, and an input's key enters its reader's text as that id. Values are
+/// kept up to `maxBytes` (Value::bytes()); beyond it the least recently used are dropped,
+/// which only costs a recomputation. Sinks are never cached.
+class ValueCache {
+public:
+    explicit ValueCache(size_t maxBytes = size_t(4) << 30) : maxBytes_(maxBytes) {}
 
-/// A key per node (by index): equal keys mean equal outputs. It hashes the node's type, its
-/// effective params and, recursively, the keys and ports of its inputs.
-std::vector<std::string> nodeKeys(const Graph& graph, const Registry& registry);
+    /// The id of a key text, the same for the same text in every run through this cache.
+    uint64_t intern(const std::string& keyText);
+    /// The entry stored under `key`, or nullptr; a hit counts as a use.
+    const CachedNode* find(uint64_t key);
+    void store(uint64_t key, CachedNode node);
+
+    size_t bytes() const { return bytes_; }
+    size_t entryCount() const { return entries_.size(); }
+
+private:
+    struct Entry {
+        CachedNode node;
+        size_t bytes = 0;
+        std::list<uint64_t>::iterator use;
+    };
+    size_t maxBytes_;
+    size_t bytes_ = 0;
+    std::map<std::string, uint64_t> ids_;
+    std::map<uint64_t, Entry> entries_;
+    std::list<uint64_t> uses_; ///< most recent first
+};
 
 struct ExecOptions {
     int threads = 1;

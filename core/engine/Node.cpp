@@ -1,5 +1,7 @@
 #include "core/engine/Node.h"
 
+#include "core/engine/Suggest.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -106,6 +108,41 @@ ParamDecl ParamDecl::json(std::string name, Json def, std::string hint, std::str
     return p;
 }
 
+ParamDecl&& ParamDecl::readWhen(const std::string& param, std::vector<std::string> values) && {
+    std::string list;
+    for (size_t i = 0; i < values.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + ("\"" + values[i] + "\"");
+    const std::string condition = param + " is " + list;
+    readWhenDoc = condition;
+    unreadReason = [param, values = std::move(values),
+                    condition](const Json& params, const std::set<std::string>&) {
+        const Json& v = params.contains(param) ? params[param] : Json();
+        for (auto& ok : values)
+            if (v == ok)
+                return std::string();
+        return "only read when " + condition + " (" + param + " is " + v.dump() + ")";
+    };
+    return std::move(*this);
+}
+
+ParamDecl&& ParamDecl::readIf(std::string condition,
+                              std::function<std::string(const Json&)> why) && {
+    readWhenDoc = std::move(condition);
+    unreadReason = [why = std::move(why)](const Json& params, const std::set<std::string>&) {
+        return why(params);
+    };
+    return std::move(*this);
+}
+
+ParamDecl&& ParamDecl::readUnlessConnected(const std::string& port) && {
+    readWhenDoc = "input \"" + port + "\" is not connected";
+    unreadReason = [port](const Json&, const std::set<std::string>& connected) {
+        return connected.count(port) ? "input \"" + port + "\" is connected and supplies it"
+                                     : std::string();
+    };
+    return std::move(*this);
+}
+
 std::string ParamDecl::typeName() const {
     switch (type) {
     case ParamType::Bool: return "boolean";
@@ -175,6 +212,11 @@ std::string ParamDecl::validate(const Json& v) const {
         return check ? check(v) : "";
     }
     return "";
+}
+
+std::string ParamDecl::hint(const Json& v) const {
+    return type == ParamType::Choice && v.is_string() ? didYouMean(v.get<std::string>(), choices)
+                                                      : "";
 }
 
 const PortDecl* NodeDecl::findInput(const std::string& name) const {
@@ -259,10 +301,7 @@ Vec3 NodeContext::vec3(const std::string& name) const {
 }
 
 Precision NodeContext::precision() const {
-    auto it = params_.find("precision");
-    if (it == params_.end())
-        return Precision::Float32;
-    return it->get<std::string>() == "float64" ? Precision::Float64 : Precision::Float32;
+    return string("precision") == "float64" ? Precision::Float64 : Precision::Float32;
 }
 
 bool NodeContext::hasInput(const std::string& port) const {

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,13 @@ struct ParamDecl {
     /// For Json params: returns "" when the value is acceptable, else "expected ...".
     std::function<std::string(const Json&)> check;
     std::string jsonSchemaHint; ///< for Json params: what `nodes` prints as the type
+    /// Whether the node reads this param, from its effective params and the names of its
+    /// connected inputs: "" when it is read, else why not ("only read when shape is \"cube\"
+    /// or \"grid\" (shape is \"torus\")"). A param written in a graph that the node will not
+    /// read is an error (pbrt's unused-parameter rule). Unset: always read.
+    std::function<std::string(const Json& params, const std::set<std::string>& connected)>
+        unreadReason;
+    std::string readWhenDoc; ///< the condition in words, for `nodes` ("" = always read)
 
     static ParamDecl boolean(std::string name, bool def, std::string doc);
     static ParamDecl integer(std::string name, long long def, std::string doc);
@@ -62,9 +70,21 @@ struct ParamDecl {
     ParamDecl&& above(double v) && { min = v; minExclusive = true; return std::move(*this); }
     ParamDecl&& atMost(double v) && { max = v; return std::move(*this); }
     ParamDecl&& below(double v) && { max = v; maxExclusive = true; return std::move(*this); }
+    /// Read only when the choice param `param` has one of `values`.
+    ParamDecl&& readWhen(const std::string& param, std::vector<std::string> values) &&;
+    /// Read only when `why(params)` returns ""; `condition` states it in words for `nodes`.
+    ParamDecl&& readIf(std::string condition, std::function<std::string(const Json&)> why) &&;
+    /// Read only when input `port` is not connected (it supplies the value otherwise).
+    ParamDecl&& readUnlessConnected(const std::string& port) &&;
+    /// "" when the node reads this param, else why not (see unreadReason).
+    std::string unread(const Json& params, const std::set<std::string>& connected) const {
+        return unreadReason ? unreadReason(params, connected) : "";
+    }
 
     /// "" when `value` fits this declaration, else what was expected ("expected number > 0").
     std::string validate(const Json& value) const;
+    /// " (did you mean \"float64\"?)" for a misspelt choice, else "".
+    std::string hint(const Json& value) const;
     std::string typeName() const;
     std::string rangeText() const;
 };
@@ -81,11 +101,29 @@ struct Consumer {
     std::map<std::string, ValuePtr> inputs;  ///< its input values already computed, by port
 };
 
-/// A planner rule: when the result cannot depend on the work `execute` would do, it sets the
-/// outputs by a cheaper path and returns the reason; otherwise it returns nullopt and leaves
-/// the context alone. `--no-prune` never calls it.
+/// A shortcut the planner takes for one run of a node: why, and the cheaper path that sets the
+/// outputs. The reason is part of the node's cache key, so it must name the decision exactly:
+/// two runs with the same inputs, params and reason produce the same outputs.
+struct Shortcut {
+    std::string reason;
+    std::function<void(NodeContext&)> apply;
+};
+
+/// A planner rule: decides, from the node's params and inputs and the facts of its consumers,
+/// whether the result cannot depend on the work `execute` would do; returns the shortcut, or
+/// nullopt to run `execute`. It reads only what it is given and writes nothing. `--no-prune`
+/// never calls it.
 using ShortcutFn =
-    std::function<std::optional<std::string>(NodeContext&, const std::vector<Consumer>&)>;
+    std::function<std::optional<Shortcut>(const NodeContext&, const std::vector<Consumer>&)>;
+
+/// A node type's exact counterpart, from which compare derives its exact reference variant:
+/// the type to swap in ("" keeps this one) and params to set (on the counterpart; those it
+/// does not declare are left out). The derivation follows counterparts until a type names no
+/// other, so clip.none → clip.homogeneous → precision float64.
+struct ExactCounterpart {
+    std::string type;
+    Json params = Json::object();
+};
 
 /// Everything the engine knows about a node type.
 struct NodeDecl {
@@ -100,6 +138,8 @@ struct NodeDecl {
     std::function<std::vector<std::string>(const Json& params)> checkParams;
     /// Optional planner rule (see ShortcutFn).
     ShortcutFn shortcut;
+    /// What the exact reference uses in place of this type (unset: this type as it is).
+    std::optional<ExactCounterpart> exact;
 
     const PortDecl* findInput(const std::string& name) const;
     const PortDecl* findOutput(const std::string& name) const;
@@ -132,7 +172,7 @@ public:
     Vec2 vec2(const std::string& name) const;
     Vec3 vec3(const std::string& name) const;
     const Json& json(const std::string& name) const;
-    Precision precision() const; ///< the `precision` param, float32 when absent
+    Precision precision() const; ///< the `precision` param (the node must declare it)
 
     bool hasInput(const std::string& port) const;
     ValuePtr inputValue(const std::string& port) const;

@@ -34,33 +34,11 @@ std::string Registry::originOf(const std::string& type) const {
     return it == origins_.end() ? "" : it->second;
 }
 
-size_t editDistance(const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j)
-        row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        size_t diagonal = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-            diagonal = up;
-        }
-    }
-    return row[b.size()];
-}
-
 std::string Registry::closest(const std::string& type) const {
-    std::string best;
-    size_t bestDistance = std::max<size_t>(3, type.size() / 3) + 1;
-    for (auto& [name, decl] : decls_) {
-        size_t d = editDistance(type, name);
-        if (d < bestDistance) {
-            bestDistance = d;
-            best = name;
-        }
-    }
-    return best;
+    std::vector<std::string> names;
+    for (auto& [name, decl] : decls_)
+        names.push_back(name);
+    return closestMatch(type, names, 3);
 }
 
 void loadPlugin(Registry& registry, const std::filesystem::path& file) {

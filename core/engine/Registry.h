@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/engine/Node.h"
+#include "core/engine/Suggest.h"
 
 #include <filesystem>
 #include <map>
@@ -47,9 +48,6 @@ void loadPlugin(Registry& registry, const std::filesystem::path& file);
 
 /// Loads every `rfplugin_*.so` in `exeDir`, then in each folder of RASTERFLOW_PLUGIN_PATH.
 void loadDefaultPlugins(Registry& registry, const std::filesystem::path& exeDir);
-
-/// Levenshtein distance, for suggestions.
-size_t editDistance(const std::string& a, const std::string& b);
 
 } // namespace rf
 

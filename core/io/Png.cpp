@@ -100,15 +100,13 @@ Vec3f idColor(int32_t id) {
     }
 }
 
-namespace {
-uint8_t toByte(double c) {
+uint8_t colorByte(double c) {
     if (!(c > 0.0))
         return 0;
     if (c >= 1.0)
         return 255;
     return uint8_t(std::lround(c * 255.0));
 }
-} // namespace
 
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
     Image image;
@@ -142,9 +140,9 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
                 c = Vec3(1.0, 0.0, 1.0);
             break;
         }
-        image.rgba[i * 4 + 0] = toByte(c.x);
-        image.rgba[i * 4 + 1] = toByte(c.y);
-        image.rgba[i * 4 + 2] = toByte(c.z);
+        image.rgba[i * 4 + 0] = colorByte(c.x);
+        image.rgba[i * 4 + 1] = colorByte(c.y);
+        image.rgba[i * 4 + 2] = colorByte(c.z);
     }
     return image;
 }

@@ -19,6 +19,9 @@ enum class FramebufferPlane { Color, Depth, PrimitiveId, Overflow };
 /// id, black where nothing was drawn. Overflow: the colour, with overflowed pixels magenta.
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane);
 
+/// The 8-bit value a colour channel is written as: round(255·c), clamped to [0, 255].
+uint8_t colorByte(double c);
+
 /// A stable, well-spread colour for an integer id.
 Vec3f idColor(int32_t id);
 

@@ -18,29 +18,34 @@ inline void countClip(NodeContext& ctx, const ClipCounters& c) {
 
 /// The planner's rule for clippers: a mesh entirely inside the volume passes through without
 /// per-primitive tests; one entirely outside a single plane gives an empty mesh.
-inline std::optional<std::string> clipShortcut(NodeContext& ctx, const Mesh& mesh,
-                                               VolumeTest test) {
+inline std::optional<Shortcut> clipShortcut(VolumeTest test) {
     if (test == VolumeTest::Straddles)
         return std::nullopt;
-    ClipCounters c;
-    c.primitivesIn = mesh.triangleCount();
-    if (test == VolumeTest::Inside) {
-        c.triviallyAccepted = c.primitivesOut = mesh.triangleCount();
-        countClip(ctx, c);
-        ctx.setOutput("mesh", ctx.inputValue("mesh"));
-        return "every vertex is inside the view volume: passed through without "
-               "per-primitive tests";
-    }
-    c.triviallyRejected = mesh.triangleCount();
-    countClip(ctx, c);
-    auto empty = std::make_shared<Mesh>();
-    empty->space = mesh.space;
-    empty->materials = mesh.materials;
-    empty->shading = mesh.shading;
-    empty->pixelLighting = mesh.pixelLighting;
-    ctx.setOutput("mesh", empty);
-    return "every vertex is outside the same plane of the view volume: nothing downstream "
-           "has anything to draw";
+    if (test == VolumeTest::Inside)
+        return Shortcut{"every vertex is inside the view volume: passed through without "
+                        "per-primitive tests",
+                        [](NodeContext& ctx) {
+                            const auto mesh = ctx.input<Mesh>("mesh");
+                            ClipCounters c;
+                            c.primitivesIn = c.triviallyAccepted = c.primitivesOut =
+                                mesh->triangleCount();
+                            countClip(ctx, c);
+                            ctx.setOutput("mesh", ctx.inputValue("mesh"));
+                        }};
+    return Shortcut{"every vertex is outside the same plane of the view volume: nothing "
+                    "downstream has anything to draw",
+                    [](NodeContext& ctx) {
+                        const auto mesh = ctx.input<Mesh>("mesh");
+                        ClipCounters c;
+                        c.primitivesIn = c.triviallyRejected = mesh->triangleCount();
+                        countClip(ctx, c);
+                        auto empty = std::make_shared<Mesh>();
+                        empty->space = mesh->space;
+                        empty->materials = mesh->materials;
+                        empty->shading = mesh->shading;
+                        empty->pixelLighting = mesh->pixelLighting;
+                        ctx.setOutput("mesh", empty);
+                    }};
 }
 
 } // namespace rf::nodes

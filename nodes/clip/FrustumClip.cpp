@@ -29,10 +29,9 @@ void registerFrustumClip(Registry& registry) {
                 inPort("camera", "camera", "gives the frustum")};
     d.outputs = {outPort("mesh", "mesh@camera", "triangles inside the frustum, face ids kept")};
     d.params = {precisionParam()};
-    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
-        auto mesh = ctx.input<Mesh>("mesh");
-        return clipShortcut(ctx, *mesh,
-                            classifyFrustum(*mesh, frustumOf(*ctx.input<Camera>("camera"))));
+    d.shortcut = [](const NodeContext& ctx, const std::vector<Consumer>&) {
+        return clipShortcut(
+            classifyFrustum(*ctx.input<Mesh>("mesh"), frustumOf(*ctx.input<Camera>("camera"))));
     };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
@@ -41,6 +40,7 @@ void registerFrustumClip(Registry& registry) {
         countClip(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

@@ -18,9 +18,8 @@ void registerGuardBandClip(Registry& registry) {
                     .atLeast(1)
                     .atMost(1e6),
                 precisionParam()};
-    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
-        auto mesh = ctx.input<Mesh>("mesh");
-        return clipShortcut(ctx, *mesh, classifyClipSpace(*mesh));
+    d.shortcut = [](const NodeContext& ctx, const std::vector<Consumer>&) {
+        return clipShortcut(classifyClipSpace(*ctx.input<Mesh>("mesh")));
     };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
@@ -29,6 +28,7 @@ void registerGuardBandClip(Registry& registry) {
         countClip(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = float64Counterpart("clip.homogeneous");
     registry.add(std::move(d));
 }
 

@@ -14,9 +14,8 @@ void registerHomogeneousClip(Registry& registry) {
     d.inputs = {inPort("mesh", "mesh@clip", "projected triangles")};
     d.outputs = {outPort("mesh", "mesh@clip", "triangles inside the view volume, face ids kept")};
     d.params = {precisionParam()};
-    d.shortcut = [](NodeContext& ctx, const std::vector<Consumer>&) {
-        auto mesh = ctx.input<Mesh>("mesh");
-        return clipShortcut(ctx, *mesh, classifyClipSpace(*mesh));
+    d.shortcut = [](const NodeContext& ctx, const std::vector<Consumer>&) {
+        return clipShortcut(classifyClipSpace(*ctx.input<Mesh>("mesh")));
     };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
@@ -25,6 +24,7 @@ void registerHomogeneousClip(Registry& registry) {
         countClip(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

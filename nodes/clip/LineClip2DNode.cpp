@@ -47,6 +47,7 @@ void registerLineClip2D(Registry& registry) {
         countClip(ctx, counters);
         ctx.setOutput("lines", std::make_shared<Lines>(std::move(out)));
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

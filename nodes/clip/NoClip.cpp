@@ -28,6 +28,7 @@ void registerNoClip(Registry& registry) {
         countClip(ctx, counters);
         ctx.setOutput("mesh", mesh);
     };
+    d.exact = ExactCounterpart{"clip.homogeneous"};
     registry.add(std::move(d));
 }
 

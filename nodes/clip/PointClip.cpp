@@ -31,7 +31,8 @@ void registerPointClip(Registry &registry) {
                           "window: x, y against [l, r, b, t]; box: x, y, z against "
                           "[l, r, b, t, n, f]; volume: the homogeneous clip volume"),
         ParamDecl::json("bounds", Json::array({0, 640, 0, 480}), "[l, r, b, t(, n, f)]",
-                        "the window or box (unused for volume)", checkBounds),
+                        "the window or box", checkBounds)
+            .readWhen("region", {"window", "box"}),
         ParamDecl::json("color", nullptr, "null | [r, g, b]",
                         "colour given to the points kept (null keeps theirs)",
                         [](const Json &v) { return v.is_null() ? "" : checkVec3In(v, 0, 1); }),

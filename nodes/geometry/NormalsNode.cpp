@@ -15,13 +15,14 @@ void registerNormals(Registry& registry) {
     d.params = {
         ParamDecl::choice("compute", "both", {"face", "vertex", "both"}, "which normals to compute"),
         ParamDecl::choice("weighting", "area", {"area", "plain"},
-                          "vertex normal = area-weighted or plain average of face normals"),
+                          "vertex normal = area-weighted or plain average of face normals")
+            .readWhen("compute", {"vertex", "both"}),
         ParamDecl::boolean("orient", true,
                            "flip the winding of a closed mesh whose normals point inward"),
     };
     // Planner rule: lit only by ambient light, no consumer needs normals.
-    d.shortcut = [](NodeContext& ctx,
-                    const std::vector<Consumer>& consumers) -> std::optional<std::string> {
+    d.shortcut = [](const NodeContext& ctx,
+                    const std::vector<Consumer>& consumers) -> std::optional<Shortcut> {
         if (consumers.empty())
             return std::nullopt;
         for (auto& c : consumers) {
@@ -31,12 +32,16 @@ void registerNormals(Registry& registry) {
             if (c.type != "shade.lighting" || !lights || !lights->lights.empty())
                 return std::nullopt;
         }
-        auto out = std::make_shared<Mesh>(*ctx.input<Mesh>("mesh"));
-        if (ctx.boolean("orient"))
-            ctx.count("faces_flipped", double(orientOutward(*out)));
-        ctx.setOutput("mesh", out);
-        return std::string("no lights but ambient downstream: colour = Ia·ka needs no normals") +
-               (ctx.boolean("orient") ? " (orientation still fixed)" : "");
+        const bool orient = ctx.boolean("orient");
+        return Shortcut{
+            std::string("no lights but ambient downstream: colour = Ia·ka needs no normals") +
+                (orient ? " (orientation still fixed)" : ""),
+            [orient](NodeContext& run) {
+                auto out = std::make_shared<Mesh>(*run.input<Mesh>("mesh"));
+                if (orient)
+                    run.count("faces_flipped", double(orientOutward(*out)));
+                run.setOutput("mesh", out);
+            }};
     };
     d.execute = [](NodeContext& ctx) {
         auto in = ctx.input<Mesh>("mesh");

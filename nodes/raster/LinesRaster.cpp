@@ -22,8 +22,14 @@ void registerLinesRaster(Registry& registry) {
         ParamDecl::choice("algorithm", "bresenham", {"dda", "bresenham"}, "line algorithm"),
         ParamDecl::boolean("depth_test", true,
                            "keep the nearer pixel (lequal) where segments overlap"),
-        ParamDecl::integer("width", 640, "framebuffer width without a camera").atLeast(1).atMost(16384),
-        ParamDecl::integer("height", 480, "framebuffer height without a camera").atLeast(1).atMost(16384),
+        ParamDecl::integer("width", 640, "framebuffer width without a camera")
+            .atLeast(1)
+            .atMost(16384)
+            .readUnlessConnected("camera"),
+        ParamDecl::integer("height", 480, "framebuffer height without a camera")
+            .atLeast(1)
+            .atMost(16384)
+            .readUnlessConnected("camera"),
         ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
                         "colour where nothing is drawn",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),

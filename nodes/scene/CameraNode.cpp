@@ -85,16 +85,34 @@ void registerCamera(Registry& registry) {
         ParamDecl::vec3("up", Vec3(0, 1, 0), "up direction (not parallel to target − eye)"),
         ParamDecl::choice("projection", "perspective", {"perspective", "orthographic"},
                           "projection type"),
-        ParamDecl::number("fovy_deg", 45.0, "vertical field of view").above(0).below(180),
+        ParamDecl::number("fovy_deg", 45.0, "vertical field of view")
+            .above(0)
+            .below(180)
+            .readIf("window is null, or the projection is perspective with d = 0",
+                    [](const Json& p) -> std::string {
+                        const bool byFovy = p["projection"] == "perspective" && p["d"] == 0;
+                        if (p["window"].is_null() || byFovy)
+                            return "";
+                        return "only read when window is null or the projection is "
+                               "perspective with d = 0 (the window is given)";
+                    }),
         ParamDecl::number("d", 0.0,
                           "projection-plane distance; 0 = use fovy_deg (perspective only)")
-            .atLeast(0),
+            .atLeast(0)
+            .readWhen("projection", {"perspective"}),
         ParamDecl::number("near", 0.1, "near plane distance (> 0 for perspective)"),
         ParamDecl::number("far", 100.0, "far plane distance (> near)"),
         ParamDecl::json("window", nullptr, "null | [l, r, b, t]",
                         "window on the projection plane (orthographic box, or the d plane); "
                         "null = from fovy_deg and the aspect ratio",
-                        checkWindow),
+                        checkWindow)
+            .readIf("the projection is orthographic, or perspective with d > 0",
+                    [](const Json& p) -> std::string {
+                        if (p["projection"] == "perspective" && p["d"] == 0)
+                            return "a perspective projection with d = 0 takes its window "
+                                   "from fovy_deg on the near plane; set d > 0 to give one";
+                        return "";
+                    }),
         ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1),
         ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1),
     };

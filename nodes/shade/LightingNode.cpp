@@ -37,23 +37,27 @@ void registerLighting(Registry& registry) {
     };
     // Planner rule: with ambient light only, I = Ia·ka does not depend on normals, and for
     // flat or per-pixel shading it is one value per face: Phong becomes one evaluation per face.
-    d.shortcut = [](NodeContext& ctx,
-                    const std::vector<Consumer>&) -> std::optional<std::string> {
-        auto lights = ctx.input<LightSet>("lights");
-        if (!lights->lights.empty())
+    d.shortcut = [](const NodeContext& ctx,
+                    const std::vector<Consumer>&) -> std::optional<Shortcut> {
+        if (!ctx.input<LightSet>("lights")->lights.empty())
             return std::nullopt;
-        const bool gouraud = ctx.string("shading") == "gouraud";
-        LightingCounters counters;
-        Mesh out = shadeMesh(*ctx.input<Mesh>("mesh"), *lights, ctx.input<Camera>("camera")->eye,
-                             gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
-                             ReflectionModel::Phong, ctx.boolean("clamp"),
-                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
-        countLighting(ctx, counters);
-        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
-        return std::string("no lights but ambient: colour = Ia·ka, no normals, no diffuse or "
-                           "specular terms") +
-               (ctx.string("shading") == "phong" ? "; one evaluation per face, not per pixel"
-                                                 : "");
+        const bool phong = ctx.string("shading") == "phong";
+        return Shortcut{
+            std::string("no lights but ambient: colour = Ia·ka, no normals, no diffuse or "
+                        "specular terms") +
+                (phong ? "; one evaluation per face, not per pixel" : ""),
+            [](NodeContext& run) {
+                auto lights = run.input<LightSet>("lights");
+                const bool gouraud = run.string("shading") == "gouraud";
+                LightingCounters counters;
+                Mesh out = shadeMesh(*run.input<Mesh>("mesh"), *lights,
+                                     run.input<Camera>("camera")->eye,
+                                     gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
+                                     ReflectionModel::Phong, run.boolean("clamp"),
+                                     run.boolean("mark_overflow"), run.precision(), counters);
+                countLighting(run, counters);
+                run.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+            }};
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
@@ -84,6 +88,7 @@ void registerLighting(Registry& registry) {
             ctx.note("per-pixel lighting: evaluated by the visibility stage");
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = ExactCounterpart{"", Json{{"precision", "float64"}, {"shading", "phong"}}};
     registry.add(std::move(d));
 }
 

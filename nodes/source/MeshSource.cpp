@@ -34,18 +34,31 @@ void registerMeshSource(Registry& registry) {
     d.params = {
         ParamDecl::choice("shape", "cube", {"file", "cube", "icosphere", "grid", "torus", "soup"},
                           "where the triangles come from"),
-        ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file"),
-        ParamDecl::number("size", 2.0, "edge of the cube, side of the grid").above(0),
-        ParamDecl::number("radius", 1.0, "icosphere radius").above(0),
-        ParamDecl::integer("level", 3, "icosphere subdivision level").atLeast(0).atMost(8),
-        ParamDecl::integer("n", 8, "grid: n×n quads").atLeast(1).atMost(4096),
+        ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file")
+            .readWhen("shape", {"file"}),
+        ParamDecl::number("size", 2.0, "edge of the cube, side of the grid")
+            .above(0)
+            .readWhen("shape", {"cube", "grid"}),
+        ParamDecl::number("radius", 1.0, "icosphere radius").above(0).readWhen("shape", {"icosphere"}),
+        ParamDecl::integer("level", 3, "icosphere subdivision level")
+            .atLeast(0)
+            .atMost(8)
+            .readWhen("shape", {"icosphere"}),
+        ParamDecl::integer("n", 8, "grid: n×n quads").atLeast(1).atMost(4096).readWhen("shape", {"grid"}),
         ParamDecl::json("radii", Json::array({1.0, 0.35}), "[R, r]",
-                        "torus: ring radius R and tube radius r", checkRadii),
+                        "torus: ring radius R and tube radius r", checkRadii)
+            .readWhen("shape", {"torus"}),
         ParamDecl::json("segments", Json::array({48, 24}), "[u, v]",
-                        "torus: segments around the ring and around the tube", checkSegments),
-        ParamDecl::integer("count", 1000, "soup: number of triangles").atLeast(1).atMost(50000000),
-        ParamDecl::integer("seed", 1, "soup: random seed").atLeast(0),
-        ParamDecl::number("extent", 1.0, "soup: triangles lie in [−extent, extent]³").above(0),
+                        "torus: segments around the ring and around the tube", checkSegments)
+            .readWhen("shape", {"torus"}),
+        ParamDecl::integer("count", 1000, "soup: number of triangles")
+            .atLeast(1)
+            .atMost(50000000)
+            .readWhen("shape", {"soup"}),
+        ParamDecl::integer("seed", 1, "soup: random seed").atLeast(0).readWhen("shape", {"soup"}),
+        ParamDecl::number("extent", 1.0, "soup: triangles lie in [−extent, extent]³")
+            .above(0)
+            .readWhen("shape", {"soup"}),
         ParamDecl::json("ka", Json::array({0.1, 0.1, 0.1}), "[r, g, b]", "ambient coefficient",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),
         ParamDecl::json("kd", Json::array({0.7, 0.7, 0.7}), "[r, g, b]", "diffuse coefficient",
@@ -59,9 +72,6 @@ void registerMeshSource(Registry& registry) {
         bool isFile = p["shape"] == "file";
         if (isFile && p["path"].get<std::string>().empty())
             problems.push_back("param \"shape\": shape \"file\" needs a \"path\"");
-        if (!isFile && !p["path"].get<std::string>().empty())
-            problems.push_back("param \"path\": only read when shape is \"file\" (shape is " +
-                               p["shape"].dump() + ")");
         return problems;
     };
     d.execute = [](NodeContext& ctx) {

@@ -78,6 +78,7 @@ void registerModelTransform(Registry& registry) {
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

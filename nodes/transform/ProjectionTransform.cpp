@@ -25,6 +25,7 @@ void registerProjectionTransform(Registry& registry) {
         ctx.count("vertices", double(out->vertexCount()));
         ctx.setOutput("mesh", out);
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

@@ -21,6 +21,7 @@ void registerViewTransform(Registry& registry) {
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
+    d.exact = float64Counterpart();
     registry.add(std::move(d));
 }
 

@@ -45,6 +45,7 @@ void registerBsp(Registry& registry) {
         ctx.count("overdraw", double(c.overdraw));
         ctx.setOutput("framebuffer", fb);
     };
+    d.exact = ExactCounterpart{"visibility.raycast"};
     registry.add(std::move(d));
 }
 

@@ -27,7 +27,10 @@ void registerPainter(Registry& registry) {
                            "find the pairs the sort cannot order (ambiguous, cyclic, misordered)"),
         ParamDecl::integer("max_pair_tests", 20000000,
                            "candidate pairs the analysis examines before it stops (capped)")
-            .atLeast(0),
+            .atLeast(0)
+            .readIf("analyze is true", [](const Json& p) -> std::string {
+                return p["analyze"] == true ? "" : "only read when analyze is true";
+            }),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
@@ -67,6 +70,7 @@ void registerPainter(Registry& registry) {
         }
         ctx.setOutput("framebuffer", fb);
     };
+    d.exact = ExactCounterpart{"visibility.raycast"};
     registry.add(std::move(d));
 }
 

@@ -52,6 +52,7 @@ void registerZBuffer(Registry& registry) {
         ctx.count("overdraw", double(counters.overdraw));
         ctx.setOutput("framebuffer", fb);
     };
+    d.exact = ExactCounterpart{"visibility.raycast", Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}}};
     registry.add(std::move(d));
 }
 

@@ -2,6 +2,7 @@
 // models/invalid/. Each either renders (exit 0, an image) or is refused (exit 2, a message
 // naming the file, no output); none crashes or hangs. The invalid ones must be refused.
 #include "tests/bad-input/BadInput.h"
+#include "tests/Requires.h"
 
 #include <cctype>
 #include <set>
@@ -35,8 +36,8 @@ class BadInputAssimpModels : public BadInputTest {
 protected:
     void SetUp() override {
         BadInputTest::SetUp();
-        if (!fs::is_directory(kModels))
-            GTEST_SKIP() << kModels << " is missing: install assimp-testmodels";
+        RF_REQUIRE(fs::is_directory(kModels),
+                   kModels << " is missing: install assimp-testmodels");
     }
 
     /// Runs the model through the pipeline; true when it rendered.

@@ -196,6 +196,28 @@ TEST_F(CliTest, ValidateAcceptsTheDefaultGraph) {
     EXPECT_EQ(r.err, "");
 }
 
+TEST_F(CliTest, ValidateRefusesAParamTheNodeWillNotRead) {
+    // graphs/default.json's mesh is a torus: the cube's and grid's edge is not read.
+    auto r = rasterflow({"validate", "graphs/default.json", "--set", "mesh.size=5"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err, "--set mesh.size=5: error: node \"mesh\": param \"size\" is not read: only "
+                     "read when shape is \"cube\" or \"grid\" (shape is \"torus\")\n");
+    // Switching the shape on the command line leaves the file's torus params out, with a note.
+    r = rasterflow({"run", "graphs/default.json", "--set", "mesh.shape=cube", "-o", tmp("cube")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    auto stats = json::parse(rf::test::readText(tmp("cube") + "/stats.json"));
+    EXPECT_EQ(stats["nodes"]["mesh"]["notes"][0],
+              "param \"radii\" left out: only read when shape is \"torus\" (shape is \"cube\")");
+}
+
+TEST_F(CliTest, AnUnknownVerbGetsASuggestion) {
+    auto r = rasterflow({"rn", "graphs/default.json"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err.rfind("error: unknown verb \"rn\" (did you mean \"run\"?); the verbs are ", 0),
+              0u)
+        << r.err;
+}
+
 TEST_F(CliTest, ValidateMissingGraphFileExits2) {
     auto r = rasterflow({"validate", "tests/cli/graphs/no-such-graph.json"});
     EXPECT_EQ(r.exitCode, 2) << describe(r);

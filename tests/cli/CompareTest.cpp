@@ -2,9 +2,12 @@
 // counts computed here from the raw buffers of separate runs, output files, bad input.
 #include "tests/cli/RunProcess.h"
 
+#include "tests/Requires.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -115,34 +118,154 @@ TEST_F(CompareTest, WritesTheDocumentedFiles) {
     std::ifstream csv(tmp("files") + "/compare.csv");
     std::string header;
     std::getline(csv, header);
-    EXPECT_EQ(header, "variant,label,reference,total_ms_median,total_ms_min,id_mismatch_pixels,"
-                      "id_mismatch_percent,color_max_error,color_mean_error,psnr_db,"
-                      "depth_max_error,depth_mean_error,coverage_xor,coverage_delta,pareto");
+    EXPECT_EQ(header, "variant,label,sink,reference,status,total_ms_median,total_ms_min,"
+                      "id_mismatch_pixels,id_mismatch_percent,color_diff_pixels,color_max_error,"
+                      "color_mean_error,psnr_db,depth_diff_pixels,depth_max_error,"
+                      "depth_mean_error,coverage_xor,coverage_delta,pareto,error");
     int rows = 0;
     for (std::string line; std::getline(csv, line);)
         ++rows;
-    EXPECT_EQ(rows, 3); // the exact reference and two variants
+    EXPECT_EQ(rows, 3); // the exact reference and two variants, one sink
     json j = readJson(tmp("files") + "/compare.json");
     EXPECT_EQ(j["reference"], "exact reference");
+    EXPECT_EQ(j["reference_variant"], 0);
     for (auto& v : j["variants"])
-        for (const char* key : {"label", "total_ms_median", "total_ms_min", "pareto", "nodes"})
+        for (const char* key : {"variant", "label", "status", "total_ms_median", "total_ms_min",
+                                "sinks", "nodes"})
             EXPECT_TRUE(v.contains(key)) << key;
-    EXPECT_TRUE(fs::exists(tmp("files") + "/diff/2-visibility.depth_format_unorm16.png"));
-    EXPECT_TRUE(fs::exists(tmp("files") + "/variants/3-visibility.depth_format_float32/image.png"));
+    // The exact reference is variant 0; the listed variants keep their numbers 1..N.
+    EXPECT_EQ(j["variants"][0]["variant"], 0);
+    EXPECT_EQ(j["variants"][1]["variant"], 1);
+    EXPECT_TRUE(j["variants"][1]["sinks"]["image"].contains("pareto"));
+    for (const char* plane : {"color", "depth", "id"})
+        EXPECT_TRUE(fs::exists(tmp("files") + "/diff/1-visibility.depth_format_unorm16-" + plane +
+                               ".png"))
+            << plane;
+    EXPECT_TRUE(fs::exists(tmp("files") + "/variants/0-exact_reference/image.png"));
+    EXPECT_TRUE(fs::exists(tmp("files") + "/variants/2-visibility.depth_format_float32/image.png"));
+}
+
+TEST_F(CompareTest, VariantNumbersDoNotShiftWithTheReference) {
+    for (std::string reference : {"exact", "2"}) {
+        auto r = rasterflow({"compare", kZfight, "--set",
+                             "visibility.depth_format=unorm16,float32", "--reference", reference,
+                             "--repeat", "1", "-o", tmp(reference)});
+        ASSERT_EQ(r.exitCode, 0) << describe(r);
+        json j = readJson(tmp(reference) + "/compare.json");
+        for (auto& v : j["variants"]) {
+            if (v["variant"] == 1) {
+                EXPECT_EQ(v["label"], "visibility.depth_format=unorm16");
+            }
+            if (v["variant"] == 2) {
+                EXPECT_EQ(v["label"], "visibility.depth_format=float32");
+                EXPECT_EQ(v["reference"].get<bool>(), reference == "2");
+            }
+        }
+        EXPECT_EQ(j["variants"].size(), reference == "exact" ? 3u : 2u);
+    }
+}
+
+TEST_F(CompareTest, AFailingVariantDoesNotStopTheOthers) {
+    // Variant 2 reads a mesh file that is not a mesh: it fails while running, the others run,
+    // every file is written, its row says why, and the exit code is that of a bad input.
+    const std::string broken = tmp("broken.obj");
+    std::ofstream(broken) << "v 0 0 0\nthis is not OBJ\n";
+    auto r = rasterflow({"compare", "graphs/default.json", "--variant", "mesh.radii=[1,0.3]",
+                         "--variant", "mesh.shape=file; mesh.path=\"" + broken + "\"",
+                         "--variant", "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1",
+                         "-o", tmp("out")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("variant 2 \"mesh.shape=file; mesh.path="), std::string::npos) << r.err;
+    json j = readJson(tmp("out") + "/compare.json");
+    ASSERT_EQ(j["variants"].size(), 3u);
+    EXPECT_EQ(j["variants"][0]["status"], "ok");
+    EXPECT_EQ(j["variants"][1]["status"], "failed");
+    EXPECT_NE(j["variants"][1]["error"].get<std::string>().find("broken.obj"), std::string::npos);
+    EXPECT_EQ(j["variants"][2]["status"], "ok");
+    EXPECT_TRUE(fs::exists(tmp("out") + "/variants/3-mesh.radii__1_0.4_/image.png"));
+    std::ifstream csv(tmp("out") + "/compare.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    std::vector<std::string> rows;
+    while (std::getline(csv, line))
+        rows.push_back(line);
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[1].rfind("2,\"mesh.shape=file; mesh.path=\"\"", 0), 0u) << rows[1];
+    EXPECT_NE(rows[1].find(",failed,"), std::string::npos) << rows[1];
+}
+
+TEST_F(CompareTest, ExplicitVariantsTieAParamToASwap) {
+    // The guard-band size only where the guard band is the clipper.
+    auto r = rasterflow({"compare", "graphs/tradeoff_clipping.json", "--variant",
+                         "clip=clip.homogeneous", "--variant",
+                         "clip=clip.guardband; clip.guard_band=2", "--repeat", "1", "-o",
+                         tmp("ex")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json j = readJson(tmp("ex") + "/compare.json");
+    ASSERT_EQ(j["variants"].size(), 3u); // the exact reference and the two
+    EXPECT_EQ(j["variants"][2]["swaps"], json::array({"clip=clip.guardband"}));
+    EXPECT_EQ(j["variants"][2]["sets"], json::array({"clip.guard_band=2"}));
+    EXPECT_EQ(j["variants"][2]["nodes"]["clip"]["type"], "clip.guardband");
+    // Without the swap, the param names nothing clip.homogeneous declares: refused.
+    r = rasterflow({"compare", "graphs/tradeoff_clipping.json", "--variant",
+                    "clip.guard_band=2", "-o", tmp("bad")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_FALSE(fs::exists(tmp("bad")));
+}
+
+TEST_F(CompareTest, TheExactReferenceFollowsEachTypesDeclaredCounterpart) {
+    // clip.none → clip.homogeneous, which is exact in float64; lighting per pixel in float64;
+    // the z-buffer → ray casting (whose params the z-buffer's counterpart settings do not name).
+    // The reference comes from the graph as written: one whose clipper is clip.none.
+    std::string text = rf::test::readText("graphs/tradeoff_clipping.json");
+    const std::string from = "\"type\": \"clip.homogeneous\"";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "\"type\": \"clip.none\"");
+    const std::string graph = tmp("scissored.json");
+    std::ofstream(graph) << text;
+    auto r = rasterflow({"compare", graph, "--repeat", "1", "-o", tmp("exact")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json exact = readJson(tmp("exact") + "/compare.json")["variants"][0];
+    EXPECT_EQ(exact["label"], "exact reference");
+    auto has = [](const json& list, const std::string& item) {
+        return std::find(list.begin(), list.end(), item) != list.end();
+    };
+    EXPECT_TRUE(has(exact["swaps"], "clip=clip.homogeneous")) << exact.dump();
+    EXPECT_TRUE(has(exact["sets"], "clip.precision=\"float64\"")) << exact.dump();
+    EXPECT_TRUE(has(exact["sets"], "lighting.shading=\"phong\"")) << exact.dump();
+    EXPECT_TRUE(has(exact["swaps"], "visibility=visibility.raycast")) << exact.dump();
+    for (auto& set : exact["sets"])
+        EXPECT_EQ(set.get<std::string>().rfind("visibility.", 0), std::string::npos) << set;
+}
+
+TEST_F(CompareTest, CsvFieldsAreQuoted) {
+    // A label with commas and quotes: a CSV reader gets it back whole.
+    auto r = rasterflow({"compare", kZfight, "--set",
+                         "visibility.background=[0,0,0],[0.5,0.5,0.5]", "--reference", "1",
+                         "--repeat", "1", "-o", tmp("q")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    std::ifstream csv(tmp("q") + "/compare.csv");
+    std::string header, row;
+    std::getline(csv, header);
+    std::getline(csv, row);
+    EXPECT_EQ(row.rfind("1,\"visibility.background=[0,0,0]\",image,", 0), 0u) << row;
 }
 
 TEST_F(CompareTest, WritesTheTradeoffPlotUnderXvfb) {
     std::string xvfb = "/usr/bin/xvfb-run";
-    if (!fs::exists(xvfb))
-        GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps.sh installs it)";
+    RF_REQUIRE(fs::exists(xvfb), "xvfb-run is not installed (scripts/install-deps.sh installs it)");
     auto r = rf::test::runProcess(xvfb, {"-a", rf::test::rasterflowExe(), "compare", kZfight,
                                          "--set", "visibility.depth_format=unorm16,float32",
                                          "--repeat", "1", "-o", tmp("plot")},
                                   RF_SOURCE_DIR);
     ASSERT_EQ(r.exitCode, 0) << describe(r);
-    if (r.err.find("built without VTK") != std::string::npos)
-        GTEST_SKIP() << "this build has no VTK, so no plot: " << r.err;
     fs::path plot = tmp("plot") + "/tradeoff.png";
+    if (!RF_WITH_VTK) {
+        // Configured without VTK: the plot is left out and the note says why.
+        EXPECT_NE(r.err.find("built without VTK"), std::string::npos) << describe(r);
+        EXPECT_FALSE(fs::exists(plot));
+        return;
+    }
     ASSERT_TRUE(fs::exists(plot)) << describe(r);
     EXPECT_GT(fs::file_size(plot), 5000u); // axes, labels and points, not an empty canvas
 }

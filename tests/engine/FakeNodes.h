@@ -1,7 +1,7 @@
 // Tiny no-op nodes for engine tests: they move a counter along instead of geometry.
 #pragma once
 
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 
 #include <string>
 #include <vector>

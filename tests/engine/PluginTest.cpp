@@ -1,5 +1,5 @@
 // The plugin loader: a third party's plugin loads and its node runs; broken ones are refused.
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,7 @@
 // Replays every input the fuzzers found (tests/fuzz/regressions/<target>/) and the seed
 // corpus (tests/fuzz/corpus/<target>/) through the fuzz targets' entry points: each must be
-// accepted or refused with InputError, never crash or throw anything else.
+// accepted or refused with InputError, never crash or throw anything else, and get the verdict
+// tests/fuzz/verdicts.txt gives it.
 #include "tests/fuzz/FuzzTargets.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 namespace fs = std::filesystem;
 
@@ -44,23 +46,62 @@ const rf::Registry& builtInNodes() {
 
 } // namespace
 
-TEST(FuzzRegression, GraphInputsAreAcceptedOrRefusedWithInputError) {
+/// tests/fuzz/verdicts.txt: per input, what the entry point must do with it ("accepted" or
+/// "refused"; for mesh inputs one verdict per extension the bytes are read as).
+std::map<std::string, std::string> expectedVerdicts() {
+    std::map<std::string, std::string> verdicts;
+    std::ifstream in(fs::path(RF_SOURCE_DIR) / "tests/fuzz/verdicts.txt");
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#')
+            continue;
+        const auto space = line.find(' ');
+        verdicts[line.substr(0, space)] = space == std::string::npos ? "" : line.substr(space + 1);
+    }
+    return verdicts;
+}
+
+std::string key(const std::string& target, const fs::path& file) {
+    return target + "/" + file.filename().string();
+}
+
+TEST(FuzzRegression, GraphInputsGetTheirExpectedVerdict) {
     auto files = inputs("graph");
     ASSERT_GE(files.size(), 10u) << "the graph seed corpus is missing";
+    const auto verdicts = expectedVerdicts();
     for (const auto& file : files) {
         SCOPED_TRACE(file.string());
         auto bytes = bytesOf(file);
-        EXPECT_NO_THROW(rf::fuzz::graphInput(bytes.data(), bytes.size(), builtInNodes()));
+        bool accepted = false;
+        EXPECT_NO_THROW(accepted = rf::fuzz::graphInput(bytes.data(), bytes.size(), builtInNodes()));
+        auto it = verdicts.find(key("graph", file));
+        if (it == verdicts.end())
+            ADD_FAILURE() << "no verdict for " << key("graph", file)
+                          << " in tests/fuzz/verdicts.txt; it is " << (accepted ? "accepted" : "refused");
+        else
+            EXPECT_EQ(accepted ? "accepted" : "refused", it->second);
     }
 }
 
-TEST(FuzzRegression, MeshInputsAreAcceptedOrRefusedWithInputError) {
+TEST(FuzzRegression, MeshInputsGetTheirExpectedVerdictAsEveryFormat) {
     auto files = inputs("mesh");
     ASSERT_GE(files.size(), 5u) << "the mesh seed corpus is missing";
+    const auto verdicts = expectedVerdicts();
     for (const auto& file : files) {
         SCOPED_TRACE(file.string());
         auto bytes = bytesOf(file);
-        EXPECT_NO_THROW(rf::fuzz::meshInput(bytes.data(), bytes.size()));
+        std::string got;
+        for (const auto& ext : rf::fuzz::meshExtensions()) {
+            bool accepted = false;
+            EXPECT_NO_THROW(accepted = rf::fuzz::meshInputAs(bytes.data(), bytes.size(), ext));
+            got += (got.empty() ? "" : " ") + ext + (accepted ? " accepted" : " refused");
+        }
+        auto it = verdicts.find(key("mesh", file));
+        if (it == verdicts.end())
+            ADD_FAILURE() << "no verdict for " << key("mesh", file)
+                          << " in tests/fuzz/verdicts.txt; it gives: " << got;
+        else
+            EXPECT_EQ(got, it->second);
     }
 }
 

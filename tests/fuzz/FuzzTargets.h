@@ -6,7 +6,7 @@
 #pragma once
 
 #include "core/Error.h"
-#include "core/engine/Graph.h"
+#include "core/engine/Engine.h"
 #include "core/engine/Json.h"
 #include "core/engine/Registry.h"
 #include "core/geometry/MeshIO.h"
@@ -23,7 +23,8 @@ namespace rf::fuzz {
 
 /// Graph loader + validator: parseLocatedJson → parseGraph → validateGraph, and for a valid
 /// graph the planner's helpers (topological order, resolved port types, canonical form).
-inline void graphInput(const uint8_t* data, size_t size, const Registry& registry) {
+/// Returns true when the graph is accepted (it validates), false when it is refused.
+inline bool graphInput(const uint8_t* data, size_t size, const Registry& registry) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
         LocatedJson doc = parseLocatedJson(text, "fuzz.json");
@@ -39,8 +40,10 @@ inline void graphInput(const uint8_t* data, size_t size, const Registry& registr
             (void)graph.canonical(registry).dump();
             (void)graph.dot();
         }
+        return diagnostics.empty();
     } catch (const InputError& e) {
         (void)e.what();
+        return false;
     }
 }
 
@@ -63,7 +66,8 @@ inline const std::filesystem::path& scratchDir() {
 
 /// Mesh readers: the bytes written to a file with `ext`, then readMeshFile; the mesh read
 /// must be consistent (indices in range, finite positions, one face id per triangle).
-inline void meshInputAs(const uint8_t* data, size_t size, const std::string& ext) {
+/// Returns true when the mesh is read, false when it is refused.
+inline bool meshInputAs(const uint8_t* data, size_t size, const std::string& ext) {
     const auto file = scratchDir() / ("input" + ext);
     {
         std::ofstream out(file, std::ios::binary | std::ios::trunc);
@@ -82,8 +86,10 @@ inline void meshInputAs(const uint8_t* data, size_t size, const std::string& ext
                 throw std::logic_error("readMeshFile returned a non-finite position");
         if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size())
             throw std::logic_error("readMeshFile returned colours for the wrong vertex count");
+        return true;
     } catch (const InputError& e) {
         (void)e.what();
+        return false;
     }
 }
 

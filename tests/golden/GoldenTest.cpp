@@ -82,6 +82,25 @@ TEST_P(GoldenTest, MatchesGoldenImagesForEveryThreadCount) {
         ++compared;
     }
     EXPECT_GT(compared, 0u) << name << " wrote no PNG";
+    // Every golden image is still produced: one the graph no longer writes is an orphan.
+    std::error_code noFolder; // reported above: no golden image
+    for (auto& entry : fs::directory_iterator(goldenDir, noFolder))
+        EXPECT_TRUE(fs::exists(one / entry.path().filename()))
+            << "golden image " << entry.path() << " is not produced by graphs/" << name
+            << ".json any more (remove it, or fix the graph)";
+}
+
+TEST(GoldenFolders, EveryGoldenFolderHasItsGraph) {
+    const fs::path root = fs::path(RF_SOURCE_DIR) / "tests" / "golden";
+    const auto names = graphNames();
+    for (auto& entry : fs::directory_iterator(root)) {
+        if (!entry.is_directory())
+            continue;
+        EXPECT_NE(std::find(names.begin(), names.end(), entry.path().filename().string()),
+                  names.end())
+            << entry.path() << " has no graph graphs/" << entry.path().filename().string()
+            << ".json: an orphaned golden folder";
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Graphs, GoldenTest, ::testing::ValuesIn(graphNames()),

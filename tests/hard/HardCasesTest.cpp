@@ -17,6 +17,8 @@
 #include "core/io/Png.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -312,14 +314,37 @@ TEST_F(HardCase, SceneOneMillionFromTheOriginMatchesTheOriginInFloat64) {
     EXPECT_EQ(differingPixels(origin, far), 0u);
 }
 
-TEST_F(HardCase, SceneOneMillionFromTheOriginBreaksInFloat32) {
-    // What float32 gives: at 1e6 a float keeps 1/16 of a unit (ulp(1e6) = 0.0625), against a
-    // torus tube of radius 0.4, so the vertices snap to a 1/16 grid and the shading breaks.
-    // This documents the trade-off: hundreds of pixels differ.
+TEST_F(HardCase, SceneOneMillionFromTheOriginInFloat32StaysNearTheObject) {
+    // At 1e6 a float keeps 1/16 of a unit (ulp(1e6) = 2^-4), against a torus tube of radius
+    // 0.4: the picture changes. What float32 must still do is bound the change. Each camera
+    // coordinate comes from the model translation (one rounding at 1e6) and the view
+    // transform R·p + t (three products and three sums at up to √3·1e6, ulp 2^-3): at most
+    // about 0.35 unit of error, and a pixel here is 2·4.2·tan(21°)/120 ≈ 0.027 unit, so
+    // nothing may move more than 14 pixels. Every pixel farther than that from the object at
+    // the origin stays background; only pixels within that margin may differ.
+    constexpr int kMargin = 14;
     Image origin = render("lit_scene.json", movedScene(0, 1, "float32"));
     Image far = render("lit_scene.json", movedScene(1e6, 1, "float32"));
+    const auto background = rgbAt(origin, 0, 0);
+    ASSERT_EQ(rgbAt(far, 0, 0), background);
+    size_t covered = 0;
+    for (int y = 0; y < origin.height; ++y)
+        for (int x = 0; x < origin.width; ++x)
+            covered += rgbAt(origin, x, y) != background;
+    ASSERT_GT(covered, 3000u);
+    auto nearObject = [&](int x, int y) {
+        for (int j = std::max(0, y - kMargin); j <= std::min(origin.height - 1, y + kMargin); ++j)
+            for (int i = std::max(0, x - kMargin); i <= std::min(origin.width - 1, x + kMargin); ++i)
+                if (rgbAt(origin, i, j) != background)
+                    return true;
+        return false;
+    };
+    size_t strays = 0;
+    for (int y = 0; y < origin.height; ++y)
+        for (int x = 0; x < origin.width; ++x)
+            strays += !nearObject(x, y) && rgbAt(far, x, y) != background;
+    EXPECT_EQ(strays, 0u);
     const size_t differ = differingPixels(origin, far);
-    EXPECT_GT(differ, 500u);
     RecordProperty("float32_pixels_differing_at_1e6", std::to_string(differ));
     std::printf("float32, scene at 1e6: %zu of %d pixels differ from the scene at the origin\n",
                 differ, origin.width * origin.height);

@@ -2,7 +2,7 @@
 // the values the engine computes; and the command-line promises around probes.
 #include "apps/VtkData.h"
 #include "core/clip/Outcode.h"
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 #include "tests/cli/RunProcess.h"
 
 #include <gtest/gtest.h>

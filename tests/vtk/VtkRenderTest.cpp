@@ -3,6 +3,8 @@
 #include "core/io/Png.h"
 #include "tests/cli/RunProcess.h"
 
+#include "tests/Requires.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -20,11 +22,9 @@ const std::string kDefault = "graphs/default.json";
 class VtkRenderTest : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (std::getenv("RF_NO_XVFB"))
-            GTEST_SKIP() << "xvfb-run not found: install xvfb (and xauth) to run the rendering "
-                            "tests headless";
-        if (!std::getenv("DISPLAY"))
-            GTEST_SKIP() << "no X display: run this suite under xvfb-run -a";
+        RF_REQUIRE(!std::getenv("RF_NO_XVFB"), "xvfb-run not found: install xvfb (and xauth) to "
+                                               "run the rendering tests headless");
+        RF_REQUIRE(std::getenv("DISPLAY"), "no X display: run this suite under xvfb-run -a");
         auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         tmp_ = fs::path(RF_BUILD_DIR) / "vtk-test-tmp" / (std::string("render.") + info->name());
         fs::remove_all(tmp_);

@@ -5,6 +5,8 @@
 #include "core/Error.h"
 #include "core/geometry/Normals.h"
 
+#include "tests/Requires.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -163,8 +165,8 @@ TEST(MeshIO, DirectoryIsNotAFile) {
 class AssimpModels : public testing::Test {
 protected:
     void SetUp() override {
-        if (!std::filesystem::exists(kAssimpModels))
-            GTEST_SKIP() << "assimp-testmodels is not installed (" << kAssimpModels << ")";
+        RF_REQUIRE(std::filesystem::exists(kAssimpModels),
+                   "assimp-testmodels is not installed (" << kAssimpModels << ")");
     }
     static std::string model(const std::string& rel) { return std::string(kAssimpModels) + "/" + rel; }
 };

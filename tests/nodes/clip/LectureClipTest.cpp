@@ -1,6 +1,6 @@
 // The lecture's 2-D clipping example through the nodes: the points C, D, E, G survive point
 // clipping; the segments are cut where hand computation puts them, by both line clippers.
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 
 #include <gtest/gtest.h>
 

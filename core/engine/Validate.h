@@ -1,0 +1,24 @@
+// The validator: every problem of a graph against the node declarations, all at once, before
+// anything runs; and the params a node runs with.
+#pragma once
+
+#include "core/engine/Graph.h"
+
+#include <map>
+
+namespace rf {
+
+/// Checks types, params, links, spaces, required inputs and cycles; appends every problem.
+void validateGraph(const Graph& graph, const Registry& registry,
+                   std::vector<Diagnostic>& diagnostics);
+
+/// The params of a node with every default filled in (assumes the graph validated).
+Json effectiveParams(const GraphNode& node, const NodeDecl& decl);
+
+/// Resolved type of every output port, by "node.port" (spaces of `@any` outputs resolved).
+std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Registry& registry);
+
+/// Throws InputError when `diagnostics` is not empty.
+void throwIfAny(std::vector<Diagnostic>& diagnostics);
+
+} // namespace rf
