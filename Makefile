@@ -2,6 +2,7 @@
 # make test: install what is missing, build, run the whole test suite, then the same suite
 #            again in an AddressSanitizer + UndefinedBehaviorSanitizer build (test-sanitize).
 # make fuzz: the libFuzzer targets (clang), each for FUZZ_SECONDS.
+# make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -16,7 +17,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz bench tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz bench bench-mesa tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -60,6 +61,16 @@ fuzz: deps
 
 bench: build
 	$(BUILD)/bin/rasterflow_bench
+
+# The table RasterFlow is judged by: each scene of bench/scenes through RasterFlow (1 and 2
+# threads) and through OSMesa (llvmpipe with LP_NUM_THREADS=1 and 2, softpipe), interleaved;
+# results.md/.csv, stages.csv and both pictures per scene go to $(BUILD)/bench-mesa/.
+BENCH_MESA_SECONDS ?= 1
+bench-mesa: build
+	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \
+	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
+	$(BUILD)/bin/rasterflow_bench_mesa --scenes bench/scenes --out $(BUILD)/bench-mesa \
+	  --seconds $(BENCH_MESA_SECONDS)
 
 # Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/).
 tradeoffs: build

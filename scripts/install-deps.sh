@@ -7,6 +7,7 @@ packages=(
   libglm-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev xvfb xauth libgl1-mesa-dri
+  libosmesa6-dev            # make bench-mesa: Mesa's GL (llvmpipe, softpipe) as the peer
   assimp-testmodels
   clang libclang-rt-14-dev  # make fuzz: clang with libFuzzer
 )

@@ -1,0 +1,745 @@
+// The Mesa peer benchmark: each scene of bench/scenes through RasterFlow's engine and through
+// Mesa's fixed-function GL in OSMesa (llvmpipe with 1 and 2 threads, softpipe), interleaved in
+// one run, as the table of RasterFlow's frame time over llvmpipe's; both pictures are saved and
+// their coverage compared.
+//
+//   rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] [--seconds S]
+//   rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]
+//
+// The second form renders one scene with the GL driver its environment selects (Mesa reads
+// GALLIUM_DRIVER and LP_NUM_THREADS when the first context is created), so the first form runs
+// it as a child process per driver configuration.
+#include "core/engine/Executor.h"
+#include "core/io/Png.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/utsname.h>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// Frames (or repeats) to time: enough to fill `seconds` at `msEach`, within [minimum, 40].
+int countFor(double seconds, double msEach, int minimum) {
+    const double n = seconds * 1000.0 / std::max(msEach, 1e-3);
+    return std::clamp(int(n), minimum, 40);
+}
+
+rf::Registry& registry() {
+    static rf::Registry r = [] {
+        rf::Registry reg;
+        rf::loadPlugin(reg, RF_BIN_DIR "/rfplugin_nodes.so");
+        rf::loadPlugin(reg, RF_BIN_DIR "/rfplugin_bench.so");
+        return reg;
+    }();
+    return r;
+}
+
+rf::Graph loadScene(const fs::path& file) {
+    std::vector<rf::Diagnostic> diagnostics;
+    rf::Graph graph = rf::loadGraph(file.string(), diagnostics);
+    rf::validateGraph(graph, registry(), diagnostics);
+    rf::throwIfAny(diagnostics);
+    return graph;
+}
+
+const rf::NodeDecl& declOf(const rf::GraphNode& node) { return *registry().find(node.type); }
+
+/// The one node of a type family ("visibility." matches every visibility node).
+const rf::GraphNode& nodeOfType(const rf::Graph& graph, const std::string& typePrefix) {
+    const rf::GraphNode* found = nullptr;
+    for (auto& node : graph.nodes)
+        if (node.type.rfind(typePrefix, 0) == 0) {
+            if (found)
+                throw rf::InputError(graph.file + ": the benchmark wants one " + typePrefix +
+                                     " node, found \"" + found->id + "\" and \"" + node.id + "\"");
+            found = &node;
+        }
+    if (!found)
+        throw rf::InputError(graph.file + ": the benchmark needs a " + typePrefix + " node");
+    return *found;
+}
+
+/// The output linked to `node.port`.
+std::string linkedOutput(const rf::Graph& graph, const std::string& node, const std::string& port) {
+    for (auto& link : graph.links)
+        if (link.to.node == node && link.to.port == port)
+            return link.from.str();
+    throw rf::InputError(graph.file + ": nothing is linked to " + node + "." + port);
+}
+
+/// The graph without its sinks (they write files); what they read becomes a probe.
+rf::Graph withoutSinks(const rf::Graph& graph, std::vector<std::string>& probes) {
+    rf::Graph out = graph;
+    std::set<std::string> sinks;
+    out.nodes.clear();
+    for (auto& node : graph.nodes) {
+        if (declOf(node).sink)
+            sinks.insert(node.id);
+        else
+            out.nodes.push_back(node);
+    }
+    out.links.clear();
+    for (auto& link : graph.links) {
+        if (sinks.count(link.to.node))
+            probes.push_back(link.from.str());
+        else
+            out.links.push_back(link);
+    }
+    return out;
+}
+
+rf::RunResult execute(const rf::Graph& graph, const std::vector<std::string>& probes,
+                      const rf::ExecOptions& options) {
+    std::vector<rf::Diagnostic> diagnostics;
+    rf::Plan plan = rf::planGraph(graph, registry(), probes, false, diagnostics);
+    rf::throwIfAny(diagnostics);
+    return rf::executeGraph(graph, registry(), plan, options);
+}
+
+/// Nodes that build the scene rather than render it: sources, and whatever still produces
+/// object-space geometry (the soup's shrink). Their time is not the pipeline's.
+bool isSceneBuilding(const rf::GraphNode& node) {
+    const rf::NodeDecl& decl = declOf(node);
+    if (decl.inputs.empty())
+        return true;
+    for (auto& out : decl.outputs)
+        if (out.type.space == rf::Space::Object)
+            return true;
+    return false;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The GL side
+
+/// What GL draws: the world-space triangles after geometry.normals (the input of shade.lighting)
+/// and the camera, lights, material and visibility settings of the graph.
+struct PeerScene {
+    std::vector<float> positions; ///< xyz per vertex, world space
+    std::vector<float> normals;   ///< per vertex, world space
+    std::vector<uint32_t> indices;
+    rf::Camera camera;
+    rf::LightSet lights;
+    rf::Material material;
+    bool cull = false;
+    bool lequal = false;
+    rf::Vec3 background{0.0};
+    std::string depthFormat;
+};
+
+PeerScene peerScene(const rf::Graph& full) {
+    std::vector<std::string> unused;
+    const rf::Graph graph = withoutSinks(full, unused);
+    const rf::GraphNode& lighting = nodeOfType(graph, "shade.lighting");
+    const rf::GraphNode& visibility = nodeOfType(graph, "visibility.");
+    const std::string meshOut = linkedOutput(graph, lighting.id, "mesh");
+    const std::string lightsOut = linkedOutput(graph, lighting.id, "lights");
+    const std::string cameraOut = linkedOutput(graph, lighting.id, "camera");
+    rf::ExecOptions options;
+    options.outputDir = fs::temp_directory_path();
+    rf::RunResult run = execute(graph, {meshOut, lightsOut, cameraOut}, options);
+
+    auto mesh = std::dynamic_pointer_cast<const rf::Mesh>(run.values.at(meshOut));
+    auto lights = std::dynamic_pointer_cast<const rf::LightSet>(run.values.at(lightsOut));
+    auto camera = std::dynamic_pointer_cast<const rf::Camera>(run.values.at(cameraOut));
+    if (!mesh || !lights || !camera)
+        throw rf::RunError(graph.file + ": the inputs of \"" + lighting.id +
+                           "\" are not a mesh, lights and a camera");
+    if (mesh->normals.size() != mesh->vertexCount())
+        throw rf::InputError(graph.file + ": GL needs a normal per vertex at " + meshOut);
+    if (mesh->materials.size() != 1)
+        throw rf::InputError(graph.file + ": the GL peer draws one material, the mesh has " +
+                             std::to_string(mesh->materials.size()));
+    if (lights->lights.size() > 8)
+        throw rf::InputError(graph.file + ": fixed-function GL has 8 lights, the scene has " +
+                             std::to_string(lights->lights.size()));
+    const rf::Json lightingParams = rf::effectiveParams(lighting, declOf(lighting));
+    if (lightingParams["shading"] != "gouraud" || lightingParams["model"] != "blinn")
+        std::cerr << "note: " << graph.file << ": GL lights per vertex with Blinn's N·H; the graph"
+                  << " uses " << lightingParams["shading"] << " / " << lightingParams["model"]
+                  << ", so colours differ (coverage does not)\n";
+
+    PeerScene scene;
+    scene.positions.reserve(3 * mesh->vertexCount());
+    scene.normals.reserve(3 * mesh->vertexCount());
+    for (size_t v = 0; v < mesh->vertexCount(); ++v)
+        for (int c = 0; c < 3; ++c) {
+            scene.positions.push_back(float(mesh->positions[v][c]));
+            scene.normals.push_back(float(mesh->normals[v][c]));
+        }
+    scene.indices = mesh->indices;
+    scene.camera = *camera;
+    scene.lights = *lights;
+    scene.material = mesh->materials.front();
+    const rf::Json vis = rf::effectiveParams(visibility, declOf(visibility));
+    scene.cull = vis.value("cull_backfaces", false);
+    scene.lequal = vis.value("compare", std::string("less")) == "lequal";
+    if (vis.contains("background"))
+        for (int c = 0; c < 3; ++c)
+            scene.background[c] = vis["background"][size_t(c)].get<double>();
+    scene.depthFormat = vis.value("depth_format", std::string("float32"));
+    return scene;
+}
+
+void glCheck(const char* where) {
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        std::ostringstream s;
+        s << "GL error 0x" << std::hex << e << " after " << where;
+        throw rf::RunError(s.str());
+    }
+}
+
+/// RGBA float of an RGB triple.
+std::vector<GLfloat> rgba(const rf::Vec3& c, double alpha = 1.0) {
+    return {GLfloat(c.x), GLfloat(c.y), GLfloat(c.z), GLfloat(alpha)};
+}
+
+/// An OSMesa context with an RGBA colour buffer and a 24-bit depth buffer, current.
+class OsMesa {
+public:
+    OsMesa(int width, int height) : width_(width), height_(height) {
+        const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,         OSMESA_DEPTH_BITS, 24,
+                               OSMESA_STENCIL_BITS, 0,                   OSMESA_ACCUM_BITS, 0,
+                               OSMESA_PROFILE,      OSMESA_COMPAT_PROFILE, 0};
+        ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+        if (!ctx_)
+            throw rf::RunError("OSMesaCreateContextAttribs failed");
+        pixels_.assign(size_t(width) * size_t(height) * 4, 0);
+        if (!OSMesaMakeCurrent(ctx_, pixels_.data(), GL_UNSIGNED_BYTE, width, height))
+            throw rf::RunError("OSMesaMakeCurrent failed");
+    }
+    ~OsMesa() { OSMesaDestroyContext(ctx_); }
+    OsMesa(const OsMesa&) = delete;
+    OsMesa& operator=(const OsMesa&) = delete;
+
+    /// The colour buffer, row 0 at the bottom (OSMesa's default, GL's window convention).
+    const std::vector<uint8_t>& pixels() const { return pixels_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+private:
+    OSMesaContext ctx_ = nullptr;
+    std::vector<uint8_t> pixels_;
+    int width_, height_;
+};
+
+/// Uploads the scene and sets the fixed-function state the graph describes:
+/// modelview = cameraFromWorld (the vertices are already in world space), projection =
+/// clipFromCamera (both GL conventions: the camera looks down −z, NDC z in [−1, 1]).
+GLsizei setUpGl(const PeerScene& scene) {
+    const rf::Camera& cam = scene.camera;
+    glViewport(0, 0, cam.width, cam.height);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(glm::value_ptr(cam.clipFromCamera));
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(glm::value_ptr(cam.cameraFromWorld));
+
+    // I = Ia·ka + Σ Ip·[kd(N·L) + ks(N·H)^q]: the global ambient is Ia, each light has no
+    // ambient of its own and Ip as diffuse and specular; V is the real eye direction.
+    glEnable(GL_LIGHTING);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(scene.lights.ambient).data());
+    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+    const GLfloat black[4] = {0, 0, 0, 1};
+    for (size_t i = 0; i < scene.lights.lights.size(); ++i) {
+        const rf::Light& light = scene.lights.lights[i];
+        const GLenum id = GLenum(GL_LIGHT0 + i);
+        glEnable(id);
+        // Positions are given in world space; GL applies the current modelview (the view).
+        const GLfloat position[4] = {
+            GLfloat(light.type == rf::LightType::Point ? light.position.x : -light.direction.x),
+            GLfloat(light.type == rf::LightType::Point ? light.position.y : -light.direction.y),
+            GLfloat(light.type == rf::LightType::Point ? light.position.z : -light.direction.z),
+            light.type == rf::LightType::Point ? 1.0f : 0.0f};
+        glLightfv(id, GL_POSITION, position);
+        glLightfv(id, GL_AMBIENT, black);
+        glLightfv(id, GL_DIFFUSE, rgba(light.intensity).data());
+        glLightfv(id, GL_SPECULAR, rgba(light.intensity).data());
+    }
+    const rf::Material& m = scene.material;
+    glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, rgba(m.ka).data());
+    // The diffuse alpha is the alpha GL writes: 1 where drawn, against a clear alpha of 0.
+    glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, rgba(m.kd).data());
+    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, rgba(m.ks).data());
+    if (m.shininess > 128.0)
+        std::cerr << "note: GL's shininess stops at 128, the scene has " << m.shininess << "\n";
+    glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, GLfloat(std::min(m.shininess, 128.0)));
+    glShadeModel(GL_SMOOTH);
+
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(scene.lequal ? GL_LEQUAL : GL_LESS);
+    glClearDepth(1.0);
+    glClearColor(GLfloat(scene.background.x), GLfloat(scene.background.y),
+                 GLfloat(scene.background.z), 0.0f);
+    if (scene.cull) {
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        glFrontFace(GL_CCW);
+    }
+    glCheck("setting up the state");
+
+    GLuint buffers[2];
+    glGenBuffers(2, buffers);
+    const size_t bytes = scene.positions.size() * sizeof(float);
+    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(2 * bytes), nullptr, GL_STATIC_DRAW);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), scene.positions.data());
+    glBufferSubData(GL_ARRAY_BUFFER, GLintptr(bytes), GLsizeiptr(bytes), scene.normals.data());
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, nullptr);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glNormalPointer(GL_FLOAT, 0, reinterpret_cast<const void*>(bytes));
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(scene.indices.size() * sizeof(uint32_t)),
+                 scene.indices.data(), GL_STATIC_DRAW);
+    glCheck("uploading the buffers");
+    return GLsizei(scene.indices.size());
+}
+
+/// One frame: clear, draw every triangle, wait until the pixels are in memory.
+double glFrame(GLsizei indexCount) {
+    auto start = Clock::now();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
+    glFinish();
+    return msSince(start);
+}
+
+/// The GL framebuffer as RasterFlow writes images: row 0 at the top, opaque; and its coverage
+/// (white where a triangle was drawn, from the alpha GL wrote).
+void saveGlImages(const OsMesa& gl, const fs::path& colorFile, const fs::path& coverageFile) {
+    rf::Image color, coverage;
+    color.width = coverage.width = gl.width();
+    color.height = coverage.height = gl.height();
+    color.rgba.resize(gl.pixels().size());
+    coverage.rgba.resize(gl.pixels().size());
+    for (int y = 0; y < gl.height(); ++y) {
+        const uint8_t* src = gl.pixels().data() + size_t(gl.height() - 1 - y) * size_t(gl.width()) * 4;
+        uint8_t* dst = color.rgba.data() + size_t(y) * size_t(gl.width()) * 4;
+        uint8_t* cov = coverage.rgba.data() + size_t(y) * size_t(gl.width()) * 4;
+        for (int x = 0; x < gl.width(); ++x) {
+            for (int c = 0; c < 3; ++c)
+                dst[4 * x + c] = src[4 * x + c];
+            dst[4 * x + 3] = 255;
+            const uint8_t drawn = src[4 * x + 3] > 127 ? 255 : 0;
+            cov[4 * x] = cov[4 * x + 1] = cov[4 * x + 2] = drawn;
+            cov[4 * x + 3] = 255;
+        }
+    }
+    rf::writePng(colorFile, color);
+    rf::writePng(coverageFile, coverage);
+}
+
+/// --peer: renders one scene with the driver the environment selects and prints
+/// "peer MEDIAN_MS MIN_MS FRAMES" and the renderer on stdout.
+int runPeer(const fs::path& graphFile, const fs::path& saveDir, double seconds) {
+    const rf::Graph graph = loadScene(graphFile);
+    const PeerScene scene = peerScene(graph);
+    OsMesa gl(scene.camera.width, scene.camera.height);
+    GLint depthBits = 0;
+    glGetIntegerv(GL_DEPTH_BITS, &depthBits);
+    const GLsizei indexCount = setUpGl(scene);
+
+    // Warm-up: the first frames compile the fixed-function shaders and touch every page.
+    double estimate = 0;
+    for (int i = 0; i < 2; ++i)
+        estimate = glFrame(indexCount);
+    glCheck("drawing");
+    if (!saveDir.empty()) {
+        fs::create_directories(saveDir);
+        saveGlImages(gl, saveDir / (graph.name + "-mesa.png"),
+                     saveDir / (graph.name + "-mesa-coverage.png"));
+    }
+    const int frames = countFor(seconds, estimate, 3);
+    std::vector<double> ms;
+    for (int i = 0; i < frames; ++i)
+        ms.push_back(glFrame(indexCount));
+    glCheck("drawing");
+    std::cout << "renderer " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << "\n";
+    std::cout << "version " << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << "\n";
+    std::cout << "depth_bits " << depthBits << "\n";
+    std::cout << "peer " << rf::median(ms) << " " << *std::min_element(ms.begin(), ms.end())
+              << " " << frames << std::endl;
+    return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The driver: both sides per scene, interleaved
+
+struct PeerTiming {
+    double medianMs = 0;
+    double minMs = 0;
+    int frames = 0;
+    std::string renderer;
+    std::string version;
+};
+
+std::string shellQuote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+/// Runs `--peer` in a child process with GALLIUM_DRIVER=driver (and LP_NUM_THREADS=threads).
+PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int threads,
+                    const fs::path& saveDir, double seconds) {
+    std::string cmd = "GALLIUM_DRIVER=" + driver + " LP_NUM_THREADS=" + std::to_string(threads) +
+                      " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) +
+                      " --peer " + shellQuote(graphFile.string()) + " --seconds " +
+                      std::to_string(seconds);
+    if (!saveDir.empty())
+        cmd += " --save " + shellQuote(saveDir.string());
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe)
+        throw rf::RunError("cannot start the GL peer: " + cmd);
+    std::string out;
+    char buffer[4096];
+    while (size_t n = fread(buffer, 1, sizeof buffer, pipe))
+        out.append(buffer, n);
+    const int status = pclose(pipe);
+    PeerTiming t;
+    std::istringstream lines(out);
+    std::string line;
+    bool found = false;
+    while (std::getline(lines, line)) {
+        std::istringstream words(line);
+        std::string key;
+        words >> key;
+        if (key == "peer") {
+            words >> t.medianMs >> t.minMs >> t.frames;
+            found = bool(words);
+        } else if (key == "renderer" || key == "version") {
+            std::string rest;
+            std::getline(words >> std::ws, rest);
+            (key == "renderer" ? t.renderer : t.version) = rest;
+        }
+    }
+    if (status != 0 || !found)
+        throw rf::RunError("the GL peer failed (" + driver + ", " + graphFile.string() + ")");
+    if (t.renderer.find(driver) == std::string::npos)
+        throw rf::RunError("asked Mesa for " + driver + ", got renderer \"" + t.renderer + "\"");
+    return t;
+}
+
+struct StageTime {
+    std::string id;
+    std::string type;
+    double ms = 0;
+};
+
+struct RfTiming {
+    double stagesMs = 0; ///< sum of the medians of the pipeline stages
+    int repeat = 0;
+    std::vector<StageTime> stages;
+};
+
+/// RasterFlow's side: the graph without its sink, each node run `repeat` times in a row; the
+/// scene-building nodes come from `sceneCache` (computed once), so only the stages from the
+/// model transform to the framebuffer are run and summed.
+RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& probes,
+                        const rf::ValueCache& sceneCache, int threads, int repeat) {
+    rf::ValueCache cache = sceneCache; // executeGraph adds what it computes; keep ours clean
+    rf::ExecOptions options;
+    options.threads = threads;
+    options.repeat = repeat;
+    options.cache = &cache;
+    options.outputDir = fs::temp_directory_path();
+    rf::RunResult run = execute(graph, probes, options);
+    RfTiming t;
+    t.repeat = repeat;
+    for (size_t i = 0; i < graph.nodes.size(); ++i) {
+        const rf::NodeRun& node = run.nodes[i];
+        if (!node.ran || node.cached || isSceneBuilding(graph.nodes[i]))
+            continue;
+        t.stages.push_back({node.id, node.type, rf::median(node.ms)});
+        t.stagesMs += t.stages.back().ms;
+    }
+    return t;
+}
+
+struct SceneResult {
+    std::string name;
+    size_t triangles = 0;
+    PeerTiming llvmpipe1, llvmpipe2, softpipe;
+    RfTiming rf1, rf2;
+    double coverageAgreement = 0; ///< % of pixels where both agree on drawn vs background
+    double meanColorError = 0;    ///< over pixels drawn in both, per channel in [0, 1]
+};
+
+/// Compares RasterFlow's framebuffer with the GL coverage and colour images.
+void compareImages(const rf::Framebuffer& fb, const fs::path& glColor, const fs::path& glCoverage,
+                   SceneResult& result) {
+    const rf::Image color = rf::readPng(glColor), coverage = rf::readPng(glCoverage);
+    if (coverage.width != fb.width || coverage.height != fb.height)
+        throw rf::RunError("the GL image is " + std::to_string(coverage.width) + "×" +
+                           std::to_string(coverage.height) + ", RasterFlow's " +
+                           std::to_string(fb.width) + "×" + std::to_string(fb.height));
+    size_t agree = 0, both = 0;
+    double colorError = 0;
+    for (size_t i = 0; i < fb.primId.size(); ++i) {
+        const bool rfDrawn = fb.primId[i] >= 0;
+        const bool glDrawn = coverage.rgba[4 * i] > 127;
+        agree += rfDrawn == glDrawn;
+        if (rfDrawn && glDrawn) {
+            ++both;
+            for (int c = 0; c < 3; ++c)
+                colorError += std::abs(double(fb.color[i][c]) - color.rgba[4 * i + size_t(c)] / 255.0);
+        }
+    }
+    result.coverageAgreement = 100.0 * double(agree) / double(fb.primId.size());
+    result.meanColorError = both ? colorError / (3.0 * double(both)) : 0.0;
+}
+
+std::string fixed(double v, int digits = 2) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(digits) << v;
+    return s.str();
+}
+
+std::string stageLine(const RfTiming& t) {
+    std::string s;
+    for (auto& stage : t.stages)
+        s += (s.empty() ? "" : ", ") + stage.id + " " + fixed(stage.ms);
+    return s;
+}
+
+SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seconds) {
+    SceneResult result;
+    const rf::Graph graph = loadScene(file);
+    result.name = graph.name;
+    std::cerr << "== " << graph.name << "\n";
+
+    // Once, with the sink: RasterFlow's picture, the scene's data, and a first estimate.
+    const fs::path rfOut = outDir / graph.name;
+    fs::create_directories(rfOut);
+    rf::ExecOptions once;
+    once.outputDir = rfOut;
+    const rf::RunResult first = execute(graph, {}, once);
+    std::vector<std::string> probes;
+    const rf::Graph timed = withoutSinks(graph, probes);
+    auto fb = std::dynamic_pointer_cast<const rf::Framebuffer>(first.values.at(probes.at(0)));
+    if (!fb)
+        throw rf::InputError(graph.file + ": the sink does not read a framebuffer");
+    const rf::GraphNode& lighting = nodeOfType(graph, "shade.lighting");
+    auto world = std::dynamic_pointer_cast<const rf::Mesh>(
+        first.values.at(linkedOutput(graph, lighting.id, "mesh")));
+    result.triangles = world ? world->triangleCount() : 0;
+
+    // The scene-building nodes' outputs, so the timed runs do not rebuild the mesh.
+    rf::ValueCache sceneCache;
+    const std::vector<std::string> keys = rf::nodeKeys(timed, registry());
+    double firstStagesMs = 0;
+    for (size_t i = 0; i < timed.nodes.size(); ++i) {
+        const rf::GraphNode& node = timed.nodes[i];
+        auto it = std::find_if(first.nodes.begin(), first.nodes.end(),
+                               [&](const rf::NodeRun& r) { return r.id == node.id; });
+        if (it == first.nodes.end() || !it->ran)
+            continue;
+        if (!isSceneBuilding(node)) {
+            firstStagesMs += rf::median(it->ms);
+            continue;
+        }
+        rf::CachedNode cached;
+        for (auto& port : declOf(node).outputs)
+            cached.outputs[port.name] = first.values.at(node.id + "." + port.name);
+        cached.counters = it->counters;
+        cached.ms = it->ms;
+        sceneCache.entries[keys[i]] = cached;
+    }
+    const int repeat = countFor(seconds, firstStagesMs, 3);
+
+    std::cerr << "  mesa llvmpipe, 1 thread\n";
+    result.llvmpipe1 = timePeer(file, "llvmpipe", 1, outDir, seconds);
+    compareImages(*fb, outDir / (graph.name + "-mesa.png"),
+                  outDir / (graph.name + "-mesa-coverage.png"), result);
+    std::cerr << "  rasterflow, 1 thread\n";
+    result.rf1 = timeRasterFlow(timed, probes, sceneCache, 1, repeat);
+    std::cerr << "  mesa llvmpipe, 2 threads\n";
+    result.llvmpipe2 = timePeer(file, "llvmpipe", 2, {}, seconds);
+    std::cerr << "  rasterflow, 2 threads\n";
+    result.rf2 = timeRasterFlow(timed, probes, sceneCache, 2, repeat);
+    std::cerr << "  mesa softpipe\n";
+    result.softpipe = timePeer(file, "softpipe", 1, {}, seconds);
+
+    std::cerr << "  llvmpipe-1 " << fixed(result.llvmpipe1.medianMs) << " ms, rf-1 "
+              << fixed(result.rf1.stagesMs) << " ms (" << stageLine(result.rf1) << ")\n"
+              << "  llvmpipe-2 " << fixed(result.llvmpipe2.medianMs) << " ms, rf-2 "
+              << fixed(result.rf2.stagesMs) << " ms (" << stageLine(result.rf2) << ")\n"
+              << "  softpipe " << fixed(result.softpipe.medianMs) << " ms; coverage agreement "
+              << fixed(result.coverageAgreement, 3) << "%, mean colour error "
+              << fixed(result.meanColorError, 4) << "\n";
+    return result;
+}
+
+std::string machine() {
+    utsname u{};
+    uname(&u);
+    std::string os = u.sysname;
+    std::ifstream release("/etc/os-release");
+    for (std::string line; std::getline(release, line);)
+        if (line.rfind("PRETTY_NAME=", 0) == 0) {
+            os = line.substr(12);
+            os.erase(std::remove(os.begin(), os.end(), '"'), os.end());
+        }
+    return os + ", " + u.machine + ", " + std::to_string(std::thread::hardware_concurrency()) +
+           " cores";
+}
+
+std::string utcNow() {
+    std::time_t now = std::time(nullptr);
+    char text[64];
+    std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    return text;
+}
+
+double ratio(double rf, double peer) { return peer > 0 ? rf / peer : 0.0; }
+
+void writeResults(const std::vector<SceneResult>& results, const fs::path& outDir) {
+    const std::string mesa = results.empty() ? "" : results.front().llvmpipe1.version;
+    std::ostringstream md;
+    md << "Mesa peer benchmark, " << utcNow() << ", " << machine() << "; GL " << mesa << "\n\n"
+       << "Frame time in ms (median): RasterFlow = the stages from transform.model to the "
+          "framebuffer, GL = glClear + glDrawElements + glFinish. ratio = RasterFlow / llvmpipe.\n\n"
+       << "| scene | triangles | llvmpipe 1T | RasterFlow 1T | ratio 1T | llvmpipe 2T | "
+          "RasterFlow 2T | ratio 2T | softpipe | coverage agreement |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    std::ostringstream csv;
+    csv << "scene,triangles,llvmpipe_1t_ms,rasterflow_1t_ms,ratio_1t,llvmpipe_2t_ms,"
+           "rasterflow_2t_ms,ratio_2t,softpipe_ms,llvmpipe_1t_min_ms,llvmpipe_2t_min_ms,"
+           "softpipe_min_ms,coverage_agreement_percent,mean_color_error\n";
+    std::ostringstream stages;
+    stages << "scene,threads,node,type,median_ms\n";
+    for (auto& r : results) {
+        md << "| " << r.name << " | " << r.triangles << " | " << fixed(r.llvmpipe1.medianMs)
+           << " | " << fixed(r.rf1.stagesMs) << " | " << fixed(ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs))
+           << " | " << fixed(r.llvmpipe2.medianMs) << " | " << fixed(r.rf2.stagesMs) << " | "
+           << fixed(ratio(r.rf2.stagesMs, r.llvmpipe2.medianMs)) << " | "
+           << fixed(r.softpipe.medianMs) << " | " << fixed(r.coverageAgreement, 3) << "% |\n";
+        csv << r.name << "," << r.triangles << "," << r.llvmpipe1.medianMs << "," << r.rf1.stagesMs
+            << "," << ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs) << "," << r.llvmpipe2.medianMs
+            << "," << r.rf2.stagesMs << "," << ratio(r.rf2.stagesMs, r.llvmpipe2.medianMs) << ","
+            << r.softpipe.medianMs << "," << r.llvmpipe1.minMs << "," << r.llvmpipe2.minMs << ","
+            << r.softpipe.minMs << "," << r.coverageAgreement << "," << r.meanColorError << "\n";
+        for (const RfTiming* t : {&r.rf1, &r.rf2})
+            for (auto& s : t->stages)
+                stages << r.name << "," << (t == &r.rf1 ? 1 : 2) << "," << s.id << "," << s.type
+                       << "," << s.ms << "\n";
+    }
+    md << "\nRasterFlow per stage (median ms):\n\n| scene | threads | stages |\n|---|---:|---|\n";
+    for (auto& r : results)
+        for (const RfTiming* t : {&r.rf1, &r.rf2})
+            md << "| " << r.name << " | " << (t == &r.rf1 ? 1 : 2) << " | " << stageLine(*t)
+               << " |\n";
+    std::cout << "\n" << md.str();
+    for (auto& [name, text] : {std::pair{"results.md", md.str()}, std::pair{"results.csv", csv.str()},
+                               std::pair{"stages.csv", stages.str()}}) {
+        std::ofstream f(outDir / name);
+        f << text;
+        f.close();
+        if (!f)
+            throw rf::RunError("cannot write " + (outDir / name).string());
+    }
+    std::cout << "\nwritten: " << (outDir / "results.md").string() << ", results.csv, stages.csv,"
+              << " and per scene RasterFlow's image (SCENE/image.png) and GL's (SCENE-mesa.png)\n";
+}
+
+int usage() {
+    std::cerr << "usage: rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] "
+                 "[--seconds S]\n"
+                 "       rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]\n";
+    return 2;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    fs::path scenesDir = RF_SOURCE_DIR "/bench/scenes", outDir = "bench-mesa", peer, save;
+    std::set<std::string> only;
+    double seconds = 1.0;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (i + 1 >= argc)
+            return usage();
+        const std::string value = argv[++i];
+        if (arg == "--scenes")
+            scenesDir = value;
+        else if (arg == "--out")
+            outDir = value;
+        else if (arg == "--peer")
+            peer = value;
+        else if (arg == "--save")
+            save = value;
+        else if (arg == "--seconds")
+            seconds = std::atof(value.c_str());
+        else if (arg == "--only") {
+            std::istringstream names(value);
+            for (std::string n; std::getline(names, n, ',');)
+                only.insert(n);
+        } else
+            return usage();
+    }
+    if (!(seconds > 0))
+        return usage();
+    try {
+        if (!peer.empty())
+            return runPeer(peer, save, seconds);
+        // The order of the table: by size within each kind.
+        const std::vector<std::string> order = {"sphere5k", "sphere82k", "sphere1m", "grid131k",
+                                                "soup100k"};
+        std::vector<fs::path> files;
+        for (auto& name : order)
+            if (fs::exists(scenesDir / (name + ".json")) && (only.empty() || only.count(name)))
+                files.push_back(scenesDir / (name + ".json"));
+        for (auto& entry : fs::directory_iterator(scenesDir)) {
+            const std::string name = entry.path().stem().string();
+            if (entry.path().extension() == ".json" &&
+                std::find(order.begin(), order.end(), name) == order.end() &&
+                (only.empty() || only.count(name)))
+                files.push_back(entry.path());
+        }
+        if (files.empty()) {
+            std::cerr << "error: no scenes in " << scenesDir << "\n";
+            return 2;
+        }
+        fs::create_directories(outDir);
+        std::vector<SceneResult> results;
+        for (auto& file : files)
+            results.push_back(benchScene(file, outDir, seconds));
+        writeResults(results, outDir);
+        return 0;
+    } catch (const rf::InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    }
+}
