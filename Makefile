@@ -65,7 +65,7 @@ bench: build
 # The table RasterFlow is judged by: each scene of bench/scenes through RasterFlow (1 and 2
 # threads) and through OSMesa (llvmpipe with LP_NUM_THREADS=1 and 2, softpipe), interleaved;
 # results.md/.csv, stages.csv and both pictures per scene go to $(BUILD)/bench-mesa/.
-BENCH_MESA_SECONDS ?= 1
+BENCH_MESA_SECONDS ?= 2
 bench-mesa: build
 	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \
 	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }

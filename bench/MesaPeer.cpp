@@ -456,7 +456,8 @@ struct StageTime {
 };
 
 struct RfTiming {
-    double stagesMs = 0; ///< sum of the medians of the pipeline stages
+    double stagesMs = 0;    ///< sum of the medians of the pipeline stages
+    double stagesMinMs = 0; ///< sum of their minimums
     int repeat = 0;
     std::vector<StageTime> stages;
 };
@@ -481,6 +482,7 @@ RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& 
             continue;
         t.stages.push_back({node.id, node.type, rf::median(node.ms)});
         t.stagesMs += t.stages.back().ms;
+        t.stagesMinMs += *std::min_element(node.ms.begin(), node.ms.end());
     }
     return t;
 }
@@ -491,6 +493,8 @@ struct SceneResult {
     PeerTiming llvmpipe1, llvmpipe2, softpipe;
     RfTiming rf1, rf2;
     double coverageAgreement = 0; ///< % of pixels where both agree on drawn vs background
+    size_t coverageDiffers = 0;   ///< pixels drawn by one side only
+    size_t rfDrawn = 0, glDrawn = 0;
     double meanColorError = 0;    ///< over pixels drawn in both, per channel in [0, 1]
 };
 
@@ -508,6 +512,8 @@ void compareImages(const rf::Framebuffer& fb, const fs::path& glColor, const fs:
         const bool rfDrawn = fb.primId[i] >= 0;
         const bool glDrawn = coverage.rgba[4 * i] > 127;
         agree += rfDrawn == glDrawn;
+        result.rfDrawn += rfDrawn;
+        result.glDrawn += glDrawn;
         if (rfDrawn && glDrawn) {
             ++both;
             for (int c = 0; c < 3; ++c)
@@ -515,6 +521,7 @@ void compareImages(const rf::Framebuffer& fb, const fs::path& glColor, const fs:
         }
     }
     result.coverageAgreement = 100.0 * double(agree) / double(fb.primId.size());
+    result.coverageDiffers = fb.primId.size() - agree;
     result.meanColorError = both ? colorError / (3.0 * double(both)) : 0.0;
 }
 
@@ -589,13 +596,19 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
     std::cerr << "  mesa softpipe\n";
     result.softpipe = timePeer(file, "softpipe", 1, {}, seconds);
 
-    std::cerr << "  llvmpipe-1 " << fixed(result.llvmpipe1.medianMs) << " ms, rf-1 "
-              << fixed(result.rf1.stagesMs) << " ms (" << stageLine(result.rf1) << ")\n"
-              << "  llvmpipe-2 " << fixed(result.llvmpipe2.medianMs) << " ms, rf-2 "
-              << fixed(result.rf2.stagesMs) << " ms (" << stageLine(result.rf2) << ")\n"
+    std::cerr << "  llvmpipe-1 " << fixed(result.llvmpipe1.medianMs) << " ms (min "
+              << fixed(result.llvmpipe1.minMs) << "), rf-1 " << fixed(result.rf1.stagesMs)
+              << " ms (min " << fixed(result.rf1.stagesMinMs) << "; " << stageLine(result.rf1)
+              << ")\n"
+              << "  llvmpipe-2 " << fixed(result.llvmpipe2.medianMs) << " ms (min "
+              << fixed(result.llvmpipe2.minMs) << "), rf-2 " << fixed(result.rf2.stagesMs)
+              << " ms (min " << fixed(result.rf2.stagesMinMs) << "; " << stageLine(result.rf2)
+              << ")\n"
               << "  softpipe " << fixed(result.softpipe.medianMs) << " ms; coverage agreement "
-              << fixed(result.coverageAgreement, 3) << "%, mean colour error "
-              << fixed(result.meanColorError, 4) << "\n";
+              << fixed(result.coverageAgreement, 3) << "% (" << result.coverageDiffers
+              << " pixels differ; drawn: RasterFlow " << result.rfDrawn << ", GL "
+              << result.glDrawn << "), mean colour error " << fixed(result.meanColorError, 4)
+              << "\n";
     return result;
 }
 
@@ -613,6 +626,14 @@ std::string machine() {
            " cores";
 }
 
+/// The 1-minute load average (other processes compete for the same cores).
+std::string loadAverage() {
+    std::ifstream f("/proc/loadavg");
+    std::string one;
+    f >> one;
+    return one.empty() ? "?" : one;
+}
+
 std::string utcNow() {
     std::time_t now = std::time(nullptr);
     char text[64];
@@ -622,10 +643,12 @@ std::string utcNow() {
 
 double ratio(double rf, double peer) { return peer > 0 ? rf / peer : 0.0; }
 
-void writeResults(const std::vector<SceneResult>& results, const fs::path& outDir) {
+void writeResults(const std::vector<SceneResult>& results, const fs::path& outDir,
+                  const std::string& loadBefore) {
     const std::string mesa = results.empty() ? "" : results.front().llvmpipe1.version;
     std::ostringstream md;
-    md << "Mesa peer benchmark, " << utcNow() << ", " << machine() << "; GL " << mesa << "\n\n"
+    md << "Mesa peer benchmark, " << utcNow() << ", " << machine() << "; GL " << mesa
+       << "; load average " << loadBefore << " before, " << loadAverage() << " after\n\n"
        << "Frame time in ms (median): RasterFlow = the stages from transform.model to the "
           "framebuffer, GL = glClear + glDrawElements + glFinish. ratio = RasterFlow / llvmpipe.\n\n"
        << "| scene | triangles | llvmpipe 1T | RasterFlow 1T | ratio 1T | llvmpipe 2T | "
@@ -633,8 +656,8 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
        << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     std::ostringstream csv;
     csv << "scene,triangles,llvmpipe_1t_ms,rasterflow_1t_ms,ratio_1t,llvmpipe_2t_ms,"
-           "rasterflow_2t_ms,ratio_2t,softpipe_ms,llvmpipe_1t_min_ms,llvmpipe_2t_min_ms,"
-           "softpipe_min_ms,coverage_agreement_percent,mean_color_error\n";
+           "rasterflow_2t_ms,ratio_2t,softpipe_ms,llvmpipe_1t_min_ms,rasterflow_1t_min_ms,"
+           "llvmpipe_2t_min_ms,rasterflow_2t_min_ms,softpipe_min_ms,coverage_agreement_percent,coverage_differs_pixels,mean_color_error\n";
     std::ostringstream stages;
     stages << "scene,threads,node,type,median_ms\n";
     for (auto& r : results) {
@@ -646,8 +669,9 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
         csv << r.name << "," << r.triangles << "," << r.llvmpipe1.medianMs << "," << r.rf1.stagesMs
             << "," << ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs) << "," << r.llvmpipe2.medianMs
             << "," << r.rf2.stagesMs << "," << ratio(r.rf2.stagesMs, r.llvmpipe2.medianMs) << ","
-            << r.softpipe.medianMs << "," << r.llvmpipe1.minMs << "," << r.llvmpipe2.minMs << ","
-            << r.softpipe.minMs << "," << r.coverageAgreement << "," << r.meanColorError << "\n";
+            << r.softpipe.medianMs << "," << r.llvmpipe1.minMs << "," << r.rf1.stagesMinMs << ","
+            << r.llvmpipe2.minMs << "," << r.rf2.stagesMinMs << "," << r.softpipe.minMs << "," << r.coverageAgreement << "," << r.coverageDiffers << ","
+            << r.meanColorError << "\n";
         for (const RfTiming* t : {&r.rf1, &r.rf2})
             for (auto& s : t->stages)
                 stages << r.name << "," << (t == &r.rf1 ? 1 : 2) << "," << s.id << "," << s.type
@@ -683,7 +707,7 @@ int usage() {
 int main(int argc, char** argv) {
     fs::path scenesDir = RF_SOURCE_DIR "/bench/scenes", outDir = "bench-mesa", peer, save;
     std::set<std::string> only;
-    double seconds = 1.0;
+    double seconds = 2.0;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (i + 1 >= argc)
@@ -730,10 +754,11 @@ int main(int argc, char** argv) {
             return 2;
         }
         fs::create_directories(outDir);
+        const std::string loadBefore = loadAverage();
         std::vector<SceneResult> results;
         for (auto& file : files)
             results.push_back(benchScene(file, outDir, seconds));
-        writeResults(results, outDir);
+        writeResults(results, outDir, loadBefore);
         return 0;
     } catch (const rf::InputError& e) {
         std::cerr << "error: " << e.what() << "\n";
