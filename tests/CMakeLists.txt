@@ -3,7 +3,8 @@ include(GoogleTest)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/vtk/") # tests/vtk links VTK: its own executable
-add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp)
+add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp
+               ${PROJECT_SOURCE_DIR}/bench/ShrinkTriangles.cpp) # the benchmark soup's kernel
 target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings
                       GTest::gtest_main OpenMeshCore)
 target_compile_definitions(rasterflow_tests PRIVATE
