@@ -17,7 +17,8 @@ void registerNodes(rf::Registry& registry) {
                     .atMost(1)};
     d.execute = [](rf::NodeContext& ctx) {
         auto mesh = ctx.input<rf::Mesh>("mesh");
-        auto out = std::make_shared<rf::Mesh>(rf::bench::shrinkTriangles(*mesh, ctx.number("factor")));
+        auto out =
+            std::make_shared<rf::Mesh>(rf::bench::shrinkTriangles(*mesh, ctx.number("factor")));
         ctx.count("triangles", double(out->triangleCount()));
         ctx.setOutput("mesh", out);
     };

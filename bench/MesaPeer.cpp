@@ -13,9 +13,9 @@
 #include "core/io/Png.h"
 
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -45,6 +45,13 @@ double msSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+/// CPU time of the whole process (every thread), in ms.
+double processCpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 /// Frames (or repeats) to time: enough to fill `seconds` at `msEach`, within [minimum, 40].
 int countFor(double seconds, double msEach, int minimum) {
     const double n = seconds * 1000.0 / std::max(msEach, 1e-3);
@@ -69,7 +76,9 @@ rf::Graph loadScene(const fs::path& file) {
     return graph;
 }
 
-const rf::NodeDecl& declOf(const rf::GraphNode& node) { return *registry().find(node.type); }
+const rf::NodeDecl& declOf(const rf::GraphNode& node) {
+    return *registry().find(node.type);
+}
 
 /// The one node of a type family ("visibility." matches every visibility node).
 const rf::GraphNode& nodeOfType(const rf::Graph& graph, const std::string& typePrefix) {
@@ -225,9 +234,17 @@ std::vector<GLfloat> rgba(const rf::Vec3& c, double alpha = 1.0) {
 class OsMesa {
 public:
     OsMesa(int width, int height) : width_(width), height_(height) {
-        const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,         OSMESA_DEPTH_BITS, 24,
-                               OSMESA_STENCIL_BITS, 0,                   OSMESA_ACCUM_BITS, 0,
-                               OSMESA_PROFILE,      OSMESA_COMPAT_PROFILE, 0};
+        const int attribs[] = {OSMESA_FORMAT,
+                               OSMESA_RGBA,
+                               OSMESA_DEPTH_BITS,
+                               24,
+                               OSMESA_STENCIL_BITS,
+                               0,
+                               OSMESA_ACCUM_BITS,
+                               0,
+                               OSMESA_PROFILE,
+                               OSMESA_COMPAT_PROFILE,
+                               0};
         ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
         if (!ctx_)
             throw rf::RunError("OSMesaCreateContextAttribs failed");
@@ -341,7 +358,8 @@ void saveGlImages(const OsMesa& gl, const fs::path& colorFile, const fs::path& c
     color.rgba.resize(gl.pixels().size());
     coverage.rgba.resize(gl.pixels().size());
     for (int y = 0; y < gl.height(); ++y) {
-        const uint8_t* src = gl.pixels().data() + size_t(gl.height() - 1 - y) * size_t(gl.width()) * 4;
+        const uint8_t* src =
+            gl.pixels().data() + size_t(gl.height() - 1 - y) * size_t(gl.width()) * 4;
         uint8_t* dst = color.rgba.data() + size_t(y) * size_t(gl.width()) * 4;
         uint8_t* cov = coverage.rgba.data() + size_t(y) * size_t(gl.width()) * 4;
         for (int x = 0; x < gl.width(); ++x) {
@@ -379,14 +397,17 @@ int runPeer(const fs::path& graphFile, const fs::path& saveDir, double seconds) 
     }
     const int frames = countFor(seconds, estimate, 3);
     std::vector<double> ms;
+    const double cpuStart = processCpuMs();
     for (int i = 0; i < frames; ++i)
         ms.push_back(glFrame(indexCount));
+    const double cpuPerFrame = (processCpuMs() - cpuStart) / frames;
     glCheck("drawing");
     std::cout << "renderer " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << "\n";
     std::cout << "version " << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << "\n";
     std::cout << "depth_bits " << depthBits << "\n";
-    std::cout << "peer " << rf::median(ms) << " " << *std::min_element(ms.begin(), ms.end())
-              << " " << frames << std::endl;
+    std::cout << "cpu " << cpuPerFrame << "\n";
+    std::cout << "peer " << rf::median(ms) << " " << *std::min_element(ms.begin(), ms.end()) << " "
+              << frames << std::endl;
     return 0;
 }
 
@@ -397,6 +418,7 @@ struct PeerTiming {
     double medianMs = 0;
     double minMs = 0;
     int frames = 0;
+    double cpuMs = 0; ///< process CPU time per frame (all threads), mean
     std::string renderer;
     std::string version;
 };
@@ -412,9 +434,8 @@ std::string shellQuote(const std::string& s) {
 PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int threads,
                     const fs::path& saveDir, double seconds) {
     std::string cmd = "GALLIUM_DRIVER=" + driver + " LP_NUM_THREADS=" + std::to_string(threads) +
-                      " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) +
-                      " --peer " + shellQuote(graphFile.string()) + " --seconds " +
-                      std::to_string(seconds);
+                      " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --peer " +
+                      shellQuote(graphFile.string()) + " --seconds " + std::to_string(seconds);
     if (!saveDir.empty())
         cmd += " --save " + shellQuote(saveDir.string());
     FILE* pipe = popen(cmd.c_str(), "r");
@@ -436,6 +457,8 @@ PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int th
         if (key == "peer") {
             words >> t.medianMs >> t.minMs >> t.frames;
             found = bool(words);
+        } else if (key == "cpu") {
+            words >> t.cpuMs;
         } else if (key == "renderer" || key == "version") {
             std::string rest;
             std::getline(words >> std::ws, rest);
@@ -452,12 +475,14 @@ PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int th
 struct StageTime {
     std::string id;
     std::string type;
-    double ms = 0;
+    double ms = 0; ///< median
+    double minMs = 0;
 };
 
 struct RfTiming {
     double stagesMs = 0;    ///< sum of the medians of the pipeline stages
     double stagesMinMs = 0; ///< sum of their minimums
+    double cpuMs = 0;       ///< process CPU time per repeat (all threads), mean
     int repeat = 0;
     std::vector<StageTime> stages;
 };
@@ -473,16 +498,19 @@ RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& 
     options.repeat = repeat;
     options.cache = &cache;
     options.outputDir = fs::temp_directory_path();
+    const double cpuStart = processCpuMs();
     rf::RunResult run = execute(graph, probes, options);
     RfTiming t;
+    t.cpuMs = (processCpuMs() - cpuStart) / repeat;
     t.repeat = repeat;
     for (size_t i = 0; i < graph.nodes.size(); ++i) {
         const rf::NodeRun& node = run.nodes[i];
         if (!node.ran || node.cached || isSceneBuilding(graph.nodes[i]))
             continue;
-        t.stages.push_back({node.id, node.type, rf::median(node.ms)});
+        t.stages.push_back({node.id, node.type, rf::median(node.ms),
+                            *std::min_element(node.ms.begin(), node.ms.end())});
         t.stagesMs += t.stages.back().ms;
-        t.stagesMinMs += *std::min_element(node.ms.begin(), node.ms.end());
+        t.stagesMinMs += t.stages.back().minMs;
     }
     return t;
 }
@@ -495,7 +523,7 @@ struct SceneResult {
     double coverageAgreement = 0; ///< % of pixels where both agree on drawn vs background
     size_t coverageDiffers = 0;   ///< pixels drawn by one side only
     size_t rfDrawn = 0, glDrawn = 0;
-    double meanColorError = 0;    ///< over pixels drawn in both, per channel in [0, 1]
+    double meanColorError = 0; ///< over pixels drawn in both, per channel in [0, 1]
 };
 
 /// Compares RasterFlow's framebuffer with the GL coverage and colour images.
@@ -517,7 +545,8 @@ void compareImages(const rf::Framebuffer& fb, const fs::path& glColor, const fs:
         if (rfDrawn && glDrawn) {
             ++both;
             for (int c = 0; c < 3; ++c)
-                colorError += std::abs(double(fb.color[i][c]) - color.rgba[4 * i + size_t(c)] / 255.0);
+                colorError +=
+                    std::abs(double(fb.color[i][c]) - color.rgba[4 * i + size_t(c)] / 255.0);
         }
     }
     result.coverageAgreement = 100.0 * double(agree) / double(fb.primId.size());
@@ -606,9 +635,8 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
               << ")\n"
               << "  softpipe " << fixed(result.softpipe.medianMs) << " ms; coverage agreement "
               << fixed(result.coverageAgreement, 3) << "% (" << result.coverageDiffers
-              << " pixels differ; drawn: RasterFlow " << result.rfDrawn << ", GL "
-              << result.glDrawn << "), mean colour error " << fixed(result.meanColorError, 4)
-              << "\n";
+              << " pixels differ; drawn: RasterFlow " << result.rfDrawn << ", GL " << result.glDrawn
+              << "), mean colour error " << fixed(result.meanColorError, 4) << "\n";
     return result;
 }
 
@@ -641,50 +669,102 @@ std::string utcNow() {
     return text;
 }
 
-double ratio(double rf, double peer) { return peer > 0 ? rf / peer : 0.0; }
+double ratio(double rf, double peer) {
+    return peer > 0 ? rf / peer : 0.0;
+}
+
+/// One row of the ratio table, from medians or from minimums.
+std::string ratioRow(const SceneResult& r, bool minimum) {
+    auto gl = [&](const PeerTiming& t) { return minimum ? t.minMs : t.medianMs; };
+    auto rf = [&](const RfTiming& t) { return minimum ? t.stagesMinMs : t.stagesMs; };
+    std::ostringstream row;
+    row << "| " << r.name << " | " << r.triangles << " | " << fixed(gl(r.llvmpipe1)) << " | "
+        << fixed(rf(r.rf1)) << " | " << fixed(ratio(rf(r.rf1), gl(r.llvmpipe1))) << " | "
+        << fixed(gl(r.llvmpipe2)) << " | " << fixed(rf(r.rf2)) << " | "
+        << fixed(ratio(rf(r.rf2), gl(r.llvmpipe2))) << " | " << fixed(gl(r.softpipe)) << " |";
+    return row.str();
+}
 
 void writeResults(const std::vector<SceneResult>& results, const fs::path& outDir,
                   const std::string& loadBefore) {
     const std::string mesa = results.empty() ? "" : results.front().llvmpipe1.version;
+    const std::string header =
+        "| scene | triangles | llvmpipe 1T | RasterFlow 1T | ratio 1T | llvmpipe 2T | "
+        "RasterFlow 2T | ratio 2T | softpipe |";
     std::ostringstream md;
     md << "Mesa peer benchmark, " << utcNow() << ", " << machine() << "; GL " << mesa
        << "; load average " << loadBefore << " before, " << loadAverage() << " after\n\n"
-       << "Frame time in ms (median): RasterFlow = the stages from transform.model to the "
-          "framebuffer, GL = glClear + glDrawElements + glFinish. ratio = RasterFlow / llvmpipe.\n\n"
-       << "| scene | triangles | llvmpipe 1T | RasterFlow 1T | ratio 1T | llvmpipe 2T | "
-          "RasterFlow 2T | ratio 2T | softpipe | coverage agreement |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       << "Frame time in ms, median: RasterFlow = the stages from transform.model to the "
+          "framebuffer, GL = glClear + glDrawElements + glFinish; ratio = RasterFlow / "
+          "llvmpipe.\n\n"
+       << header << " coverage agreement |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (auto& r : results)
+        md << ratioRow(r, false) << " " << fixed(r.coverageAgreement, 3) << "% |\n";
+    md << "\nThe same with minimums (less sensitive to other load on the machine):\n\n"
+       << header << "\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (auto& r : results)
+        md << ratioRow(r, true) << "\n";
+    md << "\nCPU time per frame, 1 thread (the process's CPU clock, mean; other load on the "
+          "machine does not stretch it):\n\n| scene | llvmpipe 1T | RasterFlow 1T | ratio 1T | "
+          "softpipe |\n|---|---:|---:|---:|---:|\n";
+    for (auto& r : results)
+        md << "| " << r.name << " | " << fixed(r.llvmpipe1.cpuMs) << " | " << fixed(r.rf1.cpuMs)
+           << " | " << fixed(ratio(r.rf1.cpuMs, r.llvmpipe1.cpuMs)) << " | "
+           << fixed(r.softpipe.cpuMs) << " |\n";
+
+    // Per stage: one column per node id, in pipeline order, "median / min".
+    std::vector<std::string> ids;
+    for (auto& r : results)
+        for (auto& stage : r.rf1.stages)
+            if (std::find(ids.begin(), ids.end(), stage.id) == ids.end())
+                ids.push_back(stage.id);
+    md << "\nRasterFlow per stage, ms (median / min):\n\n| scene | threads |";
+    for (auto& id : ids)
+        md << " " << id << " |";
+    md << "\n|---|---:|";
+    for (size_t i = 0; i < ids.size(); ++i)
+        md << "---:|";
+    md << "\n";
+    std::ostringstream stages;
+    stages << "scene,threads,node,type,median_ms,min_ms,repeats\n";
+    for (auto& r : results)
+        for (const RfTiming* t : {&r.rf1, &r.rf2}) {
+            const int threads = t == &r.rf1 ? 1 : 2;
+            md << "| " << r.name << " | " << threads << " |";
+            for (auto& id : ids) {
+                auto s = std::find_if(t->stages.begin(), t->stages.end(),
+                                      [&](const StageTime& x) { return x.id == id; });
+                md << " " << (s == t->stages.end() ? "–" : fixed(s->ms) + " / " + fixed(s->minMs))
+                   << " |";
+            }
+            md << "\n";
+            for (auto& s : t->stages)
+                stages << r.name << "," << threads << "," << s.id << "," << s.type << "," << s.ms
+                       << "," << s.minMs << "," << t->repeat << "\n";
+        }
+
     std::ostringstream csv;
     csv << "scene,triangles,llvmpipe_1t_ms,rasterflow_1t_ms,ratio_1t,llvmpipe_2t_ms,"
            "rasterflow_2t_ms,ratio_2t,softpipe_ms,llvmpipe_1t_min_ms,rasterflow_1t_min_ms,"
-           "llvmpipe_2t_min_ms,rasterflow_2t_min_ms,softpipe_min_ms,coverage_agreement_percent,coverage_differs_pixels,mean_color_error\n";
-    std::ostringstream stages;
-    stages << "scene,threads,node,type,median_ms\n";
-    for (auto& r : results) {
-        md << "| " << r.name << " | " << r.triangles << " | " << fixed(r.llvmpipe1.medianMs)
-           << " | " << fixed(r.rf1.stagesMs) << " | " << fixed(ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs))
-           << " | " << fixed(r.llvmpipe2.medianMs) << " | " << fixed(r.rf2.stagesMs) << " | "
-           << fixed(ratio(r.rf2.stagesMs, r.llvmpipe2.medianMs)) << " | "
-           << fixed(r.softpipe.medianMs) << " | " << fixed(r.coverageAgreement, 3) << "% |\n";
+           "llvmpipe_2t_min_ms,rasterflow_2t_min_ms,softpipe_min_ms,llvmpipe_frames,"
+           "rasterflow_repeats,softpipe_frames,llvmpipe_1t_cpu_ms,rasterflow_1t_cpu_ms,"
+           "llvmpipe_2t_cpu_ms,rasterflow_2t_cpu_ms,softpipe_cpu_ms,coverage_agreement_percent,"
+           "coverage_differs_pixels,mean_color_error\n";
+    for (auto& r : results)
         csv << r.name << "," << r.triangles << "," << r.llvmpipe1.medianMs << "," << r.rf1.stagesMs
             << "," << ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs) << "," << r.llvmpipe2.medianMs
             << "," << r.rf2.stagesMs << "," << ratio(r.rf2.stagesMs, r.llvmpipe2.medianMs) << ","
             << r.softpipe.medianMs << "," << r.llvmpipe1.minMs << "," << r.rf1.stagesMinMs << ","
-            << r.llvmpipe2.minMs << "," << r.rf2.stagesMinMs << "," << r.softpipe.minMs << "," << r.coverageAgreement << "," << r.coverageDiffers << ","
-            << r.meanColorError << "\n";
-        for (const RfTiming* t : {&r.rf1, &r.rf2})
-            for (auto& s : t->stages)
-                stages << r.name << "," << (t == &r.rf1 ? 1 : 2) << "," << s.id << "," << s.type
-                       << "," << s.ms << "\n";
-    }
-    md << "\nRasterFlow per stage (median ms):\n\n| scene | threads | stages |\n|---|---:|---|\n";
-    for (auto& r : results)
-        for (const RfTiming* t : {&r.rf1, &r.rf2})
-            md << "| " << r.name << " | " << (t == &r.rf1 ? 1 : 2) << " | " << stageLine(*t)
-               << " |\n";
+            << r.llvmpipe2.minMs << "," << r.rf2.stagesMinMs << "," << r.softpipe.minMs << ","
+            << r.llvmpipe1.frames << "," << r.rf1.repeat << "," << r.softpipe.frames << ","
+            << r.llvmpipe1.cpuMs << "," << r.rf1.cpuMs << "," << r.llvmpipe2.cpuMs << ","
+            << r.rf2.cpuMs << "," << r.softpipe.cpuMs << "," << r.coverageAgreement << ","
+            << r.coverageDiffers << "," << r.meanColorError << "\n";
+
     std::cout << "\n" << md.str();
-    for (auto& [name, text] : {std::pair{"results.md", md.str()}, std::pair{"results.csv", csv.str()},
-                               std::pair{"stages.csv", stages.str()}}) {
+    for (auto& [name, text] :
+         {std::pair{"results.md", md.str()}, std::pair{"results.csv", csv.str()},
+          std::pair{"stages.csv", stages.str()}}) {
         std::ofstream f(outDir / name);
         f << text;
         f.close();

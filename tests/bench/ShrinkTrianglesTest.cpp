@@ -12,7 +12,9 @@
 namespace rf::bench {
 namespace {
 
-Vec3 corner(const Mesh& m, size_t face, int k) { return Vec3(m.positions[m.indices[3 * face + k]]); }
+Vec3 corner(const Mesh& m, size_t face, int k) {
+    return Vec3(m.positions[m.indices[3 * face + k]]);
+}
 
 Vec3 centroid(const Mesh& m, size_t face) {
     return (corner(m, face, 0) + corner(m, face, 1) + corner(m, face, 2)) / 3.0;
