@@ -31,3 +31,8 @@ if(OSMESA_FOUND)
 else()
   message(STATUS "OSMesa not found (pkg-config osmesa): rasterflow_bench_mesa is not built")
 endif()
+
+# The test suite checks that the scenes validate, with this plugin loaded.
+if(TARGET rasterflow_tests)
+  add_dependencies(rasterflow_tests rfplugin_bench)
+endif()
