@@ -9,7 +9,7 @@
 // The second form renders one scene with the GL driver its environment selects (Mesa reads
 // GALLIUM_DRIVER and LP_NUM_THREADS when the first context is created), so the first form runs
 // it as a child process per driver configuration.
-#include "core/engine/Executor.h"
+#include "core/engine/Engine.h"
 #include "core/io/Png.h"
 
 #define GL_GLEXT_PROTOTYPES
@@ -491,12 +491,12 @@ struct RfTiming {
 /// scene-building nodes come from `sceneCache` (computed once), so only the stages from the
 /// model transform to the framebuffer are run and summed.
 RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& probes,
-                        const rf::ValueCache& sceneCache, int threads, int repeat) {
-    rf::ValueCache cache = sceneCache; // executeGraph adds what it computes; keep ours clean
+                        rf::ValueCache& sceneCache, int threads, int repeat) {
     rf::ExecOptions options;
     options.threads = threads;
     options.repeat = repeat;
-    options.cache = &cache;
+    options.cache = &sceneCache;
+    options.cacheable = isSceneBuilding; // the stages under test always run
     options.outputDir = fs::temp_directory_path();
     const double cpuStart = processCpuMs();
     rf::RunResult run = execute(graph, probes, options);
@@ -576,8 +576,12 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
     // Once, with the sink: RasterFlow's picture, the scene's data, and a first estimate.
     const fs::path rfOut = outDir / graph.name;
     fs::create_directories(rfOut);
+    // The scene-building nodes' outputs go to the cache, so the timed runs do not rebuild them.
+    rf::ValueCache sceneCache;
     rf::ExecOptions once;
     once.outputDir = rfOut;
+    once.cache = &sceneCache;
+    once.cacheable = isSceneBuilding;
     const rf::RunResult first = execute(graph, {}, once);
     std::vector<std::string> probes;
     const rf::Graph timed = withoutSinks(graph, probes);
@@ -589,27 +593,11 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
         first.values.at(linkedOutput(graph, lighting.id, "mesh")));
     result.triangles = world ? world->triangleCount() : 0;
 
-    // The scene-building nodes' outputs, so the timed runs do not rebuild the mesh.
-    rf::ValueCache sceneCache;
-    const std::vector<std::string> keys = rf::nodeKeys(timed, registry());
     double firstStagesMs = 0;
-    for (size_t i = 0; i < timed.nodes.size(); ++i) {
-        const rf::GraphNode& node = timed.nodes[i];
-        auto it = std::find_if(first.nodes.begin(), first.nodes.end(),
-                               [&](const rf::NodeRun& r) { return r.id == node.id; });
-        if (it == first.nodes.end() || !it->ran)
-            continue;
-        if (!isSceneBuilding(node)) {
-            firstStagesMs += rf::median(it->ms);
-            continue;
-        }
-        rf::CachedNode cached;
-        for (auto& port : declOf(node).outputs)
-            cached.outputs[port.name] = first.values.at(node.id + "." + port.name);
-        cached.counters = it->counters;
-        cached.ms = it->ms;
-        sceneCache.entries[keys[i]] = cached;
-    }
+    for (const rf::NodeRun& run : first.nodes)
+        if (run.ran && !isSceneBuilding(graph.nodes[size_t(graph.findNode(run.id))]) &&
+            !registry().find(run.type)->sink)
+            firstStagesMs += rf::median(run.ms);
     const int repeat = countFor(seconds, firstStagesMs, 3);
 
     std::cerr << "  mesa llvmpipe, 1 thread\n";

@@ -3,6 +3,9 @@ include(GoogleTest)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/vtk/") # tests/vtk links VTK: its own executable
+if(NOT RASTERFLOW_BUILD_BENCH)
+  list(FILTER test_sources EXCLUDE REGEX "/bench/BenchScenesTest.cpp$") # needs rfplugin_bench
+endif()
 add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp
                ${PROJECT_SOURCE_DIR}/bench/ShrinkTriangles.cpp) # the benchmark soup's kernel
 target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings

@@ -122,7 +122,9 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 throw RunError(fail(e.what()).front().str());
             }
         }
-        if (options.cache && !decl->sink) {
+        const bool cached = options.cache && !decl->sink &&
+                            (!options.cacheable || options.cacheable(node));
+        if (cached) {
             // Paths resolve against the graph's folder: the same params elsewhere are another
             // input. Repeatable inputs keep their file order.
             std::string text = node.type + "\n" + params.dump() + "\n" + graph.dir.string() +
@@ -175,7 +177,7 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             outputs = ctx.outputs();
         }
         publish(outputs);
-        if (options.cache && !decl->sink)
+        if (cached)
             options.cache->store(keys[size_t(i)],
                                  {outputs, run.counters, run.notes, run.ms, run.shortcut});
     }

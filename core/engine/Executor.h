@@ -5,6 +5,7 @@
 #include "core/engine/Planner.h"
 
 #include <cstdint>
+#include <functional>
 #include <list>
 
 #include <filesystem>
@@ -33,6 +34,8 @@ struct CachedNode {
 class ValueCache {
 public:
     explicit ValueCache(size_t maxBytes = size_t(4) << 30) : maxBytes_(maxBytes) {}
+    ValueCache(const ValueCache&) = delete; // entries point into their own use list
+    ValueCache& operator=(const ValueCache&) = delete;
 
     /// The id of a key text, the same for the same text in every run through this cache.
     uint64_t intern(const std::string& keyText);
@@ -61,6 +64,8 @@ struct ExecOptions {
     int repeat = 1;            ///< each node that runs runs this many times (for timing)
     std::filesystem::path outputDir;
     ValueCache* cache = nullptr;
+    /// Which nodes use the cache (unset: every node but sinks, which never do).
+    std::function<bool(const GraphNode&)> cacheable;
     bool noPrune = false;      ///< never take a planner shortcut
 };
 

@@ -1,6 +1,6 @@
 // The Mesa peer benchmark's scenes (bench/scenes) stay valid graphs with the settings the
 // benchmark promises: 1920×1080, Gouraud shading, one point light, unorm24 depth.
-#include "core/engine/Graph.h"
+#include "core/engine/Engine.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(BenchScenes, ValidateWithTheBenchmarkSettings) {
+    // Built only with the benchmarks (RASTERFLOW_BUILD_BENCH), which build this plugin.
     const fs::path benchPlugin = RF_BIN_DIR "/rfplugin_bench.so";
-    if (!fs::exists(benchPlugin))
-        GTEST_SKIP() << "built without the benchmarks (RASTERFLOW_BUILD_BENCH=OFF)";
     Registry registry;
     loadPlugin(registry, RF_BIN_DIR "/rfplugin_nodes.so");
     loadPlugin(registry, benchPlugin);
