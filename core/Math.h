@@ -1,6 +1,8 @@
 // Vector and matrix types shared by every stage (GLM, double precision by default).
 #pragma once
 
+#include "core/Choices.h"
+
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -21,6 +23,10 @@ using Mat4f = glm::mat4;
 
 /// Arithmetic the geometry stages can be asked to use (their `precision` param).
 enum class Precision { Float32, Float64 };
+template <> struct ChoiceNames<Precision> {
+    static constexpr std::array<std::pair<Precision, std::string_view>, 2> values{
+        {{Precision::Float32, "float32"}, {Precision::Float64, "float64"}}};
+};
 
 inline bool isFinite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);

@@ -44,6 +44,15 @@ struct Light {
 
 enum class ReflectionModel { Phong, Blinn };
 enum class ShadingMode { None, Flat, Gouraud, Phong };
+template <> struct ChoiceNames<ReflectionModel> {
+    static constexpr std::array<std::pair<ReflectionModel, std::string_view>, 2> values{
+        {{ReflectionModel::Phong, "phong"}, {ReflectionModel::Blinn, "blinn"}}};
+};
+/// The modes shade.lighting offers (None is a mesh not lit yet).
+template <> struct ChoiceNames<ShadingMode> {
+    static constexpr std::array<std::pair<ShadingMode, std::string_view>, 3> values{
+        {{ShadingMode::Flat, "flat"}, {ShadingMode::Gouraud, "gouraud"}, {ShadingMode::Phong, "phong"}}};
+};
 
 struct LightSet : Value {
     Vec3 ambient{0.0};

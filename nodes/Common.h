@@ -9,8 +9,8 @@ namespace rf::nodes {
 
 /// The `precision` param every geometry stage takes.
 inline ParamDecl precisionParam() {
-    return ParamDecl::choice("precision", "float32", {"float32", "float64"},
-                             "arithmetic of this stage (float32 rounds every operation)");
+    return ParamDecl::choiceOf("precision", Precision::Float32,
+                               "arithmetic of this stage (float32 rounds every operation)");
 }
 
 /// The exact counterpart of a stage with a `precision` param: `type` ("" = itself) in float64.

@@ -18,6 +18,11 @@ enum class ClipMethod {
 };
 
 enum class LineClipMethod { CohenSutherland, LiangBarsky };
+template <> struct ChoiceNames<LineClipMethod> {
+    static constexpr std::array<std::pair<LineClipMethod, std::string_view>, 2> values{
+        {{LineClipMethod::CohenSutherland, "cohen_sutherland"},
+         {LineClipMethod::LiangBarsky, "liang_barsky"}}};
+};
 
 /// @brief What a clipper did with a batch. primitivesIn = triviallyAccepted + triviallyRejected +
 /// clipped + clippedAway; primitivesOut counts output triangles (a clipped triangle becomes a

@@ -300,9 +300,7 @@ Vec3 NodeContext::vec3(const std::string& name) const {
     return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
-Precision NodeContext::precision() const {
-    return string("precision") == "float64" ? Precision::Float64 : Precision::Float32;
-}
+Precision NodeContext::precision() const { return choice<Precision>("precision"); }
 
 bool NodeContext::hasInput(const std::string& port) const {
     auto it = inputs_.find(port);

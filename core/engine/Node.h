@@ -61,6 +61,10 @@ struct ParamDecl {
     static ParamDecl string(std::string name, std::string def, std::string doc);
     static ParamDecl choice(std::string name, std::string def, std::vector<std::string> choices,
                             std::string doc);
+    /// A choice among the names ChoiceNames<E> gives (the enum's names, declared once).
+    template <class E> static ParamDecl choiceOf(std::string name, E def, std::string doc) {
+        return choice(std::move(name), choiceName(def), choiceNames<E>(), std::move(doc));
+    }
     static ParamDecl vec2(std::string name, Vec2 def, std::string doc);
     static ParamDecl vec3(std::string name, Vec3 def, std::string doc);
     static ParamDecl json(std::string name, Json def, std::string hint, std::string doc,
@@ -172,6 +176,14 @@ public:
     Vec2 vec2(const std::string& name) const;
     Vec3 vec3(const std::string& name) const;
     const Json& json(const std::string& name) const;
+    /// A choice param declared with ParamDecl::choiceOf<E>, as the enum.
+    template <class E> E choice(const std::string& name) const {
+        const std::string text = string(name);
+        if (auto value = choiceFromName<E>(text))
+            return *value;
+        throw RunError("node \"" + nodeId_ + "\": param \"" + name + "\" holds \"" + text +
+                       "\", which is not one of its choices");
+    }
     Precision precision() const; ///< the `precision` param (the node must declare it)
 
     bool hasInput(const std::string& port) const;

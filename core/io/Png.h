@@ -13,6 +13,13 @@ void writePng(const std::filesystem::path& file, const Image& image);
 Image readPng(const std::filesystem::path& file);
 
 enum class FramebufferPlane { Color, Depth, PrimitiveId, Overflow };
+template <> struct ChoiceNames<FramebufferPlane> {
+    static constexpr std::array<std::pair<FramebufferPlane, std::string_view>, 4> values{
+        {{FramebufferPlane::Color, "color"},
+         {FramebufferPlane::Depth, "depth"},
+         {FramebufferPlane::PrimitiveId, "id"},
+         {FramebufferPlane::Overflow, "overflow"}}};
+};
 
 /// Colour: round(255·c) per channel (linear, no gamma). Depth: grey, near = white, far and
 /// empty = black, stretched over the depth range present. Primitive id: a distinct colour per

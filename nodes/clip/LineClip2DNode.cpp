@@ -32,15 +32,13 @@ void registerLineClip2D(Registry& registry) {
                                 "the clip window (y grows downwards on screen: \"t\" is the "
                                 "larger y, the bottom row of the window)",
                                 checkWindow),
-                ParamDecl::choice("algorithm", "cohen_sutherland",
-                                  {"cohen_sutherland", "liang_barsky"}, "line clipper"),
+                ParamDecl::choiceOf("algorithm", LineClipMethod::CohenSutherland, "line clipper"),
                 precisionParam()};
     d.execute = [](NodeContext& ctx) {
         const Json& w = ctx.json("window");
         ClipWindow2D window{w[0].get<double>(), w[1].get<double>(), w[2].get<double>(),
                             w[3].get<double>()};
-        auto method = ctx.string("algorithm") == "liang_barsky" ? LineClipMethod::LiangBarsky
-                                                                : LineClipMethod::CohenSutherland;
+        const auto method = ctx.choice<LineClipMethod>("algorithm");
         ClipCounters counters;
         Lines out = clipLines2D(*ctx.input<Lines>("lines"), window, method, ctx.precision(),
                                 counters);

@@ -13,13 +13,11 @@ void registerLineClip(Registry& registry) {
               "outcodes (Cohen–Sutherland 3-D) or parametrically (Liang–Barsky)";
     d.inputs = {inPort("lines", "lines@clip", "projected segments")};
     d.outputs = {outPort("lines", "lines@clip", "the visible parts")};
-    d.params = {ParamDecl::choice("algorithm", "cohen_sutherland",
-                                  {"cohen_sutherland", "liang_barsky"}, "line clipper"),
+    d.params = {ParamDecl::choiceOf("algorithm", LineClipMethod::CohenSutherland, "line clipper"),
                 precisionParam()};
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
-        auto method = ctx.string("algorithm") == "liang_barsky" ? LineClipMethod::LiangBarsky
-                                                                : LineClipMethod::CohenSutherland;
+        const auto method = ctx.choice<LineClipMethod>("algorithm");
         Lines out = clipLinesHomogeneous(*ctx.input<Lines>("lines"), method, ctx.precision(),
                                          counters);
         countClip(ctx, counters);

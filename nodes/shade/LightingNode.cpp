@@ -26,11 +26,11 @@ void registerLighting(Registry& registry) {
     d.outputs = {outPort("mesh", "mesh@world", "lit mesh: face colours, vertex colours or "
                                                "per-pixel lighting data")};
     d.params = {
-        ParamDecl::choice("shading", "gouraud", {"flat", "gouraud", "phong"},
-                          "flat: per face; gouraud: per vertex, colours interpolated; phong: "
-                          "normals interpolated, lit per pixel"),
-        ParamDecl::choice("model", "phong", {"phong", "blinn"},
-                          "specular term (R·V)^q or Blinn's (N·H)^q"),
+        ParamDecl::choiceOf("shading", ShadingMode::Gouraud,
+                            "flat: per face; gouraud: per vertex, colours interpolated; phong: "
+                            "normals interpolated, lit per pixel"),
+        ParamDecl::choiceOf("model", ReflectionModel::Phong,
+                            "specular term (R·V)^q or Blinn's (N·H)^q"),
         ParamDecl::boolean("clamp", true, "clamp colours to [0, 1] (OpenGL's rule)"),
         ParamDecl::boolean("mark_overflow", false, "paint colours that exceeded 1 magenta"),
         precisionParam(),
@@ -41,14 +41,14 @@ void registerLighting(Registry& registry) {
                     const std::vector<Consumer>&) -> std::optional<Shortcut> {
         if (!ctx.input<LightSet>("lights")->lights.empty())
             return std::nullopt;
-        const bool phong = ctx.string("shading") == "phong";
+        const bool phong = ctx.choice<ShadingMode>("shading") == ShadingMode::Phong;
         return Shortcut{
             std::string("no lights but ambient: colour = Ia·ka, no normals, no diffuse or "
                         "specular terms") +
                 (phong ? "; one evaluation per face, not per pixel" : ""),
             [](NodeContext& run) {
                 auto lights = run.input<LightSet>("lights");
-                const bool gouraud = run.string("shading") == "gouraud";
+                const bool gouraud = run.choice<ShadingMode>("shading") == ShadingMode::Gouraud;
                 LightingCounters counters;
                 Mesh out = shadeMesh(*run.input<Mesh>("mesh"), *lights,
                                      run.input<Camera>("camera")->eye,
@@ -63,12 +63,8 @@ void registerLighting(Registry& registry) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto lights = ctx.input<LightSet>("lights");
         auto camera = ctx.input<Camera>("camera");
-        std::string shading = ctx.string("shading");
-        ShadingMode mode = shading == "flat"      ? ShadingMode::Flat
-                           : shading == "phong"   ? ShadingMode::Phong
-                                                  : ShadingMode::Gouraud;
-        ReflectionModel model =
-            ctx.string("model") == "blinn" ? ReflectionModel::Blinn : ReflectionModel::Phong;
+        const ShadingMode mode = ctx.choice<ShadingMode>("shading");
+        const ReflectionModel model = ctx.choice<ReflectionModel>("model");
         LightingCounters counters;
         Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
                              ctx.boolean("mark_overflow"), ctx.precision(), counters);

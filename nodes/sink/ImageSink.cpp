@@ -19,16 +19,6 @@ std::string checkFileName(const Json& v) {
     return "";
 }
 
-FramebufferPlane parsePlane(const std::string& name) {
-    if (name == "depth")
-        return FramebufferPlane::Depth;
-    if (name == "id")
-        return FramebufferPlane::PrimitiveId;
-    if (name == "overflow")
-        return FramebufferPlane::Overflow;
-    return FramebufferPlane::Color;
-}
-
 void writeRaw(const std::filesystem::path& file, const Framebuffer& fb) {
     // Little-endian planes after a one-line text header, for scripts that want exact values.
     std::ofstream out(file, std::ios::binary);
@@ -52,8 +42,8 @@ void registerImageSink(Registry& registry) {
     d.params = {
         ParamDecl::json("file", "image.png", "file name", "PNG file name inside the output folder",
                         checkFileName),
-        ParamDecl::choice("buffer", "color", {"color", "depth", "id", "overflow"},
-                          "which plane of a framebuffer to write (depth and id in false colour)"),
+        ParamDecl::choiceOf("buffer", FramebufferPlane::Color,
+                            "which plane of a framebuffer to write (depth and id in false colour)"),
         ParamDecl::boolean("raw", false,
                            "also write FILE.raw with the exact depth (f64) and id (i32) planes"),
     };
@@ -62,7 +52,7 @@ void registerImageSink(Registry& registry) {
         auto file = ctx.outputDir() / ctx.string("file");
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
-            writePng(file, imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer"))));
+            writePng(file, imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer")));
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);
             ctx.count("pixels", double(fb->width) * fb->height);
