@@ -29,6 +29,7 @@ find_package(OpenMesh REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TBB REQUIRED) # the thread pool of the geometry stages
 
 if(RASTERFLOW_WITH_VTK)
   # VTK 9.1's config needs MPI's C component found first on Debian.

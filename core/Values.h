@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/Math.h"
+#include "core/SharedArray.h"
 #include "core/Space.h"
 
 #include <cstdint>
@@ -63,22 +64,43 @@ struct PixelLighting {
 };
 
 /// A triangle mesh as structure-of-arrays. Per-vertex arrays are empty or have one entry per
-/// position; per-face arrays are empty or have one entry per triangle.
+/// position; per-face arrays are empty or have one entry per triangle. Every array is shared:
+/// copying a Mesh copies no element, and a stage replaces only the arrays it changes (a write
+/// to a shared array copies that array alone, see SharedArray).
 struct Mesh : Value {
     Space space = Space::Object;
-    std::vector<Vec4> positions;       ///< w = 1 until clip space
-    std::vector<Vec3> normals;         ///< per vertex, in `space` (until camera space)
-    std::vector<Vec3> colors;          ///< per vertex RGB (lit colour once shaded)
-    std::vector<Vec3> shadePositions;  ///< per vertex world position, for per-pixel lighting
-    std::vector<Vec3> shadeNormals;    ///< per vertex world normal, for per-pixel lighting
-    std::vector<uint32_t> indices;     ///< three per triangle
-    std::vector<uint32_t> faceIds;     ///< per triangle: id of the source triangle
-    std::vector<Vec3> faceNormals;     ///< per triangle, in `space`
-    std::vector<Vec3> faceColors;      ///< per triangle lit colour (flat shading)
-    std::vector<uint32_t> faceMaterials; ///< per triangle index into `materials` (empty: 0)
+    SharedArray<Vec4> positions;       ///< w = 1 until clip space
+    SharedArray<Vec3> normals;         ///< per vertex, in `space` (until camera space)
+    SharedArray<Vec3> colors;          ///< per vertex RGB (lit colour once shaded)
+    SharedArray<Vec3> shadePositions;  ///< per vertex world position, for per-pixel lighting
+    SharedArray<Vec3> shadeNormals;    ///< per vertex world normal, for per-pixel lighting
+    SharedArray<uint32_t> indices;     ///< three per triangle
+    SharedArray<uint32_t> faceIds;     ///< per triangle: id of the source triangle
+    SharedArray<Vec3> faceNormals;     ///< per triangle, in `space`
+    SharedArray<Vec3> faceColors;      ///< per triangle lit colour (flat shading)
+    SharedArray<uint32_t> faceMaterials; ///< per triangle index into `materials` (empty: 0)
     std::vector<Material> materials{Material{}};
     ShadingMode shading = ShadingMode::None;
     std::shared_ptr<const PixelLighting> pixelLighting; ///< set for Phong shading
+
+    /// Records that the triangles wind counter-clockwise seen from outside (orientOutward would
+    /// flip none) for exactly the current positions and indices buffers. The procedural shapes,
+    /// orientOutward and the affine transforms set it. Any later write to positions or indices
+    /// detaches them from the recorded buffers (which the mark keeps shared), so the mark can
+    /// never outlive the geometry it describes.
+    void markOrientedOutward() {
+        outwardMark = {positions.shared(), indices.shared()};
+    }
+    /// Whether markOrientedOutward was called for the current positions and indices.
+    bool orientedOutward() const {
+        return outwardMark.positions && outwardMark.positions == positions.shared() &&
+               outwardMark.indices == indices.shared();
+    }
+    struct OutwardMark {
+        std::shared_ptr<const std::vector<Vec4>> positions;
+        std::shared_ptr<const std::vector<uint32_t>> indices;
+    };
+    OutwardMark outwardMark; ///< see markOrientedOutward
 
     size_t vertexCount() const { return positions.size(); }
     size_t triangleCount() const { return indices.size() / 3; }

@@ -13,14 +13,14 @@ using namespace detail;
 constexpr uint32_t kUnassigned = std::numeric_limits<uint32_t>::max();
 
 template <class V>
-void checkPerVertex(const char *fn, const char *name, const std::vector<V> &a, size_t n) {
+void checkPerVertex(const char *fn, const char *name, const SharedArray<V> &a, size_t n) {
     if (!a.empty() && a.size() != n)
         throw InputError(std::string(fn) + ": mesh has " + std::to_string(a.size()) + " " + name +
                          " for " + std::to_string(n) + " vertices");
 }
 
 template <class V>
-void checkPerFace(const char *fn, const char *name, const std::vector<V> &a, size_t n) {
+void checkPerFace(const char *fn, const char *name, const SharedArray<V> &a, size_t n) {
     if (!a.empty() && a.size() != n)
         throw InputError(std::string(fn) + ": mesh has " + std::to_string(a.size()) + " " + name +
                          " for " + std::to_string(n) + " triangles");
@@ -47,11 +47,17 @@ void checkMesh(const char *fn, const Mesh &in) {
 }
 
 /// Builds the output mesh: shared copies of input vertices, interpolated cut vertices, and
-/// per-face data copied from the source triangle.
+/// per-face data copied from the source triangle. The arrays grow as plain vectors and are
+/// handed to the mesh by finish().
 struct MeshBuilder {
     const Mesh &in;
     Mesh &out;
     std::vector<uint32_t> remap;
+    std::vector<Vec4> positions;
+    std::vector<Vec3> normals, colors, shadePositions, shadeNormals;
+    std::vector<uint32_t> indices, faceIds;
+    std::vector<Vec3> faceNormals, faceColors;
+    std::vector<uint32_t> faceMaterials;
 
     MeshBuilder(const Mesh &input, Mesh &output)
         : in(input), out(output), remap(input.vertexCount(), kUnassigned) {
@@ -64,47 +70,47 @@ struct MeshBuilder {
     uint32_t shareVertex(uint32_t i) {
         if (remap[i] != kUnassigned)
             return remap[i];
-        const auto index = uint32_t(out.positions.size());
-        out.positions.push_back(in.positions[i]);
+        const auto index = uint32_t(positions.size());
+        positions.push_back(in.positions[i]);
         if (!in.normals.empty())
-            out.normals.push_back(in.normals[i]);
+            normals.push_back(in.normals[i]);
         if (!in.colors.empty())
-            out.colors.push_back(in.colors[i]);
+            colors.push_back(in.colors[i]);
         if (!in.shadePositions.empty())
-            out.shadePositions.push_back(in.shadePositions[i]);
+            shadePositions.push_back(in.shadePositions[i]);
         if (!in.shadeNormals.empty())
-            out.shadeNormals.push_back(in.shadeNormals[i]);
+            shadeNormals.push_back(in.shadeNormals[i]);
         remap[i] = index;
         return index;
     }
 
     /// a = b0·a0 + b1·a1 + b2·a2 for every per-vertex array; `position` is the clipper's.
     uint32_t cutVertex(const uint32_t tri[3], const Vec3 &b, const Vec4 &position) {
-        auto mix = [&](const std::vector<Vec3> &a) {
+        auto mix = [&](const SharedArray<Vec3> &a) {
             return b.x * a[tri[0]] + b.y * a[tri[1]] + b.z * a[tri[2]];
         };
-        const auto index = uint32_t(out.positions.size());
-        out.positions.push_back(position);
+        const auto index = uint32_t(positions.size());
+        positions.push_back(position);
         if (!in.normals.empty())
-            out.normals.push_back(mix(in.normals));
+            normals.push_back(mix(in.normals));
         if (!in.colors.empty())
-            out.colors.push_back(mix(in.colors));
+            colors.push_back(mix(in.colors));
         if (!in.shadePositions.empty())
-            out.shadePositions.push_back(mix(in.shadePositions));
+            shadePositions.push_back(mix(in.shadePositions));
         if (!in.shadeNormals.empty())
-            out.shadeNormals.push_back(mix(in.shadeNormals));
+            shadeNormals.push_back(mix(in.shadeNormals));
         return index;
     }
 
     void addTriangle(size_t face, uint32_t a, uint32_t b, uint32_t c) {
-        out.indices.insert(out.indices.end(), {a, b, c});
-        out.faceIds.push_back(in.faceIds.empty() ? uint32_t(face) : in.faceIds[face]);
+        indices.insert(indices.end(), {a, b, c});
+        faceIds.push_back(in.faceIds.empty() ? uint32_t(face) : in.faceIds[face]);
         if (!in.faceNormals.empty())
-            out.faceNormals.push_back(in.faceNormals[face]);
+            faceNormals.push_back(in.faceNormals[face]);
         if (!in.faceColors.empty())
-            out.faceColors.push_back(in.faceColors[face]);
+            faceColors.push_back(in.faceColors[face]);
         if (!in.faceMaterials.empty())
-            out.faceMaterials.push_back(in.faceMaterials[face]);
+            faceMaterials.push_back(in.faceMaterials[face]);
     }
 
     void addPolygon(size_t face, const uint32_t tri[3], const ClippedPolygon &poly) {
@@ -116,6 +122,19 @@ struct MeshBuilder {
         }
         for (int i = 1; i + 1 < poly.count; ++i)
             addTriangle(face, ids[0], ids[size_t(i)], ids[size_t(i + 1)]);
+    }
+
+    void finish() {
+        out.positions = std::move(positions);
+        out.normals = std::move(normals);
+        out.colors = std::move(colors);
+        out.shadePositions = std::move(shadePositions);
+        out.shadeNormals = std::move(shadeNormals);
+        out.indices = std::move(indices);
+        out.faceIds = std::move(faceIds);
+        out.faceNormals = std::move(faceNormals);
+        out.faceColors = std::move(faceColors);
+        out.faceMaterials = std::move(faceMaterials);
     }
 };
 
@@ -157,24 +176,15 @@ Mesh clipMesh(const Mesh &in, const std::vector<unsigned> &codes, ClipCounters &
     for (size_t i = 0; i < in.indices.size() && allInside; ++i)
         allInside = codes[in.indices[i]] == 0;
     if (allInside) {
-        // Everything inside: a pass-through, same vertex order, nothing rounded.
-        out.space = in.space;
-        out.positions = in.positions;
-        out.normals = in.normals;
-        out.colors = in.colors;
-        out.shadePositions = in.shadePositions;
-        out.shadeNormals = in.shadeNormals;
-        out.indices = in.indices;
-        out.faceIds = in.faceIds;
-        if (out.faceIds.empty())
-            for (size_t f = 0; f < in.triangleCount(); ++f)
-                out.faceIds.push_back(uint32_t(f));
-        out.faceNormals = in.faceNormals;
-        out.faceColors = in.faceColors;
-        out.faceMaterials = in.faceMaterials;
-        out.materials = in.materials;
-        out.shading = in.shading;
-        out.pixelLighting = in.pixelLighting;
+        // Everything inside: a pass-through, same vertex order, nothing rounded, every array
+        // shared with the input.
+        out = in;
+        if (out.faceIds.empty() && in.triangleCount() > 0) {
+            std::vector<uint32_t> ids(in.triangleCount());
+            for (size_t f = 0; f < ids.size(); ++f)
+                ids[f] = uint32_t(f);
+            out.faceIds = std::move(ids);
+        }
         counters.triviallyAccepted = counters.primitivesOut = in.triangleCount();
         return out;
     }
@@ -198,14 +208,20 @@ Mesh clipMesh(const Mesh &in, const std::vector<unsigned> &codes, ClipCounters &
         if (poly.count >= 3)
             builder.addPolygon(f, tri, poly);
     }
+    builder.finish();
     counters.primitivesOut = out.triangleCount();
     return out;
 }
 
 void checkPositions(const char *fn, const Mesh &in, Precision precision) {
-    for (size_t i = 0; i < in.positions.size(); ++i)
-        checkPoint(fn, ("positions[" + std::to_string(i) + "]").c_str(), in.positions[i],
-                   precision);
+    for (size_t i = 0; i < in.positions.size(); ++i) {
+        const Vec4 &p = in.positions[i];
+        // The message (and its string) only for a point that fails.
+        const bool ok = isFinite(p) && (precision == Precision::Float64 ||
+                                        isFinite(Vec4(glm::vec4(p))));
+        if (!ok)
+            checkPoint(fn, ("positions[" + std::to_string(i) + "]").c_str(), p, precision);
+    }
 }
 
 } // namespace

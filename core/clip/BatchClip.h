@@ -32,8 +32,8 @@ struct ClipCounters {
 };
 
 /// Clips a clip-space mesh triangle by triangle (Sutherland–Hodgman, see clipTriangleHomogeneous).
-/// - When every triangle is inside, the mesh is passed through unchanged (same arrays, same
-///   vertex order). Otherwise trivially accepted triangles are copied unchanged and keep sharing
+/// - When every triangle is inside, the mesh is passed through unchanged (its arrays shared,
+///   same vertex order). Otherwise trivially accepted triangles are copied unchanged and keep sharing
 ///   their vertices, an input vertex that survives a cut unchanged is shared as well, and only
 ///   cut vertices are new; vertices are renumbered in order of first use (unused ones dropped).
 /// - Cut vertices get every per-vertex array (positions, normals, colors, shadePositions,

@@ -1,6 +1,8 @@
 // mesh@S → mesh@S: face normals by cross product, vertex normals by averaging, orientation.
 #include "core/geometry/Normals.h"
 
+#include "core/Parallel.h"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -37,37 +39,78 @@ Vec3 faceNormal(const Vec3& p1, const Vec3& p2, const Vec3& p3) {
     return normalizeOrZero(scaledCross(p1, p2, p3));
 }
 
-void computeFaceNormals(Mesh& mesh) {
-    const size_t faces = mesh.triangleCount();
-    mesh.faceNormals.resize(faces);
-    for (size_t f = 0; f < faces; ++f) {
-        const uint32_t* t = &mesh.indices[3 * f];
-        mesh.faceNormals[f] = faceNormal(xyz(mesh.positions[t[0]]), xyz(mesh.positions[t[1]]),
-                                         xyz(mesh.positions[t[2]]));
-    }
+void computeFaceNormals(Mesh& mesh, int threads) {
+    const Mesh& in = mesh;
+    const size_t faces = in.triangleCount();
+    std::vector<Vec3> normals(faces);
+    const Vec4* p = in.positions.data();
+    const uint32_t* idx = in.indices.data();
+    Vec3* out = normals.data();
+    parallelFor(faces, threads, [&](size_t begin, size_t end) {
+        for (size_t f = begin; f < end; ++f) {
+            const uint32_t* t = idx + 3 * f;
+            out[f] = faceNormal(xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]]));
+        }
+    });
+    mesh.faceNormals = std::move(normals);
 }
 
-void computeVertexNormals(Mesh& mesh, bool areaWeighted) {
-    std::vector<Vec3> sum(mesh.vertexCount(), Vec3(0.0));
-    for (size_t f = 0; f < mesh.triangleCount(); ++f) {
-        const uint32_t* t = &mesh.indices[3 * f];
-        const Vec3 p1 = xyz(mesh.positions[t[0]]), p2 = xyz(mesh.positions[t[1]]),
-                   p3 = xyz(mesh.positions[t[2]]);
-        Vec3 contribution;
-        if (areaWeighted) {
-            // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by area.
-            contribution = glm::cross(p2 - p1, p3 - p1);
-            if (!isFinite(contribution)) // overflow: fall back to the direction only
-                contribution = faceNormal(p1, p2, p3);
-        } else {
-            contribution = faceNormal(p1, p2, p3);
+VertexFaces vertexFaces(std::span<const uint32_t> indices, size_t vertexCount) {
+    VertexFaces adjacency;
+    adjacency.offsets.assign(vertexCount + 1, 0);
+    size_t* start = adjacency.offsets.data() + 1;
+    for (uint32_t v : indices)
+        ++start[v];
+    for (size_t v = 0; v < vertexCount; ++v)
+        adjacency.offsets[v + 1] += adjacency.offsets[v];
+    adjacency.faces.resize(indices.size());
+    // Filled in face order, so each vertex lists its faces in increasing order.
+    std::vector<size_t> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
+    for (size_t i = 0; i < indices.size(); ++i)
+        adjacency.faces[cursor[indices[i]]++] = uint32_t(i / 3);
+    return adjacency;
+}
+
+void computeVertexNormals(Mesh& mesh, bool areaWeighted, int threads) {
+    const Mesh& in = mesh;
+    const size_t faces = in.triangleCount(), vertices = in.vertexCount();
+    const Vec4* p = in.positions.data();
+    const uint32_t* idx = in.indices.data();
+    // What each triangle adds to the sums of its three vertices.
+    std::vector<Vec3> contributions(faces);
+    Vec3* contribution = contributions.data();
+    parallelFor(faces, threads, [&](size_t begin, size_t end) {
+        for (size_t f = begin; f < end; ++f) {
+            const uint32_t* t = idx + 3 * f;
+            const Vec3 p1 = xyz(p[t[0]]), p2 = xyz(p[t[1]]), p3 = xyz(p[t[2]]);
+            Vec3 c;
+            if (areaWeighted) {
+                // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by area.
+                c = glm::cross(p2 - p1, p3 - p1);
+                if (!isFinite(c)) // overflow: fall back to the direction only
+                    c = faceNormal(p1, p2, p3);
+            } else {
+                c = faceNormal(p1, p2, p3);
+            }
+            contribution[f] = c;
         }
-        for (int k = 0; k < 3; ++k)
-            sum[t[k]] += contribution;
-    }
-    mesh.normals.resize(mesh.vertexCount());
-    for (size_t v = 0; v < sum.size(); ++v)
-        mesh.normals[v] = normalizeOrZero(sum[v]);
+    });
+    // Each vertex sums its faces in increasing face order (a face that uses the vertex twice
+    // counts twice): the order, and so the rounding, of a serial pass over the triangles.
+    const VertexFaces adjacency = vertexFaces(in.indices, vertices);
+    std::vector<Vec3> normals(vertices);
+    Vec3* out = normals.data();
+    const size_t* offsets = adjacency.offsets.data();
+    const uint32_t* adjacent = adjacency.faces.data();
+    parallelFor(vertices, threads, [&](size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v) {
+            Vec3 sum(0.0);
+            for (size_t k = offsets[v]; k < offsets[v + 1]; ++k)
+                sum += contribution[adjacent[k]];
+            out[v] = normalizeOrZero(sum);
+        }
+    });
+    mesh.normals = std::move(normals);
 }
 
 double signedVolume(const Mesh& mesh) {
@@ -88,9 +131,15 @@ double signedVolume(const Mesh& mesh) {
 }
 
 size_t orientOutward(Mesh& mesh) {
-    const size_t faces = mesh.triangleCount();
+    if (mesh.orientedOutward())
+        return 0; // outward by construction: the walk below would flip nothing
+    const Mesh& in = mesh; // reads never detach the shared arrays
+    const size_t faces = in.triangleCount();
     if (faces == 0)
         return 0;
+    const Vec4* positions = in.positions.data();
+    const uint32_t* indices = in.indices.data();
+    auto point = [&](size_t f, int k) { return xyz(positions[indices[3 * f + size_t(k)]]); };
 
     // 1. Weld vertices by exact position (−0 and +0 are the same point).
     struct PositionHash {
@@ -106,9 +155,10 @@ size_t orientOutward(Mesh& mesh) {
         }
     };
     std::unordered_map<Vec3, uint32_t, PositionHash> weld;
-    std::vector<uint32_t> canonical(mesh.vertexCount());
-    for (size_t v = 0; v < mesh.vertexCount(); ++v) {
-        Vec3 p = xyz(mesh.positions[v]);
+    weld.reserve(in.vertexCount());
+    std::vector<uint32_t> canonical(in.vertexCount());
+    for (size_t v = 0; v < in.vertexCount(); ++v) {
+        Vec3 p = xyz(positions[v]);
         for (int k = 0; k < 3; ++k)
             if (p[k] == 0.0)
                 p[k] = 0.0;
@@ -125,8 +175,8 @@ size_t orientOutward(Mesh& mesh) {
     uses.reserve(3 * faces);
     for (size_t f = 0; f < faces; ++f)
         for (int k = 0; k < 3; ++k) {
-            uint32_t a = canonical[mesh.indices[3 * f + size_t(k)]];
-            uint32_t b = canonical[mesh.indices[3 * f + size_t((k + 1) % 3)]];
+            uint32_t a = canonical[indices[3 * f + size_t(k)]];
+            uint32_t b = canonical[indices[3 * f + size_t((k + 1) % 3)]];
             if (a == b)
                 continue;
             uses.push_back({(uint64_t(std::min(a, b)) << 32) | std::max(a, b), uint32_t(f), a < b});
@@ -136,12 +186,15 @@ size_t orientOutward(Mesh& mesh) {
     });
 
     // Manifold edges (exactly two uses) link neighbours; `same` = both run the same way, so
-    // one of the two must be flipped relative to the other.
+    // one of the two must be flipped relative to the other. A face has at most three edge
+    // uses, each giving it at most one link: links of face f are links[3f .. 3f + linkCount[f]).
     struct Link {
         uint32_t other;
         bool same;
     };
-    std::vector<std::vector<Link>> links(faces);
+    std::vector<Link> links(3 * faces);
+    std::vector<uint8_t> linkCount(faces, 0);
+    auto addLink = [&](uint32_t f, Link l) { links[3 * size_t(f) + linkCount[f]++] = l; };
     std::vector<uint8_t> touchesOpenEdge(faces, 0);
     for (size_t i = 0; i < uses.size();) {
         size_t j = i;
@@ -149,8 +202,8 @@ size_t orientOutward(Mesh& mesh) {
             ++j;
         if (j - i == 2) {
             const bool same = uses[i].forward == uses[i + 1].forward;
-            links[uses[i].face].push_back({uses[i + 1].face, same});
-            links[uses[i + 1].face].push_back({uses[i].face, same});
+            addLink(uses[i].face, {uses[i + 1].face, same});
+            addLink(uses[i + 1].face, {uses[i].face, same});
         } else {
             for (size_t k = i; k < j; ++k)
                 touchesOpenEdge[uses[k].face] = 1;
@@ -159,51 +212,58 @@ size_t orientOutward(Mesh& mesh) {
     }
 
     // 3. Walk each piece, making neighbours consistent with the first triangle of the piece.
+    // The faces of piece p, in walk order, are order[pieceStart[p] .. pieceStart[p + 1]).
     std::vector<uint8_t> flip(faces, 0);
-    std::vector<int64_t> component(faces, -1);
+    std::vector<uint8_t> placed(faces, 0);
     std::vector<uint32_t> stack;
-    std::vector<std::vector<uint32_t>> pieces;
+    std::vector<uint32_t> order;
+    order.reserve(faces);
+    std::vector<size_t> pieceStart;
     for (size_t root = 0; root < faces; ++root) {
-        if (component[root] >= 0)
+        if (placed[root])
             continue;
-        const int64_t id = int64_t(pieces.size());
-        pieces.emplace_back();
-        component[root] = id;
+        pieceStart.push_back(order.size());
+        placed[root] = 1;
         stack.push_back(uint32_t(root));
         while (!stack.empty()) {
             uint32_t f = stack.back();
             stack.pop_back();
-            pieces.back().push_back(f);
-            for (const Link& l : links[f]) {
-                if (component[l.other] >= 0)
+            order.push_back(f);
+            for (size_t k = 0; k < linkCount[f]; ++k) {
+                const Link& l = links[3 * size_t(f) + k];
+                if (placed[l.other])
                     continue; // already placed (a non-orientable piece keeps its first choice)
-                component[l.other] = id;
+                placed[l.other] = 1;
                 flip[l.other] = uint8_t(flip[f] ^ uint8_t(l.same));
                 stack.push_back(l.other);
             }
         }
     }
+    pieceStart.push_back(order.size());
 
     // 4. Turn each piece outward.
-    for (const auto& piece : pieces) {
+    for (size_t piece = 0; piece + 1 < pieceStart.size(); ++piece) {
+        const uint32_t* first = order.data() + pieceStart[piece];
+        const uint32_t* last = order.data() + pieceStart[piece + 1];
         bool closed = true;
         Vec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
         Vec3 c(0.0);
-        for (uint32_t f : piece) {
-            closed = closed && !touchesOpenEdge[f];
+        for (const uint32_t* it = first; it != last; ++it) {
+            closed = closed && !touchesOpenEdge[*it];
             for (int k = 0; k < 3; ++k) {
-                Vec3 p = xyz(mesh.positions[mesh.indices[3 * f + size_t(k)]]);
+                Vec3 p = point(*it, k);
                 lo = glm::min(lo, p);
                 hi = glm::max(hi, p);
                 c += p;
             }
         }
-        c /= double(3 * piece.size());
+        c /= double(3 * size_t(last - first));
         double sixV = 0.0, flippedArea = 0.0, keptArea = 0.0;
-        for (uint32_t f : piece) {
-            Vec3 a = xyz(mesh.positions[mesh.indices[3 * f]]) - c;
-            Vec3 b = xyz(mesh.positions[mesh.indices[3 * f + 1]]) - c;
-            Vec3 d = xyz(mesh.positions[mesh.indices[3 * f + 2]]) - c;
+        for (const uint32_t* it = first; it != last; ++it) {
+            const uint32_t f = *it;
+            Vec3 a = point(f, 0) - c;
+            Vec3 b = point(f, 1) - c;
+            Vec3 d = point(f, 2) - c;
             const double v = glm::dot(a, glm::cross(b, d));
             sixV += flip[f] ? -v : v;
             (flip[f] ? flippedArea : keptArea) += glm::length(glm::cross(b - a, d - a));
@@ -212,22 +272,30 @@ size_t orientOutward(Mesh& mesh) {
         const bool hasVolume = std::abs(sixV) > 1e-9 * diag * diag * diag;
         const bool invert = (closed && hasVolume) ? sixV < 0.0 : flippedArea > keptArea;
         if (invert)
-            for (uint32_t f : piece)
-                flip[f] ^= 1;
+            for (const uint32_t* it = first; it != last; ++it)
+                flip[*it] ^= 1;
     }
 
-    // 5. Apply: swapping the 2nd and 3rd index reverses a triangle's winding.
+    // 5. Apply: swapping the 2nd and 3rd index reverses a triangle's winding. Only arrays that
+    // change are detached from the input's.
     size_t flipped = 0;
-    for (size_t f = 0; f < faces; ++f) {
-        if (!flip[f])
-            continue;
-        std::swap(mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]);
-        if (f < mesh.faceNormals.size())
-            mesh.faceNormals[f] = -mesh.faceNormals[f];
-        ++flipped;
+    for (size_t f = 0; f < faces; ++f)
+        flipped += flip[f];
+    if (flipped > 0) {
+        uint32_t* outIndices = mesh.indices.mutableData();
+        Vec3* outFaceNormals = mesh.faceNormals.empty() ? nullptr : mesh.faceNormals.mutableData();
+        const size_t faceNormalCount = mesh.faceNormals.size();
+        for (size_t f = 0; f < faces; ++f) {
+            if (!flip[f])
+                continue;
+            std::swap(outIndices[3 * f + 1], outIndices[3 * f + 2]);
+            if (f < faceNormalCount)
+                outFaceNormals[f] = -outFaceNormals[f];
+        }
+        if (!mesh.normals.empty())
+            computeVertexNormals(mesh, true);
     }
-    if (flipped > 0 && !mesh.normals.empty())
-        computeVertexNormals(mesh, true);
+    mesh.markOrientedOutward();
     return flipped;
 }
 

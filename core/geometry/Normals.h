@@ -3,6 +3,8 @@
 
 #include "core/Values.h"
 
+#include <span>
+
 namespace rf {
 
 /// N = normalize((p2 − p1) × (p3 − p1)): counter-clockwise p1 → p2 → p3 seen from the side N
@@ -12,15 +14,28 @@ namespace rf {
 Vec3 faceNormal(const Vec3& p1, const Vec3& p2, const Vec3& p3);
 
 /// Fills mesh.faceNormals, one per triangle, from positions.xyz (w is ignored: use it before
-/// clip space).
-void computeFaceNormals(Mesh& mesh);
+/// clip space), on `threads` workers (0 = every core; the same bytes for every count). Only
+/// faceNormals is replaced; the other arrays stay shared.
+void computeFaceNormals(Mesh& mesh, int threads = 1);
+
+/// Vertex → triangle adjacency in compressed rows: the triangles using vertex v are
+/// faces[offsets[v] .. offsets[v + 1]), in increasing order, a triangle that uses v twice
+/// listed twice.
+struct VertexFaces {
+    std::vector<size_t> offsets; ///< vertexCount + 1 entries
+    std::vector<uint32_t> faces; ///< one per index
+};
+/// Builds it from three indices per triangle (each < vertexCount).
+VertexFaces vertexFaces(std::span<const uint32_t> indices, size_t vertexCount);
 
 /// Fills mesh.normals: each vertex gets the normalized sum of the normals of the triangles that
 /// use it. areaWeighted: each triangle counts with its area, (p2 − p1) × (p3 − p1) unnormalized;
 /// otherwise every non-degenerate triangle counts the same (unit normals). A vertex used by no
 /// triangle, only by zero-area triangles, or whose normals cancel exactly gets (0,0,0); the
-/// lighting treats a zero normal as "ambient only".
-void computeVertexNormals(Mesh& mesh, bool areaWeighted = true);
+/// lighting treats a zero normal as "ambient only". Each vertex adds its triangles'
+/// contributions in triangle order (through vertexFaces), so the result is the serial sum bit
+/// for bit on any number of `threads`. Only normals is replaced.
+void computeVertexNormals(Mesh& mesh, bool areaWeighted = true, int threads = 1);
 
 /// Makes every triangle of a closed mesh counter-clockwise seen from outside, so face normals
 /// point outward, and returns how many triangles it flipped (swapping their 2nd and 3rd index).
@@ -32,7 +47,8 @@ void computeVertexNormals(Mesh& mesh, bool areaWeighted = true);
 ///    triangles) by the sign of its enclosed volume Σ p1·(p2 × p3)/6; if it is open, or
 ///    encloses no volume, the orientation of the larger part by area is kept.
 /// Existing faceNormals are negated for flipped triangles; existing vertex normals are
-/// recomputed (area-weighted) when anything was flipped.
+/// recomputed (area-weighted) when anything was flipped. Afterwards the mesh is marked
+/// orientedOutward(); a mesh already marked (a procedural shape) is returned at once, with 0.
 size_t orientOutward(Mesh& mesh);
 
 /// Σ p1·(p2 × p3)/6 over all triangles, relative to the centroid of the vertices: the enclosed

@@ -26,9 +26,10 @@ void requireRange(const char* shape, const char* param, long long value, long lo
 }
 
 void numberFaces(Mesh& mesh) {
-    mesh.faceIds.resize(mesh.triangleCount());
-    for (size_t f = 0; f < mesh.faceIds.size(); ++f)
-        mesh.faceIds[f] = uint32_t(f);
+    std::vector<uint32_t> ids(mesh.triangleCount());
+    for (size_t f = 0; f < ids.size(); ++f)
+        ids[f] = uint32_t(f);
+    mesh.faceIds = std::move(ids);
 }
 
 void addTriangle(Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
@@ -58,6 +59,7 @@ Mesh makeCube(double size) {
         addTriangle(mesh, q[0], q[2], q[3]);
     }
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 
@@ -95,13 +97,15 @@ Mesh makeIcosphere(int level, double radius) {
         tris.swap(next);
     }
     Mesh mesh;
-    mesh.positions.reserve(dirs.size());
-    for (const auto& d : dirs) {
-        mesh.positions.emplace_back(radius * d, 1.0);
-        mesh.normals.push_back(d);
-    }
+    std::vector<Vec4> positions;
+    positions.reserve(dirs.size());
+    for (const auto& d : dirs)
+        positions.emplace_back(radius * d, 1.0);
+    mesh.positions = std::move(positions);
+    mesh.normals = std::move(dirs);
     mesh.indices = std::move(tris);
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 
@@ -123,6 +127,7 @@ Mesh makeGrid(int n, double size) {
             addTriangle(mesh, a, c, d);
         }
     numberFaces(mesh);
+    mesh.markOrientedOutward(); // one consistent open sheet: orientOutward keeps it
     return mesh;
 }
 
@@ -160,6 +165,7 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
             addTriangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1));
         }
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 

@@ -14,8 +14,9 @@ constexpr int kMaxTorusSegments = 4096;     ///< per direction
 constexpr uint64_t kMaxSoupTriangles = 4'000'000;
 
 /// Every generator returns a Mesh in Space::Object with w = 1, faceIds 0..n−1 and triangles
-/// counter-clockwise seen from outside (from +z for the grid). Sizes must be finite and > 0;
-/// anything out of range throws InputError naming the parameter.
+/// counter-clockwise seen from outside (from +z for the grid), and marked so
+/// (Mesh::markOrientedOutward, not the soup), so geometry.normals does not walk them again.
+/// Sizes must be finite and > 0; anything out of range throws InputError naming the parameter.
 
 /// Axis-aligned cube centred at the origin with edge `size`: 8 shared corners, 12 triangles,
 /// no normals (geometry.normals computes them: averaged corner normals, or face normals).

@@ -3,6 +3,7 @@
 #include "core/geometry/Transform.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "core/geometry/Normals.h"
 
 #include <algorithm>
@@ -43,15 +44,20 @@ bool finiteMatrix(const Mat4& m) {
     return true;
 }
 
+/// transformNormal in float32, the normal matrix already rounded to float.
+Vec3 transformNormalFloat(const glm::mat3& nm, const Vec3& n) {
+    glm::vec3 r = nm * glm::vec3(n);
+    float len = glm::length(r);
+    return len > 0.0f && std::isfinite(len) ? Vec3(r / len) : Vec3(0.0);
+}
+
 Vec3 transformNormal(const Mat3& nm, const Vec3& n, Precision precision) {
     if (precision == Precision::Float64) {
         Vec3 r = nm * n;
         double len = glm::length(r);
         return len > 0.0 && std::isfinite(len) ? r / len : Vec3(0.0);
     }
-    glm::vec3 r = glm::mat3(nm) * glm::vec3(n);
-    float len = glm::length(r);
-    return len > 0.0f && std::isfinite(len) ? Vec3(r / len) : Vec3(0.0);
+    return transformNormalFloat(glm::mat3(nm), n);
 }
 
 } // namespace
@@ -119,29 +125,81 @@ Mat3 normalMatrix(const Mat4& m) {
     return cof * (1.0 / det);
 }
 
-Mesh transformMesh(const Mesh& in, const Mat4& outFromIn, Space outSpace, Precision precision) {
+SharedArray<Vec4> transformPoints(std::span<const Vec4> in, const Mat4& outFromIn,
+                                  Precision precision, int threads) {
+    std::vector<Vec4> out(in.size());
+    const Vec4* src = in.data();
+    Vec4* dst = out.data();
+    if (precision == Precision::Float64) {
+        parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i)
+                dst[i] = outFromIn * src[i];
+        });
+    } else {
+        // transformPoint's float32 path with the matrix rounded to float once.
+        const Mat4f m(outFromIn);
+        parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i)
+                dst[i] = Vec4(m * Vec4f(src[i]));
+        });
+    }
+    return out;
+}
+
+SharedArray<Vec3> transformNormals(std::span<const Vec3> in, const Mat3& normalFromIn,
+                                   Precision precision, int threads) {
+    std::vector<Vec3> out(in.size());
+    const Vec3* src = in.data();
+    Vec3* dst = out.data();
+    if (precision == Precision::Float64) {
+        parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i)
+                dst[i] = transformNormal(normalFromIn, src[i], Precision::Float64);
+        });
+    } else {
+        const glm::mat3 nm(normalFromIn);
+        parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i)
+                dst[i] = transformNormalFloat(nm, src[i]);
+        });
+    }
+    return out;
+}
+
+Mesh transformMesh(const Mesh& in, const Mat4& outFromIn, Space outSpace, Precision precision,
+                   int threads) {
     if (!finiteMatrix(outFromIn))
         throw InputError("transform: the matrix has a non-finite entry");
-    Mesh out = in;
+    Mesh out = in; // shares every array; the ones that change are replaced below
     out.space = outSpace;
-    for (auto& p : out.positions)
-        p = transformPoint(outFromIn, p, precision);
-    if (!out.normals.empty() || !out.faceNormals.empty()) {
+    out.positions = transformPoints(in.positions, outFromIn, precision, threads);
+    if (!in.normals.empty() || !in.faceNormals.empty()) {
         const Mat3 nm = normalMatrix(outFromIn);
-        for (auto& n : out.normals)
-            n = transformNormal(nm, n, precision);
-        for (auto& n : out.faceNormals)
-            n = transformNormal(nm, n, precision);
+        if (!in.normals.empty())
+            out.normals = transformNormals(in.normals, nm, precision, threads);
+        if (!in.faceNormals.empty())
+            out.faceNormals = transformNormals(in.faceNormals, nm, precision, threads);
     }
     const Vec3 a(outFromIn[0]), b(outFromIn[1]), c(outFromIn[2]);
-    if (glm::dot(a, glm::cross(b, c)) < 0.0) // a mirror reverses the winding: undo it
-        for (size_t f = 0; f < out.triangleCount(); ++f)
-            std::swap(out.indices[3 * f + 1], out.indices[3 * f + 2]);
+    const double det = glm::dot(a, glm::cross(b, c));
+    if (det < 0.0) { // a mirror reverses the winding: undo it
+        std::vector<uint32_t> indices(in.indices.begin(), in.indices.end());
+        for (size_t f = 0; f < in.triangleCount(); ++f)
+            std::swap(indices[3 * f + 1], indices[3 * f + 2]);
+        out.indices = std::move(indices);
+    }
+    // An invertible affine map keeps the winding outward (a mirror's was undone above).
+    const bool affine = outFromIn[0][3] == 0.0 && outFromIn[1][3] == 0.0 &&
+                        outFromIn[2][3] == 0.0 && outFromIn[3][3] == 1.0;
+    if (in.orientedOutward() && affine && det != 0.0)
+        out.markOrientedOutward();
+    else
+        out.outwardMark = {};
     return out;
 }
 
 Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpace,
-                  Precision precision) {
+                  Precision precision, int threads) {
     const uint64_t faces = in.triangleCount();
     uint64_t base = faces;
     if (!in.faceIds.empty())
@@ -152,19 +210,42 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
                          std::to_string(in.vertexCount()) + " vertices and " +
                          std::to_string(faces) +
                          " triangles exceed the 32-bit vertex or face id range");
-    std::vector<Mesh> copies;
-    copies.reserve(count);
-    for (const Mat4& m : outFromIn)
-        copies.push_back(transformMesh(in, m, outSpace, precision));
+    if (count == 1) {
+        // One instance: its face ids are the input's (0·B + id), its indices need no offset.
+        Mesh out = transformMesh(in, outFromIn[0], outSpace, precision, threads);
+        if (out.faceIds.empty() && faces > 0) {
+            std::vector<uint32_t> ids(faces);
+            for (uint64_t f = 0; f < faces; ++f)
+                ids[f] = uint32_t(f);
+            out.faceIds = std::move(ids);
+        }
+        return out;
+    }
     Mesh out;
     out.space = outSpace;
     out.materials = in.materials;
     out.shading = in.shading;
     out.pixelLighting = in.pixelLighting;
+    if (count == 0)
+        return out;
+    auto reserve = [&](auto& dst, const auto& src) { dst.reserve(src.size() * count); };
+    reserve(out.positions, in.positions);
+    reserve(out.normals, in.normals);
+    reserve(out.colors, in.colors);
+    reserve(out.shadePositions, in.shadePositions);
+    reserve(out.shadeNormals, in.shadeNormals);
+    reserve(out.faceNormals, in.faceNormals);
+    reserve(out.faceColors, in.faceColors);
+    reserve(out.faceMaterials, in.faceMaterials);
+    reserve(out.indices, in.indices);
+    out.faceIds.reserve(faces * count);
     for (uint64_t k = 0; k < count; ++k) {
-        Mesh& c = copies[k];
+        const Mesh c = transformMesh(in, outFromIn[k], outSpace, precision, threads);
         const uint32_t vertexOffset = uint32_t(out.positions.size());
-        auto append = [](auto& dst, const auto& src) { dst.insert(dst.end(), src.begin(), src.end()); };
+        auto append = [](auto& dst, const auto& src) {
+            auto& v = dst.mut();
+            v.insert(v.end(), src.begin(), src.end());
+        };
         append(out.positions, c.positions);
         append(out.normals, c.normals);
         append(out.colors, c.colors);
@@ -173,11 +254,13 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
         append(out.faceNormals, c.faceNormals);
         append(out.faceColors, c.faceColors);
         append(out.faceMaterials, c.faceMaterials);
+        std::vector<uint32_t>& indices = out.indices.mut();
         for (uint32_t i : c.indices)
-            out.indices.push_back(i + vertexOffset);
+            indices.push_back(i + vertexOffset);
+        std::vector<uint32_t>& ids = out.faceIds.mut();
         for (uint64_t f = 0; f < faces; ++f) {
             const uint64_t id = in.faceIds.empty() ? f : in.faceIds[f];
-            out.faceIds.push_back(uint32_t(k * base + id));
+            ids.push_back(uint32_t(k * base + id));
         }
     }
     return out;
@@ -211,6 +294,24 @@ Mesh mergeMeshes(std::span<const Mesh* const> meshes) {
     }
     if (totalVertices > (uint64_t(1) << 32) || totalIdRange > (uint64_t(1) << 32))
         throw InputError("merge: the merged mesh exceeds the 32-bit vertex or face id range");
+
+    if (meshes.size() == 1 && !first.materials.empty()) {
+        // Nothing to concatenate: every array is shared, only implicit face ids and material
+        // indices are made explicit as below.
+        Mesh out = first;
+        const size_t faces = first.triangleCount();
+        if (out.faceIds.empty() && faces > 0) {
+            std::vector<uint32_t> ids(faces);
+            for (size_t f = 0; f < faces; ++f)
+                ids[f] = uint32_t(f);
+            out.faceIds = std::move(ids);
+        }
+        if (out.materials.size() == 1)
+            out.faceMaterials.clear();
+        else if (out.faceMaterials.empty())
+            out.faceMaterials.assign(faces, 0u);
+        return out;
+    }
 
     Mesh out;
     out.space = first.space;

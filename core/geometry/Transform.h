@@ -29,16 +29,30 @@ Mat3 normalMatrix(const Mat4& m);
 
 /// Applies `outFromIn` to positions (transformPoint, in `precision`) and the normal matrix to
 /// normals and faceNormals (renormalized; a zero normal stays zero), sets `space = outSpace`,
-/// copies everything else (shadePositions/shadeNormals are world-space data and stay as they
+/// keeps everything else (shadePositions/shadeNormals are world-space data and stay as they
 /// are). When det(M₃ₓ₃) < 0 (a mirror) the winding of every triangle is reversed, so triangles
 /// stay counter-clockwise seen from the side their normals point to.
-Mesh transformMesh(const Mesh& in, const Mat4& outFromIn, Space outSpace, Precision precision);
+/// The output shares every array it does not rewrite (colors, faceIds, ... and indices unless
+/// mirrored) with `in`. Positions and normals are computed on `threads` workers (0 = every
+/// core), with the same bytes for every thread count.
+Mesh transformMesh(const Mesh& in, const Mat4& outFromIn, Space outSpace, Precision precision,
+                   int threads = 1);
+
+/// transformPoint(outFromIn, p, precision) for every point, on `threads` workers.
+SharedArray<Vec4> transformPoints(std::span<const Vec4> in, const Mat4& outFromIn,
+                                  Precision precision, int threads = 1);
+
+/// Normals carried by the normal matrix and renormalized (a zero normal stays zero), as
+/// transformMesh does, on `threads` workers.
+SharedArray<Vec3> transformNormals(std::span<const Vec3> in, const Mat3& normalFromIn,
+                                   Precision precision, int threads = 1);
 
 /// One copy of `in` per matrix, concatenated: instance k is transformMesh(in, m[k]); its face i
 /// gets the id k·B + faceIds[i], B = max(faceIds) + 1 (= F for ids 0..F−1, so k·F + i). Throws
 /// InputError when the ids would overflow 32 bits. No matrices → an empty mesh in `outSpace`.
+/// One matrix → transformMesh (arrays shared likewise), with faceIds filled in when missing.
 Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpace,
-                  Precision precision);
+                  Precision precision, int threads = 1);
 
 /// Concatenates meshes that live in the same space. Materials are appended and faceMaterials
 /// remapped; face ids of mesh j are offset by the sum of (max id + 1) over meshes 0..j−1, so
@@ -49,6 +63,7 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
 ///  - faceColors / shadePositions / shadeNormals: these come from shading, and all inputs must
 ///    then share the same shading mode (and pixelLighting), else InputError.
 /// Throws InputError for no meshes, different spaces, or more than 2³² vertices or ids.
+/// A single mesh is passed on with its arrays shared.
 Mesh mergeMeshes(std::span<const Mesh* const> meshes);
 
 } // namespace rf

@@ -2,8 +2,10 @@
 #include "core/geometry/Viewport.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "core/geometry/Transform.h"
 
+#include <atomic>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -73,25 +75,50 @@ Vec4 screenFromClip(const Vec4& pClip, int width, int height) {
     return toScreen<double>(pClip, double(width), double(height));
 }
 
-Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision) {
+Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads) {
     requireSize(width, height);
-    Mesh screen = clip;
+    Mesh screen = clip; // shares every array but the positions
     screen.space = Space::Screen;
-    for (size_t i = 0; i < screen.positions.size(); ++i) {
-        const Vec4& p = clip.positions[i];
+    const size_t n = clip.positions.size();
+    std::vector<Vec4> out(n);
+    const Vec4* src = clip.positions.data();
+    Vec4* dst = out.data();
+    // The first vertex that cannot be divided, so the error names the same vertex whatever
+    // the thread count.
+    std::atomic<size_t> firstBad{n};
+    auto noteBad = [&](size_t i) {
+        size_t seen = firstBad.load();
+        while (i < seen && !firstBad.compare_exchange_weak(seen, i)) {
+        }
+    };
+    parallelFor(n, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const Vec4& p = src[i];
+            if (!isFinite(p) || !(p.w > 0.0)) {
+                noteBad(i);
+                return;
+            }
+            if (precision == Precision::Float64) {
+                dst[i] = toScreen<double>(p, double(width), double(height));
+            } else {
+                const glm::vec4 r = toScreen<float>(glm::vec4(p), float(width), float(height));
+                if (!(r.w > 0.0f)) { // w rounded to 0 in float
+                    noteBad(i);
+                    return;
+                }
+                dst[i] = Vec4(r);
+            }
+        }
+    });
+    if (const size_t i = firstBad.load(); i < n) {
+        const Vec4& p = src[i];
         if (std::string problem = divideProblem(p); !problem.empty())
             throw InputError("viewport: vertex " + std::to_string(i) + " " + problem);
-        if (precision == Precision::Float64) {
-            screen.positions[i] = toScreen<double>(p, double(width), double(height));
-        } else {
-            const glm::vec4 r = toScreen<float>(glm::vec4(p), float(width), float(height));
-            if (!(r.w > 0.0f)) // w rounded to 0 in float
-                throw InputError("viewport: vertex " + std::to_string(i) + " has w = " +
-                                 std::to_string(p.w) +
-                                 ", which is 0 in float32; clip the mesh first or use float64");
-            screen.positions[i] = Vec4(r);
-        }
+        throw InputError("viewport: vertex " + std::to_string(i) + " has w = " +
+                         std::to_string(p.w) +
+                         ", which is 0 in float32; clip the mesh first or use float64");
     }
+    screen.positions = std::move(out);
     return screen;
 }
 

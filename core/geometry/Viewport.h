@@ -21,8 +21,10 @@ Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double
 /// first) or a coordinate is not finite.
 Vec4 screenFromClip(const Vec4& pClip, int width, int height);
 
-/// screenFromClip for every vertex (in `precision`); the mesh moves to Space::Screen and keeps
-/// everything else. Errors name the vertex.
-Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision);
+/// screenFromClip for every vertex (in `precision`) on `threads` workers (0 = every core, same
+/// bytes for any count); the mesh moves to Space::Screen and shares every other array with
+/// `clip`. Errors name the first vertex that cannot be divided.
+Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision,
+                  int threads = 1);
 
 } // namespace rf

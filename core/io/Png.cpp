@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 namespace rf {
 
@@ -18,7 +19,10 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<FILE, FileCloser>;
 } // namespace
 
-void writePng(const std::filesystem::path& file, const Image& image) {
+void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+    if (compression < 0 || compression > 9)
+        throw RunError(file.string() + ": PNG compression must be in 0..9, got " +
+                       std::to_string(compression));
     FilePtr f(std::fopen(file.c_str(), "wb"));
     if (!f)
         throw RunError(file.string() + ": cannot create file");
@@ -33,6 +37,10 @@ void writePng(const std::filesystem::path& file, const Image& image) {
         throw RunError(file.string() + ": cannot write PNG");
     }
     png_init_io(png, f.get());
+    png_set_compression_level(png, compression);
+    // Up (subtract the row above) is one pass and suits rendered images; trying every filter
+    // on every row costs more than the fast zlib levels themselves.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, compression <= 3 ? PNG_FILTER_UP : PNG_ALL_FILTERS);
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);

@@ -7,8 +7,15 @@
 
 namespace rf {
 
-/// Writes an RGBA8 PNG. Failure (folder missing, disk full) throws RunError naming the file.
-void writePng(const std::filesystem::path& file, const Image& image);
+/// zlib level of writePng by default: fast, files about a third larger than at level 9.
+constexpr int kPngFastCompression = 1;
+
+/// Writes an RGBA8 PNG. `compression` is zlib's level, 0 (stored) .. 9 (smallest, slowest);
+/// up to 3 every row gets the cheap Up filter, above it libpng picks a filter per row.
+/// The pixels are the same at every level. Failure (folder missing, disk full, a level out
+/// of range) throws RunError naming the file.
+void writePng(const std::filesystem::path& file, const Image& image,
+              int compression = kPngFastCompression);
 /// Reads a PNG as RGBA8; a missing or broken file throws InputError naming it.
 Image readPng(const std::filesystem::path& file);
 

@@ -2,6 +2,7 @@
 #include "core/shade/Lighting.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "core/geometry/Normals.h"
 
 #include <algorithm>
@@ -145,7 +146,7 @@ Vec3 clampColor(const Vec3& color, bool* overflowed) {
 
 Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, ShadingMode mode,
                ReflectionModel model, bool clamp, bool markOverflow, Precision precision,
-               LightingCounters& counters) {
+               LightingCounters& counters, int threads) {
     if (world.space != Space::World)
         throw InputError(std::string("lighting: the mesh must be in world space, got ") +
                          spaceName(world.space));
@@ -155,10 +156,16 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
         if (!(m.shininess >= 0.0) || !std::isfinite(m.shininess))
             throw InputError("lighting: material shininess q must be a finite number ≥ 0, got " +
                              std::to_string(m.shininess));
-    Mesh out = world;
+    Mesh out = world; // shares every array; the ones the mode computes are replaced below
     out.shading = mode;
     const bool needNormals = !lights.lights.empty();
     const bool hasVertexKd = world.colors.size() == world.vertexCount() && !world.colors.empty();
+    // Counters per chunk of parallelFor, added up after the loop (integers: any order).
+    std::vector<LightingCounters> chunkCounters;
+    auto sumCounters = [&] {
+        for (const LightingCounters& c : chunkCounters)
+            counters += c;
+    };
 
     switch (mode) {
     case ShadingMode::None:
@@ -166,47 +173,75 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
         return out;
     case ShadingMode::Flat: {
         if (needNormals && out.faceNormals.size() != out.triangleCount())
-            computeFaceNormals(out);
-        out.faceColors.resize(out.triangleCount());
-        for (size_t f = 0; f < out.triangleCount(); ++f) {
-            const uint32_t* t = &out.indices[3 * f];
-            const Vec3 centroid =
-                (xyz(out.positions[t[0]]) + xyz(out.positions[t[1]]) + xyz(out.positions[t[2]])) /
-                3.0;
-            Material material = out.materialOf(f);
-            if (hasVertexKd)
-                material.kd = (world.colors[t[0]] + world.colors[t[1]] + world.colors[t[2]]) / 3.0;
-            const Vec3 n = needNormals ? out.faceNormals[f] : Vec3(0.0);
-            const Vec3 lit =
-                evaluateLighting(material, lights, centroid, n, eye, model, precision, &counters);
-            out.faceColors[f] = finish(lit, clamp, markOverflow, &counters, nullptr);
-        }
+            computeFaceNormals(out, threads);
+        const Mesh& in = out;
+        const size_t faces = in.triangleCount();
+        std::vector<Vec3> faceColors(faces);
+        Vec3* dst = faceColors.data();
+        chunkCounters.resize((faces + kParallelGrain - 1) / kParallelGrain);
+        parallelFor(faces, threads, [&](size_t begin, size_t end) {
+            LightingCounters& local = chunkCounters[begin / kParallelGrain];
+            for (size_t f = begin; f < end; ++f) {
+                const uint32_t* t = &in.indices[3 * f];
+                const Vec3 centroid = (xyz(in.positions[t[0]]) + xyz(in.positions[t[1]]) +
+                                       xyz(in.positions[t[2]])) /
+                                      3.0;
+                Material material = in.materialOf(f);
+                if (hasVertexKd)
+                    material.kd =
+                        (world.colors[t[0]] + world.colors[t[1]] + world.colors[t[2]]) / 3.0;
+                const Vec3 n = needNormals ? in.faceNormals[f] : Vec3(0.0);
+                const Vec3 lit =
+                    evaluateLighting(material, lights, centroid, n, eye, model, precision, &local);
+                dst[f] = finish(lit, clamp, markOverflow, &local, nullptr);
+            }
+        });
+        sumCounters();
+        out.faceColors = std::move(faceColors);
         return out;
     }
     case ShadingMode::Gouraud: {
         if (needNormals && out.normals.size() != out.vertexCount())
-            computeVertexNormals(out, true);
-        const std::vector<uint32_t> materialFace = vertexMaterialFaces(out);
-        out.colors.resize(out.vertexCount());
-        for (size_t v = 0; v < out.vertexCount(); ++v) {
-            Material material =
-                out.triangleCount() == 0 ? out.materials.at(0) : out.materialOf(materialFace[v]);
-            if (hasVertexKd)
-                material.kd = world.colors[v];
-            const Vec3 n = needNormals ? out.normals[v] : Vec3(0.0);
-            const Vec3 lit = evaluateLighting(material, lights, xyz(out.positions[v]), n, eye,
-                                              model, precision, &counters);
-            out.colors[v] = finish(lit, clamp, markOverflow, &counters, nullptr);
-        }
+            computeVertexNormals(out, true, threads);
+        const Mesh& in = out;
+        // With no per-face materials every vertex has material 0: no need to find its face.
+        const bool perFaceMaterials = !in.faceMaterials.empty() && in.triangleCount() > 0;
+        const std::vector<uint32_t> materialFace =
+            perFaceMaterials ? vertexMaterialFaces(in) : std::vector<uint32_t>();
+        const size_t vertices = in.vertexCount();
+        std::vector<Vec3> colors(vertices);
+        Vec3* dst = colors.data();
+        chunkCounters.resize((vertices + kParallelGrain - 1) / kParallelGrain);
+        parallelFor(vertices, threads, [&](size_t begin, size_t end) {
+            LightingCounters& local = chunkCounters[begin / kParallelGrain];
+            for (size_t v = begin; v < end; ++v) {
+                Material material =
+                    perFaceMaterials ? in.materialOf(materialFace[v]) : in.materials.at(0);
+                if (hasVertexKd)
+                    material.kd = world.colors[v];
+                const Vec3 n = needNormals ? in.normals[v] : Vec3(0.0);
+                const Vec3 lit = evaluateLighting(material, lights, xyz(in.positions[v]), n, eye,
+                                                  model, precision, &local);
+                dst[v] = finish(lit, clamp, markOverflow, &local, nullptr);
+            }
+        });
+        sumCounters();
+        out.colors = std::move(colors);
         return out;
     }
     case ShadingMode::Phong: {
         if (out.normals.size() != out.vertexCount())
-            computeVertexNormals(out, true);
-        out.shadePositions.resize(out.vertexCount());
-        for (size_t v = 0; v < out.vertexCount(); ++v)
-            out.shadePositions[v] = xyz(out.positions[v]);
-        out.shadeNormals = out.normals;
+            computeVertexNormals(out, true, threads);
+        const Mesh& in = out;
+        std::vector<Vec3> shadePositions(in.vertexCount());
+        Vec3* dst = shadePositions.data();
+        const Vec4* src = in.positions.data();
+        parallelFor(shadePositions.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t v = begin; v < end; ++v)
+                dst[v] = xyz(src[v]);
+        });
+        out.shadePositions = std::move(shadePositions);
+        out.shadeNormals = in.normals; // shared: world-space normals are what Phong needs
         auto pixel = std::make_shared<PixelLighting>();
         pixel->lights = lights;
         pixel->eye = eye;

@@ -64,9 +64,12 @@ Vec3 clampColor(const Vec3& color, bool* overflowed = nullptr);
 /// channel > 1 is replaced by kOverflowColor (counted in counters.overflows either way).
 /// Per-vertex material = the material of the first triangle that uses the vertex.
 /// Throws InputError when the mesh is not in world space or the eye is not finite.
+/// The output shares with `world` every array the mode does not compute (Phong shares the
+/// normals as shadeNormals). Faces or vertices are lit on `threads` workers (0 = every core),
+/// with the same bytes and counters for every count.
 Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, ShadingMode mode,
                ReflectionModel model, bool clamp, bool markOverflow, Precision precision,
-               LightingCounters& counters);
+               LightingCounters& counters, int threads = 1);
 
 /// Per-pixel (Phong shading) lighting: renormalizes the interpolated nWorld and evaluates the
 /// model with the options in `pixel`, then clamps and marks overflow as pixel.clamp and

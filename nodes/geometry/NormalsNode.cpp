@@ -5,6 +5,17 @@
 
 namespace rf::nodes {
 
+namespace {
+/// orientOutward, noting when the mesh is outward by construction and needs no walk.
+size_t orientMesh(NodeContext& ctx, Mesh& mesh) {
+    if (mesh.orientedOutward()) {
+        ctx.note("orientation: outward by construction (procedural shape), not walked");
+        return 0;
+    }
+    return orientOutward(mesh);
+}
+} // namespace
+
 void registerNormals(Registry& registry) {
     NodeDecl d;
     d.type = "geometry.normals";
@@ -31,9 +42,9 @@ void registerNormals(Registry& registry) {
             if (c.type != "shade.lighting" || !lights || !lights->lights.empty())
                 return std::nullopt;
         }
-        auto out = std::make_shared<Mesh>(*ctx.input<Mesh>("mesh"));
+        auto out = std::make_shared<Mesh>(*ctx.input<Mesh>("mesh")); // arrays shared
         if (ctx.boolean("orient"))
-            ctx.count("faces_flipped", double(orientOutward(*out)));
+            ctx.count("faces_flipped", double(orientMesh(ctx, *out)));
         ctx.setOutput("mesh", out);
         return std::string("no lights but ambient downstream: colour = Ia·ka needs no normals") +
                (ctx.boolean("orient") ? " (orientation still fixed)" : "");
@@ -43,9 +54,9 @@ void registerNormals(Registry& registry) {
         if (in->space == Space::Clip || in->space == Space::Ndc || in->space == Space::Screen)
             throw InputError("normals are computed before projection (got mesh@" +
                              std::string(spaceName(in->space)) + ")");
-        auto out = std::make_shared<Mesh>(*in);
+        auto out = std::make_shared<Mesh>(*in); // arrays shared; only the normals are replaced
         if (ctx.boolean("orient")) {
-            size_t flipped = orientOutward(*out);
+            size_t flipped = orientMesh(ctx, *out);
             ctx.count("faces_flipped", double(flipped));
             if (flipped)
                 ctx.note("flipped the winding of " + std::to_string(flipped) +
@@ -53,9 +64,9 @@ void registerNormals(Registry& registry) {
         }
         std::string compute = ctx.string("compute");
         if (compute != "vertex")
-            computeFaceNormals(*out);
+            computeFaceNormals(*out, ctx.threads());
         if (compute != "face")
-            computeVertexNormals(*out, ctx.string("weighting") == "area");
+            computeVertexNormals(*out, ctx.string("weighting") == "area", ctx.threads());
         ctx.setOutput("mesh", out);
     };
     registry.add(std::move(d));

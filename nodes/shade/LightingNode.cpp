@@ -47,7 +47,8 @@ void registerLighting(Registry& registry) {
         Mesh out = shadeMesh(*ctx.input<Mesh>("mesh"), *lights, ctx.input<Camera>("camera")->eye,
                              gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
                              ReflectionModel::Phong, ctx.boolean("clamp"),
-                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
+                             ctx.boolean("mark_overflow"), ctx.precision(), counters,
+                             ctx.threads());
         countLighting(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
         return std::string("no lights but ambient: colour = Ia·ka, no normals, no diffuse or "
@@ -67,7 +68,8 @@ void registerLighting(Registry& registry) {
             ctx.string("model") == "blinn" ? ReflectionModel::Blinn : ReflectionModel::Phong;
         LightingCounters counters;
         Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
-                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
+                             ctx.boolean("mark_overflow"), ctx.precision(), counters,
+                             ctx.threads());
         countLighting(ctx, counters);
         bool anyKs = false, anyKd = false;
         for (auto& m : mesh->materials) {

@@ -56,18 +56,25 @@ void registerImageSink(Registry& registry) {
                           "which plane of a framebuffer to write (depth and id in false colour)"),
         ParamDecl::boolean("raw", false,
                            "also write FILE.raw with the exact depth (f64) and id (i32) planes"),
+        ParamDecl::integer("compression", kPngFastCompression,
+                           "zlib level of the PNG: 1 fast, 9 smallest file, 0 uncompressed "
+                           "(the pixels are the same)")
+            .atLeast(0)
+            .atMost(9),
     };
     d.execute = [](NodeContext& ctx) {
         auto value = ctx.inputValue("image");
         auto file = ctx.outputDir() / ctx.string("file");
+        const int compression = int(ctx.integer("compression"));
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
-            writePng(file, imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer"))));
+            writePng(file, imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer"))),
+                     compression);
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);
             ctx.count("pixels", double(fb->width) * fb->height);
         } else if (auto image = std::dynamic_pointer_cast<const Image>(value)) {
-            writePng(file, *image);
+            writePng(file, *image, compression);
             ctx.count("pixels", double(image->width) * image->height);
         } else {
             throw InputError("expected a framebuffer or an image on \"image\", got " +

@@ -73,7 +73,8 @@ void registerModelTransform(Registry& registry) {
                                                   member(instance, "scale", Vec3(1.0))));
         if (worldFromObject.empty())
             worldFromObject.push_back(worldFromGroup);
-        Mesh out = instanceMesh(*in, worldFromObject, Space::World, ctx.precision());
+        Mesh out =
+            instanceMesh(*in, worldFromObject, Space::World, ctx.precision(), ctx.threads());
         ctx.count("instances", double(worldFromObject.size()));
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));

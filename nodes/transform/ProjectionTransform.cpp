@@ -1,6 +1,7 @@
 // camera → clip: the normalizing perspective or orthographic matrix (before the divide).
 #include "nodes/transform/ProjectionTransform.h"
 
+#include "core/geometry/Transform.h"
 #include "nodes/Common.h"
 
 namespace rf::nodes {
@@ -17,11 +18,11 @@ void registerProjectionTransform(Registry& registry) {
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto camera = ctx.input<Camera>("camera");
-        auto out = std::make_shared<Mesh>(*mesh);
+        auto out = std::make_shared<Mesh>(*mesh); // shares every array but the positions
         out->space = Space::Clip;
-        const Precision precision = ctx.precision();
-        for (auto& p : out->positions)
-            p = transformPoint(camera->clipFromCamera, p, precision);
+        out->positions =
+            transformPoints(mesh->positions, camera->clipFromCamera, ctx.precision(), ctx.threads());
+        out->outwardMark = {};
         ctx.count("vertices", double(out->vertexCount()));
         ctx.setOutput("mesh", out);
     };

@@ -17,7 +17,8 @@ void registerViewTransform(Registry& registry) {
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto camera = ctx.input<Camera>("camera");
-        Mesh out = transformMesh(*mesh, camera->cameraFromWorld, Space::Camera, ctx.precision());
+        Mesh out = transformMesh(*mesh, camera->cameraFromWorld, Space::Camera, ctx.precision(),
+                                 ctx.threads());
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
