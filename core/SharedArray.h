@@ -44,7 +44,7 @@ public:
     // Implicit from a vector (copied, or taken over when moved) and from a braced list, so
     // `mesh.indices = std::move(tris)` and `mesh.colors = {c0, c1}` keep working.
     SharedArray(Vector v) { adopt(std::move(v)); }
-    SharedArray(std::initializer_list<T> list) { adopt(Vector(list)); }
+    SharedArray(std::initializer_list<T> list) { adoptList(list); }
     explicit SharedArray(size_type n, const T& value = T()) { adopt(Vector(n, value)); }
     template <class It, class = typename std::iterator_traits<It>::iterator_category>
     SharedArray(It first, It last) {
@@ -112,7 +112,7 @@ public:
         Vector v(first, last);
         adopt(std::move(v));
     }
-    void assign(std::initializer_list<T> list) { adopt(Vector(list)); }
+    void assign(std::initializer_list<T> list) { adoptList(list); }
     void clear() { buffer_.reset(); }
     void reserve(size_type n) {
         if (n > capacity())
@@ -179,6 +179,13 @@ private:
             buffer_.reset();
         else
             buffer_ = std::make_shared<Vector>(std::move(v));
+    }
+    // Built in place: a temporary vector moved in trips GCC 12's -Wfree-nonheap-object.
+    void adoptList(std::initializer_list<T> list) {
+        if (list.size() == 0)
+            buffer_.reset();
+        else
+            buffer_ = std::make_shared<Vector>(list);
     }
     void release() {
         if (buffer_ && buffer_.use_count() != 1)

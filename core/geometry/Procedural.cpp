@@ -80,6 +80,8 @@ Mesh makeIcosphere(int level, double radius) {
     for (int l = 0; l < level; ++l) {
         // Midpoint of each edge, shared by its two triangles (key: smaller index first).
         std::unordered_map<uint64_t, uint32_t> midpoints;
+        midpoints.reserve(tris.size() / 2); // 3 edges per triangle, each shared by two
+        dirs.reserve(dirs.size() + tris.size() / 2);
         auto midpoint = [&](uint32_t a, uint32_t b) {
             uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
             auto [it, inserted] = midpoints.try_emplace(key, uint32_t(dirs.size()));

@@ -1,0 +1,63 @@
+// PNG writing: every zlib level gives the same pixels back; higher levels give smaller files.
+#include "core/io/Png.h"
+
+#include "core/Error.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace rf {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A shaded disc on a gradient: what a render looks like to zlib.
+Image testImage() {
+    Image image;
+    image.width = 320;
+    image.height = 200;
+    image.rgba.resize(size_t(image.width) * size_t(image.height) * 4);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            uint8_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+            const double dx = x - 160.0, dy = y - 100.0;
+            const bool disc = dx * dx + dy * dy < 80.0 * 80.0;
+            p[0] = uint8_t(disc ? 200 - y / 2 : x * 255 / 320);
+            p[1] = uint8_t(disc ? 90 + x / 4 : 40);
+            p[2] = uint8_t(disc ? 255 - (x + y) / 3 : y);
+            p[3] = 255;
+        }
+    return image;
+}
+
+TEST(Png, EveryCompressionLevelGivesTheSamePixels) {
+    const Image image = testImage();
+    const fs::path dir = fs::temp_directory_path() / "rasterflow-png-test";
+    fs::create_directories(dir);
+    uintmax_t fastSize = 0, smallSize = 0;
+    for (int level = 0; level <= 9; ++level) {
+        const fs::path file = dir / ("level" + std::to_string(level) + ".png");
+        writePng(file, image, level);
+        const Image back = readPng(file);
+        EXPECT_EQ(back.width, image.width);
+        EXPECT_EQ(back.height, image.height);
+        EXPECT_EQ(back.rgba, image.rgba) << "level " << level;
+        if (level == kPngFastCompression)
+            fastSize = fs::file_size(file);
+        if (level == 9)
+            smallSize = fs::file_size(file);
+    }
+    EXPECT_LT(smallSize, fastSize);
+    EXPECT_LT(fastSize, fs::file_size(dir / "level0.png"));
+    fs::remove_all(dir);
+}
+
+TEST(Png, CompressionOutOfRangeIsAnError) {
+    const fs::path file = fs::temp_directory_path() / "rasterflow-png-level.png";
+    EXPECT_THROW(writePng(file, testImage(), 10), RunError);
+    EXPECT_THROW(writePng(file, testImage(), -1), RunError);
+}
+
+} // namespace
+} // namespace rf
