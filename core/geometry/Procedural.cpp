@@ -3,10 +3,11 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 namespace rf {
 
@@ -78,16 +79,31 @@ Mesh makeIcosphere(int level, double radius) {
                                   3, 9,  4, 3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
                                   4, 9,  5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8,  1};
     for (int l = 0; l < level; ++l) {
-        // Midpoint of each edge, shared by its two triangles (key: smaller index first).
-        std::unordered_map<uint64_t, uint32_t> midpoints;
-        midpoints.reserve(tris.size() / 2); // 3 edges per triangle, each shared by two
-        dirs.reserve(dirs.size() + tris.size() / 2);
+        // Midpoint of each edge, shared by its two triangles (key: smaller index first), in
+        // an open-addressing table of at least twice as many slots as edges (3 per triangle,
+        // each shared by two). New vertices are numbered in order of first use.
+        const size_t edges = tris.size() / 2;
+        size_t slots = 1;
+        int bits = 0;
+        while (slots < 2 * edges) {
+            slots *= 2;
+            ++bits;
+        }
+        constexpr uint64_t kEmpty = ~uint64_t(0); // no edge has both ends at 2³² − 1
+        std::vector<uint64_t> keys(slots, kEmpty);
+        std::vector<uint32_t> values(slots);
+        dirs.reserve(dirs.size() + edges);
         auto midpoint = [&](uint32_t a, uint32_t b) {
-            uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-            auto [it, inserted] = midpoints.try_emplace(key, uint32_t(dirs.size()));
-            if (inserted)
+            const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+            size_t slot = size_t((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits)) & (slots - 1);
+            while (keys[slot] != kEmpty && keys[slot] != key)
+                slot = (slot + 1) & (slots - 1);
+            if (keys[slot] == kEmpty) {
+                keys[slot] = key;
+                values[slot] = uint32_t(dirs.size());
                 dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
-            return it->second;
+            }
+            return values[slot];
         };
         std::vector<uint32_t> next;
         next.reserve(tris.size() * 4);

@@ -1,6 +1,7 @@
 #include "core/io/Png.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 
 #include <png.h>
 
@@ -114,11 +115,14 @@ uint8_t toByte(double c) {
         return 0;
     if (c >= 1.0)
         return 255;
-    return uint8_t(std::lround(c * 255.0));
+    // lround(x) for 0 < x < 255, inline: x − trunc(x) is exact, and halves round up.
+    const double x = c * 255.0;
+    const int whole = int(x);
+    return uint8_t(whole + (x - double(whole) >= 0.5 ? 1 : 0));
 }
 } // namespace
 
-Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads) {
     Image image;
     image.width = fb.width;
     image.height = fb.height;
@@ -130,30 +134,33 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
                 nearest = std::min(nearest, fb.depth[i]);
                 farthest = std::max(farthest, fb.depth[i]);
             }
-    for (size_t i = 0; i < fb.color.size(); ++i) {
-        Vec3 c(fb.color[i]);
-        switch (plane) {
-        case FramebufferPlane::Color: break;
-        case FramebufferPlane::Depth: {
-            double span = farthest - nearest;
-            double g = fb.primId[i] < 0 ? 0.0
-                       : span > 0      ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
-                                       : 1.0;
-            c = Vec3(g);
-            break;
+    uint8_t* rgba = image.rgba.data();
+    parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            Vec3 c(fb.color[i]);
+            switch (plane) {
+            case FramebufferPlane::Color: break;
+            case FramebufferPlane::Depth: {
+                double span = farthest - nearest;
+                double g = fb.primId[i] < 0 ? 0.0
+                           : span > 0      ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
+                                           : 1.0;
+                c = Vec3(g);
+                break;
+            }
+            case FramebufferPlane::PrimitiveId:
+                c = fb.primId[i] < 0 ? Vec3(0.0) : Vec3(idColor(fb.primId[i]));
+                break;
+            case FramebufferPlane::Overflow:
+                if (!fb.overflow.empty() && fb.overflow[i])
+                    c = Vec3(1.0, 0.0, 1.0);
+                break;
+            }
+            rgba[i * 4 + 0] = toByte(c.x);
+            rgba[i * 4 + 1] = toByte(c.y);
+            rgba[i * 4 + 2] = toByte(c.z);
         }
-        case FramebufferPlane::PrimitiveId:
-            c = fb.primId[i] < 0 ? Vec3(0.0) : Vec3(idColor(fb.primId[i]));
-            break;
-        case FramebufferPlane::Overflow:
-            if (!fb.overflow.empty() && fb.overflow[i])
-                c = Vec3(1.0, 0.0, 1.0);
-            break;
-        }
-        image.rgba[i * 4 + 0] = toByte(c.x);
-        image.rgba[i * 4 + 1] = toByte(c.y);
-        image.rgba[i * 4 + 2] = toByte(c.z);
-    }
+    });
     return image;
 }
 

@@ -24,7 +24,8 @@ enum class FramebufferPlane { Color, Depth, PrimitiveId, Overflow };
 /// Colour: round(255·c) per channel (linear, no gamma). Depth: grey, near = white, far and
 /// empty = black, stretched over the depth range present. Primitive id: a distinct colour per
 /// id, black where nothing was drawn. Overflow: the colour, with overflowed pixels magenta.
-Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane);
+/// Pixels are converted on `threads` workers (0 = every core), the same bytes for any count.
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads = 1);
 
 /// A stable, well-spread colour for an integer id.
 Vec3f idColor(int32_t id);

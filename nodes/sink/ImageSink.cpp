@@ -68,7 +68,8 @@ void registerImageSink(Registry& registry) {
         const int compression = int(ctx.integer("compression"));
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
-            writePng(file, imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer"))),
+            writePng(file,
+                     imageFromFramebuffer(*fb, parsePlane(ctx.string("buffer")), ctx.threads()),
                      compression);
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 namespace rf {
@@ -51,6 +52,28 @@ TEST(Png, EveryCompressionLevelGivesTheSamePixels) {
     EXPECT_LT(smallSize, fastSize);
     EXPECT_LT(fastSize, fs::file_size(dir / "level0.png"));
     fs::remove_all(dir);
+}
+
+TEST(Png, ColourBytesAreRoundedToNearestOnEveryThreadCount) {
+    // Values at, just below and just above every half step, where rounding can go wrong.
+    Framebuffer fb(64 * 256, 3);
+    for (size_t i = 0; i < fb.color.size(); ++i) {
+        const float half = (float(i % 256) + 0.5f) / 255.0f;
+        const int side = int(i / 256) % 3;
+        const float v = side == 0 ? half
+                        : side == 1 ? std::nextafter(half, 0.0f)
+                                    : std::nextafter(half, 1.0f);
+        fb.color[i] = Vec3f(v, float(i % 1000) / 999.0f, 1.0f - v);
+    }
+    const Image one = imageFromFramebuffer(fb, FramebufferPlane::Color, 1);
+    for (size_t i = 0; i < fb.color.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double x = double(fb.color[i][c]);
+            const long expected = x <= 0.0 ? 0 : x >= 1.0 ? 255 : std::lround(x * 255.0);
+            ASSERT_EQ(one.rgba[4 * i + size_t(c)], uint8_t(expected)) << i << " " << c;
+        }
+    for (int threads : {2, 4})
+        EXPECT_EQ(imageFromFramebuffer(fb, FramebufferPlane::Color, threads).rgba, one.rgba);
 }
 
 TEST(Png, CompressionOutOfRangeIsAnError) {
