@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rf {
@@ -79,31 +80,29 @@ Mesh makeIcosphere(int level, double radius) {
                                   3, 9,  4, 3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
                                   4, 9,  5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8,  1};
     for (int l = 0; l < level; ++l) {
-        // Midpoint of each edge, shared by its two triangles (key: smaller index first), in
-        // an open-addressing table of at least twice as many slots as edges (3 per triangle,
-        // each shared by two). New vertices are numbered in order of first use.
-        const size_t edges = tris.size() / 2;
-        size_t slots = 1;
-        int bits = 0;
-        while (slots < 2 * edges) {
-            slots *= 2;
-            ++bits;
-        }
-        constexpr uint64_t kEmpty = ~uint64_t(0); // no edge has both ends at 2³² − 1
-        std::vector<uint64_t> keys(slots, kEmpty);
-        std::vector<uint32_t> values(slots);
-        dirs.reserve(dirs.size() + edges);
+        // Midpoint of each edge, shared by its two triangles, numbered in order of first use.
+        // Edges are listed at their smaller end: vertex v's are (other end, midpoint) pairs in
+        // slots[start[v] .. start[v] + used[v]), room made for every use of an edge.
+        const size_t vertexCount = dirs.size();
+        std::vector<uint32_t> start(vertexCount + 1, 0);
+        for (size_t t = 0; t < tris.size(); t += 3)
+            for (size_t k = 0; k < 3; ++k)
+                ++start[std::min(tris[t + k], tris[t + (k + 1) % 3]) + 1];
+        for (size_t v = 0; v < vertexCount; ++v)
+            start[v + 1] += start[v];
+        std::vector<std::pair<uint32_t, uint32_t>> slots(start[vertexCount]);
+        std::vector<uint32_t> used(vertexCount, 0);
+        dirs.reserve(vertexCount + tris.size() / 2);
         auto midpoint = [&](uint32_t a, uint32_t b) {
-            const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-            size_t slot = size_t((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits)) & (slots - 1);
-            while (keys[slot] != kEmpty && keys[slot] != key)
-                slot = (slot + 1) & (slots - 1);
-            if (keys[slot] == kEmpty) {
-                keys[slot] = key;
-                values[slot] = uint32_t(dirs.size());
-                dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
-            }
-            return values[slot];
+            const uint32_t lo = std::min(a, b), hi = std::max(a, b);
+            std::pair<uint32_t, uint32_t>* edges = slots.data() + start[lo];
+            for (uint32_t k = 0; k < used[lo]; ++k)
+                if (edges[k].first == hi)
+                    return edges[k].second;
+            const auto id = uint32_t(dirs.size());
+            edges[used[lo]++] = {hi, id};
+            dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
+            return id;
         };
         std::vector<uint32_t> next;
         next.reserve(tris.size() * 4);
