@@ -2,6 +2,7 @@
 #include "core/Parallel.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
@@ -43,7 +44,9 @@ void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)
     // Chunk k covers [k·grain, (k+1)·grain): simple_partitioner splits the range of chunk
     // numbers down to single chunks, so no chunk boundary depends on the scheduling.
     const size_t chunks = (n + grain - 1) / grain;
-    arenaFor(threads).execute([&] {
+    // More workers than cores would only wait on each other (and TBB warns about them).
+    const int cores = tbb::info::default_concurrency();
+    arenaFor(threads <= 0 ? 0 : std::min(threads, cores)).execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<size_t>(0, chunks, 1),
             [&](const tbb::blocked_range<size_t>& r) {

@@ -11,7 +11,8 @@ namespace rf {
 constexpr size_t kParallelGrain = 16384;
 
 /// @brief Runs body(begin, end) over [0, n) cut into fixed chunks [k·grain, min((k+1)·grain, n)),
-/// on at most `threads` workers (0 = every core; 1 = on the calling thread, in order).
+/// on at most `threads` workers (0 = every core; 1 = on the calling thread, in order; never
+/// more than the machine's cores).
 /// The chunks do not depend on the thread count, so a body that writes only its own range and
 /// computes each element from its inputs alone gives the same bytes with any thread count.
 /// The pool is created once and kept; each thread count gets its own arena. An exception thrown
