@@ -69,6 +69,12 @@ template <class V> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
     return array;
 }
 
+/// Mesh arrays are shared arrays; their elements are a std::vector.
+template <class V> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
+                                                                const SharedArray<V>& values) {
+    return vectorArray(name, values.vec());
+}
+
 vtkSmartPointer<vtkUnsignedIntArray> uintArray(const char* name,
                                                const std::vector<uint32_t>& values) {
     auto array = vtkSmartPointer<vtkUnsignedIntArray>::New();

@@ -125,16 +125,16 @@ void expectMeshFile(const fs::path& file, const rf::Mesh& mesh, const std::strin
     auto* cd = poly->GetCellData();
     EXPECT_EQ(pd->GetArray("normals") != nullptr, !mesh.normals.empty());
     if (!mesh.normals.empty())
-        expectVectors(pd->GetArray("normals"), mesh.normals, "normals");
+        expectVectors(pd->GetArray("normals"), mesh.normals.vec(), "normals");
     EXPECT_EQ(pd->GetArray("colors") != nullptr, !mesh.colors.empty());
     if (!mesh.colors.empty())
-        expectVectors(pd->GetArray("colors"), mesh.colors, "colors");
+        expectVectors(pd->GetArray("colors"), mesh.colors.vec(), "colors");
     EXPECT_EQ(cd->GetArray("face_normal") != nullptr, !mesh.faceNormals.empty());
     if (!mesh.faceNormals.empty())
-        expectVectors(cd->GetArray("face_normal"), mesh.faceNormals, "face_normal");
+        expectVectors(cd->GetArray("face_normal"), mesh.faceNormals.vec(), "face_normal");
     EXPECT_EQ(cd->GetArray("face_color") != nullptr, !mesh.faceColors.empty());
     if (!mesh.faceColors.empty())
-        expectVectors(cd->GetArray("face_color"), mesh.faceColors, "face_color");
+        expectVectors(cd->GetArray("face_color"), mesh.faceColors.vec(), "face_color");
     auto* faceId = cd->GetArray("face_id");
     ASSERT_EQ(faceId != nullptr, !mesh.faceIds.empty());
     for (size_t t = 0; t < mesh.faceIds.size(); ++t)
