@@ -1,5 +1,6 @@
 // End-to-end tests of the rasterflow command line: the executable is run as a child process
 // from the repository root, and its exit code, stdout, stderr and output folder are checked.
+#include "core/io/Png.h"
 #include "tests/cli/RunProcess.h"
 
 #include <gtest/gtest.h>
@@ -372,6 +373,20 @@ TEST_F(CliTest, SetOverridesAParam) {
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     json stats = readJson(out + "/stats.json");
     EXPECT_EQ(stats.at("nodes").at("visibility").at("ran"), true);
+}
+
+TEST_F(CliTest, ImageCompressionChangesTheFileNotThePixels) {
+    const std::string stored = tmp("stored"), smallest = tmp("smallest");
+    auto a = rasterflow({"run", kSmall, "-o", stored, "--set", "image.compression=0"});
+    auto b = rasterflow({"run", kSmall, "-o", smallest, "--set", "image.compression=9"});
+    ASSERT_EQ(a.exitCode, 0) << describe(a);
+    ASSERT_EQ(b.exitCode, 0) << describe(b);
+    EXPECT_EQ(rf::readPng(stored + "/image.png").rgba, rf::readPng(smallest + "/image.png").rgba);
+    EXPECT_LT(fs::file_size(smallest + "/image.png"), fs::file_size(stored + "/image.png"));
+    auto bad = rasterflow({"run", kSmall, "-o", tmp("bad"), "--set", "image.compression=10"});
+    EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+    EXPECT_EQ(bad.err, "--set image.compression=10: error: node \"image\": param \"compression\": "
+                       "expected integer >= 0 and <= 9, got 10\n");
 }
 
 TEST_F(CliTest, SetWithABadValueExits2NamingTheOption) {
