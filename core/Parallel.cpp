@@ -31,6 +31,12 @@ tbb::task_arena& arenaFor(int threads) {
 
 } // namespace
 
+int parallelWorkers(int threads) {
+    // More workers than cores would only wait on each other (and TBB warns about them).
+    const int cores = std::max(1, tbb::info::default_concurrency());
+    return threads <= 0 ? cores : std::min(threads, cores);
+}
+
 void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& body,
                  size_t grain) {
     if (n == 0)
@@ -44,9 +50,7 @@ void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)
     // Chunk k covers [k·grain, (k+1)·grain): simple_partitioner splits the range of chunk
     // numbers down to single chunks, so no chunk boundary depends on the scheduling.
     const size_t chunks = (n + grain - 1) / grain;
-    // More workers than cores would only wait on each other (and TBB warns about them).
-    const int cores = tbb::info::default_concurrency();
-    arenaFor(threads <= 0 ? 0 : std::min(threads, cores)).execute([&] {
+    arenaFor(threads <= 0 ? 0 : parallelWorkers(threads)).execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<size_t>(0, chunks, 1),
             [&](const tbb::blocked_range<size_t>& r) {

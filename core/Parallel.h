@@ -20,4 +20,7 @@ constexpr size_t kParallelGrain = 16384;
 void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& body,
                  size_t grain = kParallelGrain);
 
+/// How many workers parallelFor uses for `threads` (at least 1).
+int parallelWorkers(int threads);
+
 } // namespace rf

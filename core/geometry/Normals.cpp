@@ -55,61 +55,49 @@ void computeFaceNormals(Mesh& mesh, int threads) {
     mesh.faceNormals = std::move(normals);
 }
 
-VertexFaces vertexFaces(std::span<const uint32_t> indices, size_t vertexCount) {
-    VertexFaces adjacency;
-    adjacency.offsets.assign(vertexCount + 1, 0);
-    size_t* start = adjacency.offsets.data() + 1;
-    for (uint32_t v : indices)
-        ++start[v];
-    for (size_t v = 0; v < vertexCount; ++v)
-        adjacency.offsets[v + 1] += adjacency.offsets[v];
-    adjacency.faces.resize(indices.size());
-    // Filled in face order, so each vertex lists its faces in increasing order.
-    std::vector<size_t> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
-    for (size_t i = 0; i < indices.size(); ++i)
-        adjacency.faces[cursor[indices[i]]++] = uint32_t(i / 3);
-    return adjacency;
-}
-
 void computeVertexNormals(Mesh& mesh, bool areaWeighted, int threads) {
     const Mesh& in = mesh;
     const size_t faces = in.triangleCount(), vertices = in.vertexCount();
     const Vec4* p = in.positions.data();
     const uint32_t* idx = in.indices.data();
-    // What each triangle adds to the sums of its three vertices.
-    std::vector<Vec3> contributions(faces);
-    Vec3* contribution = contributions.data();
-    parallelFor(faces, threads, [&](size_t begin, size_t end) {
-        for (size_t f = begin; f < end; ++f) {
-            const uint32_t* t = idx + 3 * f;
-            const Vec3 p1 = xyz(p[t[0]]), p2 = xyz(p[t[1]]), p3 = xyz(p[t[2]]);
-            Vec3 c;
-            if (areaWeighted) {
-                // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by area.
-                c = glm::cross(p2 - p1, p3 - p1);
-                if (!isFinite(c)) // overflow: fall back to the direction only
-                    c = faceNormal(p1, p2, p3);
-            } else {
-                c = faceNormal(p1, p2, p3);
+    std::vector<Vec3> normals(vertices, Vec3(0.0)); // the sums, normalized in place at the end
+    Vec3* sum = normals.data();
+    // Part k owns vertices [k·V/parts, (k+1)·V/parts) and walks every triangle in order, adding
+    // each contribution only to the vertices it owns: every vertex gets its additions in
+    // triangle order, the order (and rounding) of one serial pass, for any number of parts.
+    const size_t parts = std::max<size_t>(
+        1, std::min<size_t>(vertices / 4096 + 1, size_t(parallelWorkers(threads))));
+    parallelFor(
+        parts, threads,
+        [&](size_t firstPart, size_t endPart) {
+            for (size_t part = firstPart; part < endPart; ++part) {
+                const uint64_t lo = uint64_t(vertices) * part / parts;
+                const uint64_t hi = uint64_t(vertices) * (part + 1) / parts;
+                auto owned = [&](uint32_t v) { return v >= lo && v < hi; };
+                for (size_t f = 0; f < faces; ++f) {
+                    const uint32_t* t = idx + 3 * f;
+                    if (!owned(t[0]) && !owned(t[1]) && !owned(t[2]))
+                        continue;
+                    const Vec3 p1 = xyz(p[t[0]]), p2 = xyz(p[t[1]]), p3 = xyz(p[t[2]]);
+                    Vec3 contribution;
+                    if (areaWeighted) {
+                        // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by
+                        // area.
+                        contribution = glm::cross(p2 - p1, p3 - p1);
+                        if (!isFinite(contribution)) // overflow: fall back to the direction only
+                            contribution = faceNormal(p1, p2, p3);
+                    } else {
+                        contribution = faceNormal(p1, p2, p3);
+                    }
+                    for (int k = 0; k < 3; ++k)
+                        if (owned(t[k]))
+                            sum[t[k]] += contribution;
+                }
+                for (uint64_t v = lo; v < hi; ++v)
+                    sum[v] = normalizeOrZero(sum[v]);
             }
-            contribution[f] = c;
-        }
-    });
-    // Each vertex sums its faces in increasing face order (a face that uses the vertex twice
-    // counts twice): the order, and so the rounding, of a serial pass over the triangles.
-    const VertexFaces adjacency = vertexFaces(in.indices, vertices);
-    std::vector<Vec3> normals(vertices);
-    Vec3* out = normals.data();
-    const size_t* offsets = adjacency.offsets.data();
-    const uint32_t* adjacent = adjacency.faces.data();
-    parallelFor(vertices, threads, [&](size_t begin, size_t end) {
-        for (size_t v = begin; v < end; ++v) {
-            Vec3 sum(0.0);
-            for (size_t k = offsets[v]; k < offsets[v + 1]; ++k)
-                sum += contribution[adjacent[k]];
-            out[v] = normalizeOrZero(sum);
-        }
-    });
+        },
+        1);
     mesh.normals = std::move(normals);
 }
 

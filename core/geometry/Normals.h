@@ -3,8 +3,6 @@
 
 #include "core/Values.h"
 
-#include <span>
-
 namespace rf {
 
 /// N = normalize((p2 − p1) × (p3 − p1)): counter-clockwise p1 → p2 → p3 seen from the side N
@@ -18,23 +16,14 @@ Vec3 faceNormal(const Vec3& p1, const Vec3& p2, const Vec3& p3);
 /// faceNormals is replaced; the other arrays stay shared.
 void computeFaceNormals(Mesh& mesh, int threads = 1);
 
-/// Vertex → triangle adjacency in compressed rows: the triangles using vertex v are
-/// faces[offsets[v] .. offsets[v + 1]), in increasing order, a triangle that uses v twice
-/// listed twice.
-struct VertexFaces {
-    std::vector<size_t> offsets; ///< vertexCount + 1 entries
-    std::vector<uint32_t> faces; ///< one per index
-};
-/// Builds it from three indices per triangle (each < vertexCount).
-VertexFaces vertexFaces(std::span<const uint32_t> indices, size_t vertexCount);
-
 /// Fills mesh.normals: each vertex gets the normalized sum of the normals of the triangles that
 /// use it. areaWeighted: each triangle counts with its area, (p2 − p1) × (p3 − p1) unnormalized;
 /// otherwise every non-degenerate triangle counts the same (unit normals). A vertex used by no
 /// triangle, only by zero-area triangles, or whose normals cancel exactly gets (0,0,0); the
-/// lighting treats a zero normal as "ambient only". Each vertex adds its triangles'
-/// contributions in triangle order (through vertexFaces), so the result is the serial sum bit
-/// for bit on any number of `threads`. Only normals is replaced.
+/// lighting treats a zero normal as "ambient only". On several `threads` each worker owns a
+/// range of vertices and walks all triangles, so every vertex still adds its triangles'
+/// contributions in triangle order: the serial sum, bit for bit, on any number of threads.
+/// Only normals is replaced.
 void computeVertexNormals(Mesh& mesh, bool areaWeighted = true, int threads = 1);
 
 /// Makes every triangle of a closed mesh counter-clockwise seen from outside, so face normals

@@ -161,14 +161,6 @@ TEST(ParallelNormals, VertexNormalsAreTheSerialSumOnEveryThreadCount) {
     }
 }
 
-TEST(ParallelNormals, AdjacencyListsFacesInOrderWithRepeats) {
-    // Triangle 1 uses vertex 2 twice (degenerate): listed twice.
-    const std::vector<uint32_t> indices = {0, 1, 2, 2, 3, 2, 1, 3, 0};
-    const VertexFaces a = vertexFaces(indices, 5);
-    EXPECT_EQ(a.offsets, (std::vector<size_t>{0, 2, 4, 7, 9, 9}));
-    EXPECT_EQ(a.faces, (std::vector<uint32_t>{0, 2, 0, 2, 0, 1, 1, 1, 2}));
-}
-
 TEST(ParallelFor, ChunksDoNotDependOnTheThreadCount) {
     for (int threads : kThreadCounts) {
         std::vector<int> chunkOf(100000, -1);
