@@ -43,10 +43,10 @@ Mesh shrinkTriangles(const Mesh& mesh, double factor) {
         for (const Vec4* p : {&a, &b, &c})
             out.positions.push_back(g + factor * (*p - g));
     }
-    out.normals = perCorner(mesh.normals, mesh.indices);
-    out.colors = perCorner(mesh.colors, mesh.indices);
-    out.shadePositions = perCorner(mesh.shadePositions, mesh.indices);
-    out.shadeNormals = perCorner(mesh.shadeNormals, mesh.indices);
+    out.normals = perCorner(mesh.normals.vec(), mesh.indices.vec());
+    out.colors = perCorner(mesh.colors.vec(), mesh.indices.vec());
+    out.shadePositions = perCorner(mesh.shadePositions.vec(), mesh.indices.vec());
+    out.shadeNormals = perCorner(mesh.shadeNormals.vec(), mesh.indices.vec());
     for (size_t v = 0; v < out.indices.size(); ++v)
         out.indices[v] = uint32_t(v);
     return out;

@@ -24,7 +24,7 @@ target_include_directories(rasterflow_kernels PRIVATE ${kernel_include}
                            INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rasterflow_kernels
   PUBLIC glm::glm Threads::Threads
-  PRIVATE OpenMeshCore PNG::PNG RasterFlow::warnings)
+  PRIVATE OpenMeshCore PNG::PNG TBB::tbb RasterFlow::warnings)
 target_compile_definitions(rasterflow_kernels PUBLIC GLM_FORCE_XYZW_ONLY)
 
 add_library(rasterflow_engine SHARED ${engine_sources})

@@ -3,10 +3,12 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace rf {
 
@@ -26,9 +28,10 @@ void requireRange(const char* shape, const char* param, long long value, long lo
 }
 
 void numberFaces(Mesh& mesh) {
-    mesh.faceIds.resize(mesh.triangleCount());
-    for (size_t f = 0; f < mesh.faceIds.size(); ++f)
-        mesh.faceIds[f] = uint32_t(f);
+    std::vector<uint32_t> ids(mesh.triangleCount());
+    for (size_t f = 0; f < ids.size(); ++f)
+        ids[f] = uint32_t(f);
+    mesh.faceIds = std::move(ids);
 }
 
 void addTriangle(Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
@@ -58,6 +61,7 @@ Mesh makeCube(double size) {
         addTriangle(mesh, q[0], q[2], q[3]);
     }
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 
@@ -76,14 +80,29 @@ Mesh makeIcosphere(int level, double radius) {
                                   3, 9,  4, 3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
                                   4, 9,  5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8,  1};
     for (int l = 0; l < level; ++l) {
-        // Midpoint of each edge, shared by its two triangles (key: smaller index first).
-        std::unordered_map<uint64_t, uint32_t> midpoints;
+        // Midpoint of each edge, shared by its two triangles, numbered in order of first use.
+        // Edges are listed at their smaller end: vertex v's are (other end, midpoint) pairs in
+        // slots[start[v] .. start[v] + used[v]), room made for every use of an edge.
+        const size_t vertexCount = dirs.size();
+        std::vector<uint32_t> start(vertexCount + 1, 0);
+        for (size_t t = 0; t < tris.size(); t += 3)
+            for (size_t k = 0; k < 3; ++k)
+                ++start[std::min(tris[t + k], tris[t + (k + 1) % 3]) + 1];
+        for (size_t v = 0; v < vertexCount; ++v)
+            start[v + 1] += start[v];
+        std::vector<std::pair<uint32_t, uint32_t>> slots(start[vertexCount]);
+        std::vector<uint32_t> used(vertexCount, 0);
+        dirs.reserve(vertexCount + tris.size() / 2);
         auto midpoint = [&](uint32_t a, uint32_t b) {
-            uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-            auto [it, inserted] = midpoints.try_emplace(key, uint32_t(dirs.size()));
-            if (inserted)
-                dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
-            return it->second;
+            const uint32_t lo = std::min(a, b), hi = std::max(a, b);
+            std::pair<uint32_t, uint32_t>* edges = slots.data() + start[lo];
+            for (uint32_t k = 0; k < used[lo]; ++k)
+                if (edges[k].first == hi)
+                    return edges[k].second;
+            const auto id = uint32_t(dirs.size());
+            edges[used[lo]++] = {hi, id};
+            dirs.push_back(glm::normalize(dirs[a] + dirs[b]));
+            return id;
         };
         std::vector<uint32_t> next;
         next.reserve(tris.size() * 4);
@@ -95,13 +114,15 @@ Mesh makeIcosphere(int level, double radius) {
         tris.swap(next);
     }
     Mesh mesh;
-    mesh.positions.reserve(dirs.size());
-    for (const auto& d : dirs) {
-        mesh.positions.emplace_back(radius * d, 1.0);
-        mesh.normals.push_back(d);
-    }
+    std::vector<Vec4> positions;
+    positions.reserve(dirs.size());
+    for (const auto& d : dirs)
+        positions.emplace_back(radius * d, 1.0);
+    mesh.positions = std::move(positions);
+    mesh.normals = std::move(dirs);
     mesh.indices = std::move(tris);
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 
@@ -123,6 +144,7 @@ Mesh makeGrid(int n, double size) {
             addTriangle(mesh, a, c, d);
         }
     numberFaces(mesh);
+    mesh.markOrientedOutward(); // one consistent open sheet: orientOutward keeps it
     return mesh;
 }
 
@@ -160,6 +182,7 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
             addTriangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1));
         }
     numberFaces(mesh);
+    mesh.markOrientedOutward();
     return mesh;
 }
 

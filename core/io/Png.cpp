@@ -1,6 +1,7 @@
 #include "core/io/Png.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 
 #include <png.h>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 namespace rf {
 
@@ -18,7 +20,10 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<FILE, FileCloser>;
 } // namespace
 
-void writePng(const std::filesystem::path& file, const Image& image) {
+void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+    if (compression < 0 || compression > 9)
+        throw RunError(file.string() + ": PNG compression must be in 0..9, got " +
+                       std::to_string(compression));
     FilePtr f(std::fopen(file.c_str(), "wb"));
     if (!f)
         throw RunError(file.string() + ": cannot create file");
@@ -33,6 +38,10 @@ void writePng(const std::filesystem::path& file, const Image& image) {
         throw RunError(file.string() + ": cannot write PNG");
     }
     png_init_io(png, f.get());
+    png_set_compression_level(png, compression);
+    // Up (subtract the row above) is one pass and suits rendered images; trying every filter
+    // on every row costs more than the fast zlib levels themselves.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, compression <= 3 ? PNG_FILTER_UP : PNG_ALL_FILTERS);
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
@@ -105,10 +114,13 @@ uint8_t colorByte(double c) {
         return 0;
     if (c >= 1.0)
         return 255;
-    return uint8_t(std::lround(c * 255.0));
+    // lround(x) for 0 < x < 255, inline: x − trunc(x) is exact, and halves round up.
+    const double x = c * 255.0;
+    const int whole = int(x);
+    return uint8_t(whole + (x - double(whole) >= 0.5 ? 1 : 0));
 }
 
-Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads) {
     Image image;
     image.width = fb.width;
     image.height = fb.height;
@@ -120,30 +132,33 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane) {
                 nearest = std::min(nearest, fb.depth[i]);
                 farthest = std::max(farthest, fb.depth[i]);
             }
-    for (size_t i = 0; i < fb.color.size(); ++i) {
-        Vec3 c(fb.color[i]);
-        switch (plane) {
-        case FramebufferPlane::Color: break;
-        case FramebufferPlane::Depth: {
-            double span = farthest - nearest;
-            double g = fb.primId[i] < 0 ? 0.0
-                       : span > 0      ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
-                                       : 1.0;
-            c = Vec3(g);
-            break;
+    uint8_t* rgba = image.rgba.data();
+    parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            Vec3 c(fb.color[i]);
+            switch (plane) {
+            case FramebufferPlane::Color: break;
+            case FramebufferPlane::Depth: {
+                double span = farthest - nearest;
+                double g = fb.primId[i] < 0 ? 0.0
+                           : span > 0      ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
+                                           : 1.0;
+                c = Vec3(g);
+                break;
+            }
+            case FramebufferPlane::PrimitiveId:
+                c = fb.primId[i] < 0 ? Vec3(0.0) : Vec3(idColor(fb.primId[i]));
+                break;
+            case FramebufferPlane::Overflow:
+                if (!fb.overflow.empty() && fb.overflow[i])
+                    c = Vec3(1.0, 0.0, 1.0);
+                break;
+            }
+            rgba[i * 4 + 0] = colorByte(c.x);
+            rgba[i * 4 + 1] = colorByte(c.y);
+            rgba[i * 4 + 2] = colorByte(c.z);
         }
-        case FramebufferPlane::PrimitiveId:
-            c = fb.primId[i] < 0 ? Vec3(0.0) : Vec3(idColor(fb.primId[i]));
-            break;
-        case FramebufferPlane::Overflow:
-            if (!fb.overflow.empty() && fb.overflow[i])
-                c = Vec3(1.0, 0.0, 1.0);
-            break;
-        }
-        image.rgba[i * 4 + 0] = colorByte(c.x);
-        image.rgba[i * 4 + 1] = colorByte(c.y);
-        image.rgba[i * 4 + 2] = colorByte(c.z);
-    }
+    });
     return image;
 }
 

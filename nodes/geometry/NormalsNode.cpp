@@ -5,6 +5,17 @@
 
 namespace rf::nodes {
 
+namespace {
+/// orientOutward, noting when the mesh is outward by construction and needs no walk.
+size_t orientMesh(NodeContext& ctx, Mesh& mesh) {
+    if (mesh.orientedOutward()) {
+        ctx.note("orientation: outward by construction (procedural shape), not walked");
+        return 0;
+    }
+    return orientOutward(mesh);
+}
+} // namespace
+
 void registerNormals(Registry& registry) {
     NodeDecl d;
     d.type = "geometry.normals";
@@ -37,9 +48,9 @@ void registerNormals(Registry& registry) {
             std::string("no lights but ambient downstream: colour = Ia·ka needs no normals") +
                 (orient ? " (orientation still fixed)" : ""),
             [orient](NodeContext& run) {
-                auto out = std::make_shared<Mesh>(*run.input<Mesh>("mesh"));
+                auto out = std::make_shared<Mesh>(*run.input<Mesh>("mesh")); // arrays shared
                 if (orient)
-                    run.count("faces_flipped", double(orientOutward(*out)));
+                    run.count("faces_flipped", double(orientMesh(run, *out)));
                 run.setOutput("mesh", out);
             }};
     };
@@ -48,9 +59,9 @@ void registerNormals(Registry& registry) {
         if (in->space == Space::Clip || in->space == Space::Ndc || in->space == Space::Screen)
             throw InputError("normals are computed before projection (got mesh@" +
                              std::string(spaceName(in->space)) + ")");
-        auto out = std::make_shared<Mesh>(*in);
+        auto out = std::make_shared<Mesh>(*in); // arrays shared; only the normals are replaced
         if (ctx.boolean("orient")) {
-            size_t flipped = orientOutward(*out);
+            size_t flipped = orientMesh(ctx, *out);
             ctx.count("faces_flipped", double(flipped));
             if (flipped)
                 ctx.note("flipped the winding of " + std::to_string(flipped) +
@@ -58,9 +69,9 @@ void registerNormals(Registry& registry) {
         }
         std::string compute = ctx.string("compute");
         if (compute != "vertex")
-            computeFaceNormals(*out);
+            computeFaceNormals(*out, ctx.threads());
         if (compute != "face")
-            computeVertexNormals(*out, ctx.string("weighting") == "area");
+            computeVertexNormals(*out, ctx.string("weighting") == "area", ctx.threads());
         ctx.setOutput("mesh", out);
     };
     registry.add(std::move(d));

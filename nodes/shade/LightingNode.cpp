@@ -54,7 +54,8 @@ void registerLighting(Registry& registry) {
                                      run.input<Camera>("camera")->eye,
                                      gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
                                      ReflectionModel::Phong, run.boolean("clamp"),
-                                     run.boolean("mark_overflow"), run.precision(), counters);
+                                     run.boolean("mark_overflow"), run.precision(), counters,
+                                     run.threads());
                 countLighting(run, counters);
                 run.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
             }};
@@ -67,7 +68,8 @@ void registerLighting(Registry& registry) {
         const ReflectionModel model = ctx.choice<ReflectionModel>("model");
         LightingCounters counters;
         Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
-                             ctx.boolean("mark_overflow"), ctx.precision(), counters);
+                             ctx.boolean("mark_overflow"), ctx.precision(), counters,
+                             ctx.threads());
         countLighting(ctx, counters);
         bool anyKs = false, anyKd = false;
         for (auto& m : mesh->materials) {
