@@ -33,4 +33,14 @@ FragmentShader surfaceShader(const Mesh& mesh, std::atomic<uint64_t>* evaluation
     };
 }
 
+SurfaceShading surfaceShading(const Mesh& mesh, std::atomic<uint64_t>* evaluations) {
+    if (mesh.shading != ShadingMode::Phong || !mesh.pixelLighting)
+        return defaultSurfaceShading(mesh);
+    SurfaceShading s;
+    s.kind = SurfaceShading::Kind::Custom;
+    s.mesh = &mesh;
+    s.custom = surfaceShader(mesh, evaluations);
+    return s;
+}
+
 } // namespace rf

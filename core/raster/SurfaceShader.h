@@ -14,4 +14,8 @@ namespace rf {
 /// lighting evaluations in *evaluations when given.
 FragmentShader surfaceShader(const Mesh& mesh, std::atomic<uint64_t>* evaluations = nullptr);
 
+/// The same choice for the z-buffer: flat and Gouraud meshes as the kinds its kernel shades
+/// itself (defaultSurfaceShading), Phong meshes as the Custom kind calling surfaceShader.
+SurfaceShading surfaceShading(const Mesh& mesh, std::atomic<uint64_t>* evaluations = nullptr);
+
 } // namespace rf

@@ -4,7 +4,10 @@
 #include "core/raster/Tiles.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <limits>
+#include <memory>
 #include <thread>
 
 namespace rf {
@@ -20,44 +23,360 @@ ZBufferCounters& ZBufferCounters::operator+=(const ZBufferCounters& o) {
     depthTests += o.depthTests;
     depthPassed += o.depthPassed;
     overdraw += o.overdraw;
+    shaded += o.shaded;
     return *this;
 }
 
+namespace {
+
+void checkFaceColors(const Mesh& mesh) {
+    if (mesh.faceColors.size() != mesh.triangleCount())
+        throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) +
+                         " face colours for " + std::to_string(mesh.triangleCount()) +
+                         " triangles");
+}
+
+void checkVertexColors(const Mesh& mesh) {
+    if (mesh.colors.size() != mesh.vertexCount())
+        throw InputError("mesh: " + std::to_string(mesh.colors.size()) +
+                         " vertex colours for " + std::to_string(mesh.vertexCount()) +
+                         " vertices");
+}
+
+// Σ b_i · colour(v_i), in double, rounded to float once: the Gouraud colour of a pixel.
+inline Vec3f vertexColorAt(const Mesh& mesh, size_t face, double b0, double b1, double b2) {
+    const uint32_t* v = &mesh.indices[3 * face];
+    return Vec3f(b0 * mesh.colors[v[0]] + b1 * mesh.colors[v[1]] + b2 * mesh.colors[v[2]]);
+}
+
+} // namespace
+
 FragmentShader defaultFragmentShader(const Mesh& mesh) {
-    const size_t faces = mesh.triangleCount();
     if (!mesh.faceColors.empty()) {
-        if (mesh.faceColors.size() != faces)
-            throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) +
-                             " face colours for " + std::to_string(faces) + " triangles");
+        checkFaceColors(mesh);
         return [&mesh](size_t face, double, double, double, bool*) {
             return Vec3f(mesh.faceColors[face]);
         };
     }
     if (!mesh.colors.empty()) {
-        if (mesh.colors.size() != mesh.vertexCount())
-            throw InputError("mesh: " + std::to_string(mesh.colors.size()) +
-                             " vertex colours for " + std::to_string(mesh.vertexCount()) +
-                             " vertices");
+        checkVertexColors(mesh);
         return [&mesh](size_t face, double b0, double b1, double b2, bool*) {
-            const uint32_t* v = &mesh.indices[3 * face];
-            return Vec3f(b0 * mesh.colors[v[0]] + b1 * mesh.colors[v[1]] + b2 * mesh.colors[v[2]]);
+            return vertexColorAt(mesh, face, b0, b1, b2);
         };
     }
     return [](size_t, double, double, double, bool*) { return Vec3f(1.0f); };
 }
 
+SurfaceShading defaultSurfaceShading(const Mesh& mesh) {
+    SurfaceShading s;
+    s.mesh = &mesh;
+    if (!mesh.faceColors.empty()) {
+        checkFaceColors(mesh);
+        s.kind = SurfaceShading::Kind::FaceColors;
+    } else if (!mesh.colors.empty()) {
+        checkVertexColors(mesh);
+        s.kind = SurfaceShading::Kind::VertexColors;
+    } else {
+        s.kind = SurfaceShading::Kind::White;
+    }
+    return s;
+}
+
 namespace {
+
+using detail::Int128;
+
+// Tiles of kTile × kTile pixels; each is owned by one worker for the whole frame.
+constexpr int kTile = 64;
+
+// A triangle set up for scanning, kept once per frame in mesh order. Vertices are in the
+// units of TriangleSetup (2^-(s+1) pixel, oriented so the doubled area is positive).
+struct Setup {
+    int64_t x[3], y[3];
+    double z[3];
+    double invW[3];
+    double invArea;  ///< 1 / (2A) in units², the integer doubled area rounded once
+    PixelRect bounds; ///< candidate pixels inside the drawn rect (not empty)
+    uint32_t face;
+    bool wide;
+    bool swapped;
+};
+
+// llround for |v| < 2^63 without a libm call: truncate, then step away from zero when the
+// dropped fraction (exact: v − trunc(v) has no rounding error) is at least ½.
+inline int64_t roundHalfAway(double v) {
+    const int64_t t = int64_t(v);
+    const double frac = v - double(t);
+    return t + (frac >= 0.5 ? 1 : 0) - (frac <= -0.5 ? 1 : 0);
+}
 
 enum class Fate : uint8_t { Raster, Culled, Degenerate, Offscreen };
 
-struct TriangleRecord {
-    int y0 = 0, y1 = 0; // rows [y0, y1) it may cover inside the rect
-    Fate fate = Fate::Offscreen;
+// setupTriangle's snapping and classification, plus what the scan needs, without building a
+// TriangleSetup. Bad vertices go to setupTriangle itself so the message is the same.
+struct SetupContext {
+    const RasterSettings* raster;
+    PixelRect rect;
+    bool cull;
+    Winding front;
+    double scale, fastLimit, wideLimit;
+    int64_t half, step;
 };
 
-void gather(const Mesh& mesh, size_t face, Vec4 v[3]) {
-    for (int k = 0; k < 3; ++k)
-        v[k] = mesh.positions[mesh.indices[3 * face + k]];
+Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
+    bool wide = false;
+    for (int i = 0; i < 3; ++i) {
+        const Vec4& p = v[i];
+        const double m = std::max(std::abs(p.x), std::abs(p.y));
+        const bool ok = isFinite(p) && p.w > 0.0 && std::isfinite(1.0 / p.w) && m <= c.wideLimit;
+        if (!ok) {
+            setupTriangle(v, *c.raster); // throws the InputError describing the vertex
+            throw InputError("rasterizer: vertex " + std::to_string(i) + " is invalid");
+        }
+        wide = wide || m > c.fastLimit;
+        t.x[i] = 2 * roundHalfAway(p.x * c.scale);
+        t.y[i] = 2 * roundHalfAway(p.y * c.scale);
+    }
+    const int64_t ex1 = t.x[1] - t.x[0], ey1 = t.y[1] - t.y[0];
+    const int64_t ex2 = t.x[2] - t.x[0], ey2 = t.y[2] - t.y[0];
+    int sign;
+    Int128 area2;
+    if (wide) {
+        area2 = Int128(ex1) * ey2 - Int128(ey1) * ex2;
+    } else {
+        area2 = ex1 * ey2 - ey1 * ex2;
+    }
+    sign = area2 > 0 ? 1 : (area2 < 0 ? -1 : 0);
+    if (sign == 0)
+        return Fate::Degenerate;
+    const Winding winding = sign > 0 ? Winding::Clockwise : Winding::CounterClockwise;
+    if (c.cull && winding != c.front)
+        return Fate::Culled;
+    const int64_t minX = std::min({t.x[0], t.x[1], t.x[2]});
+    const int64_t maxX = std::max({t.x[0], t.x[1], t.x[2]});
+    const int64_t minY = std::min({t.y[0], t.y[1], t.y[2]});
+    const int64_t maxY = std::max({t.y[0], t.y[1], t.y[2]});
+    // Pixel px is a candidate when its centre (2px + 1)·2^s lies in [min, max].
+    const int64_t px0 = std::max<int64_t>(-detail::floorDiv(-(minX - c.half), c.step), c.rect.x0);
+    const int64_t px1 = std::min<int64_t>(detail::floorDiv(maxX - c.half, c.step) + 1, c.rect.x1);
+    const int64_t py0 = std::max<int64_t>(-detail::floorDiv(-(minY - c.half), c.step), c.rect.y0);
+    const int64_t py1 = std::min<int64_t>(detail::floorDiv(maxY - c.half, c.step) + 1, c.rect.y1);
+    if (px1 <= px0 || py1 <= py0)
+        return Fate::Offscreen;
+    t.bounds = {int(px0), int(py0), int(px1), int(py1)};
+    t.wide = wide;
+    t.face = face;
+    t.swapped = sign < 0;
+    for (int i = 0; i < 3; ++i) {
+        t.z[i] = v[i].z;
+        t.invW[i] = 1.0 / v[i].w;
+    }
+    if (t.swapped) {
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+        std::swap(t.z[1], t.z[2]);
+        std::swap(t.invW[1], t.invW[2]);
+    }
+    t.invArea = 1.0 / double(sign > 0 ? area2 : -area2);
+    return Fate::Raster;
+}
+
+// Stored depth of a fragment whose depth is known to lie in [0,1]: encodeDepth inline.
+template <DepthFormat F>
+inline uint32_t encodeInRange(double d) {
+    if constexpr (F == DepthFormat::Unorm16) {
+        return uint32_t(roundHalfAway(d * 65535.0));
+    } else if constexpr (F == DepthFormat::Unorm24) {
+        return uint32_t(roundHalfAway(d * 16777215.0));
+    } else if constexpr (F == DepthFormat::Float32) {
+        return std::bit_cast<uint32_t>(float(d + 0.0)); // −0 → +0, as encodeDepth's clamp
+    } else {
+        return std::bit_cast<uint32_t>(float(1.0 - d));
+    }
+}
+
+template <DepthFormat F, DepthCompare C>
+inline bool passes(uint32_t incoming, uint32_t stored) {
+    if constexpr (F == DepthFormat::Float32Reversed)
+        return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
+    else
+        return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
+}
+
+// What one tile keeps while its triangles are drawn: the stored depth and, per pixel, the
+// triangle of the last fragment that passed (null: none yet in this call).
+struct TileState {
+    PixelRect rect;
+    uint32_t stored[kTile * kTile];
+    const Setup* winner[kTile * kTile];
+};
+
+struct TileCounters {
+    uint64_t fragments = 0, depthClipped = 0, depthTests = 0, depthPassed = 0, overdraw = 0;
+};
+
+// Visibility of one triangle inside one tile: for every covered pixel centre the depth is
+// tested and the stored depth and winner updated. Same integer edge functions, top-left rule
+// and depth arithmetic as detail::scanTriangle, evaluated from the tile's first pixel.
+template <class T, DepthFormat F, DepthCompare C>
+void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    T e[3], dEx[3], dEy[3], bias[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        e[i] = T(dx) * T(cy0 - t.y[a]) - T(dy) * T(cx0 - t.x[a]);
+        dEx[i] = -T(dy) * T(step);
+        dEy[i] = T(dx) * T(step);
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        bias[i] = topLeft ? T(0) : T(1);
+        e[i] -= bias[i];
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    uint64_t fragments = 0, clipped = 0, tests = 0, passed = 0, over = 0;
+    for (int py = r.y0; py < r.y1; ++py) {
+        T w0 = e[0], w1 = e[1], w2 = e[2];
+        uint32_t* stored = st.stored + (py - ty) * kTile - tx;
+        const Setup** winner = st.winner + (py - ty) * kTile - tx;
+        for (int px = r.x0; px < r.x1; ++px) {
+            if ((w0 | w1 | w2) >= 0) {
+                ++fragments;
+                const double l0 = double(w0 + bias[0]) * invArea;
+                const double l1 = double(w1 + bias[1]) * invArea;
+                const double l2 = double(w2 + bias[2]) * invArea;
+                const double depth = l0 * z0 + l1 * z1 + l2 * z2;
+                if (!(depth >= 0.0 && depth <= 1.0)) {
+                    ++clipped;
+                } else {
+                    ++tests;
+                    const uint32_t incoming = encodeInRange<F>(depth);
+                    if (passes<F, C>(incoming, stored[px])) {
+                        ++passed;
+                        over += winner[px] != nullptr;
+                        winner[px] = &t;
+                        stored[px] = incoming;
+                    }
+                }
+            }
+            w0 += dEx[0];
+            w1 += dEx[1];
+            w2 += dEx[2];
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    c.fragments += fragments;
+    c.depthClipped += clipped;
+    c.depthTests += tests;
+    c.depthPassed += passed;
+    c.overdraw += over;
+}
+
+// The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
+// pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
+template <class T>
+inline void weightsAt(const Setup& t, int px, int py, int s, bool perspective, double b[3]) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
+    double l[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, bb = (i + 2) % 3;
+        const int64_t dx = t.x[bb] - t.x[a], dy = t.y[bb] - t.y[a];
+        const T e = T(dx) * T(cy - t.y[a]) - T(dy) * T(cx - t.x[a]);
+        l[i] = double(e) * t.invArea;
+    }
+    if (perspective) {
+        const double q0 = l[0] * t.invW[0], q1 = l[1] * t.invW[1], q2 = l[2] * t.invW[2];
+        const double inv = 1.0 / (q0 + q1 + q2);
+        l[0] = q0 * inv;
+        l[1] = q1 * inv;
+        l[2] = q2 * inv;
+    }
+    b[0] = l[0];
+    b[1] = t.swapped ? l[2] : l[1];
+    b[2] = t.swapped ? l[1] : l[2];
+}
+
+struct FrameContext {
+    const Mesh* mesh;
+    Framebuffer* fb;
+    const SurfaceShading* shading;
+    DepthFormat format;
+    int subpixelBits;
+    bool perspective;
+};
+
+// Shades every pixel of the tile that a fragment passed, once, with the winner's weights.
+template <SurfaceShading::Kind K>
+uint64_t resolveTile(const FrameContext& f, const TileState& st) {
+    Framebuffer& fb = *f.fb;
+    const Mesh& mesh = *f.mesh;
+    const bool ids = !mesh.faceIds.empty();
+    uint64_t shaded = 0;
+    for (int py = st.rect.y0; py < st.rect.y1; ++py) {
+        const int row = (py - st.rect.y0) * kTile - st.rect.x0;
+        for (int px = st.rect.x0; px < st.rect.x1; ++px) {
+            const Setup* t = st.winner[row + px];
+            if (!t)
+                continue;
+            ++shaded;
+            const size_t i = fb.index(px, py);
+            const size_t face = t->face;
+            Vec3f color(1.0f);
+            bool overflow = false;
+            if constexpr (K == SurfaceShading::Kind::FaceColors) {
+                color = Vec3f(mesh.faceColors[face]);
+            } else if constexpr (K != SurfaceShading::Kind::White) {
+                double b[3];
+                if (t->wide)
+                    weightsAt<Int128>(*t, px, py, f.subpixelBits, f.perspective, b);
+                else
+                    weightsAt<int64_t>(*t, px, py, f.subpixelBits, f.perspective, b);
+                if constexpr (K == SurfaceShading::Kind::VertexColors)
+                    color = vertexColorAt(mesh, face, b[0], b[1], b[2]);
+                else
+                    color = f.shading->custom(face, b[0], b[1], b[2], &overflow);
+            }
+            fb.color[i] = color;
+            fb.depth[i] = decodeDepth(f.format, st.stored[row + px]);
+            fb.primId[i] = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
+            fb.overflow[i] = overflow ? 1 : 0;
+        }
+    }
+    return shaded;
+}
+
+using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
+
+template <DepthFormat F, DepthCompare C>
+void pickScan(ScanFn& fast, ScanFn& wide) {
+    fast = &scanInTile<int64_t, F, C>;
+    wide = &scanInTile<Int128, F, C>;
+}
+
+void scanFunctions(DepthFormat format, DepthCompare compare, ScanFn& fast, ScanFn& wide) {
+    const bool le = compare == DepthCompare::LessEqual;
+    switch (format) {
+    case DepthFormat::Unorm16:
+        return le ? pickScan<DepthFormat::Unorm16, DepthCompare::LessEqual>(fast, wide)
+                  : pickScan<DepthFormat::Unorm16, DepthCompare::Less>(fast, wide);
+    case DepthFormat::Unorm24:
+        return le ? pickScan<DepthFormat::Unorm24, DepthCompare::LessEqual>(fast, wide)
+                  : pickScan<DepthFormat::Unorm24, DepthCompare::Less>(fast, wide);
+    case DepthFormat::Float32:
+        return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(fast, wide)
+                  : pickScan<DepthFormat::Float32, DepthCompare::Less>(fast, wide);
+    case DepthFormat::Float32Reversed:
+        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(fast, wide)
+                  : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(fast, wide);
+    }
 }
 
 void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
@@ -72,10 +391,11 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
         throw InputError("z-buffer: mesh has " + std::to_string(mesh.indices.size()) +
                          " indices, not a multiple of 3");
     const size_t nv = mesh.vertexCount();
+    const uint32_t* idx = mesh.indices.data();
     for (size_t i = 0; i < mesh.indices.size(); ++i)
-        if (mesh.indices[i] >= nv)
+        if (idx[i] >= nv)
             throw InputError("z-buffer: triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(mesh.indices[i]) + " but the mesh has " +
+                             std::to_string(idx[i]) + " but the mesh has " +
                              std::to_string(nv) + " vertices");
     if (!mesh.faceIds.empty()) {
         if (mesh.faceIds.size() != mesh.triangleCount())
@@ -92,113 +412,183 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
     }
 }
 
+// One chunk of consecutive triangles, set up by one worker: its setups in mesh order and, per
+// tile, the indices of the setups that may cover it.
+struct Chunk {
+    size_t begin = 0, end = 0;
+    std::vector<Setup> setups;
+    std::vector<std::vector<uint32_t>> bins;
+    ZBufferCounters counters;
+};
+
 } // namespace
 
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters) {
+    if (!shade)
+        throw InputError("z-buffer: no fragment shader given");
+    SurfaceShading shading;
+    shading.kind = SurfaceShading::Kind::Custom;
+    shading.mesh = &screenMesh;
+    shading.custom = shade;
+    renderZBuffer(screenMesh, fb, settings, shading, counters);
+}
+
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters) {
     const Mesh& mesh = screenMesh;
     checkInputs(mesh, fb);
     if (settings.threads < 0)
         throw InputError("z-buffer: threads must be >= 0, got " +
                          std::to_string(settings.threads));
-    if (!shade)
+    if (shading.kind == SurfaceShading::Kind::Custom && !shading.custom)
         throw InputError("z-buffer: no fragment shader given");
+    if (shading.kind == SurfaceShading::Kind::FaceColors)
+        checkFaceColors(mesh);
+    if (shading.kind == SurfaceShading::Kind::VertexColors)
+        checkVertexColors(mesh);
+    const size_t faces = mesh.triangleCount();
     const size_t n = size_t(fb.width) * size_t(fb.height);
     if (fb.overflow.size() != n)
         fb.overflow.assign(n, 0);
+    const int s = settings.raster.subpixelBits;
+    if (s < 0 || s > 16) { // setupTriangle's message for the first triangle, as it would fail
+        if (faces == 0) {
+            counters = ZBufferCounters{};
+            return;
+        }
+        throw InputError("z-buffer: triangle 0: rasterizer: subpixel_bits must be in 0..16, "
+                         "got " + std::to_string(s));
+    }
 
     PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
     if (settings.raster.scissor)
         rect = rect.intersect(*settings.raster.scissor);
+    if (rect.empty())
+        rect = {0, 0, 0, 0};
 
-    // Pass 1 (serial): validate and classify every triangle, so errors name the triangle and
-    // the workers only scan.
-    const size_t faces = mesh.triangleCount();
+    int threads = settings.threads;
+    if (threads == 0)
+        threads = int(std::max(1u, std::thread::hardware_concurrency()));
+
+    const int tilesX = (rect.width() + kTile - 1) / kTile;
+    const int tilesY = (rect.height() + kTile - 1) / kTile;
+    const size_t tileCount = size_t(tilesX) * size_t(tilesY);
+
+    // Pass 1: set up, classify and bin every triangle once, in fixed chunks of consecutive
+    // triangles. An error names the first bad triangle: chunks start in order, so every chunk
+    // before a failing one runs to its end and the lowest failing chunk's error is rethrown.
+    const size_t chunkCount =
+        std::max<size_t>(1, std::min<size_t>(size_t(threads), (faces + 4095) / 4096));
+    std::vector<Chunk> chunks(chunkCount);
+    SetupContext sc;
+    sc.raster = &settings.raster;
+    sc.rect = rect;
+    sc.cull = settings.cullBackFaces;
+    sc.front = settings.frontFace;
+    sc.scale = std::ldexp(1.0, s);
+    sc.fastLimit = rasterFastLimit(s);
+    sc.wideLimit = rasterWideLimit(s);
+    sc.half = int64_t(1) << s;
+    sc.step = int64_t(1) << (s + 1);
+    const Vec4* positions = mesh.positions.data();
+    const uint32_t* indices = mesh.indices.data();
+    runBands(chunkCount, threads, [&](size_t ci) {
+        Chunk& ch = chunks[ci];
+        ch.begin = faces * ci / chunkCount;
+        ch.end = faces * (ci + 1) / chunkCount;
+        ch.bins.resize(tileCount);
+        ch.setups.reserve(ch.end - ch.begin);
+        Setup t;
+        for (size_t f = ch.begin; f < ch.end; ++f) {
+            const Vec4 v[3] = {positions[indices[3 * f]], positions[indices[3 * f + 1]],
+                               positions[indices[3 * f + 2]]};
+            Fate fate;
+            try {
+                fate = prepare(sc, v, uint32_t(f), t);
+            } catch (const InputError& e) {
+                throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
+            }
+            switch (fate) {
+            case Fate::Degenerate: ++ch.counters.degenerate; continue;
+            case Fate::Culled: ++ch.counters.culled; continue;
+            case Fate::Offscreen: ++ch.counters.offscreen; continue;
+            case Fate::Raster: break;
+            }
+            ++ch.counters.rasterized;
+            const uint32_t k = uint32_t(ch.setups.size());
+            ch.setups.push_back(t);
+            const int bx0 = (t.bounds.x0 - rect.x0) / kTile, bx1 = (t.bounds.x1 - 1 - rect.x0) / kTile;
+            const int by0 = (t.bounds.y0 - rect.y0) / kTile, by1 = (t.bounds.y1 - 1 - rect.y0) / kTile;
+            for (int by = by0; by <= by1; ++by)
+                for (int bx = bx0; bx <= bx1; ++bx)
+                    ch.bins[size_t(by) * size_t(tilesX) + size_t(bx)].push_back(k);
+        }
+    });
     ZBufferCounters total;
     total.trianglesIn = faces;
-    std::vector<TriangleRecord> records(faces);
-    for (size_t f = 0; f < faces; ++f) {
-        Vec4 v[3];
-        gather(mesh, f, v);
-        TriangleSetup t;
-        try {
-            t = setupTriangle(v, settings.raster);
-        } catch (const InputError& e) {
-            throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
-        }
-        TriangleRecord& r = records[f];
-        if (t.degenerate()) {
-            r.fate = Fate::Degenerate;
-            ++total.degenerate;
-        } else if (settings.cullBackFaces && t.winding != settings.frontFace) {
-            r.fate = Fate::Culled;
-            ++total.culled;
-        } else if (const PixelRect b = t.boundsIn(rect); b.empty()) {
-            r.fate = Fate::Offscreen;
-            ++total.offscreen;
-        } else {
-            r.fate = Fate::Raster;
-            r.y0 = b.y0;
-            r.y1 = b.y1;
-            ++total.rasterized;
-        }
-    }
+    for (const Chunk& ch : chunks)
+        total += ch.counters;
 
-    if (!rect.empty() && total.rasterized > 0) {
-        // Stored depth in the chosen format, starting from what the framebuffer holds.
-        std::vector<uint32_t> stored(n);
-        for (size_t i = 0; i < n; ++i)
-            stored[i] = encodeDepth(settings.format, fb.depth[i]);
-        std::vector<uint8_t> written(n, 0); // one byte per pixel: bands never share a byte
-
-        int threads = settings.threads;
-        if (threads == 0)
-            threads = int(std::max(1u, std::thread::hardware_concurrency()));
-        // Several bands per thread balance uneven scenes; the split never changes the output.
-        const int bandCount = threads == 1 ? 1 : std::min(rect.height(), threads * 4);
-        const int rows = (rect.height() + bandCount - 1) / bandCount;
-        const std::vector<PixelRect> bands = horizontalBands(rect, rows);
-        std::vector<ZBufferCounters> bandCounters(bands.size());
+    if (total.rasterized > 0) {
+        ScanFn scanFast, scanWide;
+        scanFunctions(settings.format, settings.compare, scanFast, scanWide);
+        FrameContext fc{&mesh, &fb, &shading, settings.format, s,
+                        settings.raster.perspectiveCorrect};
+        uint64_t (*resolve)(const FrameContext&, const TileState&) = nullptr;
+        switch (shading.kind) {
+        case SurfaceShading::Kind::White: resolve = &resolveTile<SurfaceShading::Kind::White>; break;
+        case SurfaceShading::Kind::FaceColors:
+            resolve = &resolveTile<SurfaceShading::Kind::FaceColors>;
+            break;
+        case SurfaceShading::Kind::VertexColors:
+            resolve = &resolveTile<SurfaceShading::Kind::VertexColors>;
+            break;
+        case SurfaceShading::Kind::Custom: resolve = &resolveTile<SurfaceShading::Kind::Custom>; break;
+        }
         const DepthFormat format = settings.format;
-        const DepthCompare compare = settings.compare;
-
-        runBands(bands.size(), threads, [&](size_t bi) {
-            const PixelRect& band = bands[bi];
-            ZBufferCounters& c = bandCounters[bi];
-            for (size_t f = 0; f < faces; ++f) {
-                const TriangleRecord& r = records[f];
-                if (r.fate != Fate::Raster || r.y1 <= band.y0 || r.y0 >= band.y1)
-                    continue;
-                Vec4 v[3];
-                gather(mesh, f, v);
-                const TriangleSetup t = setupTriangle(v, settings.raster);
-                const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
-                rasterTriangle(t, band, [&](int x, int y, double depth, double b0, double b1,
-                                            double b2) {
-                    ++c.fragments;
-                    if (!(depth >= 0.0 && depth <= 1.0)) {
-                        ++c.depthClipped;
-                        return;
-                    }
-                    ++c.depthTests;
-                    const size_t i = fb.index(x, y);
-                    const uint32_t incoming = encodeDepth(format, depth);
-                    if (!depthPasses(format, compare, incoming, stored[i]))
-                        return;
-                    ++c.depthPassed;
-                    if (written[i])
-                        ++c.overdraw;
-                    written[i] = 1;
-                    stored[i] = incoming;
-                    bool overflow = false;
-                    fb.color[i] = shade(f, b0, b1, b2, &overflow);
-                    fb.depth[i] = decodeDepth(format, incoming);
-                    fb.primId[i] = id;
-                    fb.overflow[i] = overflow ? 1 : 0;
-                });
+        std::vector<ZBufferCounters> tileCounters(tileCount);
+        const uint32_t far = encodeDepth(format, 1.0);
+        // Pass 2: tiles handed out as workers become free. A tile's pixels belong to it alone,
+        // and it draws its triangles in mesh order, so the hand-out order never shows.
+        runBands(tileCount, threads, [&](size_t ti) {
+            const std::unique_ptr<TileState> local = std::make_unique<TileState>();
+            TileState& st = *local;
+            const int tx = int(ti % size_t(tilesX)), ty = int(ti / size_t(tilesX));
+            st.rect = {rect.x0 + tx * kTile, rect.y0 + ty * kTile,
+                       std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
+                       std::min(rect.y1, rect.y0 + (ty + 1) * kTile)};
+            bool any = false;
+            for (const Chunk& ch : chunks)
+                any = any || !ch.bins[ti].empty();
+            if (!any)
+                return;
+            for (int py = st.rect.y0; py < st.rect.y1; ++py) {
+                const int row = (py - st.rect.y0) * kTile - st.rect.x0;
+                const double* depth = &fb.depth[fb.index(0, py)];
+                for (int px = st.rect.x0; px < st.rect.x1; ++px) {
+                    st.stored[row + px] = depth[px] == 1.0 ? far : encodeDepth(format, depth[px]);
+                    st.winner[row + px] = nullptr;
+                }
             }
+            TileCounters c;
+            for (const Chunk& ch : chunks) {
+                const Setup* setups = ch.setups.data();
+                for (uint32_t k : ch.bins[ti]) {
+                    const Setup& t = setups[k];
+                    const PixelRect r = t.bounds.intersect(st.rect);
+                    (t.wide ? scanWide : scanFast)(t, r, s, st, c);
+                }
+            }
+            ZBufferCounters& tc = tileCounters[ti];
+            tc.fragments = c.fragments;
+            tc.depthClipped = c.depthClipped;
+            tc.depthTests = c.depthTests;
+            tc.depthPassed = c.depthPassed;
+            tc.overdraw = c.overdraw;
+            tc.shaded = resolve(fc, st);
         });
-        for (const ZBufferCounters& c : bandCounters)
+        for (const ZBufferCounters& c : tileCounters)
             total += c;
     }
     counters = total;

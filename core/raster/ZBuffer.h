@@ -1,5 +1,5 @@
 // mesh@screen → framebuffer: Catmull's z-buffer over the shared triangle kernel, with a
-// choice of stored depth format and compare, back-face culling and banded threads.
+// choice of stored depth format and compare, back-face culling and threads owning tiles.
 #pragma once
 
 #include "core/Values.h"
@@ -35,6 +35,7 @@ struct ZBufferCounters {
     uint64_t depthTests = 0;
     uint64_t depthPassed = 0;
     uint64_t overdraw = 0;      ///< passed fragments over a pixel already written by this call
+    uint64_t shaded = 0;        ///< pixels shaded: one per pixel written (deferred shading)
     ZBufferCounters& operator+=(const ZBufferCounters& o);
     bool operator==(const ZBufferCounters&) const = default;
 };
@@ -51,16 +52,35 @@ using FragmentShader =
 /// array's size does not match the mesh.
 FragmentShader defaultFragmentShader(const Mesh& mesh);
 
+/// How the z-buffer colours a visible pixel. The kinds the kernel knows (white, face colours,
+/// vertex colours interpolated with the weights) run without a call per pixel; Custom calls
+/// `custom` once per visible pixel. Face and vertex colours keep a reference to `mesh`.
+struct SurfaceShading {
+    enum class Kind { White, FaceColors, VertexColors, Custom };
+    Kind kind = Kind::White;
+    const Mesh* mesh = nullptr;
+    FragmentShader custom;
+};
+
+/// The kind defaultFragmentShader picks, with the same checks (same InputError messages).
+SurfaceShading defaultSurfaceShading(const Mesh& mesh);
+
 /// Draws the triangles of `screenMesh` (positions: x, y pixels, z depth in [0,1], w clip w)
 /// into `fb` in mesh order: a fragment is kept when depthPasses(format, compare, encoded
-/// depth, stored depth) holds; then colour = shade(...), depth = the decoded stored value,
-/// primId = faceIds[face] (the face index when faceIds is empty), overflow = the shader's
-/// flag. The depth buffer starts from fb.depth (encoded in `format`), so a cleared
-/// framebuffer (depth 1) starts at the far plane. Pixels are split into horizontal bands,
-/// each owned by one thread and drawn in mesh order, so the result is the same bytes for
-/// every thread count. `counters` is overwritten. Throws InputError for bad indices, faceIds
-/// of the wrong size, non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose
-/// arrays do not match its size.
+/// depth, stored depth) holds. Each pixel some fragment passed gets, from the last such
+/// fragment: colour = shade(...) with that fragment's weights, depth = the decoded stored
+/// value, primId = faceIds[face] (the face index when faceIds is empty), overflow = the
+/// shader's flag; shading runs once per such pixel, after visibility is resolved (deferred),
+/// so the shader is not called for fragments that are later overdrawn. The depth buffer
+/// starts from fb.depth (encoded in `format`), so a cleared framebuffer (depth 1) starts at
+/// the far plane. Triangles are set up once, binned into screen tiles in mesh order; each
+/// tile is owned by one thread, so the result is the same bytes for every thread count.
+/// `counters` is overwritten. Throws InputError for bad indices, faceIds of the wrong size,
+/// non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not match
+/// its size.
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters);
+/// The same with a custom shader (SurfaceShading::Kind::Custom).
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters);
 

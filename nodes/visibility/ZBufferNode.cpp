@@ -35,7 +35,7 @@ void registerZBuffer(Registry& registry) {
         auto fb = clearedFramebuffer(ctx);
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
-        renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh, &pixelLighting), counters);
+        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters);
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
             ctx.note("back-face culling: " + std::to_string(counters.culled) +
@@ -50,6 +50,7 @@ void registerZBuffer(Registry& registry) {
         ctx.count("depth_tests", double(counters.depthTests));
         ctx.count("depth_passed", double(counters.depthPassed));
         ctx.count("overdraw", double(counters.overdraw));
+        ctx.count("shaded_pixels", double(counters.shaded));
         ctx.setOutput("framebuffer", fb);
     };
     registry.add(std::move(d));

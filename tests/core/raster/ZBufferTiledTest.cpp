@@ -1,0 +1,351 @@
+// Tiled z-buffer against the per-band reference scan (one setupTriangle + rasterTriangle per
+// triangle and band, shading every passing fragment): the same framebuffer bytes and counters
+// on randomized scenes — slivers, huge and offscreen triangles, the wide 128-bit path, shared
+// edges, existing depth, scissor, culling, every depth format and compare, every shading
+// kind — and the same bytes for 1, 2 and 4 threads.
+#include "core/raster/ZBuffer.h"
+
+#include "ZBufferReference.h"
+#include "core/geometry/Procedural.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+
+namespace rf {
+namespace {
+
+enum class SceneKind { Soup, Slivers, Huge, SharedEdges, Sphere, Grid };
+
+const char* sceneName(SceneKind k) {
+    switch (k) {
+    case SceneKind::Soup: return "soup";
+    case SceneKind::Slivers: return "slivers";
+    case SceneKind::Huge: return "huge";
+    case SceneKind::SharedEdges: return "shared_edges";
+    case SceneKind::Sphere: return "sphere";
+    case SceneKind::Grid: return "grid";
+    }
+    return "?";
+}
+
+// A screen-space scene of `kind` for a w × h framebuffer, with vertex and face colours.
+Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Mesh m;
+    m.space = Space::Screen;
+    auto vertex = [&](double x, double y, double z, double wc) {
+        m.positions.push_back(Vec4(x, y, z, wc));
+        m.colors.push_back(Vec3(u(rng), u(rng), u(rng)));
+        return uint32_t(m.positions.size() - 1);
+    };
+    auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+        m.indices.insert(m.indices.end(), {a, b, c});
+    };
+    switch (kind) {
+    case SceneKind::Soup:
+        for (int i = 0; i < 300; ++i) {
+            const double cx = (u(rng) * 1.4 - 0.2) * w, cy = (u(rng) * 1.4 - 0.2) * h;
+            const double r = u(rng) < 0.1 ? 0.8 * w : 2 + u(rng) * 20;
+            uint32_t v[3];
+            for (uint32_t& k : v)
+                k = vertex(cx + (u(rng) - 0.5) * 2 * r, cy + (u(rng) - 0.5) * 2 * r,
+                           u(rng) * 1.2 - 0.1, 0.5 + u(rng) * 3);
+            tri(v[0], v[1], v[2]);
+        }
+        break;
+    case SceneKind::Slivers:
+        for (int i = 0; i < 200; ++i) {
+            const double x0 = u(rng) * w, y0 = u(rng) * h;
+            const double x1 = u(rng) * w, y1 = u(rng) * h;
+            const double t = u(rng), off = (u(rng) - 0.5) * 0.02;
+            const uint32_t a = vertex(x0, y0, u(rng), 1 + u(rng));
+            const uint32_t b = vertex(x1, y1, u(rng), 1 + u(rng));
+            const uint32_t c = vertex(x0 + t * (x1 - x0) + off, y0 + t * (y1 - y0) - off, u(rng),
+                                      1 + u(rng));
+            tri(a, b, c);
+        }
+        break;
+    case SceneKind::Huge:
+        // Beyond rasterFastLimit(8) ≈ 2.1e6 px: the 128-bit edge functions; some miss the rect.
+        for (int i = 0; i < 40; ++i) {
+            const double big = u(rng) < 0.5 ? 3e6 : 4e8;
+            uint32_t v[3];
+            for (uint32_t& k : v)
+                k = vertex((u(rng) - 0.5) * 2 * big, (u(rng) - 0.5) * 2 * big, u(rng),
+                           0.5 + u(rng));
+            tri(v[0], v[1], v[2]);
+            const uint32_t a = vertex(u(rng) * w, u(rng) * h, u(rng), 1.0);
+            const uint32_t b = vertex(-5e6, u(rng) * h, u(rng), 2.0);
+            const uint32_t c = vertex(u(rng) * w, 7e6, u(rng), 1.5);
+            tri(a, b, c);
+        }
+        break;
+    case SceneKind::SharedEdges: {
+        // A fan and a lattice whose vertices sit on pixel centres and half pixels: edges
+        // through centres, where the top-left rule decides.
+        const int n = 9;
+        std::vector<uint32_t> grid;
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+                grid.push_back(vertex(0.5 + i * (w - 1.0) / n, 0.5 + j * (h - 1.0) / n,
+                                      0.2 + 0.6 * u(rng), 1 + u(rng)));
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const uint32_t a = grid[size_t(j * (n + 1) + i)], b = a + 1;
+                const uint32_t c = a + uint32_t(n + 1), d = c + 1;
+                tri(a, c, d);
+                tri(a, d, b);
+            }
+        const uint32_t centre = vertex(w / 2.0, h / 2.0, 0.1, 1.0);
+        for (int k = 0; k < 24; ++k) {
+            const double a0 = k * 2 * std::acos(-1.0) / 24, a1 = (k + 1) * 2 * std::acos(-1.0) / 24;
+            const uint32_t p = vertex(w / 2.0 + std::round(30 * std::cos(a0)) + 0.5,
+                                      h / 2.0 + std::round(30 * std::sin(a0)), 0.15, 1.0);
+            const uint32_t q = vertex(w / 2.0 + std::round(30 * std::cos(a1)) + 0.5,
+                                      h / 2.0 + std::round(30 * std::sin(a1)), 0.15, 1.0);
+            tri(centre, p, q);
+        }
+        break;
+    }
+    case SceneKind::Sphere: {
+        const Mesh s = makeIcosphere(3, 1.0);
+        for (const Vec4& p : s.positions) {
+            const double wc = 3.0 - p.z;
+            vertex(w / 2.0 + 0.45 * h * p.x / wc * 3, h / 2.0 - 0.45 * h * p.y / wc * 3,
+                   0.5 + 0.2 * p.z, wc);
+        }
+        m.indices = s.indices;
+        break;
+    }
+    case SceneKind::Grid: {
+        // A 24 × 24 grid rotated −60° about x, in perspective.
+        const int n = 24;
+        const double c = std::cos(-60.0 * std::acos(-1.0) / 180), sn = std::sin(-60.0 * std::acos(-1.0) / 180);
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) {
+                const double x = -1 + 2.0 * i / n, y0 = -1 + 2.0 * j / n;
+                const double y = y0 * c, z = y0 * sn;
+                const double wc = 2.5 - z;
+                vertex(w / 2.0 + 0.8 * w * x / wc, h / 2.0 - 0.8 * h * y / wc, 0.3 + 0.2 * z, wc);
+            }
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const uint32_t a = uint32_t(j * (n + 1) + i), b = a + 1;
+                const uint32_t cc = a + uint32_t(n + 1), d = cc + 1;
+                tri(a, cc, d);
+                tri(a, d, b);
+            }
+        break;
+    }
+    }
+    for (size_t f = 0; f < m.triangleCount(); ++f)
+        m.faceColors.push_back(Vec3(u(rng), u(rng), u(rng)));
+    if (seed % 2 == 0)
+        for (size_t f = 0; f < m.triangleCount(); ++f)
+            m.faceIds.push_back(uint32_t(1000 + 3 * f));
+    return m;
+}
+
+// A framebuffer with a background and, in a few places, depth already written (including
+// values encodeDepth clamps: −0, beyond 1, NaN).
+Framebuffer startFramebuffer(int w, int h, uint32_t seed) {
+    Framebuffer fb(w, h, Vec3f(0.1f, 0.2f, 0.3f));
+    std::mt19937 rng(seed * 7 + 1);
+    std::uniform_int_distribution<size_t> pick(0, fb.depth.size() - 1);
+    const double special[] = {0.25, 0.5, 0.75, -0.0, 2.0, std::nan(""), 0.0, 1e-9};
+    for (int k = 0; k < 200; ++k)
+        fb.depth[pick(rng)] = special[k % 8];
+    return fb;
+}
+
+// A custom shader whose colour and overflow depend on the face and every weight.
+Vec3f customShade(size_t face, double b0, double b1, double b2, bool* overflow) {
+    *overflow = b0 > 0.5;
+    return Vec3f(float(b0), float(b1 * 0.5 + 0.25 * double(face % 3)), float(b2));
+}
+
+void expectSameBytes(const Framebuffer& a, const Framebuffer& b, const std::string& what) {
+    ASSERT_EQ(a.color.size(), b.color.size()) << what;
+    EXPECT_EQ(std::memcmp(a.color.data(), b.color.data(), a.color.size() * sizeof(Vec3f)), 0)
+        << what << ": colour";
+    EXPECT_EQ(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(double)), 0)
+        << what << ": depth";
+    EXPECT_EQ(a.primId, b.primId) << what << ": ids";
+    EXPECT_EQ(a.overflow, b.overflow) << what << ": overflow";
+}
+
+void expectSameCounters(const ZBufferCounters& a, const ZBufferCounters& b,
+                        const std::string& what) {
+    EXPECT_EQ(a.trianglesIn, b.trianglesIn) << what;
+    EXPECT_EQ(a.culled, b.culled) << what;
+    EXPECT_EQ(a.degenerate, b.degenerate) << what;
+    EXPECT_EQ(a.offscreen, b.offscreen) << what;
+    EXPECT_EQ(a.rasterized, b.rasterized) << what;
+    EXPECT_EQ(a.fragments, b.fragments) << what;
+    EXPECT_EQ(a.depthClipped, b.depthClipped) << what;
+    EXPECT_EQ(a.depthTests, b.depthTests) << what;
+    EXPECT_EQ(a.depthPassed, b.depthPassed) << what;
+    EXPECT_EQ(a.overdraw, b.overdraw) << what;
+}
+
+struct Variant {
+    DepthFormat format;
+    DepthCompare compare;
+};
+
+class ZBufferTiled : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
+    const Variant v = GetParam();
+    const int w = 203, h = 141; // several 64-pixel tiles, partial ones at the right and bottom
+    uint32_t seed = 1;
+    for (SceneKind kind : {SceneKind::Soup, SceneKind::Slivers, SceneKind::Huge,
+                           SceneKind::SharedEdges, SceneKind::Sphere, SceneKind::Grid}) {
+        for (int option = 0; option < 4; ++option, ++seed) {
+            Mesh m = makeScene(kind, w, h, seed);
+            // Vertex colours, then face colours, then white, then the custom shader.
+            if (option == 0)
+                m.faceColors.clear();
+            if (option == 2) {
+                m.faceColors.clear();
+                m.colors.clear();
+            }
+            ZBufferSettings s;
+            s.format = v.format;
+            s.compare = v.compare;
+            s.cullBackFaces = option % 2 == 1;
+            s.frontFace = seed % 3 == 0 ? Winding::Clockwise : Winding::CounterClockwise;
+            s.raster.subpixelBits = option == 3 ? 4 : 8;
+            s.raster.perspectiveCorrect = option != 2;
+            if (option == 1)
+                s.raster.scissor = PixelRect{17, 9, 190, 130};
+            if (option == 2)
+                s.raster.scissor = PixelRect{-20, 70, 100, 500};
+            const FragmentShader refShade =
+                option == 3 ? FragmentShader(customShade) : defaultFragmentShader(m);
+            const SurfaceShading shading = [&] {
+                if (option != 3)
+                    return defaultSurfaceShading(m);
+                SurfaceShading c;
+                c.kind = SurfaceShading::Kind::Custom;
+                c.mesh = &m;
+                c.custom = customShade;
+                return c;
+            }();
+            Framebuffer ref = startFramebuffer(w, h, seed);
+            ZBufferCounters refC;
+            s.threads = 1;
+            testing::renderZBufferReference(m, ref, s, refShade, refC);
+            for (int threads : {1, 2, 4}) {
+                const std::string what = std::string(sceneName(kind)) + " option " +
+                                         std::to_string(option) + ", " +
+                                         std::to_string(threads) + " threads";
+                s.threads = threads;
+                Framebuffer fb = startFramebuffer(w, h, seed);
+                ZBufferCounters c;
+                renderZBuffer(m, fb, s, shading, c);
+                expectSameBytes(fb, ref, what);
+                expectSameCounters(c, refC, what);
+                // Shading is deferred: once per pixel written, never more than passed.
+                Framebuffer before = startFramebuffer(w, h, seed);
+                uint64_t written = 0;
+                for (size_t i = 0; i < fb.primId.size(); ++i)
+                    written += fb.primId[i] != before.primId[i] ? 1 : 0;
+                EXPECT_EQ(c.shaded, written) << what;
+                EXPECT_LE(c.shaded, c.depthPassed) << what;
+                // The std::function overload gives the same bytes.
+                Framebuffer fb2 = startFramebuffer(w, h, seed);
+                ZBufferCounters c2;
+                renderZBuffer(m, fb2, s, refShade, c2);
+                expectSameBytes(fb2, ref, what + " (FragmentShader)");
+                if (::testing::Test::HasFailure())
+                    return;
+            }
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FormatsAndCompares, ZBufferTiled,
+    ::testing::Values(Variant{DepthFormat::Unorm16, DepthCompare::Less},
+                      Variant{DepthFormat::Unorm16, DepthCompare::LessEqual},
+                      Variant{DepthFormat::Unorm24, DepthCompare::Less},
+                      Variant{DepthFormat::Unorm24, DepthCompare::LessEqual},
+                      Variant{DepthFormat::Float32, DepthCompare::Less},
+                      Variant{DepthFormat::Float32, DepthCompare::LessEqual},
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::Less},
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::LessEqual}),
+    [](const ::testing::TestParamInfo<Variant>& p) {
+        return std::string(depthFormatName(p.param.format)) + "_" +
+               depthCompareName(p.param.compare);
+    });
+
+// Full-size scenes as the benchmark draws them: 1, 2 and 4 threads give the same bytes, and
+// the same bytes as the reference.
+TEST(ZBufferTiledThreads, LargeFramesSameBytesForOneTwoFourThreads) {
+    const int w = 640, h = 360;
+    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Soup, SceneKind::Grid}) {
+        const Mesh m = makeScene(kind, w, h, 11);
+        ZBufferSettings s;
+        Framebuffer ref(w, h);
+        ZBufferCounters refC;
+        testing::renderZBufferReference(m, ref, s, defaultFragmentShader(m), refC);
+        for (int threads : {1, 2, 4}) {
+            s.threads = threads;
+            Framebuffer fb(w, h);
+            ZBufferCounters c;
+            renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+            const std::string what =
+                std::string(sceneName(kind)) + ", " + std::to_string(threads) + " threads";
+            expectSameBytes(fb, ref, what);
+            expectSameCounters(c, refC, what);
+        }
+    }
+}
+
+// Errors name the first bad triangle whatever the thread count (setup runs in chunks).
+TEST(ZBufferTiledThreads, FirstBadTriangleIsReportedForEveryThreadCount) {
+    Mesh m = makeScene(SceneKind::Soup, 64, 64, 3);
+    while (m.triangleCount() < 20000) {
+        const size_t n = m.indices.size();
+        for (size_t i = 0; i < n && m.triangleCount() < 20000; ++i)
+            m.indices.push_back(m.indices[i]);
+    }
+    m.faceColors.clear();
+    m.faceIds.clear();
+    m.positions.push_back(Vec4(1, 1, 0.5, -1.0)); // w < 0
+    const uint32_t bad = uint32_t(m.positions.size() - 1);
+    m.colors.push_back(Vec3(1.0));
+    for (size_t f : {size_t(15000), size_t(17000)})
+        m.indices[3 * f + 1] = bad;
+    std::string expected;
+    try {
+        Framebuffer fb(64, 64);
+        ZBufferCounters c;
+        ZBufferSettings s;
+        testing::renderZBufferReference(m, fb, s, defaultFragmentShader(m), c);
+    } catch (const InputError& e) {
+        expected = e.what();
+    }
+    ASSERT_NE(expected.find("triangle 15000"), std::string::npos) << expected;
+    for (int threads : {1, 2, 4, 7}) {
+        ZBufferSettings s;
+        s.threads = threads;
+        Framebuffer fb(64, 64);
+        ZBufferCounters c;
+        try {
+            renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+            ADD_FAILURE() << "no error with " << threads << " threads";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), expected) << threads << " threads";
+        }
+    }
+}
+
+} // namespace
+} // namespace rf
