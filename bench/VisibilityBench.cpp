@@ -135,16 +135,18 @@ void BM_TriangleKernel(benchmark::State& state) {
     report(state, m, fragments);
 }
 
-// renderZBuffer into a framebuffer created and cleared per frame, as the node does.
+// renderZBuffer into a framebuffer created and cleared per frame, with a workspace kept from
+// frame to frame, as the node does.
 void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull) {
     const auto shade = defaultSurfaceShading(m);
     ZBufferSettings s;
     s.threads = threads;
     s.cullBackFaces = cull;
     ZBufferCounters c;
+    ZBufferWorkspace workspace;
     for (auto _ : state) {
         Framebuffer fb(kWidth, kHeight);
-        renderZBuffer(m, fb, s, shade, c);
+        renderZBuffer(m, fb, s, shade, c, workspace);
         benchmark::DoNotOptimize(fb.primId.data());
     }
     report(state, m, c.fragments);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -94,7 +95,6 @@ constexpr int kTile = 64;
 struct Setup {
     int64_t x[3], y[3];
     double z[3];
-    double invW[3];
     double invArea;  ///< 1 / (2A) in units², the integer doubled area rounded once
     PixelRect bounds; ///< candidate pixels inside the drawn rect (not empty)
     uint32_t face;
@@ -110,7 +110,31 @@ inline int64_t roundHalfAway(double v) {
     return t + (frac >= 0.5 ? 1 : 0) - (frac <= -0.5 ? 1 : 0);
 }
 
-enum class Fate : uint8_t { Raster, Culled, Degenerate, Offscreen };
+// Raster: scanned (RasterEmpty: scanned at setup already, its few candidate pixel centres
+// all outside, so there is nothing to bin).
+enum class Fate : uint8_t { Raster, RasterEmpty, Culled, Degenerate, Offscreen };
+
+// Whether any pixel centre of a small rect (at most kTinyPixels) lies inside the oriented
+// triangle: the edge functions and top-left rule of scanInTile, evaluated directly.
+constexpr int kTinyPixels = 4;
+bool coversAnyCentre(const int64_t x[3], const int64_t y[3], const PixelRect& r, int64_t half,
+                     int64_t step) {
+    for (int py = r.y0; py < r.y1; ++py)
+        for (int px = r.x0; px < r.x1; ++px) {
+            const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
+            bool inside = true;
+            for (int i = 0; i < 3 && inside; ++i) {
+                const int a = (i + 1) % 3, b = (i + 2) % 3;
+                const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+                const int64_t e = dx * (cy - y[a]) - dy * (cx - x[a]);
+                const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+                inside = topLeft ? e >= 0 : e > 0;
+            }
+            if (inside)
+                return true;
+        }
+    return false;
+}
 
 // setupTriangle's snapping and classification, plus what the scan needs, without building a
 // TriangleSetup. Bad vertices go to setupTriangle itself so the message is the same.
@@ -121,6 +145,7 @@ struct SetupContext {
     Winding front;
     double scale, fastLimit, wideLimit;
     int64_t half, step;
+    int shift; ///< s + 1: step = 2^shift
 };
 
 Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
@@ -156,11 +181,13 @@ Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
     const int64_t maxX = std::max({t.x[0], t.x[1], t.x[2]});
     const int64_t minY = std::min({t.y[0], t.y[1], t.y[2]});
     const int64_t maxY = std::max({t.y[0], t.y[1], t.y[2]});
-    // Pixel px is a candidate when its centre (2px + 1)·2^s lies in [min, max].
-    const int64_t px0 = std::max<int64_t>(-detail::floorDiv(-(minX - c.half), c.step), c.rect.x0);
-    const int64_t px1 = std::min<int64_t>(detail::floorDiv(maxX - c.half, c.step) + 1, c.rect.x1);
-    const int64_t py0 = std::max<int64_t>(-detail::floorDiv(-(minY - c.half), c.step), c.rect.y0);
-    const int64_t py1 = std::min<int64_t>(detail::floorDiv(maxY - c.half, c.step) + 1, c.rect.y1);
+    // Pixel px is a candidate when its centre (2px + 1)·2^s lies in [min, max]; the step is
+    // 2^(s+1), so floor division is an arithmetic shift (and ceil(a/2^k) = −floor(−a/2^k)).
+    const int k = c.shift;
+    const int64_t px0 = std::max<int64_t>(-((c.half - minX) >> k), c.rect.x0);
+    const int64_t px1 = std::min<int64_t>(((maxX - c.half) >> k) + 1, c.rect.x1);
+    const int64_t py0 = std::max<int64_t>(-((c.half - minY) >> k), c.rect.y0);
+    const int64_t py1 = std::min<int64_t>(((maxY - c.half) >> k) + 1, c.rect.y1);
     if (px1 <= px0 || py1 <= py0)
         return Fate::Offscreen;
     t.bounds = {int(px0), int(py0), int(px1), int(py1)};
@@ -169,15 +196,16 @@ Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
     t.swapped = sign < 0;
     for (int i = 0; i < 3; ++i) {
         t.z[i] = v[i].z;
-        t.invW[i] = 1.0 / v[i].w;
     }
     if (t.swapped) {
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
         std::swap(t.z[1], t.z[2]);
-        std::swap(t.invW[1], t.invW[2]);
     }
     t.invArea = 1.0 / double(sign > 0 ? area2 : -area2);
+    if (!wide && t.bounds.width() * t.bounds.height() <= kTinyPixels &&
+        !coversAnyCentre(t.x, t.y, t.bounds, c.half, c.step))
+        return Fate::RasterEmpty;
     return Fate::Raster;
 }
 
@@ -207,8 +235,10 @@ inline bool passes(uint32_t incoming, uint32_t stored) {
 // triangle of the last fragment that passed (null: none yet in this call).
 struct TileState {
     PixelRect rect;
-    uint32_t stored[kTile * kTile];
-    const Setup* winner[kTile * kTile];
+    // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
+    // writes back unchanged) the entries after it.
+    uint32_t stored[kTile * kTile + 4];
+    const Setup* winner[kTile * kTile + 4];
 };
 
 struct TileCounters {
@@ -278,10 +308,146 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
     c.overdraw += over;
 }
 
+// Four pixels of a row at a time, exact: the edge functions are integers below 2^51 here
+// (checked per triangle and tile), so double holds them and their sums without rounding, and
+// double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
+// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: the build does
+// not enable FMA). GCC vector extensions; without AVX the compiler uses SSE2 pairs.
+// The helpers below are internal and inlined: the 32-byte vector ABI note does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double V4d __attribute__((vector_size(32)));
+typedef int64_t V4l __attribute__((vector_size(32)));
+typedef float V4f __attribute__((vector_size(16)));
+typedef int32_t V4i __attribute__((vector_size(16)));
+constexpr int kLanes = 4;
+constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
+
+inline bool anyLane(V4l m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+inline V4d selectOrZero(V4l m, V4d v) { return (V4d)((V4l)v & m); }
+
+template <DepthFormat F>
+inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
+        const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
+        const V4d v = d * k;
+        const V4i t = __builtin_convertvector(v, V4i); // truncation: v ≥ 0
+        const V4d frac = v - __builtin_convertvector(t, V4d);
+        return t - __builtin_convertvector(frac >= 0.5, V4i); // round half away from zero
+    } else if constexpr (F == DepthFormat::Float32) {
+        return (V4i)__builtin_convertvector(d + 0.0, V4f);
+    } else {
+        return (V4i)__builtin_convertvector(1.0 - d, V4f);
+    }
+}
+
+template <DepthFormat F, DepthCompare C>
+inline V4i passesLanes(V4i incoming, V4i stored) { // stored values are below 2^31: signed is fine
+    if constexpr (F == DepthFormat::Float32Reversed)
+        return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
+    else
+        return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
+}
+
+// Whether every edge function over r (and kLanes − 1 pixels past its right end) stays below
+// 2^51 in magnitude.
+inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t half) {
+    const double limit = 0x1p51;
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const double dx = std::abs(double(t.x[b] - t.x[a])), dy = std::abs(double(t.y[b] - t.y[a]));
+        const double cyA = std::abs(double(int64_t(r.y0) * step + half - t.y[a]));
+        const double cyB = std::abs(double(int64_t(r.y1) * step + half - t.y[a]));
+        const double cxA = std::abs(double(int64_t(r.x0) * step + half - t.x[a]));
+        const double cxB = std::abs(double(int64_t(r.x1 + kLanes) * step + half - t.x[a]));
+        if (dx * std::max(cyA, cyB) + dy * std::max(cxA, cxB) + double(step) >= limit)
+            return false;
+    }
+    return true;
+}
+
+template <DepthFormat F, DepthCompare C>
+__attribute__((target("avx2"))) void scanInTileLanes(const Setup& t, const PixelRect& r, int s,
+                                                     TileState& st, TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    int64_t e[3], dEy[3];
+    V4d dEx4[3], lane[3], bias[3];
+    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        const int64_t bi = topLeft ? 0 : 1;
+        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi;
+        dEy[i] = dx * step;
+        const double dEx = double(-dy * step);
+        lane[i] = laneIndex * dEx; // exact: integers below 2^51
+        dEx4[i] = V4d{} + double(kLanes) * dEx;
+        bias[i] = V4d{} + double(bi);
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    const V4l laneL = {0, 1, 2, 3};
+    const V4l self = V4l{} + int64_t(reinterpret_cast<intptr_t>(&t));
+    V4l fragments = {}, clipped = {}, passed = {}, over = {};
+    for (int py = r.y0; py < r.y1; ++py) {
+        V4d w0 = double(e[0]) + lane[0], w1 = double(e[1]) + lane[1], w2 = double(e[2]) + lane[2];
+        uint32_t* stored = st.stored + (py - ty) * kTile - tx;
+        const Setup** winner = st.winner + (py - ty) * kTile - tx;
+        for (int px = r.x0; px < r.x1; px += kLanes) {
+            const V4l valid = (V4l{} + int64_t(px)) + laneL < int64_t(r.x1);
+            const V4l cover = valid & (w0 >= 0.0) & (w1 >= 0.0) & (w2 >= 0.0);
+            if (anyLane(cover)) {
+                const V4d l0 = (w0 + bias[0]) * invArea;
+                const V4d l1 = (w1 + bias[1]) * invArea;
+                const V4d l2 = (w2 + bias[2]) * invArea;
+                const V4d depth = l0 * z0 + l1 * z1 + l2 * z2;
+                const V4l inRange = cover & (depth >= 0.0) & (depth <= 1.0);
+                fragments -= cover;
+                clipped -= cover & ~inRange;
+                V4i old;
+                std::memcpy(&old, stored + px, sizeof old);
+                const V4i incoming = encodeLanes<F>(selectOrZero(inRange, depth));
+                const V4l pass =
+                    inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
+                if (anyLane(pass)) {
+                    const V4i pass32 = __builtin_convertvector(pass, V4i);
+                    const V4i next = (incoming & pass32) | (old & ~pass32);
+                    std::memcpy(stored + px, &next, sizeof next);
+                    V4l who;
+                    std::memcpy(&who, winner + px, sizeof who);
+                    passed -= pass;
+                    over -= pass & (who != 0);
+                    const V4l nextWho = (self & pass) | (who & ~pass);
+                    std::memcpy(winner + px, &nextWho, sizeof nextWho);
+                }
+            }
+            w0 += dEx4[0];
+            w1 += dEx4[1];
+            w2 += dEx4[2];
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    const auto sum = [](V4l v) { return uint64_t(v[0] + v[1] + v[2] + v[3]); };
+    c.fragments += sum(fragments);
+    c.depthClipped += sum(clipped);
+    c.depthTests += sum(fragments) - sum(clipped);
+    c.depthPassed += sum(passed);
+    c.overdraw += sum(over);
+}
+
 // The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
 // pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
 template <class T>
-inline void weightsAt(const Setup& t, int px, int py, int s, bool perspective, double b[3]) {
+inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s,
+                      bool perspective, double b[3]) {
     const int64_t step = int64_t(1) << (s + 1);
     const int64_t half = int64_t(1) << s;
     const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
@@ -293,7 +459,7 @@ inline void weightsAt(const Setup& t, int px, int py, int s, bool perspective, d
         l[i] = double(e) * t.invArea;
     }
     if (perspective) {
-        const double q0 = l[0] * t.invW[0], q1 = l[1] * t.invW[1], q2 = l[2] * t.invW[2];
+        const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
         const double inv = 1.0 / (q0 + q1 + q2);
         l[0] = q0 * inv;
         l[1] = q1 * inv;
@@ -334,11 +500,20 @@ uint64_t resolveTile(const FrameContext& f, const TileState& st) {
             if constexpr (K == SurfaceShading::Kind::FaceColors) {
                 color = Vec3f(mesh.faceColors[face]);
             } else if constexpr (K != SurfaceShading::Kind::White) {
+                // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
+                const uint32_t* v = &mesh.indices[3 * face];
+                const Vec4* pos = mesh.positions.data();
+                double invW[3];
+                if (f.perspective) {
+                    invW[0] = 1.0 / pos[v[0]].w;
+                    invW[1] = 1.0 / pos[v[t->swapped ? 2 : 1]].w;
+                    invW[2] = 1.0 / pos[v[t->swapped ? 1 : 2]].w;
+                }
                 double b[3];
                 if (t->wide)
-                    weightsAt<Int128>(*t, px, py, f.subpixelBits, f.perspective, b);
+                    weightsAt<Int128>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
                 else
-                    weightsAt<int64_t>(*t, px, py, f.subpixelBits, f.perspective, b);
+                    weightsAt<int64_t>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
                 if constexpr (K == SurfaceShading::Kind::VertexColors)
                     color = vertexColorAt(mesh, face, b[0], b[1], b[2]);
                 else
@@ -357,7 +532,9 @@ using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCou
 
 template <DepthFormat F, DepthCompare C>
 void pickScan(ScanFn& fast, ScanFn& wide) {
-    fast = &scanInTile<int64_t, F, C>;
+    // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
+    static const bool lanes = __builtin_cpu_supports("avx2");
+    fast = lanes ? &scanInTileLanes<F, C> : &scanInTile<int64_t, F, C>;
     wide = &scanInTile<Int128, F, C>;
 }
 
@@ -423,6 +600,41 @@ struct Chunk {
 
 } // namespace
 
+struct ZBufferWorkspace::Impl {
+    std::vector<Chunk> chunks;
+};
+
+ZBufferWorkspace::ZBufferWorkspace() : impl_(std::make_unique<Impl>()) {}
+ZBufferWorkspace::~ZBufferWorkspace() = default;
+
+ZBufferWorkspacePool::Lease::~Lease() {
+    if (pool_ && workspace_) {
+        const std::lock_guard<std::mutex> lock(pool_->mutex_);
+        pool_->free_.push_back(std::move(workspace_));
+    }
+}
+
+ZBufferWorkspacePool::Lease ZBufferWorkspacePool::acquire() {
+    Lease lease;
+    lease.pool_ = this;
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!free_.empty()) {
+            lease.workspace_ = std::move(free_.back());
+            free_.pop_back();
+        }
+    }
+    if (!lease.workspace_)
+        lease.workspace_ = std::make_unique<ZBufferWorkspace>();
+    return lease;
+}
+
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters) {
+    ZBufferWorkspace workspace;
+    renderZBuffer(screenMesh, fb, settings, shading, counters, workspace);
+}
+
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters) {
     if (!shade)
@@ -435,7 +647,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
 }
 
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
-                   const SurfaceShading& shading, ZBufferCounters& counters) {
+                   const SurfaceShading& shading, ZBufferCounters& counters,
+                   ZBufferWorkspace& workspace) {
     const Mesh& mesh = screenMesh;
     checkInputs(mesh, fb);
     if (settings.threads < 0)
@@ -480,7 +693,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     // before a failing one runs to its end and the lowest failing chunk's error is rethrown.
     const size_t chunkCount =
         std::max<size_t>(1, std::min<size_t>(size_t(threads), (faces + 4095) / 4096));
-    std::vector<Chunk> chunks(chunkCount);
+    std::vector<Chunk>& chunks = workspace.impl_->chunks;
+    if (chunks.size() < chunkCount)
+        chunks.resize(chunkCount);
     SetupContext sc;
     sc.raster = &settings.raster;
     sc.rect = rect;
@@ -491,13 +706,18 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     sc.wideLimit = rasterWideLimit(s);
     sc.half = int64_t(1) << s;
     sc.step = int64_t(1) << (s + 1);
+    sc.shift = s + 1;
     const Vec4* positions = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
     runBands(chunkCount, threads, [&](size_t ci) {
         Chunk& ch = chunks[ci];
         ch.begin = faces * ci / chunkCount;
         ch.end = faces * (ci + 1) / chunkCount;
+        ch.counters = ZBufferCounters{};
         ch.bins.resize(tileCount);
+        for (std::vector<uint32_t>& bin : ch.bins)
+            bin.clear();
+        ch.setups.clear();
         ch.setups.reserve(ch.end - ch.begin);
         Setup t;
         for (size_t f = ch.begin; f < ch.end; ++f) {
@@ -513,6 +733,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             case Fate::Degenerate: ++ch.counters.degenerate; continue;
             case Fate::Culled: ++ch.counters.culled; continue;
             case Fate::Offscreen: ++ch.counters.offscreen; continue;
+            case Fate::RasterEmpty: ++ch.counters.rasterized; continue;
             case Fate::Raster: break;
             }
             ++ch.counters.rasterized;
@@ -527,8 +748,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     });
     ZBufferCounters total;
     total.trianglesIn = faces;
-    for (const Chunk& ch : chunks)
-        total += ch.counters;
+    for (size_t ci = 0; ci < chunkCount; ++ci)
+        total += chunks[ci].counters;
 
     if (total.rasterized > 0) {
         ScanFn scanFast, scanWide;
@@ -559,8 +780,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                        std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
                        std::min(rect.y1, rect.y0 + (ty + 1) * kTile)};
             bool any = false;
-            for (const Chunk& ch : chunks)
-                any = any || !ch.bins[ti].empty();
+            for (size_t ci = 0; ci < chunkCount; ++ci)
+                any = any || !chunks[ci].bins[ti].empty();
             if (!any)
                 return;
             for (int py = st.rect.y0; py < st.rect.y1; ++py) {
@@ -572,7 +793,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 }
             }
             TileCounters c;
-            for (const Chunk& ch : chunks) {
+            for (size_t ci = 0; ci < chunkCount; ++ci) {
+                const Chunk& ch = chunks[ci];
                 const Setup* setups = ch.setups.data();
                 for (uint32_t k : ch.bins[ti]) {
                     const Setup& t = setups[k];

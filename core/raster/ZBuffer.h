@@ -8,6 +8,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 namespace rf {
 
@@ -80,6 +83,45 @@ SurfaceShading defaultSurfaceShading(const Mesh& mesh);
 /// its size.
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters);
+
+/// Memory renderZBuffer keeps from one frame to the next (triangle setups, tile bins), so a
+/// frame does not pay for fresh pages. One frame at a time: not shared by concurrent calls.
+class ZBufferWorkspace {
+public:
+    ZBufferWorkspace();
+    ~ZBufferWorkspace();
+    ZBufferWorkspace(const ZBufferWorkspace&) = delete;
+    ZBufferWorkspace& operator=(const ZBufferWorkspace&) = delete;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Workspaces handed out one per concurrent frame and returned when the lease ends; safe to
+/// use from several threads. A node keeps one pool for all its runs.
+class ZBufferWorkspacePool {
+public:
+    class Lease {
+    public:
+        Lease() = default;
+        Lease(Lease&& o) noexcept : pool_(o.pool_), workspace_(std::move(o.workspace_)) {}
+        Lease& operator=(Lease&&) = delete;
+        ~Lease();
+        ZBufferWorkspace& operator*() const { return *workspace_; }
+    private:
+        friend class ZBufferWorkspacePool;
+        ZBufferWorkspacePool* pool_ = nullptr;
+        std::unique_ptr<ZBufferWorkspace> workspace_;
+    };
+    Lease acquire();
+private:
+    std::mutex mutex_;
+    std::vector<std::unique_ptr<ZBufferWorkspace>> free_;
+};
+
+/// The same, reusing `workspace`'s memory.
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters,
+                   ZBufferWorkspace& workspace);
 /// The same with a custom shader (SurfaceShading::Kind::Custom).
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters);

@@ -24,7 +24,9 @@ void registerZBuffer(Registry& registry) {
         cullBackfacesParam(),
         backgroundParam(),
     };
-    d.execute = [](NodeContext& ctx) {
+    // Setups and bins keep their memory from run to run (one workspace per concurrent run).
+    auto workspaces = std::make_shared<ZBufferWorkspacePool>();
+    d.execute = [workspaces](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
@@ -35,7 +37,9 @@ void registerZBuffer(Registry& registry) {
         auto fb = clearedFramebuffer(ctx);
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
-        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters);
+        const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
+        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters,
+                      *workspace);
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
             ctx.note("back-face culling: " + std::to_string(counters.culled) +
