@@ -479,49 +479,77 @@ struct FrameContext {
     bool perspective;
 };
 
+// decodeDepth inline (the same formulas).
+inline double decodeInline(DepthFormat format, uint32_t v) {
+    switch (format) {
+    case DepthFormat::Unorm16: return double(v) / 65535.0;
+    case DepthFormat::Unorm24: return double(v) / 16777215.0;
+    case DepthFormat::Float32: return double(std::bit_cast<float>(v));
+    case DepthFormat::Float32Reversed: return 1.0 - double(std::bit_cast<float>(v));
+    }
+    return 1.0;
+}
+
 // Shades every pixel of the tile that a fragment passed, once, with the winner's weights.
+// What depends only on the winning triangle (its 1/w, vertex colours, id) is looked up once
+// per run of pixels with the same winner.
 template <SurfaceShading::Kind K>
 uint64_t resolveTile(const FrameContext& f, const TileState& st) {
     Framebuffer& fb = *f.fb;
     const Mesh& mesh = *f.mesh;
     const bool ids = !mesh.faceIds.empty();
+    const Vec4* pos = mesh.positions.data();
+    const uint32_t* indices = mesh.indices.data();
     uint64_t shaded = 0;
+    const Setup* last = nullptr;
+    double invW[3] = {1, 1, 1};
+    Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
+    Vec3f faceColor(1.0f);
+    int32_t id = -1;
     for (int py = st.rect.y0; py < st.rect.y1; ++py) {
         const int row = (py - st.rect.y0) * kTile - st.rect.x0;
+        const size_t rowIndex = fb.index(0, py);
         for (int px = st.rect.x0; px < st.rect.x1; ++px) {
             const Setup* t = st.winner[row + px];
             if (!t)
                 continue;
             ++shaded;
-            const size_t i = fb.index(px, py);
+            const size_t i = rowIndex + size_t(px);
             const size_t face = t->face;
-            Vec3f color(1.0f);
-            bool overflow = false;
-            if constexpr (K == SurfaceShading::Kind::FaceColors) {
-                color = Vec3f(mesh.faceColors[face]);
-            } else if constexpr (K != SurfaceShading::Kind::White) {
-                // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
-                const uint32_t* v = &mesh.indices[3 * face];
-                const Vec4* pos = mesh.positions.data();
-                double invW[3];
-                if (f.perspective) {
+            if (t != last) {
+                last = t;
+                const uint32_t* v = &indices[3 * face];
+                id = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
+                if constexpr (K == SurfaceShading::Kind::FaceColors)
+                    faceColor = Vec3f(mesh.faceColors[face]);
+                if constexpr (K == SurfaceShading::Kind::VertexColors)
+                    for (int k = 0; k < 3; ++k)
+                        vc[k] = mesh.colors[v[k]];
+                if (K != SurfaceShading::Kind::White && K != SurfaceShading::Kind::FaceColors &&
+                    f.perspective) {
+                    // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
                     invW[0] = 1.0 / pos[v[0]].w;
                     invW[1] = 1.0 / pos[v[t->swapped ? 2 : 1]].w;
                     invW[2] = 1.0 / pos[v[t->swapped ? 1 : 2]].w;
                 }
+            }
+            Vec3f color = faceColor;
+            bool overflow = false;
+            if constexpr (K == SurfaceShading::Kind::VertexColors ||
+                          K == SurfaceShading::Kind::Custom) {
                 double b[3];
                 if (t->wide)
                     weightsAt<Int128>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
                 else
                     weightsAt<int64_t>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
                 if constexpr (K == SurfaceShading::Kind::VertexColors)
-                    color = vertexColorAt(mesh, face, b[0], b[1], b[2]);
+                    color = Vec3f(b[0] * vc[0] + b[1] * vc[1] + b[2] * vc[2]);
                 else
                     color = f.shading->custom(face, b[0], b[1], b[2], &overflow);
             }
             fb.color[i] = color;
-            fb.depth[i] = decodeDepth(f.format, st.stored[row + px]);
-            fb.primId[i] = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
+            fb.depth[i] = decodeInline(f.format, st.stored[row + px]);
+            fb.primId[i] = id;
             fb.overflow[i] = overflow ? 1 : 0;
         }
     }
