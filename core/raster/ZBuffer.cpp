@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <immintrin.h>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -239,7 +240,26 @@ struct TileState {
     // writes back unchanged) the entries after it.
     uint32_t stored[kTile * kTile + 4];
     const Setup* winner[kTile * kTile + 4];
+    /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
+    /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
+    /// values nearer, so the bound stays true between refreshes.
+    uint32_t bound[(kTile / 8) * (kTile / 8)];
 };
+
+// The farthest stored value of the 8×8 block at `origin` (row pitch kTile).
+inline uint32_t blockFarthest(const uint32_t* origin, bool reversed) {
+    uint32_t far = origin[0];
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            const uint32_t v = origin[y * kTile + x];
+            far = reversed ? std::min(far, v) : std::max(far, v);
+        }
+    return far;
+}
+
+inline uint32_t* blockOrigin(TileState& st, int b) {
+    return st.stored + (b / (kTile / 8)) * 8 * kTile + (b % (kTile / 8)) * 8;
+}
 
 struct TileCounters {
     uint64_t fragments = 0, depthClipped = 0, depthTests = 0, depthPassed = 0, overdraw = 0;
@@ -322,7 +342,9 @@ typedef int32_t V4i __attribute__((vector_size(16)));
 constexpr int kLanes = 4;
 constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
 
-inline bool anyLane(V4l m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+__attribute__((target("avx2"))) inline bool anyLane(V4l m) {
+    return !_mm256_testz_si256(__m256i(m), __m256i(m));
+}
 inline V4d selectOrZero(V4l m, V4d v) { return (V4d)((V4l)v & m); }
 
 template <DepthFormat F>
@@ -479,6 +501,160 @@ struct FrameContext {
     bool perspective;
 };
 
+// Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
+// (a division estimate, then exact integer steps to the first and last covered centre), so
+// only covered pixels are visited and counted. With the block reject below, a span's part in
+// an 8×8 block where no fragment of the triangle can pass is only counted.
+template <DepthFormat F, DepthCompare C>
+__attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const PixelRect& r, int s,
+                                                     TileState& st, TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    int64_t e[3], dEy[3], dEx[3];
+    V4d lane[3], bias[3];
+    double dExd[3];
+    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        const int64_t bi = topLeft ? 0 : 1;
+        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi; // inside ⇔ ≥ 0
+        dEy[i] = dx * step;
+        dEx[i] = -dy * step;
+        dExd[i] = double(dEx[i]);
+        lane[i] = laneIndex * dExd[i]; // exact: integers below 2^51
+        bias[i] = V4d{} + double(bi);
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    const int64_t width = r.width();
+    const V4l laneL = {0, 1, 2, 3};
+    const V4l self = V4l{} + int64_t(reinterpret_cast<intptr_t>(&t));
+    // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
+    // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
+    // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
+    // even zLo fails against a block's bound, every fragment there fails.
+    const double zMin = std::min({z0, z1, z2}), zMax = std::max({z0, z1, z2});
+    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
+    const double zLo = zMin - tol, zHi = zMax + tol;
+    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
+    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
+    const auto rejects = [lo](uint32_t far) {
+        if constexpr (F == DepthFormat::Float32Reversed)
+            return C == DepthCompare::Less ? lo <= far : lo < far;
+        else
+            return C == DepthCompare::Less ? lo >= far : lo > far;
+    };
+    uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
+    uint64_t fragments = 0;
+    V4l clipped = {}, passed = {}, over = {};
+    for (int py = r.y0; py < r.y1; ++py) {
+        // Covered k = px − x0 of this row: [kLo, kHi).
+        int64_t kLo = 0, kHi = width;
+        for (int i = 0; i < 3 && kLo < kHi; ++i) {
+            const int64_t w = e[i], d = dEx[i];
+            if (d == 0) {
+                if (w < 0)
+                    kHi = 0;
+            } else if (d > 0) { // rising: the first k with w + k·d ≥ 0
+                if (w < 0) {
+                    int64_t k = int64_t(std::ceil(double(-w) / double(d)));
+                    k = std::clamp<int64_t>(k, 0, width + 1);
+                    while (k > 0 && w + (k - 1) * d >= 0)
+                        --k;
+                    while (k <= width && w + k * d < 0)
+                        ++k;
+                    kLo = std::max(kLo, k);
+                }
+            } else { // falling: the last k with w + k·d ≥ 0
+                if (w < 0) {
+                    kHi = 0;
+                } else {
+                    int64_t k = int64_t(std::floor(double(w) / double(-d)));
+                    k = std::clamp<int64_t>(k, -1, width);
+                    while (k < width && w + (k + 1) * d >= 0)
+                        ++k;
+                    while (k >= 0 && w + k * d < 0)
+                        --k;
+                    kHi = std::min(kHi, k + 1);
+                }
+            }
+        }
+        if (kLo < kHi) {
+            fragments += uint64_t(kHi - kLo);
+            const V4d row0 = double(e[0]) + lane[0], row1 = double(e[1]) + lane[1],
+                      row2 = double(e[2]) + lane[2];
+            uint32_t* stored = st.stored + (py - ty) * kTile - tx;
+            const Setup** winner = st.winner + (py - ty) * kTile - tx;
+            const int blockRow = ((py - ty) >> 3) * (kTile / 8);
+            const int spanEnd = r.x0 + int(kHi);
+            for (int sx = r.x0 + int(kLo); sx < spanEnd;) {
+                const int bx = (sx - tx) >> 3;
+                const int segEnd = blockReject ? std::min(spanEnd, tx + (bx + 1) * 8) : spanEnd;
+                const int b = blockRow + bx;
+                if (blockReject && rejects(st.bound[b])) {
+                    sx = segEnd;
+                    continue;
+                }
+                for (int px = sx; px < segEnd; px += kLanes) {
+                    // E at px: the row's start plus (px − x0)·dEx, exact (below 2^52).
+                    const double off = double(px - r.x0);
+                    const V4d w0 = row0 + off * dExd[0], w1 = row1 + off * dExd[1],
+                              w2 = row2 + off * dExd[2];
+                    const V4l valid = (V4l{} + int64_t(px)) + laneL < int64_t(segEnd);
+                    const V4d l0 = (w0 + bias[0]) * invArea;
+                    const V4d l1 = (w1 + bias[1]) * invArea;
+                    const V4d l2 = (w2 + bias[2]) * invArea;
+                    const V4d depth = l0 * z0 + l1 * z1 + l2 * z2;
+                    const V4l inRange = valid & (depth >= 0.0) & (depth <= 1.0);
+                    clipped -= valid & ~inRange;
+                    V4i old;
+                    std::memcpy(&old, stored + px, sizeof old);
+                    const V4i incoming = encodeLanes<F>(selectOrZero(inRange, depth));
+                    const V4l pass =
+                        inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
+                    if (anyLane(pass)) {
+                        const V4i pass32 = __builtin_convertvector(pass, V4i);
+                        const V4i next = (incoming & pass32) | (old & ~pass32);
+                        std::memcpy(stored + px, &next, sizeof next);
+                        V4l who;
+                        std::memcpy(&who, winner + px, sizeof who);
+                        passed -= pass;
+                        over -= pass & (who != 0);
+                        const V4l nextWho = (self & pass) | (who & ~pass);
+                        std::memcpy(winner + px, &nextWho, sizeof nextWho);
+                        if (blockReject)
+                            dirty |= uint64_t(1) << b;
+                        else
+                            dirty = ~uint64_t(0);
+                    }
+                }
+                sx = segEnd;
+            }
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    // Bounds of blocks where fragments passed (all of them after an unblocked span).
+    for (; dirty; dirty &= dirty - 1) {
+        const int b = std::countr_zero(dirty);
+        st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
+    }
+    const auto sum = [](V4l v) { return uint64_t(v[0] + v[1] + v[2] + v[3]); };
+    c.fragments += fragments;
+    c.depthClipped += sum(clipped);
+    c.depthTests += fragments - sum(clipped);
+    c.depthPassed += sum(passed);
+    c.overdraw += sum(over);
+}
+
 // decodeDepth inline (the same formulas).
 inline double decodeInline(DepthFormat format, uint32_t v) {
     switch (format) {
@@ -562,7 +738,7 @@ template <DepthFormat F, DepthCompare C>
 void pickScan(ScanFn& fast, ScanFn& wide) {
     // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
     static const bool lanes = __builtin_cpu_supports("avx2");
-    fast = lanes ? &scanInTileLanes<F, C> : &scanInTile<int64_t, F, C>;
+    fast = lanes ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
     wide = &scanInTile<Int128, F, C>;
 }
 
@@ -812,6 +988,10 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 any = any || !chunks[ci].bins[ti].empty();
             if (!any)
                 return;
+            // Pixels outside the rect (partial tiles, padding) hold the nearest value, which is
+            // never a block's farthest.
+            const bool reversed = format == DepthFormat::Float32Reversed;
+            std::fill(std::begin(st.stored), std::end(st.stored), reversed ? ~0u : 0u);
             for (int py = st.rect.y0; py < st.rect.y1; ++py) {
                 const int row = (py - st.rect.y0) * kTile - st.rect.x0;
                 const double* depth = &fb.depth[fb.index(0, py)];
@@ -820,6 +1000,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                     st.winner[row + px] = nullptr;
                 }
             }
+            for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
+                st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);
             TileCounters c;
             for (size_t ci = 0; ci < chunkCount; ++ci) {
                 const Chunk& ch = chunks[ci];

@@ -18,11 +18,12 @@
 namespace rf {
 namespace {
 
-enum class SceneKind { Soup, Slivers, Huge, SharedEdges, Sphere, Grid };
+enum class SceneKind { Soup, Overdraw, Slivers, Huge, SharedEdges, Sphere, Grid };
 
 const char* sceneName(SceneKind k) {
     switch (k) {
     case SceneKind::Soup: return "soup";
+    case SceneKind::Overdraw: return "overdraw";
     case SceneKind::Slivers: return "slivers";
     case SceneKind::Huge: return "huge";
     case SceneKind::SharedEdges: return "shared_edges";
@@ -55,6 +56,18 @@ Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
             for (uint32_t& k : v)
                 k = vertex(cx + (u(rng) - 0.5) * 2 * r, cy + (u(rng) - 0.5) * 2 * r,
                            u(rng) * 1.2 - 0.1, 0.5 + u(rng) * 3);
+            tri(v[0], v[1], v[2]);
+        }
+        break;
+    case SceneKind::Overdraw:
+        // Many layers of triangles inside the depth range: blocks where nothing can pass.
+        for (int i = 0; i < 400; ++i) {
+            const double cx = u(rng) * w, cy = u(rng) * h, r = 10 + u(rng) * 40;
+            const double z = 0.05 + 0.9 * u(rng), slope = (u(rng) - 0.5) * 0.04;
+            uint32_t v[3];
+            for (uint32_t& k : v)
+                k = vertex(cx + (u(rng) - 0.5) * 2 * r, cy + (u(rng) - 0.5) * 2 * r,
+                           z + slope * (u(rng) - 0.5), 1 + z);
             tri(v[0], v[1], v[2]);
         }
         break;
@@ -204,7 +217,7 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
     const Variant v = GetParam();
     const int w = 203, h = 141; // several 64-pixel tiles, partial ones at the right and bottom
     uint32_t seed = 1;
-    for (SceneKind kind : {SceneKind::Soup, SceneKind::Slivers, SceneKind::Huge,
+    for (SceneKind kind : {SceneKind::Soup, SceneKind::Overdraw, SceneKind::Slivers, SceneKind::Huge,
                            SceneKind::SharedEdges, SceneKind::Sphere, SceneKind::Grid}) {
         for (int option = 0; option < 4; ++option, ++seed) {
             Mesh m = makeScene(kind, w, h, seed);
@@ -289,7 +302,7 @@ INSTANTIATE_TEST_SUITE_P(
 // the same bytes as the reference.
 TEST(ZBufferTiledThreads, LargeFramesSameBytesForOneTwoFourThreads) {
     const int w = 640, h = 360;
-    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Soup, SceneKind::Grid}) {
+    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup, SceneKind::Grid}) {
         const Mesh m = makeScene(kind, w, h, 11);
         ZBufferSettings s;
         Framebuffer ref(w, h);
