@@ -136,14 +136,14 @@ void BM_TriangleKernel(benchmark::State& state) {
 }
 
 // renderZBuffer into a framebuffer created and cleared per frame, with a workspace kept from
-// frame to frame, as the node does.
+// frame to frame (and case to case), as the node keeps its pool.
 void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull) {
     const auto shade = defaultSurfaceShading(m);
     ZBufferSettings s;
     s.threads = threads;
     s.cullBackFaces = cull;
     ZBufferCounters c;
-    ZBufferWorkspace workspace;
+    static ZBufferWorkspace workspace;
     for (auto _ : state) {
         Framebuffer fb(kWidth, kHeight);
         renderZBuffer(m, fb, s, shade, c, workspace);
