@@ -7,7 +7,12 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(RF_NO_AVX2_PATH)
 #include <immintrin.h>
+#define RF_ZBUFFER_AVX2 1 // the four-lane span loop, chosen at run time when the CPU has AVX2
+#else
+#define RF_ZBUFFER_AVX2 0
+#endif
 #include <limits>
 #include <memory>
 #include <thread>
@@ -328,6 +333,7 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
     c.overdraw += over;
 }
 
+#if RF_ZBUFFER_AVX2
 // Four pixels of a row at a time, exact: the edge functions are integers below 2^51 here
 // (checked per triangle and tile), so double holds them and their sums without rounding, and
 // double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
@@ -386,120 +392,6 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
     }
     return true;
 }
-
-template <DepthFormat F, DepthCompare C>
-__attribute__((target("avx2"))) void scanInTileLanes(const Setup& t, const PixelRect& r, int s,
-                                                     TileState& st, TileCounters& c) {
-    const int64_t step = int64_t(1) << (s + 1);
-    const int64_t half = int64_t(1) << s;
-    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half))
-        return scanInTile<int64_t, F, C>(t, r, s, st, c);
-    const int64_t cx0 = int64_t(r.x0) * step + half;
-    const int64_t cy0 = int64_t(r.y0) * step + half;
-    int64_t e[3], dEy[3];
-    V4d dEx4[3], lane[3], bias[3];
-    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        const int64_t bi = topLeft ? 0 : 1;
-        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi;
-        dEy[i] = dx * step;
-        const double dEx = double(-dy * step);
-        lane[i] = laneIndex * dEx; // exact: integers below 2^51
-        dEx4[i] = V4d{} + double(kLanes) * dEx;
-        bias[i] = V4d{} + double(bi);
-    }
-    const double invArea = t.invArea;
-    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
-    const int tx = st.rect.x0, ty = st.rect.y0;
-    const V4l laneL = {0, 1, 2, 3};
-    const V4l self = V4l{} + int64_t(reinterpret_cast<intptr_t>(&t));
-    V4l fragments = {}, clipped = {}, passed = {}, over = {};
-    for (int py = r.y0; py < r.y1; ++py) {
-        V4d w0 = double(e[0]) + lane[0], w1 = double(e[1]) + lane[1], w2 = double(e[2]) + lane[2];
-        uint32_t* stored = st.stored + (py - ty) * kTile - tx;
-        const Setup** winner = st.winner + (py - ty) * kTile - tx;
-        for (int px = r.x0; px < r.x1; px += kLanes) {
-            const V4l valid = (V4l{} + int64_t(px)) + laneL < int64_t(r.x1);
-            const V4l cover = valid & (w0 >= 0.0) & (w1 >= 0.0) & (w2 >= 0.0);
-            if (anyLane(cover)) {
-                const V4d l0 = (w0 + bias[0]) * invArea;
-                const V4d l1 = (w1 + bias[1]) * invArea;
-                const V4d l2 = (w2 + bias[2]) * invArea;
-                const V4d depth = l0 * z0 + l1 * z1 + l2 * z2;
-                const V4l inRange = cover & (depth >= 0.0) & (depth <= 1.0);
-                fragments -= cover;
-                clipped -= cover & ~inRange;
-                V4i old;
-                std::memcpy(&old, stored + px, sizeof old);
-                const V4i incoming = encodeLanes<F>(selectOrZero(inRange, depth));
-                const V4l pass =
-                    inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
-                if (anyLane(pass)) {
-                    const V4i pass32 = __builtin_convertvector(pass, V4i);
-                    const V4i next = (incoming & pass32) | (old & ~pass32);
-                    std::memcpy(stored + px, &next, sizeof next);
-                    V4l who;
-                    std::memcpy(&who, winner + px, sizeof who);
-                    passed -= pass;
-                    over -= pass & (who != 0);
-                    const V4l nextWho = (self & pass) | (who & ~pass);
-                    std::memcpy(winner + px, &nextWho, sizeof nextWho);
-                }
-            }
-            w0 += dEx4[0];
-            w1 += dEx4[1];
-            w2 += dEx4[2];
-        }
-        e[0] += dEy[0];
-        e[1] += dEy[1];
-        e[2] += dEy[2];
-    }
-    const auto sum = [](V4l v) { return uint64_t(v[0] + v[1] + v[2] + v[3]); };
-    c.fragments += sum(fragments);
-    c.depthClipped += sum(clipped);
-    c.depthTests += sum(fragments) - sum(clipped);
-    c.depthPassed += sum(passed);
-    c.overdraw += sum(over);
-}
-
-// The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
-// pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
-template <class T>
-inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s,
-                      bool perspective, double b[3]) {
-    const int64_t step = int64_t(1) << (s + 1);
-    const int64_t half = int64_t(1) << s;
-    const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
-    double l[3];
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, bb = (i + 2) % 3;
-        const int64_t dx = t.x[bb] - t.x[a], dy = t.y[bb] - t.y[a];
-        const T e = T(dx) * T(cy - t.y[a]) - T(dy) * T(cx - t.x[a]);
-        l[i] = double(e) * t.invArea;
-    }
-    if (perspective) {
-        const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
-        const double inv = 1.0 / (q0 + q1 + q2);
-        l[0] = q0 * inv;
-        l[1] = q1 * inv;
-        l[2] = q2 * inv;
-    }
-    b[0] = l[0];
-    b[1] = t.swapped ? l[2] : l[1];
-    b[2] = t.swapped ? l[1] : l[2];
-}
-
-struct FrameContext {
-    const Mesh* mesh;
-    Framebuffer* fb;
-    const SurfaceShading* shading;
-    DepthFormat format;
-    int subpixelBits;
-    bool perspective;
-};
 
 // Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
 // (a division estimate, then exact integer steps to the first and last covered centre), so
@@ -655,6 +547,44 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
     c.overdraw += sum(over);
 }
 
+#endif // RF_ZBUFFER_AVX2
+
+// The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
+// pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
+template <class T>
+inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s,
+                      bool perspective, double b[3]) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
+    double l[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, bb = (i + 2) % 3;
+        const int64_t dx = t.x[bb] - t.x[a], dy = t.y[bb] - t.y[a];
+        const T e = T(dx) * T(cy - t.y[a]) - T(dy) * T(cx - t.x[a]);
+        l[i] = double(e) * t.invArea;
+    }
+    if (perspective) {
+        const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
+        const double inv = 1.0 / (q0 + q1 + q2);
+        l[0] = q0 * inv;
+        l[1] = q1 * inv;
+        l[2] = q2 * inv;
+    }
+    b[0] = l[0];
+    b[1] = t.swapped ? l[2] : l[1];
+    b[2] = t.swapped ? l[1] : l[2];
+}
+
+struct FrameContext {
+    const Mesh* mesh;
+    Framebuffer* fb;
+    const SurfaceShading* shading;
+    DepthFormat format;
+    int subpixelBits;
+    bool perspective;
+};
+
 // decodeDepth inline (the same formulas).
 inline double decodeInline(DepthFormat format, uint32_t v) {
     switch (format) {
@@ -735,28 +665,34 @@ uint64_t resolveTile(const FrameContext& f, const TileState& st) {
 using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
 
 template <DepthFormat F, DepthCompare C>
-void pickScan(ScanFn& fast, ScanFn& wide) {
+void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
     // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
+#if RF_ZBUFFER_AVX2
     static const bool lanes = __builtin_cpu_supports("avx2");
-    fast = lanes ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
+    fast = lanes && vector ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
+#else
+    (void)vector;
+    fast = &scanInTile<int64_t, F, C>;
+#endif
     wide = &scanInTile<Int128, F, C>;
 }
 
-void scanFunctions(DepthFormat format, DepthCompare compare, ScanFn& fast, ScanFn& wide) {
+void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn& fast,
+                   ScanFn& wide) {
     const bool le = compare == DepthCompare::LessEqual;
     switch (format) {
     case DepthFormat::Unorm16:
-        return le ? pickScan<DepthFormat::Unorm16, DepthCompare::LessEqual>(fast, wide)
-                  : pickScan<DepthFormat::Unorm16, DepthCompare::Less>(fast, wide);
+        return le ? pickScan<DepthFormat::Unorm16, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Unorm16, DepthCompare::Less>(vector, fast, wide);
     case DepthFormat::Unorm24:
-        return le ? pickScan<DepthFormat::Unorm24, DepthCompare::LessEqual>(fast, wide)
-                  : pickScan<DepthFormat::Unorm24, DepthCompare::Less>(fast, wide);
+        return le ? pickScan<DepthFormat::Unorm24, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Unorm24, DepthCompare::Less>(vector, fast, wide);
     case DepthFormat::Float32:
-        return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(fast, wide)
-                  : pickScan<DepthFormat::Float32, DepthCompare::Less>(fast, wide);
+        return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Float32, DepthCompare::Less>(vector, fast, wide);
     case DepthFormat::Float32Reversed:
-        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(fast, wide)
-                  : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(fast, wide);
+        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(vector, fast, wide);
     }
 }
 
@@ -957,7 +893,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
 
     if (total.rasterized > 0) {
         ScanFn scanFast, scanWide;
-        scanFunctions(settings.format, settings.compare, scanFast, scanWide);
+        scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
         FrameContext fc{&mesh, &fb, &shading, settings.format, s,
                         settings.raster.perspectiveCorrect};
         uint64_t (*resolve)(const FrameContext&, const TileState&) = nullptr;

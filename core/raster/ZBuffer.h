@@ -23,6 +23,9 @@ struct ZBufferSettings {
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
+    /// Scan spans four pixels at a time (AVX2, when the CPU has it); off = one pixel at a time.
+    /// The bytes are the same either way; the switch is there to test and measure that.
+    bool vectorScan = true;
 };
 
 /// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,

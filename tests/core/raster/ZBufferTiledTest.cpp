@@ -254,10 +254,14 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             ZBufferCounters refC;
             s.threads = 1;
             testing::renderZBufferReference(m, ref, s, refShade, refC);
-            for (int threads : {1, 2, 4}) {
+            for (int run = 0; run < 4; ++run) {
+                // 1, 2, 4 threads with the four-pixel span loop, then 2 with the per-pixel one.
+                const int threads = run < 3 ? 1 << run : 2;
+                s.vectorScan = run < 3;
                 const std::string what = std::string(sceneName(kind)) + " option " +
                                          std::to_string(option) + ", " +
-                                         std::to_string(threads) + " threads";
+                                         std::to_string(threads) + " threads" +
+                                         (s.vectorScan ? "" : ", per-pixel scan");
                 s.threads = threads;
                 Framebuffer fb = startFramebuffer(w, h, seed);
                 ZBufferCounters c;
