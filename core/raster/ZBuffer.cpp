@@ -769,6 +769,25 @@ ZBufferWorkspacePool::Lease ZBufferWorkspacePool::acquire() {
     return lease;
 }
 
+void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
+    const size_t n = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
+    fb.color.resize(n);
+    fb.depth.resize(n);
+    fb.primId.resize(n);
+    fb.overflow.resize(n);
+    if (threads <= 0)
+        threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    constexpr size_t kRows = 64;
+    const size_t rows = size_t(std::max(0, fb.height)), width = size_t(std::max(0, fb.width));
+    runBands((rows + kRows - 1) / kRows, threads, [&](size_t band) {
+        const size_t i0 = band * kRows * width, i1 = std::min(rows, (band + 1) * kRows) * width;
+        std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
+        std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
+        std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
+        std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
+    });
+}
+
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters) {
     ZBufferWorkspace workspace;

@@ -121,6 +121,11 @@ private:
     std::vector<std::unique_ptr<ZBufferWorkspace>> free_;
 };
 
+/// Fills every pixel of `fb` with `background`, depth 1 (far), id −1 and no overflow, rows
+/// split across `threads` workers (0 = one per hardware thread): a framebuffer reused from
+/// an earlier frame is cleared at memory speed, without allocating.
+void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads);
+
 /// The same, reusing `workspace`'s memory.
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters,

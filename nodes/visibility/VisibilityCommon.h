@@ -4,7 +4,10 @@
 
 #include "core/engine/Node.h"
 #include "core/raster/Triangle.h"
+#include "core/raster/ZBuffer.h"
 #include "nodes/Common.h"
+
+#include <mutex>
 
 namespace rf::nodes {
 
@@ -46,5 +49,42 @@ inline std::shared_ptr<Framebuffer> clearedFramebuffer(const NodeContext& ctx) {
     return std::make_shared<Framebuffer>(camera->width, camera->height,
                                          Vec3f(toVec3(ctx.json("background"))));
 }
+
+/// Framebuffers a node hands out run after run. One that only the pool still holds (nothing
+/// downstream kept the earlier frame) is cleared and reused, so a frame pays neither the
+/// allocation nor the first-touch page faults of 25 bytes per pixel; otherwise a new one is
+/// made (the pool keeps at most kKeep). Safe from several threads.
+class FramebufferPool {
+public:
+    static constexpr size_t kKeep = 2;
+    std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) {
+        auto camera = ctx.input<Camera>("camera");
+        const Vec3f background(toVec3(ctx.json("background")));
+        std::shared_ptr<Framebuffer> fb;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            for (const auto& kept : kept_)
+                // use_count 1: the pool's is the only reference, and only the pool (under
+                // this lock) hands out new ones.
+                if (kept.use_count() == 1 && kept->width == camera->width &&
+                    kept->height == camera->height) {
+                    fb = kept;
+                    break;
+                }
+            if (!fb) {
+                fb = std::make_shared<Framebuffer>(camera->width, camera->height, background);
+                if (kept_.size() < kKeep)
+                    kept_.push_back(fb);
+                return fb;
+            }
+        }
+        clearFramebuffer(*fb, background, ctx.threads());
+        return fb;
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::shared_ptr<Framebuffer>> kept_;
+};
 
 } // namespace rf::nodes

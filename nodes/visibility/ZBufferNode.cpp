@@ -26,7 +26,8 @@ void registerZBuffer(Registry& registry) {
     };
     // Setups and bins keep their memory from run to run (one workspace per concurrent run).
     auto workspaces = std::make_shared<ZBufferWorkspacePool>();
-    d.execute = [workspaces](NodeContext& ctx) {
+    auto framebuffers = std::make_shared<FramebufferPool>();
+    d.execute = [workspaces, framebuffers](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
@@ -34,7 +35,7 @@ void registerZBuffer(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        auto fb = clearedFramebuffer(ctx);
+        auto fb = framebuffers->cleared(ctx);
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
         const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();

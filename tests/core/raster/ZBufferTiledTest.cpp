@@ -364,5 +364,28 @@ TEST(ZBufferTiledThreads, FirstBadTriangleIsReportedForEveryThreadCount) {
     }
 }
 
+// A framebuffer drawn into and cleared again holds the bytes of a new one, for any thread
+// count; rendering into it gives the bytes of rendering into a new one.
+TEST(ZBufferTiledClear, ClearedFramebufferEqualsANewOne) {
+    const int w = 150, h = 130;
+    const Vec3f background(0.06f, 0.06f, 0.08f);
+    const Mesh m = makeScene(SceneKind::Overdraw, w, h, 5);
+    for (int threads : {1, 2, 4}) {
+        Framebuffer fb(w, h, background);
+        ZBufferCounters c;
+        ZBufferSettings s;
+        s.threads = threads;
+        renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+        fb.overflow.assign(fb.overflow.size(), 1);
+        clearFramebuffer(fb, background, threads);
+        const Framebuffer fresh(w, h, background);
+        expectSameBytes(fb, fresh, std::to_string(threads) + " threads, cleared");
+        renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+        Framebuffer ref(w, h, background);
+        renderZBuffer(m, ref, s, defaultSurfaceShading(m), c);
+        expectSameBytes(fb, ref, std::to_string(threads) + " threads, redrawn");
+    }
+}
+
 } // namespace
 } // namespace rf
