@@ -137,11 +137,13 @@ void BM_TriangleKernel(benchmark::State& state) {
 
 // renderZBuffer into a framebuffer created and cleared per frame, with a workspace kept from
 // frame to frame (and case to case), as the node keeps its pool.
-void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull) {
+void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull,
+                 bool vectorScan = true) {
     const auto shade = defaultSurfaceShading(m);
     ZBufferSettings s;
     s.threads = threads;
     s.cullBackFaces = cull;
+    s.vectorScan = vectorScan;
     ZBufferCounters c;
     static ZBufferWorkspace workspace;
     for (auto _ : state) {
@@ -161,6 +163,10 @@ void BM_ZBufferCulled(benchmark::State& state) {
 }
 void BM_ZBufferGrid(benchmark::State& state) { zbufferCase(state, grid(), int(state.range(0)), false); }
 void BM_ZBufferSoup(benchmark::State& state) { zbufferCase(state, soup(), int(state.range(0)), false); }
+// The same with the per-pixel loop instead of the four-pixel spans (same bytes).
+void BM_ZBufferSoupPerPixel(benchmark::State& state) {
+    zbufferCase(state, soup(), int(state.range(0)), false, false);
+}
 
 // Creating and clearing the 1920×1080 framebuffer alone: the fixed cost every frame pays.
 void BM_FramebufferClear(benchmark::State& state) {
@@ -226,6 +232,7 @@ BENCHMARK(BM_ZBufferCulled)
     ->UseRealTime();
 BENCHMARK(BM_ZBufferGrid)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ZBufferSoup)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ZBufferSoupPerPixel)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FramebufferClear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Painter)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Raycast)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
