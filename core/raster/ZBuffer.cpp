@@ -4,7 +4,17 @@
 #include "core/raster/Tiles.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(RF_NO_AVX2_PATH)
+#include <immintrin.h>
+#define RF_ZBUFFER_AVX2 1 // the four-lane span loop, chosen at run time when the CPU has AVX2
+#else
+#define RF_ZBUFFER_AVX2 0
+#endif
 #include <limits>
+#include <memory>
 #include <thread>
 
 namespace rf {
@@ -20,44 +30,670 @@ ZBufferCounters& ZBufferCounters::operator+=(const ZBufferCounters& o) {
     depthTests += o.depthTests;
     depthPassed += o.depthPassed;
     overdraw += o.overdraw;
+    shaded += o.shaded;
     return *this;
 }
 
+namespace {
+
+void checkFaceColors(const Mesh& mesh) {
+    if (mesh.faceColors.size() != mesh.triangleCount())
+        throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) +
+                         " face colours for " + std::to_string(mesh.triangleCount()) +
+                         " triangles");
+}
+
+void checkVertexColors(const Mesh& mesh) {
+    if (mesh.colors.size() != mesh.vertexCount())
+        throw InputError("mesh: " + std::to_string(mesh.colors.size()) +
+                         " vertex colours for " + std::to_string(mesh.vertexCount()) +
+                         " vertices");
+}
+
+// Σ b_i · colour(v_i), in double, rounded to float once: the Gouraud colour of a pixel.
+inline Vec3f vertexColorAt(const Mesh& mesh, size_t face, double b0, double b1, double b2) {
+    const uint32_t* v = &mesh.indices[3 * face];
+    return Vec3f(b0 * mesh.colors[v[0]] + b1 * mesh.colors[v[1]] + b2 * mesh.colors[v[2]]);
+}
+
+} // namespace
+
 FragmentShader defaultFragmentShader(const Mesh& mesh) {
-    const size_t faces = mesh.triangleCount();
     if (!mesh.faceColors.empty()) {
-        if (mesh.faceColors.size() != faces)
-            throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) +
-                             " face colours for " + std::to_string(faces) + " triangles");
+        checkFaceColors(mesh);
         return [&mesh](size_t face, double, double, double, bool*) {
             return Vec3f(mesh.faceColors[face]);
         };
     }
     if (!mesh.colors.empty()) {
-        if (mesh.colors.size() != mesh.vertexCount())
-            throw InputError("mesh: " + std::to_string(mesh.colors.size()) +
-                             " vertex colours for " + std::to_string(mesh.vertexCount()) +
-                             " vertices");
+        checkVertexColors(mesh);
         return [&mesh](size_t face, double b0, double b1, double b2, bool*) {
-            const uint32_t* v = &mesh.indices[3 * face];
-            return Vec3f(b0 * mesh.colors[v[0]] + b1 * mesh.colors[v[1]] + b2 * mesh.colors[v[2]]);
+            return vertexColorAt(mesh, face, b0, b1, b2);
         };
     }
     return [](size_t, double, double, double, bool*) { return Vec3f(1.0f); };
 }
 
+SurfaceShading defaultSurfaceShading(const Mesh& mesh) {
+    SurfaceShading s;
+    s.mesh = &mesh;
+    if (!mesh.faceColors.empty()) {
+        checkFaceColors(mesh);
+        s.kind = SurfaceShading::Kind::FaceColors;
+    } else if (!mesh.colors.empty()) {
+        checkVertexColors(mesh);
+        s.kind = SurfaceShading::Kind::VertexColors;
+    } else {
+        s.kind = SurfaceShading::Kind::White;
+    }
+    return s;
+}
+
 namespace {
 
-enum class Fate : uint8_t { Raster, Culled, Degenerate, Offscreen };
+using detail::Int128;
 
-struct TriangleRecord {
-    int y0 = 0, y1 = 0; // rows [y0, y1) it may cover inside the rect
-    Fate fate = Fate::Offscreen;
+// Tiles of kTile × kTile pixels; each is owned by one worker for the whole frame.
+constexpr int kTile = 64;
+
+// A triangle set up for scanning, kept once per frame in mesh order. Vertices are in the
+// units of TriangleSetup (2^-(s+1) pixel, oriented so the doubled area is positive).
+struct Setup {
+    int64_t x[3], y[3];
+    double z[3];
+    double invArea;  ///< 1 / (2A) in units², the integer doubled area rounded once
+    PixelRect bounds; ///< candidate pixels inside the drawn rect (not empty)
+    uint32_t face;
+    bool wide;
+    bool swapped;
 };
 
-void gather(const Mesh& mesh, size_t face, Vec4 v[3]) {
-    for (int k = 0; k < 3; ++k)
-        v[k] = mesh.positions[mesh.indices[3 * face + k]];
+// llround for |v| < 2^63 without a libm call: truncate, then step away from zero when the
+// dropped fraction (exact: v − trunc(v) has no rounding error) is at least ½.
+inline int64_t roundHalfAway(double v) {
+    const int64_t t = int64_t(v);
+    const double frac = v - double(t);
+    return t + (frac >= 0.5 ? 1 : 0) - (frac <= -0.5 ? 1 : 0);
+}
+
+// Raster: scanned (RasterEmpty: scanned at setup already, its few candidate pixel centres
+// all outside, so there is nothing to bin).
+enum class Fate : uint8_t { Raster, RasterEmpty, Culled, Degenerate, Offscreen };
+
+// Whether any pixel centre of a small rect (at most kTinyPixels) lies inside the oriented
+// triangle: the edge functions and top-left rule of scanInTile, evaluated directly.
+constexpr int kTinyPixels = 4;
+bool coversAnyCentre(const int64_t x[3], const int64_t y[3], const PixelRect& r, int64_t half,
+                     int64_t step) {
+    for (int py = r.y0; py < r.y1; ++py)
+        for (int px = r.x0; px < r.x1; ++px) {
+            const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
+            bool inside = true;
+            for (int i = 0; i < 3 && inside; ++i) {
+                const int a = (i + 1) % 3, b = (i + 2) % 3;
+                const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+                const int64_t e = dx * (cy - y[a]) - dy * (cx - x[a]);
+                const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+                inside = topLeft ? e >= 0 : e > 0;
+            }
+            if (inside)
+                return true;
+        }
+    return false;
+}
+
+// setupTriangle's snapping and classification, plus what the scan needs, without building a
+// TriangleSetup. Bad vertices go to setupTriangle itself so the message is the same.
+struct SetupContext {
+    const RasterSettings* raster;
+    PixelRect rect;
+    bool cull;
+    Winding front;
+    double scale, fastLimit, wideLimit;
+    int64_t half, step;
+    int shift; ///< s + 1: step = 2^shift
+};
+
+Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
+    bool wide = false;
+    for (int i = 0; i < 3; ++i) {
+        const Vec4& p = v[i];
+        const double m = std::max(std::abs(p.x), std::abs(p.y));
+        const bool ok = isFinite(p) && p.w > 0.0 && std::isfinite(1.0 / p.w) && m <= c.wideLimit;
+        if (!ok) {
+            setupTriangle(v, *c.raster); // throws the InputError describing the vertex
+            throw InputError("rasterizer: vertex " + std::to_string(i) + " is invalid");
+        }
+        wide = wide || m > c.fastLimit;
+        t.x[i] = 2 * roundHalfAway(p.x * c.scale);
+        t.y[i] = 2 * roundHalfAway(p.y * c.scale);
+    }
+    const int64_t ex1 = t.x[1] - t.x[0], ey1 = t.y[1] - t.y[0];
+    const int64_t ex2 = t.x[2] - t.x[0], ey2 = t.y[2] - t.y[0];
+    int sign;
+    Int128 area2;
+    if (wide) {
+        area2 = Int128(ex1) * ey2 - Int128(ey1) * ex2;
+    } else {
+        area2 = ex1 * ey2 - ey1 * ex2;
+    }
+    sign = area2 > 0 ? 1 : (area2 < 0 ? -1 : 0);
+    if (sign == 0)
+        return Fate::Degenerate;
+    const Winding winding = sign > 0 ? Winding::Clockwise : Winding::CounterClockwise;
+    if (c.cull && winding != c.front)
+        return Fate::Culled;
+    const int64_t minX = std::min({t.x[0], t.x[1], t.x[2]});
+    const int64_t maxX = std::max({t.x[0], t.x[1], t.x[2]});
+    const int64_t minY = std::min({t.y[0], t.y[1], t.y[2]});
+    const int64_t maxY = std::max({t.y[0], t.y[1], t.y[2]});
+    // Pixel px is a candidate when its centre (2px + 1)·2^s lies in [min, max]; the step is
+    // 2^(s+1), so floor division is an arithmetic shift (and ceil(a/2^k) = −floor(−a/2^k)).
+    const int k = c.shift;
+    const int64_t px0 = std::max<int64_t>(-((c.half - minX) >> k), c.rect.x0);
+    const int64_t px1 = std::min<int64_t>(((maxX - c.half) >> k) + 1, c.rect.x1);
+    const int64_t py0 = std::max<int64_t>(-((c.half - minY) >> k), c.rect.y0);
+    const int64_t py1 = std::min<int64_t>(((maxY - c.half) >> k) + 1, c.rect.y1);
+    if (px1 <= px0 || py1 <= py0)
+        return Fate::Offscreen;
+    t.bounds = {int(px0), int(py0), int(px1), int(py1)};
+    t.wide = wide;
+    t.face = face;
+    t.swapped = sign < 0;
+    for (int i = 0; i < 3; ++i) {
+        t.z[i] = v[i].z;
+    }
+    if (t.swapped) {
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+        std::swap(t.z[1], t.z[2]);
+    }
+    t.invArea = 1.0 / double(sign > 0 ? area2 : -area2);
+    if (!wide && t.bounds.width() * t.bounds.height() <= kTinyPixels &&
+        !coversAnyCentre(t.x, t.y, t.bounds, c.half, c.step))
+        return Fate::RasterEmpty;
+    return Fate::Raster;
+}
+
+// Stored depth of a fragment whose depth is known to lie in [0,1]: encodeDepth inline.
+template <DepthFormat F>
+inline uint32_t encodeInRange(double d) {
+    if constexpr (F == DepthFormat::Unorm16) {
+        return uint32_t(roundHalfAway(d * 65535.0));
+    } else if constexpr (F == DepthFormat::Unorm24) {
+        return uint32_t(roundHalfAway(d * 16777215.0));
+    } else if constexpr (F == DepthFormat::Float32) {
+        return std::bit_cast<uint32_t>(float(d + 0.0)); // −0 → +0, as encodeDepth's clamp
+    } else {
+        return std::bit_cast<uint32_t>(float(1.0 - d));
+    }
+}
+
+template <DepthFormat F, DepthCompare C>
+inline bool passes(uint32_t incoming, uint32_t stored) {
+    if constexpr (F == DepthFormat::Float32Reversed)
+        return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
+    else
+        return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
+}
+
+// What one tile keeps while its triangles are drawn: the stored depth and, per pixel, the
+// triangle of the last fragment that passed (null: none yet in this call).
+struct TileState {
+    PixelRect rect;
+    // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
+    // writes back unchanged) the entries after it.
+    uint32_t stored[kTile * kTile + 4];
+    const Setup* winner[kTile * kTile + 4];
+    /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
+    /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
+    /// values nearer, so the bound stays true between refreshes.
+    uint32_t bound[(kTile / 8) * (kTile / 8)];
+};
+
+// The farthest stored value of the 8×8 block at `origin` (row pitch kTile).
+inline uint32_t blockFarthest(const uint32_t* origin, bool reversed) {
+    uint32_t far = origin[0];
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            const uint32_t v = origin[y * kTile + x];
+            far = reversed ? std::min(far, v) : std::max(far, v);
+        }
+    return far;
+}
+
+inline uint32_t* blockOrigin(TileState& st, int b) {
+    return st.stored + (b / (kTile / 8)) * 8 * kTile + (b % (kTile / 8)) * 8;
+}
+
+struct TileCounters {
+    uint64_t fragments = 0, depthClipped = 0, depthTests = 0, depthPassed = 0, overdraw = 0;
+};
+
+// Visibility of one triangle inside one tile: for every covered pixel centre the depth is
+// tested and the stored depth and winner updated. Same integer edge functions, top-left rule
+// and depth arithmetic as detail::scanTriangle, evaluated from the tile's first pixel.
+template <class T, DepthFormat F, DepthCompare C>
+void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    T e[3], dEx[3], dEy[3], bias[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        e[i] = T(dx) * T(cy0 - t.y[a]) - T(dy) * T(cx0 - t.x[a]);
+        dEx[i] = -T(dy) * T(step);
+        dEy[i] = T(dx) * T(step);
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        bias[i] = topLeft ? T(0) : T(1);
+        e[i] -= bias[i];
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    uint64_t fragments = 0, clipped = 0, tests = 0, passed = 0, over = 0;
+    for (int py = r.y0; py < r.y1; ++py) {
+        T w0 = e[0], w1 = e[1], w2 = e[2];
+        uint32_t* stored = st.stored + (py - ty) * kTile - tx;
+        const Setup** winner = st.winner + (py - ty) * kTile - tx;
+        for (int px = r.x0; px < r.x1; ++px) {
+            if ((w0 | w1 | w2) >= 0) {
+                ++fragments;
+                const double l0 = double(w0 + bias[0]) * invArea;
+                const double l1 = double(w1 + bias[1]) * invArea;
+                const double l2 = double(w2 + bias[2]) * invArea;
+                const double depth = l0 * z0 + l1 * z1 + l2 * z2;
+                if (!(depth >= 0.0 && depth <= 1.0)) {
+                    ++clipped;
+                } else {
+                    ++tests;
+                    const uint32_t incoming = encodeInRange<F>(depth);
+                    if (passes<F, C>(incoming, stored[px])) {
+                        ++passed;
+                        over += winner[px] != nullptr;
+                        winner[px] = &t;
+                        stored[px] = incoming;
+                    }
+                }
+            }
+            w0 += dEx[0];
+            w1 += dEx[1];
+            w2 += dEx[2];
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    c.fragments += fragments;
+    c.depthClipped += clipped;
+    c.depthTests += tests;
+    c.depthPassed += passed;
+    c.overdraw += over;
+}
+
+#if RF_ZBUFFER_AVX2
+// Four pixels of a row at a time, exact: the edge functions are integers below 2^51 here
+// (checked per triangle and tile), so double holds them and their sums without rounding, and
+// double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
+// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: the build does
+// not enable FMA). GCC vector extensions; without AVX the compiler uses SSE2 pairs.
+// The helpers below are internal and inlined: the 32-byte vector ABI note does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double V4d __attribute__((vector_size(32)));
+typedef int64_t V4l __attribute__((vector_size(32)));
+typedef float V4f __attribute__((vector_size(16)));
+typedef int32_t V4i __attribute__((vector_size(16)));
+constexpr int kLanes = 4;
+constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
+
+__attribute__((target("avx2"))) inline bool anyLane(V4l m) {
+    return !_mm256_testz_si256(__m256i(m), __m256i(m));
+}
+inline V4d selectOrZero(V4l m, V4d v) { return (V4d)((V4l)v & m); }
+
+template <DepthFormat F>
+inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
+        const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
+        const V4d v = d * k;
+        const V4i t = __builtin_convertvector(v, V4i); // truncation: v ≥ 0
+        const V4d frac = v - __builtin_convertvector(t, V4d);
+        return t - __builtin_convertvector(frac >= 0.5, V4i); // round half away from zero
+    } else if constexpr (F == DepthFormat::Float32) {
+        return (V4i)__builtin_convertvector(d + 0.0, V4f);
+    } else {
+        return (V4i)__builtin_convertvector(1.0 - d, V4f);
+    }
+}
+
+template <DepthFormat F, DepthCompare C>
+inline V4i passesLanes(V4i incoming, V4i stored) { // stored values are below 2^31: signed is fine
+    if constexpr (F == DepthFormat::Float32Reversed)
+        return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
+    else
+        return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
+}
+
+// Whether every edge function over r (and kLanes − 1 pixels past its right end) stays below
+// 2^51 in magnitude.
+inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t half) {
+    const double limit = 0x1p51;
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const double dx = std::abs(double(t.x[b] - t.x[a])), dy = std::abs(double(t.y[b] - t.y[a]));
+        const double cyA = std::abs(double(int64_t(r.y0) * step + half - t.y[a]));
+        const double cyB = std::abs(double(int64_t(r.y1) * step + half - t.y[a]));
+        const double cxA = std::abs(double(int64_t(r.x0) * step + half - t.x[a]));
+        const double cxB = std::abs(double(int64_t(r.x1 + kLanes) * step + half - t.x[a]));
+        if (dx * std::max(cyA, cyB) + dy * std::max(cxA, cxB) + double(step) >= limit)
+            return false;
+    }
+    return true;
+}
+
+// Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
+// (a division estimate, then exact integer steps to the first and last covered centre), so
+// only covered pixels are visited and counted. With the block reject below, a span's part in
+// an 8×8 block where no fragment of the triangle can pass is only counted.
+template <DepthFormat F, DepthCompare C>
+__attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const PixelRect& r, int s,
+                                                     TileState& st, TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    int64_t e[3], dEy[3], dEx[3];
+    V4d lane[3], bias[3];
+    double dExd[3];
+    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+        const int64_t bi = topLeft ? 0 : 1;
+        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi; // inside ⇔ ≥ 0
+        dEy[i] = dx * step;
+        dEx[i] = -dy * step;
+        dExd[i] = double(dEx[i]);
+        lane[i] = laneIndex * dExd[i]; // exact: integers below 2^51
+        bias[i] = V4d{} + double(bi);
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    const int64_t width = r.width();
+    const V4l laneL = {0, 1, 2, 3};
+    const V4l self = V4l{} + int64_t(reinterpret_cast<intptr_t>(&t));
+    // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
+    // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
+    // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
+    // even zLo fails against a block's bound, every fragment there fails.
+    const double zMin = std::min({z0, z1, z2}), zMax = std::max({z0, z1, z2});
+    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
+    const double zLo = zMin - tol, zHi = zMax + tol;
+    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
+    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
+    const auto rejects = [lo](uint32_t far) {
+        if constexpr (F == DepthFormat::Float32Reversed)
+            return C == DepthCompare::Less ? lo <= far : lo < far;
+        else
+            return C == DepthCompare::Less ? lo >= far : lo > far;
+    };
+    uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
+    uint64_t fragments = 0;
+    V4l clipped = {}, passed = {}, over = {};
+    for (int py = r.y0; py < r.y1; ++py) {
+        // Covered k = px − x0 of this row: [kLo, kHi).
+        int64_t kLo = 0, kHi = width;
+        for (int i = 0; i < 3 && kLo < kHi; ++i) {
+            const int64_t w = e[i], d = dEx[i];
+            if (d == 0) {
+                if (w < 0)
+                    kHi = 0;
+            } else if (d > 0) { // rising: the first k with w + k·d ≥ 0
+                if (w < 0) {
+                    int64_t k = int64_t(std::ceil(double(-w) / double(d)));
+                    k = std::clamp<int64_t>(k, 0, width + 1);
+                    while (k > 0 && w + (k - 1) * d >= 0)
+                        --k;
+                    while (k <= width && w + k * d < 0)
+                        ++k;
+                    kLo = std::max(kLo, k);
+                }
+            } else { // falling: the last k with w + k·d ≥ 0
+                if (w < 0) {
+                    kHi = 0;
+                } else {
+                    int64_t k = int64_t(std::floor(double(w) / double(-d)));
+                    k = std::clamp<int64_t>(k, -1, width);
+                    while (k < width && w + (k + 1) * d >= 0)
+                        ++k;
+                    while (k >= 0 && w + k * d < 0)
+                        --k;
+                    kHi = std::min(kHi, k + 1);
+                }
+            }
+        }
+        if (kLo < kHi) {
+            fragments += uint64_t(kHi - kLo);
+            const V4d row0 = double(e[0]) + lane[0], row1 = double(e[1]) + lane[1],
+                      row2 = double(e[2]) + lane[2];
+            uint32_t* stored = st.stored + (py - ty) * kTile - tx;
+            const Setup** winner = st.winner + (py - ty) * kTile - tx;
+            const int blockRow = ((py - ty) >> 3) * (kTile / 8);
+            const int spanEnd = r.x0 + int(kHi);
+            for (int sx = r.x0 + int(kLo); sx < spanEnd;) {
+                const int bx = (sx - tx) >> 3;
+                const int segEnd = blockReject ? std::min(spanEnd, tx + (bx + 1) * 8) : spanEnd;
+                const int b = blockRow + bx;
+                if (blockReject && rejects(st.bound[b])) {
+                    sx = segEnd;
+                    continue;
+                }
+                for (int px = sx; px < segEnd; px += kLanes) {
+                    // E at px: the row's start plus (px − x0)·dEx, exact (below 2^52).
+                    const double off = double(px - r.x0);
+                    const V4d w0 = row0 + off * dExd[0], w1 = row1 + off * dExd[1],
+                              w2 = row2 + off * dExd[2];
+                    const V4l valid = (V4l{} + int64_t(px)) + laneL < int64_t(segEnd);
+                    const V4d l0 = (w0 + bias[0]) * invArea;
+                    const V4d l1 = (w1 + bias[1]) * invArea;
+                    const V4d l2 = (w2 + bias[2]) * invArea;
+                    const V4d depth = l0 * z0 + l1 * z1 + l2 * z2;
+                    const V4l inRange = valid & (depth >= 0.0) & (depth <= 1.0);
+                    clipped -= valid & ~inRange;
+                    V4i old;
+                    std::memcpy(&old, stored + px, sizeof old);
+                    const V4i incoming = encodeLanes<F>(selectOrZero(inRange, depth));
+                    const V4l pass =
+                        inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
+                    if (anyLane(pass)) {
+                        const V4i pass32 = __builtin_convertvector(pass, V4i);
+                        const V4i next = (incoming & pass32) | (old & ~pass32);
+                        std::memcpy(stored + px, &next, sizeof next);
+                        V4l who;
+                        std::memcpy(&who, winner + px, sizeof who);
+                        passed -= pass;
+                        over -= pass & (who != 0);
+                        const V4l nextWho = (self & pass) | (who & ~pass);
+                        std::memcpy(winner + px, &nextWho, sizeof nextWho);
+                        if (blockReject)
+                            dirty |= uint64_t(1) << b;
+                        else
+                            dirty = ~uint64_t(0);
+                    }
+                }
+                sx = segEnd;
+            }
+        }
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
+    }
+    // Bounds of blocks where fragments passed (all of them after an unblocked span).
+    for (; dirty; dirty &= dirty - 1) {
+        const int b = std::countr_zero(dirty);
+        st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
+    }
+    const auto sum = [](V4l v) { return uint64_t(v[0] + v[1] + v[2] + v[3]); };
+    c.fragments += fragments;
+    c.depthClipped += sum(clipped);
+    c.depthTests += fragments - sum(clipped);
+    c.depthPassed += sum(passed);
+    c.overdraw += sum(over);
+}
+
+#endif // RF_ZBUFFER_AVX2
+
+// The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
+// pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
+template <class T>
+inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s,
+                      bool perspective, double b[3]) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
+    double l[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, bb = (i + 2) % 3;
+        const int64_t dx = t.x[bb] - t.x[a], dy = t.y[bb] - t.y[a];
+        const T e = T(dx) * T(cy - t.y[a]) - T(dy) * T(cx - t.x[a]);
+        l[i] = double(e) * t.invArea;
+    }
+    if (perspective) {
+        const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
+        const double inv = 1.0 / (q0 + q1 + q2);
+        l[0] = q0 * inv;
+        l[1] = q1 * inv;
+        l[2] = q2 * inv;
+    }
+    b[0] = l[0];
+    b[1] = t.swapped ? l[2] : l[1];
+    b[2] = t.swapped ? l[1] : l[2];
+}
+
+struct FrameContext {
+    const Mesh* mesh;
+    Framebuffer* fb;
+    const SurfaceShading* shading;
+    DepthFormat format;
+    int subpixelBits;
+    bool perspective;
+};
+
+// decodeDepth inline (the same formulas).
+inline double decodeInline(DepthFormat format, uint32_t v) {
+    switch (format) {
+    case DepthFormat::Unorm16: return double(v) / 65535.0;
+    case DepthFormat::Unorm24: return double(v) / 16777215.0;
+    case DepthFormat::Float32: return double(std::bit_cast<float>(v));
+    case DepthFormat::Float32Reversed: return 1.0 - double(std::bit_cast<float>(v));
+    }
+    return 1.0;
+}
+
+// Shades every pixel of the tile that a fragment passed, once, with the winner's weights.
+// What depends only on the winning triangle (its 1/w, vertex colours, id) is looked up once
+// per run of pixels with the same winner.
+template <SurfaceShading::Kind K>
+uint64_t resolveTile(const FrameContext& f, const TileState& st) {
+    Framebuffer& fb = *f.fb;
+    const Mesh& mesh = *f.mesh;
+    const bool ids = !mesh.faceIds.empty();
+    const Vec4* pos = mesh.positions.data();
+    const uint32_t* indices = mesh.indices.data();
+    uint64_t shaded = 0;
+    const Setup* last = nullptr;
+    double invW[3] = {1, 1, 1};
+    Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
+    Vec3f faceColor(1.0f);
+    int32_t id = -1;
+    for (int py = st.rect.y0; py < st.rect.y1; ++py) {
+        const int row = (py - st.rect.y0) * kTile - st.rect.x0;
+        const size_t rowIndex = fb.index(0, py);
+        for (int px = st.rect.x0; px < st.rect.x1; ++px) {
+            const Setup* t = st.winner[row + px];
+            if (!t)
+                continue;
+            ++shaded;
+            const size_t i = rowIndex + size_t(px);
+            const size_t face = t->face;
+            if (t != last) {
+                last = t;
+                const uint32_t* v = &indices[3 * face];
+                id = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
+                if constexpr (K == SurfaceShading::Kind::FaceColors)
+                    faceColor = Vec3f(mesh.faceColors[face]);
+                if constexpr (K == SurfaceShading::Kind::VertexColors)
+                    for (int k = 0; k < 3; ++k)
+                        vc[k] = mesh.colors[v[k]];
+                if (K != SurfaceShading::Kind::White && K != SurfaceShading::Kind::FaceColors &&
+                    f.perspective) {
+                    // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
+                    invW[0] = 1.0 / pos[v[0]].w;
+                    invW[1] = 1.0 / pos[v[t->swapped ? 2 : 1]].w;
+                    invW[2] = 1.0 / pos[v[t->swapped ? 1 : 2]].w;
+                }
+            }
+            Vec3f color = faceColor;
+            bool overflow = false;
+            if constexpr (K == SurfaceShading::Kind::VertexColors ||
+                          K == SurfaceShading::Kind::Custom) {
+                double b[3];
+                if (t->wide)
+                    weightsAt<Int128>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
+                else
+                    weightsAt<int64_t>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
+                if constexpr (K == SurfaceShading::Kind::VertexColors)
+                    color = Vec3f(b[0] * vc[0] + b[1] * vc[1] + b[2] * vc[2]);
+                else
+                    color = f.shading->custom(face, b[0], b[1], b[2], &overflow);
+            }
+            fb.color[i] = color;
+            fb.depth[i] = decodeInline(f.format, st.stored[row + px]);
+            fb.primId[i] = id;
+            fb.overflow[i] = overflow ? 1 : 0;
+        }
+    }
+    return shaded;
+}
+
+using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
+
+template <DepthFormat F, DepthCompare C>
+void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
+    // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
+#if RF_ZBUFFER_AVX2
+    static const bool lanes = __builtin_cpu_supports("avx2");
+    fast = lanes && vector ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
+#else
+    (void)vector;
+    fast = &scanInTile<int64_t, F, C>;
+#endif
+    wide = &scanInTile<Int128, F, C>;
+}
+
+void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn& fast,
+                   ScanFn& wide) {
+    const bool le = compare == DepthCompare::LessEqual;
+    switch (format) {
+    case DepthFormat::Unorm16:
+        return le ? pickScan<DepthFormat::Unorm16, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Unorm16, DepthCompare::Less>(vector, fast, wide);
+    case DepthFormat::Unorm24:
+        return le ? pickScan<DepthFormat::Unorm24, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Unorm24, DepthCompare::Less>(vector, fast, wide);
+    case DepthFormat::Float32:
+        return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Float32, DepthCompare::Less>(vector, fast, wide);
+    case DepthFormat::Float32Reversed:
+        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(vector, fast, wide)
+                  : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(vector, fast, wide);
+    }
 }
 
 void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
@@ -72,10 +708,11 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
         throw InputError("z-buffer: mesh has " + std::to_string(mesh.indices.size()) +
                          " indices, not a multiple of 3");
     const size_t nv = mesh.vertexCount();
+    const uint32_t* idx = mesh.indices.data();
     for (size_t i = 0; i < mesh.indices.size(); ++i)
-        if (mesh.indices[i] >= nv)
+        if (idx[i] >= nv)
             throw InputError("z-buffer: triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(mesh.indices[i]) + " but the mesh has " +
+                             std::to_string(idx[i]) + " but the mesh has " +
                              std::to_string(nv) + " vertices");
     if (!mesh.faceIds.empty()) {
         if (mesh.faceIds.size() != mesh.triangleCount())
@@ -92,113 +729,253 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
     }
 }
 
+// One chunk of consecutive triangles, set up by one worker: its setups in mesh order and, per
+// tile, the indices of the setups that may cover it.
+struct Chunk {
+    size_t begin = 0, end = 0;
+    std::vector<Setup> setups;
+    std::vector<std::vector<uint32_t>> bins;
+    ZBufferCounters counters;
+};
+
 } // namespace
+
+struct ZBufferWorkspace::Impl {
+    std::vector<Chunk> chunks;
+};
+
+ZBufferWorkspace::ZBufferWorkspace() : impl_(std::make_unique<Impl>()) {}
+ZBufferWorkspace::~ZBufferWorkspace() = default;
+
+ZBufferWorkspacePool::Lease::~Lease() {
+    if (pool_ && workspace_) {
+        const std::lock_guard<std::mutex> lock(pool_->mutex_);
+        pool_->free_.push_back(std::move(workspace_));
+    }
+}
+
+ZBufferWorkspacePool::Lease ZBufferWorkspacePool::acquire() {
+    Lease lease;
+    lease.pool_ = this;
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!free_.empty()) {
+            lease.workspace_ = std::move(free_.back());
+            free_.pop_back();
+        }
+    }
+    if (!lease.workspace_)
+        lease.workspace_ = std::make_unique<ZBufferWorkspace>();
+    return lease;
+}
+
+void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
+    const size_t n = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
+    fb.color.resize(n);
+    fb.depth.resize(n);
+    fb.primId.resize(n);
+    fb.overflow.resize(n);
+    if (threads <= 0)
+        threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    constexpr size_t kRows = 64;
+    const size_t rows = size_t(std::max(0, fb.height)), width = size_t(std::max(0, fb.width));
+    runBands((rows + kRows - 1) / kRows, threads, [&](size_t band) {
+        const size_t i0 = band * kRows * width, i1 = std::min(rows, (band + 1) * kRows) * width;
+        std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
+        std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
+        std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
+        std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
+    });
+}
+
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters) {
+    ZBufferWorkspace workspace;
+    renderZBuffer(screenMesh, fb, settings, shading, counters, workspace);
+}
 
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters) {
+    if (!shade)
+        throw InputError("z-buffer: no fragment shader given");
+    SurfaceShading shading;
+    shading.kind = SurfaceShading::Kind::Custom;
+    shading.mesh = &screenMesh;
+    shading.custom = shade;
+    renderZBuffer(screenMesh, fb, settings, shading, counters);
+}
+
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters,
+                   ZBufferWorkspace& workspace) {
     const Mesh& mesh = screenMesh;
     checkInputs(mesh, fb);
     if (settings.threads < 0)
         throw InputError("z-buffer: threads must be >= 0, got " +
                          std::to_string(settings.threads));
-    if (!shade)
+    if (shading.kind == SurfaceShading::Kind::Custom && !shading.custom)
         throw InputError("z-buffer: no fragment shader given");
+    if (shading.kind == SurfaceShading::Kind::FaceColors)
+        checkFaceColors(mesh);
+    if (shading.kind == SurfaceShading::Kind::VertexColors)
+        checkVertexColors(mesh);
+    const size_t faces = mesh.triangleCount();
     const size_t n = size_t(fb.width) * size_t(fb.height);
     if (fb.overflow.size() != n)
         fb.overflow.assign(n, 0);
+    const int s = settings.raster.subpixelBits;
+    if (s < 0 || s > 16) { // setupTriangle's message for the first triangle, as it would fail
+        if (faces == 0) {
+            counters = ZBufferCounters{};
+            return;
+        }
+        throw InputError("z-buffer: triangle 0: rasterizer: subpixel_bits must be in 0..16, "
+                         "got " + std::to_string(s));
+    }
 
     PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
     if (settings.raster.scissor)
         rect = rect.intersect(*settings.raster.scissor);
+    if (rect.empty())
+        rect = {0, 0, 0, 0};
 
-    // Pass 1 (serial): validate and classify every triangle, so errors name the triangle and
-    // the workers only scan.
-    const size_t faces = mesh.triangleCount();
+    int threads = settings.threads;
+    if (threads == 0)
+        threads = int(std::max(1u, std::thread::hardware_concurrency()));
+
+    const int tilesX = (rect.width() + kTile - 1) / kTile;
+    const int tilesY = (rect.height() + kTile - 1) / kTile;
+    const size_t tileCount = size_t(tilesX) * size_t(tilesY);
+
+    // Pass 1: set up, classify and bin every triangle once, in fixed chunks of consecutive
+    // triangles. An error names the first bad triangle: chunks start in order, so every chunk
+    // before a failing one runs to its end and the lowest failing chunk's error is rethrown.
+    const size_t chunkCount =
+        std::max<size_t>(1, std::min<size_t>(size_t(threads), (faces + 4095) / 4096));
+    std::vector<Chunk>& chunks = workspace.impl_->chunks;
+    if (chunks.size() < chunkCount)
+        chunks.resize(chunkCount);
+    SetupContext sc;
+    sc.raster = &settings.raster;
+    sc.rect = rect;
+    sc.cull = settings.cullBackFaces;
+    sc.front = settings.frontFace;
+    sc.scale = std::ldexp(1.0, s);
+    sc.fastLimit = rasterFastLimit(s);
+    sc.wideLimit = rasterWideLimit(s);
+    sc.half = int64_t(1) << s;
+    sc.step = int64_t(1) << (s + 1);
+    sc.shift = s + 1;
+    const Vec4* positions = mesh.positions.data();
+    const uint32_t* indices = mesh.indices.data();
+    runBands(chunkCount, threads, [&](size_t ci) {
+        Chunk& ch = chunks[ci];
+        ch.begin = faces * ci / chunkCount;
+        ch.end = faces * (ci + 1) / chunkCount;
+        ch.counters = ZBufferCounters{};
+        ch.bins.resize(tileCount);
+        for (std::vector<uint32_t>& bin : ch.bins)
+            bin.clear();
+        ch.setups.clear();
+        ch.setups.reserve(ch.end - ch.begin);
+        Setup t;
+        for (size_t f = ch.begin; f < ch.end; ++f) {
+            const Vec4 v[3] = {positions[indices[3 * f]], positions[indices[3 * f + 1]],
+                               positions[indices[3 * f + 2]]};
+            Fate fate;
+            try {
+                fate = prepare(sc, v, uint32_t(f), t);
+            } catch (const InputError& e) {
+                throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
+            }
+            switch (fate) {
+            case Fate::Degenerate: ++ch.counters.degenerate; continue;
+            case Fate::Culled: ++ch.counters.culled; continue;
+            case Fate::Offscreen: ++ch.counters.offscreen; continue;
+            case Fate::RasterEmpty: ++ch.counters.rasterized; continue;
+            case Fate::Raster: break;
+            }
+            ++ch.counters.rasterized;
+            const uint32_t k = uint32_t(ch.setups.size());
+            ch.setups.push_back(t);
+            const int bx0 = (t.bounds.x0 - rect.x0) / kTile, bx1 = (t.bounds.x1 - 1 - rect.x0) / kTile;
+            const int by0 = (t.bounds.y0 - rect.y0) / kTile, by1 = (t.bounds.y1 - 1 - rect.y0) / kTile;
+            for (int by = by0; by <= by1; ++by)
+                for (int bx = bx0; bx <= bx1; ++bx)
+                    ch.bins[size_t(by) * size_t(tilesX) + size_t(bx)].push_back(k);
+        }
+    });
     ZBufferCounters total;
     total.trianglesIn = faces;
-    std::vector<TriangleRecord> records(faces);
-    for (size_t f = 0; f < faces; ++f) {
-        Vec4 v[3];
-        gather(mesh, f, v);
-        TriangleSetup t;
-        try {
-            t = setupTriangle(v, settings.raster);
-        } catch (const InputError& e) {
-            throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
-        }
-        TriangleRecord& r = records[f];
-        if (t.degenerate()) {
-            r.fate = Fate::Degenerate;
-            ++total.degenerate;
-        } else if (settings.cullBackFaces && t.winding != settings.frontFace) {
-            r.fate = Fate::Culled;
-            ++total.culled;
-        } else if (const PixelRect b = t.boundsIn(rect); b.empty()) {
-            r.fate = Fate::Offscreen;
-            ++total.offscreen;
-        } else {
-            r.fate = Fate::Raster;
-            r.y0 = b.y0;
-            r.y1 = b.y1;
-            ++total.rasterized;
-        }
-    }
+    for (size_t ci = 0; ci < chunkCount; ++ci)
+        total += chunks[ci].counters;
 
-    if (!rect.empty() && total.rasterized > 0) {
-        // Stored depth in the chosen format, starting from what the framebuffer holds.
-        std::vector<uint32_t> stored(n);
-        for (size_t i = 0; i < n; ++i)
-            stored[i] = encodeDepth(settings.format, fb.depth[i]);
-        std::vector<uint8_t> written(n, 0); // one byte per pixel: bands never share a byte
-
-        int threads = settings.threads;
-        if (threads == 0)
-            threads = int(std::max(1u, std::thread::hardware_concurrency()));
-        // Several bands per thread balance uneven scenes; the split never changes the output.
-        const int bandCount = threads == 1 ? 1 : std::min(rect.height(), threads * 4);
-        const int rows = (rect.height() + bandCount - 1) / bandCount;
-        const std::vector<PixelRect> bands = horizontalBands(rect, rows);
-        std::vector<ZBufferCounters> bandCounters(bands.size());
+    if (total.rasterized > 0) {
+        ScanFn scanFast, scanWide;
+        scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
+        FrameContext fc{&mesh, &fb, &shading, settings.format, s,
+                        settings.raster.perspectiveCorrect};
+        uint64_t (*resolve)(const FrameContext&, const TileState&) = nullptr;
+        switch (shading.kind) {
+        case SurfaceShading::Kind::White: resolve = &resolveTile<SurfaceShading::Kind::White>; break;
+        case SurfaceShading::Kind::FaceColors:
+            resolve = &resolveTile<SurfaceShading::Kind::FaceColors>;
+            break;
+        case SurfaceShading::Kind::VertexColors:
+            resolve = &resolveTile<SurfaceShading::Kind::VertexColors>;
+            break;
+        case SurfaceShading::Kind::Custom: resolve = &resolveTile<SurfaceShading::Kind::Custom>; break;
+        }
         const DepthFormat format = settings.format;
-        const DepthCompare compare = settings.compare;
-
-        runBands(bands.size(), threads, [&](size_t bi) {
-            const PixelRect& band = bands[bi];
-            ZBufferCounters& c = bandCounters[bi];
-            for (size_t f = 0; f < faces; ++f) {
-                const TriangleRecord& r = records[f];
-                if (r.fate != Fate::Raster || r.y1 <= band.y0 || r.y0 >= band.y1)
-                    continue;
-                Vec4 v[3];
-                gather(mesh, f, v);
-                const TriangleSetup t = setupTriangle(v, settings.raster);
-                const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
-                rasterTriangle(t, band, [&](int x, int y, double depth, double b0, double b1,
-                                            double b2) {
-                    ++c.fragments;
-                    if (!(depth >= 0.0 && depth <= 1.0)) {
-                        ++c.depthClipped;
-                        return;
-                    }
-                    ++c.depthTests;
-                    const size_t i = fb.index(x, y);
-                    const uint32_t incoming = encodeDepth(format, depth);
-                    if (!depthPasses(format, compare, incoming, stored[i]))
-                        return;
-                    ++c.depthPassed;
-                    if (written[i])
-                        ++c.overdraw;
-                    written[i] = 1;
-                    stored[i] = incoming;
-                    bool overflow = false;
-                    fb.color[i] = shade(f, b0, b1, b2, &overflow);
-                    fb.depth[i] = decodeDepth(format, incoming);
-                    fb.primId[i] = id;
-                    fb.overflow[i] = overflow ? 1 : 0;
-                });
+        std::vector<ZBufferCounters> tileCounters(tileCount);
+        const uint32_t far = encodeDepth(format, 1.0);
+        // Pass 2: tiles handed out as workers become free. A tile's pixels belong to it alone,
+        // and it draws its triangles in mesh order, so the hand-out order never shows.
+        runBands(tileCount, threads, [&](size_t ti) {
+            const std::unique_ptr<TileState> local = std::make_unique<TileState>();
+            TileState& st = *local;
+            const int tx = int(ti % size_t(tilesX)), ty = int(ti / size_t(tilesX));
+            st.rect = {rect.x0 + tx * kTile, rect.y0 + ty * kTile,
+                       std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
+                       std::min(rect.y1, rect.y0 + (ty + 1) * kTile)};
+            bool any = false;
+            for (size_t ci = 0; ci < chunkCount; ++ci)
+                any = any || !chunks[ci].bins[ti].empty();
+            if (!any)
+                return;
+            // Pixels outside the rect (partial tiles, padding) hold the nearest value, which is
+            // never a block's farthest.
+            const bool reversed = format == DepthFormat::Float32Reversed;
+            std::fill(std::begin(st.stored), std::end(st.stored), reversed ? ~0u : 0u);
+            for (int py = st.rect.y0; py < st.rect.y1; ++py) {
+                const int row = (py - st.rect.y0) * kTile - st.rect.x0;
+                const double* depth = &fb.depth[fb.index(0, py)];
+                for (int px = st.rect.x0; px < st.rect.x1; ++px) {
+                    st.stored[row + px] = depth[px] == 1.0 ? far : encodeDepth(format, depth[px]);
+                    st.winner[row + px] = nullptr;
+                }
             }
+            for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
+                st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);
+            TileCounters c;
+            for (size_t ci = 0; ci < chunkCount; ++ci) {
+                const Chunk& ch = chunks[ci];
+                const Setup* setups = ch.setups.data();
+                for (uint32_t k : ch.bins[ti]) {
+                    const Setup& t = setups[k];
+                    const PixelRect r = t.bounds.intersect(st.rect);
+                    (t.wide ? scanWide : scanFast)(t, r, s, st, c);
+                }
+            }
+            ZBufferCounters& tc = tileCounters[ti];
+            tc.fragments = c.fragments;
+            tc.depthClipped = c.depthClipped;
+            tc.depthTests = c.depthTests;
+            tc.depthPassed = c.depthPassed;
+            tc.overdraw = c.overdraw;
+            tc.shaded = resolve(fc, st);
         });
-        for (const ZBufferCounters& c : bandCounters)
+        for (const ZBufferCounters& c : tileCounters)
             total += c;
     }
     counters = total;

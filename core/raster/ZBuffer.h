@@ -1,5 +1,5 @@
 // mesh@screen → framebuffer: Catmull's z-buffer over the shared triangle kernel, with a
-// choice of stored depth format and compare, back-face culling and banded threads.
+// choice of stored depth format and compare, back-face culling and threads owning tiles.
 #pragma once
 
 #include "core/Values.h"
@@ -8,6 +8,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 namespace rf {
 
@@ -20,6 +23,9 @@ struct ZBufferSettings {
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
+    /// Scan spans four pixels at a time (AVX2, when the CPU has it); off = one pixel at a time.
+    /// The bytes are the same either way; the switch is there to test and measure that.
+    bool vectorScan = true;
 };
 
 /// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,
@@ -35,6 +41,7 @@ struct ZBufferCounters {
     uint64_t depthTests = 0;
     uint64_t depthPassed = 0;
     uint64_t overdraw = 0;      ///< passed fragments over a pixel already written by this call
+    uint64_t shaded = 0;        ///< pixels shaded: one per pixel written (deferred shading)
     ZBufferCounters& operator+=(const ZBufferCounters& o);
     bool operator==(const ZBufferCounters&) const = default;
 };
@@ -51,16 +58,79 @@ using FragmentShader =
 /// array's size does not match the mesh.
 FragmentShader defaultFragmentShader(const Mesh& mesh);
 
+/// How the z-buffer colours a visible pixel. The kinds the kernel knows (white, face colours,
+/// vertex colours interpolated with the weights) run without a call per pixel; Custom calls
+/// `custom` once per visible pixel. Face and vertex colours keep a reference to `mesh`.
+struct SurfaceShading {
+    enum class Kind { White, FaceColors, VertexColors, Custom };
+    Kind kind = Kind::White;
+    const Mesh* mesh = nullptr;
+    FragmentShader custom;
+};
+
+/// The kind defaultFragmentShader picks, with the same checks (same InputError messages).
+SurfaceShading defaultSurfaceShading(const Mesh& mesh);
+
 /// Draws the triangles of `screenMesh` (positions: x, y pixels, z depth in [0,1], w clip w)
 /// into `fb` in mesh order: a fragment is kept when depthPasses(format, compare, encoded
-/// depth, stored depth) holds; then colour = shade(...), depth = the decoded stored value,
-/// primId = faceIds[face] (the face index when faceIds is empty), overflow = the shader's
-/// flag. The depth buffer starts from fb.depth (encoded in `format`), so a cleared
-/// framebuffer (depth 1) starts at the far plane. Pixels are split into horizontal bands,
-/// each owned by one thread and drawn in mesh order, so the result is the same bytes for
-/// every thread count. `counters` is overwritten. Throws InputError for bad indices, faceIds
-/// of the wrong size, non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose
-/// arrays do not match its size.
+/// depth, stored depth) holds. Each pixel some fragment passed gets, from the last such
+/// fragment: colour = shade(...) with that fragment's weights, depth = the decoded stored
+/// value, primId = faceIds[face] (the face index when faceIds is empty), overflow = the
+/// shader's flag; shading runs once per such pixel, after visibility is resolved (deferred),
+/// so the shader is not called for fragments that are later overdrawn. The depth buffer
+/// starts from fb.depth (encoded in `format`), so a cleared framebuffer (depth 1) starts at
+/// the far plane. Triangles are set up once, binned into screen tiles in mesh order; each
+/// tile is owned by one thread, so the result is the same bytes for every thread count.
+/// `counters` is overwritten. Throws InputError for bad indices, faceIds of the wrong size,
+/// non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not match
+/// its size.
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters);
+
+/// Memory renderZBuffer keeps from one frame to the next (triangle setups, tile bins), so a
+/// frame does not pay for fresh pages. One frame at a time: not shared by concurrent calls.
+class ZBufferWorkspace {
+public:
+    ZBufferWorkspace();
+    ~ZBufferWorkspace();
+    ZBufferWorkspace(const ZBufferWorkspace&) = delete;
+    ZBufferWorkspace& operator=(const ZBufferWorkspace&) = delete;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Workspaces handed out one per concurrent frame and returned when the lease ends; safe to
+/// use from several threads. A node keeps one pool for all its runs.
+class ZBufferWorkspacePool {
+public:
+    class Lease {
+    public:
+        Lease() = default;
+        Lease(Lease&& o) noexcept : pool_(o.pool_), workspace_(std::move(o.workspace_)) {}
+        Lease& operator=(Lease&&) = delete;
+        ~Lease();
+        ZBufferWorkspace& operator*() const { return *workspace_; }
+    private:
+        friend class ZBufferWorkspacePool;
+        ZBufferWorkspacePool* pool_ = nullptr;
+        std::unique_ptr<ZBufferWorkspace> workspace_;
+    };
+    Lease acquire();
+private:
+    std::mutex mutex_;
+    std::vector<std::unique_ptr<ZBufferWorkspace>> free_;
+};
+
+/// Fills every pixel of `fb` with `background`, depth 1 (far), id −1 and no overflow, rows
+/// split across `threads` workers (0 = one per hardware thread): a framebuffer reused from
+/// an earlier frame is cleared at memory speed, without allocating.
+void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads);
+
+/// The same, reusing `workspace`'s memory.
+void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
+                   const SurfaceShading& shading, ZBufferCounters& counters,
+                   ZBufferWorkspace& workspace);
+/// The same with a custom shader (SurfaceShading::Kind::Custom).
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const FragmentShader& shade, ZBufferCounters& counters);
 

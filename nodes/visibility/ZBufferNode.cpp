@@ -24,7 +24,10 @@ void registerZBuffer(Registry& registry) {
         cullBackfacesParam(),
         backgroundParam(),
     };
-    d.execute = [](NodeContext& ctx) {
+    // Setups and bins keep their memory from run to run (one workspace per concurrent run).
+    auto workspaces = std::make_shared<ZBufferWorkspacePool>();
+    auto framebuffers = std::make_shared<FramebufferPool>();
+    d.execute = [workspaces, framebuffers](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
@@ -32,10 +35,12 @@ void registerZBuffer(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        auto fb = clearedFramebuffer(ctx);
+        auto fb = framebuffers->cleared(ctx);
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
-        renderZBuffer(*mesh, *fb, settings, surfaceShader(*mesh, &pixelLighting), counters);
+        const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
+        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters,
+                      *workspace);
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
             ctx.note("back-face culling: " + std::to_string(counters.culled) +
@@ -50,6 +55,7 @@ void registerZBuffer(Registry& registry) {
         ctx.count("depth_tests", double(counters.depthTests));
         ctx.count("depth_passed", double(counters.depthPassed));
         ctx.count("overdraw", double(counters.overdraw));
+        ctx.count("shaded_pixels", double(counters.shaded));
         ctx.setOutput("framebuffer", fb);
     };
     d.exact = ExactCounterpart{"visibility.raycast", Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}}};
