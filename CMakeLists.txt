@@ -44,6 +44,9 @@ if(RASTERFLOW_WITH_VTK)
 endif()
 
 add_subdirectory(core)
+if(RASTERFLOW_WITH_VTK)
+  add_subdirectory(vtk) # RasterFlow::vtkdata, for the CLI and the sink.vtk plugin
+endif()
 add_subdirectory(nodes)
 add_subdirectory(plugins)
 add_subdirectory(apps)

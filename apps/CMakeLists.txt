@@ -9,13 +9,8 @@ else()
 endif()
 target_compile_definitions(rasterflow PRIVATE RF_WITH_VTK=$<BOOL:${RASTERFLOW_WITH_VTK}>)
 
-# VTK at the edges (STYLE.md 12): port values as VTK data sets and files (probes, the sink.vtk
-# plugin, the viewer) and the viewer behind `view` and `inspect`.
+# The viewer behind `view` and `inspect`, and probes as VTK files (RasterFlow::vtkdata, vtk/).
 if(RASTERFLOW_WITH_VTK)
-  add_library(rasterflow_vtkdata STATIC VtkData.cpp)
-  add_library(RasterFlow::vtkdata ALIAS rasterflow_vtkdata)
-  target_link_libraries(rasterflow_vtkdata PUBLIC RasterFlow::core VTK::CommonCore
-                        VTK::CommonDataModel VTK::IOXML PRIVATE RasterFlow::warnings)
   target_sources(rasterflow PRIVATE VtkCommands.cpp VtkView.cpp)
   target_link_libraries(rasterflow PRIVATE RasterFlow::vtkdata)
 else()

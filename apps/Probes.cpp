@@ -6,7 +6,7 @@
 #include <fstream>
 
 #if RF_WITH_VTK
-#include "apps/VtkData.h"
+#include "vtk/VtkData.h"
 #endif
 
 namespace rf::cli {

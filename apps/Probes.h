@@ -1,6 +1,6 @@
 // Writing probed values to files: a text description always, PNG for buffers and images,
 // and VTK files when built with VTK (.vtp for geometry and cameras, .vti for buffers; see
-// apps/VtkData.h), plus run.pvd in the run folder grouping every VTK file of the run.
+// vtk/VtkData.h), plus run.pvd in the run folder grouping every VTK file of the run.
 #pragma once
 
 #include "core/Values.h"

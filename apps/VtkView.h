@@ -3,7 +3,7 @@
 // a colour bar), shown interactively or rendered off-screen to a PNG.
 #pragma once
 
-#include "apps/VtkData.h"
+#include "vtk/VtkData.h"
 
 #include <vtkDataSet.h>
 
@@ -20,7 +20,7 @@ enum class Plane { Color, Depth, PrimitiveId };
 struct Panel {
     std::string title;                 ///< e.g. "lighting.mesh"
     std::string subtitle;              ///< e.g. "world space · 9216 triangles"
-    vtkSmartPointer<vtkDataSet> data;  ///< a polydata or an image data (apps/VtkData.h)
+    vtkSmartPointer<vtkDataSet> data;  ///< a polydata or an image data (vtk/VtkData.h)
     Plane plane = Plane::Color;        ///< for framebuffers
     std::optional<CameraInfo> camera;  ///< draws the frustum / sizes the viewport
     int viewportWidth = 0, viewportHeight = 0; ///< screen space: the window in pixels, if known

@@ -1,7 +1,7 @@
 // anything → VTK files: geometry as .vtp in its own space, framebuffers and images as .vti, a
-// camera as its frustum, and run.pvd grouping every VTK file of the run (apps/VtkData.h says
+// camera as its frustum, and run.pvd grouping every VTK file of the run (vtk/VtkData.h says
 // what each file holds). A plugin of its own because it links VTK (STYLE.md 12).
-#include "apps/VtkData.h"
+#include "vtk/VtkData.h"
 #include "core/engine/Registry.h"
 
 namespace {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "tests/cli/RunProcess.h"
+#include "tests/TempDirTest.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -56,27 +57,8 @@ inline json meshPipeline(const json& meshParams, long long width = 32, long long
                                json::array({"visibility.framebuffer", "image.image"})})}};
 }
 
-/// A fresh, empty folder per test under the build folder, removed when the test passes.
-class BadInputTest : public ::testing::Test {
+class BadInputTest : public rf::test::TempDirTest {
 protected:
-    void SetUp() override {
-        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        tmp_ = fs::path(RF_BUILD_DIR) / "bad-input-tmp" / info->test_suite_name() / info->name();
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure())
-            fs::remove_all(tmp_, ec);
-    }
-    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
-
-    std::string writeFile(const std::string& name, const std::string& bytes) const {
-        std::ofstream out(tmp_ / name, std::ios::binary | std::ios::trunc);
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        return tmp(name);
-    }
     std::string writeGraph(const std::string& name, const json& graph) const {
         return writeFile(name, graph.dump(1));
     }
@@ -130,7 +112,6 @@ protected:
         return r;
     }
 
-    fs::path tmp_;
     double lastSeconds_ = 0;
 };
 

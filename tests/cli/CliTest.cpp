@@ -2,6 +2,7 @@
 // from the repository root, and its exit code, stdout, stderr and output folder are checked.
 #include "core/io/Png.h"
 #include "tests/cli/RunProcess.h"
+#include "tests/TempDirTest.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,23 +34,8 @@ bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-/// A fresh, empty folder for one test's outputs, removed again when the test ends.
-class CliTest : public ::testing::Test {
+class CliTest : public rf::test::TempDirTest {
 protected:
-    void SetUp() override {
-        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        tmp_ = fs::path(RF_BUILD_DIR) / "cli-test-tmp" / info->name();
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure())
-            fs::remove_all(tmp_, ec);
-    }
-    /// An absolute path inside this test's folder.
-    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
-
     /// Names in this test's folder (hidden ones included), sorted.
     std::vector<std::string> tmpEntries() const {
         std::vector<std::string> names;
@@ -58,8 +44,6 @@ protected:
         std::sort(names.begin(), names.end());
         return names;
     }
-
-    fs::path tmp_;
 };
 
 json readJson(const fs::path& file) { return json::parse(readText(file)); }

@@ -3,6 +3,7 @@
 #include "tests/cli/RunProcess.h"
 
 #include "tests/Requires.h"
+#include "tests/TempDirTest.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -22,22 +23,7 @@ using rf::test::rasterflow;
 
 const std::string kZfight = "tests/cli/graphs/zfight.json"; // two planes 0.02 apart, far away
 
-class CompareTest : public ::testing::Test {
-protected:
-    void SetUp() override {
-        tmp_ = fs::path(RF_BUILD_DIR) / "compare-test-tmp" /
-               ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure())
-            fs::remove_all(tmp_, ec);
-    }
-    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
-    fs::path tmp_;
-};
+using CompareTest = rf::test::TempDirTest;
 
 json readJson(const fs::path& file) {
     std::ifstream in(file);

@@ -13,6 +13,7 @@
 // - A point light exactly on the lit surface, zero-length normals, shininess 0 and 1e6,
 //   lights whose sum exceeds 1 (clamped, marked by mark_overflow): exact colours.
 #include "tests/cli/RunProcess.h"
+#include "tests/TempDirTest.h"
 
 #include "core/io/Png.h"
 
@@ -38,24 +39,8 @@ const std::array<int, 3> kBlack{0, 0, 0};
 
 const std::string kGraphs = std::string(RF_SOURCE_DIR) + "/tests/hard/graphs/";
 
-class HardCase : public ::testing::Test {
+class HardCase : public rf::test::TempDirTest {
 protected:
-    void SetUp() override {
-        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        tmp_ = fs::path(RF_BUILD_DIR) / "hard-tmp" / info->name();
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure())
-            fs::remove_all(tmp_, ec);
-    }
-    std::string tmp(const std::string& name) const { return (tmp_ / name).string(); }
-    std::string writeFile(const std::string& name, const std::string& text) const {
-        std::ofstream(tmp_ / name, std::ios::binary) << text;
-        return tmp(name);
-    }
 
     /// Runs GRAPH with `sets` (each "NODE.PARAM=JSON") into a fresh folder.
     ProcessResult run(const std::string& graph, const std::vector<std::string>& sets,
@@ -78,7 +63,6 @@ protected:
         return readPng(fs::path(tmp(out)) / file);
     }
 
-    fs::path tmp_;
     int runs_ = 0;
 };
 

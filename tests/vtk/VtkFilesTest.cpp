@@ -1,6 +1,7 @@
 // The VTK files probes and sink.vtk write, read back with VTK's own readers and compared with
 // the values the engine computes; and the command-line promises around probes.
-#include "apps/VtkData.h"
+#include "vtk/VtkData.h"
+#include "tests/TempDirTest.h"
 #include "core/clip/Outcode.h"
 #include "core/engine/Engine.h"
 #include "tests/cli/RunProcess.h"
@@ -33,22 +34,7 @@ bool contains(const std::string& text, const std::string& part) {
 }
 
 /// A fresh folder per test, removed when the test passes.
-class VtkTmp : public ::testing::Test {
-protected:
-    void SetUp() override {
-        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        tmp_ = fs::path(RF_BUILD_DIR) / "vtk-test-tmp" /
-               (std::string(info->test_suite_name()) + "." + info->name());
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure())
-            fs::remove_all(tmp_, ec);
-    }
-    fs::path tmp_;
-};
+using VtkTmp = rf::test::TempDirTest;
 
 using VtkFilesTest = VtkTmp;
 using VtkCliTest = VtkTmp;

@@ -4,6 +4,7 @@
 #include "tests/cli/RunProcess.h"
 
 #include "tests/Requires.h"
+#include "tests/TempDirTest.h"
 
 #include <gtest/gtest.h>
 
@@ -19,23 +20,14 @@ using rf::test::rasterflow;
 
 const std::string kDefault = "graphs/default.json";
 
-class VtkRenderTest : public ::testing::Test {
+class VtkRenderTest : public rf::test::TempDirTest {
 protected:
     void SetUp() override {
         RF_REQUIRE(!std::getenv("RF_NO_XVFB"), "xvfb-run not found: install xvfb (and xauth) to "
                                                "run the rendering tests headless");
         RF_REQUIRE(std::getenv("DISPLAY"), "no X display: run this suite under xvfb-run -a");
-        auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        tmp_ = fs::path(RF_BUILD_DIR) / "vtk-test-tmp" / (std::string("render.") + info->name());
-        fs::remove_all(tmp_);
-        fs::create_directories(tmp_);
+        TempDirTest::SetUp();
     }
-    void TearDown() override {
-        std::error_code ec;
-        if (!HasFailure() && !tmp_.empty())
-            fs::remove_all(tmp_, ec);
-    }
-    fs::path tmp_;
 };
 
 size_t distinctColors(const rf::Image& image) {

@@ -1,4 +1,4 @@
-#include "apps/VtkData.h"
+#include "vtk/VtkData.h"
 
 #include "core/Error.h"
 
