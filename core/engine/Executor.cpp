@@ -146,6 +146,9 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         }
         std::map<std::string, ValuePtr> outputs;
         for (int repeat = 0; repeat < std::max(1, options.repeat); ++repeat) {
+            // The last repeat's outputs are let go first, so a node that recycles its output
+            // buffers (the z-buffer's framebuffer pool) finds them free, as from frame to frame.
+            outputs.clear();
             NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,
                             options.outputDir);
             auto start = Clock::now();

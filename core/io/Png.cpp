@@ -109,17 +109,6 @@ Vec3f idColor(int32_t id) {
     }
 }
 
-uint8_t colorByte(double c) {
-    if (!(c > 0.0))
-        return 0;
-    if (c >= 1.0)
-        return 255;
-    // lround(x) for 0 < x < 255, inline: x − trunc(x) is exact, and halves round up.
-    const double x = c * 255.0;
-    const int whole = int(x);
-    return uint8_t(whole + (x - double(whole) >= 0.5 ? 1 : 0));
-}
-
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads) {
     Image image;
     image.width = fb.width;

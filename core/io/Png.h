@@ -35,7 +35,16 @@ template <> struct ChoiceNames<FramebufferPlane> {
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads = 1);
 
 /// The 8-bit value a colour channel is written as: round(255·c), clamped to [0, 255].
-uint8_t colorByte(double c);
+inline uint8_t colorByte(double c) {
+    if (!(c > 0.0))
+        return 0;
+    if (c >= 1.0)
+        return 255;
+    // lround(x) for 0 < x < 255, inline: x − trunc(x) is exact, and halves round up.
+    const double x = c * 255.0;
+    const int whole = int(x);
+    return uint8_t(whole + (x - double(whole) >= 0.5 ? 1 : 0));
+}
 
 /// A stable, well-spread colour for an integer id.
 Vec3f idColor(int32_t id);
