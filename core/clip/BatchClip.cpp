@@ -3,6 +3,7 @@
 #include "core/clip/ClipPlanes.h"
 
 #include <limits>
+#include <utility>
 
 namespace rf {
 
@@ -65,6 +66,22 @@ struct MeshBuilder {
         out.materials = in.materials;
         out.shading = in.shading;
         out.pixelLighting = in.pixelLighting;
+        // Room for the common case, most triangles kept whole: no regrowth and copying.
+        const size_t nv = in.vertexCount(), nf = in.triangleCount();
+        positions.reserve(nv);
+        for (auto [array, source] : {std::pair{&normals, &in.normals}, {&colors, &in.colors},
+                                     {&shadePositions, &in.shadePositions},
+                                     {&shadeNormals, &in.shadeNormals}})
+            if (!source->empty())
+                array->reserve(nv);
+        indices.reserve(3 * nf);
+        faceIds.reserve(nf);
+        if (!in.faceNormals.empty())
+            faceNormals.reserve(nf);
+        if (!in.faceColors.empty())
+            faceColors.reserve(nf);
+        if (!in.faceMaterials.empty())
+            faceMaterials.reserve(nf);
     }
 
     uint32_t shareVertex(uint32_t i) {
