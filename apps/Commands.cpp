@@ -48,15 +48,16 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
     auto rel = cwd.lexically_relative(target_);
     if (target_ == target_.root_path() || (!rel.empty() && *rel.begin() != ".."))
         throw InputError(target.string() + ": error: the output folder must not be the "
-                         "working folder or one of its parents");
+                                           "working folder or one of its parents");
     std::error_code ec;
     if (fs::exists(target_, ec)) {
         if (!fs::is_directory(target_, ec))
             throw InputError(target.string() + ": error: output path exists and is not a "
-                             "folder");
+                                               "folder");
         if (!fs::is_empty(target_, ec) && !fs::exists(target_ / "stats.json", ec) &&
             !fs::exists(target_ / "compare.json", ec))
-            throw InputError(target.string() + ": error: output folder holds files that are "
+            throw InputError(target.string() +
+                             ": error: output folder holds files that are "
                              "not a RasterFlow run (no stats.json); choose another -o DIR");
     }
     fs::create_directories(target_.parent_path());
@@ -84,9 +85,9 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     PreparedGraph prepared = prepareGraph(registry, options);
     const Graph& graph = prepared.graph;
 
-    std::filesystem::path outDir =
-        options.outDir.empty() ? std::filesystem::path("out") / graph.name
-                               : std::filesystem::path(options.outDir);
+    std::filesystem::path outDir = options.outDir.empty()
+                                       ? std::filesystem::path("out") / graph.name
+                                       : std::filesystem::path(options.outDir);
     StagingDir staging(outDir);
     ExecOptions exec;
     exec.threads = options.threads;
@@ -100,7 +101,8 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     // The graph's file name comes from the command line and need not be UTF-8: replaced
     // (U+FFFD) rather than thrown on by dump().
     std::ofstream(staging.path() / "stats.json")
-        << statsJson(graph, prepared.plan, result).dump(2, ' ', false, Json::error_handler_t::replace)
+        << statsJson(graph, prepared.plan, result)
+               .dump(2, ' ', false, Json::error_handler_t::replace)
         << "\n";
     staging.commit();
     if (!options.quiet) {
@@ -210,9 +212,11 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
     auto ports = [](const std::vector<PortDecl>& list) {
         Json out = Json::array();
         for (auto& p : list) {
-            Json port = {{"name", p.name},       {"type", p.type.str()},
+            Json port = {{"name", p.name},
+                         {"type", p.type.str()},
                          {"kind", payloadName(p.type.kind)},
-                         {"optional", p.optional}, {"repeatable", p.repeatable},
+                         {"optional", p.optional},
+                         {"repeatable", p.repeatable},
                          {"doc", p.doc}};
             if (p.type.isGeometry())
                 port["space"] = spaceName(p.type.space);
@@ -224,10 +228,8 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
     };
     Json params = Json::array();
     for (auto& p : decl.params) {
-        Json param = {{"name", p.name},
-                      {"type", p.typeName()},
-                      {"default", p.defaultValue},
-                      {"doc", p.doc}};
+        Json param = {
+            {"name", p.name}, {"type", p.typeName()}, {"default", p.defaultValue}, {"doc", p.doc}};
         if (p.type == ParamType::Choice)
             param["choices"] = p.choices;
         else if (!p.rangeText().empty())
@@ -236,9 +238,12 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
             param["read_when"] = p.readWhenDoc;
         params.push_back(param);
     }
-    return {{"type", decl.type},       {"doc", decl.brief},
-            {"sink", decl.sink},       {"plugin", registry.originOf(decl.type)},
-            {"inputs", ports(decl.inputs)}, {"outputs", ports(decl.outputs)},
+    return {{"type", decl.type},
+            {"doc", decl.brief},
+            {"sink", decl.sink},
+            {"plugin", registry.originOf(decl.type)},
+            {"inputs", ports(decl.inputs)},
+            {"outputs", ports(decl.outputs)},
             {"params", params}};
 }
 

@@ -41,8 +41,8 @@ PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options
 
 /// A folder next to `target` that becomes `target` only when commit() is called; otherwise it
 /// is removed. The target must be new, empty, or an earlier run's output (it has a
-/// stats.json or compare.json): a run never replaces a folder of other files, nor the working folder or one
-/// of its parents (InputError).
+/// stats.json or compare.json): a run never replaces a folder of other files, nor the working
+/// folder or one of its parents (InputError).
 class StagingDir {
 public:
     explicit StagingDir(const std::filesystem::path& target);

@@ -123,7 +123,8 @@ Variant exactVariant(const Graph& graph, const Registry& registry) {
     return exact;
 }
 
-std::optional<Variant> parseExplicitVariant(const std::string& text, std::vector<Diagnostic>& diagnostics) {
+std::optional<Variant> parseExplicitVariant(const std::string& text,
+                                            std::vector<Diagnostic>& diagnostics) {
     SourceLoc loc{"--variant " + text, 0, 0};
     Variant v;
     for (std::string item : splitTopLevel(text, ';')) {
@@ -134,7 +135,8 @@ std::optional<Variant> parseExplicitVariant(const std::string& text, std::vector
         const auto eq = item.find('=');
         if (item.empty() || eq == std::string::npos || eq == 0) {
             diagnostics.push_back({loc, "expected NODE=TYPE or NODE.PARAM=JSON items separated "
-                                        "by ';', got \"" + item + "\""});
+                                        "by ';', got \"" +
+                                            item + "\""});
             return std::nullopt;
         }
         // NODE=TYPE has no dot before the '='; NODE.PARAM=JSON has one.
@@ -148,19 +150,19 @@ std::optional<Variant> parseExplicitVariant(const std::string& text, std::vector
 namespace {
 
 struct PreparedVariant {
-    int number = 0;                     ///< 0: the derived exact reference; else 1..N as listed
+    int number = 0; ///< 0: the derived exact reference; else 1..N as listed
     Variant variant;
     Graph graph;
     Plan plan;
     RunResult result;
-    std::string error;                  ///< why the variant failed to run ("" when it ran)
-    int exitCode = 0;                   ///< what `run` would have returned for it
+    std::string error; ///< why the variant failed to run ("" when it ran)
+    int exitCode = 0;  ///< what `run` would have returned for it
     std::vector<const Framebuffer*> framebuffers; ///< per reference sink (null: none)
-    std::vector<FramebufferDiff> diffs; ///< per reference sink, against the reference
-    std::vector<bool> pareto;           ///< per reference sink
+    std::vector<FramebufferDiff> diffs;           ///< per reference sink, against the reference
+    std::vector<bool> pareto;                     ///< per reference sink
     double minMs = 0;
     bool ok() const { return error.empty(); }
-    std::string name() const;           ///< "N-label", for file names
+    std::string name() const; ///< "N-label", for file names
 };
 
 PreparedVariant prepareVariant(const Graph& base, const Registry& registry, const Variant& v,
@@ -199,7 +201,9 @@ std::string fileSafe(const std::string& label) {
     return s.substr(0, 80);
 }
 
-std::string PreparedVariant::name() const { return std::to_string(number) + "-" + fileSafe(variant.label); }
+std::string PreparedVariant::name() const {
+    return std::to_string(number) + "-" + fileSafe(variant.label);
+}
 
 std::string number(double v, int precision = 6) {
     if (std::isinf(v))
@@ -310,7 +314,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         }
     if (reference.ok() && sinks.empty())
         throw InputError(options.graph + ": error: no sink of the graph receives a framebuffer; "
-                         "compare measures framebuffers");
+                                         "compare measures framebuffers");
     const DiffThresholds thresholds{options.colorThreshold, options.depthThreshold};
     std::filesystem::create_directories(staging.path() / "diff");
     for (auto& p : prepared) {
@@ -411,21 +415,17 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                 csv << "," << number(p.result.totalMs) << "," << number(p.minMs) << ","
                     << d.idMismatches << "," << number(d.idMismatchPercent()) << ","
                     << d.colorDiffPixels << "," << number(d.colorMaxError) << ","
-                    << number(d.colorMeanError) << "," << number(d.psnr) << ","
-                    << d.depthDiffPixels << "," << number(d.depthMaxError) << ","
-                    << number(d.depthMeanError) << "," << d.coverageXor << "," << d.coverageDelta
-                    << "," << p.pareto[s] << ",";
+                    << number(d.colorMeanError) << "," << number(d.psnr) << "," << d.depthDiffPixels
+                    << "," << number(d.depthMaxError) << "," << number(d.depthMeanError) << ","
+                    << d.coverageXor << "," << d.coverageDelta << "," << p.pareto[s] << ",";
             } else {
                 csv << ",,,,,,,,,,,,,,," << csvField(p.error);
             }
             csv << "\n";
         }
-        Json entry = {{"variant", p.number},
-                      {"label", p.variant.label},
-                      {"swaps", p.variant.swaps},
-                      {"sets", p.variant.sets},
-                      {"reference", isRef},
-                      {"status", status}};
+        Json entry = {{"variant", p.number},      {"label", p.variant.label},
+                      {"swaps", p.variant.swaps}, {"sets", p.variant.sets},
+                      {"reference", isRef},       {"status", status}};
         if (!p.ok()) {
             entry["error"] = p.error;
             list.push_back(entry);
@@ -436,20 +436,19 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         Json perSink = Json::object();
         for (size_t s = 0; s < sinks.size(); ++s) {
             const auto& d = p.diffs[s];
-            perSink[sinks[s]] = {
-                {"pixels", d.pixels},
-                {"id_mismatch_pixels", d.idMismatches},
-                {"id_mismatch_percent", d.idMismatchPercent()},
-                {"color_diff_pixels", d.colorDiffPixels},
-                {"color_max_error", d.colorMaxError},
-                {"color_mean_error", d.colorMeanError},
-                {"psnr_db", std::isinf(d.psnr) ? Json("inf") : Json(d.psnr)},
-                {"depth_diff_pixels", d.depthDiffPixels},
-                {"depth_max_error", d.depthMaxError},
-                {"depth_mean_error", d.depthMeanError},
-                {"coverage_xor", d.coverageXor},
-                {"coverage_delta", d.coverageDelta},
-                {"pareto", bool(p.pareto[s])}};
+            perSink[sinks[s]] = {{"pixels", d.pixels},
+                                 {"id_mismatch_pixels", d.idMismatches},
+                                 {"id_mismatch_percent", d.idMismatchPercent()},
+                                 {"color_diff_pixels", d.colorDiffPixels},
+                                 {"color_max_error", d.colorMaxError},
+                                 {"color_mean_error", d.colorMeanError},
+                                 {"psnr_db", std::isinf(d.psnr) ? Json("inf") : Json(d.psnr)},
+                                 {"depth_diff_pixels", d.depthDiffPixels},
+                                 {"depth_max_error", d.depthMaxError},
+                                 {"depth_mean_error", d.depthMeanError},
+                                 {"coverage_xor", d.coverageXor},
+                                 {"coverage_delta", d.coverageDelta},
+                                 {"pareto", bool(p.pareto[s])}};
         }
         entry["sinks"] = perSink;
         Json nodes = Json::object();
@@ -476,17 +475,17 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     std::vector<TradeoffPoint> points;
     for (size_t i = 0; i < prepared.size(); ++i)
         for (size_t s = 0; s < sinks.size() && prepared[i].ok(); ++s)
-            points.push_back({prepared[i].variant.label +
-                                  (sinks.size() > 1 ? " [" + sinks[s] + "]" : ""),
-                              prepared[i].result.totalMs, errorOf(prepared[i], s),
-                              bool(prepared[i].pareto[s]), int(i) == referenceIndex});
+            points.push_back(
+                {prepared[i].variant.label + (sinks.size() > 1 ? " [" + sinks[s] + "]" : ""),
+                 prepared[i].result.totalMs, errorOf(prepared[i], s), bool(prepared[i].pareto[s]),
+                 int(i) == referenceIndex});
     std::string why;
-    bool plotted = !points.empty() &&
-                   writeTradeoffPlot(points, base.name + ": error against time",
-                                     metric == "id_mismatch_percent"
-                                         ? "primitive-id mismatches (% of pixels)"
-                                         : "mean colour error per channel",
-                                     staging.path() / "tradeoff.png", &why);
+    bool plotted =
+        !points.empty() &&
+        writeTradeoffPlot(points, base.name + ": error against time",
+                          metric == "id_mismatch_percent" ? "primitive-id mismatches (% of pixels)"
+                                                          : "mean colour error per channel",
+                          staging.path() / "tradeoff.png", &why);
     staging.commit();
 
     // The table on stdout: one row per variant and sink.
@@ -496,8 +495,9 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     width = std::min(width, 90);
     out << std::left << std::setw(4) << "#" << std::setw(width) << "variant"
         << (sinks.size() > 1 ? "sink        " : "") << std::right << std::setw(11) << "ms"
-        << std::setw(12) << "id mism %" << std::setw(12) << "colour err" << std::setw(10)
-        << "PSNR" << std::setw(12) << "depth err" << "\n";
+        << std::setw(12) << "id mism %" << std::setw(12) << "colour err" << std::setw(10) << "PSNR"
+        << std::setw(12) << "depth err"
+        << "\n";
     int exitCode = 0;
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
@@ -517,9 +517,9 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                 << p.result.totalMs << std::setprecision(3) << std::setw(12)
                 << d.idMismatchPercent() << std::setprecision(5) << std::setw(12)
                 << d.colorMeanError << std::setprecision(1) << std::setw(10)
-                << (std::isinf(d.psnr) ? std::string("inf") : number(d.psnr, 4))
-                << std::scientific << std::setprecision(2) << std::setw(12) << d.depthMaxError
-                << std::defaultfloat << "\n";
+                << (std::isinf(d.psnr) ? std::string("inf") : number(d.psnr, 4)) << std::scientific
+                << std::setprecision(2) << std::setw(12) << d.depthMaxError << std::defaultfloat
+                << "\n";
         }
         if (!p.ok())
             exitCode = std::max(exitCode, p.exitCode);

@@ -17,11 +17,11 @@ struct CompareOptions {
     std::vector<std::string> sets;     ///< NODE.PARAM=V1,V2,...
     std::vector<std::string> variants; ///< explicit: "NODE=TYPE; NODE.PARAM=JSON; ..."
     std::vector<std::string> plugins;
-    std::string reference = "exact";   ///< "exact", a variant number (1-based) or label
-    int colorThreshold = 0;            ///< 8-bit levels a channel may differ by (diffs)
-    double depthThreshold = 0.0;       ///< depth difference still counted as equal (diffs)
+    std::string reference = "exact"; ///< "exact", a variant number (1-based) or label
+    int colorThreshold = 0;          ///< 8-bit levels a channel may differ by (diffs)
+    double depthThreshold = 0.0;     ///< depth difference still counted as equal (diffs)
     std::string outDir;
-    std::string metric = "auto";       ///< y axis of tradeoff.png
+    std::string metric = "auto"; ///< y axis of tradeoff.png
     int repeat = 3;
     int threads = 1;
 };
@@ -29,8 +29,8 @@ struct CompareOptions {
 /// One variant: the overrides that make it, and its label ("vis=visibility.painter").
 struct Variant {
     std::string label;
-    std::vector<std::string> swaps;    ///< NODE=TYPE
-    std::vector<std::string> sets;     ///< NODE.PARAM=JSON
+    std::vector<std::string> swaps; ///< NODE=TYPE
+    std::vector<std::string> sets;  ///< NODE.PARAM=JSON
 };
 
 /// Splits "a,b,[1,2],{"k":3}" at the separators that are not inside brackets or strings.

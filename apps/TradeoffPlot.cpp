@@ -41,10 +41,9 @@ vtkNew<vtkTable> tableOf(const std::vector<const TradeoffPoint*>& points, const 
 }
 
 // A palette that stays readable on white.
-const unsigned char kColors[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
-                                    {214, 39, 40},  {148, 103, 189}, {140, 86, 75},
-                                    {227, 119, 194}, {127, 127, 127}, {188, 189, 34},
-                                    {23, 190, 207}};
+const unsigned char kColors[][3] = {
+    {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+    {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
 
 } // namespace
 

@@ -71,7 +71,7 @@ bool isGeometry(const PortType& t) { return t.isGeometry(); }
 bool isCamera(const PortType& t) { return t.kind == PayloadKind::Camera; }
 
 struct InspectPlan {
-    std::vector<Endpoint> geometry;   ///< one per space, along the pipeline
+    std::vector<Endpoint> geometry; ///< one per space, along the pipeline
     std::optional<Endpoint> framebuffer;
     std::optional<Endpoint> camera;
 };
@@ -171,10 +171,9 @@ bool haveVtkViewer() { return true; }
 
 int viewCommand(const ViewOptions& options, std::ostream& out, std::ostream& err) {
     auto panels = vtk::panelsFromPath(options.path);
-    auto window = windowOptions(options, panels.size() == 1 ? 900 : int(std::min<size_t>(
-                                                                          1800, 420 * panels.size())),
-                                panels.size() == 1 ? 700 : 500,
-                                "rasterflow view " + options.path);
+    auto window = windowOptions(
+        options, panels.size() == 1 ? 900 : int(std::min<size_t>(1800, 420 * panels.size())),
+        panels.size() == 1 ? 700 : 500, "rasterflow view " + options.path);
     if (!vtk::haveDisplay())
         return noDisplay("view", shellWord(options.path), options, err);
     vtk::showPanels(panels, window);
@@ -216,8 +215,8 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
 
     std::optional<vtk::CameraInfo> camera;
     if (inspect.camera)
-        if (auto cam = std::dynamic_pointer_cast<const Camera>(
-                result.values.at(inspect.camera->str())))
+        if (auto cam =
+                std::dynamic_pointer_cast<const Camera>(result.values.at(inspect.camera->str())))
             camera = vtk::cameraInfoFrom(*cam);
     std::shared_ptr<const Framebuffer> fb;
     if (inspect.framebuffer)
@@ -237,8 +236,8 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
             else if (fb)
                 panel.viewportWidth = fb->width, panel.viewportHeight = fb->height;
             if (value.type().isGeometry()) {
-                panel.title = std::to_string(++step) + ". " + spaceName(value.type().space) +
-                              " space";
+                panel.title =
+                    std::to_string(++step) + ". " + spaceName(value.type().space) + " space";
                 panel.subtitle = e.str() + ": " + countText(value);
             } else {
                 const char* what = panel.plane == vtk::Plane::Depth         ? "depth"

@@ -12,8 +12,8 @@ namespace rf::cli {
 
 /// Window options shared by view and inspect.
 struct WindowArgs {
-    std::string screenshot;     ///< render off-screen into this PNG and exit
-    std::string size;           ///< "WxH"; "" for the verb's default
+    std::string screenshot; ///< render off-screen into this PNG and exit
+    std::string size;       ///< "WxH"; "" for the verb's default
 };
 
 struct ViewOptions : WindowArgs {

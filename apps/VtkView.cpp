@@ -481,15 +481,15 @@ std::string buildGeometry(vtkRenderer* renderer, const Panel& panel, vtkPolyData
         // The frustum alone: the file holds it from near to far.
         caption = "yellow: view frustum from the eye (dot)";
         Mat4 worldFromCamera = glm::inverse(camera->cameraFromWorld);
-        renderer->AddActor(pointActor(transformPoint3(worldFromCamera, Vec3(0.0)), kFrustumColor,
-                                      10));
+        renderer->AddActor(
+            pointActor(transformPoint3(worldFromCamera, Vec3(0.0)), kFrustumColor, 10));
     } else if ((space == Space::World || space == Space::Camera) && camera && kind != "camera") {
         Mat4 cameraFromData = space == Space::World ? camera->cameraFromWorld : Mat4(1.0);
         Mat4 dataFromCamera = glm::inverse(cameraFromData);
         double cut = std::max(maxDepth(poly, cameraFromData), 1e-6) * 1.08;
         caption = frustumSegments(*camera, cut, dataFromCamera, solid, dim);
-        renderer->AddActor(pointActor(transformPoint3(dataFromCamera, Vec3(0.0)), kFrustumColor,
-                                      10));
+        renderer->AddActor(
+            pointActor(transformPoint3(dataFromCamera, Vec3(0.0)), kFrustumColor, 10));
         caption += "; dot: eye";
     } else if (space == Space::Camera) {
         // No camera known: the eye at the origin and the view direction −z.
@@ -566,9 +566,8 @@ vtkSmartPointer<vtkImageData> planeImage(vtkImageData* fb, Plane plane,
         if (auto* color = pd->GetArray("color"))
             for (vtkIdType i = 0; i < n; ++i)
                 for (int c = 0; c < 3; ++c)
-                    rgb->SetComponent(i, c,
-                                      std::round(std::clamp(color->GetComponent(i, c), 0.0, 1.0) *
-                                                 255.0));
+                    rgb->SetComponent(
+                        i, c, std::round(std::clamp(color->GetComponent(i, c), 0.0, 1.0) * 255.0));
     } else if (plane == Plane::Depth) {
         auto* depth = pd->GetArray("depth");
         double lo = 1e300, hi = -1e300;
@@ -897,8 +896,8 @@ void showPanels(const std::vector<Panel>& panels, const WindowOptions& options) 
         renderer->AddViewProp(text(panel.subtitle, margin, 1 - marginY - (font + 6.0) / cellH,
                                    std::max(10, font - 4), kDimText, false, true));
         if (!caption.empty())
-            renderer->AddViewProp(text(caption, margin, marginY, std::max(10, font - 4), kDimText,
-                                       false, false));
+            renderer->AddViewProp(
+                text(caption, margin, marginY, std::max(10, font - 4), kDimText, false, false));
     }
 
     if (offscreen) {

@@ -18,18 +18,18 @@ namespace rf::vtk {
 enum class Plane { Color, Depth, PrimitiveId };
 
 struct Panel {
-    std::string title;                 ///< e.g. "lighting.mesh"
-    std::string subtitle;              ///< e.g. "world space · 9216 triangles"
-    vtkSmartPointer<vtkDataSet> data;  ///< a polydata or an image data (vtk/VtkData.h)
-    Plane plane = Plane::Color;        ///< for framebuffers
-    std::optional<CameraInfo> camera;  ///< draws the frustum / sizes the viewport
+    std::string title;                         ///< e.g. "lighting.mesh"
+    std::string subtitle;                      ///< e.g. "world space · 9216 triangles"
+    vtkSmartPointer<vtkDataSet> data;          ///< a polydata or an image data (vtk/VtkData.h)
+    Plane plane = Plane::Color;                ///< for framebuffers
+    std::optional<CameraInfo> camera;          ///< draws the frustum / sizes the viewport
     int viewportWidth = 0, viewportHeight = 0; ///< screen space: the window in pixels, if known
 };
 
 struct WindowOptions {
     int width = 1200;
     int height = 500;
-    std::string screenshot;            ///< "": interactive window
+    std::string screenshot; ///< "": interactive window
     std::string title = "RasterFlow";
 };
 

@@ -70,8 +70,7 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> nodePlugins;
     bool json = false;
-    auto* nodesCmd =
-        app.add_subcommand("nodes", "list every node type with its ports and params");
+    auto* nodesCmd = app.add_subcommand("nodes", "list every node type with its ports and params");
     nodesCmd->add_flag("--json", json, "as JSON");
     nodesCmd->add_option("--plugin", nodePlugins, "load a plugin library FILE (repeatable)");
 
@@ -89,24 +88,28 @@ int main(int argc, char** argv) {
                            "one explicit variant: \"NODE=TYPE; NODE.PARAM=JSON; ...\" (swaps and "
                            "sets that go together), repeatable; added after the --swap/--set "
                            "product (which is left out when only --variant is given)");
-    compareCmd->add_option("--color-threshold", compare.colorThreshold,
-                           "diff images and color_diff_pixels: 8-bit levels a channel may differ "
-                           "by and count as equal (default 0: the PNG value differs)")
+    compareCmd
+        ->add_option("--color-threshold", compare.colorThreshold,
+                     "diff images and color_diff_pixels: 8-bit levels a channel may differ "
+                     "by and count as equal (default 0: the PNG value differs)")
         ->check(CLI::Range(0, 255));
-    compareCmd->add_option("--depth-threshold", compare.depthThreshold,
-                           "diff images and depth_diff_pixels: depth difference counted as equal "
-                           "(default 0)")
+    compareCmd
+        ->add_option("--depth-threshold", compare.depthThreshold,
+                     "diff images and depth_diff_pixels: depth difference counted as equal "
+                     "(default 0)")
         ->check(CLI::Range(0.0, 1.0));
     compareCmd->add_option("--reference", compare.reference,
                            "\"exact\" (default: variant 0, from each node type's exact "
                            "counterpart: float64, analytic clipping, ray casting, per-pixel "
                            "shading) or a variant's number (1..N, as listed) or label");
-    compareCmd->add_option("--metric", compare.metric,
-                           "error plotted in tradeoff.png: auto (id mismatches when they differ "
-                           "between variants, else colour), id_mismatch_percent or color_mean_error")
+    compareCmd
+        ->add_option("--metric", compare.metric,
+                     "error plotted in tradeoff.png: auto (id mismatches when they differ "
+                     "between variants, else colour), id_mismatch_percent or color_mean_error")
         ->check(CLI::IsMember({"auto", "id_mismatch_percent", "color_mean_error"}));
-    compareCmd->add_option("--repeat", compare.repeat,
-                           "runs of each stage a variant changes; times are medians")
+    compareCmd
+        ->add_option("--repeat", compare.repeat,
+                     "runs of each stage a variant changes; times are medians")
         ->check(CLI::Range(1, 1000));
     compareCmd->add_option("--threads", compare.threads, "worker threads")
         ->check(CLI::Range(1, 256));
@@ -141,8 +144,9 @@ int main(int argc, char** argv) {
             std::string list;
             for (auto& v : verbs)
                 list += (list.empty() ? "" : ", ") + v;
-            std::cerr << "error: unknown verb \"" << argv[1] << "\"" << rf::didYouMean(argv[1], verbs)
-                      << "; the verbs are " << list << "\n(rasterflow --help)\n";
+            std::cerr << "error: unknown verb \"" << argv[1] << "\""
+                      << rf::didYouMean(argv[1], verbs) << "; the verbs are " << list
+                      << "\n(rasterflow --help)\n";
             return 2;
         }
     }

@@ -76,9 +76,7 @@ rf::Graph loadScene(const fs::path& file) {
     return graph;
 }
 
-const rf::NodeDecl& declOf(const rf::GraphNode& node) {
-    return *registry().find(node.type);
-}
+const rf::NodeDecl& declOf(const rf::GraphNode& node) { return *registry().find(node.type); }
 
 /// The one node of a type family ("visibility." matches every visibility node).
 const rf::GraphNode& nodeOfType(const rf::Graph& graph, const std::string& typePrefix) {
@@ -657,9 +655,7 @@ std::string utcNow() {
     return text;
 }
 
-double ratio(double rf, double peer) {
-    return peer > 0 ? rf / peer : 0.0;
-}
+double ratio(double rf, double peer) { return peer > 0 ? rf / peer : 0.0; }
 
 /// One row of the ratio table, from medians or from minimums.
 std::string ratioRow(const SceneResult& r, bool minimum) {

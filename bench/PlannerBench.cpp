@@ -91,7 +91,8 @@ void BM_RuleAmbientOnly(benchmark::State& state) {
 }
 
 void BM_RuleClipInside(benchmark::State& state) {
-    runGraph(state, sceneGraph(), state.range(0) == 1, {"clip"}); // the torus lies inside the view volume
+    runGraph(state, sceneGraph(), state.range(0) == 1,
+             {"clip"}); // the torus lies inside the view volume
 }
 
 void BM_RuleClipOutside(benchmark::State& state) {

@@ -94,8 +94,8 @@ const Mesh& soup() {
         for (int k = 0; k < 100000; ++k) {
             const double cx = u(rng) * kWidth, cy = u(rng) * kHeight, z = u(rng);
             for (int v = 0; v < 3; ++v) {
-                g.positions.push_back(Vec4(cx + (2 * u(rng) - 1) * r, cy + (2 * u(rng) - 1) * r,
-                                           z, 1.0 + z));
+                g.positions.push_back(
+                    Vec4(cx + (2 * u(rng) - 1) * r, cy + (2 * u(rng) - 1) * r, z, 1.0 + z));
                 g.indices.push_back(uint32_t(3 * k + v));
             }
             g.faceColors.push_back(Vec3(u(rng), u(rng), u(rng)));
@@ -126,9 +126,10 @@ void BM_TriangleKernel(benchmark::State& state) {
             Vec4 v[3];
             for (int k = 0; k < 3; ++k)
                 v[k] = m.positions[m.indices[3 * f + k]];
-            fragments += rasterTriangle(v, rect, rs, [&](int, int, double z, double b0, double,
-                                                         double) { sink += z + b0; })
-                             .fragments;
+            fragments +=
+                rasterTriangle(v, rect, rs, [&](int, int, double z, double b0, double, double) {
+                    sink += z + b0;
+                }).fragments;
         }
         benchmark::DoNotOptimize(sink);
     }
@@ -161,8 +162,12 @@ void BM_ZBuffer(benchmark::State& state) {
 void BM_ZBufferCulled(benchmark::State& state) {
     zbufferCase(state, sphere(int(state.range(0))), int(state.range(1)), true);
 }
-void BM_ZBufferGrid(benchmark::State& state) { zbufferCase(state, grid(), int(state.range(0)), false); }
-void BM_ZBufferSoup(benchmark::State& state) { zbufferCase(state, soup(), int(state.range(0)), false); }
+void BM_ZBufferGrid(benchmark::State& state) {
+    zbufferCase(state, grid(), int(state.range(0)), false);
+}
+void BM_ZBufferSoup(benchmark::State& state) {
+    zbufferCase(state, soup(), int(state.range(0)), false);
+}
 // The same with the per-pixel loop instead of the four-pixel spans (same bytes).
 void BM_ZBufferSoupPerPixel(benchmark::State& state) {
     zbufferCase(state, soup(), int(state.range(0)), false, false);
@@ -230,9 +235,23 @@ BENCHMARK(BM_ZBufferCulled)
     ->ArgNames({"level", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_ZBufferGrid)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ZBufferSoup)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ZBufferSoupPerPixel)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ZBufferGrid)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ZBufferSoup)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ZBufferSoupPerPixel)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_FramebufferClear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Painter)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Raycast)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);

@@ -7,13 +7,13 @@ namespace rf {
 
 namespace {
 constexpr std::array<std::pair<Space, const char*>, 8> kSpaces{{{Space::None, "none"},
-                                                                 {Space::Object, "object"},
-                                                                 {Space::World, "world"},
-                                                                 {Space::Camera, "camera"},
-                                                                 {Space::Clip, "clip"},
-                                                                 {Space::Ndc, "ndc"},
-                                                                 {Space::Screen, "screen"},
-                                                                 {Space::Any, "any"}}};
+                                                                {Space::Object, "object"},
+                                                                {Space::World, "world"},
+                                                                {Space::Camera, "camera"},
+                                                                {Space::Clip, "clip"},
+                                                                {Space::Ndc, "ndc"},
+                                                                {Space::Screen, "screen"},
+                                                                {Space::Any, "any"}}};
 constexpr std::array<std::pair<PayloadKind, const char*>, 8> kKinds{
     {{PayloadKind::Mesh, "mesh"},
      {PayloadKind::Lines, "lines"},

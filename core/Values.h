@@ -52,7 +52,9 @@ template <> struct ChoiceNames<ReflectionModel> {
 /// The modes shade.lighting offers (None is a mesh not lit yet).
 template <> struct ChoiceNames<ShadingMode> {
     static constexpr std::array<std::pair<ShadingMode, std::string_view>, 3> values{
-        {{ShadingMode::Flat, "flat"}, {ShadingMode::Gouraud, "gouraud"}, {ShadingMode::Phong, "phong"}}};
+        {{ShadingMode::Flat, "flat"},
+         {ShadingMode::Gouraud, "gouraud"},
+         {ShadingMode::Phong, "phong"}}};
 };
 
 struct LightSet : Value {
@@ -81,15 +83,15 @@ struct PixelLighting {
 /// to a shared array copies that array alone, see SharedArray).
 struct Mesh : Value {
     Space space = Space::Object;
-    SharedArray<Vec4> positions;       ///< w = 1 until clip space
-    SharedArray<Vec3> normals;         ///< per vertex, in `space` (until camera space)
-    SharedArray<Vec3> colors;          ///< per vertex RGB (lit colour once shaded)
-    SharedArray<Vec3> shadePositions;  ///< per vertex world position, for per-pixel lighting
-    SharedArray<Vec3> shadeNormals;    ///< per vertex world normal, for per-pixel lighting
-    SharedArray<uint32_t> indices;     ///< three per triangle
-    SharedArray<uint32_t> faceIds;     ///< per triangle: id of the source triangle
-    SharedArray<Vec3> faceNormals;     ///< per triangle, in `space`
-    SharedArray<Vec3> faceColors;      ///< per triangle lit colour (flat shading)
+    SharedArray<Vec4> positions;         ///< w = 1 until clip space
+    SharedArray<Vec3> normals;           ///< per vertex, in `space` (until camera space)
+    SharedArray<Vec3> colors;            ///< per vertex RGB (lit colour once shaded)
+    SharedArray<Vec3> shadePositions;    ///< per vertex world position, for per-pixel lighting
+    SharedArray<Vec3> shadeNormals;      ///< per vertex world normal, for per-pixel lighting
+    SharedArray<uint32_t> indices;       ///< three per triangle
+    SharedArray<uint32_t> faceIds;       ///< per triangle: id of the source triangle
+    SharedArray<Vec3> faceNormals;       ///< per triangle, in `space`
+    SharedArray<Vec3> faceColors;        ///< per triangle lit colour (flat shading)
     SharedArray<uint32_t> faceMaterials; ///< per triangle index into `materials` (empty: 0)
     std::vector<Material> materials{Material{}};
     ShadingMode shading = ShadingMode::None;
@@ -100,9 +102,7 @@ struct Mesh : Value {
     /// orientOutward and the affine transforms set it. Any later write to positions or indices
     /// detaches them from the recorded buffers (which the mark keeps shared), so the mark can
     /// never outlive the geometry it describes.
-    void markOrientedOutward() {
-        outwardMark = {positions.shared(), indices.shared()};
-    }
+    void markOrientedOutward() { outwardMark = {positions.shared(), indices.shared()}; }
     /// Whether markOrientedOutward was called for the current positions and indices.
     bool orientedOutward() const {
         return outwardMark.positions && outwardMark.positions == positions.shared() &&
@@ -127,10 +127,10 @@ struct Mesh : Value {
 /// Line segments: two points per segment, with a colour and a label per segment.
 struct Lines : Value {
     Space space = Space::Screen;
-    std::vector<Vec4> points;          ///< two per segment
-    std::vector<Vec3> colors;          ///< per segment
-    std::vector<uint32_t> ids;         ///< per segment: id of the source segment
-    std::vector<std::string> labels;   ///< per segment (may be empty)
+    std::vector<Vec4> points;        ///< two per segment
+    std::vector<Vec3> colors;        ///< per segment
+    std::vector<uint32_t> ids;       ///< per segment: id of the source segment
+    std::vector<std::string> labels; ///< per segment (may be empty)
     size_t segmentCount() const { return points.size() / 2; }
     PortType type() const override { return {PayloadKind::Lines, space}; }
     std::string describe() const override;
@@ -158,7 +158,7 @@ struct Camera : Value {
     Vec3 up{0.0, 1.0, 0.0};
     ProjectionKind projection = ProjectionKind::Perspective;
     double fovyDeg = 45.0;
-    double d = 0.0;                    ///< projection-plane distance; 0 when fovy is used
+    double d = 0.0; ///< projection-plane distance; 0 when fovy is used
     double near = 0.1;
     double far = 100.0;
     double left = -1, right = 1, bottom = -1, top = 1; ///< window on the near/projection plane
@@ -176,10 +176,10 @@ struct Camera : Value {
 struct Framebuffer : Value {
     int width = 0;
     int height = 0;
-    std::vector<Vec3f> color;          ///< linear RGB in [0,1]
-    std::vector<double> depth;         ///< stored depth, decoded to [0,1] (1 = far)
-    std::vector<int32_t> primId;       ///< face id of the visible triangle, −1 for none
-    std::vector<uint8_t> overflow;     ///< 1 where lighting exceeded 1 before clamping
+    std::vector<Vec3f> color;      ///< linear RGB in [0,1]
+    std::vector<double> depth;     ///< stored depth, decoded to [0,1] (1 = far)
+    std::vector<int32_t> primId;   ///< face id of the visible triangle, −1 for none
+    std::vector<uint8_t> overflow; ///< 1 where lighting exceeded 1 before clamping
     Framebuffer() = default;
     Framebuffer(int w, int h, Vec3f background = Vec3f(0.0f));
     size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }

@@ -18,12 +18,12 @@ inline bool inCi() {
 } // namespace rf::test
 
 /// Skips (or, under CI=true, fails) the current test unless `condition` holds.
-#define RF_REQUIRE(condition, what)                                                           \
-    do {                                                                                      \
-        if (!(condition)) {                                                                   \
-            if (::rf::test::inCi())                                                           \
-                FAIL() << what << " (CI=true: a missing dependency fails the test)";         \
-            else                                                                              \
-                GTEST_SKIP() << what;                                                         \
-        }                                                                                     \
+#define RF_REQUIRE(condition, what)                                                                \
+    do {                                                                                           \
+        if (!(condition)) {                                                                        \
+            if (::rf::test::inCi())                                                                \
+                FAIL() << what << " (CI=true: a missing dependency fails the test)";               \
+            else                                                                                   \
+                GTEST_SKIP() << what;                                                              \
+        }                                                                                          \
     } while (0)

@@ -57,8 +57,8 @@ vtkSmartPointer<vtkPoints> pointsOf(const std::vector<Vec4>& positions) {
     return points;
 }
 
-template <class V> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
-                                                                const std::vector<V>& values) {
+template <class V>
+vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const std::vector<V>& values) {
     auto array = vtkSmartPointer<vtkDoubleArray>::New();
     array->SetName(name);
     array->SetNumberOfComponents(3);
@@ -70,8 +70,8 @@ template <class V> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
 }
 
 /// Mesh arrays are shared arrays; their elements are a std::vector.
-template <class V> vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name,
-                                                                const SharedArray<V>& values) {
+template <class V>
+vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const SharedArray<V>& values) {
     return vectorArray(name, values.vec());
 }
 
@@ -271,8 +271,8 @@ std::optional<CameraInfo> cameraInfoOf(vtkDataObject* data) {
     if (!readRowMajor(data, "rf_camera_from_world", info.cameraFromWorld) ||
         !readRowMajor(data, "rf_clip_from_camera", info.clipFromCamera))
         return std::nullopt;
-    if (auto* vp = vtkDoubleArray::SafeDownCast(
-            data->GetFieldData()->GetAbstractArray("rf_viewport"));
+    if (auto* vp =
+            vtkDoubleArray::SafeDownCast(data->GetFieldData()->GetAbstractArray("rf_viewport"));
         vp && vp->GetNumberOfValues() == 2) {
         info.width = int(vp->GetValue(0));
         info.height = int(vp->GetValue(1));
@@ -382,7 +382,8 @@ vtkSmartPointer<vtkImageData> imageDataFromImage(const Image& img, const std::st
             size_t src = 4 * (size_t(y) * size_t(img.width) + size_t(x));
             vtkIdType dst = vtkIdType(size_t(img.height - 1 - y) * size_t(img.width) + size_t(x));
             for (int c = 0; c < 4; ++c)
-                rgba->SetComponent(dst, c, src + size_t(c) < img.rgba.size() ? img.rgba[src + size_t(c)] : 0);
+                rgba->SetComponent(
+                    dst, c, src + size_t(c) < img.rgba.size() ? img.rgba[src + size_t(c)] : 0);
         }
     image->GetPointData()->SetScalars(rgba);
     tag(image, "image", Space::None, name);

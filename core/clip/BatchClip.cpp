@@ -14,20 +14,20 @@ using namespace detail;
 constexpr uint32_t kUnassigned = std::numeric_limits<uint32_t>::max();
 
 template <class V>
-void checkPerVertex(const char *fn, const char *name, const SharedArray<V> &a, size_t n) {
+void checkPerVertex(const char* fn, const char* name, const SharedArray<V>& a, size_t n) {
     if (!a.empty() && a.size() != n)
         throw InputError(std::string(fn) + ": mesh has " + std::to_string(a.size()) + " " + name +
                          " for " + std::to_string(n) + " vertices");
 }
 
 template <class V>
-void checkPerFace(const char *fn, const char *name, const SharedArray<V> &a, size_t n) {
+void checkPerFace(const char* fn, const char* name, const SharedArray<V>& a, size_t n) {
     if (!a.empty() && a.size() != n)
         throw InputError(std::string(fn) + ": mesh has " + std::to_string(a.size()) + " " + name +
                          " for " + std::to_string(n) + " triangles");
 }
 
-void checkMesh(const char *fn, const Mesh &in) {
+void checkMesh(const char* fn, const Mesh& in) {
     if (in.indices.size() % 3 != 0)
         throw InputError(std::string(fn) + ": mesh index count " +
                          std::to_string(in.indices.size()) + " is not a multiple of 3");
@@ -51,8 +51,8 @@ void checkMesh(const char *fn, const Mesh &in) {
 /// per-face data copied from the source triangle. The arrays grow as plain vectors and are
 /// handed to the mesh by finish().
 struct MeshBuilder {
-    const Mesh &in;
-    Mesh &out;
+    const Mesh& in;
+    Mesh& out;
     std::vector<uint32_t> remap;
     std::vector<Vec4> positions;
     std::vector<Vec3> normals, colors, shadePositions, shadeNormals;
@@ -60,7 +60,7 @@ struct MeshBuilder {
     std::vector<Vec3> faceNormals, faceColors;
     std::vector<uint32_t> faceMaterials;
 
-    MeshBuilder(const Mesh &input, Mesh &output)
+    MeshBuilder(const Mesh& input, Mesh& output)
         : in(input), out(output), remap(input.vertexCount(), kUnassigned) {
         out.space = in.space;
         out.materials = in.materials;
@@ -69,7 +69,8 @@ struct MeshBuilder {
         // Room for the common case, most triangles kept whole: no regrowth and copying.
         const size_t nv = in.vertexCount(), nf = in.triangleCount();
         positions.reserve(nv);
-        for (auto [array, source] : {std::pair{&normals, &in.normals}, {&colors, &in.colors},
+        for (auto [array, source] : {std::pair{&normals, &in.normals},
+                                     {&colors, &in.colors},
                                      {&shadePositions, &in.shadePositions},
                                      {&shadeNormals, &in.shadeNormals}})
             if (!source->empty())
@@ -102,8 +103,8 @@ struct MeshBuilder {
     }
 
     /// a = b0·a0 + b1·a1 + b2·a2 for every per-vertex array; `position` is the clipper's.
-    uint32_t cutVertex(const uint32_t tri[3], const Vec3 &b, const Vec4 &position) {
-        auto mix = [&](const SharedArray<Vec3> &a) {
+    uint32_t cutVertex(const uint32_t tri[3], const Vec3& b, const Vec4& position) {
+        auto mix = [&](const SharedArray<Vec3>& a) {
             return b.x * a[tri[0]] + b.y * a[tri[1]] + b.z * a[tri[2]];
         };
         const auto index = uint32_t(positions.size());
@@ -130,10 +131,10 @@ struct MeshBuilder {
             faceMaterials.push_back(in.faceMaterials[face]);
     }
 
-    void addPolygon(size_t face, const uint32_t tri[3], const ClippedPolygon &poly) {
+    void addPolygon(size_t face, const uint32_t tri[3], const ClippedPolygon& poly) {
         std::array<uint32_t, kMaxClipVertices> ids{};
         for (int i = 0; i < poly.count; ++i) {
-            const ClipVertex &v = poly.vertices[size_t(i)];
+            const ClipVertex& v = poly.vertices[size_t(i)];
             ids[size_t(i)] =
                 v.corner >= 0 ? shareVertex(tri[v.corner]) : cutVertex(tri, v.bary, v.position);
         }
@@ -155,27 +156,19 @@ struct MeshBuilder {
     }
 };
 
-void count(ClipCounters &c, ClipOutcome outcome) {
+void count(ClipCounters& c, ClipOutcome outcome) {
     switch (outcome) {
-    case ClipOutcome::TrivialAccept:
-        ++c.triviallyAccepted;
-        break;
-    case ClipOutcome::TrivialReject:
-        ++c.triviallyRejected;
-        break;
-    case ClipOutcome::Clipped:
-        ++c.clipped;
-        break;
-    case ClipOutcome::Rejected:
-        ++c.clippedAway;
-        break;
+    case ClipOutcome::TrivialAccept: ++c.triviallyAccepted; break;
+    case ClipOutcome::TrivialReject: ++c.triviallyRejected; break;
+    case ClipOutcome::Clipped: ++c.clipped; break;
+    case ClipOutcome::Rejected: ++c.clippedAway; break;
     }
 }
 
 /// Per-vertex outcodes in the working precision, so a triangle's trivial accept/reject costs
 /// two bit operations and the clipper only runs on triangles that straddle a plane.
 template <class Planes, class Get>
-std::vector<unsigned> vertexCodes(const Mesh &in, const Planes &planes, unsigned mask, Get get) {
+std::vector<unsigned> vertexCodes(const Mesh& in, const Planes& planes, unsigned mask, Get get) {
     using Point = typename Planes::Point;
     std::vector<unsigned> codes(in.vertexCount());
     for (size_t i = 0; i < codes.size(); ++i)
@@ -184,7 +177,7 @@ std::vector<unsigned> vertexCodes(const Mesh &in, const Planes &planes, unsigned
 }
 
 template <class ClipFn>
-Mesh clipMesh(const Mesh &in, const std::vector<unsigned> &codes, ClipCounters &counters,
+Mesh clipMesh(const Mesh& in, const std::vector<unsigned>& codes, ClipCounters& counters,
               ClipFn clipOne) {
     Mesh out;
     counters = ClipCounters{};
@@ -230,12 +223,12 @@ Mesh clipMesh(const Mesh &in, const std::vector<unsigned> &codes, ClipCounters &
     return out;
 }
 
-void checkPositions(const char *fn, const Mesh &in, Precision precision) {
+void checkPositions(const char* fn, const Mesh& in, Precision precision) {
     for (size_t i = 0; i < in.positions.size(); ++i) {
-        const Vec4 &p = in.positions[i];
+        const Vec4& p = in.positions[i];
         // The message (and its string) only for a point that fails.
-        const bool ok = isFinite(p) && (precision == Precision::Float64 ||
-                                        isFinite(Vec4(glm::vec4(p))));
+        const bool ok =
+            isFinite(p) && (precision == Precision::Float64 || isFinite(Vec4(glm::vec4(p))));
         if (!ok)
             checkPoint(fn, ("positions[" + std::to_string(i) + "]").c_str(), p, precision);
     }
@@ -243,16 +236,16 @@ void checkPositions(const char *fn, const Mesh &in, Precision precision) {
 
 } // namespace
 
-Mesh clipMeshHomogeneous(const Mesh &in, ClipMethod method, double guardBand, Precision precision,
-                         ClipCounters &counters) {
-    const char *fn = "clipMeshHomogeneous";
+Mesh clipMeshHomogeneous(const Mesh& in, ClipMethod method, double guardBand, Precision precision,
+                         ClipCounters& counters) {
+    const char* fn = "clipMeshHomogeneous";
     checkMesh(fn, in);
     checkPositions(fn, in, precision);
     const double g = method == ClipMethod::GuardBand ? guardBand : 1.0;
     if (!std::isfinite(g) || g < 1.0)
         throw InputError(std::string(fn) + ": guard-band factor must be finite and >= 1, got " +
                          formatNumber(g));
-    const auto identity = [](const Vec4 &p) { return p; };
+    const auto identity = [](const Vec4& p) { return p; };
     std::vector<unsigned> codes;
     if (precision == Precision::Float32) {
         HomogeneousPlanes<float> planes;
@@ -270,13 +263,13 @@ Mesh clipMeshHomogeneous(const Mesh &in, ClipMethod method, double guardBand, Pr
     });
 }
 
-Mesh clipMeshFrustum(const Mesh &in, const Frustum &frustum, Precision precision,
-                     ClipCounters &counters) {
-    const char *fn = "clipMeshFrustum";
+Mesh clipMeshFrustum(const Mesh& in, const Frustum& frustum, Precision precision,
+                     ClipCounters& counters) {
+    const char* fn = "clipMeshFrustum";
     checkMesh(fn, in);
     checkPositions(fn, in, precision);
     checkFrustumPlanes(fn, frustum.planes);
-    const auto xyz = [](const Vec4 &p) { return Vec3(p); };
+    const auto xyz = [](const Vec4& p) { return Vec3(p); };
     std::vector<unsigned> codes;
     if (precision == Precision::Float32)
         codes = vertexCodes(in, GeneralPlanes<float>(frustum.planes), 0x3Fu, xyz);
@@ -291,8 +284,8 @@ Mesh clipMeshFrustum(const Mesh &in, const Frustum &frustum, Precision precision
         const double w0 = in.positions[tri[0]].w, w1 = in.positions[tri[1]].w,
                      w2 = in.positions[tri[2]].w;
         for (int i = 0; i < poly.count; ++i) {
-            ClipVertex &v = poly.vertices[size_t(i)];
-            const Vec3 &b = v.bary;
+            ClipVertex& v = poly.vertices[size_t(i)];
+            const Vec3& b = v.bary;
             v.position.w = v.corner >= 0          ? in.positions[tri[v.corner]].w
                            : w0 == w1 && w1 == w2 ? w0
                                                   : b.x * w0 + b.y * w1 + b.z * w2;
@@ -303,12 +296,12 @@ Mesh clipMeshFrustum(const Mesh &in, const Frustum &frustum, Precision precision
 
 namespace {
 
-void checkLines(const char *fn, const Lines &in) {
+void checkLines(const char* fn, const Lines& in) {
     if (in.points.size() % 2 != 0)
         throw InputError(std::string(fn) + ": lines have an odd number of points (" +
                          std::to_string(in.points.size()) + ")");
     const size_t n = in.segmentCount();
-    auto perSegment = [&](const char *name, size_t size) {
+    auto perSegment = [&](const char* name, size_t size) {
         if (size != 0 && size != n)
             throw InputError(std::string(fn) + ": lines have " + std::to_string(size) + " " + name +
                              " for " + std::to_string(n) + " segments");
@@ -320,7 +313,7 @@ void checkLines(const char *fn, const Lines &in) {
 
 /// Runs `clipOne(a, b) -> (outcome, a', b')` on every segment and keeps what is visible.
 template <class ClipFn>
-Lines clipLinesWith(const char *fn, const Lines &in, ClipCounters &counters, ClipFn clipOne) {
+Lines clipLinesWith(const char* fn, const Lines& in, ClipCounters& counters, ClipFn clipOne) {
     checkLines(fn, in);
     Lines out;
     out.space = in.space;
@@ -345,15 +338,13 @@ Lines clipLinesWith(const char *fn, const Lines &in, ClipCounters &counters, Cli
 }
 
 /// The coordinates a clipper did not see, as (1 − t)·a + t·b at the clipped parameters.
-Vec4 carry(const Vec4 &a, const Vec4 &b, double t) {
-    return (1.0 - t) * a + t * b;
-}
+Vec4 carry(const Vec4& a, const Vec4& b, double t) { return (1.0 - t) * a + t * b; }
 
 } // namespace
 
-Lines clipLinesHomogeneous(const Lines &in, LineClipMethod method, Precision precision,
-                           ClipCounters &counters) {
-    return clipLinesWith("clipLinesHomogeneous", in, counters, [&](Vec4 &a, Vec4 &b) {
+Lines clipLinesHomogeneous(const Lines& in, LineClipMethod method, Precision precision,
+                           ClipCounters& counters) {
+    return clipLinesWith("clipLinesHomogeneous", in, counters, [&](Vec4& a, Vec4& b) {
         const LineClipHomogeneous r = method == LineClipMethod::CohenSutherland
                                           ? cohenSutherlandClip(a, b, precision)
                                           : liangBarskyClip(a, b, precision);
@@ -362,9 +353,9 @@ Lines clipLinesHomogeneous(const Lines &in, LineClipMethod method, Precision pre
     });
 }
 
-Lines clipLines2D(const Lines &in, const ClipWindow2D &window, LineClipMethod method,
-                  Precision precision, ClipCounters &counters) {
-    return clipLinesWith("clipLines2D", in, counters, [&](Vec4 &a, Vec4 &b) {
+Lines clipLines2D(const Lines& in, const ClipWindow2D& window, LineClipMethod method,
+                  Precision precision, ClipCounters& counters) {
+    return clipLinesWith("clipLines2D", in, counters, [&](Vec4& a, Vec4& b) {
         const LineClip2D r = method == LineClipMethod::CohenSutherland
                                  ? cohenSutherland2D(Vec2(a), Vec2(b), window, precision)
                                  : liangBarsky2D(Vec2(a), Vec2(b), window, precision);
@@ -376,9 +367,9 @@ Lines clipLines2D(const Lines &in, const ClipWindow2D &window, LineClipMethod me
     });
 }
 
-Lines clipLines3D(const Lines &in, const ClipBox3D &box, LineClipMethod method, Precision precision,
-                  ClipCounters &counters) {
-    return clipLinesWith("clipLines3D", in, counters, [&](Vec4 &a, Vec4 &b) {
+Lines clipLines3D(const Lines& in, const ClipBox3D& box, LineClipMethod method, Precision precision,
+                  ClipCounters& counters) {
+    return clipLinesWith("clipLines3D", in, counters, [&](Vec4& a, Vec4& b) {
         const LineClip3D r = method == LineClipMethod::CohenSutherland
                                  ? cohenSutherland3D(Vec3(a), Vec3(b), box, precision)
                                  : liangBarsky3D(Vec3(a), Vec3(b), box, precision);

@@ -29,9 +29,9 @@ inline std::string formatNumber(double v) {
 /// Throws InputError naming `what`.`axis` when a coordinate is NaN/inf, or when the float32
 /// path would round it to inf.
 template <int N>
-void checkPoint(const char *fn, const char *what, const glm::vec<N, double, glm::defaultp> &p,
+void checkPoint(const char* fn, const char* what, const glm::vec<N, double, glm::defaultp>& p,
                 Precision precision = Precision::Float64) {
-    static const char *kAxis = "xyzw";
+    static const char* kAxis = "xyzw";
     for (int i = 0; i < N; ++i) {
         const double v = p[i];
         if (!std::isfinite(v))
@@ -43,7 +43,7 @@ void checkPoint(const char *fn, const char *what, const glm::vec<N, double, glm:
     }
 }
 
-inline void checkWindow(const char *fn, const ClipWindow2D &w) {
+inline void checkWindow(const char* fn, const ClipWindow2D& w) {
     if (!(std::isfinite(w.l) && std::isfinite(w.r) && std::isfinite(w.b) && std::isfinite(w.t)))
         throw InputError(std::string(fn) + ": clip window bounds must be finite");
     if (!(w.l <= w.r) || !(w.b <= w.t))
@@ -52,14 +52,14 @@ inline void checkWindow(const char *fn, const ClipWindow2D &w) {
                          formatNumber(w.b) + ", t " + formatNumber(w.t));
 }
 
-inline void checkBox(const char *fn, const ClipBox3D &box) {
+inline void checkBox(const char* fn, const ClipBox3D& box) {
     checkWindow(fn, ClipWindow2D{box.l, box.r, box.b, box.t});
     if (!std::isfinite(box.n) || !std::isfinite(box.f))
         throw InputError(std::string(fn) + ": clip box near/far must be finite");
 }
 
-inline void checkFrustumPlanes(const char *fn, const std::array<Vec4, 6> &planes) {
-    for (const Vec4 &q : planes) {
+inline void checkFrustumPlanes(const char* fn, const std::array<Vec4, 6>& planes) {
+    for (const Vec4& q : planes) {
         if (!isFinite(q))
             throw InputError(std::string(fn) + ": frustum plane coefficients must be finite");
         if (q.x == 0 && q.y == 0 && q.z == 0)
@@ -79,9 +79,7 @@ template <class T> T crossing(T d0, T d1) {
 }
 
 /// L(t) = (1 − t)·a + t·b, exact at t = 0 and t = 1.
-template <class T, class V> V lerp(const V &a, const V &b, T t) {
-    return (T(1) - t) * a + t * b;
-}
+template <class T, class V> V lerp(const V& a, const V& b, T t) { return (T(1) - t) * a + t * b; }
 
 /// 2-D window. k: 0 left, 1 right, 2 bottom, 3 top (bit(k) = kOutLeft … kOutTop).
 template <class T> struct WindowPlanes {
@@ -89,33 +87,21 @@ template <class T> struct WindowPlanes {
     static constexpr int kCount = 4;
     static constexpr std::array<int, 4> kOrder{0, 1, 2, 3}; // lecture example: l, r, b, t
     T l, r, b, t;
-    explicit WindowPlanes(const ClipWindow2D &w) : l(T(w.l)), r(T(w.r)), b(T(w.b)), t(T(w.t)) {}
-    T dist(int k, const Point &p) const {
+    explicit WindowPlanes(const ClipWindow2D& w) : l(T(w.l)), r(T(w.r)), b(T(w.b)), t(T(w.t)) {}
+    T dist(int k, const Point& p) const {
         switch (k) {
-        case 0:
-            return p.x - l;
-        case 1:
-            return r - p.x;
-        case 2:
-            return p.y - b;
-        default:
-            return t - p.y;
+        case 0: return p.x - l;
+        case 1: return r - p.x;
+        case 2: return p.y - b;
+        default: return t - p.y;
         }
     }
-    void snap(int k, Point &p) const {
+    void snap(int k, Point& p) const {
         switch (k) {
-        case 0:
-            p.x = l;
-            break;
-        case 1:
-            p.x = r;
-            break;
-        case 2:
-            p.y = b;
-            break;
-        default:
-            p.y = t;
-            break;
+        case 0: p.x = l; break;
+        case 1: p.x = r; break;
+        case 2: p.y = b; break;
+        default: p.y = t; break;
         }
     }
 };
@@ -128,45 +114,27 @@ template <class T> struct BoxPlanes {
     static constexpr int kCount = 6;
     static constexpr std::array<int, 6> kOrder{0, 1, 2, 3, 4, 5};
     T l, r, b, t, n, f, s;
-    explicit BoxPlanes(const ClipBox3D &box)
+    explicit BoxPlanes(const ClipBox3D& box)
         : l(T(box.l)), r(T(box.r)), b(T(box.b)), t(T(box.t)), n(T(box.n)), f(T(box.f)),
           s(box.f < box.n ? T(-1) : T(1)) {}
-    T dist(int k, const Point &p) const {
+    T dist(int k, const Point& p) const {
         switch (k) {
-        case 0:
-            return s * (p.z - n);
-        case 1:
-            return s * (f - p.z);
-        case 2:
-            return p.x - l;
-        case 3:
-            return r - p.x;
-        case 4:
-            return p.y - b;
-        default:
-            return t - p.y;
+        case 0: return s * (p.z - n);
+        case 1: return s * (f - p.z);
+        case 2: return p.x - l;
+        case 3: return r - p.x;
+        case 4: return p.y - b;
+        default: return t - p.y;
         }
     }
-    void snap(int k, Point &p) const {
+    void snap(int k, Point& p) const {
         switch (k) {
-        case 0:
-            p.z = n;
-            break;
-        case 1:
-            p.z = f;
-            break;
-        case 2:
-            p.x = l;
-            break;
-        case 3:
-            p.x = r;
-            break;
-        case 4:
-            p.y = b;
-            break;
-        default:
-            p.y = t;
-            break;
+        case 0: p.z = n; break;
+        case 1: p.z = f; break;
+        case 2: p.x = l; break;
+        case 3: p.x = r; break;
+        case 4: p.y = b; break;
+        default: p.y = t; break;
         }
     }
 };
@@ -181,47 +149,26 @@ template <class T> struct HomogeneousPlanes {
     static constexpr std::array<int, 7> kOrder{6, 0, 1, 2, 3, 4, 5};
     T g = T(1);
     T wEps = T(kDefaultWEpsilon);
-    T dist(int k, const Point &p) const {
+    T dist(int k, const Point& p) const {
         switch (k) {
-        case 0:
-            return p.w + p.z;
-        case 1:
-            return p.w - p.z;
-        case 2:
-            return g * p.w + p.x;
-        case 3:
-            return g * p.w - p.x;
-        case 4:
-            return g * p.w + p.y;
-        case 5:
-            return g * p.w - p.y;
-        default:
-            return p.w - wEps;
+        case 0: return p.w + p.z;
+        case 1: return p.w - p.z;
+        case 2: return g * p.w + p.x;
+        case 3: return g * p.w - p.x;
+        case 4: return g * p.w + p.y;
+        case 5: return g * p.w - p.y;
+        default: return p.w - wEps;
         }
     }
-    void snap(int k, Point &p) const {
+    void snap(int k, Point& p) const {
         switch (k) {
-        case 0:
-            p.z = -p.w;
-            break;
-        case 1:
-            p.z = p.w;
-            break;
-        case 2:
-            p.x = -(g * p.w);
-            break;
-        case 3:
-            p.x = g * p.w;
-            break;
-        case 4:
-            p.y = -(g * p.w);
-            break;
-        case 5:
-            p.y = g * p.w;
-            break;
-        default:
-            p.w = wEps;
-            break;
+        case 0: p.z = -p.w; break;
+        case 1: p.z = p.w; break;
+        case 2: p.x = -(g * p.w); break;
+        case 3: p.x = g * p.w; break;
+        case 4: p.y = -(g * p.w); break;
+        case 5: p.y = g * p.w; break;
+        default: p.w = wEps; break;
         }
     }
 };
@@ -234,19 +181,19 @@ template <class T> struct GeneralPlanes {
     static constexpr std::array<int, 6> kOrder{0, 1, 2, 3, 4, 5};
     std::array<V4<T>, 6> c{};
     std::array<int, 6> axis{};
-    explicit GeneralPlanes(const std::array<Vec4, 6> &planes) {
+    explicit GeneralPlanes(const std::array<Vec4, 6>& planes) {
         for (int k = 0; k < 6; ++k) {
             c[size_t(k)] = V4<T>(planes[size_t(k)]);
-            const V4<T> &q = c[size_t(k)];
+            const V4<T>& q = c[size_t(k)];
             const int nonZero = int(q.x != T(0)) + int(q.y != T(0)) + int(q.z != T(0));
             axis[size_t(k)] = nonZero != 1 ? -1 : q.x != T(0) ? 0 : q.y != T(0) ? 1 : 2;
         }
     }
-    T dist(int k, const Point &p) const {
-        const V4<T> &q = c[size_t(k)];
+    T dist(int k, const Point& p) const {
+        const V4<T>& q = c[size_t(k)];
         return q.x * p.x + q.y * p.y + q.z * p.z + q.w;
     }
-    void snap(int k, Point &p) const {
+    void snap(int k, Point& p) const {
         const int a = axis[size_t(k)];
         if (a >= 0)
             p[a] = -c[size_t(k)].w / c[size_t(k)][a];
@@ -255,7 +202,7 @@ template <class T> struct GeneralPlanes {
 
 /// OR of bit(k) over the active planes the point is outside of.
 template <class Planes>
-unsigned codeOf(const Planes &planes, const typename Planes::Point &p, unsigned mask) {
+unsigned codeOf(const Planes& planes, const typename Planes::Point& p, unsigned mask) {
     unsigned code = 0;
     for (int k = 0; k < Planes::kCount; ++k)
         if ((mask >> k) & 1u)

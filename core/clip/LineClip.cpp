@@ -6,16 +6,12 @@
 
 namespace rf {
 
-const char *clipOutcomeName(ClipOutcome outcome) {
+const char* clipOutcomeName(ClipOutcome outcome) {
     switch (outcome) {
-    case ClipOutcome::TrivialAccept:
-        return "trivially accepted";
-    case ClipOutcome::TrivialReject:
-        return "trivially rejected";
-    case ClipOutcome::Clipped:
-        return "clipped";
-    case ClipOutcome::Rejected:
-        return "rejected";
+    case ClipOutcome::TrivialAccept: return "trivially accepted";
+    case ClipOutcome::TrivialReject: return "trivially rejected";
+    case ClipOutcome::Clipped: return "clipped";
+    case ClipOutcome::Rejected: return "rejected";
     }
     return "?";
 }
@@ -33,7 +29,7 @@ template <class Point> struct RawClip {
 };
 
 template <class Planes>
-void clampOnto(const Planes &planes, typename Planes::Point &p, unsigned mask) {
+void clampOnto(const Planes& planes, typename Planes::Point& p, unsigned mask) {
     for (int k : Planes::kOrder)
         if (((mask >> k) & 1u) && planes.dist(k, p) < 0)
             planes.snap(k, p);
@@ -41,8 +37,8 @@ void clampOnto(const Planes &planes, typename Planes::Point &p, unsigned mask) {
 
 template <class Planes, class Trace>
 RawClip<typename Planes::Point>
-cohenSutherlandT(const typename Planes::Point &P0, const typename Planes::Point &P1,
-                 const Planes &planes, unsigned mask, Trace &&trace) {
+cohenSutherlandT(const typename Planes::Point& P0, const typename Planes::Point& P1,
+                 const Planes& planes, unsigned mask, Trace&& trace) {
     using Point = typename Planes::Point;
     using T = typename Point::value_type;
     RawClip<Point> res;
@@ -110,8 +106,8 @@ cohenSutherlandT(const typename Planes::Point &P0, const typename Planes::Point 
 }
 
 template <class Planes>
-RawClip<typename Planes::Point> liangBarskyT(const typename Planes::Point &P0,
-                                             const typename Planes::Point &P1, const Planes &planes,
+RawClip<typename Planes::Point> liangBarskyT(const typename Planes::Point& P0,
+                                             const typename Planes::Point& P1, const Planes& planes,
                                              unsigned mask) {
     using Point = typename Planes::Point;
     using T = typename Point::value_type;
@@ -176,7 +172,7 @@ RawClip<typename Planes::Point> liangBarskyT(const typename Planes::Point &P0,
 
 /// Back to double; an endpoint that was not cut is returned exactly as given.
 template <class PointD, class Point>
-LineClipResult<PointD> toPublic(const RawClip<Point> &raw, const PointD &p0, const PointD &p1) {
+LineClipResult<PointD> toPublic(const RawClip<Point>& raw, const PointD& p0, const PointD& p1) {
     LineClipResult<PointD> out;
     out.outcome = raw.outcome;
     out.p0 = p0;
@@ -199,7 +195,7 @@ struct NoTrace {
 };
 
 template <class Planes, class PointD>
-LineClipResult<PointD> runWith(Algo algo, const Planes &planes, const PointD &p0, const PointD &p1,
+LineClipResult<PointD> runWith(Algo algo, const Planes& planes, const PointD& p0, const PointD& p1,
                                unsigned mask) {
     using Point = typename Planes::Point;
     const Point q0(p0), q1(p1);
@@ -209,7 +205,7 @@ LineClipResult<PointD> runWith(Algo algo, const Planes &planes, const PointD &p0
     return toPublic(raw, p0, p1);
 }
 
-LineClip2D clip2D(const char *fn, Algo algo, Vec2 p0, Vec2 p1, const ClipWindow2D &window,
+LineClip2D clip2D(const char* fn, Algo algo, Vec2 p0, Vec2 p1, const ClipWindow2D& window,
                   Precision precision) {
     checkPoint(fn, "p0", p0, precision);
     checkPoint(fn, "p1", p1, precision);
@@ -219,7 +215,7 @@ LineClip2D clip2D(const char *fn, Algo algo, Vec2 p0, Vec2 p1, const ClipWindow2
     return runWith(algo, WindowPlanes<double>(window), p0, p1, 0xFu);
 }
 
-LineClip3D clip3D(const char *fn, Algo algo, Vec3 p0, Vec3 p1, const ClipBox3D &box,
+LineClip3D clip3D(const char* fn, Algo algo, Vec3 p0, Vec3 p1, const ClipBox3D& box,
                   Precision precision) {
     checkPoint(fn, "p0", p0, precision);
     checkPoint(fn, "p1", p1, precision);
@@ -229,13 +225,13 @@ LineClip3D clip3D(const char *fn, Algo algo, Vec3 p0, Vec3 p1, const ClipBox3D &
     return runWith(algo, BoxPlanes<double>(box), p0, p1, 0x3Fu);
 }
 
-void checkWEps(const char *fn, double wEps) {
+void checkWEps(const char* fn, double wEps) {
     if (!std::isfinite(wEps) || wEps < 0)
         throw InputError(std::string(fn) + ": wEps must be finite and >= 0, got " +
                          formatNumber(wEps));
 }
 
-LineClipHomogeneous clipH(const char *fn, Algo algo, Vec4 p0, Vec4 p1, Precision precision,
+LineClipHomogeneous clipH(const char* fn, Algo algo, Vec4 p0, Vec4 p1, Precision precision,
                           double wEps) {
     checkPoint(fn, "p0", p0, precision);
     checkPoint(fn, "p1", p1, precision);
@@ -252,11 +248,11 @@ LineClipHomogeneous clipH(const char *fn, Algo algo, Vec4 p0, Vec4 p1, Precision
 
 } // namespace
 
-LineClip2D cohenSutherland2D(Vec2 p0, Vec2 p1, const ClipWindow2D &window, Precision precision) {
+LineClip2D cohenSutherland2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window, Precision precision) {
     return clip2D("cohenSutherland2D", Algo::CohenSutherland, p0, p1, window, precision);
 }
 
-std::vector<OutcodePair> cohenSutherland2DSteps(Vec2 p0, Vec2 p1, const ClipWindow2D &window) {
+std::vector<OutcodePair> cohenSutherland2DSteps(Vec2 p0, Vec2 p1, const ClipWindow2D& window) {
     checkPoint("cohenSutherland2DSteps", "p0", p0);
     checkPoint("cohenSutherland2DSteps", "p1", p1);
     checkWindow("cohenSutherland2DSteps", window);
@@ -268,7 +264,7 @@ std::vector<OutcodePair> cohenSutherland2DSteps(Vec2 p0, Vec2 p1, const ClipWind
     return steps;
 }
 
-LineClip3D cohenSutherland3D(Vec3 p0, Vec3 p1, const ClipBox3D &box, Precision precision) {
+LineClip3D cohenSutherland3D(Vec3 p0, Vec3 p1, const ClipBox3D& box, Precision precision) {
     return clip3D("cohenSutherland3D", Algo::CohenSutherland, p0, p1, box, precision);
 }
 
@@ -276,11 +272,11 @@ LineClipHomogeneous cohenSutherlandClip(Vec4 p0, Vec4 p1, Precision precision, d
     return clipH("cohenSutherlandClip", Algo::CohenSutherland, p0, p1, precision, wEps);
 }
 
-LineClip2D liangBarsky2D(Vec2 p0, Vec2 p1, const ClipWindow2D &window, Precision precision) {
+LineClip2D liangBarsky2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window, Precision precision) {
     return clip2D("liangBarsky2D", Algo::LiangBarsky, p0, p1, window, precision);
 }
 
-LineClip3D liangBarsky3D(Vec3 p0, Vec3 p1, const ClipBox3D &box, Precision precision) {
+LineClip3D liangBarsky3D(Vec3 p0, Vec3 p1, const ClipBox3D& box, Precision precision) {
     return clip3D("liangBarsky3D", Algo::LiangBarsky, p0, p1, box, precision);
 }
 

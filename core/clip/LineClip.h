@@ -15,7 +15,7 @@ namespace rf {
 /// rejected after subdivision (nothing remains).
 enum class ClipOutcome { TrivialAccept, TrivialReject, Clipped, Rejected };
 
-const char *clipOutcomeName(ClipOutcome outcome);
+const char* clipOutcomeName(ClipOutcome outcome);
 
 /// @brief A clipped segment: the visible part is p0–p1 = L(t0)–L(t1) of the input line
 /// L(t) = (1 − t)·P0 + t·P1, with 0 ≤ t0 ≤ t1 ≤ 1. A coordinate that was cut by a plane is set
@@ -52,11 +52,11 @@ struct OutcodePair {
 // Non-finite endpoint: InputError naming it; with Precision::Float32 the inputs are rounded to
 // float, everything is computed in float, and an input that overflows float is an InputError.
 
-LineClip2D cohenSutherland2D(Vec2 p0, Vec2 p1, const ClipWindow2D &window,
+LineClip2D cohenSutherland2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window,
                              Precision precision = Precision::Float64);
 /// The outcode pairs after each subdivision step of cohenSutherland2D (first: the input codes).
-std::vector<OutcodePair> cohenSutherland2DSteps(Vec2 p0, Vec2 p1, const ClipWindow2D &window);
-LineClip3D cohenSutherland3D(Vec3 p0, Vec3 p1, const ClipBox3D &box,
+std::vector<OutcodePair> cohenSutherland2DSteps(Vec2 p0, Vec2 p1, const ClipWindow2D& window);
+LineClip3D cohenSutherland3D(Vec3 p0, Vec3 p1, const ClipBox3D& box,
                              Precision precision = Precision::Float64);
 /// Clip-space segment against −w ≤ x,y,z ≤ w and w ≥ wEps (so no visible point has w ≤ 0).
 LineClipHomogeneous cohenSutherlandClip(Vec4 p0, Vec4 p1, Precision precision = Precision::Float64,
@@ -67,9 +67,9 @@ LineClipHomogeneous cohenSutherlandClip(Vec4 p0, Vec4 p1, Precision precision = 
 // t1 = min over leaving boundaries (d_k(P1) < 0) of the same; nothing is visible when t0 > t1.
 // Trivial accept/reject are reported by the same outcode tests as Cohen–Sutherland.
 
-LineClip2D liangBarsky2D(Vec2 p0, Vec2 p1, const ClipWindow2D &window,
+LineClip2D liangBarsky2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window,
                          Precision precision = Precision::Float64);
-LineClip3D liangBarsky3D(Vec3 p0, Vec3 p1, const ClipBox3D &box,
+LineClip3D liangBarsky3D(Vec3 p0, Vec3 p1, const ClipBox3D& box,
                          Precision precision = Precision::Float64);
 LineClipHomogeneous liangBarskyClip(Vec4 p0, Vec4 p1, Precision precision = Precision::Float64,
                                     double wEps = kDefaultWEpsilon);

@@ -4,7 +4,7 @@
 
 namespace rf {
 
-unsigned outcode2D(Vec2 p, const ClipWindow2D &window) {
+unsigned outcode2D(Vec2 p, const ClipWindow2D& window) {
     detail::checkPoint("outcode2D", "p", p);
     detail::checkWindow("outcode2D", window);
     unsigned code = 0;
@@ -19,7 +19,7 @@ unsigned outcode2D(Vec2 p, const ClipWindow2D &window) {
     return code;
 }
 
-unsigned outcode3D(Vec3 p, const ClipBox3D &box) {
+unsigned outcode3D(Vec3 p, const ClipBox3D& box) {
     detail::checkPoint("outcode3D", "p", p);
     detail::checkBox("outcode3D", box);
     return detail::codeOf(detail::BoxPlanes<double>(box), p, 0x3Fu);
@@ -37,15 +37,9 @@ std::string outcodeString(unsigned code, int bits) {
     return s;
 }
 
-bool insideWindow(Vec2 p, const ClipWindow2D &window) {
-    return outcode2D(p, window) == 0;
-}
-bool insideBox(Vec3 p, const ClipBox3D &box) {
-    return outcode3D(p, box) == 0;
-}
-bool insideClipVolume(Vec4 pClip) {
-    return outcodeClip(pClip) == 0;
-}
+bool insideWindow(Vec2 p, const ClipWindow2D& window) { return outcode2D(p, window) == 0; }
+bool insideBox(Vec3 p, const ClipBox3D& box) { return outcode3D(p, box) == 0; }
+bool insideClipVolume(Vec4 pClip) { return outcodeClip(pClip) == 0; }
 
 double intersectPlane(Vec3 p0, Vec3 p1, Vec4 plane) {
     detail::checkPoint("intersectPlane", "P0", p0);

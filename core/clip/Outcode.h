@@ -45,9 +45,9 @@ inline constexpr unsigned kOutW = 1u << 6;
 inline constexpr double kDefaultWEpsilon = 1e-12;
 
 /// Outcode of `p` against `window` (four bits, kOutTop … kOutLeft). Non-finite p: InputError.
-unsigned outcode2D(Vec2 p, const ClipWindow2D &window);
+unsigned outcode2D(Vec2 p, const ClipWindow2D& window);
 /// Outcode of `p` against `box` (six bits, kOut3Top … kOut3Near). Non-finite p: InputError.
-unsigned outcode3D(Vec3 p, const ClipBox3D &box);
+unsigned outcode3D(Vec3 p, const ClipBox3D& box);
 /// Outcode of a clip-space point against the OpenGL volume −w ≤ x ≤ w, −w ≤ y ≤ w, −w ≤ z ≤ w
 /// (near is z = −w, far is z = w). Six bits as outcode3D. Non-finite p: InputError.
 unsigned outcodeClip(Vec4 pClip);
@@ -56,8 +56,8 @@ unsigned outcodeClip(Vec4 pClip);
 std::string outcodeString(unsigned code, int bits);
 
 /// Point clipping (closed regions: points on the boundary are inside). Non-finite: InputError.
-bool insideWindow(Vec2 p, const ClipWindow2D &window);
-bool insideBox(Vec3 p, const ClipBox3D &box);
+bool insideWindow(Vec2 p, const ClipWindow2D& window);
+bool insideBox(Vec3 p, const ClipBox3D& box);
 bool insideClipVolume(Vec4 pClip);
 
 /// t where L(t) = (1 − t)·P0 + t·P1 meets the plane A·x + B·y + C·z + D = 0, plane = (A, B, C, D):

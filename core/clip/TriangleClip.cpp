@@ -17,7 +17,7 @@ template <class Point> struct Poly {
     std::array<V3<T>, kMaxClipVertices> b{};
     std::array<int, kMaxClipVertices> corner{};
     int n = 0;
-    void push(const Point &q, const V3<T> &w, int c) {
+    void push(const Point& q, const V3<T>& w, int c) {
         // A convex polygon gains at most one vertex per plane; a polygon made slightly
         // non-convex by rounding could ask for more, and is then truncated, never overrun.
         if (n < kMaxClipVertices) {
@@ -30,8 +30,8 @@ template <class Point> struct Poly {
 /// One Sutherland–Hodgman stage: keeps the part of `in` with d_k ≥ 0. Returns false (and
 /// leaves `out` alone) when every vertex is inside.
 template <class Planes>
-bool clipByPlane(const Poly<typename Planes::Point> &in, Poly<typename Planes::Point> &out,
-                 const Planes &planes, int k) {
+bool clipByPlane(const Poly<typename Planes::Point>& in, Poly<typename Planes::Point>& out,
+                 const Planes& planes, int k) {
     using T = typename Planes::Point::value_type;
     std::array<T, kMaxClipVertices> d{};
     bool anyOut = false;
@@ -62,8 +62,8 @@ bool clipByPlane(const Poly<typename Planes::Point> &in, Poly<typename Planes::P
 }
 
 template <class Planes, class PointD>
-ClippedPolygon clipTriangleT(const std::array<PointD, 3> &input, const Planes &planes,
-                             unsigned mask, Vec4 (*toVec4)(const PointD &)) {
+ClippedPolygon clipTriangleT(const std::array<PointD, 3>& input, const Planes& planes,
+                             unsigned mask, Vec4 (*toVec4)(const PointD&)) {
     using Point = typename Planes::Point;
     using T = typename Point::value_type;
     ClippedPolygon result;
@@ -80,7 +80,7 @@ ClippedPolygon clipTriangleT(const std::array<PointD, 3> &input, const Planes &p
         result.outcome = outcome;
         result.count = 3;
         for (int i = 0; i < 3; ++i) {
-            ClipVertex &v = result.vertices[size_t(i)];
+            ClipVertex& v = result.vertices[size_t(i)];
             v.position = toVec4(input[size_t(i)]);
             v.bary = Vec3(0.0);
             v.bary[i] = 1.0;
@@ -93,8 +93,8 @@ ClippedPolygon clipTriangleT(const std::array<PointD, 3> &input, const Planes &p
     if ((codes[0] & codes[1] & codes[2]) != 0)
         return result; // trivially rejected: every vertex outside one plane
 
-    Poly<Point> *cur = &a;
-    Poly<Point> *next = &b;
+    Poly<Point>* cur = &a;
+    Poly<Point>* next = &b;
     for (int k : Planes::kOrder) {
         if (!((mask >> k) & 1u))
             continue;
@@ -109,7 +109,7 @@ ClippedPolygon clipTriangleT(const std::array<PointD, 3> &input, const Planes &p
     result.outcome = ClipOutcome::Clipped;
     result.count = cur->n;
     for (int i = 0; i < cur->n; ++i) {
-        ClipVertex &v = result.vertices[size_t(i)];
+        ClipVertex& v = result.vertices[size_t(i)];
         v.corner = cur->corner[size_t(i)];
         // An untouched input vertex keeps its exact input position (also on the float path).
         v.position =
@@ -119,20 +119,16 @@ ClippedPolygon clipTriangleT(const std::array<PointD, 3> &input, const Planes &p
     return result;
 }
 
-Vec4 fromVec4(const Vec4 &p) {
-    return p;
-}
-Vec4 fromVec3(const Vec3 &p) {
-    return Vec4(p, 1.0);
-}
+Vec4 fromVec4(const Vec4& p) { return p; }
+Vec4 fromVec3(const Vec3& p) { return Vec4(p, 1.0); }
 
-void checkFrustumArgs(const char *fn, double near, double far) {
+void checkFrustumArgs(const char* fn, double near, double far) {
     if (!std::isfinite(near) || !std::isfinite(far) || !(near < far))
         throw InputError(std::string(fn) + ": needs finite near < far, got near " +
                          formatNumber(near) + ", far " + formatNumber(far));
 }
 
-void checkWindowArgs(const char *fn, double l, double r, double b, double t) {
+void checkWindowArgs(const char* fn, double l, double r, double b, double t) {
     if (!(std::isfinite(l) && std::isfinite(r) && std::isfinite(b) && std::isfinite(t)) ||
         !(l < r) || !(b < t))
         throw InputError(std::string(fn) + ": needs finite l < r and b < t, got l " +
@@ -144,8 +140,8 @@ void checkWindowArgs(const char *fn, double l, double r, double b, double t) {
 
 ClippedPolygon clipTriangleHomogeneous(std::span<const Vec4, 3> pClip, unsigned planeMask,
                                        Precision precision, double guardBand, double wEps) {
-    const char *fn = "clipTriangleHomogeneous";
-    static const char *kNames[3] = {"pClip[0]", "pClip[1]", "pClip[2]"};
+    const char* fn = "clipTriangleHomogeneous";
+    static const char* kNames[3] = {"pClip[0]", "pClip[1]", "pClip[2]"};
     for (int i = 0; i < 3; ++i)
         checkPoint(fn, kNames[i], pClip[size_t(i)], precision);
     if (!std::isfinite(guardBand) || guardBand < 1.0)
@@ -174,7 +170,7 @@ ClippedPolygon clipTriangleGuardBand(std::span<const Vec4, 3> pClip, double guar
 }
 
 Frustum makePerspectiveFrustum(double fovyDeg, double aspect, double near, double far) {
-    const char *fn = "makePerspectiveFrustum";
+    const char* fn = "makePerspectiveFrustum";
     if (!std::isfinite(fovyDeg) || !(fovyDeg > 0.0 && fovyDeg < 180.0))
         throw InputError(std::string(fn) + ": fovy must be in (0, 180) degrees, got " +
                          formatNumber(fovyDeg));
@@ -196,7 +192,7 @@ Frustum makePerspectiveFrustum(double fovyDeg, double aspect, double near, doubl
 }
 
 Frustum makeWindowFrustum(double l, double r, double b, double t, double near, double far) {
-    const char *fn = "makeWindowFrustum";
+    const char* fn = "makeWindowFrustum";
     checkWindowArgs(fn, l, r, b, t);
     checkFrustumArgs(fn, near, far);
     if (!(near > 0.0))
@@ -214,7 +210,7 @@ Frustum makeWindowFrustum(double l, double r, double b, double t, double near, d
 }
 
 Frustum makeOrthographicFrustum(double l, double r, double b, double t, double near, double far) {
-    const char *fn = "makeOrthographicFrustum";
+    const char* fn = "makeOrthographicFrustum";
     checkWindowArgs(fn, l, r, b, t);
     checkFrustumArgs(fn, near, far);
     Frustum f;
@@ -227,16 +223,16 @@ Frustum makeOrthographicFrustum(double l, double r, double b, double t, double n
     return f;
 }
 
-unsigned outcodeFrustum(Vec3 pCamera, const Frustum &frustum) {
+unsigned outcodeFrustum(Vec3 pCamera, const Frustum& frustum) {
     checkPoint("outcodeFrustum", "pCamera", pCamera);
     checkFrustumPlanes("outcodeFrustum", frustum.planes);
     return codeOf(GeneralPlanes<double>(frustum.planes), pCamera, 0x3Fu);
 }
 
-ClippedPolygon clipTriangleFrustum(std::span<const Vec3, 3> pCamera, const Frustum &frustum,
+ClippedPolygon clipTriangleFrustum(std::span<const Vec3, 3> pCamera, const Frustum& frustum,
                                    Precision precision) {
-    const char *fn = "clipTriangleFrustum";
-    static const char *kNames[3] = {"pCamera[0]", "pCamera[1]", "pCamera[2]"};
+    const char* fn = "clipTriangleFrustum";
+    static const char* kNames[3] = {"pCamera[0]", "pCamera[1]", "pCamera[2]"};
     for (int i = 0; i < 3; ++i)
         checkPoint(fn, kNames[i], pCamera[size_t(i)], precision);
     checkFrustumPlanes(fn, frustum.planes);

@@ -90,11 +90,11 @@ Frustum makeWindowFrustum(double l, double r, double b, double t, double near, d
 Frustum makeOrthographicFrustum(double l, double r, double b, double t, double near, double far);
 
 /// Outcode of a camera-space point against the frustum (bits as outcode3D).
-unsigned outcodeFrustum(Vec3 pCamera, const Frustum &frustum);
+unsigned outcodeFrustum(Vec3 pCamera, const Frustum& frustum);
 
 /// Sutherland–Hodgman in camera space against the six frustum planes (same cut rule as the
 /// homogeneous clipper; axis-aligned planes snap the cut coordinate). Output w = 1.
-ClippedPolygon clipTriangleFrustum(std::span<const Vec3, 3> pCamera, const Frustum &frustum,
+ClippedPolygon clipTriangleFrustum(std::span<const Vec3, 3> pCamera, const Frustum& frustum,
                                    Precision precision = Precision::Float64);
 
 } // namespace rf

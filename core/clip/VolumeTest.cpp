@@ -22,9 +22,8 @@ template <class Outcode> VolumeTest classify(const Mesh& mesh, Outcode outcode) 
 } // namespace
 
 VolumeTest classifyClipSpace(const Mesh& mesh) {
-    return classify(mesh, [](const Vec4& p) {
-        return outcodeClip(p) | (p.w > kDefaultWEpsilon ? 0u : kOutW);
-    });
+    return classify(
+        mesh, [](const Vec4& p) { return outcodeClip(p) | (p.w > kDefaultWEpsilon ? 0u : kOutW); });
 }
 
 VolumeTest classifyFrustum(const Mesh& mesh, const Frustum& frustum) {

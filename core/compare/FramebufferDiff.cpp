@@ -81,10 +81,11 @@ Image diffImage(const Framebuffer& reference, const Framebuffer& variant, DiffPl
     image.height = reference.height;
     image.rgba.resize(reference.color.size() * 4);
     for (size_t i = 0; i < reference.color.size(); ++i) {
-        const bool differs =
-            plane == DiffPlane::Color   ? colorDiffers(reference.color[i], variant.color[i], thresholds)
-            : plane == DiffPlane::Depth ? depthDiffers(reference, variant, i, thresholds)
-                                        : reference.primId[i] != variant.primId[i];
+        const bool differs = plane == DiffPlane::Color
+                                 ? colorDiffers(reference.color[i], variant.color[i], thresholds)
+                             : plane == DiffPlane::Depth
+                                 ? depthDiffers(reference, variant, i, thresholds)
+                                 : reference.primId[i] != variant.primId[i];
         for (int c = 0; c < 3; ++c) {
             double grey = 0.25 * std::clamp(double(reference.color[i][c]), 0.0, 1.0);
             image.rgba[i * 4 + size_t(c)] =

@@ -122,14 +122,13 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 throw RunError(fail(e.what()).front().str());
             }
         }
-        const bool cached = options.cache && !decl->sink &&
-                            (!options.cacheable || options.cacheable(node));
+        const bool cached =
+            options.cache && !decl->sink && (!options.cacheable || options.cacheable(node));
         if (cached) {
             // Paths resolve against the graph's folder: the same params elsewhere are another
             // input. Repeatable inputs keep their file order.
-            std::string text = node.type + "\n" + params.dump() + "\n" + graph.dir.string() +
-                               "\n" + (shortcut ? "shortcut: " + shortcut->reason : "full") +
-                               "\n";
+            std::string text = node.type + "\n" + params.dump() + "\n" + graph.dir.string() + "\n" +
+                               (shortcut ? "shortcut: " + shortcut->reason : "full") + "\n";
             for (auto& in : links.incoming[size_t(i)])
                 text += in.link->to.port + "<-" + std::to_string(keys[size_t(in.from)]) + "." +
                         in.link->from.port + "\n";
@@ -170,9 +169,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 std::chrono::duration<double, std::milli>(Clock::now() - start).count());
             for (auto& out : decl->outputs)
                 if (!ctx.outputs().count(out.name))
-                    throw RunError(fail("did not produce its output \"" + out.name + "\"")
-                                       .front()
-                                       .str());
+                    throw RunError(
+                        fail("did not produce its output \"" + out.name + "\"").front().str());
             if (repeat == 0) {
                 run.counters = ctx.counters();
                 run.notes.insert(run.notes.end(), ctx.notes().begin(), ctx.notes().end());

@@ -61,12 +61,12 @@ private:
 
 struct ExecOptions {
     int threads = 1;
-    int repeat = 1;            ///< each node that runs runs this many times (for timing)
+    int repeat = 1; ///< each node that runs runs this many times (for timing)
     std::filesystem::path outputDir;
     ValueCache* cache = nullptr;
     /// Which nodes use the cache (unset: every node but sinks, which never do).
     std::function<bool(const GraphNode&)> cacheable;
-    bool noPrune = false;      ///< never take a planner shortcut
+    bool noPrune = false; ///< never take a planner shortcut
 };
 
 struct NodeRun {
@@ -74,19 +74,19 @@ struct NodeRun {
     std::string type;
     bool ran = false;
     std::string reason;
-    std::vector<double> ms;            ///< one per repeat
-    bool cached = false;               ///< reused from the cache, not run
-    std::string shortcut;              ///< the planner's reason, when a shortcut replaced the work
+    std::vector<double> ms; ///< one per repeat
+    bool cached = false;    ///< reused from the cache, not run
+    std::string shortcut;   ///< the planner's reason, when a shortcut replaced the work
     std::map<std::string, double> counters;
     std::vector<std::string> notes;
-    std::vector<std::string> outputs;  ///< describe() of each output
+    std::vector<std::string> outputs; ///< describe() of each output
 };
 
 struct RunResult {
-    std::vector<NodeRun> nodes;        ///< file order
+    std::vector<NodeRun> nodes;             ///< file order
     std::map<std::string, ValuePtr> values; ///< by "node.port", from the last repeat
-    double totalMs = 0;                ///< sum over nodes of their median time
-    double wallMs = 0;                 ///< the whole execution, repeats included
+    double totalMs = 0;                     ///< sum over nodes of their median time
+    double wallMs = 0;                      ///< the whole execution, repeats included
     int threads = 1;
 };
 

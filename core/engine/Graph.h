@@ -19,11 +19,11 @@ inline constexpr const char* kGraphFormat = "rasterflow/1";
 struct GraphNode {
     std::string id;
     std::string type;
-    Json params = Json::object();          ///< as written (defaults not filled in)
-    SourceLoc loc;                         ///< the node's key
+    Json params = Json::object(); ///< as written (defaults not filled in)
+    SourceLoc loc;                ///< the node's key
     SourceLoc typeLoc;
     std::map<std::string, SourceLoc> paramLocs;
-    std::vector<std::string> swapNotes;    ///< params dropped by --swap
+    std::vector<std::string> swapNotes; ///< params dropped by --swap
 };
 
 struct Endpoint {
@@ -42,9 +42,9 @@ struct GraphLink {
 };
 
 struct Graph {
-    std::string file;                      ///< as given on the command line
-    std::filesystem::path dir;             ///< relative paths resolve against this
-    std::string name;                      ///< file stem: default output folder name
+    std::string file;          ///< as given on the command line
+    std::filesystem::path dir; ///< relative paths resolve against this
+    std::string name;          ///< file stem: default output folder name
     std::vector<GraphNode> nodes;
     std::vector<GraphLink> links;
 

@@ -49,8 +49,9 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     for (auto& [key, value] : root.items()) {
         if (key != "format" && key != "nodes" && key != "links" && key != "description")
             error(doc.keyLocOf("/" + jsonPointerEscape(key)),
-                  "unknown key \"" + key + "\" at the top level (expected format, description, "
-                  "nodes, links)");
+                  "unknown key \"" + key +
+                      "\" at the top level (expected format, description, "
+                      "nodes, links)");
     }
     if (!root.contains("format")) {
         error(doc.locOf(""), std::string("missing \"format\": expected \"") + kGraphFormat + "\"");
@@ -64,8 +65,8 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     if (!root.contains("nodes")) {
         error(doc.locOf(""), "missing \"nodes\": expected an object of node id -> node");
     } else if (!root["nodes"].is_object()) {
-        error(doc.locOf("/nodes"), "\"nodes\" must be an object of node id -> node, got " +
-                                       kindOf(root["nodes"]));
+        error(doc.locOf("/nodes"),
+              "\"nodes\" must be an object of node id -> node, got " + kindOf(root["nodes"]));
     } else {
         for (auto& [id, value] : root["nodes"].items()) {
             std::string pointer = "/nodes/" + jsonPointerEscape(id);
@@ -77,8 +78,10 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
                                     "\" must be non-empty and use only letters, digits, _ and -");
             }
             if (!value.is_object()) {
-                error(doc.locOf(pointer), "node \"" + id + "\": expected an object with \"type\""
-                                          " and \"params\", got " + kindOf(value));
+                error(doc.locOf(pointer), "node \"" + id +
+                                              "\": expected an object with \"type\""
+                                              " and \"params\", got " +
+                                              kindOf(value));
                 continue;
             }
             for (auto& [key, member] : value.items()) {
@@ -90,7 +93,8 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
             if (!value.contains("type")) {
                 error(node.loc, "node \"" + id + "\": missing \"type\"");
             } else if (!value["type"].is_string()) {
-                error(doc.locOf(pointer + "/type"), "node \"" + id + "\": \"type\" must be a string");
+                error(doc.locOf(pointer + "/type"),
+                      "node \"" + id + "\": \"type\" must be a string");
             } else {
                 node.type = value["type"].get<std::string>();
                 node.typeLoc = doc.locOf(pointer + "/type");
@@ -116,7 +120,8 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     if (root.contains("links")) {
         if (!root["links"].is_array()) {
             error(doc.locOf("/links"), "\"links\" must be an array of [\"node.port\", "
-                                       "\"node.port\"] pairs, got " + kindOf(root["links"]));
+                                       "\"node.port\"] pairs, got " +
+                                           kindOf(root["links"]));
         } else {
             for (size_t i = 0; i < root["links"].size(); ++i) {
                 const Json& link = root["links"][i];
@@ -132,11 +137,11 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
                 auto from = parseEndpoint(link[0].get<std::string>());
                 auto to = parseEndpoint(link[1].get<std::string>());
                 if (!from)
-                    error(doc.locOf(pointer + "/0"), "link source " + link[0].dump() +
-                                                         ": expected \"node.port\"");
+                    error(doc.locOf(pointer + "/0"),
+                          "link source " + link[0].dump() + ": expected \"node.port\"");
                 if (!to)
-                    error(doc.locOf(pointer + "/1"), "link target " + link[1].dump() +
-                                                         ": expected \"node.port\"");
+                    error(doc.locOf(pointer + "/1"),
+                          "link target " + link[1].dump() + ": expected \"node.port\"");
                 if (from && to)
                     graph.links.push_back({*from, *to, loc});
             }

@@ -92,8 +92,8 @@ private:
 
     void expect(char c, const char* what) {
         if (peek() != c)
-            fail(std::string("expected ") + what + (atEnd() ? ", got end of file" : ", got '" +
-                                                                     std::string(1, peek()) + "'"));
+            fail(std::string("expected ") + what +
+                 (atEnd() ? ", got end of file" : ", got '" + std::string(1, peek()) + "'"));
         advance();
     }
 
@@ -146,7 +146,7 @@ private:
         while (true) {
             skipSpace();
             if (peek() != '"')
-                fail(atEnd()          ? "expected a key string, got end of file"
+                fail(atEnd()         ? "expected a key string, got end of file"
                      : peek() == '}' ? "expected a key string after ',', got '}' (trailing comma)"
                                      : "expected a key string in double quotes");
             int keyLine = line_, keyCol = col_;
@@ -156,9 +156,10 @@ private:
                 auto first = out_.positions[child + "#key"];
                 line_ = keyLine;
                 col_ = keyCol;
-                fail(std::string(pointer == "/nodes" ? "duplicate node id \"" : "duplicate key \"") +
-                     key + "\" (first at " + std::to_string(first.first) + ":" +
-                     std::to_string(first.second) + ")");
+                fail(
+                    std::string(pointer == "/nodes" ? "duplicate node id \"" : "duplicate key \"") +
+                    key + "\" (first at " + std::to_string(first.first) + ":" +
+                    std::to_string(first.second) + ")");
             }
             out_.positions[child + "#key"] = {keyLine, keyCol};
             skipSpace();
@@ -296,7 +297,8 @@ private:
                 const size_t n = utf8SequenceLength(pos_);
                 if (n == 0) {
                     char hex[8];
-                    std::snprintf(hex, sizeof hex, "0x%02X", unsigned(static_cast<unsigned char>(c)));
+                    std::snprintf(hex, sizeof hex, "0x%02X",
+                                  unsigned(static_cast<unsigned char>(c)));
                     fail(std::string("invalid UTF-8 in string (byte ") + hex +
                          "): the file must be UTF-8");
                 }
@@ -329,12 +331,14 @@ private:
                     fail("\\u escape: a low surrogate without a high surrogate before it");
                 if (cp >= 0xD800 && cp <= 0xDBFF) {
                     if (peek() != '\\')
-                        fail("\\u escape: a high surrogate must be followed by a \\u low surrogate");
+                        fail(
+                            "\\u escape: a high surrogate must be followed by a \\u low surrogate");
                     advance();
                     expect('u', "\\u of a surrogate pair");
                     unsigned low = parseHex4();
                     if (low < 0xDC00 || low > 0xDFFF)
-                        fail("\\u escape: a high surrogate must be followed by a \\u low surrogate");
+                        fail(
+                            "\\u escape: a high surrogate must be followed by a \\u low surrogate");
                     cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
                 }
                 appendUtf8(s, cp);

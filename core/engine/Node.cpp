@@ -16,9 +16,7 @@ std::string formatNumber(double v) {
     return s.str();
 }
 
-bool isFiniteNumber(const Json& v) {
-    return v.is_number() && std::isfinite(v.get<double>());
-}
+bool isFiniteNumber(const Json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
 
 std::string checkVector(const Json& v, size_t n) {
     if (!v.is_array() || v.size() != n)
@@ -114,8 +112,8 @@ ParamDecl&& ParamDecl::readWhen(const std::string& param, std::vector<std::strin
         list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + ("\"" + values[i] + "\"");
     const std::string condition = param + " is " + list;
     readWhenDoc = condition;
-    unreadReason = [param, values = std::move(values),
-                    condition](const Json& params, const std::set<std::string>&) {
+    unreadReason = [param, values = std::move(values), condition](const Json& params,
+                                                                  const std::set<std::string>&) {
         const Json& v = params.contains(param) ? params[param] : Json();
         for (auto& ok : values)
             if (v == ok)
@@ -186,8 +184,7 @@ std::string ParamDecl::validate(const Json& v) const {
         return true;
     };
     switch (type) {
-    case ParamType::Bool:
-        return v.is_boolean() ? "" : "expected true or false";
+    case ParamType::Bool: return v.is_boolean() ? "" : "expected true or false";
     case ParamType::Int:
         if (!v.is_number_integer())
             return expectedWithRange("integer");
@@ -196,20 +193,16 @@ std::string ParamDecl::validate(const Json& v) const {
         if (!isFiniteNumber(v))
             return expectedWithRange("number");
         return inRange(v.get<double>()) ? "" : expectedWithRange("number");
-    case ParamType::String:
-        return v.is_string() ? "" : "expected a string";
+    case ParamType::String: return v.is_string() ? "" : "expected a string";
     case ParamType::Choice:
         if (v.is_string())
             for (auto& c : choices)
                 if (v.get<std::string>() == c)
                     return "";
         return "expected one of " + rangeText();
-    case ParamType::Vector2:
-        return checkVector(v, 2);
-    case ParamType::Vector3:
-        return checkVector(v, 3);
-    case ParamType::Structured:
-        return check ? check(v) : "";
+    case ParamType::Vector2: return checkVector(v, 2);
+    case ParamType::Vector3: return checkVector(v, 3);
+    case ParamType::Structured: return check ? check(v) : "";
     }
     return "";
 }
@@ -259,8 +252,8 @@ PortDecl repeatableIn(std::string name, const char* type, std::string doc) {
     return {std::move(name), mustParse(type), std::move(doc), false, true, "", ""};
 }
 PortDecl outPort(std::string name, const char* type, std::string doc, std::string spaceFrom) {
-    return {std::move(name), mustParse(type), std::move(doc), false, false, std::move(spaceFrom),
-            ""};
+    return {
+        std::move(name), mustParse(type), std::move(doc), false, false, std::move(spaceFrom), ""};
 }
 
 NodeContext::NodeContext(std::string nodeId, const NodeDecl& decl, Json params,

@@ -70,10 +70,24 @@ struct ParamDecl {
     static ParamDecl json(std::string name, Json def, std::string hint, std::string doc,
                           std::function<std::string(const Json&)> check);
 
-    ParamDecl&& atLeast(double v) && { min = v; return std::move(*this); }
-    ParamDecl&& above(double v) && { min = v; minExclusive = true; return std::move(*this); }
-    ParamDecl&& atMost(double v) && { max = v; return std::move(*this); }
-    ParamDecl&& below(double v) && { max = v; maxExclusive = true; return std::move(*this); }
+    ParamDecl&& atLeast(double v) && {
+        min = v;
+        return std::move(*this);
+    }
+    ParamDecl&& above(double v) && {
+        min = v;
+        minExclusive = true;
+        return std::move(*this);
+    }
+    ParamDecl&& atMost(double v) && {
+        max = v;
+        return std::move(*this);
+    }
+    ParamDecl&& below(double v) && {
+        max = v;
+        maxExclusive = true;
+        return std::move(*this);
+    }
     /// Read only when the choice param `param` has one of `values`.
     ParamDecl&& readWhen(const std::string& param, std::vector<std::string> values) &&;
     /// Read only when `why(params)` returns ""; `condition` states it in words for `nodes`.
@@ -100,9 +114,9 @@ using ExecuteFn = std::function<void(NodeContext&)>;
 struct Consumer {
     std::string id;
     std::string type;
-    std::string port;                        ///< the consumer's input port
-    Json params;                             ///< defaults filled in
-    std::map<std::string, ValuePtr> inputs;  ///< its input values already computed, by port
+    std::string port;                       ///< the consumer's input port
+    Json params;                            ///< defaults filled in
+    std::map<std::string, ValuePtr> inputs; ///< its input values already computed, by port
 };
 
 /// A shortcut the planner takes for one run of a node: why, and the cheaper path that sets the
@@ -153,8 +167,7 @@ struct NodeDecl {
 PortDecl inPort(std::string name, const char* type, std::string doc);
 PortDecl optionalIn(std::string name, const char* type, std::string doc);
 PortDecl repeatableIn(std::string name, const char* type, std::string doc);
-PortDecl outPort(std::string name, const char* type, std::string doc,
-                 std::string spaceFrom = "");
+PortDecl outPort(std::string name, const char* type, std::string doc, std::string spaceFrom = "");
 
 /// What a running node sees: its params (defaults filled in), its inputs, where to put its
 /// outputs and counters.
@@ -215,8 +228,8 @@ public:
     const std::filesystem::path& outputDir() const { return outputDir_; }
 
 private:
-    template <class T> std::shared_ptr<const T> checkedCast(const ValuePtr& v,
-                                                           const std::string& port) const {
+    template <class T>
+    std::shared_ptr<const T> checkedCast(const ValuePtr& v, const std::string& port) const {
         auto typed = std::dynamic_pointer_cast<const T>(v);
         if (!typed)
             throw RunError("node \"" + nodeId_ + "\": input \"" + port +

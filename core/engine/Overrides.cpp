@@ -27,8 +27,8 @@ void applySet(Graph& graph, const std::string& assignment, std::vector<Diagnosti
         value = parseLocatedJson(text, loc.file).value;
     } catch (const InputError&) {
         // A bare word is taken as a string: --set vis.depth_format=unorm16.
-        bool looksStructured = !text.empty() && std::string("[{\"-0123456789").find(text[0]) !=
-                                                    std::string::npos;
+        bool looksStructured =
+            !text.empty() && std::string("[{\"-0123456789").find(text[0]) != std::string::npos;
         if (looksStructured || text.empty()) {
             diagnostics.push_back({loc, "value " + (text.empty() ? std::string("(empty)") : text) +
                                             " is not valid JSON"});

@@ -4,9 +4,8 @@
 
 namespace rf {
 
-Plan planGraph(const Graph& graph, const Registry& registry,
-               const std::vector<std::string>& probes, bool noPrune,
-               std::vector<Diagnostic>& diagnostics) {
+Plan planGraph(const Graph& graph, const Registry& registry, const std::vector<std::string>& probes,
+               bool noPrune, std::vector<Diagnostic>& diagnostics) {
     Plan plan;
     const size_t n = graph.nodes.size();
     plan.order = topologicalOrder(graph);
@@ -50,9 +49,9 @@ Plan planGraph(const Graph& graph, const Registry& registry,
                 std::string ports;
                 for (auto& p : decl->outputs)
                     ports += (ports.empty() ? "" : ", ") + p.name;
-                diagnostics.push_back({loc, "node \"" + at.node + "\" (" + decl->type +
-                                                ") has no port \"" + at.port +
-                                                "\"; outputs: " + (ports.empty() ? "none" : ports)});
+                diagnostics.push_back(
+                    {loc, "node \"" + at.node + "\" (" + decl->type + ") has no port \"" + at.port +
+                              "\"; outputs: " + (ports.empty() ? "none" : ports)});
                 continue;
             }
             // An input port: probe the output linked to it.

@@ -14,17 +14,16 @@
 namespace rf {
 
 struct Plan {
-    std::vector<int> order;            ///< every node, dependency order
-    std::vector<bool> runs;            ///< by node index
-    std::vector<std::string> reasons;  ///< by node index: why it runs or why not
-    std::vector<Endpoint> probes;      ///< resolved to output ports
+    std::vector<int> order;           ///< every node, dependency order
+    std::vector<bool> runs;           ///< by node index
+    std::vector<std::string> reasons; ///< by node index: why it runs or why not
+    std::vector<Endpoint> probes;     ///< resolved to output ports
 };
 
 /// Decides what runs. A probe names NODE.PORT (an output, or an input: then the output linked
 /// to it). Unknown probe targets are diagnostics. `noPrune` runs every node.
-Plan planGraph(const Graph& graph, const Registry& registry,
-               const std::vector<std::string>& probes, bool noPrune,
-               std::vector<Diagnostic>& diagnostics);
+Plan planGraph(const Graph& graph, const Registry& registry, const std::vector<std::string>& probes,
+               bool noPrune, std::vector<Diagnostic>& diagnostics);
 
 /// The running nodes that read node `node`'s outputs, each with its params and those of its
 /// inputs already computed (by "node.port" in `values`).

@@ -11,8 +11,8 @@ namespace rf {
 void Registry::add(NodeDecl decl) {
     auto type = decl.type;
     if (decls_.count(type))
-        throw InputError("node type \"" + type + "\" is registered twice: by " +
-                         origins_[type] + " and by " + origin_);
+        throw InputError("node type \"" + type + "\" is registered twice: by " + origins_[type] +
+                         " and by " + origin_);
     origins_[type] = origin_;
     decls_.emplace(type, std::move(decl));
 }
@@ -55,8 +55,7 @@ void loadPlugin(Registry& registry, const std::filesystem::path& file) {
     auto entry = reinterpret_cast<EntryFn>(dlsym(handle, "rasterflow_plugin"));
     if (!entry) {
         dlclose(handle);
-        throw InputError(name +
-                         ": error: not a RasterFlow plugin (no rasterflow_plugin function)");
+        throw InputError(name + ": error: not a RasterFlow plugin (no rasterflow_plugin function)");
     }
     const PluginInfo* info = entry();
     if (!info || info->abiVersion != kPluginAbiVersion) {

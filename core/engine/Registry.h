@@ -52,8 +52,8 @@ void loadDefaultPlugins(Registry& registry, const std::filesystem::path& exeDir)
 } // namespace rf
 
 /// Defines the exported registration function of a plugin.
-#define RASTERFLOW_PLUGIN(NAME, REGISTER_FN)                                                   \
-    extern "C" __attribute__((visibility("default"))) const rf::PluginInfo* rasterflow_plugin() { \
-        static const rf::PluginInfo info{rf::kPluginAbiVersion, NAME, REGISTER_FN};            \
-        return &info;                                                                          \
+#define RASTERFLOW_PLUGIN(NAME, REGISTER_FN)                                                       \
+    extern "C" __attribute__((visibility("default"))) const rf::PluginInfo* rasterflow_plugin() {  \
+        static const rf::PluginInfo info{rf::kPluginAbiVersion, NAME, REGISTER_FN};                \
+        return &info;                                                                              \
     }

@@ -83,8 +83,8 @@ std::map<std::string, PortType> resolveOutputTypes(const Graph& graph, const Reg
                 const Json& value = node.params.contains(out.spaceParam)
                                         ? node.params[out.spaceParam]
                                         : param->defaultValue;
-                if (auto space = value.is_string() ? parseSpace(value.get<std::string>())
-                                                   : std::nullopt)
+                if (auto space =
+                        value.is_string() ? parseSpace(value.get<std::string>()) : std::nullopt)
                     t.space = *space;
             }
             types[node.id + "." + out.name] = t;
@@ -119,8 +119,8 @@ void validateGraph(const Graph& graph, const Registry& registry,
         }
         bool paramsOk = true;
         for (auto& [name, value] : node.params.items()) {
-            auto keyLoc = node.paramLocs.count(name + "#key") ? node.paramLocs.at(name + "#key")
-                                                              : node.loc;
+            auto keyLoc =
+                node.paramLocs.count(name + "#key") ? node.paramLocs.at(name + "#key") : node.loc;
             const ParamDecl* p = decl->findParam(name);
             if (!p) {
                 paramsOk = false;
@@ -179,11 +179,11 @@ void validateGraph(const Graph& graph, const Registry& registry,
         std::string where = "link \"" + link.from.str() + "\" -> \"" + link.to.str() + "\": ";
         int from = lookupNode(index, link.from.node), to = lookupNode(index, link.to.node);
         if (from < 0)
-            error(link.loc, where + "no node \"" + link.from.node + "\"" +
-                                suggestion(link.from.node, ids));
+            error(link.loc,
+                  where + "no node \"" + link.from.node + "\"" + suggestion(link.from.node, ids));
         if (to < 0)
-            error(link.loc, where + "no node \"" + link.to.node + "\"" +
-                                suggestion(link.to.node, ids));
+            error(link.loc,
+                  where + "no node \"" + link.to.node + "\"" + suggestion(link.to.node, ids));
         if (from < 0 || to < 0)
             continue;
         const NodeDecl* fromDecl = registry.find(graph.nodes[size_t(from)].type);
@@ -205,12 +205,12 @@ void validateGraph(const Graph& graph, const Registry& registry,
         }
         if (!in) {
             auto names = portNames(toDecl->inputs);
-            error(link.loc, where + "node \"" + link.to.node + "\" (" + toDecl->type +
-                                ") has no input \"" + link.to.port + "\"" +
-                                (toDecl->findOutput(link.to.port)
-                                     ? " (\"" + link.to.port + "\" is an output)"
-                                     : suggestion(link.to.port, names)) +
-                                "; inputs: " + quoteList(names));
+            error(link.loc,
+                  where + "node \"" + link.to.node + "\" (" + toDecl->type + ") has no input \"" +
+                      link.to.port + "\"" +
+                      (toDecl->findOutput(link.to.port) ? " (\"" + link.to.port + "\" is an output)"
+                                                        : suggestion(link.to.port, names)) +
+                      "; inputs: " + quoteList(names));
         }
         if (!out || !in)
             continue;

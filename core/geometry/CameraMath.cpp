@@ -33,8 +33,8 @@ struct Basis {
 
 Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     if (!isFinite(eye) || !isFinite(target) || !isFinite(up))
-        fail("eye, target and up must be finite, got eye " + str(eye) + ", target " +
-             str(target) + ", up " + str(up));
+        fail("eye, target and up must be finite, got eye " + str(eye) + ", target " + str(target) +
+             ", up " + str(up));
     const Vec3 back = eye - target;
     const double dist = glm::length(back);
     if (!(dist > 0.0))
@@ -47,8 +47,8 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     const double sideLen = glm::length(side);
     // |up × n| = sin of the angle between them; below ~1e-9 rad the basis is meaningless.
     if (!(sideLen > 1e-9))
-        fail("up " + str(up) + " is parallel to the view direction (target − eye = " +
-             str(-back) + "); choose an up vector that is not along the view direction");
+        fail("up " + str(up) + " is parallel to the view direction (target − eye = " + str(-back) +
+             "); choose an up vector that is not along the view direction");
     Basis b;
     b.n = n;
     b.u = side / sideLen;
@@ -138,8 +138,8 @@ void finalizeCamera(Camera& camera) {
         camera.clipFromCamera = orthographicMatrix(camera.left, camera.right, camera.bottom,
                                                    camera.top, camera.near, camera.far);
     } else if (camera.d == 0.0) {
-        camera.clipFromCamera = frustumMatrix(camera.left, camera.right, camera.bottom,
-                                              camera.top, camera.near, camera.far);
+        camera.clipFromCamera = frustumMatrix(camera.left, camera.right, camera.bottom, camera.top,
+                                              camera.near, camera.far);
     } else {
         // The window on the plane at d, scaled by near/d onto the near plane (similar
         // triangles), gives the same rays; the frustum matrix then maps it to [−1, 1]².

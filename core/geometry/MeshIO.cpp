@@ -125,22 +125,25 @@ void scanObj(const std::string& path, const std::string& text) {
         if (words[0] == "v") {
             ++vertexCount;
             if (words.size() < 4)
-                failAt(path, lineNo, "vertex " + std::to_string(vertexCount) +
-                                         " needs 3 coordinates, got " +
-                                         std::to_string(words.size() - 1));
+                failAt(path, lineNo,
+                       "vertex " + std::to_string(vertexCount) + " needs 3 coordinates, got " +
+                           std::to_string(words.size() - 1));
             for (size_t k = 1; k <= 3; ++k) {
                 auto value = parseNumber(words[k]);
                 if (!value)
-                    failAt(path, lineNo, "vertex " + std::to_string(vertexCount) +
-                                             ": coordinate '" + words[k] + "' is not a number");
+                    failAt(path, lineNo,
+                           "vertex " + std::to_string(vertexCount) + ": coordinate '" + words[k] +
+                               "' is not a number");
                 if (!std::isfinite(*value))
-                    failAt(path, lineNo, "vertex " + std::to_string(vertexCount) +
-                                             " has a non-finite coordinate (" + words[k] + ")");
+                    failAt(path, lineNo,
+                           "vertex " + std::to_string(vertexCount) +
+                               " has a non-finite coordinate (" + words[k] + ")");
             }
         } else if (words[0] == "f") {
             if (words.size() < 4)
-                failAt(path, lineNo, "face has " + std::to_string(words.size() - 1) +
-                                         " vertices, needs at least 3");
+                failAt(path, lineNo,
+                       "face has " + std::to_string(words.size() - 1) +
+                           " vertices, needs at least 3");
             for (size_t k = 1; k < words.size(); ++k) {
                 std::string first = words[k].substr(0, words[k].find('/'));
                 auto index = parseInteger(first);
@@ -149,9 +152,10 @@ void scanObj(const std::string& path, const std::string& text) {
                 if (*index == 0)
                     failAt(path, lineNo, "face index 0 is invalid (OBJ indices start at 1)");
                 if (*index < 0 && -*index > vertexCount)
-                    failAt(path, lineNo, "relative face index " + std::to_string(*index) +
-                                             " points before the first vertex (" +
-                                             std::to_string(vertexCount) + " read so far)");
+                    failAt(path, lineNo,
+                           "relative face index " + std::to_string(*index) +
+                               " points before the first vertex (" + std::to_string(vertexCount) +
+                               " read so far)");
                 if (*index > maxIndex) {
                     maxIndex = *index;
                     maxIndexLine = lineNo;
@@ -160,9 +164,9 @@ void scanObj(const std::string& path, const std::string& text) {
         }
     }
     if (maxIndex > vertexCount)
-        failAt(path, maxIndexLine, "face index " + std::to_string(maxIndex) +
-                                       " is out of range (the file has " +
-                                       std::to_string(vertexCount) + " vertices)");
+        failAt(path, maxIndexLine,
+               "face index " + std::to_string(maxIndex) + " is out of range (the file has " +
+                   std::to_string(vertexCount) + " vertices)");
 }
 
 // ---- OFF (text): header [ST][C][N][4]OFF, counts nv nf ne, nv vertex lines, nf face lines ----
@@ -217,17 +221,19 @@ std::string scanOff(const std::string& path, const std::string& text) {
             fail(path, "truncated: the header declares " + std::to_string(*nv) +
                            " vertices, the file ends after " + std::to_string(i));
         if (int(words.size()) < dims)
-            failAt(path, lineNo, "vertex " + std::to_string(i) + " needs " +
-                                     std::to_string(dims) + " coordinates");
+            failAt(path, lineNo,
+                   "vertex " + std::to_string(i) + " needs " + std::to_string(dims) +
+                       " coordinates");
         for (int k = 0; k < dims; ++k) {
             auto value = parseNumber(words[size_t(k)]);
             if (!value)
-                failAt(path, lineNo, "vertex " + std::to_string(i) + ": coordinate '" +
-                                         words[size_t(k)] + "' is not a number");
+                failAt(path, lineNo,
+                       "vertex " + std::to_string(i) + ": coordinate '" + words[size_t(k)] +
+                           "' is not a number");
             if (!std::isfinite(*value))
-                failAt(path, lineNo, "vertex " + std::to_string(i) +
-                                         " has a non-finite coordinate (" + words[size_t(k)] +
-                                         ")");
+                failAt(path, lineNo,
+                       "vertex " + std::to_string(i) + " has a non-finite coordinate (" +
+                           words[size_t(k)] + ")");
         }
     }
     for (long long f = 0; f < *nf; ++f) {
@@ -236,20 +242,23 @@ std::string scanOff(const std::string& path, const std::string& text) {
                            " faces, the file ends after " + std::to_string(f));
         auto count = parseInteger(words[0]);
         if (!count || *count < 3)
-            failAt(path, lineNo, "face " + std::to_string(f) + ": vertex count '" + words[0] +
-                                     "' must be an integer ≥ 3");
+            failAt(path, lineNo,
+                   "face " + std::to_string(f) + ": vertex count '" + words[0] +
+                       "' must be an integer ≥ 3");
         if (static_cast<long long>(words.size()) < 1 + *count)
-            failAt(path, lineNo, "face " + std::to_string(f) + " declares " + words[0] +
-                                     " vertices but lists " + std::to_string(words.size() - 1));
+            failAt(path, lineNo,
+                   "face " + std::to_string(f) + " declares " + words[0] + " vertices but lists " +
+                       std::to_string(words.size() - 1));
         for (long long k = 1; k <= *count; ++k) {
             auto index = parseInteger(words[size_t(k)]);
             if (!index)
-                failAt(path, lineNo, "face " + std::to_string(f) + ": index '" +
-                                         words[size_t(k)] + "' is not an integer");
+                failAt(path, lineNo,
+                       "face " + std::to_string(f) + ": index '" + words[size_t(k)] +
+                           "' is not an integer");
             if (*index < 0 || *index >= *nv)
-                failAt(path, lineNo, "face " + std::to_string(f) + ": vertex index " +
-                                         words[size_t(k)] + " is out of range [0, " +
-                                         std::to_string(*nv) + ")");
+                failAt(path, lineNo,
+                       "face " + std::to_string(f) + ": vertex index " + words[size_t(k)] +
+                           " is out of range [0, " + std::to_string(*nv) + ")");
         }
     }
     return clean;
@@ -273,8 +282,8 @@ int plyTypeSize(const std::string& type) {
         return 1;
     if (type == "short" || type == "ushort" || type == "int16" || type == "uint16")
         return 2;
-    if (type == "int" || type == "uint" || type == "int32" || type == "uint32" ||
-        type == "float" || type == "float32")
+    if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" ||
+        type == "float32")
         return 4;
     if (type == "double" || type == "float64")
         return 8;
@@ -317,13 +326,20 @@ public:
             std::memcpy(&v, b, sizeof v);
             return double(v);
         };
-        if (type == "char" || type == "int8") return as(int8_t{});
-        if (type == "uchar" || type == "uint8") return as(uint8_t{});
-        if (type == "short" || type == "int16") return as(int16_t{});
-        if (type == "ushort" || type == "uint16") return as(uint16_t{});
-        if (type == "int" || type == "int32") return as(int32_t{});
-        if (type == "uint" || type == "uint32") return as(uint32_t{});
-        if (type == "float" || type == "float32") return as(float{});
+        if (type == "char" || type == "int8")
+            return as(int8_t{});
+        if (type == "uchar" || type == "uint8")
+            return as(uint8_t{});
+        if (type == "short" || type == "int16")
+            return as(int16_t{});
+        if (type == "ushort" || type == "uint16")
+            return as(uint16_t{});
+        if (type == "int" || type == "int32")
+            return as(int32_t{});
+        if (type == "uint" || type == "uint32")
+            return as(uint32_t{});
+        if (type == "float" || type == "float32")
+            return as(float{});
         return as(double{});
     }
 
@@ -369,9 +385,10 @@ void scanPly(const std::string& path, const std::string& text) {
             // OpenMesh reads the version as a number; one that is not left its header loop
             // spinning forever on the failed stream (found by fuzz_mesh).
             if (words.size() != 3 || !parseNumber(words[2]))
-                failAt(path, lineNo, "malformed format line '" + line +
-                                         "' (expected 'format ascii|binary_little_endian|"
-                                         "binary_big_endian 1.0')");
+                failAt(path, lineNo,
+                       "malformed format line '" + line +
+                           "' (expected 'format ascii|binary_little_endian|"
+                           "binary_big_endian 1.0')");
             format = words[1];
         } else if (words[0] == "element") {
             if (words.size() != 3)
@@ -437,11 +454,11 @@ void scanPly(const std::string& path, const std::string& text) {
                 double count = body.read(p.countType, what);
                 if (!(count >= 0) || count != std::floor(count) || count > 1e6)
                     fail(path, what + ": invalid list length");
-                const bool indices = e.name == "face" &&
-                                     (p.name == "vertex_indices" || p.name == "vertex_index");
+                const bool indices =
+                    e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
                 if (indices && count < 3)
-                    fail(path, "face " + std::to_string(i) + " has " +
-                                   std::to_string(long(count)) + " vertices, needs at least 3");
+                    fail(path, "face " + std::to_string(i) + " has " + std::to_string(long(count)) +
+                                   " vertices, needs at least 3");
                 for (long k = 0; k < long(count); ++k) {
                     double value = body.read(p.valueType, what);
                     if (indices && (!(value >= 0) || value >= double(vertexCount) ||
@@ -481,8 +498,8 @@ void scanStl(const std::string& path, const std::string& text) {
         if (text.size() >= 84) {
             uint32_t n = 0;
             std::memcpy(&n, text.data() + 80, 4);
-            fail(path, "truncated or corrupt binary STL: the header declares " +
-                           std::to_string(n) + " triangles (" + std::to_string(84 + 50 * uint64_t(n)) +
+            fail(path, "truncated or corrupt binary STL: the header declares " + std::to_string(n) +
+                           " triangles (" + std::to_string(84 + 50 * uint64_t(n)) +
                            " bytes), the file has " + std::to_string(text.size()) + " bytes");
         }
         fail(path, "not an STL file (neither 'solid' text nor a binary header)");

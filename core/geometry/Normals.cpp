@@ -120,7 +120,7 @@ double signedVolume(const Mesh& mesh) {
 
 size_t orientOutward(Mesh& mesh) {
     if (mesh.orientedOutward())
-        return 0; // outward by construction: the walk below would flip nothing
+        return 0;          // outward by construction: the walk below would flip nothing
     const Mesh& in = mesh; // reads never detach the shared arrays
     const size_t faces = in.triangleCount();
     if (faces == 0)

@@ -70,15 +70,15 @@ Mesh makeIcosphere(int level, double radius) {
     requirePositive("icosphere", "radius", radius);
     // Icosahedron: the cyclic permutations of (0, ±1, ±φ).
     const double phi = std::numbers::phi;
-    std::vector<Vec3> dirs = {{-1, phi, 0}, {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0},
-                              {0, -1, phi}, {0, 1, phi},  {0, -1, -phi}, {0, 1, -phi},
-                              {phi, 0, -1}, {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
+    std::vector<Vec3> dirs = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                              {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                              {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
     for (auto& d : dirs)
         d = glm::normalize(d);
-    std::vector<uint32_t> tris = {0, 11, 5, 0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11,
-                                  1, 5,  9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                                  3, 9,  4, 3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
-                                  4, 9,  5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8,  1};
+    std::vector<uint32_t> tris = {0, 11, 5, 0, 5,  1,  0,  1,  7,  0,  7, 10, 0, 10, 11,
+                                  1, 5,  9, 5, 11, 4,  11, 10, 2,  10, 7, 6,  7, 1,  8,
+                                  3, 9,  4, 3, 4,  2,  3,  2,  6,  3,  6, 8,  3, 8,  9,
+                                  4, 9,  5, 2, 4,  11, 6,  2,  10, 8,  6, 7,  9, 8,  1};
     for (int l = 0; l < level; ++l) {
         // Midpoint of each edge, shared by its two triangles, numbered in order of first use.
         // Edges are listed at their smaller end: vertex v's are (other end, midpoint) pairs in
@@ -172,9 +172,7 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
             mesh.normals.push_back(normal);
         }
     }
-    auto at = [&](int i, int j) {
-        return uint32_t((i % segmentsU) * segmentsV + (j % segmentsV));
-    };
+    auto at = [&](int i, int j) { return uint32_t((i % segmentsU) * segmentsV + (j % segmentsV)); };
     // ∂p/∂θ × ∂p/∂φ points along +n, so (θ, φ) → (θ+1, φ) → (θ+1, φ+1) is counter-clockwise.
     for (int i = 0; i < segmentsU; ++i)
         for (int j = 0; j < segmentsV; ++j) {

@@ -8,9 +8,9 @@
 namespace rf {
 
 /// Limits of the generators; beyond them the mesh would not fit a sane memory budget.
-constexpr int kMaxIcosphereLevel = 8;       ///< 20·4^8 = 1 310 720 triangles
-constexpr int kMaxGridCells = 2048;         ///< 2·2048² triangles
-constexpr int kMaxTorusSegments = 4096;     ///< per direction
+constexpr int kMaxIcosphereLevel = 8;   ///< 20·4^8 = 1 310 720 triangles
+constexpr int kMaxGridCells = 2048;     ///< 2·2048² triangles
+constexpr int kMaxTorusSegments = 4096; ///< per direction
 constexpr uint64_t kMaxSoupTriangles = 4'000'000;
 
 /// Every generator returns a Mesh in Space::Object with w = 1, faceIds 0..n−1 and triangles

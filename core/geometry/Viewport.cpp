@@ -50,8 +50,8 @@ glm::tvec4<T, glm::defaultp> toScreen(const glm::tvec4<T, glm::defaultp>& pClip,
 
 } // namespace
 
-Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin,
-                      double umax, double vmin, double vmax) {
+Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin, double umax,
+                      double vmin, double vmax) {
     for (double x : {xmin, xmax, ymin, ymax, umin, umax, vmin, vmax})
         if (!std::isfinite(x))
             throw InputError("window-to-viewport: bounds must be finite");
@@ -114,8 +114,8 @@ Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, 
         const Vec4& p = src[i];
         if (std::string problem = divideProblem(p); !problem.empty())
             throw InputError("viewport: vertex " + std::to_string(i) + " " + problem);
-        throw InputError("viewport: vertex " + std::to_string(i) + " has w = " +
-                         std::to_string(p.w) +
+        throw InputError("viewport: vertex " + std::to_string(i) +
+                         " has w = " + std::to_string(p.w) +
                          ", which is 0 in float32; clip the mesh first or use float64");
     }
     screen.positions = std::move(out);

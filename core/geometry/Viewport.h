@@ -10,8 +10,8 @@ namespace rf {
 ///     T(−xmin, −ymin), i.e. u = umin + (x − xmin)·(umax − umin)/(xmax − xmin), likewise v;
 /// z and w pass through. umin > umax (or vmin > vmax) is allowed and flips that axis.
 /// Throws InputError for an empty window (xmin == xmax or ymin == ymax) or non-finite bounds.
-Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin,
-                      double umax, double vmin, double vmax);
+Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin, double umax,
+                      double vmin, double vmax);
 
 /// pNdc = pClip.xyz / pClip.w, then NDC [−1, 1]² → pixels [0, W] × [0, H] with y flipped
 /// (windowToViewport(−1, 1, −1, 1, 0, W, H, 0)), so NDC y = +1 is row 0 at the top.
@@ -24,7 +24,6 @@ Vec4 screenFromClip(const Vec4& pClip, int width, int height);
 /// screenFromClip for every vertex (in `precision`) on `threads` workers (0 = every core, same
 /// bytes for any count); the mesh moves to Space::Screen and shares every other array with
 /// `clip`. Errors name the first vertex that cannot be divided.
-Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision,
-                  int threads = 1);
+Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads = 1);
 
 } // namespace rf

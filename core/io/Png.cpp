@@ -130,8 +130,8 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int th
             case FramebufferPlane::Depth: {
                 double span = farthest - nearest;
                 double g = fb.primId[i] < 0 ? 0.0
-                           : span > 0      ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
-                                           : 1.0;
+                           : span > 0       ? 1.0 - 0.85 * (fb.depth[i] - nearest) / span
+                                            : 1.0;
                 c = Vec3(g);
                 break;
             }

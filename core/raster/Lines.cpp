@@ -13,8 +13,8 @@ namespace rf {
 
 namespace {
 
-void checkEndpoint(const char *fn, const char *what, const Vec3 &p) {
-    static const char *kAxis[3] = {"x", "y", "depth"};
+void checkEndpoint(const char* fn, const char* what, const Vec3& p) {
+    static const char* kAxis[3] = {"x", "y", "depth"};
     for (int i = 0; i < 3; ++i) {
         if (!std::isfinite(p[i])) {
             std::ostringstream s;
@@ -35,9 +35,7 @@ void checkEndpoint(const char *fn, const char *what, const Vec3 &p) {
 }
 
 /// ytela = floor(y + 0.5).
-int64_t roundPixel(double v) {
-    return int64_t(std::floor(v + 0.5));
-}
+int64_t roundPixel(double v) { return int64_t(std::floor(v + 0.5)); }
 
 /// The rounded endpoints in (major, minor) form, ordered so the major coordinate increases.
 struct IntegerLine {
@@ -48,7 +46,7 @@ struct IntegerLine {
     int64_t dv = 0;         ///< signed minor extent
 };
 
-IntegerLine integerLine(const Vec3 &p0, const Vec3 &p1) {
+IntegerLine integerLine(const Vec3& p0, const Vec3& p1) {
     const int64_t x0 = roundPixel(p0.x), y0 = roundPixel(p0.y);
     const int64_t x1 = roundPixel(p1.x), y1 = roundPixel(p1.y);
     IntegerLine line;
@@ -69,7 +67,7 @@ LinePixel makePixel(bool xMajor, int64_t a, int64_t v, double depth) {
     return xMajor ? LinePixel{int(a), int(v), depth} : LinePixel{int(v), int(a), depth};
 }
 
-bool tieAt(const IntegerLine &line, int64_t k) {
+bool tieAt(const IntegerLine& line, int64_t k) {
     if (line.da == 0 || k <= 0 || k >= line.da)
         return false;
     // The exact minor offset k·|dv|/da is j + 1/2 ⇔ 2·k·|dv| ≡ da (mod 2·da).

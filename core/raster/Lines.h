@@ -14,7 +14,7 @@ struct LinePixel {
     int x = 0;
     int y = 0;
     double depth = 0.0;
-    bool operator==(const LinePixel &) const = default;
+    bool operator==(const LinePixel&) const = default;
 };
 
 /// Screen coordinates beyond ±kMaxRasterCoordinate are an InputError (clip first): it keeps the

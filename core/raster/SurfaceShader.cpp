@@ -23,12 +23,13 @@ FragmentShader surfaceShader(const Mesh& mesh, std::atomic<uint64_t>* evaluation
         Vec3 nWorld = b0 * mesh.shadeNormals[v[0]] + b1 * mesh.shadeNormals[v[1]] +
                       b2 * mesh.shadeNormals[v[2]];
         const Material& base = mesh.materialOf(face);
-        Vec3 c = vertexKd ? shadePixel(*mesh.pixelLighting,
-                                       materialWithKd(base, b0 * mesh.colors[v[0]] +
-                                                                b1 * mesh.colors[v[1]] +
-                                                                b2 * mesh.colors[v[2]]),
-                                       pWorld, nWorld, overflow)
-                          : shadePixel(*mesh.pixelLighting, base, pWorld, nWorld, overflow);
+        Vec3 c =
+            vertexKd
+                ? shadePixel(*mesh.pixelLighting,
+                             materialWithKd(base, b0 * mesh.colors[v[0]] + b1 * mesh.colors[v[1]] +
+                                                      b2 * mesh.colors[v[2]]),
+                             pWorld, nWorld, overflow)
+                : shadePixel(*mesh.pixelLighting, base, pWorld, nWorld, overflow);
         return Vec3f(c);
     };
 }

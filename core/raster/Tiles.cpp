@@ -13,7 +13,8 @@ std::vector<PixelRect> horizontalBands(const PixelRect& rect, int rowsPerBand) {
         return bands;
     const int rows = std::max(1, rowsPerBand);
     for (int y = rect.y0; y < rect.y1; y += rows)
-        bands.push_back({rect.x0, y, rect.x1, int(std::min<long long>(rect.y1, (long long)y + rows))});
+        bands.push_back(
+            {rect.x0, y, rect.x1, int(std::min<long long>(rect.y1, (long long)y + rows))});
     return bands;
 }
 

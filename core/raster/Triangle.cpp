@@ -70,8 +70,8 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
         if (m > wideLimit) {
             std::ostringstream msg;
             msg << "rasterizer: vertex " << i << " " << vertexText(p)
-                << " is outside the coordinate range |x|, |y| <= " << wideLimit
-                << " pixels that " << s << " subpixel bits support; clip the triangle or use "
+                << " is outside the coordinate range |x|, |y| <= " << wideLimit << " pixels that "
+                << s << " subpixel bits support; clip the triangle or use "
                 << "fewer subpixel bits";
             throw InputError(msg.str());
         }
@@ -88,8 +88,8 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
     const auto ey = [&](int a, int b) { return t.y[b] - t.y[a]; };
     int sign;
     if (wide) {
-        const detail::Int128 a2 = detail::Int128(ex(0, 1)) * ey(0, 2) -
-                                  detail::Int128(ey(0, 1)) * ex(0, 2);
+        const detail::Int128 a2 =
+            detail::Int128(ex(0, 1)) * ey(0, 2) - detail::Int128(ey(0, 1)) * ex(0, 2);
         sign = a2 > 0 ? 1 : (a2 < 0 ? -1 : 0);
     } else {
         const int64_t a2 = ex(0, 1) * ey(0, 2) - ey(0, 1) * ex(0, 2);

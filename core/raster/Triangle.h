@@ -60,8 +60,8 @@ double rasterWideLimit(int subpixelBits);
 /// is positive, plus the values interpolated per fragment.
 struct TriangleSetup {
     Winding winding = Winding::Degenerate;
-    bool wide = false;      ///< coordinates beyond rasterFastLimit: 128-bit edge functions
-    bool swapped = false;   ///< vertices 1 and 2 were exchanged to make the area positive
+    bool wide = false;    ///< coordinates beyond rasterFastLimit: 128-bit edge functions
+    bool swapped = false; ///< vertices 1 and 2 were exchanged to make the area positive
     bool perspective = true;
     int subpixelBits = 8;
     int64_t x[3] = {0, 0, 0};

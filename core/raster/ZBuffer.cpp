@@ -38,16 +38,14 @@ namespace {
 
 void checkFaceColors(const Mesh& mesh) {
     if (mesh.faceColors.size() != mesh.triangleCount())
-        throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) +
-                         " face colours for " + std::to_string(mesh.triangleCount()) +
-                         " triangles");
+        throw InputError("mesh: " + std::to_string(mesh.faceColors.size()) + " face colours for " +
+                         std::to_string(mesh.triangleCount()) + " triangles");
 }
 
 void checkVertexColors(const Mesh& mesh) {
     if (mesh.colors.size() != mesh.vertexCount())
-        throw InputError("mesh: " + std::to_string(mesh.colors.size()) +
-                         " vertex colours for " + std::to_string(mesh.vertexCount()) +
-                         " vertices");
+        throw InputError("mesh: " + std::to_string(mesh.colors.size()) + " vertex colours for " +
+                         std::to_string(mesh.vertexCount()) + " vertices");
 }
 
 // Σ b_i · colour(v_i), in double, rounded to float once: the Gouraud colour of a pixel.
@@ -101,7 +99,7 @@ constexpr int kTile = 64;
 struct Setup {
     int64_t x[3], y[3];
     double z[3];
-    double invArea;  ///< 1 / (2A) in units², the integer doubled area rounded once
+    double invArea;   ///< 1 / (2A) in units², the integer doubled area rounded once
     PixelRect bounds; ///< candidate pixels inside the drawn rect (not empty)
     uint32_t face;
     bool wide;
@@ -216,8 +214,7 @@ Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
 }
 
 // Stored depth of a fragment whose depth is known to lie in [0,1]: encodeDepth inline.
-template <DepthFormat F>
-inline uint32_t encodeInRange(double d) {
+template <DepthFormat F> inline uint32_t encodeInRange(double d) {
     if constexpr (F == DepthFormat::Unorm16) {
         return uint32_t(roundHalfAway(d * 65535.0));
     } else if constexpr (F == DepthFormat::Unorm24) {
@@ -229,8 +226,7 @@ inline uint32_t encodeInRange(double d) {
     }
 }
 
-template <DepthFormat F, DepthCompare C>
-inline bool passes(uint32_t incoming, uint32_t stored) {
+template <DepthFormat F, DepthCompare C> inline bool passes(uint32_t incoming, uint32_t stored) {
     if constexpr (F == DepthFormat::Float32Reversed)
         return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
     else
@@ -353,8 +349,7 @@ __attribute__((target("avx2"))) inline bool anyLane(V4l m) {
 }
 inline V4d selectOrZero(V4l m, V4d v) { return (V4d)((V4l)v & m); }
 
-template <DepthFormat F>
-inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
+template <DepthFormat F> inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
         const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
         const V4d v = d * k;
@@ -362,9 +357,9 @@ inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
         const V4d frac = v - __builtin_convertvector(t, V4d);
         return t - __builtin_convertvector(frac >= 0.5, V4i); // round half away from zero
     } else if constexpr (F == DepthFormat::Float32) {
-        return (V4i)__builtin_convertvector(d + 0.0, V4f);
+        return (V4i) __builtin_convertvector(d + 0.0, V4f);
     } else {
-        return (V4i)__builtin_convertvector(1.0 - d, V4f);
+        return (V4i) __builtin_convertvector(1.0 - d, V4f);
     }
 }
 
@@ -552,8 +547,8 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
 // The perspective-correct (or screen-linear) weights of the caller's vertices 0, 1, 2 at
 // pixel (px, py), computed exactly as detail::scanTriangle does for the fragment there.
 template <class T>
-inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s,
-                      bool perspective, double b[3]) {
+inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int s, bool perspective,
+                      double b[3]) {
     const int64_t step = int64_t(1) << (s + 1);
     const int64_t half = int64_t(1) << s;
     const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
@@ -599,8 +594,7 @@ inline double decodeInline(DepthFormat format, uint32_t v) {
 // Shades every pixel of the tile that a fragment passed, once, with the winner's weights.
 // What depends only on the winning triangle (its 1/w, vertex colours, id) is looked up once
 // per run of pixels with the same winner.
-template <SurfaceShading::Kind K>
-uint64_t resolveTile(const FrameContext& f, const TileState& st) {
+template <SurfaceShading::Kind K> uint64_t resolveTile(const FrameContext& f, const TileState& st) {
     Framebuffer& fb = *f.fb;
     const Mesh& mesh = *f.mesh;
     const bool ids = !mesh.faceIds.empty();
@@ -664,8 +658,7 @@ uint64_t resolveTile(const FrameContext& f, const TileState& st) {
 
 using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
 
-template <DepthFormat F, DepthCompare C>
-void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
+template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
     // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
 #if RF_ZBUFFER_AVX2
     static const bool lanes = __builtin_cpu_supports("avx2");
@@ -691,7 +684,8 @@ void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn
         return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(vector, fast, wide)
                   : pickScan<DepthFormat::Float32, DepthCompare::Less>(vector, fast, wide);
     case DepthFormat::Float32Reversed:
-        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(vector, fast, wide)
+        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(vector, fast,
+                                                                                    wide)
                   : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(vector, fast, wide);
     }
 }
@@ -712,8 +706,8 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
     for (size_t i = 0; i < mesh.indices.size(); ++i)
         if (idx[i] >= nv)
             throw InputError("z-buffer: triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(idx[i]) + " but the mesh has " +
-                             std::to_string(nv) + " vertices");
+                             std::to_string(idx[i]) + " but the mesh has " + std::to_string(nv) +
+                             " vertices");
     if (!mesh.faceIds.empty()) {
         if (mesh.faceIds.size() != mesh.triangleCount())
             throw InputError("z-buffer: mesh has " + std::to_string(mesh.faceIds.size()) +
@@ -811,8 +805,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     const Mesh& mesh = screenMesh;
     checkInputs(mesh, fb);
     if (settings.threads < 0)
-        throw InputError("z-buffer: threads must be >= 0, got " +
-                         std::to_string(settings.threads));
+        throw InputError("z-buffer: threads must be >= 0, got " + std::to_string(settings.threads));
     if (shading.kind == SurfaceShading::Kind::Custom && !shading.custom)
         throw InputError("z-buffer: no fragment shader given");
     if (shading.kind == SurfaceShading::Kind::FaceColors)
@@ -830,7 +823,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             return;
         }
         throw InputError("z-buffer: triangle 0: rasterizer: subpixel_bits must be in 0..16, "
-                         "got " + std::to_string(s));
+                         "got " +
+                         std::to_string(s));
     }
 
     PixelRect rect = PixelRect::ofSize(fb.width, fb.height);
@@ -898,8 +892,10 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             ++ch.counters.rasterized;
             const uint32_t k = uint32_t(ch.setups.size());
             ch.setups.push_back(t);
-            const int bx0 = (t.bounds.x0 - rect.x0) / kTile, bx1 = (t.bounds.x1 - 1 - rect.x0) / kTile;
-            const int by0 = (t.bounds.y0 - rect.y0) / kTile, by1 = (t.bounds.y1 - 1 - rect.y0) / kTile;
+            const int bx0 = (t.bounds.x0 - rect.x0) / kTile,
+                      bx1 = (t.bounds.x1 - 1 - rect.x0) / kTile;
+            const int by0 = (t.bounds.y0 - rect.y0) / kTile,
+                      by1 = (t.bounds.y1 - 1 - rect.y0) / kTile;
             for (int by = by0; by <= by1; ++by)
                 for (int bx = bx0; bx <= bx1; ++bx)
                     ch.bins[size_t(by) * size_t(tilesX) + size_t(bx)].push_back(k);
@@ -913,18 +909,22 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     if (total.rasterized > 0) {
         ScanFn scanFast, scanWide;
         scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
-        FrameContext fc{&mesh, &fb, &shading, settings.format, s,
-                        settings.raster.perspectiveCorrect};
+        FrameContext fc{&mesh,           &fb, &shading,
+                        settings.format, s,   settings.raster.perspectiveCorrect};
         uint64_t (*resolve)(const FrameContext&, const TileState&) = nullptr;
         switch (shading.kind) {
-        case SurfaceShading::Kind::White: resolve = &resolveTile<SurfaceShading::Kind::White>; break;
+        case SurfaceShading::Kind::White:
+            resolve = &resolveTile<SurfaceShading::Kind::White>;
+            break;
         case SurfaceShading::Kind::FaceColors:
             resolve = &resolveTile<SurfaceShading::Kind::FaceColors>;
             break;
         case SurfaceShading::Kind::VertexColors:
             resolve = &resolveTile<SurfaceShading::Kind::VertexColors>;
             break;
-        case SurfaceShading::Kind::Custom: resolve = &resolveTile<SurfaceShading::Kind::Custom>; break;
+        case SurfaceShading::Kind::Custom:
+            resolve = &resolveTile<SurfaceShading::Kind::Custom>;
+            break;
         }
         const DepthFormat format = settings.format;
         std::vector<ZBufferCounters> tileCounters(tileCount);

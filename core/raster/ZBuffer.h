@@ -32,16 +32,16 @@ struct ZBufferSettings {
 /// rasterized; every fragment is depth-clipped or depth-tested.
 struct ZBufferCounters {
     uint64_t trianglesIn = 0;
-    uint64_t culled = 0;        ///< back faces removed (cullBackFaces)
-    uint64_t degenerate = 0;    ///< zero area after snapping to the subpixel grid
-    uint64_t offscreen = 0;     ///< bounding box misses the framebuffer/scissor rect
-    uint64_t rasterized = 0;    ///< scanned
-    uint64_t fragments = 0;     ///< covered pixel centres inside the rect
-    uint64_t depthClipped = 0;  ///< fragments with depth outside [0,1] (unclipped near/far)
+    uint64_t culled = 0;       ///< back faces removed (cullBackFaces)
+    uint64_t degenerate = 0;   ///< zero area after snapping to the subpixel grid
+    uint64_t offscreen = 0;    ///< bounding box misses the framebuffer/scissor rect
+    uint64_t rasterized = 0;   ///< scanned
+    uint64_t fragments = 0;    ///< covered pixel centres inside the rect
+    uint64_t depthClipped = 0; ///< fragments with depth outside [0,1] (unclipped near/far)
     uint64_t depthTests = 0;
     uint64_t depthPassed = 0;
-    uint64_t overdraw = 0;      ///< passed fragments over a pixel already written by this call
-    uint64_t shaded = 0;        ///< pixels shaded: one per pixel written (deferred shading)
+    uint64_t overdraw = 0; ///< passed fragments over a pixel already written by this call
+    uint64_t shaded = 0;   ///< pixels shaded: one per pixel written (deferred shading)
     ZBufferCounters& operator+=(const ZBufferCounters& o);
     bool operator==(const ZBufferCounters&) const = default;
 };
@@ -110,12 +110,14 @@ public:
         Lease& operator=(Lease&&) = delete;
         ~Lease();
         ZBufferWorkspace& operator*() const { return *workspace_; }
+
     private:
         friend class ZBufferWorkspacePool;
         ZBufferWorkspacePool* pool_ = nullptr;
         std::unique_ptr<ZBufferWorkspace> workspace_;
     };
     Lease acquire();
+
 private:
     std::mutex mutex_;
     std::vector<std::unique_ptr<ZBufferWorkspace>> free_;

@@ -51,8 +51,8 @@ Vec3 evaluate(const Material& material, const LightSet& lights, const Vec3& pWor
     if (specular && !normalizeInPlace(V))
         V = N; // eye at the point: look along the normal
     for (const Light& light : lights.lights) {
-        V3<T> L = light.type == LightType::Point ? V3<T>(light.position) - p
-                                                 : -V3<T>(light.direction);
+        V3<T> L =
+            light.type == LightType::Point ? V3<T>(light.position) - p : -V3<T>(light.direction);
         if (!normalizeInPlace(L))
             continue; // light at the point (or no direction): L undefined, no contribution
         const T nDotL = glm::dot(N, L);
@@ -168,9 +168,7 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
     };
 
     switch (mode) {
-    case ShadingMode::None:
-        out.shading = world.shading;
-        return out;
+    case ShadingMode::None: out.shading = world.shading; return out;
     case ShadingMode::Flat: {
         if (needNormals && out.faceNormals.size() != out.triangleCount())
             computeFaceNormals(out, threads);
@@ -183,9 +181,9 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
             LightingCounters& local = chunkCounters[begin / kParallelGrain];
             for (size_t f = begin; f < end; ++f) {
                 const uint32_t* t = &in.indices[3 * f];
-                const Vec3 centroid = (xyz(in.positions[t[0]]) + xyz(in.positions[t[1]]) +
-                                       xyz(in.positions[t[2]])) /
-                                      3.0;
+                const Vec3 centroid =
+                    (xyz(in.positions[t[0]]) + xyz(in.positions[t[1]]) + xyz(in.positions[t[2]])) /
+                    3.0;
                 Material material = in.materialOf(f);
                 if (hasVertexKd)
                     material.kd =

@@ -78,13 +78,13 @@ struct BspSettings {
 struct BspCounters {
     uint64_t trianglesIn = 0;
     uint64_t culled = 0;
-    uint64_t degenerate = 0;   ///< zero area after snapping, or in double
+    uint64_t degenerate = 0; ///< zero area after snapping, or in double
     uint64_t offscreen = 0;
     uint64_t inTree = 0;
     uint64_t nodes = 0;
     uint64_t splits = 0;
-    uint64_t pieces = 0;       ///< pieces in the tree (inTree + splits)
-    uint64_t drawn = 0;        ///< pieces drawn (bounding box inside the framebuffer)
+    uint64_t pieces = 0; ///< pieces in the tree (inTree + splits)
+    uint64_t drawn = 0;  ///< pieces drawn (bounding box inside the framebuffer)
     uint64_t maxDepth = 0;
     uint64_t fragments = 0;
     uint64_t depthClipped = 0; ///< fragments with depth outside [0,1] (dropped)

@@ -34,8 +34,7 @@ void drawInOrder(const Mesh& mesh, Framebuffer& fb, const std::vector<DrawItem>&
             const TriangleSetup t = setupTriangle(v, raster);
             const int32_t id = primIdOf(mesh, item.face);
             const HalfPlane* hp = halfPlanes.data() + item.clipBegin;
-            rasterTriangle(t, r, [&](int x, int y, double depth, double b0, double b1,
-                                     double b2) {
+            rasterTriangle(t, r, [&](int x, int y, double depth, double b0, double b1, double b2) {
                 const double cx = x + 0.5, cy = y + 0.5;
                 for (uint32_t k = 0; k < item.clipCount; ++k)
                     if (!hp[k].keeps(cx, cy))

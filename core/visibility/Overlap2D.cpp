@@ -55,8 +55,7 @@ Polygon2D overlap2D(const Vec4 p[3], const Vec4 q[3]) {
 bool projectionsOverlap(const Polygon2D& overlap, const Vec4 p[3], const Vec4 q[3]) {
     if (overlap.count < 3)
         return false;
-    const double smaller =
-        0.5 * std::min(std::abs(doubledArea2D(p)), std::abs(doubledArea2D(q)));
+    const double smaller = 0.5 * std::min(std::abs(doubledArea2D(p)), std::abs(doubledArea2D(q)));
     return overlap.area() > 1e-9 * smaller;
 }
 

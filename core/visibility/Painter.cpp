@@ -21,9 +21,12 @@ const char* painterKeyName(PainterKey key) {
 }
 
 std::optional<PainterKey> parsePainterKey(std::string_view name) {
-    if (name == "max") return PainterKey::Max;
-    if (name == "min") return PainterKey::Min;
-    if (name == "centroid") return PainterKey::Centroid;
+    if (name == "max")
+        return PainterKey::Max;
+    if (name == "min")
+        return PainterKey::Min;
+    if (name == "centroid")
+        return PainterKey::Centroid;
     return std::nullopt;
 }
 
@@ -122,7 +125,7 @@ bool newellAllowsFirst(const Vec4 p[3], const Vec4 q[3]) {
     DepthPlane pp, pq;
     const bool hp = depthPlaneOf(p, pp), hq = depthPlaneOf(q, pq);
     if (planeTestsAllowFirst(p, q, hp ? &pp : nullptr, hq ? &pq : nullptr))
-        return true; // tests 3 and 4
+        return true;                                   // tests 3 and 4
     return !projectionsOverlap(overlap2D(p, q), p, q); // test 5
 }
 

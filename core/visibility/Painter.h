@@ -25,9 +25,9 @@ struct PainterSettings {
     PainterKey key = PainterKey::Max;
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
-    int threads = 1;                  ///< ≥ 1; 0 = one per hardware thread
-    bool analyze = true;              ///< find ambiguous pairs and cycles
-    uint64_t maxPairTests = 20000000; ///< candidate pairs examined before the analysis stops
+    int threads = 1;                    ///< ≥ 1; 0 = one per hardware thread
+    bool analyze = true;                ///< find ambiguous pairs and cycles
+    uint64_t maxPairTests = 20000000;   ///< candidate pairs examined before the analysis stops
     uint64_t maxCycleSteps = 100000000; ///< adjacency steps of the 3-cycle search
 };
 
@@ -60,11 +60,11 @@ struct PainterCounters {
     uint64_t degenerate = 0;
     uint64_t offscreen = 0;
     uint64_t drawn = 0;
-    uint64_t fragments = 0;      ///< covered pixel centres inside the rect
-    uint64_t depthClipped = 0;   ///< fragments with depth outside [0,1] (dropped)
-    uint64_t overdraw = 0;       ///< fragments written over an already written pixel
-    uint64_t pairTests = 0;      ///< candidate pairs whose pixel bounding boxes overlap
-    uint64_t overlappingPairs = 0; ///< pairs whose projections overlap
+    uint64_t fragments = 0;         ///< covered pixel centres inside the rect
+    uint64_t depthClipped = 0;      ///< fragments with depth outside [0,1] (dropped)
+    uint64_t overdraw = 0;          ///< fragments written over an already written pixel
+    uint64_t pairTests = 0;         ///< candidate pairs whose pixel bounding boxes overlap
+    uint64_t overlappingPairs = 0;  ///< pairs whose projections overlap
     uint64_t depthOverlapPairs = 0; ///< of those, pairs whose depth ranges overlap
     /// Screen-overlapping pairs with overlapping depth ranges that Newell's tests 1–5 cannot
     /// separate in either order.

@@ -41,8 +41,8 @@ struct RaycastCounters {
 struct RayHit {
     bool hit = false;
     uint32_t face = 0;
-    double depth = 1.0;   ///< screen-linear depth at the centre
-    double invW = 0.0;    ///< interpolated 1/w (1/camera depth for a perspective camera)
+    double depth = 1.0;      ///< screen-linear depth at the centre
+    double invW = 0.0;       ///< interpolated 1/w (1/camera depth for a perspective camera)
     double b[3] = {0, 0, 0}; ///< perspective-correct weights of the face's vertices 0, 1, 2
 };
 

@@ -35,8 +35,9 @@ void registerFrustumClip(Registry& registry) {
     };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
-        Mesh out = clipMeshFrustum(*ctx.input<Mesh>("mesh"), frustumOf(*ctx.input<Camera>("camera")),
-                                   ctx.precision(), counters);
+        Mesh out =
+            clipMeshFrustum(*ctx.input<Mesh>("mesh"), frustumOf(*ctx.input<Camera>("camera")),
+                            ctx.precision(), counters);
         countClip(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };

@@ -13,8 +13,9 @@ void registerGuardBandClip(Registry& registry) {
               "scissors what lies between the screen and the band";
     d.inputs = {inPort("mesh", "mesh@clip", "projected triangles")};
     d.outputs = {outPort("mesh", "mesh@clip", "triangles inside the guard band, face ids kept")};
-    d.params = {ParamDecl::number("guard_band", 4.0, "band half-width in units of the screen "
-                                                     "half-width (g)")
+    d.params = {ParamDecl::number("guard_band", 4.0,
+                                  "band half-width in units of the screen "
+                                  "half-width (g)")
                     .atLeast(1)
                     .atMost(1e6),
                 precisionParam()};

@@ -19,8 +19,8 @@ void registerHomogeneousClip(Registry& registry) {
     };
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
-        Mesh out = clipMeshHomogeneous(*ctx.input<Mesh>("mesh"), ClipMethod::SutherlandHodgman,
-                                       1.0, ctx.precision(), counters);
+        Mesh out = clipMeshHomogeneous(*ctx.input<Mesh>("mesh"), ClipMethod::SutherlandHodgman, 1.0,
+                                       ctx.precision(), counters);
         countClip(ctx, counters);
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };

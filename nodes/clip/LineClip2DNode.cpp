@@ -1,4 +1,5 @@
-// screen → screen: segments against the window l ≤ x ≤ r, b ≤ y ≤ t (Cohen–Sutherland 2-D / Liang–Barsky).
+// screen → screen: segments against the window l ≤ x ≤ r, b ≤ y ≤ t (Cohen–Sutherland 2-D /
+// Liang–Barsky).
 #include "nodes/clip/LineClip2DNode.h"
 
 #include "nodes/Common.h"
@@ -40,8 +41,8 @@ void registerLineClip2D(Registry& registry) {
                             w[3].get<double>()};
         const auto method = ctx.choice<LineClipMethod>("algorithm");
         ClipCounters counters;
-        Lines out = clipLines2D(*ctx.input<Lines>("lines"), window, method, ctx.precision(),
-                                counters);
+        Lines out =
+            clipLines2D(*ctx.input<Lines>("lines"), window, method, ctx.precision(), counters);
         countClip(ctx, counters);
         ctx.setOutput("lines", std::make_shared<Lines>(std::move(out)));
     };

@@ -1,4 +1,5 @@
-// screen → screen: segments against the window l ≤ x ≤ r, b ≤ y ≤ t (Cohen–Sutherland 2-D / Liang–Barsky).
+// screen → screen: segments against the window l ≤ x ≤ r, b ≤ y ≤ t (Cohen–Sutherland 2-D /
+// Liang–Barsky).
 #pragma once
 
 #include "core/engine/Registry.h"

@@ -18,8 +18,8 @@ void registerLineClip(Registry& registry) {
     d.execute = [](NodeContext& ctx) {
         ClipCounters counters;
         const auto method = ctx.choice<LineClipMethod>("algorithm");
-        Lines out = clipLinesHomogeneous(*ctx.input<Lines>("lines"), method, ctx.precision(),
-                                         counters);
+        Lines out =
+            clipLinesHomogeneous(*ctx.input<Lines>("lines"), method, ctx.precision(), counters);
         countClip(ctx, counters);
         ctx.setOutput("lines", std::make_shared<Lines>(std::move(out)));
     };

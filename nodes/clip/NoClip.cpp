@@ -18,8 +18,7 @@ void registerNoClip(Registry& registry) {
         for (auto& p : mesh->positions)
             behind += !(p.w > 0);
         if (behind)
-            throw InputError(std::to_string(behind) + " of " +
-                             std::to_string(mesh->vertexCount()) +
+            throw InputError(std::to_string(behind) + " of " + std::to_string(mesh->vertexCount()) +
                              " vertices are behind the eye (w <= 0): scissoring cannot draw "
                              "them; use clip.homogeneous, clip.frustum or clip.guardband");
         ClipCounters counters;

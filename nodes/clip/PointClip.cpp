@@ -9,17 +9,17 @@
 namespace rf::nodes {
 
 namespace {
-std::string checkBounds(const Json &v) {
+std::string checkBounds(const Json& v) {
     if (!v.is_array() || (v.size() != 4 && v.size() != 6))
         return "expected [l, r, b, t] (window) or [l, r, b, t, n, f] (box)";
-    for (auto &c : v)
+    for (auto& c : v)
         if (!c.is_number() || !std::isfinite(c.get<double>()))
             return "expected finite numbers";
     return "";
 }
 } // namespace
 
-void registerPointClip(Registry &registry) {
+void registerPointClip(Registry& registry) {
     NodeDecl d;
     d.type = "clip.points";
     d.brief = "points@S → points@S: keep the points with l ≤ x ≤ r, b ≤ y ≤ t (window), inside "
@@ -35,9 +35,9 @@ void registerPointClip(Registry &registry) {
             .readWhen("region", {"window", "box"}),
         ParamDecl::json("color", nullptr, "null | [r, g, b]",
                         "colour given to the points kept (null keeps theirs)",
-                        [](const Json &v) { return v.is_null() ? "" : checkVec3In(v, 0, 1); }),
+                        [](const Json& v) { return v.is_null() ? "" : checkVec3In(v, 0, 1); }),
     };
-    d.checkParams = [](const Json &p) {
+    d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
         size_t n = p["bounds"].size();
         if (p["region"] == "window" && n != 4)
@@ -46,18 +46,18 @@ void registerPointClip(Registry &registry) {
             problems.push_back("param \"bounds\": a box is [l, r, b, t, n, f]");
         return problems;
     };
-    d.execute = [](NodeContext &ctx) {
+    d.execute = [](NodeContext& ctx) {
         auto in = ctx.input<Points>("points");
         const std::string region = ctx.string("region");
         if (region == "volume" && in->space != Space::Clip)
             throw InputError("region \"volume\" needs points@clip, got points@" +
                              std::string(spaceName(in->space)));
-        const Json &b = ctx.json("bounds");
+        const Json& b = ctx.json("bounds");
         auto at = [&](size_t i) { return b[i].get<double>(); };
         auto out = std::make_shared<Points>();
         out->space = in->space;
         for (size_t i = 0; i < in->positions.size(); ++i) {
-            const Vec4 &p = in->positions[i];
+            const Vec4& p = in->positions[i];
             if (!isFinite(p))
                 throw InputError("point " + std::to_string(i + 1) + " is not finite");
             bool inside =

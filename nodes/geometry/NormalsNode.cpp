@@ -24,7 +24,8 @@ void registerNormals(Registry& registry) {
     d.inputs = {inPort("mesh", "mesh@any", "a mesh in any space before clip")};
     d.outputs = {outPort("mesh", "mesh@any", "the same mesh with normals", "mesh")};
     d.params = {
-        ParamDecl::choice("compute", "both", {"face", "vertex", "both"}, "which normals to compute"),
+        ParamDecl::choice("compute", "both", {"face", "vertex", "both"},
+                          "which normals to compute"),
         ParamDecl::choice("weighting", "area", {"area", "plain"},
                           "vertex normal = area-weighted or plain average of face normals")
             .readWhen("compute", {"vertex", "both"}),

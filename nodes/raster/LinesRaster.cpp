@@ -57,7 +57,8 @@ void registerLinesRaster(Registry& registry) {
             width = camera->width;
             height = camera->height;
         }
-        auto fb = std::make_shared<Framebuffer>(width, height, Vec3f(toVec3(ctx.json("background"))));
+        auto fb =
+            std::make_shared<Framebuffer>(width, height, Vec3f(toVec3(ctx.json("background"))));
         const bool dda = ctx.string("algorithm") == "dda";
         const bool depthTest = ctx.boolean("depth_test");
         double pixels = 0, drawn = 0, ties = 0;
@@ -93,8 +94,8 @@ void registerLinesRaster(Registry& registry) {
                         if (x >= 0 && y >= 0 && x < width && y < height) {
                             size_t k = fb->index(x, y);
                             fb->color[k] = color;
-                            fb->primId[k] = points->ids.empty() ? int32_t(i)
-                                                                : int32_t(points->ids[i]);
+                            fb->primId[k] =
+                                points->ids.empty() ? int32_t(i) : int32_t(points->ids[i]);
                         }
             }
             ctx.count("points", double(points->positions.size()));

@@ -27,9 +27,12 @@ std::string checkWindow(const Json& v) {
 /// `param "NAME": ` for the param a finalizeCamera message is about, so the validator points
 /// at it ("" when it is about several).
 std::string paramOfCameraError(const std::string& message) {
-    for (auto [prefix, param] : {std::pair{"eye and target", "target"}, {"up", "up"},
-                                 {"near", "near"}, {"fovy", "fovy_deg"},
-                                 {"projection-plane", "d"}, {"the window", "window"}})
+    for (auto [prefix, param] : {std::pair{"eye and target", "target"},
+                                 {"up", "up"},
+                                 {"near", "near"},
+                                 {"fovy", "fovy_deg"},
+                                 {"projection-plane", "d"},
+                                 {"the window", "window"}})
         if (message.rfind(prefix, 0) == 0)
             return std::string("param \"") + param + "\": ";
     return "";
@@ -121,8 +124,7 @@ void registerCamera(Registry& registry) {
         double pixels = p["width"].get<double>() * p["height"].get<double>();
         if (pixels > kMaxPixels) {
             problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() + " = " +
-                               std::to_string((long long)(pixels / (1 << 20))) +
-                               " Mpixels needs " +
+                               std::to_string((long long)(pixels / (1 << 20))) + " Mpixels needs " +
                                std::to_string((long long)(pixels * 25 / (1 << 20))) +
                                " MiB of framebuffer memory; the limit is " +
                                std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels (" +

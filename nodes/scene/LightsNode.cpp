@@ -8,8 +8,9 @@ namespace rf::nodes {
 namespace {
 
 std::string checkLights(const Json& v) {
-    const char* shape = "expected an array of {\"type\": \"point\"|\"directional\", \"position\" or "
-                        "\"direction\": [x, y, z], \"intensity\": [r, g, b]}";
+    const char* shape =
+        "expected an array of {\"type\": \"point\"|\"directional\", \"position\" or "
+        "\"direction\": [x, y, z], \"intensity\": [r, g, b]}";
     if (!v.is_array() || v.size() > 1024)
         return shape;
     for (size_t i = 0; i < v.size(); ++i) {
@@ -44,7 +45,8 @@ void registerLights(Registry& registry) {
     d.outputs = {outPort("lights", "lights", "the light set")};
     d.params = {
         ParamDecl::json("ambient", Json::array({0.2, 0.2, 0.2}), "[r, g, b]",
-                        "ambient intensity Ia", [](const Json& v) { return checkVec3In(v, 0, 1e6); }),
+                        "ambient intensity Ia",
+                        [](const Json& v) { return checkVec3In(v, 0, 1e6); }),
         ParamDecl::json("lights",
                         Json::array({{{"type", "point"},
                                       {"position", {4.0, 6.0, 8.0}},

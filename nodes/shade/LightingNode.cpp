@@ -23,8 +23,9 @@ void registerLighting(Registry& registry) {
     d.inputs = {inPort("mesh", "mesh@world", "the mesh to light (normals computed if missing)"),
                 inPort("lights", "lights", "ambient and light sources"),
                 inPort("camera", "camera", "the viewer (V = eye − p)")};
-    d.outputs = {outPort("mesh", "mesh@world", "lit mesh: face colours, vertex colours or "
-                                               "per-pixel lighting data")};
+    d.outputs = {outPort("mesh", "mesh@world",
+                         "lit mesh: face colours, vertex colours or "
+                         "per-pixel lighting data")};
     d.params = {
         ParamDecl::choiceOf("shading", ShadingMode::Gouraud,
                             "flat: per face; gouraud: per vertex, colours interpolated; phong: "
@@ -50,12 +51,11 @@ void registerLighting(Registry& registry) {
                 auto lights = run.input<LightSet>("lights");
                 const bool gouraud = run.choice<ShadingMode>("shading") == ShadingMode::Gouraud;
                 LightingCounters counters;
-                Mesh out = shadeMesh(*run.input<Mesh>("mesh"), *lights,
-                                     run.input<Camera>("camera")->eye,
-                                     gouraud ? ShadingMode::Gouraud : ShadingMode::Flat,
-                                     ReflectionModel::Phong, run.boolean("clamp"),
-                                     run.boolean("mark_overflow"), run.precision(), counters,
-                                     run.threads());
+                Mesh out = shadeMesh(
+                    *run.input<Mesh>("mesh"), *lights, run.input<Camera>("camera")->eye,
+                    gouraud ? ShadingMode::Gouraud : ShadingMode::Flat, ReflectionModel::Phong,
+                    run.boolean("clamp"), run.boolean("mark_overflow"), run.precision(), counters,
+                    run.threads());
                 countLighting(run, counters);
                 run.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
             }};
@@ -67,9 +67,9 @@ void registerLighting(Registry& registry) {
         const ShadingMode mode = ctx.choice<ShadingMode>("shading");
         const ReflectionModel model = ctx.choice<ReflectionModel>("model");
         LightingCounters counters;
-        Mesh out = shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
-                             ctx.boolean("mark_overflow"), ctx.precision(), counters,
-                             ctx.threads());
+        Mesh out =
+            shadeMesh(*mesh, *lights, camera->eye, mode, model, ctx.boolean("clamp"),
+                      ctx.boolean("mark_overflow"), ctx.precision(), counters, ctx.threads());
         countLighting(ctx, counters);
         bool anyKs = false, anyKd = false;
         for (auto& m : mesh->materials) {

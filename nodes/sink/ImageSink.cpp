@@ -58,10 +58,10 @@ void registerImageSink(Registry& registry) {
         const int compression = int(ctx.integer("compression"));
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
-            writePng(file,
-                     imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer"),
-                                          ctx.threads()),
-                     compression);
+            writePng(
+                file,
+                imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer"), ctx.threads()),
+                compression);
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);
             ctx.count("pixels", double(fb->width) * fb->height);

@@ -57,8 +57,7 @@ void registerLinesSource(Registry& registry) {
     out.spaceParam = "space";
     d.outputs = {out};
     d.params = {
-        ParamDecl::choice("space", "screen",
-                          {"object", "world", "camera", "clip", "ndc", "screen"},
+        ParamDecl::choice("space", "screen", {"object", "world", "camera", "clip", "ndc", "screen"},
                           "the space the coordinates are written in"),
         ParamDecl::json("segments", Json::array(), "[{from, to, label, color}, ...]",
                         "the segments", checkSegments),

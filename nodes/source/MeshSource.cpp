@@ -39,12 +39,17 @@ void registerMeshSource(Registry& registry) {
         ParamDecl::number("size", 2.0, "edge of the cube, side of the grid")
             .above(0)
             .readWhen("shape", {"cube", "grid"}),
-        ParamDecl::number("radius", 1.0, "icosphere radius").above(0).readWhen("shape", {"icosphere"}),
+        ParamDecl::number("radius", 1.0, "icosphere radius")
+            .above(0)
+            .readWhen("shape", {"icosphere"}),
         ParamDecl::integer("level", 3, "icosphere subdivision level")
             .atLeast(0)
             .atMost(8)
             .readWhen("shape", {"icosphere"}),
-        ParamDecl::integer("n", 8, "grid: n×n quads").atLeast(1).atMost(4096).readWhen("shape", {"grid"}),
+        ParamDecl::integer("n", 8, "grid: n×n quads")
+            .atLeast(1)
+            .atMost(4096)
+            .readWhen("shape", {"grid"}),
         ParamDecl::json("radii", Json::array({1.0, 0.35}), "[R, r]",
                         "torus: ring radius R and tube radius r", checkRadii)
             .readWhen("shape", {"torus"}),
@@ -87,8 +92,8 @@ void registerMeshSource(Registry& registry) {
             mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"));
         } else if (shape == "torus") {
             auto radii = ctx.json("radii"), segments = ctx.json("segments");
-            mesh = makeTorus(radii[0].get<double>(), radii[1].get<double>(),
-                             segments[0].get<int>(), segments[1].get<int>());
+            mesh = makeTorus(radii[0].get<double>(), radii[1].get<double>(), segments[0].get<int>(),
+                             segments[1].get<int>());
         } else {
             mesh = makeTriangleSoup(uint64_t(ctx.integer("count")), uint64_t(ctx.integer("seed")),
                                     ctx.number("extent"));

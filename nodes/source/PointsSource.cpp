@@ -8,20 +8,20 @@
 namespace rf::nodes {
 
 namespace {
-std::string checkPoints(const Json &v) {
-    const char *shape = "expected an array of {\"at\": [x, y(, z(, w))], \"color\": [r, g, b]}";
+std::string checkPoints(const Json& v) {
+    const char* shape = "expected an array of {\"at\": [x, y(, z(, w))], \"color\": [r, g, b]}";
     if (!v.is_array() || v.size() > 10000000)
         return shape;
     for (size_t i = 0; i < v.size(); ++i) {
-        const Json &p = v[i];
+        const Json& p = v[i];
         std::string which = "point " + std::to_string(i + 1) + ": ";
         if (!p.is_object() || !p.contains("at") || !p["at"].is_array() || p["at"].size() < 2 ||
             p["at"].size() > 4)
             return which + shape;
-        for (auto &c : p["at"])
+        for (auto& c : p["at"])
             if (!c.is_number() || !std::isfinite(c.get<double>()))
                 return which + "\"at\" must hold finite numbers";
-        for (auto &[key, value] : p.items())
+        for (auto& [key, value] : p.items())
             if (key != "at" && key != "color" && key != "label")
                 return which + "unknown key \"" + key + "\" (expected at, color, label)";
         if (p.contains("color") && !checkVec3In(p["color"], 0, 1).empty())
@@ -31,7 +31,7 @@ std::string checkPoints(const Json &v) {
 }
 } // namespace
 
-void registerPointsSource(Registry &registry) {
+void registerPointsSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.points";
     d.brief = "→ points@S: explicit points (z defaults to 0, w to 1), in the space `space` names";
@@ -45,15 +45,15 @@ void registerPointsSource(Registry &registry) {
                         checkPoints),
         ParamDecl::json("color", Json::array({1.0, 1.0, 1.0}), "[r, g, b]",
                         "colour of points that give none",
-                        [](const Json &v) { return checkVec3In(v, 0, 1); }),
+                        [](const Json& v) { return checkVec3In(v, 0, 1); }),
     };
-    d.execute = [](NodeContext &ctx) {
+    d.execute = [](NodeContext& ctx) {
         auto points = std::make_shared<Points>();
         points->space = *parseSpace(ctx.string("space"));
         Vec3 color = toVec3(ctx.json("color"));
         uint32_t id = 0;
-        for (auto &p : ctx.json("points")) {
-            const Json &at = p["at"];
+        for (auto& p : ctx.json("points")) {
+            const Json& at = p["at"];
             points->positions.push_back({at[0].get<double>(), at[1].get<double>(),
                                          at.size() > 2 ? at[2].get<double>() : 0.0,
                                          at.size() > 3 ? at[3].get<double>() : 1.0});

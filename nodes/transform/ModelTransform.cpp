@@ -23,7 +23,8 @@ std::string checkInstances(const Json& v) {
             return "expected an array of {translate, rotate_deg, scale} objects";
         for (auto& [key, value] : instance.items()) {
             if (key != "translate" && key != "rotate_deg" && key != "scale")
-                return "unknown instance key \"" + key + "\" (expected translate, rotate_deg, scale)";
+                return "unknown instance key \"" + key +
+                       "\" (expected translate, rotate_deg, scale)";
             if (!checkVec3(value).empty())
                 return "instance \"" + key + "\": expected [x, y, z] of finite numbers";
         }
@@ -58,13 +59,14 @@ void registerModelTransform(Registry& registry) {
         std::vector<std::string> problems;
         for (auto& c : p["scale"])
             if (c.get<double>() == 0)
-                problems.push_back("param \"scale\": components must not be 0 (the mesh would be flat)");
+                problems.push_back(
+                    "param \"scale\": components must not be 0 (the mesh would be flat)");
         return problems;
     };
     d.execute = [](NodeContext& ctx) {
         auto in = ctx.input<Mesh>("mesh");
-        Mat4 worldFromGroup = modelMatrix(ctx.vec3("translate"), ctx.vec3("rotate_deg"),
-                                          ctx.vec3("scale"));
+        Mat4 worldFromGroup =
+            modelMatrix(ctx.vec3("translate"), ctx.vec3("rotate_deg"), ctx.vec3("scale"));
         std::vector<Mat4> worldFromObject;
         for (auto& instance : ctx.json("instances"))
             worldFromObject.push_back(worldFromGroup *
@@ -73,8 +75,7 @@ void registerModelTransform(Registry& registry) {
                                                   member(instance, "scale", Vec3(1.0))));
         if (worldFromObject.empty())
             worldFromObject.push_back(worldFromGroup);
-        Mesh out =
-            instanceMesh(*in, worldFromObject, Space::World, ctx.precision(), ctx.threads());
+        Mesh out = instanceMesh(*in, worldFromObject, Space::World, ctx.precision(), ctx.threads());
         ctx.count("instances", double(worldFromObject.size()));
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));

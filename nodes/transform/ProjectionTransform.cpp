@@ -20,8 +20,8 @@ void registerProjectionTransform(Registry& registry) {
         auto camera = ctx.input<Camera>("camera");
         auto out = std::make_shared<Mesh>(*mesh); // shares every array but the positions
         out->space = Space::Clip;
-        out->positions =
-            transformPoints(mesh->positions, camera->clipFromCamera, ctx.precision(), ctx.threads());
+        out->positions = transformPoints(mesh->positions, camera->clipFromCamera, ctx.precision(),
+                                         ctx.threads());
         out->outwardMark = {};
         ctx.count("vertices", double(out->vertexCount()));
         ctx.setOutput("mesh", out);

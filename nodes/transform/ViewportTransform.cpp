@@ -18,8 +18,8 @@ void registerViewportTransform(Registry& registry) {
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto camera = ctx.input<Camera>("camera");
-        Mesh out = viewportMesh(*mesh, camera->width, camera->height, ctx.precision(),
-                                ctx.threads());
+        Mesh out =
+            viewportMesh(*mesh, camera->width, camera->height, ctx.precision(), ctx.threads());
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };

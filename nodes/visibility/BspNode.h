@@ -1,4 +1,5 @@
-// screen → framebuffer: a BSP tree in screen space with splitting, painted back to front (object precision).
+// screen → framebuffer: a BSP tree in screen space with splitting, painted back to front (object
+// precision).
 #pragma once
 
 #include "core/engine/Registry.h"

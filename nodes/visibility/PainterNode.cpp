@@ -28,9 +28,10 @@ void registerPainter(Registry& registry) {
         ParamDecl::integer("max_pair_tests", 20000000,
                            "candidate pairs the analysis examines before it stops (capped)")
             .atLeast(0)
-            .readIf("analyze is true", [](const Json& p) -> std::string {
-                return p["analyze"] == true ? "" : "only read when analyze is true";
-            }),
+            .readIf("analyze is true",
+                    [](const Json& p) -> std::string {
+                        return p["analyze"] == true ? "" : "only read when analyze is true";
+                    }),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");

@@ -13,13 +13,14 @@ void registerRaycast(Registry& registry) {
     d.brief = "screen → framebuffer: per pixel centre, the nearest triangle hit by the ray in "
               "double (image precision), over a uniform grid";
     d.inputs = visibilityInputs();
-    d.outputs = {outPort("framebuffer", "framebuffer",
-                         "colour, depth (unquantized) and primitive id")};
+    d.outputs = {
+        outPort("framebuffer", "framebuffer", "colour, depth (unquantized) and primitive id")};
     d.params = {
         cullBackfacesParam(),
         backgroundParam(),
         ParamDecl::integer("cell_size", 0, "grid cell side in pixels; 0 = automatic")
-            .atLeast(0).atMost(4096),
+            .atLeast(0)
+            .atMost(4096),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");

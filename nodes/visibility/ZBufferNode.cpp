@@ -58,7 +58,9 @@ void registerZBuffer(Registry& registry) {
         ctx.count("shaded_pixels", double(counters.shaded));
         ctx.setOutput("framebuffer", fb);
     };
-    d.exact = ExactCounterpart{"visibility.raycast", Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}}};
+    d.exact = ExactCounterpart{
+        "visibility.raycast",
+        Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}}};
     registry.add(std::move(d));
 }
 

@@ -36,8 +36,7 @@ class BadInputAssimpModels : public BadInputTest {
 protected:
     void SetUp() override {
         BadInputTest::SetUp();
-        RF_REQUIRE(fs::is_directory(kModels),
-                   kModels << " is missing: install assimp-testmodels");
+        RF_REQUIRE(fs::is_directory(kModels), kModels << " is missing: install assimp-testmodels");
     }
 
     /// Runs the model through the pipeline; true when it rendered.
@@ -68,8 +67,8 @@ TEST_F(BadInputAssimpModels, RegularModelsRenderOrAreRefusedWithTheirName) {
         (renderOrRefuse(file) ? rendered : refused).insert(file.filename().string());
     }
     // The plain, valid models of each format must render.
-    for (const char* name : {"box.obj", "Cube.off", "cube.ply", "cube_binary.ply",
-                             "triangle.stl", "Spider_binary.stl", "Spider_ascii.stl"})
+    for (const char* name : {"box.obj", "Cube.off", "cube.ply", "cube_binary.ply", "triangle.stl",
+                             "Spider_binary.stl", "Spider_ascii.stl"})
         EXPECT_TRUE(rendered.count(name)) << name << " did not render";
     std::string list;
     for (const auto& n : refused)

@@ -32,29 +32,29 @@ constexpr int kHangSeconds = 60;
 /// The smallest full pipeline with clipping (source.mesh → transform.model → view →
 /// projection → clip.homogeneous → viewport → z-buffer → sink.image) with `mesh` params.
 inline json meshPipeline(const json& meshParams, long long width = 32, long long height = 24) {
-    return json{
-        {"format", "rasterflow/1"},
-        {"nodes",
-         {{"mesh", {{"type", "source.mesh"}, {"params", meshParams}}},
-          {"model", {{"type", "transform.model"}}},
-          {"camera", {{"type", "scene.camera"}, {"params", {{"width", width}, {"height", height}}}}},
-          {"view", {{"type", "transform.view"}}},
-          {"projection", {{"type", "transform.projection"}}},
-          {"clip", {{"type", "clip.homogeneous"}}},
-          {"viewport", {{"type", "transform.viewport"}}},
-          {"visibility", {{"type", "visibility.zbuffer"}}},
-          {"image", {{"type", "sink.image"}, {"params", {{"file", "image.png"}}}}}}},
-        {"links", json::array({json::array({"mesh.mesh", "model.mesh"}),
-                               json::array({"model.mesh", "view.mesh"}),
-                               json::array({"camera.camera", "view.camera"}),
-                               json::array({"view.mesh", "projection.mesh"}),
-                               json::array({"camera.camera", "projection.camera"}),
-                               json::array({"projection.mesh", "clip.mesh"}),
-                               json::array({"clip.mesh", "viewport.mesh"}),
-                               json::array({"camera.camera", "viewport.camera"}),
-                               json::array({"viewport.mesh", "visibility.mesh"}),
-                               json::array({"camera.camera", "visibility.camera"}),
-                               json::array({"visibility.framebuffer", "image.image"})})}};
+    return json{{"format", "rasterflow/1"},
+                {"nodes",
+                 {{"mesh", {{"type", "source.mesh"}, {"params", meshParams}}},
+                  {"model", {{"type", "transform.model"}}},
+                  {"camera",
+                   {{"type", "scene.camera"}, {"params", {{"width", width}, {"height", height}}}}},
+                  {"view", {{"type", "transform.view"}}},
+                  {"projection", {{"type", "transform.projection"}}},
+                  {"clip", {{"type", "clip.homogeneous"}}},
+                  {"viewport", {{"type", "transform.viewport"}}},
+                  {"visibility", {{"type", "visibility.zbuffer"}}},
+                  {"image", {{"type", "sink.image"}, {"params", {{"file", "image.png"}}}}}}},
+                {"links", json::array({json::array({"mesh.mesh", "model.mesh"}),
+                                       json::array({"model.mesh", "view.mesh"}),
+                                       json::array({"camera.camera", "view.camera"}),
+                                       json::array({"view.mesh", "projection.mesh"}),
+                                       json::array({"camera.camera", "projection.camera"}),
+                                       json::array({"projection.mesh", "clip.mesh"}),
+                                       json::array({"clip.mesh", "viewport.mesh"}),
+                                       json::array({"camera.camera", "viewport.camera"}),
+                                       json::array({"viewport.mesh", "visibility.mesh"}),
+                                       json::array({"camera.camera", "visibility.camera"}),
+                                       json::array({"visibility.framebuffer", "image.image"})})}};
 }
 
 class BadInputTest : public rf::test::TempDirTest {
@@ -67,8 +67,8 @@ protected:
     ProcessResult cli(const std::vector<std::string>& args, int timeoutSeconds = kHangSeconds) {
         auto start = std::chrono::steady_clock::now();
         auto r = runProcess(rasterflowExe(), args, RF_SOURCE_DIR, timeoutSeconds);
-        lastSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                           .count();
+        lastSeconds_ =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return r;
     }
 
@@ -85,19 +85,19 @@ protected:
         EXPECT_EQ(r.exitCode, 2) << describe(r);
         EXPECT_TRUE(contains(r.err, "error")) << describe(r);
         if (!inputName.empty()) {
-            EXPECT_TRUE(contains(r.err, inputName)) << "message does not name " << inputName
-                                                    << "\n" << describe(r);
+            EXPECT_TRUE(contains(r.err, inputName)) << "message does not name " << inputName << "\n"
+                                                    << describe(r);
         }
         if (!problem.empty()) {
-            EXPECT_TRUE(contains(r.err, problem)) << "message does not say '" << problem
-                                                  << "'\n" << describe(r);
+            EXPECT_TRUE(contains(r.err, problem)) << "message does not say '" << problem << "'\n"
+                                                  << describe(r);
         }
         EXPECT_FALSE(contains(r.err, "AddressSanitizer")) << describe(r);
         EXPECT_FALSE(contains(r.err, "runtime error")) << describe(r);
         EXPECT_FALSE(fs::exists(out)) << "a refused run left " << out;
         for (auto& e : fs::directory_iterator(tmp_))
-            EXPECT_FALSE(e.path().filename().string().starts_with(".")) <<
-                "a refused run left the staging folder " << e.path();
+            EXPECT_FALSE(e.path().filename().string().starts_with("."))
+                << "a refused run left the staging folder " << e.path();
     }
 
     /// `rasterflow run GRAPH -o OUT` must succeed and write OUT/image.png.

@@ -31,11 +31,10 @@ std::string binaryStl(const std::vector<std::array<float, 9>>& triangles, uint32
 
 std::string binaryPly(const std::vector<float>& xyz, const std::vector<int32_t>& faceIndices,
                       int vertexCount, int faceCount) {
-    std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                    std::to_string(vertexCount) +
-                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-                    std::to_string(faceCount) +
-                    "\nproperty list uchar int vertex_indices\nend_header\n";
+    std::string s =
+        "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertexCount) +
+        "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+        std::to_string(faceCount) + "\nproperty list uchar int vertex_indices\nend_header\n";
     s.append(reinterpret_cast<const char*>(xyz.data()), xyz.size() * sizeof(float));
     for (size_t f = 0; f + 2 < faceIndices.size(); f += 3) {
         s += char(3);
@@ -66,14 +65,14 @@ std::vector<BadMesh> badMeshes() {
         {"truncated.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1", "truncated"},
         {"no_end_header.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "end_header"},
         {"truncated_binary.ply", binaryPly({0, 0, 0, 1, 0, 0, 0, 1}, {}, 3, 1), "truncated"},
-        {"truncated_binary.stl",
-         binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 2), "truncated"},
+        {"truncated_binary.stl", binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 2), "truncated"},
         {"truncated.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n",
          "truncated"},
         // absurd counts: refused before anything is allocated
         {"huge_counts.off", "OFF\n353535235358 6 0\n0 0 0\n", "invalid vertex/face counts"},
-        {"huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
-                           "property float y\nproperty float z\nend_header\n0 0 0\n",
+        {"huge_count.ply",
+         "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n0 0 0\n",
          "truncated"},
         {"huge_list.ply", kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n200 0 1 2\n", "truncated"},
         {"huge_count.stl", binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 0xFFFFFFFFu),
@@ -85,11 +84,12 @@ std::vector<BadMesh> badMeshes() {
         {"nan.off", "OFF\n3 1 0\n0 0 0\nNaN 0 0\n0 1 0\n3 0 1 2\n", "non-finite"},
         {"inf.ply", kPlyHeader + "0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", "non-finite"},
         {"nan_binary.ply",
-         binaryPly({0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 1, 0}, {0, 1, 2},
-                   3, 1),
+         binaryPly({0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 1, 0}, {0, 1, 2}, 3,
+                   1),
          "non-finite"},
-        {"inf.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                    "vertex 0 inf 0\nendloop\nendfacet\nendsolid t\n",
+        {"inf.stl",
+         "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+         "vertex 0 inf 0\nendloop\nendfacet\nendsolid t\n",
          "non-finite"},
         {"nan_binary.stl",
          binaryStl({{0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::infinity(), 0}}, 1),
@@ -120,8 +120,9 @@ std::vector<BadMesh> badMeshes() {
          "components must be in [0, 1]"},
         // a PLY format version that is not a number (found by fuzz_mesh: OpenMesh's header
         // loop spun forever on its failed stream)
-        {"format_version.ply", "ply\nformat ascii \xb5.0\nelement vertex 3\nproperty float x\n"
-                               "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+        {"format_version.ply",
+         "ply\nformat ascii \xb5.0\nelement vertex 3\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
          "malformed format line"},
         {"format_no_version.ply", "ply\nformat ascii\nelement vertex 0\nend_header\n",
          "malformed format line"},
@@ -161,10 +162,12 @@ TEST_F(BadInputMesh, RelativePathsAreNamedAsWritten) {
 
 TEST_F(BadInputMesh, MissingFileAndFolderAreRefused) {
     fs::create_directories(tmp_ / "folder.obj");
-    expectRunRefused(writeGraph("g1.json", meshPipeline({{"shape", "file"}, {"path", tmp("nope.obj")}})),
-                     "nope.obj", "not found");
-    expectRunRefused(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", tmp("folder.obj")}})),
-                     "folder.obj", "not a regular file");
+    expectRunRefused(
+        writeGraph("g1.json", meshPipeline({{"shape", "file"}, {"path", tmp("nope.obj")}})),
+        "nope.obj", "not found");
+    expectRunRefused(
+        writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", tmp("folder.obj")}})),
+        "folder.obj", "not a regular file");
 }
 
 /// Every pixel of a PNG has the colour of its first pixel.
@@ -199,16 +202,18 @@ TEST_F(BadInputMesh, ZeroAreaFacesOnlyRenderTheBackground) {
 // "OFF 3 1 0" with the counts on the header line (found by fuzz_mesh: OpenMesh read its
 // counts from the next line, a vertex, and reserved gigabytes for what it took for a count).
 TEST_F(BadInputMesh, OffCountsOnTheHeaderLineAreRead) {
-    const std::string mesh = writeFile("header_counts.off",
-                                       "OFF 3 1 0\n-1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n");
+    const std::string mesh =
+        writeFile("header_counts.off", "OFF 3 1 0\n-1 -1 0\n1 -1 0\n0 1 0\n3 0 1 2\n");
     expectRuns(writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}})));
     Image image = readPng(tmp("out/image.png"));
     // The triangle covers the centre of the view.
-    const size_t centre = 4 * (size_t(image.height / 2) * size_t(image.width) + size_t(image.width / 2));
-    EXPECT_FALSE(std::equal(image.rgba.begin() + long(centre), image.rgba.begin() + long(centre) + 4,
-                            image.rgba.begin()));
+    const size_t centre =
+        4 * (size_t(image.height / 2) * size_t(image.width) + size_t(image.width / 2));
+    EXPECT_FALSE(std::equal(image.rgba.begin() + long(centre),
+                            image.rgba.begin() + long(centre) + 4, image.rgba.begin()));
     fs::remove_all(tmp("out"));
-    const std::string garbage = writeFile("header_zero.off", "OFF 0 0 0\nv 1 0 0\nv 0 1 0\n-f 1 0\n");
+    const std::string garbage =
+        writeFile("header_zero.off", "OFF 0 0 0\nv 1 0 0\nv 0 1 0\n-f 1 0\n");
     expectRunRefused(writeGraph("g2.json", meshPipeline({{"shape", "file"}, {"path", garbage}})),
                      "header_zero.off", "no faces");
 }

@@ -8,7 +8,8 @@ namespace {
 
 /// source.mesh → geometry.normals × (n − 1): one long chain of mesh@object.
 json chainGraph(int n) {
-    json g{{"format", "rasterflow/1"}, {"nodes", {{"mesh", {{"type", "source.mesh"}}}}},
+    json g{{"format", "rasterflow/1"},
+           {"nodes", {{"mesh", {{"type", "source.mesh"}}}}},
            {"links", json::array()}};
     std::string prev = "mesh";
     for (int i = 0; i + 1 < n; ++i) {

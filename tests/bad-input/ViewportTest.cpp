@@ -57,16 +57,17 @@ TEST_F(BadInputViewport, HugeIntegersAreRefusedNotWrapped) {
 }
 
 json linesGraph(int width, int height) {
-    return json{{"format", "rasterflow/1"},
-                {"nodes",
-                 {{"lines", {{"type", "source.lines"},
-                             {"params", {{"segments", json::array({json{{"from", {0, 0}},
-                                                                        {"to", {10, 10}}}})}}}}},
-                  {"raster", {{"type", "raster.lines"},
-                              {"params", {{"width", width}, {"height", height}}}}},
-                  {"image", {{"type", "sink.image"}}}}},
-                {"links", json::array({json::array({"lines.lines", "raster.lines"}),
-                                       json::array({"raster.framebuffer", "image.image"})})}};
+    return json{
+        {"format", "rasterflow/1"},
+        {"nodes",
+         {{"lines",
+           {{"type", "source.lines"},
+            {"params", {{"segments", json::array({json{{"from", {0, 0}}, {"to", {10, 10}}}})}}}}},
+          {"raster",
+           {{"type", "raster.lines"}, {"params", {{"width", width}, {"height", height}}}}},
+          {"image", {{"type", "sink.image"}}}}},
+        {"links", json::array({json::array({"lines.lines", "raster.lines"}),
+                               json::array({"raster.framebuffer", "image.image"})})}};
 }
 
 TEST_F(BadInputViewport, LinesFramebufferTooLargeIsRefusedWithAMessageAboutMemory) {

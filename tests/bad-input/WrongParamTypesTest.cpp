@@ -25,8 +25,7 @@ std::vector<json> wrongValues(const std::string& type) {
     if (type.starts_with("[{")) {
         // A list of objects: not a list, a list of numbers, unknown keys, and every field of
         // the object given an object (no field accepts one).
-        std::vector<json> values{7, json::array({7}),
-                                 json::array({json{{"no_such_key", 1}}})};
+        std::vector<json> values{7, json::array({7}), json::array({json{{"no_such_key", 1}}})};
         std::string fields = type.substr(2, type.find('}') - 2);
         json element = json::object();
         size_t start = 0;
@@ -94,11 +93,11 @@ TEST_F(BadInputParamTypes, EveryParamOfEveryNodeTypeRefusesWrongTypes) {
         EXPECT_FALSE(r.timedOut);
         ASSERT_EQ(r.exitCode, 2) << describe(r);
         for (const auto& c : rounds[k]) {
-            const std::string expected = "error: node \"" + c.nodeId + "\": param \"" + c.param +
-                                         "\": ";
+            const std::string expected =
+                "error: node \"" + c.nodeId + "\": param \"" + c.param + "\": ";
             EXPECT_TRUE(contains(r.err, expected))
-                << c.nodeType << "." << c.param << " (" << c.paramType << ") = "
-                << graph["nodes"][c.nodeId]["params"][c.param].dump()
+                << c.nodeType << "." << c.param << " (" << c.paramType
+                << ") = " << graph["nodes"][c.nodeId]["params"][c.param].dump()
                 << " was not reported as `" << expected << "…`";
         }
     }

@@ -82,9 +82,7 @@ INSTANTIATE_TEST_SUITE_P(Folder, BadGraphs, ::testing::ValuesIn(badGraphNames())
                              return testName(param.param);
                          });
 
-TEST(BadGraphsFolder, HasAtLeastTwentyCases) {
-    EXPECT_GE(badGraphNames().size(), 20u);
-}
+TEST(BadGraphsFolder, HasAtLeastTwentyCases) { EXPECT_GE(badGraphNames().size(), 20u); }
 
 TEST(BadGraphsFolder, EveryExpectedFileHasItsGraph) {
     std::error_code ec;

@@ -26,8 +26,8 @@ using rf::test::rasterflow;
 using rf::test::readText;
 
 // Graphs of this suite, relative to the repository root (the child's working folder).
-const std::string kSmall = "tests/cli/graphs/small.json";          // 8 nodes, all run
-const std::string kPruned = "tests/cli/graphs/pruned.json";        // + spare, camera2 unread
+const std::string kSmall = "tests/cli/graphs/small.json";              // 8 nodes, all run
+const std::string kPruned = "tests/cli/graphs/pruned.json";            // + spare, camera2 unread
 const std::string kMissingMesh = "tests/cli/graphs/missing_mesh.json"; // fails at run time
 
 bool contains(const std::string& text, const std::string& part) {
@@ -362,9 +362,9 @@ TEST_F(CliTest, FailingRunWithTrailingSlashKeepsAnExistingOutputFolder) {
 
 TEST_F(CliTest, RunIntoTheCurrentFolderDoesNotDeleteIt) {
     std::ofstream(tmp("precious.txt")) << "do not delete\n";
-    auto r = rf::test::runProcess(rf::test::rasterflowExe(),
-                                  {"run", std::string(RF_SOURCE_DIR) + "/" + kSmall, "-o", "."},
-                                  tmp_);
+    auto r =
+        rf::test::runProcess(rf::test::rasterflowExe(),
+                             {"run", std::string(RF_SOURCE_DIR) + "/" + kSmall, "-o", "."}, tmp_);
     EXPECT_EQ(readText(tmp("precious.txt")), "do not delete\n");
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_NE(r.err.find("must not be the working folder"), std::string::npos) << describe(r);
@@ -400,8 +400,7 @@ TEST_F(CliTest, SetWithABadValueExits2NamingTheOption) {
         std::string set, message;
     };
     for (const Case& c : std::vector<Case>{
-             {"camera.width=0",
-              "node \"camera\": param \"width\": expected integer >= 1, got 0"},
+             {"camera.width=0", "node \"camera\": param \"width\": expected integer >= 1, got 0"},
              {"camera.fovy_deg=\"wide\"",
               "node \"camera\": param \"fovy_deg\": expected number > 0 and < 180, got \"wide\""},
              {"camera.width=[1,", "value [1, is not valid JSON"},
@@ -421,8 +420,8 @@ TEST_F(CliTest, SetWithABadValueExits2NamingTheOption) {
 }
 
 TEST_F(CliTest, SwapToAnUnknownTypeExits2) {
-    auto r = rasterflow({"run", kSmall, "-o", tmp("swap"), "--swap",
-                         "visibility=visibility.zbuffr"});
+    auto r =
+        rasterflow({"run", kSmall, "-o", tmp("swap"), "--swap", "visibility=visibility.zbuffr"});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(r.err, "--swap visibility=visibility.zbuffr: error: unknown node type "
@@ -519,8 +518,8 @@ TEST_F(CliTest, HelpExits0AndPrintsUsage) {
     auto run = rasterflow({"run", "--help"});
     EXPECT_EQ(run.exitCode, 0) << describe(run);
     EXPECT_TRUE(contains(run.out, "Usage: rasterflow run")) << run.out;
-    for (const char* option : {"GRAPH", "--set", "--swap", "--probe", "--threads", "--no-prune",
-                               "-o,--output"})
+    for (const char* option :
+         {"GRAPH", "--set", "--swap", "--probe", "--threads", "--no-prune", "-o,--output"})
         EXPECT_TRUE(contains(run.out, option)) << option;
 
     auto validate = rasterflow({"validate", "--help"});

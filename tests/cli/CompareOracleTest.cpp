@@ -19,9 +19,9 @@ using rf::test::describe;
 using rf::test::rasterflow;
 
 struct Sweep {
-    std::string name;                 ///< for the test name
-    std::string graph;                ///< relative to the source folder
-    std::vector<std::string> args;    ///< compare arguments besides GRAPH, -o and --repeat
+    std::string name;              ///< for the test name
+    std::string graph;             ///< relative to the source folder
+    std::vector<std::string> args; ///< compare arguments besides GRAPH, -o and --repeat
 };
 
 std::string trim(const std::string& s) {
@@ -52,12 +52,15 @@ std::vector<Sweep> sweeps() {
     for (auto& entry : fs::directory_iterator(std::string(RF_SOURCE_DIR) + "/graphs"))
         if (entry.path().extension() == ".json")
             all.push_back({"exact_" + entry.path().stem().string(),
-                           "graphs/" + entry.path().filename().string(), {}});
+                           "graphs/" + entry.path().filename().string(),
+                           {}});
     const std::string light = R"([{"type":"point","position":[-4,4,5],"intensity":[1,0.62,0.35]}])";
-    all.push_back({"ambient_then_lit", "graphs/default.json",
+    all.push_back({"ambient_then_lit",
+                   "graphs/default.json",
                    {"--set", "lights.lights=[]," + light, "--set", "normals.weighting=plain",
                     "--reference", "1"}});
-    all.push_back({"lit_then_ambient", "graphs/default.json",
+    all.push_back({"lit_then_ambient",
+                   "graphs/default.json",
                    {"--set", "lights.lights=" + light + ",[]", "--set", "normals.weighting=plain",
                     "--reference", "1"}});
     return all;

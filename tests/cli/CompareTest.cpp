@@ -49,8 +49,8 @@ std::vector<int32_t> readIds(const fs::path& file) {
 }
 
 TEST_F(CompareTest, IdenticalVariantsReportZeroError) {
-    auto r = rasterflow({"compare", kZfight, "--set", "visibility.subpixel_bits=8,8",
-                         "--reference", "1", "--repeat", "1", "-o", tmp("same")});
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.subpixel_bits=8,8", "--reference",
+                         "1", "--repeat", "1", "-o", tmp("same")});
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     json j = readJson(tmp("same") + "/compare.json");
     ASSERT_EQ(j["variants"].size(), 2u);
@@ -68,8 +68,8 @@ TEST_F(CompareTest, IdenticalVariantsReportZeroError) {
 TEST_F(CompareTest, MismatchCountEqualsAnIndependentCount) {
     // The two depth formats rendered by separate runs, ids compared here.
     for (std::string format : {"float32", "unorm16"}) {
-        auto r = rasterflow({"run", kZfight, "--set", "visibility.depth_format=" + format,
-                             "--set", "image.raw=true", "-o", tmp(format)});
+        auto r = rasterflow({"run", kZfight, "--set", "visibility.depth_format=" + format, "--set",
+                             "image.raw=true", "-o", tmp(format)});
         ASSERT_EQ(r.exitCode, 0) << describe(r);
     }
     auto a = readIds(tmp("float32") + "/image.png.raw");
@@ -116,16 +116,16 @@ TEST_F(CompareTest, WritesTheDocumentedFiles) {
     EXPECT_EQ(j["reference"], "exact reference");
     EXPECT_EQ(j["reference_variant"], 0);
     for (auto& v : j["variants"])
-        for (const char* key : {"variant", "label", "status", "total_ms_median", "total_ms_min",
-                                "sinks", "nodes"})
+        for (const char* key :
+             {"variant", "label", "status", "total_ms_median", "total_ms_min", "sinks", "nodes"})
             EXPECT_TRUE(v.contains(key)) << key;
     // The exact reference is variant 0; the listed variants keep their numbers 1..N.
     EXPECT_EQ(j["variants"][0]["variant"], 0);
     EXPECT_EQ(j["variants"][1]["variant"], 1);
     EXPECT_TRUE(j["variants"][1]["sinks"]["image"].contains("pareto"));
     for (const char* plane : {"color", "depth", "id"})
-        EXPECT_TRUE(fs::exists(tmp("files") + "/diff/1-visibility.depth_format_unorm16-" + plane +
-                               ".png"))
+        EXPECT_TRUE(
+            fs::exists(tmp("files") + "/diff/1-visibility.depth_format_unorm16-" + plane + ".png"))
             << plane;
     EXPECT_TRUE(fs::exists(tmp("files") + "/variants/0-exact_reference/image.png"));
     EXPECT_TRUE(fs::exists(tmp("files") + "/variants/2-visibility.depth_format_float32/image.png"));
@@ -133,9 +133,8 @@ TEST_F(CompareTest, WritesTheDocumentedFiles) {
 
 TEST_F(CompareTest, VariantNumbersDoNotShiftWithTheReference) {
     for (std::string reference : {"exact", "2"}) {
-        auto r = rasterflow({"compare", kZfight, "--set",
-                             "visibility.depth_format=unorm16,float32", "--reference", reference,
-                             "--repeat", "1", "-o", tmp(reference)});
+        auto r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16,float32",
+                             "--reference", reference, "--repeat", "1", "-o", tmp(reference)});
         ASSERT_EQ(r.exitCode, 0) << describe(r);
         json j = readJson(tmp(reference) + "/compare.json");
         for (auto& v : j["variants"]) {
@@ -156,10 +155,10 @@ TEST_F(CompareTest, AFailingVariantDoesNotStopTheOthers) {
     // every file is written, its row says why, and the exit code is that of a bad input.
     const std::string broken = tmp("broken.obj");
     std::ofstream(broken) << "v 0 0 0\nthis is not OBJ\n";
-    auto r = rasterflow({"compare", "graphs/default.json", "--variant", "mesh.radii=[1,0.3]",
-                         "--variant", "mesh.shape=file; mesh.path=\"" + broken + "\"",
-                         "--variant", "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1",
-                         "-o", tmp("out")});
+    auto r =
+        rasterflow({"compare", "graphs/default.json", "--variant", "mesh.radii=[1,0.3]",
+                    "--variant", "mesh.shape=file; mesh.path=\"" + broken + "\"", "--variant",
+                    "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1", "-o", tmp("out")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_NE(r.err.find("variant 2 \"mesh.shape=file; mesh.path="), std::string::npos) << r.err;
     json j = readJson(tmp("out") + "/compare.json");
@@ -182,10 +181,9 @@ TEST_F(CompareTest, AFailingVariantDoesNotStopTheOthers) {
 
 TEST_F(CompareTest, ExplicitVariantsTieAParamToASwap) {
     // The guard-band size only where the guard band is the clipper.
-    auto r = rasterflow({"compare", "graphs/tradeoff_clipping.json", "--variant",
-                         "clip=clip.homogeneous", "--variant",
-                         "clip=clip.guardband; clip.guard_band=2", "--repeat", "1", "-o",
-                         tmp("ex")});
+    auto r = rasterflow(
+        {"compare", "graphs/tradeoff_clipping.json", "--variant", "clip=clip.homogeneous",
+         "--variant", "clip=clip.guardband; clip.guard_band=2", "--repeat", "1", "-o", tmp("ex")});
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     json j = readJson(tmp("ex") + "/compare.json");
     ASSERT_EQ(j["variants"].size(), 3u); // the exact reference and the two
@@ -193,8 +191,8 @@ TEST_F(CompareTest, ExplicitVariantsTieAParamToASwap) {
     EXPECT_EQ(j["variants"][2]["sets"], json::array({"clip.guard_band=2"}));
     EXPECT_EQ(j["variants"][2]["nodes"]["clip"]["type"], "clip.guardband");
     // Without the swap, the param names nothing clip.homogeneous declares: refused.
-    r = rasterflow({"compare", "graphs/tradeoff_clipping.json", "--variant",
-                    "clip.guard_band=2", "-o", tmp("bad")});
+    r = rasterflow({"compare", "graphs/tradeoff_clipping.json", "--variant", "clip.guard_band=2",
+                    "-o", tmp("bad")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_FALSE(fs::exists(tmp("bad")));
 }
@@ -226,9 +224,8 @@ TEST_F(CompareTest, TheExactReferenceFollowsEachTypesDeclaredCounterpart) {
 
 TEST_F(CompareTest, CsvFieldsAreQuoted) {
     // A label with commas and quotes: a CSV reader gets it back whole.
-    auto r = rasterflow({"compare", kZfight, "--set",
-                         "visibility.background=[0,0,0],[0.5,0.5,0.5]", "--reference", "1",
-                         "--repeat", "1", "-o", tmp("q")});
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.background=[0,0,0],[0.5,0.5,0.5]",
+                         "--reference", "1", "--repeat", "1", "-o", tmp("q")});
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     std::ifstream csv(tmp("q") + "/compare.csv");
     std::string header, row;
@@ -240,9 +237,10 @@ TEST_F(CompareTest, CsvFieldsAreQuoted) {
 TEST_F(CompareTest, WritesTheTradeoffPlotUnderXvfb) {
     std::string xvfb = "/usr/bin/xvfb-run";
     RF_REQUIRE(fs::exists(xvfb), "xvfb-run is not installed (scripts/install-deps.sh installs it)");
-    auto r = rf::test::runProcess(xvfb, {"-a", rf::test::rasterflowExe(), "compare", kZfight,
-                                         "--set", "visibility.depth_format=unorm16,float32",
-                                         "--repeat", "1", "-o", tmp("plot")},
+    auto r = rf::test::runProcess(xvfb,
+                                  {"-a", rf::test::rasterflowExe(), "compare", kZfight, "--set",
+                                   "visibility.depth_format=unorm16,float32", "--repeat", "1", "-o",
+                                   tmp("plot")},
                                   RF_SOURCE_DIR);
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     fs::path plot = tmp("plot") + "/tradeoff.png";
@@ -257,8 +255,8 @@ TEST_F(CompareTest, WritesTheTradeoffPlotUnderXvfb) {
 }
 
 TEST_F(CompareTest, BadSwapsAreRefusedBeforeAnythingRuns) {
-    auto r = rasterflow({"compare", kZfight, "--swap", "nosuch=visibility.zbuffer", "-o",
-                         tmp("bad")});
+    auto r =
+        rasterflow({"compare", kZfight, "--swap", "nosuch=visibility.zbuffer", "-o", tmp("bad")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_NE(r.err.find("--swap nosuch=visibility.zbuffer: error: variant "
                          "\"nosuch=visibility.zbuffer\": no node \"nosuch\" in the graph"),
@@ -271,8 +269,8 @@ TEST_F(CompareTest, BadSwapsAreRefusedBeforeAnythingRuns) {
     EXPECT_NE(r.err.find("variant \"visibility=transform.view\""), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("type mismatch"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(tmp("bad")));
-    r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16,", "-o",
-                    tmp("bad")});
+    r = rasterflow(
+        {"compare", kZfight, "--set", "visibility.depth_format=unorm16,", "-o", tmp("bad")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     r = rasterflow({"compare", kZfight, "--reference", "7", "-o", tmp("bad")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);

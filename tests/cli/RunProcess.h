@@ -129,11 +129,10 @@ inline std::string readText(const std::filesystem::path& file) {
 
 /// "exit 2, signal 0, stdout: ..., stderr: ..." for failure messages.
 inline std::string describe(const ProcessResult& r) {
-    return "exit " + std::to_string(r.exitCode) + (r.signal ? ", signal " +
-                                                                  std::to_string(r.signal)
-                                                            : std::string()) +
-           (r.timedOut ? ", timed out" : "") + "\n--- stdout ---\n" + r.out +
-           "--- stderr ---\n" + r.err;
+    return "exit " + std::to_string(r.exitCode) +
+           (r.signal ? ", signal " + std::to_string(r.signal) : std::string()) +
+           (r.timedOut ? ", timed out" : "") + "\n--- stdout ---\n" + r.out + "--- stderr ---\n" +
+           r.err;
 }
 
 } // namespace rf::test

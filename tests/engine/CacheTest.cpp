@@ -35,9 +35,8 @@ void registerLazyNodes(Registry& registry) {
         for (auto& c : consumers)
             if (!c.params["skip"].get<bool>())
                 return std::nullopt;
-        return Shortcut{"every reader ignores its input", [](NodeContext& ctx) {
-                            ctx.setOutput("mesh", marker(Space::Object, 0));
-                        }};
+        return Shortcut{"every reader ignores its input",
+                        [](NodeContext& ctx) { ctx.setOutput("mesh", marker(Space::Object, 0)); }};
     };
     registry.add(lazy);
 
@@ -48,9 +47,9 @@ void registerLazyNodes(Registry& registry) {
     reader.outputs = {outPort("mesh", "mesh@world", "x, or 0 when skip")};
     reader.params = {ParamDecl::boolean("skip", false, "ignore the input")};
     reader.execute = [](NodeContext& ctx) {
-        ctx.setOutput("mesh", marker(Space::World, ctx.boolean("skip")
-                                                       ? 0.0
-                                                       : ctx.input<Mesh>("mesh")->positions[0].x));
+        ctx.setOutput("mesh",
+                      marker(Space::World,
+                             ctx.boolean("skip") ? 0.0 : ctx.input<Mesh>("mesh")->positions[0].x));
     };
     registry.add(reader);
 }
@@ -148,7 +147,7 @@ TEST(ValueCache, KeepsToItsMemoryBoundDroppingTheLeastRecentlyUsed) {
     cache.store(cache.intern("c"), entry(1000));
     EXPECT_EQ(cache.entryCount(), 3u);
     EXPECT_NE(cache.find(cache.intern("a")), nullptr); // a is now the most recent
-    cache.store(cache.intern("d"), entry(1000));      // over the bound: b goes
+    cache.store(cache.intern("d"), entry(1000));       // over the bound: b goes
     EXPECT_LE(cache.bytes(), 3 * one);
     EXPECT_EQ(cache.find(cache.intern("b")), nullptr);
     EXPECT_NE(cache.find(cache.intern("a")), nullptr);

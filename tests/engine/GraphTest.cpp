@@ -172,7 +172,8 @@ TEST_F(GraphTest, SetAndSwapAreAppliedAndValidated) {
     applySet(graph, "src.value=[1,", diagnostics);
     validateGraph(graph, registry, diagnostics);
     ASSERT_EQ(diagnostics.size(), 3u);
-    EXPECT_EQ(diagnostics[0].str(), "--set nowhere.value=1: error: no node \"nowhere\" in the graph");
+    EXPECT_EQ(diagnostics[0].str(),
+              "--set nowhere.value=1: error: no node \"nowhere\" in the graph");
     EXPECT_EQ(diagnostics[1].str(), "--set src.value=[1,: error: value [1, is not valid JSON");
     EXPECT_EQ(diagnostics[2].str(), "--set src.value=-1: error: node \"src\": param \"value\": "
                                     "expected number >= 0 and <= 10, got -1");

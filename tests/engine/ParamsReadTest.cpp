@@ -40,7 +40,8 @@ protected:
     std::vector<std::string> problemsOf(const std::string& params, bool camera = false,
                                         const std::vector<std::string>& sets = {}) {
         std::string text = R"({"format": "rasterflow/1", "nodes": {
-  "n": {"type": "test.shape", "params": )" + params + R"(},
+  "n": {"type": "test.shape", "params": )" +
+                           params + R"(},
   "cam": {"type": "test.camera"},
   "s": {"type": "test.sink"}},
  "links": [["n.mesh", "s.in"])" +
@@ -65,9 +66,9 @@ TEST_F(ParamsRead, AParamWrittenWhereItIsNotReadIsRefusedWithTheReason) {
     EXPECT_EQ(problemsOf(R"({"radius": 2})"),
               std::vector<std::string>{"node \"n\": param \"radius\" is not read: only read when "
                                        "shape is \"ball\" (shape is \"box\")"});
-    EXPECT_EQ(problemsOf(R"({"window": [0, 1]})"),
-              std::vector<std::string>{
-                  "node \"n\": param \"window\" is not read: only read for a ball"});
+    EXPECT_EQ(
+        problemsOf(R"({"window": [0, 1]})"),
+        std::vector<std::string>{"node \"n\": param \"window\" is not read: only read for a ball"});
     EXPECT_EQ(problemsOf(R"({"width": 8})", true),
               std::vector<std::string>{"node \"n\": param \"width\" is not read: input "
                                        "\"camera\" is connected and supplies it"});

@@ -34,7 +34,9 @@ TEST(PluginTest, ExamplePluginLoadsAndItsNodeRuns) {
     Graph graph = parseGraph(parseLocatedJson(R"({"format": "rasterflow/1",
       "nodes": {"g": {"type": "test.grey"},
                 "t": {"type": "example.tint", "params": {"tint": [1, 0.5, 0]}}},
-      "links": [["g.fb", "t.framebuffer"]]})", "p.json"), diagnostics);
+      "links": [["g.fb", "t.framebuffer"]]})",
+                                              "p.json"),
+                             diagnostics);
     validateGraph(graph, registry, diagnostics);
     ASSERT_TRUE(diagnostics.empty());
     Plan plan = planGraph(graph, registry, {"t.framebuffer"}, false, diagnostics);
@@ -53,7 +55,8 @@ TEST(PluginTest, WrongAbiIsRefusedWithAMessage) {
 }
 
 TEST(PluginTest, MissingOrForeignFilesAreRefused) {
-    EXPECT_EQ(loadError("/nonexistent/x.so"), "/nonexistent/x.so: error: plugin file does not exist");
+    EXPECT_EQ(loadError("/nonexistent/x.so"),
+              "/nonexistent/x.so: error: plugin file does not exist");
     std::string foreign = RF_BUILD_DIR "/testplugins/NotAPlugin.so";
     EXPECT_EQ(loadError(foreign),
               foreign + ": error: not a RasterFlow plugin (no rasterflow_plugin function)");

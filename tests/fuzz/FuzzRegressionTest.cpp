@@ -73,11 +73,13 @@ TEST(FuzzRegression, GraphInputsGetTheirExpectedVerdict) {
         SCOPED_TRACE(file.string());
         auto bytes = bytesOf(file);
         bool accepted = false;
-        EXPECT_NO_THROW(accepted = rf::fuzz::graphInput(bytes.data(), bytes.size(), builtInNodes()));
+        EXPECT_NO_THROW(accepted =
+                            rf::fuzz::graphInput(bytes.data(), bytes.size(), builtInNodes()));
         auto it = verdicts.find(key("graph", file));
         if (it == verdicts.end())
             ADD_FAILURE() << "no verdict for " << key("graph", file)
-                          << " in tests/fuzz/verdicts.txt; it is " << (accepted ? "accepted" : "refused");
+                          << " in tests/fuzz/verdicts.txt; it is "
+                          << (accepted ? "accepted" : "refused");
         else
             EXPECT_EQ(accepted ? "accepted" : "refused", it->second);
     }

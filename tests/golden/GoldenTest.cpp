@@ -45,8 +45,8 @@ Image diffImage(const Image& expected, const Image& actual, size_t& differing) {
         bool same = std::equal(&expected.rgba[i], &expected.rgba[i] + 4, &actual.rgba[i]);
         differing += !same;
         for (int c = 0; c < 3; ++c)
-            diff.rgba[i + size_t(c)] = same ? uint8_t(expected.rgba[i + size_t(c)] / 4)
-                                            : (c == 0 ? 255 : 0);
+            diff.rgba[i + size_t(c)] =
+                same ? uint8_t(expected.rgba[i + size_t(c)] / 4) : (c == 0 ? 255 : 0);
     }
     return diff;
 }
@@ -66,8 +66,8 @@ TEST_P(GoldenTest, MatchesGoldenImagesForEveryThreadCount) {
         // Byte-identical output whatever the thread count.
         EXPECT_EQ(readBytes(one / file), readBytes(three / file)) << name << "/" << file;
         fs::path golden = goldenDir / file;
-        ASSERT_TRUE(fs::exists(golden)) << "no golden image " << golden
-                                        << " (scripts/update-goldens.sh writes it)";
+        ASSERT_TRUE(fs::exists(golden))
+            << "no golden image " << golden << " (scripts/update-goldens.sh writes it)";
         Image expected = readPng(golden), actual = readPng(one / file);
         ASSERT_EQ(expected.width, actual.width) << file;
         ASSERT_EQ(expected.height, actual.height) << file;

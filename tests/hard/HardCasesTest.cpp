@@ -41,7 +41,6 @@ const std::string kGraphs = std::string(RF_SOURCE_DIR) + "/tests/hard/graphs/";
 
 class HardCase : public rf::test::TempDirTest {
 protected:
-
     /// Runs GRAPH with `sets` (each "NODE.PARAM=JSON") into a fresh folder.
     ProcessResult run(const std::string& graph, const std::vector<std::string>& sets,
                       const std::string& outName) {
@@ -155,7 +154,8 @@ std::vector<int> expectedCoverage(const std::vector<P3>& triangle, double near, 
 
 std::string objOf(const std::vector<P3>& t) {
     char buffer[400];
-    std::snprintf(buffer, sizeof buffer, "v %.17g %.17g %.17g\nv %.17g %.17g %.17g\nv %.17g %.17g %.17g\nf 1 2 3\n",
+    std::snprintf(buffer, sizeof buffer,
+                  "v %.17g %.17g %.17g\nv %.17g %.17g %.17g\nv %.17g %.17g %.17g\nf 1 2 3\n",
                   t[0].x, t[0].y, t[0].z, t[1].x, t[1].y, t[1].z, t[2].x, t[2].y, t[2].z);
     return buffer;
 }
@@ -196,9 +196,21 @@ TEST_F(HardCase, VerticesBehindTheEyeOnTheNearPlaneAndAtWNearZeroClipExactly) {
     const std::vector<ClipCase> cases{
         // The floor y = −1 with corners 1000 behind the eye: rows 101..199 (far = 100 reached
         // at y_ndc = −0.01), cut by the near plane at y_ndc = −1/near.
-        {"floor behind the eye, near 1", {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}}, 1, 100, 99 * 200},
-        {"floor behind the eye, near 2", {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}}, 2, 100, 49 * 200},
-        {"floor behind the eye, far 20", {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}}, 1, 20, 90 * 200},
+        {"floor behind the eye, near 1",
+         {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}},
+         1,
+         100,
+         99 * 200},
+        {"floor behind the eye, near 2",
+         {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}},
+         2,
+         100,
+         49 * 200},
+        {"floor behind the eye, far 20",
+         {{-1e4, -1, 1e3}, {1e4, -1, 1e3}, {0, -1, -1e4}},
+         1,
+         20,
+         90 * 200},
         // One vertex exactly on the near plane (w = near).
         {"vertex on the near plane", {{0, 0.9, -1}, {-3, -2, -6}, {3, -2, -6}}, 1, 100, 5000},
         {"edge on the near plane", {{-0.5, 0.5, -1}, {0.5, 0.5, -1}, {0, -3, -6}}, 1, 100, 5000},
@@ -211,7 +223,11 @@ TEST_F(HardCase, VerticesBehindTheEyeOnTheNearPlaneAndAtWNearZeroClipExactly) {
         // edge-on and covers nothing.
         {"vertex at the eye", {{0, 0, 0}, {-3, -2, -6}, {3, -2, -6}}, 1, 100, 0},
         // Two vertices at w ≈ 0 on either side of the eye, one in view.
-        {"two vertices at w = ±1e-8", {{-1e-8, 0.5, 1e-8}, {1e-8, -0.5, -1e-8}, {0, 0, -4}}, 1, 100, 0},
+        {"two vertices at w = ±1e-8",
+         {{-1e-8, 0.5, 1e-8}, {1e-8, -0.5, -1e-8}, {0, 0, -4}},
+         1,
+         100,
+         0},
         // Entirely behind the eye: nothing drawn.
         {"behind the eye", {{-1, -1, 2}, {1, -1, 2}, {0, 1, 2}}, 1, 100, 0},
     };
@@ -220,8 +236,8 @@ TEST_F(HardCase, VerticesBehindTheEyeOnTheNearPlaneAndAtWNearZeroClipExactly) {
         const std::string mesh = writeFile("t.obj", objOf(c.triangle));
         for (const char* precision : {"float32", "float64"}) {
             SCOPED_TRACE(precision);
-            std::vector<std::string> sets{
-                "mesh.path=\"" + mesh + "\"", "camera.near=" + num(c.near), "camera.far=" + num(c.far)};
+            std::vector<std::string> sets{"mesh.path=\"" + mesh + "\"",
+                                          "camera.near=" + num(c.near), "camera.far=" + num(c.far)};
             if (std::string(precision) == "float64")
                 for (const char* node : {"model", "view", "projection", "clip", "viewport"})
                     sets.push_back(std::string(node) + ".precision=float64");
@@ -269,10 +285,12 @@ TEST_F(HardCase, WithoutAClipperVerticesBehindTheEyeAreRefused) {
 /// --set list moving lit_scene.json by `t` and scaling it by `s`, with `precision` on every
 /// geometry stage.
 std::vector<std::string> movedScene(double t, double s, const std::string& precision) {
-    std::vector<std::string> sets{
-        setVec3("model.translate", t, t, t), setVec3("model.scale", s, s, s),
-        setVec3("camera.eye", t, t + 0.4 * s, t + 4.2 * s), setVec3("camera.target", t, t, t),
-        "camera.near=" + num(0.5 * s), "camera.far=" + num(20 * s)};
+    std::vector<std::string> sets{setVec3("model.translate", t, t, t),
+                                  setVec3("model.scale", s, s, s),
+                                  setVec3("camera.eye", t, t + 0.4 * s, t + 4.2 * s),
+                                  setVec3("camera.target", t, t, t),
+                                  "camera.near=" + num(0.5 * s),
+                                  "camera.far=" + num(20 * s)};
     char lights[600];
     std::snprintf(lights, sizeof lights,
                   "lights.lights=[{\"type\": \"point\", \"position\": [%.17g, %.17g, %.17g], "
@@ -318,7 +336,8 @@ TEST_F(HardCase, SceneOneMillionFromTheOriginInFloat32StaysNearTheObject) {
     ASSERT_GT(covered, 3000u);
     auto nearObject = [&](int x, int y) {
         for (int j = std::max(0, y - kMargin); j <= std::min(origin.height - 1, y + kMargin); ++j)
-            for (int i = std::max(0, x - kMargin); i <= std::min(origin.width - 1, x + kMargin); ++i)
+            for (int i = std::max(0, x - kMargin); i <= std::min(origin.width - 1, x + kMargin);
+                 ++i)
                 if (rgbAt(origin, i, j) != background)
                     return true;
         return false;
@@ -444,9 +463,9 @@ TEST_F(HardCase, PointLightExactlyOnTheSurfaceAddsNothing) {
         for (const char* shading : {"flat", "gouraud", "phong"}) {
             std::string light = std::string("lights.lights=[{\"type\": \"point\", \"position\": ") +
                                 position + ", \"intensity\": [1, 1, 1]}]";
-            expectSquare(render("lit_plane.json",
-                                {light, std::string("lighting.shading=") + shading}),
-                         {0.1, 0.1, 0.1}, std::string("light at ") + position + " " + shading);
+            expectSquare(
+                render("lit_plane.json", {light, std::string("lighting.shading=") + shading}),
+                {0.1, 0.1, 0.1}, std::string("light at ") + position + " " + shading);
         }
 }
 
@@ -463,10 +482,9 @@ TEST_F(HardCase, ZeroLengthNormalsDoNotChangeThePicture) {
     for (const char* weighting : {"plain", "area"})
         for (const char* shading : {"flat", "gouraud", "phong"}) {
             const std::string what = std::string(weighting) + " " + shading;
-            std::vector<std::string> sets{"mesh.shape=file",
-                                          std::string("normals.weighting=") + weighting,
-                                          std::string("lighting.shading=") + shading,
-                                          "normals.orient=false"};
+            std::vector<std::string> sets{
+                "mesh.shape=file", std::string("normals.weighting=") + weighting,
+                std::string("lighting.shading=") + shading, "normals.orient=false"};
             auto with = [&](const std::string& mesh, std::vector<std::string> extra) {
                 extra.insert(extra.end(), sets.begin(), sets.end());
                 extra.push_back("mesh.path=\"" + mesh + "\"");
@@ -486,7 +504,8 @@ TEST_F(HardCase, LightsSummingAboveOneAreClampedAndMarked) {
     // = (1.45, 0.55, 0.4): red overflows, is clamped to 1; mark_overflow paints the square
     // magenta, the overflow plane marks exactly the square.
     const std::string three =
-        "lights.lights=[{\"type\": \"directional\", \"direction\": [0, 0, -1], \"intensity\": [0.5, 0.5, 0.5]},"
+        "lights.lights=[{\"type\": \"directional\", \"direction\": [0, 0, -1], \"intensity\": "
+        "[0.5, 0.5, 0.5]},"
         "{\"type\": \"directional\", \"direction\": [0, 0, -1], \"intensity\": [0.5, 0.5, 0.5]},"
         "{\"type\": \"directional\", \"direction\": [0, 0, -1], \"intensity\": [0.5, 0.5, 0.5]}]";
     // Shininess 0: s = 1 at every lit point, so the square is uniform (see above).

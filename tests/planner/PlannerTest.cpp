@@ -17,8 +17,8 @@ using rf::test::rasterflow;
 using rf::test::readText;
 
 struct Runs {
-    json pruned;   ///< stats.json of the normal run
-    json full;     ///< stats.json with --no-prune
+    json pruned; ///< stats.json of the normal run
+    json full;   ///< stats.json with --no-prune
     bool sameImage = false;
 };
 

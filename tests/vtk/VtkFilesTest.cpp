@@ -166,8 +166,8 @@ TEST_F(VtkFilesTest, ProbedFramebufferDepthEqualsTheFramebuffers) {
     auto r = rasterflow({"run", kDefault, "-q", "-o", (tmp_ / "cli").string(), "--probe",
                          "visibility.framebuffer"});
     ASSERT_EQ(r.exitCode, 0) << describe(r);
-    auto engine = runEngine(std::string(RF_SOURCE_DIR) + "/" + kDefault,
-                            {"visibility.framebuffer"}, tmp_ / "engine");
+    auto engine = runEngine(std::string(RF_SOURCE_DIR) + "/" + kDefault, {"visibility.framebuffer"},
+                            tmp_ / "engine");
     auto fb = std::dynamic_pointer_cast<const rf::Framebuffer>(
         engine.values.at("visibility.framebuffer"));
     ASSERT_TRUE(fb);
@@ -234,8 +234,8 @@ TEST_F(VtkFilesTest, ClipSpaceFilesCarryOutcodesAndLinesCarryTheirLabels) {
 }
 
 TEST_F(VtkFilesTest, CameraFileIsItsFrustumAndItsMatricesMapTheCornersToTheNdcCube) {
-    auto engine = runEngine(std::string(RF_SOURCE_DIR) + "/" + kDefault, {"camera.camera"},
-                            tmp_ / "engine");
+    auto engine =
+        runEngine(std::string(RF_SOURCE_DIR) + "/" + kDefault, {"camera.camera"}, tmp_ / "engine");
     auto camera = std::dynamic_pointer_cast<const rf::Camera>(engine.values.at("camera.camera"));
     ASSERT_TRUE(camera);
     auto file = rf::vtk::writeVtkValue(*camera, "camera.camera", tmp_ / "camera");
@@ -249,7 +249,8 @@ TEST_F(VtkFilesTest, CameraFileIsItsFrustumAndItsMatricesMapTheCornersToTheNdcCu
     for (int i = 0; i < 8; ++i) {
         double p[3];
         poly->GetPoint(i, p);
-        rf::Vec4 clip = info->clipFromCamera * info->cameraFromWorld * rf::Vec4(p[0], p[1], p[2], 1);
+        rf::Vec4 clip =
+            info->clipFromCamera * info->cameraFromWorld * rf::Vec4(p[0], p[1], p[2], 1);
         rf::Vec3 ndc = rf::Vec3(clip) / clip.w;
         EXPECT_NEAR(ndc.x, corners[i % 4].x, 1e-9) << "corner " << i;
         EXPECT_NEAR(ndc.y, corners[i % 4].y, 1e-9) << "corner " << i;
@@ -287,8 +288,8 @@ TEST_F(VtkCliTest, RunPvdGroupsTheProbesOfARun) {
                          "--probe", "visibility.framebuffer", "--probe", "camera.camera"});
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     std::string pvd = readText(tmp_ / "run.pvd");
-    for (auto f : {"probes/view.mesh.vtp", "probes/visibility.framebuffer.vti",
-                   "probes/camera.camera.vtp"})
+    for (auto f :
+         {"probes/view.mesh.vtp", "probes/visibility.framebuffer.vti", "probes/camera.camera.vtp"})
         EXPECT_TRUE(contains(pvd, f)) << f << " in\n" << pvd;
 }
 
@@ -315,8 +316,8 @@ TEST_F(VtkCliTest, ProbeOfAMissingNodeOrPortIsExit2BeforeAnythingRuns) {
         EXPECT_TRUE(contains(r.err, name)) << describe(r);
         EXPECT_TRUE(contains(r.err, "error")) << describe(r);
         EXPECT_FALSE(fs::exists(out)) << "nothing may run or be written";
-        auto inspect = rasterflow({"inspect", kDefault, "--probe", probe, "--screenshot",
-                                   (tmp_ / "never.png").string()});
+        auto inspect = rasterflow(
+            {"inspect", kDefault, "--probe", probe, "--screenshot", (tmp_ / "never.png").string()});
         EXPECT_EQ(inspect.exitCode, 2) << describe(inspect);
         EXPECT_FALSE(fs::exists(tmp_ / "never.png"));
     }

@@ -93,8 +93,8 @@ TEST_F(VtkRenderTest, ViewScreenshotsOfDifferentStagesDiffer) {
 }
 
 TEST_F(VtkRenderTest, InspectOfSwappedStagesGivesADifferentPicture) {
-    auto a = rasterflow({"inspect", kDefault, "--screenshot", (tmp_ / "a.png").string(), "--size",
-                         "800x400"});
+    auto a = rasterflow(
+        {"inspect", kDefault, "--screenshot", (tmp_ / "a.png").string(), "--size", "800x400"});
     auto b = rasterflow({"inspect", kDefault, "--set", "model.rotate_deg=[0,90,0]", "--screenshot",
                          (tmp_ / "b.png").string(), "--size", "800x400"});
     ASSERT_EQ(a.exitCode, 0) << describe(a);

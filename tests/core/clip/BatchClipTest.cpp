@@ -14,7 +14,7 @@ namespace {
 
 /// A linear map of the homogeneous position: interpolating by the clipper's weights must give
 /// exactly the map of the clipped position, for colours, normals, shade positions alike.
-Vec3 linearAttribute(const Vec4 &p) {
+Vec3 linearAttribute(const Vec4& p) {
     return Vec3(0.1 * p.x + 0.2 * p.w, 0.3 * p.y - 0.1 * p.z, 0.5 * p.z + 0.25 * p.x + p.w);
 }
 
@@ -53,7 +53,7 @@ Mesh gridMesh(int n, double x0, double x1, double y0, double y1, Space space = S
     return m;
 }
 
-void expectCountersAddUp(const ClipCounters &c, const Mesh &out) {
+void expectCountersAddUp(const ClipCounters& c, const Mesh& out) {
     EXPECT_EQ(c.primitivesIn,
               c.triviallyAccepted + c.triviallyRejected + c.clipped + c.clippedAway);
     EXPECT_EQ(c.primitivesOut, out.triangleCount());
@@ -110,7 +110,7 @@ TEST_P(MeshClipVariant, StraddlingMeshInterpolatesAttributesAndKeepsFaceIds) {
     ASSERT_EQ(out.colors.size(), out.positions.size());
     ASSERT_EQ(out.normals.size(), out.positions.size());
     for (size_t i = 0; i < out.positions.size(); ++i) {
-        const Vec4 &p = out.positions[i];
+        const Vec4& p = out.positions[i];
         const Vec3 f = linearAttribute(p);
         for (int k = 0; k < 3; ++k) {
             ASSERT_NEAR(out.colors[i][k], f[k], tol * 8) << i;
@@ -166,7 +166,7 @@ INSTANTIATE_TEST_SUITE_P(
                       MeshVariant{ClipMethod::SutherlandHodgman, 1.0, Precision::Float32},
                       MeshVariant{ClipMethod::GuardBand, 1.5, Precision::Float64},
                       MeshVariant{ClipMethod::GuardBand, 1.5, Precision::Float32}),
-    [](const ::testing::TestParamInfo<MeshVariant> &p) { return p.param.name(); });
+    [](const ::testing::TestParamInfo<MeshVariant>& p) { return p.param.name(); });
 
 TEST(ClipMesh, MissingFaceIdsBecomeSourceIndices) {
     Mesh in = gridMesh(3, -2, 2, -2, 2);
@@ -196,9 +196,9 @@ TEST(ClipMesh, FrustumInCameraSpace) {
         EXPECT_EQ(out.space, Space::Camera);
         const double tol = pr == Precision::Float32 ? 2e-5 : 1e-13;
         for (size_t i = 0; i < out.positions.size(); ++i) {
-            const Vec4 &p = out.positions[i];
+            const Vec4& p = out.positions[i];
             EXPECT_EQ(p.w, 1.0);
-            for (const Vec4 &q : f.planes)
+            for (const Vec4& q : f.planes)
                 EXPECT_GE(q.x * p.x + q.y * p.y + q.z * p.z + q.w, -tol);
             const Vec3 a = linearAttribute(p);
             for (int k = 0; k < 3; ++k)
@@ -226,7 +226,7 @@ TEST(ClipMesh, BadInputIsInputError) {
     try {
         clipMeshHomogeneous(m, ClipMethod::SutherlandHodgman, 1, Precision::Float64, c);
         FAIL();
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("positions[3].x"), std::string::npos) << e.what();
     }
     m = gridMesh(2, -1, 1, -1, 1);

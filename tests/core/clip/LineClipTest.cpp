@@ -27,7 +27,7 @@ TEST(CohenSutherland2D, LectureExampleOrderLRBT) {
     const Vec2 a(12, 11), b(-2, -6);
     const std::vector<OutcodePair> steps = cohenSutherland2DSteps(a, b, kLectureWindow);
     ASSERT_EQ(steps.size(), 4u);
-    const char *expected[4][2] = {
+    const char* expected[4][2] = {
         {"1010", "0101"}, {"1010", "0100"}, {"0000", "0100"}, {"0000", "0000"}};
     for (size_t i = 0; i < steps.size(); ++i) {
         EXPECT_EQ(outcodeString(steps[i].c0, 4), expected[i][0]) << "step " << i;
@@ -68,7 +68,7 @@ TEST(LineClip3D, LectureNearFarExample) {
     // t = 0.75 (x = 1.375), the near cut at t = 0.25 (x = 1.125).
     const ClipBox3D box{-10, 10, -10, 10, -1, -2};
     const Vec3 p0(1.0, 0.0, -0.5), p1(1.5, 0.0, -2.5);
-    for (const LineClip3D &r : {cohenSutherland3D(p0, p1, box), liangBarsky3D(p0, p1, box)}) {
+    for (const LineClip3D& r : {cohenSutherland3D(p0, p1, box), liangBarsky3D(p0, p1, box)}) {
         EXPECT_EQ(r.outcome, ClipOutcome::Clipped);
         EXPECT_EQ(r.t0, 0.25);
         EXPECT_EQ(r.t1, 0.75);
@@ -87,7 +87,7 @@ struct LineVariant {
     Algo algo;
     Precision precision;
     std::string name() const {
-        const char *r = region == Region::Window2D ? "Window2D"
+        const char* r = region == Region::Window2D ? "Window2D"
                         : region == Region::Box3D  ? "Box3D"
                                                    : "Homogeneous";
         return std::string(r) +
@@ -100,9 +100,7 @@ struct LineVariant {
 const ClipWindow2D kWindow{-1.0, 2.0, -0.5, 1.5};
 const ClipBox3D kBox{-1.0, 2.0, -0.5, 1.5, -1.0, -3.0};
 
-int dims(Region r) {
-    return r == Region::Window2D ? 2 : r == Region::Box3D ? 3 : 4;
-}
+int dims(Region r) { return r == Region::Window2D ? 2 : r == Region::Box3D ? 3 : 4; }
 
 /// A clipper's answer with every point widened to Vec4 (unused coordinates 0).
 struct AnyClip {
@@ -114,7 +112,7 @@ struct AnyClip {
     }
 };
 
-AnyClip runClip(const LineVariant &v, const Vec4 &a, const Vec4 &b) {
+AnyClip runClip(const LineVariant& v, const Vec4& a, const Vec4& b) {
     const bool cs = v.algo == Algo::CohenSutherland;
     switch (v.region) {
     case Region::Window2D: {
@@ -140,7 +138,7 @@ using LD = long double;
 using LD4 = std::array<LD, 4>;
 
 /// Inside distances of the region in long double, written independently of the library.
-std::vector<LD> distancesLD(Region region, const LD4 &p) {
+std::vector<LD> distancesLD(Region region, const LD4& p) {
     const LD x = p[0], y = p[1], z = p[2], w = p[3];
     switch (region) {
     case Region::Window2D:
@@ -162,7 +160,7 @@ struct Reference {
 };
 
 /// Liang–Barsky in long double: t0 = max entering crossing, t1 = min leaving crossing.
-Reference referenceClip(Region region, const Vec4 &a, const Vec4 &b) {
+Reference referenceClip(Region region, const Vec4& a, const Vec4& b) {
     const LD4 A{a.x, a.y, a.z, a.w}, B{b.x, b.y, b.z, b.w};
     const std::vector<LD> da = distancesLD(region, A), db = distancesLD(region, B);
     Reference ref;
@@ -184,23 +182,18 @@ Reference referenceClip(Region region, const Vec4 &a, const Vec4 &b) {
 }
 
 /// Strictly inside the region (in double): the clippers snap and clamp, so no tolerance.
-bool insideRegion(Region region, const Vec4 &p) {
+bool insideRegion(Region region, const Vec4& p) {
     switch (region) {
-    case Region::Window2D:
-        return insideWindow(Vec2(p), kWindow);
-    case Region::Box3D:
-        return insideBox(Vec3(p), kBox);
-    case Region::Homogeneous:
-        return insideClipVolume(p) && p.w >= kDefaultWEpsilon;
+    case Region::Window2D: return insideWindow(Vec2(p), kWindow);
+    case Region::Box3D: return insideBox(Vec3(p), kBox);
+    case Region::Homogeneous: return insideClipVolume(p) && p.w >= kDefaultWEpsilon;
     }
     return false;
 }
 
-Vec4 roundToFloat(const Vec4 &p) {
-    return Vec4(Vec4f(p));
-}
+Vec4 roundToFloat(const Vec4& p) { return Vec4(Vec4f(p)); }
 
-Vec4 randomPoint(std::mt19937_64 &rng, Region region, double lo, double hi) {
+Vec4 randomPoint(std::mt19937_64& rng, Region region, double lo, double hi) {
     std::uniform_real_distribution<double> u(lo, hi);
     Vec4 p(u(rng), u(rng), u(rng), u(rng));
     if (region == Region::Window2D)
@@ -214,7 +207,7 @@ Vec4 randomPoint(std::mt19937_64 &rng, Region region, double lo, double hi) {
 
 /// Snaps some coordinates of p onto a boundary value so segments touch, start on, or run
 /// along the region's faces.
-Vec4 onBoundary(std::mt19937_64 &rng, Region region, Vec4 p) {
+Vec4 onBoundary(std::mt19937_64& rng, Region region, Vec4 p) {
     std::uniform_int_distribution<int> pick(0, 3);
     const int axis = pick(rng) % dims(region == Region::Homogeneous ? Region::Box3D : region);
     const bool high = pick(rng) % 2 == 0;
@@ -396,7 +389,7 @@ TEST_P(LineClipVariant, HardCases) {
         try {
             runClip(v, Vec4(0, x, zMid, w), Vec4(0, 0, zMid, w));
             ADD_FAILURE() << v.name() << ": no InputError";
-        } catch (const InputError &e) {
+        } catch (const InputError& e) {
             EXPECT_NE(std::string(e.what()).find("p0.y"), std::string::npos) << e.what();
         }
         EXPECT_THROW(runClip(v, Vec4(0, 0, zMid, w), Vec4(x, 0, zMid, w)), InputError);
@@ -416,7 +409,7 @@ std::vector<LineVariant> allLineVariants() {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, LineClipVariant, ::testing::ValuesIn(allLineVariants()),
-                         [](const ::testing::TestParamInfo<LineVariant> &p) {
+                         [](const ::testing::TestParamInfo<LineVariant>& p) {
                              return p.param.name();
                          });
 
@@ -426,7 +419,7 @@ TEST(LineClipHomogeneous, BehindTheEyeAndThroughW0) {
     EXPECT_FALSE(liangBarskyClip({0, 0, 0, -1}, {0.5, 0, 0, -2}).visible());
     // From inside to behind the eye: the visible part ends where w + z = 0 (near), before w = 0;
     // the divide never sees w ≤ 0.
-    for (const LineClipHomogeneous &r : {cohenSutherlandClip({0, 0, 0.5, 1}, {0, 0, -3, -1}),
+    for (const LineClipHomogeneous& r : {cohenSutherlandClip({0, 0, 0.5, 1}, {0, 0, -3, -1}),
                                          liangBarskyClip({0, 0, 0.5, 1}, {0, 0, -3, -1})}) {
         ASSERT_TRUE(r.visible());
         EXPECT_EQ(r.p0, Vec4(0, 0, 0.5, 1));

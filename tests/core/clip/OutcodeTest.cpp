@@ -92,7 +92,7 @@ TEST(Outcode, NonFiniteIsInputError) {
     try {
         outcodeClip({0, inf, 0, 1});
         FAIL();
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("pClip.y"), std::string::npos) << e.what();
     }
     EXPECT_THROW(outcode2D({0, 0}, ClipWindow2D{1, 0, 0, 1}), InputError);

@@ -84,7 +84,7 @@ TEST(ClipTriangleHomogeneous, VertexNearWZero) {
             for (Precision pr : {Precision::Float64, Precision::Float32}) {
                 const ClippedPolygon p = clipTriangleHomogeneous(t, kClipPlanesAll, pr);
                 ASSERT_GE(p.count, 3) << "w0 " << w0 << " x0 " << x0;
-                for (const ClipVertex &v : p.view()) {
+                for (const ClipVertex& v : p.view()) {
                     ASSERT_GE(v.position.w, kDefaultWEpsilon * (1 - 1e-6));
                     const Vec3 ndc = Vec3(v.position) / v.position.w;
                     ASSERT_TRUE(isFinite(ndc));
@@ -117,7 +117,7 @@ TEST(ClipTriangleHomogeneous, HugeAndNonFinite) {
     for (Precision pr : {Precision::Float64, Precision::Float32}) {
         const ClippedPolygon p = clipTriangleHomogeneous(t, kClipPlanesAll, pr);
         ASSERT_EQ(p.count, 4);
-        for (const ClipVertex &v : p.view()) {
+        for (const ClipVertex& v : p.view()) {
             EXPECT_TRUE(isFinite(v.position));
             EXPECT_LE(v.position.x, v.position.w);
         }
@@ -127,7 +127,7 @@ TEST(ClipTriangleHomogeneous, HugeAndNonFinite) {
     try {
         clipTriangleHomogeneous(bad);
         FAIL();
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("pClip[1].y"), std::string::npos) << e.what();
     }
     const Tri4 inf{Vec4(0, 0, 0, 1), Vec4(0, 0, 0, 1), Vec4(0, 0, 0, HUGE_VAL)};
@@ -145,7 +145,7 @@ TEST(ClipTriangleFrustum, LectureNearFarPlanes) {
     const ClippedPolygon p = clipTriangleFrustum(t, f);
     EXPECT_EQ(p.outcome, ClipOutcome::Clipped);
     bool sawNear = false, sawFar = false;
-    for (const ClipVertex &v : p.view()) {
+    for (const ClipVertex& v : p.view()) {
         if (v.position == Vec4(1.125, 0.0, -1.0, 1.0))
             sawNear = true;
         if (v.position == Vec4(1.375, 0.0, -2.0, 1.0))
@@ -188,7 +188,7 @@ struct TriVariant {
     Kind kind;
     Precision precision;
     std::string name() const {
-        const char *k = kind == Kind::Homogeneous   ? "Homogeneous"
+        const char* k = kind == Kind::Homogeneous   ? "Homogeneous"
                         : kind == Kind::GuardBand   ? "GuardBand"
                         : kind == Kind::Perspective ? "FrustumPerspective"
                                                     : "FrustumOrthographic";
@@ -204,7 +204,7 @@ Frustum variantFrustum(Kind kind) {
                                      : makeOrthographicFrustum(-2, 2, -1.5, 1.5, 0.5, 20.0);
 }
 
-ClippedPolygon runTri(const TriVariant &v, const Tri4 &t) {
+ClippedPolygon runTri(const TriVariant& v, const Tri4& t) {
     if (v.cameraSpace()) {
         const Tri3 c{Vec3(t[0]), Vec3(t[1]), Vec3(t[2])};
         return clipTriangleFrustum(c, variantFrustum(v.kind), v.precision);
@@ -216,27 +216,27 @@ ClippedPolygon runTri(const TriVariant &v, const Tri4 &t) {
 
 using LD = long double;
 using LD4 = std::array<LD, 4>;
-using PlaneLD = std::function<LD(const LD4 &)>;
+using PlaneLD = std::function<LD(const LD4&)>;
 
-std::vector<PlaneLD> referencePlanes(const TriVariant &v) {
+std::vector<PlaneLD> referencePlanes(const TriVariant& v) {
     std::vector<PlaneLD> planes;
     if (v.cameraSpace()) {
         for (Vec4 q : variantFrustum(v.kind).planes) {
             if (v.precision == Precision::Float32)
                 q = Vec4(Vec4f(q)); // the float path rounds its plane coefficients too
-            planes.push_back([q](const LD4 &p) {
+            planes.push_back([q](const LD4& p) {
                 return LD(q.x) * p[0] + LD(q.y) * p[1] + LD(q.z) * p[2] + LD(q.w);
             });
         }
         return planes;
     }
     const LD g = v.kind == Kind::GuardBand ? LD(kGuard) : LD(1);
-    planes.push_back([](const LD4 &p) { return p[3] - LD(kDefaultWEpsilon); });
-    planes.push_back([](const LD4 &p) { return p[3] + p[2]; });
-    planes.push_back([](const LD4 &p) { return p[3] - p[2]; });
+    planes.push_back([](const LD4& p) { return p[3] - LD(kDefaultWEpsilon); });
+    planes.push_back([](const LD4& p) { return p[3] + p[2]; });
+    planes.push_back([](const LD4& p) { return p[3] - p[2]; });
     for (int axis = 0; axis < 2; ++axis) {
-        planes.push_back([g, axis](const LD4 &p) { return g * p[3] + p[size_t(axis)]; });
-        planes.push_back([g, axis](const LD4 &p) { return g * p[3] - p[size_t(axis)]; });
+        planes.push_back([g, axis](const LD4& p) { return g * p[3] + p[size_t(axis)]; });
+        planes.push_back([g, axis](const LD4& p) { return g * p[3] - p[size_t(axis)]; });
     }
     return planes;
 }
@@ -247,7 +247,7 @@ struct RefVertex {
 };
 
 /// Plain Sutherland–Hodgman in long double, no snapping: the reference polygon.
-std::vector<RefVertex> referenceClip(const TriVariant &v, const Tri4 &t) {
+std::vector<RefVertex> referenceClip(const TriVariant& v, const Tri4& t) {
     std::vector<RefVertex> poly;
     for (int i = 0; i < 3; ++i) {
         RefVertex r{{t[size_t(i)].x, t[size_t(i)].y, t[size_t(i)].z, t[size_t(i)].w}, {0, 0, 0}};
@@ -256,11 +256,11 @@ std::vector<RefVertex> referenceClip(const TriVariant &v, const Tri4 &t) {
         r.b[size_t(i)] = 1;
         poly.push_back(r);
     }
-    for (const PlaneLD &plane : referencePlanes(v)) {
+    for (const PlaneLD& plane : referencePlanes(v)) {
         std::vector<RefVertex> next;
         for (size_t i = 0; i < poly.size(); ++i) {
-            const RefVertex &a = poly[i];
-            const RefVertex &b = poly[(i + 1) % poly.size()];
+            const RefVertex& a = poly[i];
+            const RefVertex& b = poly[(i + 1) % poly.size()];
             const LD da = plane(a.p), db = plane(b.p);
             if (da >= 0)
                 next.push_back(a);
@@ -283,7 +283,7 @@ std::vector<RefVertex> referenceClip(const TriVariant &v, const Tri4 &t) {
 
 using Pt = std::array<double, 2>; // (b1, b2): a point of the triangle's own parameter plane
 
-double segmentDistance(const Pt &q, const Pt &a, const Pt &b) {
+double segmentDistance(const Pt& q, const Pt& a, const Pt& b) {
     const double ex = b[0] - a[0], ey = b[1] - a[1];
     const double len2 = ex * ex + ey * ey;
     double s = len2 > 0 ? ((q[0] - a[0]) * ex + (q[1] - a[1]) * ey) / len2 : 0.0;
@@ -293,14 +293,14 @@ double segmentDistance(const Pt &q, const Pt &a, const Pt &b) {
 
 /// Distance from q to a convex polygon that winds like the input triangle (counter-clockwise
 /// in (b1, b2)); 0 inside.
-double polygonDistance(const Pt &q, const std::vector<Pt> &poly) {
+double polygonDistance(const Pt& q, const std::vector<Pt>& poly) {
     if (poly.empty())
         return std::numeric_limits<double>::infinity();
     bool inside = poly.size() >= 3;
     double d = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < poly.size(); ++i) {
-        const Pt &a = poly[i];
-        const Pt &b = poly[(i + 1) % poly.size()];
+        const Pt& a = poly[i];
+        const Pt& b = poly[(i + 1) % poly.size()];
         const double cross = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
         inside = inside && cross >= 0;
         d = std::min(d, segmentDistance(q, a, b));
@@ -308,26 +308,26 @@ double polygonDistance(const Pt &q, const std::vector<Pt> &poly) {
     return inside ? 0.0 : d;
 }
 
-double hausdorff(const std::vector<Pt> &a, const std::vector<Pt> &b) {
+double hausdorff(const std::vector<Pt>& a, const std::vector<Pt>& b) {
     double h = 0;
-    for (const Pt &q : a)
+    for (const Pt& q : a)
         h = std::max(h, polygonDistance(q, b));
-    for (const Pt &q : b)
+    for (const Pt& q : b)
         h = std::max(h, polygonDistance(q, a));
     return h;
 }
 
-double areaOf(const std::vector<Pt> &poly) {
+double areaOf(const std::vector<Pt>& poly) {
     double a = 0;
     for (size_t i = 0; i < poly.size(); ++i) {
-        const Pt &p = poly[i];
-        const Pt &q = poly[(i + 1) % poly.size()];
+        const Pt& p = poly[i];
+        const Pt& q = poly[(i + 1) % poly.size()];
         a += p[0] * q[1] - q[0] * p[1];
     }
     return 0.5 * a;
 }
 
-Vec4 randomVertex(std::mt19937_64 &rng, const TriVariant &v) {
+Vec4 randomVertex(std::mt19937_64& rng, const TriVariant& v) {
     std::uniform_real_distribution<double> u(-3.0, 3.0);
     if (v.cameraSpace())
         return Vec4(u(rng), u(rng), std::uniform_real_distribution<double>(-25.0, 2.0)(rng), 1);
@@ -336,10 +336,10 @@ Vec4 randomVertex(std::mt19937_64 &rng, const TriVariant &v) {
 
 /// How far a vertex is outside: clip space in units of |w|; camera space (general planes, no
 /// snap) in units of the triangle's coordinate scale, since a cut moves by ε·|edge|.
-double worstViolation(const TriVariant &v, const Vec4 &p, double scale) {
+double worstViolation(const TriVariant& v, const Vec4& p, double scale) {
     double worst = 0;
     if (v.cameraSpace()) {
-        for (const Vec4 &q : variantFrustum(v.kind).planes) {
+        for (const Vec4& q : variantFrustum(v.kind).planes) {
             const double d = q.x * p.x + q.y * p.y + q.z * p.z + q.w;
             worst = std::max(worst, -d / (glm::length(Vec3(q)) * scale));
         }
@@ -367,14 +367,14 @@ TEST_P(TriangleClipVariant, MatchesLongDoubleReference) {
     for (int i = 0; i < 5000; ++i) {
         Tri4 t{randomVertex(rng, v), randomVertex(rng, v), randomVertex(rng, v)};
         if (f32)
-            for (Vec4 &p : t)
+            for (Vec4& p : t)
                 p = Vec4(Vec4f(p));
         const ClippedPolygon p = runTri(v, t);
         const std::vector<RefVertex> ref = referenceClip(v, t);
         std::vector<Pt> got, want;
-        for (const ClipVertex &c : p.view())
+        for (const ClipVertex& c : p.view())
             got.push_back({c.bary.y, c.bary.z});
-        for (const RefVertex &r : ref)
+        for (const RefVertex& r : ref)
             want.push_back({double(r.b[1]), double(r.b[2])});
         const double refArea = ref.size() >= 3 ? areaOf(want) : 0.0;
         if (p.count == 0) {
@@ -392,9 +392,9 @@ TEST_P(TriangleClipVariant, MatchesLongDoubleReference) {
         // Invariants: weights sum to 1, the position is the weighted input (up to the snap),
         // every vertex is inside, the clipped polygon is no larger than the triangle.
         double scale = 1;
-        for (const Vec4 &q : t)
+        for (const Vec4& q : t)
             scale = std::max({scale, std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
-        for (const ClipVertex &c : p.view()) {
+        for (const ClipVertex& c : p.view()) {
             ASSERT_NEAR(c.bary.x + c.bary.y + c.bary.z, 1.0, 10 * tol);
             Vec4 mix = c.bary.x * t[0] + c.bary.y * t[1] + c.bary.z * t[2];
             if (v.cameraSpace())
@@ -422,14 +422,14 @@ TEST_P(TriangleClipVariant, AreaAfterDivideNeverGrows) {
     // (camera-space: the triangle's own 3-D area) ≤ the input triangle's.
     const TriVariant v = GetParam();
     std::mt19937_64 rng(99);
-    auto area2D = [](const std::vector<Vec2> &poly) {
+    auto area2D = [](const std::vector<Vec2>& poly) {
         double a = 0;
         for (size_t i = 0; i < poly.size(); ++i)
             a += poly[i].x * poly[(i + 1) % poly.size()].y -
                  poly[(i + 1) % poly.size()].x * poly[i].y;
         return 0.5 * std::abs(a);
     };
-    auto area3D = [](const std::vector<Vec3> &poly) {
+    auto area3D = [](const std::vector<Vec3>& poly) {
         Vec3 n(0.0);
         for (size_t i = 1; i + 1 < poly.size(); ++i)
             n += glm::cross(poly[i] - poly[0], poly[i + 1] - poly[0]);
@@ -439,7 +439,7 @@ TEST_P(TriangleClipVariant, AreaAfterDivideNeverGrows) {
     for (int i = 0; i < 3000; ++i) {
         Tri4 t{randomVertex(rng, v), randomVertex(rng, v), randomVertex(rng, v)};
         if (!v.cameraSpace())
-            for (Vec4 &p : t)
+            for (Vec4& p : t)
                 p.w = std::abs(p.w) + 0.05;
         const ClippedPolygon p = runTri(v, t);
         if (p.count == 0)
@@ -447,14 +447,14 @@ TEST_P(TriangleClipVariant, AreaAfterDivideNeverGrows) {
         ++checked;
         if (v.cameraSpace()) {
             std::vector<Vec3> in{Vec3(t[0]), Vec3(t[1]), Vec3(t[2])}, out;
-            for (const ClipVertex &c : p.view())
+            for (const ClipVertex& c : p.view())
                 out.push_back(Vec3(c.position));
             ASSERT_LE(area3D(out), area3D(in) * (1 + 1e-6) + 1e-12) << v.name() << " " << i;
         } else {
             std::vector<Vec2> in, out;
-            for (const Vec4 &q : t)
+            for (const Vec4& q : t)
                 in.push_back(Vec2(q) / q.w);
-            for (const ClipVertex &c : p.view())
+            for (const ClipVertex& c : p.view())
                 out.push_back(Vec2(c.position) / c.position.w);
             ASSERT_LE(area2D(out), area2D(in) * (1 + 1e-6) + 1e-12) << v.name() << " " << i;
         }
@@ -468,7 +468,7 @@ TEST_P(TriangleClipVariant, InsideUnchangedOutsideEmpty) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int i = 0; i < 1000; ++i) {
         Tri4 t;
-        for (Vec4 &p : t) {
+        for (Vec4& p : t) {
             if (v.cameraSpace()) {
                 const double z = -0.6 - 19 * (u(rng) + 1) / 2.0; // near 0.5 .. far 20
                 p = v.kind == Kind::Perspective ? Vec4(0.5 * u(rng) * -z, 0.4 * u(rng) * -z, z, 1)
@@ -485,7 +485,7 @@ TEST_P(TriangleClipVariant, InsideUnchangedOutsideEmpty) {
                       v.cameraSpace() ? Vec4(Vec3(t[size_t(k)]), 1.0) : t[size_t(k)]);
         // Shift the whole triangle beyond the right face.
         Tri4 out = t;
-        for (Vec4 &p : out)
+        for (Vec4& p : out)
             p.x = v.cameraSpace() ? 100 + std::abs(p.z) * 10 : 3 * std::abs(p.w) + 1;
         const ClippedPolygon o = runTri(v, out);
         ASSERT_EQ(o.outcome, ClipOutcome::TrivialReject) << v.name() << " " << i;
@@ -502,7 +502,7 @@ std::vector<TriVariant> allTriVariants() {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, TriangleClipVariant, ::testing::ValuesIn(allTriVariants()),
-                         [](const ::testing::TestParamInfo<TriVariant> &p) {
+                         [](const ::testing::TestParamInfo<TriVariant>& p) {
                              return p.param.name();
                          });
 
@@ -514,8 +514,8 @@ TEST(ClipTriangleHomogeneous, SharedEdgeGivesIdenticalCutPoints) {
     for (Precision pr : {Precision::Float64, Precision::Float32}) {
         const ClippedPolygon p1 = clipTriangleHomogeneous(t1, kClipPlanesAll, pr);
         const ClippedPolygon p2 = clipTriangleHomogeneous(t2, kClipPlanesAll, pr);
-        auto cutOnEdge = [](const ClippedPolygon &p, int ia, int ib) {
-            for (const ClipVertex &v : p.view())
+        auto cutOnEdge = [](const ClippedPolygon& p, int ia, int ib) {
+            for (const ClipVertex& v : p.view())
                 if (v.corner < 0 && v.bary[3 - ia - ib] == 0.0)
                     return v.position;
             return Vec4(std::nan(""));

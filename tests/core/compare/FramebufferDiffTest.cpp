@@ -32,13 +32,13 @@ TEST(FramebufferDiff, CountsMismatchesAndErrors) {
     b.depth = {0.75, 0.5, 0.1, 1};
     b.color[0] = Vec3f(0.5f, 0, 0); // one channel off by 0.5
     FramebufferDiff d = diffFramebuffers(a, b);
-    EXPECT_EQ(d.idMismatches, 3u);   // pixels 1, 2, 3
-    EXPECT_EQ(d.coverageXor, 2u);    // pixels 2 and 3
-    EXPECT_EQ(d.coverageDelta, 0);   // one gained, one lost
+    EXPECT_EQ(d.idMismatches, 3u); // pixels 1, 2, 3
+    EXPECT_EQ(d.coverageXor, 2u);  // pixels 2 and 3
+    EXPECT_EQ(d.coverageDelta, 0); // one gained, one lost
     EXPECT_DOUBLE_EQ(d.colorMaxError, 0.5);
     EXPECT_DOUBLE_EQ(d.colorMeanError, 0.5 / 12);
     EXPECT_DOUBLE_EQ(d.psnr, 10 * std::log10(12 / 0.25)); // MSE = 0.25 / 12
-    EXPECT_EQ(d.depthCompared, 2u);  // pixels 0 and 1
+    EXPECT_EQ(d.depthCompared, 2u);                       // pixels 0 and 1
     EXPECT_DOUBLE_EQ(d.depthMaxError, 0.25);
     EXPECT_DOUBLE_EQ(d.depthMeanError, 0.125);
     EXPECT_DOUBLE_EQ(d.idMismatchPercent(), 75.0);

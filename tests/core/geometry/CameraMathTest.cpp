@@ -66,9 +66,9 @@ TEST(CameraMath, BasisOblique) {
     expectVecNear(glm::cross(c.u, c.v), c.n, 1e-15);
     // The row form of the lecture: p_camera = (u·(p − eye), v·(p − eye), n·(p − eye)).
     const Vec3 p(7, -2, 9);
-    expectVecNear(Vec3(c.cameraFromWorld * Vec4(p, 1)),
-                  Vec3(glm::dot(c.u, p - c.eye), glm::dot(c.v, p - c.eye), glm::dot(c.n, p - c.eye)),
-                  1e-14);
+    expectVecNear(
+        Vec3(c.cameraFromWorld * Vec4(p, 1)),
+        Vec3(glm::dot(c.u, p - c.eye), glm::dot(c.v, p - c.eye), glm::dot(c.n, p - c.eye)), 1e-14);
     // The target is straight ahead.
     const Vec3 t(c.cameraFromWorld * Vec4(c.target, 1));
     expectVecNear(t, Vec3(0, 0, -5), 1e-14);
@@ -191,7 +191,11 @@ INSTANTIATE_TEST_SUITE_P(
         CameraCase{"NearZero", [](Camera& c) { c.near = 0.0; }, "near must be > 0"},
         CameraCase{"NearNegative", [](Camera& c) { c.near = -1.0; }, "near must be > 0"},
         CameraCase{"NearEqualsFar", [](Camera& c) { c.near = c.far = 10.0; }, "smaller than far"},
-        CameraCase{"NearBeyondFar", [](Camera& c) { c.near = 20.0; c.far = 10.0; },
+        CameraCase{"NearBeyondFar",
+                   [](Camera& c) {
+                       c.near = 20.0;
+                       c.far = 10.0;
+                   },
                    "smaller than far"},
         CameraCase{"OrthoNearBeyondFar",
                    [](Camera& c) {

@@ -122,32 +122,29 @@ TEST_P(MeshIOBadFile, ThrowsInputErrorNamingPathAndReason) {
 
 INSTANTIATE_TEST_SUITE_P(
     Files, MeshIOBadFile,
-    testing::Values(BadFile{"does_not_exist.obj", "file not found"},
-                    BadFile{"bad_format.xyz", "unknown mesh format '.xyz'"},
-                    BadFile{"bad_empty.obj", "file is empty"},
-                    BadFile{"bad_no_faces.obj", "no faces"},
-                    BadFile{"bad_index.obj", ":5: face index 7 is out of range"},
-                    BadFile{"bad_zero_index.obj", "index 0 is invalid"},
-                    BadFile{"bad_negative_index.obj", "relative face index -4"},
-                    BadFile{"bad_nan.obj", ":2: vertex 2 has a non-finite coordinate"},
-                    BadFile{"bad_malformed.obj", "'zero' is not a number"},
-                    BadFile{"bad_short_face.obj", "face has 2 vertices"},
-                    BadFile{"bad_truncated.off", "truncated"},
-                    BadFile{"bad_index.off", "vertex index 3 is out of range"},
-                    BadFile{"bad_negative_index.off", "vertex index -1 is out of range"},
-                    BadFile{"bad_inf.off", "vertex 1 has a non-finite coordinate"},
-                    BadFile{"bad_header.off", "not an OFF file"},
-                    BadFile{"bad_index.ply", "out of range"},
-                    BadFile{"bad_index_binary.ply", "face 1: vertex index 9"},
-                    BadFile{"bad_nan.ply", "vertex 2 has a non-finite coordinate"},
-                    BadFile{"bad_nan_binary.ply", "vertex 2 has a non-finite coordinate"},
-                    BadFile{"bad_truncated.ply", "truncated"},
-                    BadFile{"bad_truncated_binary.ply", "truncated"},
-                    BadFile{"bad_no_end_header.ply", "end_header"},
-                    BadFile{"bad_nan.stl", "non-finite"},
-                    BadFile{"bad_nan_binary.stl", "triangle 1 has a non-finite"},
-                    BadFile{"bad_truncated.stl", "malformed STL"},
-                    BadFile{"bad_truncated_binary.stl", "truncated"}),
+    testing::Values(
+        BadFile{"does_not_exist.obj", "file not found"},
+        BadFile{"bad_format.xyz", "unknown mesh format '.xyz'"},
+        BadFile{"bad_empty.obj", "file is empty"}, BadFile{"bad_no_faces.obj", "no faces"},
+        BadFile{"bad_index.obj", ":5: face index 7 is out of range"},
+        BadFile{"bad_zero_index.obj", "index 0 is invalid"},
+        BadFile{"bad_negative_index.obj", "relative face index -4"},
+        BadFile{"bad_nan.obj", ":2: vertex 2 has a non-finite coordinate"},
+        BadFile{"bad_malformed.obj", "'zero' is not a number"},
+        BadFile{"bad_short_face.obj", "face has 2 vertices"},
+        BadFile{"bad_truncated.off", "truncated"},
+        BadFile{"bad_index.off", "vertex index 3 is out of range"},
+        BadFile{"bad_negative_index.off", "vertex index -1 is out of range"},
+        BadFile{"bad_inf.off", "vertex 1 has a non-finite coordinate"},
+        BadFile{"bad_header.off", "not an OFF file"}, BadFile{"bad_index.ply", "out of range"},
+        BadFile{"bad_index_binary.ply", "face 1: vertex index 9"},
+        BadFile{"bad_nan.ply", "vertex 2 has a non-finite coordinate"},
+        BadFile{"bad_nan_binary.ply", "vertex 2 has a non-finite coordinate"},
+        BadFile{"bad_truncated.ply", "truncated"}, BadFile{"bad_truncated_binary.ply", "truncated"},
+        BadFile{"bad_no_end_header.ply", "end_header"}, BadFile{"bad_nan.stl", "non-finite"},
+        BadFile{"bad_nan_binary.stl", "triangle 1 has a non-finite"},
+        BadFile{"bad_truncated.stl", "malformed STL"},
+        BadFile{"bad_truncated_binary.stl", "truncated"}),
     [](const testing::TestParamInfo<BadFile>& p) {
         std::string n = p.param.name;
         for (char& c : n)
@@ -168,13 +165,15 @@ protected:
         RF_REQUIRE(std::filesystem::exists(kAssimpModels),
                    "assimp-testmodels is not installed (" << kAssimpModels << ")");
     }
-    static std::string model(const std::string& rel) { return std::string(kAssimpModels) + "/" + rel; }
+    static std::string model(const std::string& rel) {
+        return std::string(kAssimpModels) + "/" + rel;
+    }
 };
 
 TEST_F(AssimpModels, InvalidOnesGiveInputError) {
-    for (const char* rel : {"invalid/empty.obj", "invalid/empty.off", "invalid/empty.ply",
-                            "invalid/malformed.obj", "invalid/malformed2.obj",
-                            "invalid/OutOfMemory.off", "OFF/invalid.off"}) {
+    for (const char* rel :
+         {"invalid/empty.obj", "invalid/empty.off", "invalid/empty.ply", "invalid/malformed.obj",
+          "invalid/malformed2.obj", "invalid/OutOfMemory.off", "OFF/invalid.off"}) {
         testing::internal::CaptureStderr();
         EXPECT_THROW(readMeshFile(model(rel)), InputError) << rel;
         EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << rel;
@@ -186,11 +185,11 @@ TEST_F(AssimpModels, RegularOnesLoad) {
         const char* rel;
         size_t vertices, triangles;
     };
-    for (Expect e : {Expect{"OBJ/box.obj", 8, 12}, Expect{"OBJ/spider.obj", 780, 1368},
-                     Expect{"OFF/Cube.off", 8, 12}, Expect{"PLY/cube.ply", 8, 12},
-                     Expect{"PLY/cube_binary.ply", 8, 12}, Expect{"STL/triangle.stl", 3, 1},
-                     Expect{"STL/Spider_binary.stl", 740, 1312},
-                     Expect{"STL/Spider_ascii.stl", 740, 1312}}) {
+    for (Expect e :
+         {Expect{"OBJ/box.obj", 8, 12}, Expect{"OBJ/spider.obj", 780, 1368},
+          Expect{"OFF/Cube.off", 8, 12}, Expect{"PLY/cube.ply", 8, 12},
+          Expect{"PLY/cube_binary.ply", 8, 12}, Expect{"STL/triangle.stl", 3, 1},
+          Expect{"STL/Spider_binary.stl", 740, 1312}, Expect{"STL/Spider_ascii.stl", 740, 1312}}) {
         Mesh mesh = readMeshFile(model(e.rel));
         expectWellFormed(mesh);
         EXPECT_EQ(mesh.vertexCount(), e.vertices) << e.rel;

@@ -25,9 +25,7 @@ Mesh fullMesh() {
     return m;
 }
 
-Mat4 cameraFromWorld() {
-    return glm::lookAt(Vec3(0.0, 0.5, 4.0), Vec3(0.0), Vec3(0.0, 1.0, 0.0));
-}
+Mat4 cameraFromWorld() { return glm::lookAt(Vec3(0.0, 0.5, 4.0), Vec3(0.0), Vec3(0.0, 1.0, 0.0)); }
 
 TEST(MeshSharing, CopyingAMeshCopiesNoArray) {
     const Mesh a = fullMesh();
@@ -72,21 +70,20 @@ TEST(MeshSharing, ViewTransformReplacesPositionsAndNormalsOnly) {
 
 TEST(MeshSharing, MirrorRewritesIndicesToo) {
     const Mesh world = fullMesh();
-    const Mesh mirrored = transformMesh(world, scaleMatrix(Vec3(-1, 1, 1)), Space::World,
-                                        Precision::Float64);
+    const Mesh mirrored =
+        transformMesh(world, scaleMatrix(Vec3(-1, 1, 1)), Space::World, Precision::Float64);
     EXPECT_FALSE(mirrored.indices.sharesWith(world.indices));
     EXPECT_EQ(mirrored.faceIds.data(), world.faceIds.data());
     EXPECT_EQ(mirrored.indices[1], world.indices[2]);
 }
 
 TEST(MeshSharing, ProjectionAndViewportReplacePositionsOnly) {
-    const Mesh camera = transformMesh(fullMesh(), cameraFromWorld(), Space::Camera,
-                                      Precision::Float32);
+    const Mesh camera =
+        transformMesh(fullMesh(), cameraFromWorld(), Space::Camera, Precision::Float32);
     Mesh clip = camera;
     clip.space = Space::Clip;
-    clip.positions = transformPoints(camera.positions,
-                                     glm::perspective(0.8, 16.0 / 9.0, 0.1, 100.0),
-                                     Precision::Float32);
+    clip.positions = transformPoints(
+        camera.positions, glm::perspective(0.8, 16.0 / 9.0, 0.1, 100.0), Precision::Float32);
     const Mesh screen = viewportMesh(clip, 320, 180, Precision::Float32);
     EXPECT_FALSE(screen.positions.sharesWith(clip.positions));
     EXPECT_EQ(screen.indices.data(), camera.indices.data());
@@ -135,9 +132,9 @@ TEST(MeshSharing, NormalsAndLightingReplaceWhatTheyCompute) {
     EXPECT_TRUE(phong.shadeNormals.sharesWith(world.normals));
     EXPECT_TRUE(phong.positions.sharesWith(world.positions));
     EXPECT_TRUE(phong.indices.sharesWith(world.indices));
-    const Mesh gouraud = shadeMesh(world, lights, Vec3(0, 0, 5), ShadingMode::Gouraud,
-                                   ReflectionModel::Phong, true, false, Precision::Float32,
-                                   counters);
+    const Mesh gouraud =
+        shadeMesh(world, lights, Vec3(0, 0, 5), ShadingMode::Gouraud, ReflectionModel::Phong, true,
+                  false, Precision::Float32, counters);
     EXPECT_FALSE(gouraud.colors.sharesWith(world.colors));
     EXPECT_TRUE(gouraud.normals.sharesWith(world.normals));
     EXPECT_TRUE(gouraud.faceIds.sharesWith(world.faceIds));
@@ -146,8 +143,8 @@ TEST(MeshSharing, NormalsAndLightingReplaceWhatTheyCompute) {
 TEST(MeshSharing, SingleInstanceAndSingleMergeShare) {
     const Mesh world = fullMesh();
     const Mat4 m = translationMatrix(Vec3(1, 0, 0));
-    const Mesh one = instanceMesh(world, std::span<const Mat4>(&m, 1), Space::World,
-                                  Precision::Float64);
+    const Mesh one =
+        instanceMesh(world, std::span<const Mat4>(&m, 1), Space::World, Precision::Float64);
     EXPECT_EQ(one.indices.data(), world.indices.data());
     EXPECT_EQ(one.faceIds.data(), world.faceIds.data());
     EXPECT_EQ(one.colors.data(), world.colors.data());
@@ -160,8 +157,8 @@ TEST(MeshSharing, SingleInstanceAndSingleMergeShare) {
 
 TEST(OutwardMark, ProceduralShapesAreOutwardAsOrientOutwardLeavesThem) {
     // The mark is honest: without it, the walk flips nothing on any marked shape.
-    for (Mesh m : {makeCube(1.0), makeIcosphere(3, 2.0), makeTorus(1.0, 0.3, 24, 12),
-                   makeGrid(6, 1.0)}) {
+    for (Mesh m :
+         {makeCube(1.0), makeIcosphere(3, 2.0), makeTorus(1.0, 0.3, 24, 12), makeGrid(6, 1.0)}) {
         EXPECT_TRUE(m.orientedOutward());
         m.outwardMark = {};
         EXPECT_EQ(orientOutward(m), 0u);
@@ -188,14 +185,14 @@ TEST(OutwardMark, AffineTransformsKeepItMirrorsIncluded) {
     EXPECT_TRUE(transformMesh(cube, modelMatrix(Vec3(1, 2, 3), Vec3(10, 20, 30), Vec3(1, 2, 3)),
                               Space::World, Precision::Float64)
                     .orientedOutward());
-    Mesh mirrored = transformMesh(cube, scaleMatrix(Vec3(1, -1, 1)), Space::World,
-                                  Precision::Float64);
+    Mesh mirrored =
+        transformMesh(cube, scaleMatrix(Vec3(1, -1, 1)), Space::World, Precision::Float64);
     EXPECT_TRUE(mirrored.orientedOutward());
     mirrored.outwardMark = {};
     EXPECT_EQ(orientOutward(mirrored), 0u);
-    EXPECT_FALSE(transformMesh(cube, glm::perspective(0.8, 1.0, 0.1, 10.0), Space::Clip,
-                               Precision::Float64)
-                     .orientedOutward());
+    EXPECT_FALSE(
+        transformMesh(cube, glm::perspective(0.8, 1.0, 0.1, 10.0), Space::Clip, Precision::Float64)
+            .orientedOutward());
 }
 
 } // namespace

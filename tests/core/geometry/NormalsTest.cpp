@@ -65,8 +65,10 @@ TEST(Normals, ComputeFaceNormalsCube) {
         const Vec3 n = m.faceNormals[f];
         // Axis-aligned unit vector, pointing towards the side the face is on.
         EXPECT_DOUBLE_EQ(std::abs(n.x) + std::abs(n.y) + std::abs(n.z), 1.0);
-        const Vec3 c = (Vec3(m.positions[m.indices[3 * f]]) + Vec3(m.positions[m.indices[3 * f + 1]]) +
-                        Vec3(m.positions[m.indices[3 * f + 2]])) / 3.0;
+        const Vec3 c =
+            (Vec3(m.positions[m.indices[3 * f]]) + Vec3(m.positions[m.indices[3 * f + 1]]) +
+             Vec3(m.positions[m.indices[3 * f + 2]])) /
+            3.0;
         EXPECT_GT(glm::dot(n, c), 0.0);
     }
 }
@@ -106,8 +108,8 @@ TEST(Normals, VertexNormalsSphereCloseToExact) {
 
 TEST(Normals, VertexWithOnlyDegenerateFacesGetsZero) {
     Mesh m;
-    m.positions = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {5, 5, 5, 1}, {6, 6, 6, 1},
-                   {7, 7, 7, 1}, {9, 9, 9, 1}};
+    m.positions = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {5, 5, 5, 1},
+                   {6, 6, 6, 1}, {7, 7, 7, 1}, {9, 9, 9, 1}};
     m.indices = {0, 1, 2, 3, 4, 5}; // second triangle collinear; vertex 6 unused
     for (bool weighted : {true, false}) {
         computeVertexNormals(m, weighted);

@@ -57,8 +57,8 @@ TEST_P(ParallelStages, TransformIsTheSameOnEveryThreadCount) {
         EXPECT_TRUE(sameBytes(t.positions, one.positions)) << threads << " threads";
         EXPECT_TRUE(sameBytes(t.normals, one.normals)) << threads << " threads";
         EXPECT_TRUE(sameBytes(t.faceNormals, one.faceNormals)) << threads << " threads";
-        const SharedArray<Vec3> n = transformNormals(withFaceNormals.normals, nm, GetParam(),
-                                                     threads);
+        const SharedArray<Vec3> n =
+            transformNormals(withFaceNormals.normals, nm, GetParam(), threads);
         EXPECT_TRUE(sameBytes(n, one.normals)) << threads << " threads";
     }
 }
@@ -66,11 +66,10 @@ TEST_P(ParallelStages, TransformIsTheSameOnEveryThreadCount) {
 TEST_P(ParallelStages, ViewportIsTheSameOnEveryThreadCount) {
     Mesh clip = sphere();
     clip.space = Space::Clip;
-    clip.positions = transformPoints(
-        sphere().positions,
-        glm::perspective(0.9, 16.0 / 9.0, 0.1, 50.0) *
-            glm::lookAt(Vec3(0, 1, 6), Vec3(0), Vec3(0, 1, 0)),
-        Precision::Float64);
+    clip.positions = transformPoints(sphere().positions,
+                                     glm::perspective(0.9, 16.0 / 9.0, 0.1, 50.0) *
+                                         glm::lookAt(Vec3(0, 1, 6), Vec3(0), Vec3(0, 1, 0)),
+                                     Precision::Float64);
     const Mesh one = viewportMesh(clip, 1920, 1080, GetParam(), 1);
     if (GetParam() == Precision::Float64) {
         for (size_t i = 0; i < one.vertexCount(); i += 997) {
@@ -78,8 +77,8 @@ TEST_P(ParallelStages, ViewportIsTheSameOnEveryThreadCount) {
         }
     }
     for (int threads : kThreadCounts)
-        EXPECT_TRUE(sameBytes(viewportMesh(clip, 1920, 1080, GetParam(), threads).positions,
-                              one.positions))
+        EXPECT_TRUE(
+            sameBytes(viewportMesh(clip, 1920, 1080, GetParam(), threads).positions, one.positions))
             << threads << " threads";
 }
 
@@ -164,20 +163,27 @@ TEST(ParallelNormals, VertexNormalsAreTheSerialSumOnEveryThreadCount) {
 TEST(ParallelFor, ChunksDoNotDependOnTheThreadCount) {
     for (int threads : kThreadCounts) {
         std::vector<int> chunkOf(100000, -1);
-        parallelFor(chunkOf.size(), threads, [&](size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i)
-                chunkOf[i] = int(begin / 1000);
-        }, 1000);
+        parallelFor(
+            chunkOf.size(), threads,
+            [&](size_t begin, size_t end) {
+                for (size_t i = begin; i < end; ++i)
+                    chunkOf[i] = int(begin / 1000);
+            },
+            1000);
         for (size_t i = 0; i < chunkOf.size(); ++i)
             ASSERT_EQ(chunkOf[i], int(i / 1000)) << threads << " threads";
     }
 }
 
 TEST(ParallelFor, ExceptionsReachTheCaller) {
-    EXPECT_THROW(parallelFor(100000, 4, [](size_t begin, size_t) {
-        if (begin >= 50000)
-            throw InputError("chunk failed");
-    }, 1000), InputError);
+    EXPECT_THROW(parallelFor(
+                     100000, 4,
+                     [](size_t begin, size_t) {
+                         if (begin >= 50000)
+                             throw InputError("chunk failed");
+                     },
+                     1000),
+                 InputError);
 }
 
 TEST(ParallelViewport, TheErrorNamesTheFirstBadVertexOnEveryThreadCount) {

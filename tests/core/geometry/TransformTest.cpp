@@ -46,7 +46,8 @@ TEST(Transform, ModelMatrixOrderIsScaleRotateXYZTranslate) {
 TEST(Transform, FullTurnReturnsEveryVertex) {
     const Mesh sphere = makeIcosphere(2, 3.0);
     // 360° is exact (sin, cos of multiples of 90° are exact): bit-for-bit identical.
-    for (const Vec3& r : {Vec3(360, 0, 0), Vec3(0, 360, 0), Vec3(0, 0, 360), Vec3(360, -720, 360)}) {
+    for (const Vec3& r :
+         {Vec3(360, 0, 0), Vec3(0, 360, 0), Vec3(0, 0, 360), Vec3(360, -720, 360)}) {
         Mesh out = transformMesh(sphere, modelMatrix(Vec3(0), r, Vec3(1)), Space::World,
                                  Precision::Float64);
         EXPECT_EQ(out.positions, sphere.positions);
@@ -107,8 +108,8 @@ TEST(Transform, NormalMatrixIsInverseTranspose) {
 TEST(Transform, MirrorKeepsOutwardWinding) {
     Mesh cube = makeCube(1.0);
     computeFaceNormals(cube);
-    Mesh mirrored = transformMesh(cube, scaleMatrix(Vec3(-1, 1, 1)), Space::World,
-                                  Precision::Float64);
+    Mesh mirrored =
+        transformMesh(cube, scaleMatrix(Vec3(-1, 1, 1)), Space::World, Precision::Float64);
     EXPECT_DOUBLE_EQ(signedVolume(mirrored), 1.0);
     for (size_t f = 0; f < mirrored.triangleCount(); ++f) {
         const uint32_t* t = &mirrored.indices[3 * f];
@@ -123,7 +124,8 @@ TEST(Transform, CopiesEverythingElseAndSetsSpace) {
     in.colors.assign(in.vertexCount(), Vec3(0.2, 0.4, 0.6));
     in.materials = {Material{}, Material{Vec3(0.5), Vec3(0.5), Vec3(0.0), 1.0}};
     in.faceMaterials.assign(in.triangleCount(), 1);
-    Mesh out = transformMesh(in, translationMatrix(Vec3(1, 2, 3)), Space::World, Precision::Float64);
+    Mesh out =
+        transformMesh(in, translationMatrix(Vec3(1, 2, 3)), Space::World, Precision::Float64);
     EXPECT_EQ(out.space, Space::World);
     EXPECT_EQ(out.colors, in.colors);
     EXPECT_EQ(out.faceIds, in.faceIds);

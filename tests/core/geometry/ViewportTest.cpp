@@ -62,8 +62,8 @@ TEST(Viewport, ScreenFromClipCorners) {
 }
 
 TEST(Viewport, BehindTheEyeNeedsClipping) {
-    for (const Vec4& bad : {Vec4(1, 1, 1, 0), Vec4(1, 1, 1, -0.5), Vec4(NAN, 0, 0, 1),
-                            Vec4(0, INFINITY, 0, 1)}) {
+    for (const Vec4& bad :
+         {Vec4(1, 1, 1, 0), Vec4(1, 1, 1, -0.5), Vec4(NAN, 0, 0, 1), Vec4(0, INFINITY, 0, 1)}) {
         EXPECT_THROW(screenFromClip(bad, 10, 10), InputError);
     }
     Mesh m;

@@ -60,7 +60,7 @@ TEST(Png, ColourBytesAreRoundedToNearestOnEveryThreadCount) {
     for (size_t i = 0; i < fb.color.size(); ++i) {
         const float half = (float(i % 256) + 0.5f) / 255.0f;
         const int side = int(i / 256) % 3;
-        const float v = side == 0 ? half
+        const float v = side == 0   ? half
                         : side == 1 ? std::nextafter(half, 0.0f)
                                     : std::nextafter(half, 1.0f);
         fb.color[i] = Vec3f(v, float(i % 1000) / 999.0f, 1.0f - v);

@@ -34,7 +34,7 @@ TEST(DepthFormat, ExactEncodings) {
     EXPECT_EQ(encodeDepth(DepthFormat::Unorm24, 1.0), 16777215u);
     EXPECT_EQ(encodeDepth(DepthFormat::Unorm24, 0.25), 4194304u); // 4194303.75
     EXPECT_EQ(encodeDepth(DepthFormat::Float32, 0.5), 0x3F000000u);
-    EXPECT_EQ(encodeDepth(DepthFormat::Float32Reversed, 0.0), 0x3F800000u); // 1.0f
+    EXPECT_EQ(encodeDepth(DepthFormat::Float32Reversed, 0.0), 0x3F800000u);  // 1.0f
     EXPECT_EQ(encodeDepth(DepthFormat::Float32Reversed, 0.75), 0x3E800000u); // 0.25f
     EXPECT_EQ(encodeDepth(DepthFormat::Float32Reversed, 1.0), 0u);
     EXPECT_EQ(decodeDepth(DepthFormat::Unorm16, 65535u), 1.0);
@@ -136,7 +136,8 @@ TEST(DepthFormat, TheLecturesDepthsAtSixteenBits) {
     EXPECT_EQ(encodeDepth(DepthFormat::Unorm16, 0.89485), 58644u);
     EXPECT_EQ(encodeDepth(DepthFormat::Unorm16, 0.89501), 58654u);
     EXPECT_EQ(encodeDepth(DepthFormat::Unorm16, 0.894855), 58644u);
-    EXPECT_NE(encodeDepth(DepthFormat::Float32, 0.894855), encodeDepth(DepthFormat::Float32, 0.89485));
+    EXPECT_NE(encodeDepth(DepthFormat::Float32, 0.894855),
+              encodeDepth(DepthFormat::Float32, 0.89485));
 }
 
 TEST(DepthFormat, StepSizes) {

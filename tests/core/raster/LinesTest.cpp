@@ -16,9 +16,9 @@
 namespace rf {
 namespace {
 
-std::vector<int> ys(const std::vector<LinePixel> &px) {
+std::vector<int> ys(const std::vector<LinePixel>& px) {
     std::vector<int> out;
-    for (const LinePixel &p : px)
+    for (const LinePixel& p : px)
         out.push_back(p.y);
     return out;
 }
@@ -99,7 +99,7 @@ TEST(RasterLine, BadInputIsInputError) {
     try {
         rasterLineDDA({0, 0, 0}, {1, nan, 0});
         FAIL();
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("p1.y"), std::string::npos) << e.what();
     }
     EXPECT_THROW(rasterLineBresenham({inf, 0, 0}, {1, 1, 0}), InputError);
@@ -115,26 +115,18 @@ class RasterLineOctant : public ::testing::TestWithParam<int> {};
 /// (major, minor) = (a, b), a ≥ b ≥ 0, placed in octant o (counter-clockwise from +x).
 Vec2 inOctant(int o, int a, int b) {
     switch (o) {
-    case 0:
-        return {a, b};
-    case 1:
-        return {b, a};
-    case 2:
-        return {-b, a};
-    case 3:
-        return {-a, b};
-    case 4:
-        return {-a, -b};
-    case 5:
-        return {-b, -a};
-    case 6:
-        return {b, -a};
-    default:
-        return {a, -b};
+    case 0: return {a, b};
+    case 1: return {b, a};
+    case 2: return {-b, a};
+    case 3: return {-a, b};
+    case 4: return {-a, -b};
+    case 5: return {-b, -a};
+    case 6: return {b, -a};
+    default: return {a, -b};
     }
 }
 
-void expectConnectedLine(const std::vector<LinePixel> &px, const Vec2 &a, const Vec2 &b) {
+void expectConnectedLine(const std::vector<LinePixel>& px, const Vec2& a, const Vec2& b) {
     const int dx = int(b.x - a.x), dy = int(b.y - a.y);
     ASSERT_EQ(px.size(), size_t(std::max(std::abs(dx), std::abs(dy)) + 1));
     EXPECT_EQ(px.front().x, int(a.x));
@@ -220,7 +212,7 @@ TEST_P(RasterLineOctant, DdaAndBresenhamAgreeExceptAtTies) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllOctants, RasterLineOctant, ::testing::Range(0, 8),
-                         [](const ::testing::TestParamInfo<int> &p) {
+                         [](const ::testing::TestParamInfo<int>& p) {
                              return "Octant" + std::to_string(p.param);
                          });
 

@@ -63,13 +63,13 @@ inline void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
 
 using namespace ref;
 
-inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
-                   const FragmentShader& shade, ZBufferCounters& counters) {
+inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
+                                   const ZBufferSettings& settings, const FragmentShader& shade,
+                                   ZBufferCounters& counters) {
     const Mesh& mesh = screenMesh;
     checkInputs(mesh, fb);
     if (settings.threads < 0)
-        throw InputError("z-buffer: threads must be >= 0, got " +
-                         std::to_string(settings.threads));
+        throw InputError("z-buffer: threads must be >= 0, got " + std::to_string(settings.threads));
     if (!shade)
         throw InputError("z-buffer: no fragment shader given");
     const size_t n = size_t(fb.width) * size_t(fb.height);
@@ -142,29 +142,29 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb, cons
                 gather(mesh, f, v);
                 const TriangleSetup t = setupTriangle(v, settings.raster);
                 const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
-                rasterTriangle(t, band, [&](int x, int y, double depth, double b0, double b1,
-                                            double b2) {
-                    ++c.fragments;
-                    if (!(depth >= 0.0 && depth <= 1.0)) {
-                        ++c.depthClipped;
-                        return;
-                    }
-                    ++c.depthTests;
-                    const size_t i = fb.index(x, y);
-                    const uint32_t incoming = encodeDepth(format, depth);
-                    if (!depthPasses(format, compare, incoming, stored[i]))
-                        return;
-                    ++c.depthPassed;
-                    if (written[i])
-                        ++c.overdraw;
-                    written[i] = 1;
-                    stored[i] = incoming;
-                    bool overflow = false;
-                    fb.color[i] = shade(f, b0, b1, b2, &overflow);
-                    fb.depth[i] = decodeDepth(format, incoming);
-                    fb.primId[i] = id;
-                    fb.overflow[i] = overflow ? 1 : 0;
-                });
+                rasterTriangle(t, band,
+                               [&](int x, int y, double depth, double b0, double b1, double b2) {
+                                   ++c.fragments;
+                                   if (!(depth >= 0.0 && depth <= 1.0)) {
+                                       ++c.depthClipped;
+                                       return;
+                                   }
+                                   ++c.depthTests;
+                                   const size_t i = fb.index(x, y);
+                                   const uint32_t incoming = encodeDepth(format, depth);
+                                   if (!depthPasses(format, compare, incoming, stored[i]))
+                                       return;
+                                   ++c.depthPassed;
+                                   if (written[i])
+                                       ++c.overdraw;
+                                   written[i] = 1;
+                                   stored[i] = incoming;
+                                   bool overflow = false;
+                                   fb.color[i] = shade(f, b0, b1, b2, &overflow);
+                                   fb.depth[i] = decodeDepth(format, incoming);
+                                   fb.primId[i] = id;
+                                   fb.overflow[i] = overflow ? 1 : 0;
+                               });
             }
         });
         for (const ZBufferCounters& c : bandCounters)

@@ -246,10 +246,13 @@ TEST(ZBufferOutput, IdsDecodedDepthOverflowAndExistingDepth) {
     s.format = DepthFormat::Unorm16;
     Framebuffer fb(4, 4);
     ZBufferCounters c;
-    renderZBuffer(m, fb, s, [](size_t face, double, double, double, bool* overflow) {
-        *overflow = face == 1;
-        return Vec3f(0.5f);
-    }, c);
+    renderZBuffer(
+        m, fb, s,
+        [](size_t face, double, double, double, bool* overflow) {
+            *overflow = face == 1;
+            return Vec3f(0.5f);
+        },
+        c);
     EXPECT_EQ(countId(fb, 70) + countId(fb, 71), 16);
     EXPECT_EQ(fb.depth[0], 16384.0 / 65535.0); // round(0.25 · 65535) / 65535
     ASSERT_EQ(fb.overflow.size(), 16u);
@@ -267,8 +270,8 @@ TEST(ZBufferOutput, ReversedZKeepsTheNearerSurfaceInBothOrders) {
         Mesh m = screenMesh();
         addQuad(m, 0, 0, 4, 4, nearFirst ? 0.2 : 0.7);
         addQuad(m, 0, 0, 4, 4, nearFirst ? 0.7 : 0.2);
-        m.faceIds = nearFirst ? std::vector<uint32_t>{0, 0, 1, 1}
-                              : std::vector<uint32_t>{1, 1, 0, 0};
+        m.faceIds =
+            nearFirst ? std::vector<uint32_t>{0, 0, 1, 1} : std::vector<uint32_t>{1, 1, 0, 0};
         ZBufferSettings s;
         s.format = DepthFormat::Float32Reversed;
         Framebuffer fb(4, 4);
@@ -397,13 +400,14 @@ TEST(ZBufferThreads, BandsCoverEveryRowOnceAndErrorsReachTheCaller) {
     s.threads = 4;
     Framebuffer fb(97, 80);
     ZBufferCounters c;
-    EXPECT_THROW(renderZBuffer(m, fb, s,
-                               [](size_t face, double, double, double, bool*) -> Vec3f {
-                                   if (face == 150)
-                                       throw RunError("shader failed");
-                                   return Vec3f(1.0f);
-                               },
-                               c),
+    EXPECT_THROW(renderZBuffer(
+                     m, fb, s,
+                     [](size_t face, double, double, double, bool*) -> Vec3f {
+                         if (face == 150)
+                             throw RunError("shader failed");
+                         return Vec3f(1.0f);
+                     },
+                     c),
                  RunError);
 }
 

@@ -78,8 +78,8 @@ Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
             const double t = u(rng), off = (u(rng) - 0.5) * 0.02;
             const uint32_t a = vertex(x0, y0, u(rng), 1 + u(rng));
             const uint32_t b = vertex(x1, y1, u(rng), 1 + u(rng));
-            const uint32_t c = vertex(x0 + t * (x1 - x0) + off, y0 + t * (y1 - y0) - off, u(rng),
-                                      1 + u(rng));
+            const uint32_t c =
+                vertex(x0 + t * (x1 - x0) + off, y0 + t * (y1 - y0) - off, u(rng), 1 + u(rng));
             tri(a, b, c);
         }
         break;
@@ -138,7 +138,8 @@ Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
     case SceneKind::Grid: {
         // A 24 × 24 grid rotated −60° about x, in perspective.
         const int n = 24;
-        const double c = std::cos(-60.0 * std::acos(-1.0) / 180), sn = std::sin(-60.0 * std::acos(-1.0) / 180);
+        const double c = std::cos(-60.0 * std::acos(-1.0) / 180),
+                     sn = std::sin(-60.0 * std::acos(-1.0) / 180);
         for (int j = 0; j <= n; ++j)
             for (int i = 0; i <= n; ++i) {
                 const double x = -1 + 2.0 * i / n, y0 = -1 + 2.0 * j / n;
@@ -217,8 +218,9 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
     const Variant v = GetParam();
     const int w = 203, h = 141; // several 64-pixel tiles, partial ones at the right and bottom
     uint32_t seed = 1;
-    for (SceneKind kind : {SceneKind::Soup, SceneKind::Overdraw, SceneKind::Slivers, SceneKind::Huge,
-                           SceneKind::SharedEdges, SceneKind::Sphere, SceneKind::Grid}) {
+    for (SceneKind kind :
+         {SceneKind::Soup, SceneKind::Overdraw, SceneKind::Slivers, SceneKind::Huge,
+          SceneKind::SharedEdges, SceneKind::Sphere, SceneKind::Grid}) {
         for (int option = 0; option < 4; ++option, ++seed) {
             Mesh m = makeScene(kind, w, h, seed);
             // Vertex colours, then face colours, then white, then the custom shader.
@@ -259,9 +261,8 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
                 const int threads = run < 3 ? 1 << run : 2;
                 s.vectorScan = run < 3;
                 const std::string what = std::string(sceneName(kind)) + " option " +
-                                         std::to_string(option) + ", " +
-                                         std::to_string(threads) + " threads" +
-                                         (s.vectorScan ? "" : ", per-pixel scan");
+                                         std::to_string(option) + ", " + std::to_string(threads) +
+                                         " threads" + (s.vectorScan ? "" : ", per-pixel scan");
                 s.threads = threads;
                 Framebuffer fb = startFramebuffer(w, h, seed);
                 ZBufferCounters c;
@@ -306,7 +307,8 @@ INSTANTIATE_TEST_SUITE_P(
 // the same bytes as the reference.
 TEST(ZBufferTiledThreads, LargeFramesSameBytesForOneTwoFourThreads) {
     const int w = 640, h = 360;
-    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup, SceneKind::Grid}) {
+    for (SceneKind kind :
+         {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup, SceneKind::Grid}) {
         const Mesh m = makeScene(kind, w, h, 11);
         ZBufferSettings s;
         Framebuffer ref(w, h);

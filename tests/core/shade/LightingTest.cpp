@@ -15,11 +15,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Material matte(double kd, double ka = 0.0) {
-    return Material{Vec3(ka), Vec3(kd), Vec3(0.0), 1.0};
-}
+Material matte(double kd, double ka = 0.0) { return Material{Vec3(ka), Vec3(kd), Vec3(0.0), 1.0}; }
 
-LightSet oneDirectional(const Vec3& towardsLight, Vec3 intensity = Vec3(1.0), Vec3 ambient = Vec3(0.0)) {
+LightSet oneDirectional(const Vec3& towardsLight, Vec3 intensity = Vec3(1.0),
+                        Vec3 ambient = Vec3(0.0)) {
     LightSet set;
     set.ambient = ambient;
     Light l;
@@ -66,7 +65,8 @@ TEST(Lighting, ReflectionVector) {
     const Vec3 R = reflectDirection(N, L);
     expectVecNear(R, glm::normalize(Vec3(-1, 1, 0)), 1e-15);
     // Angle of incidence = angle of reflection, unit length, coplanar with N and L.
-    for (const Vec3& l : {L, glm::normalize(Vec3(0.3, 0.9, -0.2)), glm::normalize(Vec3(-2, 0.1, 1))}) {
+    for (const Vec3& l :
+         {L, glm::normalize(Vec3(0.3, 0.9, -0.2)), glm::normalize(Vec3(-2, 0.1, 1))}) {
         const Vec3 r = reflectDirection(N, l);
         EXPECT_NEAR(glm::length(r), 1.0, 1e-15);
         EXPECT_NEAR(glm::dot(N, r), glm::dot(N, l), 1e-15);
@@ -116,9 +116,9 @@ TEST(Lighting, AmbientOnly) {
     set.ambient = Vec3(1.0);
     for (double ka : {0.0, 0.015, 0.3, 0.45, 0.6}) {
         Material m{Vec3(ka), Vec3(0.4), Vec3(0.3), 8.0};
-        EXPECT_EQ(evaluateLighting(m, set, kP, kN, kEye, ReflectionModel::Phong,
-                                   Precision::Float64),
-                  Vec3(ka));
+        EXPECT_EQ(
+            evaluateLighting(m, set, kP, kN, kEye, ReflectionModel::Phong, Precision::Float64),
+            Vec3(ka));
     }
 }
 
@@ -136,8 +136,8 @@ TEST(Lighting, SeveralColouredLightsSumAndClamp) {
     blue.intensity = Vec3(0.0, 0.5, 2.0);
     set.lights = {red, blue};
     Material m{Vec3(0.5, 0.5, 0.5), Vec3(0.8, 0.6, 0.4), Vec3(0.2, 0.2, 0.2), 2.0};
-    const Vec3 I = evaluateLighting(m, set, kP, kN, kEye, ReflectionModel::Phong,
-                                    Precision::Float64);
+    const Vec3 I =
+        evaluateLighting(m, set, kP, kN, kEye, ReflectionModel::Phong, Precision::Float64);
     // red:   Ia·ka = 0.1 + 1.0·(0.8·1 + 0.2·1) + 0   = 1.1
     // green: 0.1 + 0.2·(0.6 + 0.2) + 0.5·(0.6·0.5 + 0.2·0.25) = 0.1 + 0.16 + 0.175 = 0.435
     // blue:  0.2 + 0 + 2.0·(0.4·0.5 + 0.2·0.25) = 0.2 + 0.5 = 0.7
@@ -196,15 +196,16 @@ TEST(Lighting, DegenerateInputsNeverNaN) {
     l.position = kP;
     atPoint.lights.push_back(l);
     atPoint.ambient = Vec3(0.5);
-    EXPECT_EQ(evaluateLighting(m, atPoint, kP, kN, kEye, ReflectionModel::Phong, Precision::Float64),
-              Vec3(0.05));
+    EXPECT_EQ(
+        evaluateLighting(m, atPoint, kP, kN, kEye, ReflectionModel::Phong, Precision::Float64),
+        Vec3(0.05));
     // Eye at the point: V = N. Light along N → R = N = V: full highlight.
     EXPECT_EQ(evaluateLighting(m, set, kP, kN, kP, ReflectionModel::Blinn, Precision::Float64),
               Vec3(0.1 + 0.7 + 0.3));
     // Blinn with L = −V (H = 0): no highlight, no NaN.
     const Vec3 L = glm::normalize(Vec3(1, 0, 1));
-    const Vec3 I = evaluateLighting(m, oneDirectional(L), kP, kN, -3.0 * L,
-                                    ReflectionModel::Blinn, Precision::Float64);
+    const Vec3 I = evaluateLighting(m, oneDirectional(L), kP, kN, -3.0 * L, ReflectionModel::Blinn,
+                                    Precision::Float64);
     EXPECT_TRUE(isFinite(I));
     expectVecNear(I, Vec3(0.7 * L.z), 1e-15);
 }
@@ -246,8 +247,9 @@ Vec3 referencePhong(const Material& m, const LightSet& s, Vec3 p, Vec3 n, Vec3 e
     for (int c = 0; c < 3; ++c)
         out[c] = LV(s.ambient[c]) * LV(m.ka[c]);
     for (const Light& l : s.lights) {
-        V3L L = l.type == LightType::Point ? unit(sub(L3(l.position), L3(p)))
-                                           : unit(V3L{-l.direction.x, -l.direction.y, -l.direction.z});
+        V3L L = l.type == LightType::Point
+                    ? unit(sub(L3(l.position), L3(p)))
+                    : unit(V3L{-l.direction.x, -l.direction.y, -l.direction.z});
         LV nl = dot(N, L);
         if (nl <= 0)
             continue;
@@ -279,8 +281,10 @@ TEST(Lighting, MatchesLongDoubleReference) {
                    Vec3(rng.uniform()), 1.0 + 100.0 * rng.uniform()};
         const Vec3 p(u(), u(), u()), n(u(), u(), u()), eye = 10.0 * Vec3(u(), u(), u());
         const Vec3 ref = referencePhong(m, s, p, n, eye);
-        const Vec3 d = evaluateLighting(m, s, p, n, eye, ReflectionModel::Phong, Precision::Float64);
-        const Vec3 f = evaluateLighting(m, s, p, n, eye, ReflectionModel::Phong, Precision::Float32);
+        const Vec3 d =
+            evaluateLighting(m, s, p, n, eye, ReflectionModel::Phong, Precision::Float64);
+        const Vec3 f =
+            evaluateLighting(m, s, p, n, eye, ReflectionModel::Phong, Precision::Float32);
         for (int c = 0; c < 3; ++c) {
             worst64 = std::max(worst64, std::abs(d[c] - ref[c]));
             worst32 = std::max(worst32, std::abs(f[c] - ref[c]));
@@ -327,7 +331,8 @@ TEST(ShadeMesh, FlatLightsEachFaceAtItsCentroid) {
     for (size_t f = 0; f < out.triangleCount(); ++f) {
         const uint32_t* t = &out.indices[3 * f];
         const Vec3 centroid =
-            (Vec3(out.positions[t[0]]) + Vec3(out.positions[t[1]]) + Vec3(out.positions[t[2]])) / 3.0;
+            (Vec3(out.positions[t[0]]) + Vec3(out.positions[t[1]]) + Vec3(out.positions[t[2]])) /
+            3.0;
         EXPECT_EQ(out.faceColors[f], evaluateLighting(m.materials[0], point, centroid, kN, kEye,
                                                       ReflectionModel::Phong, Precision::Float64));
     }
@@ -336,17 +341,17 @@ TEST(ShadeMesh, FlatLightsEachFaceAtItsCentroid) {
 TEST(ShadeMesh, GouraudLightsVertices) {
     Mesh sphere = makeIcosphere(1, 1.0);
     sphere.space = Space::World;
-    const LightSet lights = oneDirectional(glm::normalize(Vec3(1, 1, 1)), Vec3(0.9, 0.8, 0.7),
-                                           Vec3(0.2));
+    const LightSet lights =
+        oneDirectional(glm::normalize(Vec3(1, 1, 1)), Vec3(0.9, 0.8, 0.7), Vec3(0.2));
     LightingCounters c;
     Mesh out = shadeMesh(sphere, lights, kEye, ShadingMode::Gouraud, ReflectionModel::Blinn, true,
                          false, Precision::Float64, c);
     ASSERT_EQ(out.colors.size(), sphere.vertexCount());
     for (size_t v = 0; v < sphere.vertexCount(); ++v)
         EXPECT_EQ(out.colors[v],
-                  clampColor(evaluateLighting(sphere.materials[0], lights, Vec3(sphere.positions[v]),
-                                              sphere.normals[v], kEye, ReflectionModel::Blinn,
-                                              Precision::Float64)));
+                  clampColor(evaluateLighting(sphere.materials[0], lights,
+                                              Vec3(sphere.positions[v]), sphere.normals[v], kEye,
+                                              ReflectionModel::Blinn, Precision::Float64)));
     EXPECT_EQ(c.evaluations, sphere.vertexCount());
     // Missing normals are computed.
     Mesh noNormals = sphere;
@@ -413,8 +418,9 @@ TEST(ShadeMesh, PhongDefersToPixels) {
     const Vec3 p(0.1, 0.9, 0.2), n(0.05, 0.45, 0.1);
     bool overflowed = true;
     const Vec3 pixel = shadePixel(pl, sphere.materials[0], p, n, &overflowed);
-    EXPECT_EQ(pixel, clampColor(evaluateLighting(sphere.materials[0], lights, p, glm::normalize(n),
-                                                 kEye, ReflectionModel::Phong, Precision::Float64)));
+    EXPECT_EQ(pixel,
+              clampColor(evaluateLighting(sphere.materials[0], lights, p, glm::normalize(n), kEye,
+                                          ReflectionModel::Phong, Precision::Float64)));
     EXPECT_FALSE(overflowed);
     // Overflow at the highlight: marked as the options say.
     pl.markOverflow = true;

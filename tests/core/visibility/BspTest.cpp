@@ -34,8 +34,8 @@ Framebuffer raycastOf(const Mesh& m, int w, int h) {
 
 // Pixels whose ids differ between a and b and whose centre is not within eps of an edge of
 // either triangle.
-int unexplainedMismatches(const Mesh& m, const Framebuffer& a, const Framebuffer& b,
-                          double eps, int* mismatches) {
+int unexplainedMismatches(const Mesh& m, const Framebuffer& a, const Framebuffer& b, double eps,
+                          int* mismatches) {
     int bad = 0;
     *mismatches = 0;
     for (int y = 0; y < a.height; ++y)
@@ -129,7 +129,8 @@ TEST(BspPieces, KeepFaceIdsAreaAndPerspectiveCorrectWeights) {
             EXPECT_NEAR(b.x + b.y + b.z, 1.0, 1e-12);
             const double w = b.x * src[0].w + b.y * src[1].w + b.z * src[2].w;
             const double x = (b.x * src[0].w * src[0].x + b.y * src[1].w * src[1].x +
-                              b.z * src[2].w * src[2].x) / w;
+                              b.z * src[2].w * src[2].x) /
+                             w;
             worstW = std::max(worstW, std::abs(w - p.v[k].w) / p.v[k].w);
             worstX = std::max(worstX, std::abs(x - p.v[k].x));
         }

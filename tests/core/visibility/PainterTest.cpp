@@ -180,9 +180,9 @@ TEST(PainterCap, AnalysisStopsAtTheCapAndSaysSo) {
 
 TEST(PainterDegenerate, ZeroAreaAndSliversGiveNoNaN) {
     Mesh m = screenMesh();
-    addTriangle(m, {5, 5, 0.5, 1}, {5, 5, 0.5, 1}, {5, 5, 0.5, 1}, 0);        // a point
-    addTriangle(m, {0, 0, 0.5, 1}, {10, 10, 0.5, 1}, {20, 20, 0.5, 1}, 1);    // collinear
-    addTriangle(m, {0, 0, 0.2, 1}, {30, 1e-7, 0.9, 1}, {60, 0.001, 0.4, 1}, 2); // sliver
+    addTriangle(m, {5, 5, 0.5, 1}, {5, 5, 0.5, 1}, {5, 5, 0.5, 1}, 0);             // a point
+    addTriangle(m, {0, 0, 0.5, 1}, {10, 10, 0.5, 1}, {20, 20, 0.5, 1}, 1);         // collinear
+    addTriangle(m, {0, 0, 0.2, 1}, {30, 1e-7, 0.9, 1}, {60, 0.001, 0.4, 1}, 2);    // sliver
     addTriangle(m, {1.2, 1.2, 0.3, 1}, {1.3, 1.2, 0.3, 1}, {1.2, 1.3, 0.3, 1}, 3); // sub-pixel
     addTriangle(m, {0, 0, 0.3, 1}, {32, 0, 0.3, 1}, {0, 32, 0.7, 1}, 4);
     Framebuffer fb(32, 32);

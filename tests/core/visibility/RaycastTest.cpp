@@ -41,13 +41,15 @@ TEST(RaycastPoint, CentreOnASharedEdgeBelongsToExactlyOneTriangle) {
     const Vec4 b[3] = {{0, 0, 0.5, 1}, {8, 8, 0.5, 1}, {0, 8, 0.5, 1}};
     double l[3];
     for (double t : {0.5, 2.5, 4.5, 7.5}) {
-        const int hits = int(pointInScreenTriangle(a, t, t, l)) + int(pointInScreenTriangle(b, t, t, l));
+        const int hits =
+            int(pointInScreenTriangle(a, t, t, l)) + int(pointInScreenTriangle(b, t, t, l));
         EXPECT_EQ(hits, 1) << t;
     }
     // Shared vertical and horizontal edges through centres.
     const Vec4 c[3] = {{2.5, 0, 0.5, 1}, {2.5, 8, 0.5, 1}, {6, 4, 0.5, 1}};
     const Vec4 d[3] = {{2.5, 0, 0.5, 1}, {-1, 4, 0.5, 1}, {2.5, 8, 0.5, 1}};
-    EXPECT_EQ(int(pointInScreenTriangle(c, 2.5, 3.5, l)) + int(pointInScreenTriangle(d, 2.5, 3.5, l)), 1);
+    EXPECT_EQ(
+        int(pointInScreenTriangle(c, 2.5, 3.5, l)) + int(pointInScreenTriangle(d, 2.5, 3.5, l)), 1);
 }
 
 // Every pixel centre strictly inside the fan's outline is covered by exactly one triangle, and
@@ -65,7 +67,8 @@ TEST(RaycastWatertight, FansAndGridsAtManyAnglesCoverEachCentreOnce) {
             rim.push_back(Vec4(32.5 + 25 * std::cos(t), 32.5 + 25 * std::sin(t), 0.5, 1));
         }
         for (int k = 0; k < spokes; ++k)
-            tris.push_back({Vec4(32.5, 32.5, 0.5, 1), rim[size_t(k)], rim[size_t((k + 1) % spokes)]});
+            tris.push_back(
+                {Vec4(32.5, 32.5, 0.5, 1), rim[size_t(k)], rim[size_t((k + 1) % spokes)]});
         // A rotated 6×6 grid of quads (two triangles each) centred on (96, 32).
         const Vec2 ux(std::cos(angle), std::sin(angle)), uy(-std::sin(angle), std::cos(angle));
         const auto g = [&](int i, int j) {
@@ -97,7 +100,8 @@ TEST(RaycastWatertight, FansAndGridsAtManyAnglesCoverEachCentreOnce) {
                 const Vec2 q = Vec2(px - 96, py - 32);
                 const double gu = glm::dot(q, ux), gv = glm::dot(q, uy);
                 const bool inGrid = std::abs(gu) < 21 && std::abs(gv) < 21;
-                onOutline = onOutline || (std::abs(std::abs(gu) - 21) < 1e-9 && std::abs(gv) <= 21) ||
+                onOutline = onOutline ||
+                            (std::abs(std::abs(gu) - 21) < 1e-9 && std::abs(gv) <= 21) ||
                             (std::abs(std::abs(gv) - 21) < 1e-9 && std::abs(gu) <= 21);
                 if (onOutline)
                     continue;

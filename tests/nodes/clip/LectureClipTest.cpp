@@ -16,10 +16,10 @@ protected:
         result_ = run("float64");
         result32_ = run("float32");
     }
-    static RunResult run(const std::string &precision) {
+    static RunResult run(const std::string& precision) {
         std::vector<Diagnostic> diagnostics;
         Graph graph = loadGraph(RF_SOURCE_DIR "/graphs/clip2d_lecture.json", diagnostics);
-        for (const char *node : {"clip_cs", "clip_lb"})
+        for (const char* node : {"clip_cs", "clip_lb"})
             applySet(graph, std::string(node) + ".precision=" + precision, diagnostics);
         validateGraph(graph, registry_, diagnostics);
         Plan plan =
@@ -62,14 +62,14 @@ TEST_F(LectureClip, SegmentsAreCutWhereTheLineMeetsTheWindow) {
     // float64: exact to 1e-9; float32: within 2 ulps of float at 512 (2·2^-14 ≈ 1.2e-4),
     // since every cut coordinate is rounded through float.
     for (auto [result, tolerance] : {std::pair{&result_, 1e-9}, std::pair{&result32_, 1.2e-4}})
-        for (const char *port : {"clip_cs.lines", "clip_lb.lines"}) {
+        for (const char* port : {"clip_cs.lines", "clip_lb.lines"}) {
             auto lines = std::dynamic_pointer_cast<const Lines>(result->values.at(port));
             ASSERT_TRUE(lines);
             ASSERT_EQ(lines->segmentCount(), expected.size()) << port;
             for (size_t s = 0; s < lines->segmentCount(); ++s) {
-                auto &e = expected.at(lines->labels[s]);
-                const Vec4 &p0 = lines->points[2 * s];
-                const Vec4 &p1 = lines->points[2 * s + 1];
+                auto& e = expected.at(lines->labels[s]);
+                const Vec4& p0 = lines->points[2 * s];
+                const Vec4& p1 = lines->points[2 * s + 1];
                 EXPECT_NEAR(p0.x, e[0], tolerance) << port << " " << lines->labels[s];
                 EXPECT_NEAR(p0.y, e[1], tolerance) << port << " " << lines->labels[s];
                 EXPECT_NEAR(p1.x, e[2], tolerance) << port << " " << lines->labels[s];
@@ -79,9 +79,9 @@ TEST_F(LectureClip, SegmentsAreCutWhereTheLineMeetsTheWindow) {
 }
 
 TEST_F(LectureClip, CountersMatchTheLecturesCases) {
-    for (const char *node : {"clip_cs", "clip_lb"}) {
-        const NodeRun *run = nullptr;
-        for (auto &r : result_.nodes)
+    for (const char* node : {"clip_cs", "clip_lb"}) {
+        const NodeRun* run = nullptr;
+        for (auto& r : result_.nodes)
             if (r.id == node)
                 run = &r;
         ASSERT_TRUE(run);
