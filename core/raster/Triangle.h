@@ -96,22 +96,22 @@ inline int64_t floorDiv(int64_t a, int64_t b) { // b > 0
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-/// The scan loop in integer type T (int64_t, or Int128 for wide coordinates).
-template <class T, class F>
-uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment) {
-    const int s = t.subpixelBits;
+/// The three edge functions of a positive-area triangle (vertices in units of 2^-(s+1) pixel)
+/// at the centre of pixel (px0, py0), their steps per pixel in x and y, and the top-left bias
+/// already subtracted from e, so that a centre is inside ⇔ e_i ≥ 0 for all i. Edge i runs
+/// from vertex a = i+1 to b = i+2 (opposite vertex i):
+/// E_i(p) = (xb − xa)(py − ya) − (yb − ya)(px − xa) ≥ 0 inside.
+template <class T>
+void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int py0, T e[3],
+                   T dEx[3], T dEy[3], T bias[3]) {
     const int64_t step = int64_t(1) << (s + 1); // one pixel in units
     const int64_t half = int64_t(1) << s;       // half a pixel in units
-    // Edge i runs from vertex a = i+1 to b = i+2 (opposite vertex i):
-    // E_i(p) = (xb − xa)(py − ya) − (yb − ya)(px − xa) ≥ 0 inside (positive area).
-    T e[3], dEx[3], dEy[3];
-    T bias[3];
-    const int64_t cx0 = int64_t(r.x0) * step + half; // centre of the first pixel, in units
-    const int64_t cy0 = int64_t(r.y0) * step + half;
+    const int64_t cx0 = int64_t(px0) * step + half; // centre of the first pixel, in units
+    const int64_t cy0 = int64_t(py0) * step + half;
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        e[i] = T(dx) * T(cy0 - t.y[a]) - T(dy) * T(cx0 - t.x[a]);
+        const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+        e[i] = T(dx) * T(cy0 - y[a]) - T(dy) * T(cx0 - x[a]);
         dEx[i] = -T(dy) * T(step);
         dEy[i] = T(dx) * T(step);
         // Top-left rule (y down, positive area): a left edge goes up (dy < 0), a top edge is
@@ -120,6 +120,13 @@ uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment)
         bias[i] = topLeft ? T(0) : T(1);
         e[i] -= bias[i]; // inside ⇔ E − bias ≥ 0
     }
+}
+
+/// The scan loop in integer type T (int64_t, or Int128 for wide coordinates).
+template <class T, class F>
+uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment) {
+    T e[3], dEx[3], dEy[3], bias[3];
+    edgeFunctions<T>(t.x, t.y, t.subpixelBits, r.x0, r.y0, e, dEx, dEy, bias);
     const double area = double(e[0] + bias[0] + e[1] + bias[1] + e[2] + bias[2]);
     const double invArea = 1.0 / area;
     uint64_t count = 0;

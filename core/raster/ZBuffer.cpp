@@ -271,21 +271,8 @@ struct TileCounters {
 // and depth arithmetic as detail::scanTriangle, evaluated from the tile's first pixel.
 template <class T, DepthFormat F, DepthCompare C>
 void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCounters& c) {
-    const int64_t step = int64_t(1) << (s + 1);
-    const int64_t half = int64_t(1) << s;
-    const int64_t cx0 = int64_t(r.x0) * step + half;
-    const int64_t cy0 = int64_t(r.y0) * step + half;
     T e[3], dEx[3], dEy[3], bias[3];
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        e[i] = T(dx) * T(cy0 - t.y[a]) - T(dy) * T(cx0 - t.x[a]);
-        dEx[i] = -T(dy) * T(step);
-        dEy[i] = T(dx) * T(step);
-        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        bias[i] = topLeft ? T(0) : T(1);
-        e[i] -= bias[i];
-    }
+    detail::edgeFunctions<T>(t.x, t.y, s, r.x0, r.y0, e, dEx, dEy, bias);
     const double invArea = t.invArea;
     const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
     const int tx = st.rect.x0, ty = st.rect.y0;
