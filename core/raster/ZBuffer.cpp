@@ -565,23 +565,96 @@ struct FrameContext {
     DepthFormat format;
     int subpixelBits;
     bool perspective;
+    bool lanes;       ///< weights four pixels at a time (AVX2)
+    bool clear;       ///< pixels no fragment reached get the background: the frame clears
+    Vec3f background; ///< when clear
 };
 
-// decodeDepth inline (the same formulas).
-inline double decodeInline(DepthFormat format, uint32_t v) {
-    switch (format) {
-    case DepthFormat::Unorm16: return double(v) / 65535.0;
-    case DepthFormat::Unorm24: return double(v) / 16777215.0;
-    case DepthFormat::Float32: return double(std::bit_cast<float>(v));
-    case DepthFormat::Float32Reversed: return 1.0 - double(std::bit_cast<float>(v));
-    }
-    return 1.0;
+// Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow.
+void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
+    const size_t i0 = fb.index(x0, y), i1 = fb.index(x1, y);
+    std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
+    std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
+    std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
+    std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
 }
 
-// Shades every pixel of the tile that a fragment passed, once, with the winner's weights.
-// What depends only on the winning triangle (its 1/w, vertex colours, id) is looked up once
-// per run of pixels with the same winner.
-template <SurfaceShading::Kind K> uint64_t resolveTile(const FrameContext& f, const TileState& st) {
+// Longest run of pixels resolveTile handles at once (a tile row), plus lane padding.
+constexpr int kRunBuffer = kTile + 4;
+
+// The weights weightsAt gives at pixels px0 … px0 + n − 1 of row py, into b0, b1, b2.
+void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int py, int s,
+                      bool perspective, double* b0, double* b1, double* b2) {
+    for (int k = 0; k < n; ++k) {
+        double b[3];
+        if (t.wide)
+            weightsAt<Int128>(t, invW, px0 + k, py, s, perspective, b);
+        else
+            weightsAt<int64_t>(t, invW, px0 + k, py, s, perspective, b);
+        b0[k] = b[0];
+        b1[k] = b[1];
+        b2[k] = b[2];
+    }
+}
+
+#if RF_ZBUFFER_AVX2
+// The same four pixels at a time, exact: along the row each edge function is E + k·D with
+// integers E, D; while |E| + (n + 3)·|D| < 2^52 every lane's E + k·D is an integer below 2^52,
+// which double holds exactly, so each lane computes double(E_k) · invArea and the
+// perspective division as weightsAt does (no fused multiply-add). False when the run is
+// outside that range (the caller then uses runWeightsScalar); b0, b1, b2 hold n rounded up to
+// a multiple of four entries.
+__attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const double invW[3],
+                                                     int px0, int n, int py, int s,
+                                                     bool perspective, double* b0, double* b1,
+                                                     double* b2) {
+    if (t.wide)
+        return false;
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int64_t cx = int64_t(px0) * step + half, cy = int64_t(py) * step + half;
+    double e[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, bb = (i + 2) % 3;
+        const int64_t dx = t.x[bb] - t.x[a], dy = t.y[bb] - t.y[a];
+        const int64_t edge = dx * (cy - t.y[a]) - dy * (cx - t.x[a]);
+        e[i] = double(edge);
+        d[i] = -double(dy) * double(step); // exact: step is a power of two
+        if (std::abs(e[i]) + double(n + kLanes) * std::abs(d[i]) >= 0x1p52)
+            return false;
+    }
+    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
+    const double invArea = t.invArea;
+    double* out1 = t.swapped ? b2 : b1;
+    double* out2 = t.swapped ? b1 : b2;
+    for (int k = 0; k < n; k += kLanes) {
+        const V4d kk = double(k) + laneIndex;
+        V4d l0 = (e[0] + kk * d[0]) * invArea;
+        V4d l1 = (e[1] + kk * d[1]) * invArea;
+        V4d l2 = (e[2] + kk * d[2]) * invArea;
+        if (perspective) {
+            const V4d q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
+            const V4d inv = 1.0 / (q0 + q1 + q2);
+            l0 = q0 * inv;
+            l1 = q1 * inv;
+            l2 = q2 * inv;
+        }
+        std::memcpy(b0 + k, &l0, sizeof l0);
+        std::memcpy(out1 + k, &l1, sizeof l1);
+        std::memcpy(out2 + k, &l2, sizeof l2);
+    }
+    return true;
+}
+#endif
+
+// Shades every pixel of row py of the tile that a fragment passed, once, with the winner's
+// weights, a run of pixels with the same winner at a time: what depends only on the winning
+// triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
+// run are computed together. With f.clear the pixels no fragment reached are cleared.
+template <SurfaceShading::Kind K>
+uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
+    constexpr bool kWeights =
+        K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     Framebuffer& fb = *f.fb;
     const Mesh& mesh = *f.mesh;
     const bool ids = !mesh.faceIds.empty();
@@ -593,15 +666,25 @@ template <SurfaceShading::Kind K> uint64_t resolveTile(const FrameContext& f, co
     Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
     Vec3f faceColor(1.0f);
     int32_t id = -1;
-    for (int py = st.rect.y0; py < st.rect.y1; ++py) {
+    alignas(32) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
+    {
         const int row = (py - st.rect.y0) * kTile - st.rect.x0;
         const size_t rowIndex = fb.index(0, py);
-        for (int px = st.rect.x0; px < st.rect.x1; ++px) {
-            const Setup* t = st.winner[row + px];
-            if (!t)
+        const Setup* const* winner = st.winner + row;
+        const uint32_t* stored = st.stored + row;
+        for (int px = st.rect.x0; px < st.rect.x1;) {
+            const Setup* t = winner[px];
+            int end = px + 1;
+            while (end < st.rect.x1 && winner[end] == t)
+                ++end;
+            const int n = end - px;
+            if (!t) {
+                if (f.clear)
+                    clearRow(fb, py, px, end, f.background);
+                px = end;
                 continue;
-            ++shaded;
-            const size_t i = rowIndex + size_t(px);
+            }
+            shaded += uint64_t(n);
             const size_t face = t->face;
             if (t != last) {
                 last = t;
@@ -612,32 +695,62 @@ template <SurfaceShading::Kind K> uint64_t resolveTile(const FrameContext& f, co
                 if constexpr (K == SurfaceShading::Kind::VertexColors)
                     for (int k = 0; k < 3; ++k)
                         vc[k] = mesh.colors[v[k]];
-                if (K != SurfaceShading::Kind::White && K != SurfaceShading::Kind::FaceColors &&
-                    f.perspective) {
+                if (kWeights && f.perspective) {
                     // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
                     invW[0] = 1.0 / pos[v[0]].w;
                     invW[1] = 1.0 / pos[v[t->swapped ? 2 : 1]].w;
                     invW[2] = 1.0 / pos[v[t->swapped ? 1 : 2]].w;
                 }
             }
-            Vec3f color = faceColor;
-            bool overflow = false;
-            if constexpr (K == SurfaceShading::Kind::VertexColors ||
-                          K == SurfaceShading::Kind::Custom) {
-                double b[3];
-                if (t->wide)
-                    weightsAt<Int128>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
-                else
-                    weightsAt<int64_t>(*t, invW, px, py, f.subpixelBits, f.perspective, b);
-                if constexpr (K == SurfaceShading::Kind::VertexColors)
-                    color = Vec3f(b[0] * vc[0] + b[1] * vc[1] + b[2] * vc[2]);
-                else
-                    color = f.shading->custom(face, b[0], b[1], b[2], &overflow);
+            if constexpr (kWeights) {
+                bool done = false;
+#if RF_ZBUFFER_AVX2
+                if (f.lanes)
+                    done = runWeightsLanes(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0,
+                                           b1, b2);
+#endif
+                if (!done)
+                    runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
+                                     b2);
             }
-            fb.color[i] = color;
-            fb.depth[i] = decodeInline(f.format, st.stored[row + px]);
-            fb.primId[i] = id;
-            fb.overflow[i] = overflow ? 1 : 0;
+            Vec3f* color = &fb.color[rowIndex + size_t(px)];
+            uint8_t* overflow = &fb.overflow[rowIndex + size_t(px)];
+            if constexpr (K == SurfaceShading::Kind::VertexColors) {
+                for (int k = 0; k < n; ++k)
+                    color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
+                std::fill(overflow, overflow + n, uint8_t(0));
+            } else if constexpr (K == SurfaceShading::Kind::Custom) {
+                for (int k = 0; k < n; ++k) {
+                    bool over = false;
+                    color[k] = f.shading->custom(face, b0[k], b1[k], b2[k], &over);
+                    overflow[k] = over ? 1 : 0;
+                }
+            } else {
+                std::fill(color, color + n, faceColor);
+                std::fill(overflow, overflow + n, uint8_t(0));
+            }
+            double* depth = &fb.depth[rowIndex + size_t(px)];
+            const uint32_t* from = stored + px;
+            switch (f.format) {
+            case DepthFormat::Unorm16:
+                for (int k = 0; k < n; ++k)
+                    depth[k] = double(from[k]) / 65535.0;
+                break;
+            case DepthFormat::Unorm24:
+                for (int k = 0; k < n; ++k)
+                    depth[k] = double(from[k]) / 16777215.0;
+                break;
+            case DepthFormat::Float32:
+                for (int k = 0; k < n; ++k)
+                    depth[k] = double(std::bit_cast<float>(from[k]));
+                break;
+            case DepthFormat::Float32Reversed:
+                for (int k = 0; k < n; ++k)
+                    depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
+                break;
+            }
+            std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
+            px = end;
         }
     }
     return shaded;
@@ -645,11 +758,20 @@ template <SurfaceShading::Kind K> uint64_t resolveTile(const FrameContext& f, co
 
 using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
 
-template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
-    // The four-lane loop needs AVX2 (AVX without FMA, so no contraction changes a result).
+// Whether the four-lane loops can run here (AVX2 without FMA, so no contraction changes a
+// result).
+bool lanesAvailable() {
 #if RF_ZBUFFER_AVX2
     static const bool lanes = __builtin_cpu_supports("avx2");
-    fast = lanes && vector ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
+    return lanes;
+#else
+    return false;
+#endif
+}
+
+template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
+#if RF_ZBUFFER_AVX2
+    fast = lanesAvailable() && vector ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
 #else
     (void)vector;
     fast = &scanInTile<int64_t, F, C>;
@@ -719,11 +841,57 @@ struct Chunk {
     ZBufferCounters counters;
 };
 
+// What one worker keeps while it draws a band: a tile state per tile of the band.
+struct BandState {
+    std::vector<TileState> tiles;
+    std::vector<uint8_t> drawn; ///< per tile: 1 when it had triangles to draw
+};
+
+// Band states handed to workers one at a time and kept from frame to frame.
+class BandStates {
+public:
+    std::unique_ptr<BandState> take(size_t tiles) {
+        std::unique_ptr<BandState> band;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            if (!free_.empty()) {
+                band = std::move(free_.back());
+                free_.pop_back();
+            }
+        }
+        if (!band)
+            band = std::make_unique<BandState>();
+        if (band->tiles.size() < tiles)
+            band->tiles.resize(tiles);
+        band->drawn.assign(tiles, 0);
+        return band;
+    }
+    void give(std::unique_ptr<BandState> band) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        free_.push_back(std::move(band));
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::unique_ptr<BandState>> free_;
+};
+
+struct BandLease {
+    BandLease(BandStates& from, size_t tiles) : states(from), band(from.take(tiles)) {}
+    ~BandLease() { states.give(std::move(band)); }
+    BandLease(const BandLease&) = delete;
+    BandLease& operator=(const BandLease&) = delete;
+    BandStates& states;
+    std::unique_ptr<BandState> band;
+};
+
 } // namespace
 
 struct ZBufferWorkspace::Impl {
     std::vector<Chunk> chunks;
+    BandStates bands;
 };
+
 
 ZBufferWorkspace::ZBufferWorkspace() : impl_(std::make_unique<Impl>()) {}
 ZBufferWorkspace::~ZBufferWorkspace() = default;
@@ -790,6 +958,14 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                    const SurfaceShading& shading, ZBufferCounters& counters,
                    ZBufferWorkspace& workspace) {
     const Mesh& mesh = screenMesh;
+    bool clear = settings.clearTo.has_value();
+    if (clear && fb.width >= 0 && fb.height >= 0) {
+        const size_t pixels = size_t(fb.width) * size_t(fb.height);
+        fb.color.resize(pixels);
+        fb.depth.resize(pixels);
+        fb.primId.resize(pixels);
+        fb.overflow.resize(pixels);
+    }
     checkInputs(mesh, fb);
     if (settings.threads < 0)
         throw InputError("z-buffer: threads must be >= 0, got " + std::to_string(settings.threads));
@@ -806,6 +982,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     const int s = settings.raster.subpixelBits;
     if (s < 0 || s > 16) { // setupTriangle's message for the first triangle, as it would fail
         if (faces == 0) {
+            if (clear)
+                clearFramebuffer(fb, *settings.clearTo, settings.threads);
             counters = ZBufferCounters{};
             return;
         }
@@ -823,6 +1001,13 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     int threads = settings.threads;
     if (threads == 0)
         threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    // The tiles cover the drawn rect; with a scissor the rest is cleared beforehand. Either
+    // way the depth buffer starts at the far plane.
+    const bool startFar = clear;
+    if (clear && rect != PixelRect::ofSize(fb.width, fb.height)) {
+        clearFramebuffer(fb, *settings.clearTo, threads);
+        clear = false;
+    }
 
     const int tilesX = (rect.width() + kTile - 1) / kTile;
     const int tilesY = (rect.height() + kTile - 1) / kTile;
@@ -896,51 +1081,50 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     if (total.rasterized > 0) {
         ScanFn scanFast, scanWide;
         scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
-        FrameContext fc{&mesh,           &fb, &shading,
-                        settings.format, s,   settings.raster.perspectiveCorrect};
-        uint64_t (*resolve)(const FrameContext&, const TileState&) = nullptr;
+        FrameContext fc{&mesh,
+                        &fb,
+                        &shading,
+                        settings.format,
+                        s,
+                        settings.raster.perspectiveCorrect,
+                        settings.vectorScan && lanesAvailable(),
+                        clear,
+                        settings.clearTo.value_or(Vec3f(0.0f))};
+        uint64_t (*resolve)(const FrameContext&, const TileState&, int) = nullptr;
         switch (shading.kind) {
         case SurfaceShading::Kind::White:
-            resolve = &resolveTile<SurfaceShading::Kind::White>;
+            resolve = &resolveRow<SurfaceShading::Kind::White>;
             break;
         case SurfaceShading::Kind::FaceColors:
-            resolve = &resolveTile<SurfaceShading::Kind::FaceColors>;
+            resolve = &resolveRow<SurfaceShading::Kind::FaceColors>;
             break;
         case SurfaceShading::Kind::VertexColors:
-            resolve = &resolveTile<SurfaceShading::Kind::VertexColors>;
+            resolve = &resolveRow<SurfaceShading::Kind::VertexColors>;
             break;
         case SurfaceShading::Kind::Custom:
-            resolve = &resolveTile<SurfaceShading::Kind::Custom>;
+            resolve = &resolveRow<SurfaceShading::Kind::Custom>;
             break;
         }
         const DepthFormat format = settings.format;
         std::vector<ZBufferCounters> tileCounters(tileCount);
         const uint32_t far = encodeDepth(format, 1.0);
-        // Pass 2: tiles handed out as workers become free. A tile's pixels belong to it alone,
-        // and it draws its triangles in mesh order, so the hand-out order never shows.
-        runBands(tileCount, threads, [&](size_t ti) {
-            const std::unique_ptr<TileState> local = std::make_unique<TileState>();
-            TileState& st = *local;
-            const int tx = int(ti % size_t(tilesX)), ty = int(ti / size_t(tilesX));
-            st.rect = {rect.x0 + tx * kTile, rect.y0 + ty * kTile,
-                       std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
-                       std::min(rect.y1, rect.y0 + (ty + 1) * kTile)};
-            bool any = false;
-            for (size_t ci = 0; ci < chunkCount; ++ci)
-                any = any || !chunks[ci].bins[ti].empty();
-            if (!any)
-                return;
+        // Depth testing of tile ti's triangles in mesh order, from the stored depth the
+        // framebuffer starts with.
+        const auto drawTile = [&](TileState& st, size_t ti) {
             // Pixels outside the rect (partial tiles, padding) hold the nearest value, which is
             // never a block's farthest.
             const bool reversed = format == DepthFormat::Float32Reversed;
             std::fill(std::begin(st.stored), std::end(st.stored), reversed ? ~0u : 0u);
             for (int py = st.rect.y0; py < st.rect.y1; ++py) {
                 const int row = (py - st.rect.y0) * kTile - st.rect.x0;
-                const double* depth = &fb.depth[fb.index(0, py)];
-                for (int px = st.rect.x0; px < st.rect.x1; ++px) {
-                    st.stored[row + px] = depth[px] == 1.0 ? far : encodeDepth(format, depth[px]);
-                    st.winner[row + px] = nullptr;
+                std::fill(st.winner + row + st.rect.x0, st.winner + row + st.rect.x1, nullptr);
+                if (startFar) {
+                    std::fill(st.stored + row + st.rect.x0, st.stored + row + st.rect.x1, far);
+                    continue;
                 }
+                const double* depth = &fb.depth[fb.index(0, py)];
+                for (int px = st.rect.x0; px < st.rect.x1; ++px)
+                    st.stored[row + px] = depth[px] == 1.0 ? far : encodeDepth(format, depth[px]);
             }
             for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
                 st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);
@@ -960,10 +1144,44 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             tc.depthTests = c.depthTests;
             tc.depthPassed = c.depthPassed;
             tc.overdraw = c.overdraw;
-            tc.shaded = resolve(fc, st);
+        };
+        // Pass 2: bands (a row of tiles) handed out as workers become free. A tile's pixels
+        // belong to it alone, and it draws its triangles in mesh order, so the hand-out order
+        // never shows. A band's tiles are drawn first, then resolved into the framebuffer row
+        // by row across the band, so the framebuffer is written in address order and no
+        // cache line of it is written by two workers.
+        runBands(size_t(tilesY), threads, [&](size_t ty) {
+            const BandLease lease(workspace.impl_->bands, size_t(tilesX));
+            std::vector<TileState>& states = lease.band->tiles;
+            std::vector<uint8_t>& drawn = lease.band->drawn;
+            const int y0 = rect.y0 + int(ty) * kTile, y1 = std::min(rect.y1, y0 + kTile);
+            for (int tx = 0; tx < tilesX; ++tx) {
+                const size_t ti = ty * size_t(tilesX) + size_t(tx);
+                TileState& st = states[size_t(tx)];
+                st.rect = {rect.x0 + tx * kTile, y0, std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
+                           y1};
+                bool any = false;
+                for (size_t ci = 0; ci < chunkCount; ++ci)
+                    any = any || !chunks[ci].bins[ti].empty();
+                drawn[size_t(tx)] = any ? 1 : 0;
+                if (any)
+                    drawTile(st, ti);
+            }
+            uint64_t shaded = 0;
+            for (int py = y0; py < y1; ++py)
+                for (int tx = 0; tx < tilesX; ++tx) {
+                    const TileState& st = states[size_t(tx)];
+                    if (drawn[size_t(tx)])
+                        shaded += resolve(fc, st, py);
+                    else if (clear)
+                        clearRow(fb, py, st.rect.x0, st.rect.x1, fc.background);
+                }
+            tileCounters[ty * size_t(tilesX)].shaded = shaded;
         });
         for (const ZBufferCounters& c : tileCounters)
             total += c;
+    } else if (clear) {
+        clearFramebuffer(fb, *settings.clearTo, threads);
     }
     counters = total;
 }

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace rf {
@@ -26,6 +27,11 @@ struct ZBufferSettings {
     /// Scan spans four pixels at a time (AVX2, when the CPU has it); off = one pixel at a time.
     /// The bytes are the same either way; the switch is there to test and measure that.
     bool vectorScan = true;
+    /// When set, the frame starts from `fb` cleared to this background (depth 1, id −1, no
+    /// overflow, as clearFramebuffer leaves it), done inside the kernel: each pixel is written
+    /// once, by the tile that owns it, instead of a clearing pass before the frame. `fb`
+    /// needs only its width and height; its arrays are resized.
+    std::optional<Vec3f> clearTo;
 };
 
 /// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,
@@ -79,7 +85,7 @@ SurfaceShading defaultSurfaceShading(const Mesh& mesh);
 /// shader's flag; shading runs once per such pixel, after visibility is resolved (deferred),
 /// so the shader is not called for fragments that are later overdrawn. The depth buffer
 /// starts from fb.depth (encoded in `format`), so a cleared framebuffer (depth 1) starts at
-/// the far plane. Triangles are set up once, binned into screen tiles in mesh order; each
+/// the far plane; with settings.clearTo it starts cleared. Triangles are set up once, binned into screen tiles in mesh order; each
 /// tile is owned by one thread, so the result is the same bytes for every thread count.
 /// `counters` is overwritten. Throws InputError for bad indices, faceIds of the wrong size,
 /// non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not match

@@ -57,7 +57,13 @@ inline std::shared_ptr<Framebuffer> clearedFramebuffer(const NodeContext& ctx) {
 class FramebufferPool {
 public:
     static constexpr size_t kKeep = 2;
-    std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) {
+    std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) { return get(ctx, true); }
+    /// The same without clearing a reused framebuffer: for a kernel that clears as it draws
+    /// (ZBufferSettings::clearTo), so the frame pays one pass over its pixels, not two.
+    std::shared_ptr<Framebuffer> uncleared(const NodeContext& ctx) { return get(ctx, false); }
+
+private:
+    std::shared_ptr<Framebuffer> get(const NodeContext& ctx, bool clear) {
         auto camera = ctx.input<Camera>("camera");
         const Vec3f background(toVec3(ctx.json("background")));
         std::shared_ptr<Framebuffer> fb;
@@ -78,11 +84,11 @@ public:
                 return fb;
             }
         }
-        clearFramebuffer(*fb, background, ctx.threads());
+        if (clear)
+            clearFramebuffer(*fb, background, ctx.threads());
         return fb;
     }
 
-private:
     std::mutex mutex_;
     std::vector<std::shared_ptr<Framebuffer>> kept_;
 };

@@ -35,7 +35,8 @@ void registerZBuffer(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        auto fb = framebuffers->cleared(ctx);
+        auto fb = framebuffers->uncleared(ctx);
+        settings.clearTo = Vec3f(toVec3(ctx.json("background")));
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
         const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();

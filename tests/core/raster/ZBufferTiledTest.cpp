@@ -284,6 +284,35 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
                 if (::testing::Test::HasFailure())
                     return;
             }
+            // Clearing inside the kernel (clearTo) gives the bytes of drawing into a new
+            // framebuffer of that background, whatever the framebuffer held before.
+            const Vec3f background(0.3f, 0.2f, 0.1f);
+            Framebuffer clearedRef(w, h, background);
+            ZBufferCounters clearedRefC;
+            s.threads = 1;
+            testing::renderZBufferReference(m, clearedRef, s, refShade, clearedRefC);
+            for (int run = 0; run < 3; ++run) {
+                s.threads = run == 0 ? 1 : 2;
+                s.vectorScan = run < 2;
+                s.clearTo = background;
+                const std::string what = std::string(sceneName(kind)) + " option " +
+                                         std::to_string(option) + ", clearTo, " +
+                                         std::to_string(s.threads) + " threads" +
+                                         (s.vectorScan ? "" : ", per-pixel scan");
+                Framebuffer fb = startFramebuffer(w, h, seed);
+                fb.overflow.assign(fb.overflow.size(), 1);
+                if (run == 2) { // only the size is needed
+                    fb.color.clear();
+                    fb.depth.clear();
+                }
+                ZBufferCounters c;
+                renderZBuffer(m, fb, s, shading, c);
+                expectSameBytes(fb, clearedRef, what);
+                expectSameCounters(c, clearedRefC, what);
+                s.clearTo.reset();
+                if (::testing::Test::HasFailure())
+                    return;
+            }
         }
     }
 }
