@@ -3,6 +3,7 @@
 #include "apps/VtkCommands.h"
 #include "apps/Compare.h"
 
+#include "core/Memory.h"
 #include "core/engine/Suggest.h"
 
 #include <CLI/CLI.hpp>
@@ -35,6 +36,7 @@ std::string withErrorTag(const std::string& message) {
 } // namespace
 
 int main(int argc, char** argv) {
+    rf::keepFreedMemory();
     CLI::App app{"RasterFlow: the classic 3-D graphics pipeline as a graph of nodes.\n"
                  "Exit codes: 0 success, 2 bad input (graph, params, mesh file, command line),\n"
                  "1 failure while running.",

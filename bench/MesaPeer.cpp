@@ -9,6 +9,7 @@
 // The second form renders one scene with the GL driver its environment selects (Mesa reads
 // GALLIUM_DRIVER and LP_NUM_THREADS when the first context is created), so the first form runs
 // it as a child process per driver configuration.
+#include "core/Memory.h"
 #include "core/engine/Engine.h"
 #include "core/io/Png.h"
 
@@ -769,6 +770,7 @@ int usage() {
 } // namespace
 
 int main(int argc, char** argv) {
+    rf::keepFreedMemory();
     fs::path scenesDir = RF_SOURCE_DIR "/bench/scenes", outDir = "bench-mesa", peer, save;
     std::set<std::string> only;
     double seconds = 2.0;

@@ -1,6 +1,7 @@
 #include "core/raster/ZBuffer.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 #include "core/raster/Tiles.h"
 
 #include <algorithm>
@@ -152,19 +153,42 @@ struct SetupContext {
     int shift; ///< s + 1: step = 2^shift
 };
 
-Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
-    bool wide = false;
+// A vertex snapped once for all the triangles that use it: x, y in units of 2^-(s+1) pixel
+// (even: the pixel centres are the odd multiples), the depth, and whether it can be drawn.
+struct SnappedVertex {
+    int64_t x, y;
+    double z;
+    uint32_t flags; ///< kVertexBad, kVertexWide
+};
+constexpr uint32_t kVertexBad = 1;  ///< not finite, w ≤ 0, 1/w not finite, or beyond wideLimit
+constexpr uint32_t kVertexWide = 2; ///< beyond fastLimit: 128-bit edge functions
+
+inline SnappedVertex snapVertex(const SetupContext& c, const Vec4& p) {
+    SnappedVertex v{0, 0, p.z, 0};
+    const double m = std::max(std::abs(p.x), std::abs(p.y));
+    const bool ok = isFinite(p) && p.w > 0.0 && std::isfinite(1.0 / p.w) && m <= c.wideLimit;
+    if (!ok) {
+        v.flags = kVertexBad;
+        return v;
+    }
+    v.flags = m > c.fastLimit ? kVertexWide : 0;
+    v.x = 2 * roundHalfAway(p.x * c.scale);
+    v.y = 2 * roundHalfAway(p.y * c.scale);
+    return v;
+}
+
+// Throws the InputError setupTriangle gives for the first bad vertex of v.
+[[noreturn]] void throwBadVertex(const SetupContext& c, const Vec4 v[3]) {
+    setupTriangle(v, *c.raster); // throws the InputError describing the vertex
+    throw InputError("rasterizer: a vertex is invalid");
+}
+
+// Classification and what the scan needs, from the triangle's snapped vertices (none bad).
+Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Setup& t) {
+    const bool wide = ((v[0]->flags | v[1]->flags | v[2]->flags) & kVertexWide) != 0;
     for (int i = 0; i < 3; ++i) {
-        const Vec4& p = v[i];
-        const double m = std::max(std::abs(p.x), std::abs(p.y));
-        const bool ok = isFinite(p) && p.w > 0.0 && std::isfinite(1.0 / p.w) && m <= c.wideLimit;
-        if (!ok) {
-            setupTriangle(v, *c.raster); // throws the InputError describing the vertex
-            throw InputError("rasterizer: vertex " + std::to_string(i) + " is invalid");
-        }
-        wide = wide || m > c.fastLimit;
-        t.x[i] = 2 * roundHalfAway(p.x * c.scale);
-        t.y[i] = 2 * roundHalfAway(p.y * c.scale);
+        t.x[i] = v[i]->x;
+        t.y[i] = v[i]->y;
     }
     const int64_t ex1 = t.x[1] - t.x[0], ey1 = t.y[1] - t.y[0];
     const int64_t ex2 = t.x[2] - t.x[0], ey2 = t.y[2] - t.y[0];
@@ -199,7 +223,7 @@ Fate prepare(const SetupContext& c, const Vec4 v[3], uint32_t face, Setup& t) {
     t.face = face;
     t.swapped = sign < 0;
     for (int i = 0; i < 3; ++i) {
-        t.z[i] = v[i].z;
+        t.z[i] = v[i]->z;
     }
     if (t.swapped) {
         std::swap(t.x[1], t.x[2]);
@@ -579,7 +603,10 @@ void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
     std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
 }
 
-// Longest run of pixels resolveTile handles at once (a tile row), plus lane padding.
+// Above this many bytes of setups binned into a band, its tiles are resolved one at a time.
+constexpr size_t kBandResolveBytes = 256 * 1024;
+
+// Longest run of pixels resolveRow handles at once (a tile row), plus lane padding.
 constexpr int kRunBuffer = kTile + 4;
 
 // The weights weightsAt gives at pixels px0 … px0 + n − 1 of row py, into b0, b1, b2.
@@ -888,6 +915,7 @@ struct BandLease {
 } // namespace
 
 struct ZBufferWorkspace::Impl {
+    std::vector<SnappedVertex> snapped;
     std::vector<Chunk> chunks;
     BandStates bands;
 };
@@ -1034,6 +1062,15 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     sc.shift = s + 1;
     const Vec4* positions = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
+    // Pass 0: every vertex snapped once (a vertex is shared by about six triangles), in fixed
+    // chunks, so the result does not depend on the thread count.
+    std::vector<SnappedVertex>& snappedVertices = workspace.impl_->snapped;
+    snappedVertices.resize(mesh.vertexCount());
+    SnappedVertex* const snapped = snappedVertices.data();
+    parallelFor(mesh.vertexCount(), threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i)
+            snapped[i] = snapVertex(sc, positions[i]);
+    });
     runBands(chunkCount, threads, [&](size_t ci) {
         Chunk& ch = chunks[ci];
         ch.begin = faces * ci / chunkCount;
@@ -1046,14 +1083,18 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         ch.setups.reserve(ch.end - ch.begin);
         Setup t;
         for (size_t f = ch.begin; f < ch.end; ++f) {
-            const Vec4 v[3] = {positions[indices[3 * f]], positions[indices[3 * f + 1]],
-                               positions[indices[3 * f + 2]]};
-            Fate fate;
-            try {
-                fate = prepare(sc, v, uint32_t(f), t);
-            } catch (const InputError& e) {
-                throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
+            const SnappedVertex* v[3] = {&snapped[indices[3 * f]], &snapped[indices[3 * f + 1]],
+                                         &snapped[indices[3 * f + 2]]};
+            if ((v[0]->flags | v[1]->flags | v[2]->flags) & kVertexBad) {
+                const Vec4 p[3] = {positions[indices[3 * f]], positions[indices[3 * f + 1]],
+                                   positions[indices[3 * f + 2]]};
+                try {
+                    throwBadVertex(sc, p);
+                } catch (const InputError& e) {
+                    throw InputError("z-buffer: triangle " + std::to_string(f) + ": " + e.what());
+                }
             }
+            const Fate fate = prepare(sc, v, uint32_t(f), t);
             switch (fate) {
             case Fate::Degenerate: ++ch.counters.degenerate; continue;
             case Fate::Culled: ++ch.counters.culled; continue;
@@ -1155,6 +1196,15 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             std::vector<TileState>& states = lease.band->tiles;
             std::vector<uint8_t>& drawn = lease.band->drawn;
             const int y0 = rect.y0 + int(ty) * kTile, y1 = std::min(rect.y1, y0 + kTile);
+            // Resolving reads the winners' setups; when the band's setups no longer fit in
+            // the cache, each tile is resolved right after it is drawn, while its setups are
+            // still there (the framebuffer is then written a tile at a time).
+            size_t bandSetups = 0;
+            for (int tx = 0; tx < tilesX; ++tx)
+                for (size_t ci = 0; ci < chunkCount; ++ci)
+                    bandSetups += chunks[ci].bins[ty * size_t(tilesX) + size_t(tx)].size();
+            const bool tileAtATime = bandSetups * sizeof(Setup) > kBandResolveBytes;
+            uint64_t shaded = 0;
             for (int tx = 0; tx < tilesX; ++tx) {
                 const size_t ti = ty * size_t(tilesX) + size_t(tx);
                 TileState& st = states[size_t(tx)];
@@ -1164,16 +1214,21 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     any = any || !chunks[ci].bins[ti].empty();
                 drawn[size_t(tx)] = any ? 1 : 0;
-                if (any)
-                    drawTile(st, ti);
+                if (!any)
+                    continue;
+                drawTile(st, ti);
+                if (tileAtATime) {
+                    for (int py = y0; py < y1; ++py)
+                        shaded += resolve(fc, st, py);
+                    drawn[size_t(tx)] = 2; // resolved
+                }
             }
-            uint64_t shaded = 0;
             for (int py = y0; py < y1; ++py)
                 for (int tx = 0; tx < tilesX; ++tx) {
                     const TileState& st = states[size_t(tx)];
-                    if (drawn[size_t(tx)])
+                    if (drawn[size_t(tx)] == 1)
                         shaded += resolve(fc, st, py);
-                    else if (clear)
+                    else if (drawn[size_t(tx)] == 0 && clear)
                         clearRow(fb, py, st.rect.x0, st.rect.x1, fc.background);
                 }
             tileCounters[ty * size_t(tilesX)].shaded = shaded;

@@ -18,7 +18,7 @@
 namespace rf {
 namespace {
 
-enum class SceneKind { Soup, Overdraw, Slivers, Huge, SharedEdges, Sphere, Grid };
+enum class SceneKind { Soup, Overdraw, Slivers, Huge, SharedEdges, Sphere, Grid, DenseSphere };
 
 const char* sceneName(SceneKind k) {
     switch (k) {
@@ -29,6 +29,7 @@ const char* sceneName(SceneKind k) {
     case SceneKind::SharedEdges: return "shared_edges";
     case SceneKind::Sphere: return "sphere";
     case SceneKind::Grid: return "grid";
+    case SceneKind::DenseSphere: return "dense_sphere";
     }
     return "?";
 }
@@ -125,8 +126,11 @@ Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
         }
         break;
     }
-    case SceneKind::Sphere: {
-        const Mesh s = makeIcosphere(3, 1.0);
+    case SceneKind::Sphere:
+    case SceneKind::DenseSphere: {
+        // The dense one has so many setups per band of tiles that each tile is resolved
+        // right after it is drawn.
+        const Mesh s = makeIcosphere(kind == SceneKind::DenseSphere ? 6 : 3, 1.0);
         for (const Vec4& p : s.positions) {
             const double wc = 3.0 - p.z;
             vertex(w / 2.0 + 0.45 * h * p.x / wc * 3, h / 2.0 - 0.45 * h * p.y / wc * 3,
@@ -336,8 +340,8 @@ INSTANTIATE_TEST_SUITE_P(
 // the same bytes as the reference.
 TEST(ZBufferTiledThreads, LargeFramesSameBytesForOneTwoFourThreads) {
     const int w = 640, h = 360;
-    for (SceneKind kind :
-         {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup, SceneKind::Grid}) {
+    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup,
+                           SceneKind::Grid, SceneKind::DenseSphere}) {
         const Mesh m = makeScene(kind, w, h, 11);
         ZBufferSettings s;
         Framebuffer ref(w, h);
