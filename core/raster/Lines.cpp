@@ -34,8 +34,12 @@ void checkEndpoint(const char* fn, const char* what, const Vec3& p) {
     }
 }
 
-/// ytela = floor(y + 0.5).
+/// The lecture's ytela = floor(y + 0.5), for coordinates whose pixel centres are the integers.
 int64_t roundPixel(double v) { return int64_t(std::floor(v + 0.5)); }
+
+/// Window coordinates (pixel (i, j) covers [i, i+1) × [j, j+1), centre (i + ½, j + ½)) to the
+/// lecture's, whose pixel centres are the integers: x − ½, y − ½, exact below 2^52.
+Vec3 centred(const Vec3& p) { return Vec3(p.x - 0.5, p.y - 0.5, p.z); }
 
 /// The rounded endpoints in (major, minor) form, ordered so the major coordinate increases.
 struct IntegerLine {
@@ -46,7 +50,8 @@ struct IntegerLine {
     int64_t dv = 0;         ///< signed minor extent
 };
 
-IntegerLine integerLine(const Vec3& p0, const Vec3& p1) {
+IntegerLine integerLine(const Vec3& window0, const Vec3& window1) {
+    const Vec3 p0 = centred(window0), p1 = centred(window1);
     const int64_t x0 = roundPixel(p0.x), y0 = roundPixel(p0.y);
     const int64_t x1 = roundPixel(p1.x), y1 = roundPixel(p1.y);
     IntegerLine line;
@@ -79,30 +84,42 @@ bool tieAt(const IntegerLine& line, int64_t k) {
 std::vector<LinePixel> rasterLineDDA(Vec3 pScreen0, Vec3 pScreen1, DdaMinor minor) {
     checkEndpoint("rasterLineDDA", "p0", pScreen0);
     checkEndpoint("rasterLineDDA", "p1", pScreen1);
-    const bool xMajor = std::abs(pScreen1.x - pScreen0.x) >= std::abs(pScreen1.y - pScreen0.y);
-    const double a0 = xMajor ? pScreen0.x : pScreen0.y, v0 = xMajor ? pScreen0.y : pScreen0.x;
-    const double a1 = xMajor ? pScreen1.x : pScreen1.y, v1 = xMajor ? pScreen1.y : pScreen1.x;
-    const double da = a1 - a0, dv = v1 - v0;
+    const Vec3 c0 = centred(pScreen0), c1 = centred(pScreen1);
+    const bool xMajor = std::abs(c1.x - c0.x) >= std::abs(c1.y - c0.y);
+    // Walk towards increasing major coordinate, from the lower end, so a segment and its
+    // reverse evaluate the same line at the same columns (and give the same pixels).
+    const double a0 = xMajor ? c0.x : c0.y, a1 = xMajor ? c1.x : c1.y;
+    const bool reversed = a1 < a0;
+    const Vec3& lo = reversed ? c1 : c0;
+    const Vec3& hi = reversed ? c0 : c1;
+    const double aLo = xMajor ? lo.x : lo.y, vLo = xMajor ? lo.y : lo.x;
+    const double aHi = xMajor ? hi.x : hi.y, vHi = xMajor ? hi.y : hi.x;
+    const double da = aHi - aLo, dv = vHi - vLo;
     // |da| ≥ |dv|, so da = 0 only for a single point.
     const double m = da != 0.0 ? dv / da : 0.0;
-    const int64_t aStart = roundPixel(a0), aEnd = roundPixel(a1);
-    const int64_t step = aEnd >= aStart ? 1 : -1;
-    const int64_t n = (aEnd - aStart) * step + 1;
+    const int64_t aStart = roundPixel(aLo), aEnd = roundPixel(aHi);
+    const int64_t n = aEnd - aStart + 1;
 
     std::vector<LinePixel> pixels;
     pixels.reserve(size_t(n));
     // y = y1 + m·(x − x1) at the first pixel column, then y = y + m per column.
-    double v = v0 + (double(aStart) - a0) * m;
-    const double mStep = double(step) * m;
+    double v = vLo + (double(aStart) - aLo) * m;
     for (int64_t i = 0; i < n; ++i) {
-        const int64_t a = aStart + i * step;
+        const int64_t a = aStart + i;
         const double vHere = minor == DdaMinor::Incremental ? v
-                             : da != 0.0                    ? v0 + ((double(a) - a0) * dv) / da
-                                                            : v0;
-        const double s = da != 0.0 ? std::clamp((double(a) - a0) / da, 0.0, 1.0) : 0.0;
-        const double depth = (1.0 - s) * pScreen0.z + s * pScreen1.z;
-        pixels.push_back(makePixel(xMajor, a, roundPixel(vHere), depth));
-        v += mStep;
+                             : da != 0.0                    ? vLo + ((double(a) - aLo) * dv) / da
+                                                            : vLo;
+        pixels.push_back(makePixel(xMajor, a, roundPixel(vHere), 0.0));
+        v += m;
+    }
+    if (reversed)
+        std::reverse(pixels.begin(), pixels.end());
+    // Depth from p0 to p1 by the fraction of the major extent at the pixel's centre.
+    const double span = a1 - a0;
+    for (LinePixel& px : pixels) {
+        const double a = double(xMajor ? px.x : px.y);
+        const double s = span != 0.0 ? std::clamp((a - a0) / span, 0.0, 1.0) : 0.0;
+        px.depth = (1.0 - s) * pScreen0.z + s * pScreen1.z;
     }
     return pixels;
 }

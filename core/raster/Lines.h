@@ -8,8 +8,10 @@
 
 namespace rf {
 
-/// A pixel of a rasterized line. Pixel (x, y) is centred on the integer point (x, y), as in the
-/// lecture's ytela = floor(y + 0.5).
+/// A pixel of a rasterized line. Lines share the triangles' pixel grid: pixel (x, y) covers
+/// [x, x+1) × [y, y+1) of window coordinates and its centre is (x + ½, y + ½). The lecture's
+/// formulas, whose pixel centres are the integers (ytela = floor(y + 0.5)), are applied to
+/// (x − ½, y − ½): a point lands in pixel (floor x, floor y).
 struct LinePixel {
     int x = 0;
     int y = 0;
@@ -26,23 +28,26 @@ enum class DdaMinor {
     /// The lecture's incremental form: v += m at each major step (rounding error accumulates,
     /// so an exact half may land on either side).
     Incremental,
-    /// The same line evaluated as v = v0 + (A − a0)·dv/da at each major coordinate A: with
-    /// integer endpoints an exact half stays exact and floor(v + 0.5) always rounds it up.
+    /// The same line evaluated as v = v0 + (A − a0)·dv/da at each major column A: with
+    /// endpoints at pixel centres an exact half stays exact and is always rounded up.
     ClosedForm,
 };
 
-// Both take screen points (x, y, depth) and return one pixel per major-axis coordinate (the
-// major axis is x when |dx| ≥ |dy|, else y), ordered from p0 to p1, covering both endpoints;
-// depth = (1 − s)·depth0 + s·depth1 with s the fraction of the way along the major axis.
-// Horizontal, vertical and single-point segments are handled. Non-finite input or a coordinate
-// beyond kMaxRasterCoordinate: InputError.
+// Both take window points (x, y, depth) and return one pixel per major-axis column (the major
+// axis is x when |dx| ≥ |dy|, else y): the columns from the endpoints' pixels, ordered from p0
+// to p1; depth = (1 − s)·depth0 + s·depth1 with s the fraction of the way along the major axis
+// at the column's centre. Both walk from the lower-major endpoint whatever the order given, so
+// a segment and its reverse give the same pixels (the list reversed). Horizontal, vertical and
+// single-point segments are handled. Non-finite input or a coordinate beyond
+// kMaxRasterCoordinate: InputError.
 
-/// DDA: the major coordinate steps by 1 from round(a0) to round(a1), the minor one follows the
-/// line v = v0 + m·(A − a0), m = dv/da, and the pixel is floor(v + 0.5) (ties round towards +v).
+/// DDA: the major column A steps by 1 between the endpoints' columns, the minor coordinate
+/// follows the line v = v0 + m·(A + ½ − a0), m = dv/da, at the column's centre, and the pixel
+/// is floor(v): a centre exactly on a pixel boundary goes to the pixel of larger v.
 std::vector<LinePixel> rasterLineDDA(Vec3 pScreen0, Vec3 pScreen1,
                                      DdaMinor minor = DdaMinor::Incremental);
 
-/// Bresenham / midpoint: endpoints rounded to integers (floor(v + 0.5)) first, then integer
+/// Bresenham / midpoint: endpoints moved to their pixels' centres first, then integer
 /// arithmetic only. Walking along increasing major coordinate (the endpoints are swapped when
 /// needed and the pixels reported from p0 to p1), with |dv| = minor extent and da = major extent,
 /// D starts at 2|dv| − da; D > 0 steps the minor coordinate (NE) and D −= 2da; D += 2|dv| each
@@ -52,13 +57,14 @@ std::vector<LinePixel> rasterLineDDA(Vec3 pScreen0, Vec3 pScreen1,
 /// decreases along the major axis and differ by one when it increases.
 std::vector<LinePixel> rasterLineBresenham(Vec3 pScreen0, Vec3 pScreen1);
 
-/// Whether the line through the rounded endpoints passes exactly through a pixel midpoint at
-/// major coordinate `major` (strictly between the endpoints), i.e. the exact minor coordinate
+/// Whether the line through the endpoints' pixel centres passes exactly through a pixel
+/// boundary at the centre of major column `major` (strictly between the endpoints), i.e. the exact minor coordinate
 /// is k + 1/2: with k = major − A0, (2·k·|dv|) mod (2·da) = da. Integer arithmetic.
 bool isTieColumn(Vec3 pScreen0, Vec3 pScreen1, int major);
 /// Number of tie columns of the segment.
 int countTieColumns(Vec3 pScreen0, Vec3 pScreen1);
-/// Pixels where rasterLineDDA(ClosedForm) and rasterLineBresenham differ for integer endpoints:
+/// Pixels where rasterLineDDA(ClosedForm) and rasterLineBresenham differ for endpoints at pixel
+/// centres:
 /// every tie column when the minor coordinate increases along the major axis, none otherwise.
 int countDdaBresenhamDifferences(Vec3 pScreen0, Vec3 pScreen1);
 

@@ -85,9 +85,13 @@ void registerLinesRaster(Registry& registry) {
         }
         for (auto& points : ctx.inputs<Points>("points")) {
             for (size_t i = 0; i < points->positions.size(); ++i) {
-                // The pixel whose centre is nearest, as for line endpoints: floor(v + 0.5).
-                int cx = int(std::floor(points->positions[i].x + 0.5));
-                int cy = int(std::floor(points->positions[i].y + 0.5));
+                // The pixel the point is in (pixel (i, j) covers [i, i+1) × [j, j+1)), as
+                // for line endpoints and triangle samples.
+                const double px = std::floor(points->positions[i].x);
+                const double py = std::floor(points->positions[i].y);
+                if (!(std::abs(px) <= kMaxRasterCoordinate && std::abs(py) <= kMaxRasterCoordinate))
+                    continue; // far outside (or not a number): no pixel of the framebuffer
+                const int cx = int(px), cy = int(py);
                 Vec3f color = points->colors.empty() ? Vec3f(1.0f) : Vec3f(points->colors[i]);
                 for (int y = cy - 1; y <= cy + 1; ++y)
                     for (int x = cx - 1; x <= cx + 1; ++x)
