@@ -27,6 +27,9 @@ std::string str(double x) {
 
 [[noreturn]] void fail(const std::string& message) { throw InputError("camera: " + message); }
 
+/// The smallest sine of the angle between up and the view direction that gives a basis.
+constexpr double kMinUpSine = 1e-10;
+
 struct Basis {
     Vec3 u, v, n;
 };
@@ -45,10 +48,15 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     const Vec3 n = back / dist;
     const Vec3 side = glm::cross(up / upLen, n);
     const double sideLen = glm::length(side);
-    // |up × n| = sin of the angle between them; below ~1e-9 rad the basis is meaningless.
-    if (!(sideLen > 1e-9))
+    // |up × n| = sin θ of the angle between the unit vectors. Each component of the cross
+    // product carries an absolute rounding error of a few ulps of 1, so the direction of
+    // u = (up × n)/|up × n| is uncertain by about 1e-16 / sin θ radians: up to sin θ = 1e-10
+    // (1e-6 rad of doubt) the basis is sound; only an up vector closer to the view direction
+    // than that is refused. The test is relative: up is normalized first.
+    if (!(sideLen >= kMinUpSine))
         fail("up " + str(up) + " is parallel to the view direction (target − eye = " + str(-back) +
-             "); choose an up vector that is not along the view direction");
+             ") within a sine of 1e-10; choose an up vector that is not along the view "
+             "direction");
     Basis b;
     b.n = n;
     b.u = side / sideLen;

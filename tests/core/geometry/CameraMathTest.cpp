@@ -49,6 +49,21 @@ TEST(CameraMath, BasisLookingDownX) {
     EXPECT_EQ(c.v, Vec3(0, 0, 1));
 }
 
+// An up vector almost, but not quite, along the view direction still defines the basis:
+// (0, 1, 1e-9) looking down −y is 1e-9 rad from parallel, far above the rounding of the
+// cross product; the tiny component alone gives the screen's up. The tolerance is relative.
+TEST(CameraMath, UpNearlyAlongTheViewDirection) {
+    for (double scale : {1.0, 1e6, 1e-6}) {
+        Camera c = makeCamera(Vec3(0, 10, 0), Vec3(0), scale * Vec3(0, 1, 1e-9));
+        finalizeCamera(c);
+        EXPECT_EQ(c.n, Vec3(0, 1, 0));
+        EXPECT_EQ(c.u, Vec3(-1, 0, 0));
+        EXPECT_EQ(c.v, Vec3(0, 0, 1));
+    }
+    Camera tooClose = makeCamera(Vec3(0, 10, 0), Vec3(0), Vec3(0, 1, 1e-11));
+    EXPECT_THROW(finalizeCamera(tooClose), InputError);
+}
+
 TEST(CameraMath, BasisOblique) {
     // eye (1,2,3), target (4,6,3): n = −(3,4,0)/5; up (0,0,1) not perpendicular to n is fine:
     // u = normalize(up × n) = (4,−3,0)/5, v = n × u = (0,0,1).
