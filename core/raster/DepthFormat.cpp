@@ -41,14 +41,26 @@ std::optional<DepthFormat> parseDepthFormat(std::string_view name) {
 }
 
 const char* depthCompareName(DepthCompare compare) {
-    return compare == DepthCompare::Less ? "less" : "lequal";
+    switch (compare) {
+    case DepthCompare::Never: return "never";
+    case DepthCompare::Less: return "less";
+    case DepthCompare::Equal: return "equal";
+    case DepthCompare::LessEqual: return "lequal";
+    case DepthCompare::Greater: return "greater";
+    case DepthCompare::NotEqual: return "notequal";
+    case DepthCompare::GreaterEqual: return "gequal";
+    case DepthCompare::Always: return "always";
+    }
+    return "?";
 }
 
 std::optional<DepthCompare> parseDepthCompare(std::string_view name) {
-    if (name == "less")
-        return DepthCompare::Less;
-    if (name == "lequal")
-        return DepthCompare::LessEqual;
+    for (DepthCompare c :
+         {DepthCompare::Never, DepthCompare::Less, DepthCompare::Equal, DepthCompare::LessEqual,
+          DepthCompare::Greater, DepthCompare::NotEqual, DepthCompare::GreaterEqual,
+          DepthCompare::Always})
+        if (name == depthCompareName(c))
+            return c;
     return std::nullopt;
 }
 

@@ -13,13 +13,14 @@ namespace rf {
 /// perspective depth crowds.
 enum class DepthFormat { Unorm16, Unorm24, Float32, Float32Reversed };
 
-/// The test a new fragment must pass against the stored depth (in depth terms: nearer wins).
-enum class DepthCompare { Less, LessEqual };
+/// The test a new fragment must pass against the stored depth, in depth terms (Less: the
+/// incoming fragment is nearer), as glDepthFunc's eight functions.
+enum class DepthCompare { Never, Less, Equal, LessEqual, Greater, NotEqual, GreaterEqual, Always };
 
 /// "unorm16", "unorm24", "float32", "float32_reversed".
 const char* depthFormatName(DepthFormat format);
 std::optional<DepthFormat> parseDepthFormat(std::string_view name);
-/// "less", "lequal".
+/// "never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always".
 const char* depthCompareName(DepthCompare compare);
 std::optional<DepthCompare> parseDepthCompare(std::string_view name);
 
@@ -34,13 +35,28 @@ uint32_t encodeDepth(DepthFormat format, double depth);
 /// float(v) ≥ 2^-30 (1 − f is exact in double there).
 double decodeDepth(DepthFormat format, uint32_t stored);
 
-/// Whether a fragment with stored value `incoming` replaces `stored`. Stored order follows
-/// depth for unorm/float32 and is inverted for reversed float32 (Less becomes Greater).
-inline bool depthPasses(DepthFormat format, DepthCompare compare, uint32_t incoming,
-                        uint32_t stored) {
-    if (format == DepthFormat::Float32Reversed)
-        return compare == DepthCompare::Less ? incoming > stored : incoming >= stored;
-    return compare == DepthCompare::Less ? incoming < stored : incoming <= stored;
+/// a `compare` b on stored values, in their own (unsigned) order.
+constexpr bool compareStored(DepthCompare compare, uint32_t a, uint32_t b) {
+    switch (compare) {
+    case DepthCompare::Never: return false;
+    case DepthCompare::Less: return a < b;
+    case DepthCompare::Equal: return a == b;
+    case DepthCompare::LessEqual: return a <= b;
+    case DepthCompare::Greater: return a > b;
+    case DepthCompare::NotEqual: return a != b;
+    case DepthCompare::GreaterEqual: return a >= b;
+    case DepthCompare::Always: return true;
+    }
+    return false;
+}
+
+/// Whether a fragment with stored value `incoming` passes against `stored`. Stored order
+/// follows depth for unorm/float32 and is inverted for reversed float32 (depth a < depth b ⇔
+/// bits a > bits b), so there the operands are exchanged.
+constexpr bool depthPasses(DepthFormat format, DepthCompare compare, uint32_t incoming,
+                           uint32_t stored) {
+    return format == DepthFormat::Float32Reversed ? compareStored(compare, stored, incoming)
+                                                  : compareStored(compare, incoming, stored);
 }
 
 /// Distance between adjacent stored values around `depth` (the depth resolution there):

@@ -251,16 +251,14 @@ template <DepthFormat F> inline uint32_t encodeInRange(double d) {
 }
 
 template <DepthFormat F, DepthCompare C> inline bool passes(uint32_t incoming, uint32_t stored) {
-    if constexpr (F == DepthFormat::Float32Reversed)
-        return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
-    else
-        return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
+    return depthPasses(F, C, incoming, stored);
 }
 
 // What one tile keeps while its triangles are drawn: the stored depth and, per pixel, the
 // triangle of the last fragment that passed (null: none yet in this call).
 struct TileState {
     PixelRect rect;
+    bool depthWrite = true; ///< a passing fragment stores its depth (glDepthMask)
     // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
     // writes back unchanged) the entries after it.
     uint32_t stored[kTile * kTile + 4];
@@ -321,7 +319,8 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
                         ++passed;
                         over += winner[px] != nullptr;
                         winner[px] = &t;
-                        stored[px] = incoming;
+                        if (st.depthWrite)
+                            stored[px] = incoming;
                     }
                 }
             }
@@ -518,9 +517,11 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
                     const V4l pass =
                         inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
                     if (anyLane(pass)) {
-                        const V4i pass32 = __builtin_convertvector(pass, V4i);
-                        const V4i next = (incoming & pass32) | (old & ~pass32);
-                        std::memcpy(stored + px, &next, sizeof next);
+                        if (st.depthWrite) {
+                            const V4i pass32 = __builtin_convertvector(pass, V4i);
+                            const V4i next = (incoming & pass32) | (old & ~pass32);
+                            std::memcpy(stored + px, &next, sizeof next);
+                        }
                         V4l who;
                         std::memcpy(&who, winner + px, sizeof who);
                         passed -= pass;
@@ -590,6 +591,7 @@ struct FrameContext {
     int subpixelBits;
     bool perspective;
     bool lanes;       ///< weights four pixels at a time (AVX2)
+    bool depthWrite;  ///< off: the depth plane keeps what it held (1 when the frame clears)
     bool clear;       ///< pixels no fragment reached get the background: the frame clears
     Vec3f background; ///< when clear
 };
@@ -758,6 +760,10 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
             }
             double* depth = &fb.depth[rowIndex + size_t(px)];
             const uint32_t* from = stored + px;
+            if (!f.depthWrite) {
+                if (f.clear)
+                    std::fill(depth, depth + n, 1.0);
+            } else {
             switch (f.format) {
             case DepthFormat::Unorm16:
                 for (int k = 0; k < n; ++k)
@@ -775,6 +781,7 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                 for (int k = 0; k < n; ++k)
                     depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
                 break;
+            }
             }
             std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
             px = end;
@@ -797,32 +804,45 @@ bool lanesAvailable() {
 }
 
 template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
+    fast = &scanInTile<int64_t, F, C>;
+    wide = &scanInTile<Int128, F, C>;
 #if RF_ZBUFFER_AVX2
-    fast = lanesAvailable() && vector ? &scanInTileSpans<F, C> : &scanInTile<int64_t, F, C>;
+    // The span loop and its block reject are for the tests where a passing fragment only
+    // brings the stored depth nearer (the blocks' farthest bound stays true).
+    if constexpr (C == DepthCompare::Less || C == DepthCompare::LessEqual)
+        if (lanesAvailable() && vector)
+            fast = &scanInTileSpans<F, C>;
 #else
     (void)vector;
-    fast = &scanInTile<int64_t, F, C>;
 #endif
-    wide = &scanInTile<Int128, F, C>;
+}
+
+template <DepthFormat F>
+void pickScanFor(DepthCompare compare, bool vector, ScanFn& fast, ScanFn& wide) {
+    switch (compare) {
+    case DepthCompare::Never: return pickScan<F, DepthCompare::Never>(vector, fast, wide);
+    case DepthCompare::Less: return pickScan<F, DepthCompare::Less>(vector, fast, wide);
+    case DepthCompare::Equal: return pickScan<F, DepthCompare::Equal>(vector, fast, wide);
+    case DepthCompare::LessEqual: return pickScan<F, DepthCompare::LessEqual>(vector, fast, wide);
+    case DepthCompare::Greater: return pickScan<F, DepthCompare::Greater>(vector, fast, wide);
+    case DepthCompare::NotEqual: return pickScan<F, DepthCompare::NotEqual>(vector, fast, wide);
+    case DepthCompare::GreaterEqual:
+        return pickScan<F, DepthCompare::GreaterEqual>(vector, fast, wide);
+    case DepthCompare::Always: return pickScan<F, DepthCompare::Always>(vector, fast, wide);
+    }
 }
 
 void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn& fast,
                    ScanFn& wide) {
-    const bool le = compare == DepthCompare::LessEqual;
     switch (format) {
     case DepthFormat::Unorm16:
-        return le ? pickScan<DepthFormat::Unorm16, DepthCompare::LessEqual>(vector, fast, wide)
-                  : pickScan<DepthFormat::Unorm16, DepthCompare::Less>(vector, fast, wide);
+        return pickScanFor<DepthFormat::Unorm16>(compare, vector, fast, wide);
     case DepthFormat::Unorm24:
-        return le ? pickScan<DepthFormat::Unorm24, DepthCompare::LessEqual>(vector, fast, wide)
-                  : pickScan<DepthFormat::Unorm24, DepthCompare::Less>(vector, fast, wide);
+        return pickScanFor<DepthFormat::Unorm24>(compare, vector, fast, wide);
     case DepthFormat::Float32:
-        return le ? pickScan<DepthFormat::Float32, DepthCompare::LessEqual>(vector, fast, wide)
-                  : pickScan<DepthFormat::Float32, DepthCompare::Less>(vector, fast, wide);
+        return pickScanFor<DepthFormat::Float32>(compare, vector, fast, wide);
     case DepthFormat::Float32Reversed:
-        return le ? pickScan<DepthFormat::Float32Reversed, DepthCompare::LessEqual>(vector, fast,
-                                                                                    wide)
-                  : pickScan<DepthFormat::Float32Reversed, DepthCompare::Less>(vector, fast, wide);
+        return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fast, wide);
     }
 }
 
@@ -1129,6 +1149,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         s,
                         settings.raster.perspectiveCorrect,
                         settings.vectorScan && lanesAvailable(),
+                        settings.depthWrite,
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f))};
         uint64_t (*resolve)(const FrameContext&, const TileState&, int) = nullptr;
@@ -1210,6 +1231,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 TileState& st = states[size_t(tx)];
                 st.rect = {rect.x0 + tx * kTile, y0, std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
                            y1};
+                st.depthWrite = settings.depthWrite;
                 bool any = false;
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     any = any || !chunks[ci].bins[ti].empty();

@@ -15,12 +15,16 @@
 
 namespace rf {
 
-/// @brief Defaults: 8 subpixel bits, perspective-correct, float32 depth, `less`, no culling,
-/// one thread. Back faces are those whose screen winding differs from `frontFace`.
+/// @brief Defaults: 8 subpixel bits, perspective-correct, float32 depth, `less`, depth writes
+/// on, no culling, one thread. Back faces are those whose screen winding differs from
+/// `frontFace`.
 struct ZBufferSettings {
     RasterSettings raster;
     DepthFormat format = DepthFormat::Float32;
     DepthCompare compare = DepthCompare::Less;
+    /// Off (glDepthMask(GL_FALSE)): a passing fragment still colours its pixel but leaves the
+    /// stored depth as it was, so every later fragment is tested against the depth before it.
+    bool depthWrite = true;
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread

@@ -18,7 +18,14 @@ void registerZBuffer(Registry& registry) {
         ParamDecl::choice("depth_format", "float32",
                           {"unorm16", "unorm24", "float32", "float32_reversed"},
                           "how depth is stored (reversed: 1 − z in float, compare greater)"),
-        ParamDecl::choice("compare", "less", {"less", "lequal"}, "depth test"),
+        ParamDecl::choice("compare", "less",
+                          {"never", "less", "equal", "lequal", "greater", "notequal", "gequal",
+                           "always"},
+                          "depth test, in depth terms (less: the nearer fragment wins), as "
+                          "glDepthFunc"),
+        ParamDecl::boolean("depth_write", true,
+                           "a passing fragment stores its depth (off: as glDepthMask(GL_FALSE), "
+                           "later fragments test against the depth before it)"),
         subpixelBitsParam(),
         perspectiveCorrectParam(),
         cullBackfacesParam(),
@@ -32,6 +39,7 @@ void registerZBuffer(Registry& registry) {
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
         settings.compare = *parseDepthCompare(ctx.string("compare"));
+        settings.depthWrite = ctx.boolean("depth_write");
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();

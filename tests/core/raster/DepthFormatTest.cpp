@@ -24,7 +24,35 @@ TEST(DepthFormat, NamesRoundTrip) {
     EXPECT_EQ(parseDepthCompare("less"), DepthCompare::Less);
     EXPECT_EQ(parseDepthCompare("lequal"), DepthCompare::LessEqual);
     EXPECT_STREQ(depthCompareName(DepthCompare::LessEqual), "lequal");
-    EXPECT_FALSE(parseDepthCompare("greater"));
+    for (const char* name :
+         {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"})
+        EXPECT_STREQ(depthCompareName(*parseDepthCompare(name)), name);
+    EXPECT_FALSE(parseDepthCompare("GL_LESS"));
+    EXPECT_FALSE(parseDepthCompare("lessequal"));
+}
+
+// Every one of glDepthFunc's tests, on stored values, against the same test on the depths the
+// stored values stand for (decodeDepth, exact in double): for reversed Z the stored order is
+// inverted, the test in depth terms is not.
+TEST(DepthFormat, EveryCompareAgreesWithTheDecodedDepths) {
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const DepthCompare all[] = {DepthCompare::Never,     DepthCompare::Less,
+                                DepthCompare::Equal,     DepthCompare::LessEqual,
+                                DepthCompare::Greater,   DepthCompare::NotEqual,
+                                DepthCompare::GreaterEqual, DepthCompare::Always};
+    for (DepthFormat f : kAll)
+        for (int i = 0; i < 4000; ++i) {
+            const double a = u(rng), b = i % 4 == 0 ? a : u(rng); // a quarter equal
+            const uint32_t ea = encodeDepth(f, a), eb = encodeDepth(f, b);
+            const double da = decodeDepth(f, ea), db = decodeDepth(f, eb);
+            const bool expected[] = {false,    da < db,  da == db, da <= db,
+                                     da > db,  da != db, da >= db, true};
+            for (int c = 0; c < 8; ++c)
+                ASSERT_EQ(depthPasses(f, all[c], ea, eb), expected[c])
+                    << depthFormatName(f) << " " << depthCompareName(all[c]) << " " << a << " "
+                    << b;
+        }
 }
 
 TEST(DepthFormat, ExactEncodings) {

@@ -158,10 +158,12 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                                    if (written[i])
                                        ++c.overdraw;
                                    written[i] = 1;
-                                   stored[i] = incoming;
+                                   if (settings.depthWrite) {
+                                       stored[i] = incoming;
+                                       fb.depth[i] = decodeDepth(format, incoming);
+                                   }
                                    bool overflow = false;
                                    fb.color[i] = shade(f, b0, b1, b2, &overflow);
-                                   fb.depth[i] = decodeDepth(format, incoming);
                                    fb.primId[i] = id;
                                    fb.overflow[i] = overflow ? 1 : 0;
                                });

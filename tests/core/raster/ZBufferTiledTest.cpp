@@ -171,8 +171,14 @@ Mesh makeScene(SceneKind kind, int w, int h, uint32_t seed) {
 
 // A framebuffer with a background and, in a few places, depth already written (including
 // values encodeDepth clamps: −0, beyond 1, NaN).
-Framebuffer startFramebuffer(int w, int h, uint32_t seed) {
+Framebuffer startFramebuffer(int w, int h, uint32_t seed, bool depthField = false) {
     Framebuffer fb(w, h, Vec3f(0.1f, 0.2f, 0.3f));
+    // For the tests other than less/lequal a cleared (far) buffer passes almost nothing: start
+    // from depths across [0.2, 0.8] instead.
+    if (depthField)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                fb.depth[fb.index(x, y)] = 0.5 + 0.3 * std::sin(0.05 * x + 0.08 * y);
     std::mt19937 rng(seed * 7 + 1);
     std::uniform_int_distribution<size_t> pick(0, fb.depth.size() - 1);
     const double special[] = {0.25, 0.5, 0.75, -0.0, 2.0, std::nan(""), 0.0, 1e-9};
@@ -214,6 +220,7 @@ void expectSameCounters(const ZBufferCounters& a, const ZBufferCounters& b,
 struct Variant {
     DepthFormat format;
     DepthCompare compare;
+    bool depthWrite = true;
 };
 
 class ZBufferTiled : public ::testing::TestWithParam<Variant> {};
@@ -222,6 +229,7 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
     const Variant v = GetParam();
     const int w = 203, h = 141; // several 64-pixel tiles, partial ones at the right and bottom
     uint32_t seed = 1;
+    uint64_t totalPassed = 0, totalFailed = 0;
     for (SceneKind kind :
          {SceneKind::Soup, SceneKind::Overdraw, SceneKind::Slivers, SceneKind::Huge,
           SceneKind::SharedEdges, SceneKind::Sphere, SceneKind::Grid}) {
@@ -237,6 +245,7 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             ZBufferSettings s;
             s.format = v.format;
             s.compare = v.compare;
+            s.depthWrite = v.depthWrite;
             s.cullBackFaces = option % 2 == 1;
             s.frontFace = seed % 3 == 0 ? Winding::Clockwise : Winding::CounterClockwise;
             s.raster.subpixelBits = option == 3 ? 4 : 8;
@@ -256,10 +265,14 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
                 c.custom = customShade;
                 return c;
             }();
-            Framebuffer ref = startFramebuffer(w, h, seed);
+            const bool field =
+                v.compare != DepthCompare::Less && v.compare != DepthCompare::LessEqual;
+            Framebuffer ref = startFramebuffer(w, h, seed, field);
             ZBufferCounters refC;
             s.threads = 1;
             testing::renderZBufferReference(m, ref, s, refShade, refC);
+            totalPassed += refC.depthPassed;
+            totalFailed += refC.depthTests - refC.depthPassed;
             for (int run = 0; run < 4; ++run) {
                 // 1, 2, 4 threads with the four-pixel span loop, then 2 with the per-pixel one.
                 const int threads = run < 3 ? 1 << run : 2;
@@ -268,20 +281,20 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
                                          std::to_string(option) + ", " + std::to_string(threads) +
                                          " threads" + (s.vectorScan ? "" : ", per-pixel scan");
                 s.threads = threads;
-                Framebuffer fb = startFramebuffer(w, h, seed);
+                Framebuffer fb = startFramebuffer(w, h, seed, field);
                 ZBufferCounters c;
                 renderZBuffer(m, fb, s, shading, c);
                 expectSameBytes(fb, ref, what);
                 expectSameCounters(c, refC, what);
                 // Shading is deferred: once per pixel written, never more than passed.
-                Framebuffer before = startFramebuffer(w, h, seed);
+                Framebuffer before = startFramebuffer(w, h, seed, field);
                 uint64_t written = 0;
                 for (size_t i = 0; i < fb.primId.size(); ++i)
                     written += fb.primId[i] != before.primId[i] ? 1 : 0;
                 EXPECT_EQ(c.shaded, written) << what;
                 EXPECT_LE(c.shaded, c.depthPassed) << what;
                 // The std::function overload gives the same bytes.
-                Framebuffer fb2 = startFramebuffer(w, h, seed);
+                Framebuffer fb2 = startFramebuffer(w, h, seed, field);
                 ZBufferCounters c2;
                 renderZBuffer(m, fb2, s, refShade, c2);
                 expectSameBytes(fb2, ref, what + " (FragmentShader)");
@@ -319,6 +332,12 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             }
         }
     }
+    // The scenes do exercise the test: fragments pass and fail, except for never and always.
+    // Exact equality of a random fragment's stored depth with the buffer's is rare, so equal
+    // may pass nothing and notequal fail nothing here (EqualSecondPass… covers them).
+    const bool rare = v.compare == DepthCompare::Equal || v.compare == DepthCompare::NotEqual;
+    EXPECT_EQ(totalPassed > 0, v.compare != DepthCompare::Never && (!rare || totalPassed > 0));
+    EXPECT_EQ(totalFailed > 0, v.compare != DepthCompare::Always && (!rare || totalFailed > 0));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -330,11 +349,62 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{DepthFormat::Float32, DepthCompare::Less},
                       Variant{DepthFormat::Float32, DepthCompare::LessEqual},
                       Variant{DepthFormat::Float32Reversed, DepthCompare::Less},
-                      Variant{DepthFormat::Float32Reversed, DepthCompare::LessEqual}),
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::LessEqual},
+                      // The other tests of glDepthFunc, and depth writes off.
+                      Variant{DepthFormat::Unorm24, DepthCompare::Never},
+                      Variant{DepthFormat::Unorm24, DepthCompare::Equal},
+                      Variant{DepthFormat::Unorm24, DepthCompare::Greater},
+                      Variant{DepthFormat::Unorm24, DepthCompare::NotEqual},
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::GreaterEqual},
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::Always},
+                      Variant{DepthFormat::Float32, DepthCompare::Greater},
+                      Variant{DepthFormat::Unorm16, DepthCompare::Equal},
+                      Variant{DepthFormat::Unorm24, DepthCompare::Less, false},
+                      Variant{DepthFormat::Float32Reversed, DepthCompare::LessEqual, false},
+                      Variant{DepthFormat::Float32, DepthCompare::Always, false}),
     [](const ::testing::TestParamInfo<Variant>& p) {
         return std::string(depthFormatName(p.param.format)) + "_" +
-               depthCompareName(p.param.compare);
+               depthCompareName(p.param.compare) + (p.param.depthWrite ? "" : "_nowrite");
     });
+
+// The classic second pass: draw with less, then draw the same mesh again with equal and depth
+// writes off in another colour: exactly the pixels the first pass left visible are recoloured
+// (the same fragments give the same stored depth), the depth plane is untouched, and no
+// hidden fragment shows through.
+TEST(ZBufferTiledCompare, EqualSecondPassRecoloursExactlyTheVisibleSurface) {
+    const int w = 203, h = 141;
+    for (DepthFormat format : {DepthFormat::Unorm24, DepthFormat::Float32Reversed}) {
+        Mesh m = makeScene(SceneKind::Overdraw, w, h, 9);
+        m.faceColors.clear();
+        ZBufferSettings s;
+        s.format = format;
+        s.threads = 2;
+        Framebuffer fb(w, h);
+        ZBufferCounters first;
+        renderZBuffer(m, fb, s, defaultSurfaceShading(m), first);
+        const Framebuffer afterFirst = fb;
+        Mesh second = m;
+        second.colors = std::vector<Vec3>(m.vertexCount(), Vec3(1.0, 0.0, 1.0));
+        s.compare = DepthCompare::Equal;
+        s.depthWrite = false;
+        ZBufferCounters again;
+        renderZBuffer(second, fb, s, defaultSurfaceShading(second), again);
+        size_t recoloured = 0;
+        for (size_t i = 0; i < fb.primId.size(); ++i) {
+            ASSERT_EQ(fb.depth[i], afterFirst.depth[i]);
+            if (afterFirst.primId[i] < 0) {
+                EXPECT_EQ(fb.primId[i], -1);
+                continue;
+            }
+            // Some other fragment may tie the winner's stored depth exactly; the id is then
+            // the last tying triangle's, the colour the second pass's.
+            EXPECT_EQ(fb.color[i], Vec3f(1.0f, 0.0f, 1.0f)) << "pixel " << i;
+            ++recoloured;
+        }
+        EXPECT_GT(recoloured, size_t(w * h / 4));
+        EXPECT_EQ(again.shaded, recoloured);
+    }
+}
 
 // Full-size scenes as the benchmark draws them: 1, 2 and 4 threads give the same bytes, and
 // the same bytes as the reference.
