@@ -31,6 +31,10 @@ struct Material {
     Vec3 kd{0.7};
     Vec3 ks{0.3};
     double shininess = 32.0;
+    /// Polygon offset (glPolygonOffset's factor and units) the z-buffer gives this material's
+    /// triangles: their fragments' depths move by factor·slope + units·r (see polygonOffset).
+    double offsetFactor = 0.0;
+    double offsetUnits = 0.0;
 };
 
 enum class LightType { Point, Directional };

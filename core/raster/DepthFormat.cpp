@@ -97,4 +97,10 @@ double depthStep(DepthFormat format, double depth) {
     return 0.0;
 }
 
+double polygonOffset(DepthFormat format, double factor, double units, double slope, double zMin,
+                     double zMax) {
+    const double r = depthStep(format, format == DepthFormat::Float32Reversed ? zMin : zMax);
+    return factor * slope + units * r;
+}
+
 } // namespace rf

@@ -63,4 +63,12 @@ constexpr bool depthPasses(DepthFormat format, DepthCompare compare, uint32_t in
 /// 1/(2^n − 1) for unorm, the float spacing of d (or of 1 − d when reversed) for float.
 double depthStep(DepthFormat format, double depth);
 
+/// glPolygonOffset's offset of a triangle, in depth terms (positive: farther, in every format):
+/// factor·slope + units·r, where slope = max(|∂z/∂x|, |∂z/∂y|) per pixel over the triangle and
+/// r = the depth resolution where the triangle's stored values are coarsest (depthStep at the
+/// vertex depth zMax, or zMin for reversed float32, whose stored value is 1 − z). Added to
+/// each fragment's depth after depth clipping, the sum clamped to [0, 1], as in GL.
+double polygonOffset(DepthFormat format, double factor, double units, double slope, double zMin,
+                     double zMax);
+
 } // namespace rf

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -118,6 +119,19 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
     t.pyMin = -detail::floorDiv(-(minY - half), step);
     t.pyMax = detail::floorDiv(maxY - half, step);
     return t;
+}
+
+double depthSlope(const int64_t x[3], const int64_t y[3], const double z[3], int subpixelBits) {
+    const double ex1 = double(x[1] - x[0]), ey1 = double(y[1] - y[0]);
+    const double ex2 = double(x[2] - x[0]), ey2 = double(y[2] - y[0]);
+    const double area2 = ex1 * ey2 - ey1 * ex2;
+    if (area2 == 0.0)
+        return 0.0;
+    const double dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+    const double perPixel = std::ldexp(1.0, subpixelBits + 1) / std::abs(area2);
+    const double dzdx = (dz1 * ey2 - dz2 * ey1) * perPixel;
+    const double dzdy = (dz2 * ex1 - dz1 * ex2) * perPixel;
+    return std::max(std::abs(dzdx), std::abs(dzdy));
 }
 
 } // namespace rf

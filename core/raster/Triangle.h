@@ -81,6 +81,11 @@ struct TriangleSetup {
 /// outside 0..16, or coordinates beyond rasterWideLimit.
 TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings);
 
+/// The largest depth slope per pixel, max(|∂z/∂x|, |∂z/∂y|), of the plane through three
+/// snapped vertices (x, y in units of 2^-(s+1) pixel, as TriangleSetup holds them); 0 for a
+/// degenerate triangle. What glPolygonOffset's factor multiplies.
+double depthSlope(const int64_t x[3], const int64_t y[3], const double z[3], int subpixelBits);
+
 /// What rasterTriangle did.
 struct RasterResult {
     Winding winding = Winding::Degenerate;

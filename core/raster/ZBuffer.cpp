@@ -102,6 +102,7 @@ struct Setup {
     double z[3];
     double invArea;   ///< 1 / (2A) in units², the integer doubled area rounded once
     PixelRect bounds; ///< candidate pixels inside the drawn rect (not empty)
+    double offset;    ///< polygon offset added to each fragment's depth (0: none)
     uint32_t face;
     bool wide;
     bool swapped;
@@ -219,6 +220,7 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     if (px1 <= px0 || py1 <= py0)
         return Fate::Offscreen;
     t.bounds = {int(px0), int(py0), int(px1), int(py1)};
+    t.offset = 0.0;
     t.wide = wide;
     t.face = face;
     t.swapped = sign < 0;
@@ -297,6 +299,7 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
     detail::edgeFunctions<T>(t.x, t.y, s, r.x0, r.y0, e, dEx, dEy, bias);
     const double invArea = t.invArea;
     const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const double offset = t.offset;
     const int tx = st.rect.x0, ty = st.rect.y0;
     uint64_t fragments = 0, clipped = 0, tests = 0, passed = 0, over = 0;
     for (int py = r.y0; py < r.y1; ++py) {
@@ -314,7 +317,8 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
                     ++clipped;
                 } else {
                     ++tests;
-                    const uint32_t incoming = encodeInRange<F>(depth);
+                    const uint32_t incoming = encodeInRange<F>(
+                        offset == 0.0 ? depth : std::clamp(depth + offset, 0.0, 1.0));
                     if (passes<F, C>(incoming, stored[px])) {
                         ++passed;
                         over += winner[px] != nullptr;
@@ -1082,6 +1086,20 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     sc.shift = s + 1;
     const Vec4* positions = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
+    bool anyOffset = false;
+    for (const Material& material : mesh.materials) {
+        if (!std::isfinite(material.offsetFactor) || !std::isfinite(material.offsetUnits))
+            throw InputError("z-buffer: polygon offset must be finite, got factor " +
+                             std::to_string(material.offsetFactor) + ", units " +
+                             std::to_string(material.offsetUnits));
+        anyOffset = anyOffset || material.offsetFactor != 0.0 || material.offsetUnits != 0.0;
+    }
+    if (anyOffset && !mesh.faceMaterials.empty())
+        for (size_t f = 0; f < faces; ++f)
+            if (mesh.faceMaterials[f] >= mesh.materials.size())
+                throw InputError("z-buffer: triangle " + std::to_string(f) + " has material " +
+                                 std::to_string(mesh.faceMaterials[f]) + " of " +
+                                 std::to_string(mesh.materials.size()));
     // Pass 0: every vertex snapped once (a vertex is shared by about six triangles), in fixed
     // chunks, so the result does not depend on the thread count.
     std::vector<SnappedVertex>& snappedVertices = workspace.impl_->snapped;
@@ -1123,6 +1141,15 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             case Fate::Raster: break;
             }
             ++ch.counters.rasterized;
+            if (anyOffset) {
+                const Material& material = mesh.materialOf(f);
+                if (material.offsetFactor != 0.0 || material.offsetUnits != 0.0)
+                    t.offset = polygonOffset(settings.format, material.offsetFactor,
+                                             material.offsetUnits,
+                                             depthSlope(t.x, t.y, t.z, s),
+                                             std::min({t.z[0], t.z[1], t.z[2]}),
+                                             std::max({t.z[0], t.z[1], t.z[2]}));
+            }
             const uint32_t k = uint32_t(ch.setups.size());
             ch.setups.push_back(t);
             const int bx0 = (t.bounds.x0 - rect.x0) / kTile,
@@ -1140,8 +1167,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         total += chunks[ci].counters;
 
     if (total.rasterized > 0) {
-        ScanFn scanFast, scanWide;
+        ScanFn scanFast, scanWide, scanPixels, unused;
         scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
+        scanFunctions(settings.format, settings.compare, false, scanPixels, unused);
         FrameContext fc{&mesh,
                         &fb,
                         &shading,
@@ -1197,7 +1225,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 for (uint32_t k : ch.bins[ti]) {
                     const Setup& t = setups[k];
                     const PixelRect r = t.bounds.intersect(st.rect);
-                    (t.wide ? scanWide : scanFast)(t, r, s, st, c);
+                    // Offset triangles take the per-pixel loop (the span loop's block reject
+                    // bounds the depth by the vertices').
+                    (t.wide ? scanWide : t.offset != 0.0 ? scanPixels : scanFast)(t, r, s, st, c);
                 }
             }
             ZBufferCounters& tc = tileCounters[ti];

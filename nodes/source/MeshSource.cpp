@@ -71,6 +71,11 @@ void registerMeshSource(Registry& registry) {
         ParamDecl::json("ks", Json::array({0.3, 0.3, 0.3}), "[r, g, b]", "specular coefficient",
                         [](const Json& v) { return checkVec3In(v, 0, 1e6); }),
         ParamDecl::number("shininess", 32.0, "Phong exponent q").atLeast(0).atMost(1e9),
+        ParamDecl::vec2("polygon_offset", Vec2(0.0, 0.0),
+                        "[factor, units] as glPolygonOffset: visibility.zbuffer moves this "
+                        "mesh's fragment depths by factor × the triangle's depth slope per pixel "
+                        "+ units × the depth format's resolution; positive = farther (a decal "
+                        "on a coplanar surface: [-1, -1])"),
     };
     d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
@@ -103,6 +108,9 @@ void registerMeshSource(Registry& registry) {
         material.kd = toVec3(ctx.json("kd"));
         material.ks = toVec3(ctx.json("ks"));
         material.shininess = ctx.number("shininess");
+        const Json offset = ctx.json("polygon_offset");
+        material.offsetFactor = offset[0].get<double>();
+        material.offsetUnits = offset[1].get<double>();
         mesh.materials = {material};
         mesh.faceMaterials.clear();
         ctx.count("vertices", double(mesh.vertexCount()));

@@ -158,6 +158,20 @@ TEST(DepthFormat, StoredOrderFollowsDepthAndCompareHonoursReversedZ) {
     EXPECT_TRUE(depthPasses(DepthFormat::Float32Reversed, DepthCompare::LessEqual, nearR, nearR));
 }
 
+// r, the units of glPolygonOffset, is the format's resolution where the triangle's stored
+// values are coarsest.
+TEST(DepthFormat, PolygonOffsetUnitsAreTheResolution) {
+    EXPECT_EQ(polygonOffset(DepthFormat::Unorm24, 0.0, 1.0, 0.5, 0.2, 0.9), 1.0 / 16777215.0);
+    EXPECT_EQ(polygonOffset(DepthFormat::Unorm16, 0.0, -2.0, 0.5, 0.2, 0.9), -2.0 / 65535.0);
+    EXPECT_EQ(polygonOffset(DepthFormat::Float32, 0.0, 1.0, 0.5, 0.2, 0.75), 0x1p-24);
+    EXPECT_EQ(polygonOffset(DepthFormat::Float32, 0.0, 1.0, 0.5, 0.2, 0.3), 0x1p-25);
+    // Reversed: stored 1 − z, coarsest at the nearest vertex: 1 − 0.25 = 0.75, 1 − 0.9 = 0.1.
+    EXPECT_EQ(polygonOffset(DepthFormat::Float32Reversed, 0.0, 1.0, 0.5, 0.25, 0.9), 0x1p-24);
+    EXPECT_EQ(polygonOffset(DepthFormat::Float32Reversed, 0.0, 1.0, 0.5, 0.9, 0.95), 0x1p-27);
+    // factor · slope + units · r.
+    EXPECT_EQ(polygonOffset(DepthFormat::Unorm24, 2.0, 0.0, 0.125, 0.2, 0.9), 0.25);
+}
+
 TEST(DepthFormat, TheLecturesDepthsAtSixteenBits) {
     // A = 0.89485, B = 0.89501: 58643.995 and 58654.48 steps of 1/65535 — unorm16 keeps them
     // apart; 0.894855 (58644.32) lands on A's code.

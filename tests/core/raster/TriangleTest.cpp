@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -577,6 +578,40 @@ TEST(TrianglePerspective, AtOnePixelTheExactValueAndTheAffineOneDiffer) {
     const double l2 = 27.5 / 48.0;
     EXPECT_NEAR(wAffine, (1.0 - l2) * 1.0 + l2 * 4.0, 1e-14);
     EXPECT_GT(wAffine - wPersp, 0.9);
+}
+
+// The slope glPolygonOffset's factor multiplies, against the plane's gradient in long double:
+// z = z0 + a·x + b·y through snapped vertices (pixel coordinates on the 1/256 grid).
+TEST(TriangleRaster, DepthSlopeIsThePlanesLargestGradient) {
+    const int s = 8;
+    const double unit = std::ldexp(1.0, s + 1); // units per pixel
+    for (const auto& [a, b] : {std::pair{0.001, 0.002}, std::pair{-0.003, 0.0005},
+                               std::pair{0.0, 0.0}, std::pair{0.25, -0.25}}) {
+        const double px[3] = {3.5, 70.25, 10.0}, py[3] = {2.0, 9.75, 40.5};
+        int64_t x[3], y[3];
+        double z[3];
+        for (int i = 0; i < 3; ++i) {
+            x[i] = int64_t(px[i] * unit);
+            y[i] = int64_t(py[i] * unit);
+            z[i] = 0.4 + a * px[i] + b * py[i];
+        }
+        // The exact plane through the three (rounded) z values, in long double.
+        const long double ex1 = px[1] - px[0], ey1 = py[1] - py[0], ex2 = px[2] - px[0],
+                          ey2 = py[2] - py[0];
+        const long double dz1 = (long double)z[1] - z[0], dz2 = (long double)z[2] - z[0];
+        const long double area = ex1 * ey2 - ey1 * ex2;
+        const long double gx = (dz1 * ey2 - dz2 * ey1) / area, gy = (dz2 * ex1 - dz1 * ex2) / area;
+        const double expected = double(std::max(std::fabs(gx), std::fabs(gy)));
+        EXPECT_NEAR(depthSlope(x, y, z, s), expected, 1e-15 + 1e-12 * expected) << a << " " << b;
+        EXPECT_NEAR(expected, std::max(std::abs(a), std::abs(b)), 1e-13);
+        // The order of the vertices does not matter.
+        const int64_t xr[3] = {x[0], x[2], x[1]}, yr[3] = {y[0], y[2], y[1]};
+        const double zr[3] = {z[0], z[2], z[1]};
+        EXPECT_EQ(depthSlope(xr, yr, zr, s), depthSlope(x, y, z, s));
+    }
+    const int64_t line[3] = {0, 512, 1024};
+    const double zs[3] = {0.1, 0.2, 0.3};
+    EXPECT_EQ(depthSlope(line, line, zs, s), 0.0); // degenerate
 }
 
 } // namespace

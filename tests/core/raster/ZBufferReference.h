@@ -141,6 +141,14 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                 Vec4 v[3];
                 gather(mesh, f, v);
                 const TriangleSetup t = setupTriangle(v, settings.raster);
+                const Material& material = mesh.materialOf(f);
+                const double offset =
+                    material.offsetFactor == 0.0 && material.offsetUnits == 0.0
+                        ? 0.0
+                        : polygonOffset(format, material.offsetFactor, material.offsetUnits,
+                                        depthSlope(t.x, t.y, t.z, settings.raster.subpixelBits),
+                                        std::min({t.z[0], t.z[1], t.z[2]}),
+                                        std::max({t.z[0], t.z[1], t.z[2]}));
                 const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
                 rasterTriangle(t, band,
                                [&](int x, int y, double depth, double b0, double b1, double b2) {
@@ -151,7 +159,10 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                                    }
                                    ++c.depthTests;
                                    const size_t i = fb.index(x, y);
-                                   const uint32_t incoming = encodeDepth(format, depth);
+                                   const uint32_t incoming = encodeDepth(
+                                       format, offset == 0.0
+                                                   ? depth
+                                                   : std::clamp(depth + offset, 0.0, 1.0));
                                    if (!depthPasses(format, compare, incoming, stored[i]))
                                        return;
                                    ++c.depthPassed;

@@ -242,6 +242,18 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
                 m.faceColors.clear();
                 m.colors.clear();
             }
+            if (option == 1) {
+                // Polygon offset on every other triangle, pushed back or pulled forward.
+                Material back, front;
+                back.offsetFactor = 1.5;
+                back.offsetUnits = 3.0;
+                front.offsetFactor = -0.5;
+                front.offsetUnits = -40.0;
+                m.materials = {Material{}, back, front};
+                m.faceMaterials.resize(m.triangleCount());
+                for (size_t f = 0; f < m.triangleCount(); ++f)
+                    m.faceMaterials[f] = uint32_t(f % 3);
+            }
             ZBufferSettings s;
             s.format = v.format;
             s.compare = v.compare;
@@ -403,6 +415,54 @@ TEST(ZBufferTiledCompare, EqualSecondPassRecoloursExactlyTheVisibleSurface) {
         }
         EXPECT_GT(recoloured, size_t(w * h / 4));
         EXPECT_EQ(again.shaded, recoloured);
+    }
+}
+
+// Two coplanar quads triangulated along different diagonals: their depths agree only up to
+// rounding, so with `less` the second shows through the first in a speckle (z-fighting).
+// Pushing the first back with polygon offset (units alone and slope alone) lets the second
+// win every pixel of the overlap.
+TEST(ZBufferTiledOffset, PolygonOffsetCuresCoplanarZFighting) {
+    const int w = 160, h = 120;
+    for (DepthFormat format : {DepthFormat::Unorm24, DepthFormat::Float32,
+                               DepthFormat::Float32Reversed}) {
+        Mesh m;
+        m.space = Space::Screen;
+        const auto depth = [](double x, double y) { return 0.31 + 0.0011 * x + 0.0027 * y; };
+        const double xs[2] = {10.3, 150.7}, ys[2] = {8.1, 111.9};
+        for (int quad = 0; quad < 2; ++quad)
+            for (int k = 0; k < 4; ++k) {
+                const double x = xs[k & 1], y = ys[k >> 1];
+                m.positions.push_back(Vec4(x, y, depth(x, y), 1.0));
+            }
+        // Quad 0 along the diagonal 0–3, quad 1 along 1–2 (vertices 4..7).
+        m.indices = {0, 1, 3, 0, 3, 2, 5, 7, 6, 5, 6, 4};
+        m.faceColors = std::vector<Vec3>{Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1)};
+        m.materials = {Material{}, Material{}};
+        m.faceMaterials = std::vector<uint32_t>{0, 0, 1, 1};
+        ZBufferSettings s;
+        s.format = format;
+        s.threads = 2;
+        const auto firstQuadPixels = [&](const Mesh& mesh) {
+            Framebuffer fb(w, h);
+            ZBufferCounters c;
+            renderZBuffer(mesh, fb, s, defaultSurfaceShading(mesh), c);
+            size_t first = 0, covered = 0;
+            for (int32_t id : fb.primId) {
+                covered += id >= 0;
+                first += id == 0 || id == 1;
+            }
+            EXPECT_GT(covered, size_t(w * h / 2));
+            return first;
+        };
+        const std::string name = depthFormatName(format);
+        EXPECT_GT(firstQuadPixels(m), 100u) << name << ": no z-fighting to cure";
+        Mesh units = m;
+        units.materials[0].offsetUnits = 2.0;
+        EXPECT_EQ(firstQuadPixels(units), 0u) << name << ", units";
+        Mesh slope = m;
+        slope.materials[0].offsetFactor = 1.0; // 1 × the slope: about one pixel's depth change
+        EXPECT_EQ(firstQuadPixels(slope), 0u) << name << ", factor";
     }
 }
 
