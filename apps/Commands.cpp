@@ -222,6 +222,8 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
                 port["space"] = spaceName(p.type.space);
             if (!p.spaceFrom.empty())
                 port["space_from"] = p.spaceFrom;
+            if (!p.spaceParam.empty())
+                port["space_param"] = p.spaceParam;
             out.push_back(port);
         }
         return out;

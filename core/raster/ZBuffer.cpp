@@ -705,6 +705,27 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
         const size_t rowIndex = fb.index(0, py);
         const Setup* const* winner = st.winner + row;
         const uint32_t* stored = st.stored + row;
+        if constexpr (K == SurfaceShading::Kind::VertexColors) {
+            // Small triangles give a new winner every pixel or two, and each needs its setup,
+            // its indices, then its vertices: a chain of cache misses. Walking the row once
+            // per link first lets the misses of different winners overlap.
+            const Setup* seen = nullptr;
+            for (int px = st.rect.x0; px < st.rect.x1; ++px)
+                if (const Setup* t = winner[px]; t && t != seen) {
+                    __builtin_prefetch(&indices[3 * size_t(t->face)]);
+                    seen = t;
+                }
+            seen = nullptr;
+            for (int px = st.rect.x0; px < st.rect.x1; ++px)
+                if (const Setup* t = winner[px]; t && t != seen) {
+                    const uint32_t* v = &indices[3 * size_t(t->face)];
+                    for (int k = 0; k < 3; ++k) {
+                        __builtin_prefetch(&mesh.colors[v[k]]);
+                        __builtin_prefetch(&pos[v[k]].w);
+                    }
+                    seen = t;
+                }
+        }
         for (int px = st.rect.x0; px < st.rect.x1;) {
             const Setup* t = winner[px];
             int end = px + 1;

@@ -29,9 +29,16 @@ std::string checkRadii(const Json& v) {
 void registerMeshSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.mesh";
-    d.brief = "→ mesh@object: a mesh file (OBJ/OFF/PLY/STL via OpenMesh) or a procedural shape";
-    d.outputs = {outPort("mesh", "mesh@object", "triangles, face ids 0..F−1, one material")};
+    d.brief = "→ mesh@S: a mesh file (OBJ/OFF/PLY/STL) or a procedural shape, in the space "
+              "`space` names (object unless told)";
+    PortDecl out = outPort("mesh", "mesh@any", "triangles, face ids 0..F−1, one material");
+    out.spaceParam = "space";
+    d.outputs = {out};
     d.params = {
+        ParamDecl::choice("space", "object", {"object", "world", "camera", "clip", "ndc", "screen"},
+                          "the space the coordinates are written in: a mesh in clip, ndc or "
+                          "screen space (x, y in pixels, z = window depth in [0, 1]) goes "
+                          "straight to the stage under study (w = 1)"),
         ParamDecl::choice("shape", "cube", {"file", "cube", "icosphere", "grid", "torus", "soup"},
                           "where the triangles come from"),
         ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file")
@@ -115,6 +122,7 @@ void registerMeshSource(Registry& registry) {
         mesh.faceMaterials.clear();
         ctx.count("vertices", double(mesh.vertexCount()));
         ctx.count("triangles", double(mesh.triangleCount()));
+        mesh.space = *parseSpace(ctx.string("space"));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(mesh)));
     };
     registry.add(std::move(d));

@@ -139,7 +139,10 @@ TEST_F(CliTest, NodesJsonDescribesEveryNodeType) {
                 return p.at("type").get<std::string>();
         return std::string("(none)");
     };
-    EXPECT_EQ(portType("source.mesh", "outputs", "mesh"), "mesh@object");
+    // The space of source.mesh's output is the one its param "space" names (object unless
+    // told).
+    EXPECT_EQ(portType("source.mesh", "outputs", "mesh"), "mesh@any");
+    EXPECT_EQ(find("source.mesh").at("outputs").at(0).at("space_param"), "space");
     EXPECT_EQ(portType("transform.model", "inputs", "mesh"), "mesh@object");
     EXPECT_EQ(portType("transform.model", "outputs", "mesh"), "mesh@world");
     EXPECT_EQ(portType("transform.view", "outputs", "mesh"), "mesh@camera");
