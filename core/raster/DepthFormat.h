@@ -10,14 +10,20 @@ namespace rf {
 
 /// How a z-buffer stores depth. Unorm: round(d·(2^n − 1)); Float32: float(d);
 /// Float32Reversed: float(1 − d), which puts float's fine spacing near the far plane where
-/// perspective depth crowds.
-enum class DepthFormat { Unorm16, Unorm24, Float32, Float32Reversed };
+/// perspective depth crowds; Decimal: round(d·10^k) with k decimal digits (1..9), the
+/// lecture's example of a depth buffer cut short (0.89485 and 0.89501 both store as 0.895).
+enum class DepthFormat { Unorm16, Unorm24, Float32, Float32Reversed, Decimal };
+
+/// Decimal digits of DepthFormat::Decimal: 1 … kMaxDecimalDigits (10^9 < 2^32). The other
+/// formats ignore the digits argument of the functions below.
+constexpr int kMaxDecimalDigits = 9;
+constexpr int kDefaultDecimalDigits = 3;
 
 /// The test a new fragment must pass against the stored depth, in depth terms (Less: the
 /// incoming fragment is nearer), as glDepthFunc's eight functions.
 enum class DepthCompare { Never, Less, Equal, LessEqual, Greater, NotEqual, GreaterEqual, Always };
 
-/// "unorm16", "unorm24", "float32", "float32_reversed".
+/// "unorm16", "unorm24", "float32", "float32_reversed", "decimal".
 const char* depthFormatName(DepthFormat format);
 std::optional<DepthFormat> parseDepthFormat(std::string_view name);
 /// "never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always".
@@ -28,12 +34,13 @@ std::optional<DepthCompare> parseDepthCompare(std::string_view name);
 /// as far); unorm values are integers, float formats hold the float's bit pattern. For every
 /// format the stored values of non-negative floats order like unsigned integers, so
 /// depthPasses compares bits directly.
-uint32_t encodeDepth(DepthFormat format, double depth);
+uint32_t encodeDepth(DepthFormat format, double depth, int digits = kDefaultDecimalDigits);
 
-/// The depth a stored value stands for, in [0,1]: v / (2^n − 1), float(v), 1 − float(v).
+/// The depth a stored value stands for, in [0,1]: v / (2^n − 1), float(v), 1 − float(v),
+/// v / 10^k.
 /// encodeDepth(decodeDepth(v)) == v for unorm and float32; for reversed float32 whenever
 /// float(v) ≥ 2^-30 (1 − f is exact in double there).
-double decodeDepth(DepthFormat format, uint32_t stored);
+double decodeDepth(DepthFormat format, uint32_t stored, int digits = kDefaultDecimalDigits);
 
 /// a `compare` b on stored values, in their own (unsigned) order.
 constexpr bool compareStored(DepthCompare compare, uint32_t a, uint32_t b) {
@@ -61,7 +68,7 @@ constexpr bool depthPasses(DepthFormat format, DepthCompare compare, uint32_t in
 
 /// Distance between adjacent stored values around `depth` (the depth resolution there):
 /// 1/(2^n − 1) for unorm, the float spacing of d (or of 1 − d when reversed) for float.
-double depthStep(DepthFormat format, double depth);
+double depthStep(DepthFormat format, double depth, int digits = kDefaultDecimalDigits);
 
 /// glPolygonOffset's offset of a triangle, in depth terms (positive: farther, in every format):
 /// factor·slope + units·r, where slope = max(|∂z/∂x|, |∂z/∂y|) per pixel over the triangle and
@@ -69,6 +76,6 @@ double depthStep(DepthFormat format, double depth);
 /// vertex depth zMax, or zMin for reversed float32, whose stored value is 1 − z). Added to
 /// each fragment's depth after depth clipping, the sum clamped to [0, 1], as in GL.
 double polygonOffset(DepthFormat format, double factor, double units, double slope, double zMin,
-                     double zMax);
+                     double zMax, int digits = kDefaultDecimalDigits);
 
 } // namespace rf

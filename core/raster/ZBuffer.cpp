@@ -239,9 +239,12 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     return Fate::Raster;
 }
 
-// Stored depth of a fragment whose depth is known to lie in [0,1]: encodeDepth inline.
-template <DepthFormat F> inline uint32_t encodeInRange(double d) {
-    if constexpr (F == DepthFormat::Unorm16) {
+// Stored depth of a fragment whose depth is known to lie in [0,1]: encodeDepth inline
+// (decimalScale = 10^digits, for the decimal format only).
+template <DepthFormat F> inline uint32_t encodeInRange(double d, double decimalScale = 0.0) {
+    if constexpr (F == DepthFormat::Decimal) {
+        return uint32_t(roundHalfAway(d * decimalScale));
+    } else if constexpr (F == DepthFormat::Unorm16) {
         return uint32_t(roundHalfAway(d * 65535.0));
     } else if constexpr (F == DepthFormat::Unorm24) {
         return uint32_t(roundHalfAway(d * 16777215.0));
@@ -261,6 +264,7 @@ template <DepthFormat F, DepthCompare C> inline bool passes(uint32_t incoming, u
 struct TileState {
     PixelRect rect;
     bool depthWrite = true; ///< a passing fragment stores its depth (glDepthMask)
+    double decimalScale = 0.0; ///< 10^digits for the decimal depth format
     // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
     // writes back unchanged) the entries after it.
     uint32_t stored[kTile * kTile + 4];
@@ -318,7 +322,8 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
                 } else {
                     ++tests;
                     const uint32_t incoming = encodeInRange<F>(
-                        offset == 0.0 ? depth : std::clamp(depth + offset, 0.0, 1.0));
+                        offset == 0.0 ? depth : std::clamp(depth + offset, 0.0, 1.0),
+                        st.decimalScale);
                     if (passes<F, C>(incoming, stored[px])) {
                         ++passed;
                         over += winner[px] != nullptr;
@@ -596,6 +601,7 @@ struct FrameContext {
     bool perspective;
     bool lanes;       ///< weights four pixels at a time (AVX2)
     bool depthWrite;  ///< off: the depth plane keeps what it held (1 when the frame clears)
+    double decimalScale; ///< 10^digits for the decimal depth format
     bool clear;       ///< pixels no fragment reached get the background: the frame clears
     Vec3f background; ///< when clear
 };
@@ -806,6 +812,10 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                 for (int k = 0; k < n; ++k)
                     depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
                 break;
+            case DepthFormat::Decimal:
+                for (int k = 0; k < n; ++k)
+                    depth[k] = double(from[k]) / f.decimalScale;
+                break;
             }
             }
             std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
@@ -834,7 +844,8 @@ template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast
 #if RF_ZBUFFER_AVX2
     // The span loop and its block reject are for the tests where a passing fragment only
     // brings the stored depth nearer (the blocks' farthest bound stays true).
-    if constexpr (C == DepthCompare::Less || C == DepthCompare::LessEqual)
+    if constexpr ((C == DepthCompare::Less || C == DepthCompare::LessEqual) &&
+                  F != DepthFormat::Decimal)
         if (lanesAvailable() && vector)
             fast = &scanInTileSpans<F, C>;
 #else
@@ -868,6 +879,7 @@ void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn
         return pickScanFor<DepthFormat::Float32>(compare, vector, fast, wide);
     case DepthFormat::Float32Reversed:
         return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fast, wide);
+    case DepthFormat::Decimal: return pickScanFor<DepthFormat::Decimal>(compare, vector, fast, wide);
     }
 }
 
@@ -1107,6 +1119,11 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     sc.shift = s + 1;
     const Vec4* positions = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
+    if (settings.format == DepthFormat::Decimal &&
+        (settings.decimalDigits < 1 || settings.decimalDigits > kMaxDecimalDigits))
+        throw InputError("z-buffer: decimal depth needs 1 to " + std::to_string(kMaxDecimalDigits) +
+                         " digits, got " + std::to_string(settings.decimalDigits));
+    const double decimalScale = std::pow(10.0, double(settings.decimalDigits));
     bool anyOffset = false;
     for (const Material& material : mesh.materials) {
         if (!std::isfinite(material.offsetFactor) || !std::isfinite(material.offsetUnits))
@@ -1169,7 +1186,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                                              material.offsetUnits,
                                              depthSlope(t.x, t.y, t.z, s),
                                              std::min({t.z[0], t.z[1], t.z[2]}),
-                                             std::max({t.z[0], t.z[1], t.z[2]}));
+                                             std::max({t.z[0], t.z[1], t.z[2]}),
+                                             settings.decimalDigits);
             }
             const uint32_t k = uint32_t(ch.setups.size());
             ch.setups.push_back(t);
@@ -1199,6 +1217,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         settings.raster.perspectiveCorrect,
                         settings.vectorScan && lanesAvailable(),
                         settings.depthWrite,
+                        decimalScale,
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f))};
         uint64_t (*resolve)(const FrameContext&, const TileState&, int) = nullptr;
@@ -1218,7 +1237,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         }
         const DepthFormat format = settings.format;
         std::vector<ZBufferCounters> tileCounters(tileCount);
-        const uint32_t far = encodeDepth(format, 1.0);
+        const int digits = settings.decimalDigits;
+        const uint32_t far = encodeDepth(format, 1.0, digits);
         // Depth testing of tile ti's triangles in mesh order, from the stored depth the
         // framebuffer starts with.
         const auto drawTile = [&](TileState& st, size_t ti) {
@@ -1235,7 +1255,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 }
                 const double* depth = &fb.depth[fb.index(0, py)];
                 for (int px = st.rect.x0; px < st.rect.x1; ++px)
-                    st.stored[row + px] = depth[px] == 1.0 ? far : encodeDepth(format, depth[px]);
+                    st.stored[row + px] =
+                        depth[px] == 1.0 ? far : encodeDepth(format, depth[px], digits);
             }
             for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
                 st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);
@@ -1283,6 +1304,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 st.rect = {rect.x0 + tx * kTile, y0, std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
                            y1};
                 st.depthWrite = settings.depthWrite;
+                st.decimalScale = decimalScale;
                 bool any = false;
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     any = any || !chunks[ci].bins[ti].empty();

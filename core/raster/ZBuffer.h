@@ -21,6 +21,7 @@ namespace rf {
 struct ZBufferSettings {
     RasterSettings raster;
     DepthFormat format = DepthFormat::Float32;
+    int decimalDigits = kDefaultDecimalDigits; ///< for DepthFormat::Decimal: 1..9
     DepthCompare compare = DepthCompare::Less;
     /// Off (glDepthMask(GL_FALSE)): a passing fragment still colours its pixel but leaves the
     /// stored depth as it was, so every later fragment is tested against the depth before it.

@@ -16,8 +16,14 @@ void registerZBuffer(Registry& registry) {
     d.outputs = {outPort("framebuffer", "framebuffer", "colour, depth and primitive id")};
     d.params = {
         ParamDecl::choice("depth_format", "float32",
-                          {"unorm16", "unorm24", "float32", "float32_reversed"},
-                          "how depth is stored (reversed: 1 − z in float, compare greater)"),
+                          {"unorm16", "unorm24", "float32", "float32_reversed", "decimal"},
+                          "how depth is stored (reversed: 1 − z in float, compare greater; "
+                          "decimal: rounded to decimal_digits digits, as in the lecture)"),
+        ParamDecl::integer("decimal_digits", kDefaultDecimalDigits,
+                           "digits of the decimal depth format: 0.89485 stores as 0.895 with 3")
+            .atLeast(1)
+            .atMost(kMaxDecimalDigits)
+            .readWhen("depth_format", {"decimal"}),
         ParamDecl::choice("compare", "less",
                           {"never", "less", "equal", "lequal", "greater", "notequal", "gequal",
                            "always"},
@@ -38,6 +44,8 @@ void registerZBuffer(Registry& registry) {
         auto mesh = ctx.input<Mesh>("mesh");
         ZBufferSettings settings;
         settings.format = *parseDepthFormat(ctx.string("depth_format"));
+        if (settings.format == DepthFormat::Decimal)
+            settings.decimalDigits = int(ctx.integer("decimal_digits"));
         settings.compare = *parseDepthCompare(ctx.string("compare"));
         settings.depthWrite = ctx.boolean("depth_write");
         settings.raster = rasterSettings(ctx);

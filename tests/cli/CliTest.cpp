@@ -229,6 +229,24 @@ TEST_F(CliTest, ValidateDoesNotRunNodes) {
 
 // --- run ---------------------------------------------------------------------------------
 
+// The lecture's decimal depth example (graphs/depth_decimal.json): with three digits face B,
+// drawn second, covers A over their whole 48 × 32 overlap although A is nearer; with five
+// digits every fragment of B there fails the test.
+TEST_F(CliTest, DecimalDepthInvertsVisibilityAtThreeDigitsNotFive) {
+    const std::string out = tmp("decimal");
+    auto r = rasterflow({"run", "graphs/depth_decimal.json", "-o", out, "-q"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    const json nodes = readJson(out + "/stats.json").at("nodes");
+    const json three = nodes.at("three_digits").at("counters");
+    const json five = nodes.at("five_digits").at("counters");
+    const double overlap = 48 * 32;
+    EXPECT_EQ(three.at("overdraw").get<double>(), overlap);
+    EXPECT_EQ(three.at("depth_passed").get<double>(), three.at("depth_tests").get<double>());
+    EXPECT_EQ(five.at("overdraw").get<double>(), 0.0);
+    EXPECT_EQ(five.at("depth_tests").get<double>() - five.at("depth_passed").get<double>(),
+              overlap);
+}
+
 TEST_F(CliTest, RunWritesSinkOutputsAndStats) {
     const std::string out = tmp("small");
     auto r = rasterflow({"run", kSmall, "-o", out});

@@ -12,7 +12,7 @@ namespace rf {
 namespace {
 
 constexpr DepthFormat kAll[] = {DepthFormat::Unorm16, DepthFormat::Unorm24, DepthFormat::Float32,
-                                DepthFormat::Float32Reversed};
+                                DepthFormat::Float32Reversed, DepthFormat::Decimal};
 
 TEST(DepthFormat, NamesRoundTrip) {
     for (DepthFormat f : kAll)
@@ -107,6 +107,7 @@ long double halfStep(DepthFormat f, long double d) {
     case DepthFormat::Float32: return d == 0 ? 0 : std::ldexp(1.0L, std::ilogb(double(d)) - 24);
     case DepthFormat::Float32Reversed:
         return d == 1 ? 0 : std::ldexp(1.0L, std::ilogb(double(1 - d)) - 24);
+    case DepthFormat::Decimal: return 0.5L / 1000.0L; // the default three digits
     }
     return 0;
 }
@@ -156,6 +157,32 @@ TEST(DepthFormat, StoredOrderFollowsDepthAndCompareHonoursReversedZ) {
     EXPECT_FALSE(depthPasses(DepthFormat::Float32Reversed, DepthCompare::Less, farR, nearR));
     EXPECT_FALSE(depthPasses(DepthFormat::Float32Reversed, DepthCompare::Less, nearR, nearR));
     EXPECT_TRUE(depthPasses(DepthFormat::Float32Reversed, DepthCompare::LessEqual, nearR, nearR));
+}
+
+// The lecture's example: faces A = 0.89485 and B = 0.89501 round to the same 0.895 with three
+// digits, so the test cannot tell them apart; five digits can.
+TEST(DepthFormat, DecimalDigitsAsInTheLecture) {
+    const DepthFormat d = DepthFormat::Decimal;
+    EXPECT_EQ(encodeDepth(d, 0.89485, 3), 895u);
+    EXPECT_EQ(encodeDepth(d, 0.89501, 3), 895u);
+    EXPECT_EQ(decodeDepth(d, 895u, 3), 0.895);
+    EXPECT_FALSE(depthPasses(d, DepthCompare::Less, encodeDepth(d, 0.89485, 3),
+                             encodeDepth(d, 0.89501, 3))); // A cannot win against B
+    EXPECT_EQ(encodeDepth(d, 0.89485, 5), 89485u);
+    EXPECT_EQ(encodeDepth(d, 0.89501, 5), 89501u);
+    EXPECT_TRUE(depthPasses(d, DepthCompare::Less, 89485u, 89501u));
+    EXPECT_EQ(encodeDepth(d, 1.0, 9), 1000000000u);
+    EXPECT_EQ(encodeDepth(d, 0.0, 1), 0u);
+    EXPECT_EQ(encodeDepth(d, 0.25, 1), 3u); // 2.5 rounds half away from zero
+    EXPECT_EQ(depthStep(d, 0.5, 4), 1e-4);
+    for (int digits = 1; digits <= kMaxDecimalDigits; ++digits) {
+        for (uint32_t v : {0u, 1u, 7u, 999u}) {
+            if (v <= uint32_t(std::pow(10.0, digits))) {
+                EXPECT_EQ(encodeDepth(d, decodeDepth(d, v, digits), digits), v) << digits;
+            }
+        }
+    }
+    EXPECT_EQ(parseDepthFormat("decimal"), DepthFormat::Decimal);
 }
 
 // r, the units of glPolygonOffset, is the format's resolution where the triangle's stored

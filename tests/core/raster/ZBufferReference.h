@@ -117,7 +117,7 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
         // Stored depth in the chosen format, starting from what the framebuffer holds.
         std::vector<uint32_t> stored(n);
         for (size_t i = 0; i < n; ++i)
-            stored[i] = encodeDepth(settings.format, fb.depth[i]);
+            stored[i] = encodeDepth(settings.format, fb.depth[i], settings.decimalDigits);
         std::vector<uint8_t> written(n, 0); // one byte per pixel: bands never share a byte
 
         int threads = settings.threads;
@@ -148,7 +148,8 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                         : polygonOffset(format, material.offsetFactor, material.offsetUnits,
                                         depthSlope(t.x, t.y, t.z, settings.raster.subpixelBits),
                                         std::min({t.z[0], t.z[1], t.z[2]}),
-                                        std::max({t.z[0], t.z[1], t.z[2]}));
+                                        std::max({t.z[0], t.z[1], t.z[2]}),
+                                        settings.decimalDigits);
                 const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
                 rasterTriangle(t, band,
                                [&](int x, int y, double depth, double b0, double b1, double b2) {
@@ -162,7 +163,8 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                                    const uint32_t incoming = encodeDepth(
                                        format, offset == 0.0
                                                    ? depth
-                                                   : std::clamp(depth + offset, 0.0, 1.0));
+                                                   : std::clamp(depth + offset, 0.0, 1.0),
+                                       settings.decimalDigits);
                                    if (!depthPasses(format, compare, incoming, stored[i]))
                                        return;
                                    ++c.depthPassed;
@@ -171,7 +173,8 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                                    written[i] = 1;
                                    if (settings.depthWrite) {
                                        stored[i] = incoming;
-                                       fb.depth[i] = decodeDepth(format, incoming);
+                                       fb.depth[i] =
+                                           decodeDepth(format, incoming, settings.decimalDigits);
                                    }
                                    bool overflow = false;
                                    fb.color[i] = shade(f, b0, b1, b2, &overflow);

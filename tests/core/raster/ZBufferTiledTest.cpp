@@ -373,7 +373,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{DepthFormat::Unorm16, DepthCompare::Equal},
                       Variant{DepthFormat::Unorm24, DepthCompare::Less, false},
                       Variant{DepthFormat::Float32Reversed, DepthCompare::LessEqual, false},
-                      Variant{DepthFormat::Float32, DepthCompare::Always, false}),
+                      Variant{DepthFormat::Float32, DepthCompare::Always, false},
+                      // The lecture's decimal depth (three digits by default).
+                      Variant{DepthFormat::Decimal, DepthCompare::Less},
+                      Variant{DepthFormat::Decimal, DepthCompare::LessEqual}),
     [](const ::testing::TestParamInfo<Variant>& p) {
         return std::string(depthFormatName(p.param.format)) + "_" +
                depthCompareName(p.param.compare) + (p.param.depthWrite ? "" : "_nowrite");
