@@ -17,7 +17,6 @@ namespace {
 // order: E_i(p) = s_i·(dx_i (p_y − ay_i) − dy_i (p_x − ax_i)).
 struct RayTriangle {
     double ax[3], ay[3], dx[3], dy[3], s[3];
-    bool topLeft[3];
     double z[3], invW[3];
     PixelRect bounds; // pixels whose centres lie in the bounding box (unclamped in brute force)
     uint32_t face = 0;
@@ -41,10 +40,6 @@ bool prepare(const Vec4 in[3], uint32_t face, RayTriangle& t, double& area2) {
     for (int i = 0; i < 3; ++i) {
         const Vec4& a = v[(i + 1) % 3];
         const Vec4& b = v[(i + 2) % 3];
-        // Top-left rule with y down and positive area: a left edge goes up, a top edge is
-        // horizontal going right.
-        const double odx = b.x - a.x, ody = b.y - a.y;
-        t.topLeft[i] = ody < 0.0 || (ody == 0.0 && odx > 0.0);
         const bool flip = lexLess(b, a);
         const Vec4& c0 = flip ? b : a;
         const Vec4& c1 = flip ? a : b;
@@ -67,11 +62,14 @@ bool prepare(const Vec4 in[3], uint32_t face, RayTriangle& t, double& area2) {
     return true;
 }
 
-// Screen-linear weights λ (of the oriented vertices) when the centre is inside.
+// Screen-linear weights λ (of the oriented vertices) when the centre is in the closed
+// triangle: a point on an edge or a vertex is inside (watertight: the same edge is evaluated
+// to exactly opposite values from both sides, so no point between two triangles is missed,
+// and a point on the mesh's outer boundary is hit).
 inline bool inside(const RayTriangle& t, double px, double py, double e[3]) {
     for (int i = 0; i < 3; ++i) {
         e[i] = t.s[i] * (t.dx[i] * (py - t.ay[i]) - t.dy[i] * (px - t.ax[i]));
-        if (!(e[i] > 0.0 || (e[i] == 0.0 && t.topLeft[i])))
+        if (!(e[i] >= 0.0))
             return false;
     }
     return true;

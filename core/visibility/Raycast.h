@@ -49,8 +49,10 @@ struct RayHit {
 /// Whether (px, py) is inside screen triangle v (x, y only), the weights it has there and the
 /// orientation. Edge functions are evaluated with each edge's endpoints in a canonical order
 /// (lexicographically smaller first), so two triangles sharing an edge see exactly opposite
-/// values; a centre exactly on an edge belongs to the triangle for which the edge is top or
-/// left (the kernel's rule), so coverage of a mesh is watertight and never doubled.
+/// values. The triangle is closed: a centre exactly on an edge or vertex is inside every
+/// triangle that has it (watertight: no ray slips between two triangles, and a ray through
+/// the mesh's outer boundary hits); the nearest-hit rule of renderRaycast then reports
+/// exactly one of them.
 /// λ are the screen-linear weights; false for zero area or a point outside.
 bool pointInScreenTriangle(const Vec4 v[3], double px, double py, double lambda[3]);
 
@@ -58,8 +60,8 @@ bool pointInScreenTriangle(const Vec4 v[3], double px, double py, double lambda[
 /// no culling): the reference the grid-accelerated renderer is tested against.
 RayHit castRayBruteForce(const Mesh& screenMesh, int x, int y);
 
-/// For every pixel, the nearest triangle whose interior (top-left rule on edges) holds the
-/// pixel centre and whose depth there is in [0,1]: nearest = largest perspective-correct 1/w
+/// For every pixel, the nearest triangle whose closed area holds the pixel centre (see
+/// pointInScreenTriangle) and whose depth there is in [0,1]: nearest = largest perspective-correct 1/w
 /// (Σ λ_i / w_i), then smallest depth (orthographic cameras have w = 1), then lowest face
 /// index. Writes colour = shade(face, b), depth (screen-linear, unquantized), primId and
 /// overflow; other pixels keep fb's contents. Candidates come from a uniform grid of cells

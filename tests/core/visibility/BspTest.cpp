@@ -92,9 +92,15 @@ TEST(BspCycles, PiercingTrianglesMatchRayCastingAwayFromTheIntersection) {
             const size_t i = fb.index(x, y);
             if (fb.primId[i] == exact.primId[i])
                 continue;
-            // Allowed only where the two depths are within rounding of each other.
+            // Allowed only where the two depths are within rounding of each other, or where
+            // the centre lies exactly on an edge: the BSP's pieces are drawn by the z-buffer's
+            // kernel (top-left rule), the ray caster's triangles are closed.
+            bool onEdge = false;
+            for (int32_t id : {fb.primId[i], exact.primId[i]})
+                if (id >= 0)
+                    onEdge = onEdge || nearEdgeOf(m, faceOfId(m, id), x, y, 1e-9);
             const double dz = std::abs(fb.depth[i] - exact.depth[i]);
-            diff += dz > 1e-9;
+            diff += dz > 1e-9 && !onEdge;
         }
     EXPECT_EQ(diff, 0);
 }

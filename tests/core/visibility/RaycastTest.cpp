@@ -35,25 +35,72 @@ TEST(RaycastPoint, CentroidHasEqualWeights) {
     EXPECT_NEAR(l[2], 1.0 / 9.0, 1e-15); // vertex (9, 0): x / 9
 }
 
-TEST(RaycastPoint, CentreOnASharedEdgeBelongsToExactlyOneTriangle) {
+// Watertight: a point on an edge shared by two triangles is in both (the edge is evaluated to
+// exactly opposite values from the two sides, so neither can miss it), and the renderer
+// reports exactly one of them (the lower face at equal depth).
+TEST(RaycastPoint, CentreOnASharedEdgeIsInBothAndRenderedOnce) {
     // Two triangles sharing the diagonal (0,0)–(8,8), which holds the point (2.5, 2.5).
     const Vec4 a[3] = {{0, 0, 0.5, 1}, {8, 0, 0.5, 1}, {8, 8, 0.5, 1}};
     const Vec4 b[3] = {{0, 0, 0.5, 1}, {8, 8, 0.5, 1}, {0, 8, 0.5, 1}};
     double l[3];
     for (double t : {0.5, 2.5, 4.5, 7.5}) {
-        const int hits =
-            int(pointInScreenTriangle(a, t, t, l)) + int(pointInScreenTriangle(b, t, t, l));
-        EXPECT_EQ(hits, 1) << t;
+        EXPECT_TRUE(pointInScreenTriangle(a, t, t, l)) << t;
+        EXPECT_TRUE(pointInScreenTriangle(b, t, t, l)) << t;
+        EXPECT_FALSE(pointInScreenTriangle(a, t - 0.25, t, l)) << t; // just off the edge
+        EXPECT_TRUE(pointInScreenTriangle(b, t - 0.25, t, l)) << t;
     }
-    // Shared vertical and horizontal edges through centres.
+    Mesh m;
+    m.space = Space::Screen;
+    m.positions = std::vector<Vec4>{{0, 0, 0.5, 1}, {8, 0, 0.5, 1}, {8, 8, 0.5, 1}, {0, 8, 0.5, 1}};
+    m.indices = std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
+    for (int k = 0; k < 8; ++k) {
+        const RayHit h = castRayBruteForce(m, k, k); // (k + ½, k + ½) is on the diagonal
+        EXPECT_TRUE(h.hit) << k;
+        EXPECT_EQ(h.face, 0u) << k;
+    }
+    // Shared vertical edge through centres.
     const Vec4 c[3] = {{2.5, 0, 0.5, 1}, {2.5, 8, 0.5, 1}, {6, 4, 0.5, 1}};
     const Vec4 d[3] = {{2.5, 0, 0.5, 1}, {-1, 4, 0.5, 1}, {2.5, 8, 0.5, 1}};
-    EXPECT_EQ(
-        int(pointInScreenTriangle(c, 2.5, 3.5, l)) + int(pointInScreenTriangle(d, 2.5, 3.5, l)), 1);
+    EXPECT_TRUE(pointInScreenTriangle(c, 2.5, 3.5, l));
+    EXPECT_TRUE(pointInScreenTriangle(d, 2.5, 3.5, l));
 }
 
-// Every pixel centre strictly inside the fan's outline is covered by exactly one triangle, and
-// none outside; ties on the spokes are resolved by the top-left rule.
+// A ray through the mesh's outer boundary hits: an axis-aligned rectangle whose four edges
+// run through pixel centres covers the centres on all four edges and its corners (the
+// rasterizer's top-left rule would drop the right and bottom ones).
+TEST(RaycastWatertight, RaysThroughTheOuterBoundaryHit) {
+    Mesh m;
+    m.space = Space::Screen;
+    m.positions =
+        std::vector<Vec4>{{2.5, 1.5, 0.5, 1}, {9.5, 1.5, 0.5, 1}, {9.5, 6.5, 0.5, 1}, {2.5, 6.5, 0.5, 1}};
+    m.indices = std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
+    int hits = 0;
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 12; ++x) {
+            const bool inside = x >= 2 && x <= 9 && y >= 1 && y <= 6;
+            const RayHit h = castRayBruteForce(m, x, y);
+            EXPECT_EQ(h.hit, inside) << x << ", " << y;
+            hits += h.hit;
+        }
+    EXPECT_EQ(hits, 8 * 6);
+    // The same through the grid-accelerated renderer, with both windings.
+    for (bool flip : {false, true}) {
+        Mesh r = m;
+        if (flip)
+            r.indices = std::vector<uint32_t>{0, 2, 1, 0, 3, 2};
+        Framebuffer fb(12, 10);
+        RaycastCounters c;
+        RaycastSettings s;
+        renderRaycast(r, fb, s, defaultFragmentShader(r), c);
+        EXPECT_EQ(c.hits, uint64_t(8 * 6));
+        for (int y = 0; y < 10; ++y)
+            for (int x = 0; x < 12; ++x)
+                EXPECT_EQ(fb.primId[fb.index(x, y)] >= 0, x >= 2 && x <= 9 && y >= 1 && y <= 6);
+    }
+}
+
+// Every pixel centre strictly inside the fan's outline is covered by at least one triangle (by
+// more only when it lies exactly on a spoke or a grid line), and none outside.
 TEST(RaycastWatertight, FansAndGridsAtManyAnglesCoverEachCentreOnce) {
     const double pi = std::acos(-1.0);
     for (int step = 0; step < 24; ++step) {
@@ -106,7 +153,16 @@ TEST(RaycastWatertight, FansAndGridsAtManyAnglesCoverEachCentreOnce) {
                 if (onOutline)
                     continue;
                 if (inFan || inGrid) {
-                    doubled += n > 1;
+                    // More than one only on a shared edge: then every extra triangle has the
+                    // centre on one of its edges.
+                    if (n > 1) {
+                        int onEdge = 0;
+                        for (const auto& t : tris)
+                            if (pointInScreenTriangle(t.data(), px, py, l) &&
+                                (l[0] == 0.0 || l[1] == 0.0 || l[2] == 0.0))
+                                ++onEdge;
+                        doubled += onEdge < n - 1 ? 1 : 0;
+                    }
                     holes += n == 0;
                 } else {
                     outside += n != 0;
@@ -203,8 +259,10 @@ TEST(RaycastGrid, EqualsBruteForceOnARandomSoup) {
 }
 
 // The z-buffer (float32 depth) and ray casting see the same snapped geometry; they may differ
-// only where a pixel centre lies on an edge (both use the top-left rule, so even there they
-// agree when the vertices are exact) — the mismatches are bounded by those edge pixels.
+// only where a pixel centre lies exactly on an edge: the z-buffer gives it to the triangle for
+// which the edge is top or left, the ray caster's closed triangles all contain it and it
+// reports the nearest (the lower face at equal depth), and on the mesh's outer boundary it
+// hits where the z-buffer leaves the pixel empty.
 TEST(RaycastVsZBuffer, PrimitiveIdsAgreeExceptOnEdgePixels) {
     const int W = 240, H = 180;
     Mesh sphere = perspectiveScreenMesh(makeIcosphere(3, 1.0), Vec3(0.3, 0.1, 0), 4.0, W, H);
@@ -241,7 +299,7 @@ TEST(RaycastVsZBuffer, PrimitiveIdsAgreeExceptOnEdgePixels) {
     EXPECT_GT(edgePixels, 1000); // the test exercises ties
     EXPECT_EQ(unexplained, 0);
     EXPECT_LE(mismatches, edgePixels);
-    EXPECT_EQ(mismatches, 0); // same rule on the same exact coordinates
+    EXPECT_GT(mismatches, 0); // the tie rules differ, and the grid's centres sit on its edges
 }
 
 TEST(RaycastVsZBuffer, UnsnappedVerticesDifferOnlyWithinTheSnapDistance) {
