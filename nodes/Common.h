@@ -20,6 +20,9 @@ inline ExactCounterpart float64Counterpart(std::string type = "") {
 
 /// "" when `v` is an array of three finite numbers, each within [lo, hi].
 std::string checkVec3In(const Json& v, double lo, double hi);
+/// null, or [x, y, width, height] of integers with width, height ≥ 1 and every value within
+/// ±2^24 (a pixel rectangle).
+std::string checkPixelRect(const Json& v);
 
 inline Vec3 toVec3(const Json& v) {
     return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};

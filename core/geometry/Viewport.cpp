@@ -48,6 +48,17 @@ glm::tvec4<T, glm::defaultp> toScreen(const glm::tvec4<T, glm::defaultp>& pClip,
             (zNdc + T(1)) * T(0.5), pClip.w};
 }
 
+/// The same into a viewport at (x0, y0): u = x0 + …, v = (y0 + H) − … (x0 = y0 = 0 adds
+/// exact zeros, so the bytes are those of toScreen).
+template <typename T>
+glm::tvec4<T, glm::defaultp> toViewport(const glm::tvec4<T, glm::defaultp>& pClip, T x0, T y0,
+                                        T width, T height) {
+    const T invW = T(1) / pClip.w;
+    const T xNdc = pClip.x * invW, yNdc = pClip.y * invW, zNdc = pClip.z * invW;
+    return {x0 + (xNdc + T(1)) * (width * T(0.5)),
+            (y0 + height) - (yNdc + T(1)) * (height * T(0.5)), (zNdc + T(1)) * T(0.5), pClip.w};
+}
+
 } // namespace
 
 Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double umin, double umax,
@@ -77,6 +88,18 @@ Vec4 screenFromClip(const Vec4& pClip, int width, int height) {
 
 Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads) {
     requireSize(width, height);
+    return viewportMesh(clip, ViewportRect{0.0, 0.0, double(width), double(height)}, precision,
+                        threads);
+}
+
+Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precision, int threads) {
+    for (double v : {rect.x, rect.y, rect.width, rect.height})
+        if (!std::isfinite(v))
+            throw InputError("viewport: the rectangle must be finite");
+    if (!(rect.width >= 1.0 && rect.height >= 1.0))
+        throw InputError("viewport: size must be at least 1 × 1, got " +
+                         std::to_string(rect.width) + " × " + std::to_string(rect.height));
+    const double x0 = rect.x, y0 = rect.y, width = rect.width, height = rect.height;
     Mesh screen = clip; // shares every array but the positions
     screen.space = Space::Screen;
     const size_t n = clip.positions.size();
@@ -99,9 +122,10 @@ Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, 
                 return;
             }
             if (precision == Precision::Float64) {
-                dst[i] = toScreen<double>(p, double(width), double(height));
+                dst[i] = toViewport<double>(p, x0, y0, width, height);
             } else {
-                const glm::vec4 r = toScreen<float>(glm::vec4(p), float(width), float(height));
+                const glm::vec4 r = toViewport<float>(glm::vec4(p), float(x0), float(y0),
+                                                      float(width), float(height));
                 if (!(r.w > 0.0f)) { // w rounded to 0 in float
                     noteBad(i);
                     return;

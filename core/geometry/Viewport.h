@@ -26,4 +26,16 @@ Vec4 screenFromClip(const Vec4& pClip, int width, int height);
 /// `clip`. Errors name the first vertex that cannot be divided.
 Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads = 1);
 
+/// A viewport rectangle in pixels: x, y of its top-left corner (row 0 at the top), its size.
+struct ViewportRect {
+    double x = 0, y = 0, width = 1, height = 1;
+};
+
+/// The same into `rect` of a larger framebuffer (glViewport with y counted from the top): NDC
+/// [−1, 1]² → [x, x + width] × [y, y + height], u = x + (x_ndc + 1)·width/2,
+/// v = y + height − (y_ndc + 1)·height/2. rect {0, 0, W, H} gives exactly the bytes of
+/// viewportMesh(clip, W, H, …). Throws InputError for a non-finite rect or a size below 1.
+Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precision,
+                  int threads = 1);
+
 } // namespace rf

@@ -36,6 +36,10 @@ void registerZBuffer(Registry& registry) {
         perspectiveCorrectParam(),
         cullBackfacesParam(),
         backgroundParam(),
+        ParamDecl::json("scissor", Json(), "[x, y, width, height]",
+                        "only pixels inside this rectangle are drawn (as glScissor, y from the "
+                        "top); null = the whole framebuffer",
+                        checkPixelRect),
     };
     // Setups and bins keep their memory from run to run (one workspace per concurrent run).
     auto workspaces = std::make_shared<ZBufferWorkspacePool>();
@@ -49,6 +53,11 @@ void registerZBuffer(Registry& registry) {
         settings.compare = *parseDepthCompare(ctx.string("compare"));
         settings.depthWrite = ctx.boolean("depth_write");
         settings.raster = rasterSettings(ctx);
+        if (const Json scissor = ctx.json("scissor"); !scissor.is_null()) {
+            const int x = scissor[0].get<int>(), y = scissor[1].get<int>();
+            settings.raster.scissor =
+                PixelRect{x, y, x + scissor[2].get<int>(), y + scissor[3].get<int>()};
+        }
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
         auto fb = framebuffers->uncleared(ctx);

@@ -3,10 +3,12 @@
 
 #include "core/Error.h"
 #include "core/geometry/Transform.h"
+#include "core/raster/ZBuffer.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace rf {
 namespace {
@@ -102,6 +104,52 @@ TEST(Viewport, MeshToScreenBothPrecisions) {
         EXPECT_NEAR(s.positions[1].y, exact.y, tol);
         EXPECT_NEAR(s.positions[1].z, exact.z, tol);
     }
+}
+
+// glViewport(x, y, w, h) inside a larger framebuffer: NDC [−1, 1]² fills exactly the rect's
+// pixels, each once, the last column and row included; the whole-framebuffer rect gives the
+// bytes of the plain viewport.
+TEST(Viewport, RectangleInsideALargerFramebuffer) {
+    Mesh clip;
+    clip.space = Space::Clip;
+    clip.positions =
+        std::vector<Vec4>{{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}, {0.3, -0.2, 0.5, 2}};
+    clip.indices = std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
+    for (Precision p : {Precision::Float64, Precision::Float32}) {
+        const Mesh plain = viewportMesh(clip, 64, 80, p);
+        const Mesh whole = viewportMesh(clip, ViewportRect{0, 0, 64, 80}, p);
+        for (size_t i = 0; i < plain.positions.size(); ++i)
+            EXPECT_EQ(std::memcmp(&plain.positions[i], &whole.positions[i], sizeof(Vec4)), 0);
+    }
+    const Mesh screen = viewportMesh(clip, ViewportRect{10, 20, 30, 40}, Precision::Float64);
+    EXPECT_EQ(screen.space, Space::Screen);
+    EXPECT_EQ(screen.positions[0], Vec4(10, 60, 0.5, 1)); // NDC (−1, −1): bottom left
+    EXPECT_EQ(screen.positions[2], Vec4(40, 20, 0.5, 1)); // NDC (1, 1): top right
+    EXPECT_EQ(screen.positions[4], Vec4(10 + 1.15 * 15, 20 + 40 - 0.9 * 20, 0.625, 2));
+    Mesh quad = screen;
+    quad.positions.resize(4);
+    for (int scissored = 0; scissored < 2; ++scissored) {
+        Framebuffer fb(64, 80);
+        ZBufferSettings s;
+        if (scissored)
+            s.raster.scissor = PixelRect{5, 25, 12, 33}; // overlaps the viewport's left edge
+        ZBufferCounters c;
+        renderZBuffer(quad, fb, s, defaultSurfaceShading(quad), c);
+        size_t covered = 0;
+        for (int y = 0; y < 80; ++y)
+            for (int x = 0; x < 64; ++x) {
+                bool in = x >= 10 && x < 40 && y >= 20 && y < 60;
+                if (scissored)
+                    in = in && x >= 5 && x < 12 && y >= 25 && y < 33;
+                EXPECT_EQ(fb.primId[fb.index(x, y)] >= 0, in) << x << ", " << y;
+                covered += in;
+            }
+        EXPECT_EQ(c.fragments, covered); // each pixel once: the shared diagonal is not doubled
+        EXPECT_EQ(covered, scissored ? size_t(2 * 8) : size_t(30 * 40));
+    }
+    EXPECT_THROW(viewportMesh(clip, ViewportRect{0, 0, 0.5, 10}, Precision::Float64), InputError);
+    EXPECT_THROW(viewportMesh(clip, ViewportRect{0, std::nan(""), 10, 10}, Precision::Float64),
+                 InputError);
 }
 
 } // namespace
