@@ -14,6 +14,7 @@ void registerBuiltins(rf::Registry& registry) {
     registerViewTransform(registry);
     registerProjectionTransform(registry);
     registerViewportTransform(registry);
+    registerViewportLines(registry);
     registerZBuffer(registry);
     registerPainter(registry);
     registerRaycast(registry);

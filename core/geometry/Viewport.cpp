@@ -146,4 +146,25 @@ Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precisio
     return screen;
 }
 
+Lines viewportLines(const Lines& clip, const ViewportRect& rect, Precision precision) {
+    // The mesh path does the checks and the arithmetic; segments are few, one thread is plenty.
+    Mesh points;
+    points.space = Space::Clip;
+    points.positions = clip.points;
+    Mesh screen;
+    try {
+        screen = viewportMesh(points, rect, precision, 1);
+    } catch (const InputError& e) {
+        std::string message = e.what();
+        const std::string vertex = "viewport: vertex ";
+        if (message.compare(0, vertex.size(), vertex) == 0)
+            message = "viewport: line endpoint " + message.substr(vertex.size());
+        throw InputError(message);
+    }
+    Lines out = clip;
+    out.space = Space::Screen;
+    out.points.assign(screen.positions.begin(), screen.positions.end());
+    return out;
+}
+
 } // namespace rf

@@ -38,4 +38,9 @@ struct ViewportRect {
 Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precision,
                   int threads = 1);
 
+/// The same for segments: every endpoint divided and mapped into `rect`, colours, ids and
+/// labels kept; the lines move to Space::Screen. Errors name the first endpoint that cannot
+/// be divided (w ≤ 0: clip the lines first, with clip.lines).
+Lines viewportLines(const Lines& clip, const ViewportRect& rect, Precision precision);
+
 } // namespace rf

@@ -5,4 +5,5 @@
 
 namespace rf::nodes {
 void registerViewportTransform(Registry& registry);
+void registerViewportLines(Registry& registry);
 }

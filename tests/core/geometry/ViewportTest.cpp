@@ -152,5 +152,34 @@ TEST(Viewport, RectangleInsideALargerFramebuffer) {
                  InputError);
 }
 
+// Segments take the mesh path: divided by w and mapped into the rect, colours, ids and labels
+// kept; an endpoint behind the eye is refused by its index.
+TEST(Viewport, LinesFromClipSpace) {
+    Lines clip;
+    clip.space = Space::Clip;
+    clip.points = {{-1, -1, 0, 1}, {0.5, 0.25, 1, 2}, {1, 1, -1, 1}, {0, 0, 0, 4}};
+    clip.colors = {Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    clip.ids = {7, 9};
+    clip.labels = {"a", "b"};
+    const Lines screen = viewportLines(clip, ViewportRect{0, 0, 100, 50}, Precision::Float64);
+    EXPECT_EQ(screen.space, Space::Screen);
+    ASSERT_EQ(screen.points.size(), 4u);
+    EXPECT_EQ(screen.points[0], Vec4(0, 50, 0.5, 1));
+    EXPECT_EQ(screen.points[1], Vec4(62.5, 21.875, 0.75, 2)); // NDC (0.25, 0.125, 0.5)
+    EXPECT_EQ(screen.points[2], Vec4(100, 0, 0, 1));
+    EXPECT_EQ(screen.points[3], Vec4(50, 25, 0.5, 4));
+    EXPECT_EQ(screen.colors, clip.colors);
+    EXPECT_EQ(screen.ids, clip.ids);
+    EXPECT_EQ(screen.labels, clip.labels);
+    Lines behind = clip;
+    behind.points[3].w = -1;
+    try {
+        viewportLines(behind, ViewportRect{0, 0, 100, 50}, Precision::Float64);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("line endpoint 3"), std::string::npos) << e.what();
+    }
+}
+
 } // namespace
 } // namespace rf
