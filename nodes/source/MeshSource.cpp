@@ -29,7 +29,7 @@ std::string checkRadii(const Json& v) {
 void registerMeshSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.mesh";
-    d.brief = "→ mesh@object: a mesh file (OBJ/OFF/PLY/STL via OpenMesh) or a procedural shape";
+    d.brief = "→ mesh@object: a mesh file (OBJ/OFF/PLY/STL, read exactly) or a procedural shape";
     d.outputs = {outPort("mesh", "mesh@object", "triangles, face ids 0..F−1, one material")};
     d.params = {
         ParamDecl::choice("shape", "cube", {"file", "cube", "icosphere", "grid", "torus", "soup"},
