@@ -11,9 +11,9 @@ namespace rf {
 
 void keepFreedMemory() {
 #if defined(__GLIBC__)
-    mallopt(M_MMAP_MAX, 0);              // every block from the heap, none mapped on its own
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);  // the heap top is not given back below 1 GiB...
-    mallopt(M_TOP_PAD, 64 << 20);        // ...and grows in steps of 64 MiB
+    mallopt(M_MMAP_MAX, 0);             // every block from the heap, none mapped on its own
+    mallopt(M_TRIM_THRESHOLD, 1 << 30); // the heap top is not given back below 1 GiB...
+    mallopt(M_TOP_PAD, 64 << 20);       // ...and grows in steps of 64 MiB
 #endif
 }
 

@@ -35,8 +35,7 @@ struct ViewportRect {
 /// [−1, 1]² → [x, x + width] × [y, y + height], u = x + (x_ndc + 1)·width/2,
 /// v = y + height − (y_ndc + 1)·height/2. rect {0, 0, W, H} gives exactly the bytes of
 /// viewportMesh(clip, W, H, …). Throws InputError for a non-finite rect or a size below 1.
-Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precision,
-                  int threads = 1);
+Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precision, int threads = 1);
 
 /// The same for segments: every endpoint divided and mapped into `rect`, colours, ids and
 /// labels kept; the lines move to Space::Screen. Errors name the first endpoint that cannot

@@ -63,10 +63,9 @@ const char* depthCompareName(DepthCompare compare) {
 }
 
 std::optional<DepthCompare> parseDepthCompare(std::string_view name) {
-    for (DepthCompare c :
-         {DepthCompare::Never, DepthCompare::Less, DepthCompare::Equal, DepthCompare::LessEqual,
-          DepthCompare::Greater, DepthCompare::NotEqual, DepthCompare::GreaterEqual,
-          DepthCompare::Always})
+    for (DepthCompare c : {DepthCompare::Never, DepthCompare::Less, DepthCompare::Equal,
+                           DepthCompare::LessEqual, DepthCompare::Greater, DepthCompare::NotEqual,
+                           DepthCompare::GreaterEqual, DepthCompare::Always})
         if (name == depthCompareName(c))
             return c;
     return std::nullopt;

@@ -58,8 +58,9 @@ std::vector<LinePixel> rasterLineDDA(Vec3 pScreen0, Vec3 pScreen1,
 std::vector<LinePixel> rasterLineBresenham(Vec3 pScreen0, Vec3 pScreen1);
 
 /// Whether the line through the endpoints' pixel centres passes exactly through a pixel
-/// boundary at the centre of major column `major` (strictly between the endpoints), i.e. the exact minor coordinate
-/// is k + 1/2: with k = major − A0, (2·k·|dv|) mod (2·da) = da. Integer arithmetic.
+/// boundary at the centre of major column `major` (strictly between the endpoints), i.e. the exact
+/// minor coordinate is k + 1/2: with k = major − A0, (2·k·|dv|) mod (2·da) = da. Integer
+/// arithmetic.
 bool isTieColumn(Vec3 pScreen0, Vec3 pScreen1, int major);
 /// Number of tie columns of the segment.
 int countTieColumns(Vec3 pScreen0, Vec3 pScreen1);

@@ -109,8 +109,8 @@ inline int64_t floorDiv(int64_t a, int64_t b) { // b > 0
 template <class T>
 void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int py0, T e[3],
                    T dEx[3], T dEy[3], T bias[3]) {
-    const int64_t step = int64_t(1) << (s + 1); // one pixel in units
-    const int64_t half = int64_t(1) << s;       // half a pixel in units
+    const int64_t step = int64_t(1) << (s + 1);     // one pixel in units
+    const int64_t half = int64_t(1) << s;           // half a pixel in units
     const int64_t cx0 = int64_t(px0) * step + half; // centre of the first pixel, in units
     const int64_t cy0 = int64_t(py0) * step + half;
     for (int i = 0; i < 3; ++i) {

@@ -263,7 +263,7 @@ template <DepthFormat F, DepthCompare C> inline bool passes(uint32_t incoming, u
 // triangle of the last fragment that passed (null: none yet in this call).
 struct TileState {
     PixelRect rect;
-    bool depthWrite = true; ///< a passing fragment stores its depth (glDepthMask)
+    bool depthWrite = true;    ///< a passing fragment stores its depth (glDepthMask)
     double decimalScale = 0.0; ///< 10^digits for the decimal depth format
     // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
     // writes back unchanged) the entries after it.
@@ -599,11 +599,11 @@ struct FrameContext {
     DepthFormat format;
     int subpixelBits;
     bool perspective;
-    bool lanes;       ///< weights four pixels at a time (AVX2)
-    bool depthWrite;  ///< off: the depth plane keeps what it held (1 when the frame clears)
+    bool lanes;          ///< weights four pixels at a time (AVX2)
+    bool depthWrite;     ///< off: the depth plane keeps what it held (1 when the frame clears)
     double decimalScale; ///< 10^digits for the decimal depth format
-    bool clear;       ///< pixels no fragment reached get the background: the frame clears
-    Vec3f background; ///< when clear
+    bool clear;          ///< pixels no fragment reached get the background: the frame clears
+    Vec3f background;    ///< when clear
 };
 
 // Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow.
@@ -643,10 +643,9 @@ void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int 
 // perspective division as weightsAt does (no fused multiply-add). False when the run is
 // outside that range (the caller then uses runWeightsScalar); b0, b1, b2 hold n rounded up to
 // a multiple of four entries.
-__attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const double invW[3],
-                                                     int px0, int n, int py, int s,
-                                                     bool perspective, double* b0, double* b1,
-                                                     double* b2) {
+__attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const double invW[3], int px0,
+                                                     int n, int py, int s, bool perspective,
+                                                     double* b0, double* b1, double* b2) {
     if (t.wide)
         return false;
     const int64_t step = int64_t(1) << (s + 1);
@@ -795,28 +794,28 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                 if (f.clear)
                     std::fill(depth, depth + n, 1.0);
             } else {
-            switch (f.format) {
-            case DepthFormat::Unorm16:
-                for (int k = 0; k < n; ++k)
-                    depth[k] = double(from[k]) / 65535.0;
-                break;
-            case DepthFormat::Unorm24:
-                for (int k = 0; k < n; ++k)
-                    depth[k] = double(from[k]) / 16777215.0;
-                break;
-            case DepthFormat::Float32:
-                for (int k = 0; k < n; ++k)
-                    depth[k] = double(std::bit_cast<float>(from[k]));
-                break;
-            case DepthFormat::Float32Reversed:
-                for (int k = 0; k < n; ++k)
-                    depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
-                break;
-            case DepthFormat::Decimal:
-                for (int k = 0; k < n; ++k)
-                    depth[k] = double(from[k]) / f.decimalScale;
-                break;
-            }
+                switch (f.format) {
+                case DepthFormat::Unorm16:
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = double(from[k]) / 65535.0;
+                    break;
+                case DepthFormat::Unorm24:
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = double(from[k]) / 16777215.0;
+                    break;
+                case DepthFormat::Float32:
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = double(std::bit_cast<float>(from[k]));
+                    break;
+                case DepthFormat::Float32Reversed:
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
+                    break;
+                case DepthFormat::Decimal:
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = double(from[k]) / f.decimalScale;
+                    break;
+                }
             }
             std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
             px = end;
@@ -879,7 +878,8 @@ void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn
         return pickScanFor<DepthFormat::Float32>(compare, vector, fast, wide);
     case DepthFormat::Float32Reversed:
         return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fast, wide);
-    case DepthFormat::Decimal: return pickScanFor<DepthFormat::Decimal>(compare, vector, fast, wide);
+    case DepthFormat::Decimal:
+        return pickScanFor<DepthFormat::Decimal>(compare, vector, fast, wide);
     }
 }
 
@@ -976,7 +976,6 @@ struct ZBufferWorkspace::Impl {
     std::vector<Chunk> chunks;
     BandStates bands;
 };
-
 
 ZBufferWorkspace::ZBufferWorkspace() : impl_(std::make_unique<Impl>()) {}
 ZBufferWorkspace::~ZBufferWorkspace() = default;
@@ -1182,12 +1181,10 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             if (anyOffset) {
                 const Material& material = mesh.materialOf(f);
                 if (material.offsetFactor != 0.0 || material.offsetUnits != 0.0)
-                    t.offset = polygonOffset(settings.format, material.offsetFactor,
-                                             material.offsetUnits,
-                                             depthSlope(t.x, t.y, t.z, s),
-                                             std::min({t.z[0], t.z[1], t.z[2]}),
-                                             std::max({t.z[0], t.z[1], t.z[2]}),
-                                             settings.decimalDigits);
+                    t.offset = polygonOffset(
+                        settings.format, material.offsetFactor, material.offsetUnits,
+                        depthSlope(t.x, t.y, t.z, s), std::min({t.z[0], t.z[1], t.z[2]}),
+                        std::max({t.z[0], t.z[1], t.z[2]}), settings.decimalDigits);
             }
             const uint32_t k = uint32_t(ch.setups.size());
             ch.setups.push_back(t);
@@ -1222,9 +1219,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         settings.clearTo.value_or(Vec3f(0.0f))};
         uint64_t (*resolve)(const FrameContext&, const TileState&, int) = nullptr;
         switch (shading.kind) {
-        case SurfaceShading::Kind::White:
-            resolve = &resolveRow<SurfaceShading::Kind::White>;
-            break;
+        case SurfaceShading::Kind::White: resolve = &resolveRow<SurfaceShading::Kind::White>; break;
         case SurfaceShading::Kind::FaceColors:
             resolve = &resolveRow<SurfaceShading::Kind::FaceColors>;
             break;

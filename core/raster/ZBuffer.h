@@ -90,11 +90,11 @@ SurfaceShading defaultSurfaceShading(const Mesh& mesh);
 /// shader's flag; shading runs once per such pixel, after visibility is resolved (deferred),
 /// so the shader is not called for fragments that are later overdrawn. The depth buffer
 /// starts from fb.depth (encoded in `format`), so a cleared framebuffer (depth 1) starts at
-/// the far plane; with settings.clearTo it starts cleared. Triangles are set up once, binned into screen tiles in mesh order; each
-/// tile is owned by one thread, so the result is the same bytes for every thread count.
-/// `counters` is overwritten. Throws InputError for bad indices, faceIds of the wrong size,
-/// non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not match
-/// its size.
+/// the far plane; with settings.clearTo it starts cleared. Triangles are set up once, binned into
+/// screen tiles in mesh order; each tile is owned by one thread, so the result is the same bytes
+/// for every thread count. `counters` is overwritten. Throws InputError for bad indices, faceIds of
+/// the wrong size, non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not
+/// match its size.
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters);
 

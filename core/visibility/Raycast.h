@@ -61,8 +61,8 @@ bool pointInScreenTriangle(const Vec4 v[3], double px, double py, double lambda[
 RayHit castRayBruteForce(const Mesh& screenMesh, int x, int y);
 
 /// For every pixel, the nearest triangle whose closed area holds the pixel centre (see
-/// pointInScreenTriangle) and whose depth there is in [0,1]: nearest = largest perspective-correct 1/w
-/// (Σ λ_i / w_i), then smallest depth (orthographic cameras have w = 1), then lowest face
+/// pointInScreenTriangle) and whose depth there is in [0,1]: nearest = largest perspective-correct
+/// 1/w (Σ λ_i / w_i), then smallest depth (orthographic cameras have w = 1), then lowest face
 /// index. Writes colour = shade(face, b), depth (screen-linear, unquantized), primId and
 /// overflow; other pixels keep fb's contents. Candidates come from a uniform grid of cells
 /// over the pixel bounding boxes. Rows are split across threads; each pixel is computed on

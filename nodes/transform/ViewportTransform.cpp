@@ -38,8 +38,7 @@ void registerViewportTransform(Registry& registry) {
     d.execute = [](NodeContext& ctx) {
         auto mesh = ctx.input<Mesh>("mesh");
         auto camera = ctx.input<Camera>("camera");
-        Mesh out =
-            viewportMesh(*mesh, viewportRect(ctx, *camera), ctx.precision(), ctx.threads());
+        Mesh out = viewportMesh(*mesh, viewportRect(ctx, *camera), ctx.precision(), ctx.threads());
         ctx.count("vertices", double(out.vertexCount()));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };

@@ -6,4 +6,4 @@
 namespace rf::nodes {
 void registerViewportTransform(Registry& registry);
 void registerViewportLines(Registry& registry);
-}
+} // namespace rf::nodes

@@ -24,11 +24,11 @@ void registerZBuffer(Registry& registry) {
             .atLeast(1)
             .atMost(kMaxDecimalDigits)
             .readWhen("depth_format", {"decimal"}),
-        ParamDecl::choice("compare", "less",
-                          {"never", "less", "equal", "lequal", "greater", "notequal", "gequal",
-                           "always"},
-                          "depth test, in depth terms (less: the nearer fragment wins), as "
-                          "glDepthFunc"),
+        ParamDecl::choice(
+            "compare", "less",
+            {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"},
+            "depth test, in depth terms (less: the nearer fragment wins), as "
+            "glDepthFunc"),
         ParamDecl::boolean("depth_write", true,
                            "a passing fragment stores its depth (off: as glDepthMask(GL_FALSE), "
                            "later fragments test against the depth before it)"),

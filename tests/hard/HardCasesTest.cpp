@@ -15,6 +15,7 @@
 #include "tests/cli/RunProcess.h"
 #include "tests/TempDirTest.h"
 
+#include "core/geometry/Procedural.h"
 #include "core/io/Png.h"
 
 #include <gtest/gtest.h>
@@ -24,6 +25,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -314,6 +316,51 @@ TEST_F(HardCase, SceneOneMillionFromTheOriginMatchesTheOriginInFloat64) {
     EXPECT_GT(covered, 3000u);
     // float64 keeps 1e6 · 2^-52 ≈ 2e-10 units: the same picture, pixel for pixel.
     EXPECT_EQ(differingPixels(origin, far), 0u);
+}
+
+// The same through mesh files: a torus written with %.17g at the origin and placed 1e6 away by
+// transform.model, against the torus written 1e6 away in the file itself. The reader keeps
+// every coordinate as the double its text names (a float32 reader kept 1/16 of a unit there),
+// so the world positions are the same doubles and the pictures the same, pixel for pixel.
+TEST_F(HardCase, MeshFileOneMillionFromTheOriginMatchesTheOneMovedThere) {
+    const double t = 1e6;
+    const Mesh torus = makeTorus(1.0, 0.4, 48, 24);
+    // Tilted by 62° about x in the file (the model transform only translates: a rotation
+    // would turn the far file's points about the origin).
+    const double c = std::cos(62.0 * std::acos(-1.0) / 180.0),
+                 sn = std::sin(62.0 * std::acos(-1.0) / 180.0);
+    const auto write = [&](const std::string& name, double offset) {
+        std::ofstream out(tmp(name));
+        char line[160];
+        for (const Vec4& p : torus.positions) {
+            const double y = c * p.y - sn * p.z, z = sn * p.y + c * p.z;
+            std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x + offset, y + offset,
+                          z + offset);
+            out << line;
+        }
+        for (size_t f = 0; f < torus.triangleCount(); ++f)
+            out << "f " << torus.indices[3 * f] + 1 << " " << torus.indices[3 * f + 1] + 1 << " "
+                << torus.indices[3 * f + 2] + 1 << "\n";
+        EXPECT_TRUE(out.good());
+    };
+    write("torus_origin.obj", 0.0);
+    write("torus_far.obj", t);
+    std::vector<std::string> moved = movedScene(t, 1, "float64");
+    moved.push_back("mesh.shape=file");
+    moved.push_back(setVec3("model.rotate_deg", 0, 0, 0));
+    std::vector<std::string> inFile = moved;
+    moved.push_back("mesh.path=" + tmp("torus_origin.obj"));
+    inFile.push_back("mesh.path=" + tmp("torus_far.obj"));
+    inFile[0] = setVec3("model.translate", 0, 0, 0); // movedScene's first: the translation
+    const Image a = render("lit_scene.json", moved);
+    const Image b = render("lit_scene.json", inFile);
+    ASSERT_EQ(a.width, 160);
+    size_t covered = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            covered += rgbAt(a, x, y) != rgbAt(a, 0, 0);
+    EXPECT_GT(covered, 3000u);
+    EXPECT_EQ(differingPixels(a, b), 0u);
 }
 
 TEST_F(HardCase, SceneOneMillionFromTheOriginInFloat32StaysNearTheObject) {

@@ -112,8 +112,8 @@ TEST(Viewport, MeshToScreenBothPrecisions) {
 TEST(Viewport, RectangleInsideALargerFramebuffer) {
     Mesh clip;
     clip.space = Space::Clip;
-    clip.positions =
-        std::vector<Vec4>{{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}, {0.3, -0.2, 0.5, 2}};
+    clip.positions = std::vector<Vec4>{
+        {-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}, {0.3, -0.2, 0.5, 2}};
     clip.indices = std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
     for (Precision p : {Precision::Float64, Precision::Float32}) {
         const Mesh plain = viewportMesh(clip, 64, 80, p);

@@ -37,17 +37,17 @@ TEST(DepthFormat, NamesRoundTrip) {
 TEST(DepthFormat, EveryCompareAgreesWithTheDecodedDepths) {
     std::mt19937_64 rng(12);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    const DepthCompare all[] = {DepthCompare::Never,     DepthCompare::Less,
-                                DepthCompare::Equal,     DepthCompare::LessEqual,
-                                DepthCompare::Greater,   DepthCompare::NotEqual,
+    const DepthCompare all[] = {DepthCompare::Never,        DepthCompare::Less,
+                                DepthCompare::Equal,        DepthCompare::LessEqual,
+                                DepthCompare::Greater,      DepthCompare::NotEqual,
                                 DepthCompare::GreaterEqual, DepthCompare::Always};
     for (DepthFormat f : kAll)
         for (int i = 0; i < 4000; ++i) {
             const double a = u(rng), b = i % 4 == 0 ? a : u(rng); // a quarter equal
             const uint32_t ea = encodeDepth(f, a), eb = encodeDepth(f, b);
             const double da = decodeDepth(f, ea), db = decodeDepth(f, eb);
-            const bool expected[] = {false,    da < db,  da == db, da <= db,
-                                     da > db,  da != db, da >= db, true};
+            const bool expected[] = {false, da<db, da == db, da <= db, da> db, da != db, da >= db,
+                                     true};
             for (int c = 0; c < 8; ++c)
                 ASSERT_EQ(depthPasses(f, all[c], ea, eb), expected[c])
                     << depthFormatName(f) << " " << depthCompareName(all[c]) << " " << a << " "

@@ -283,7 +283,8 @@ TEST_P(RasterLineOctant, PixelsMatchAnExactIntegerReferenceBothWays) {
                 bres += dv >= 0 ? away : -away;
             }
             const int64_t col = aLo + k;
-            ddaRef.push_back(xMajor ? LinePixel{int(col), int(dda), 0} : LinePixel{int(dda), int(col), 0});
+            ddaRef.push_back(xMajor ? LinePixel{int(col), int(dda), 0}
+                                    : LinePixel{int(dda), int(col), 0});
             bresRef.push_back(xMajor ? LinePixel{int(col), int(bres), 0}
                                      : LinePixel{int(bres), int(col), 0});
             halfDownRef.push_back(xMajor ? LinePixel{int(col), int(halfDown), 0}
@@ -354,8 +355,8 @@ TEST_P(RasterLineOctant, ReversedRealSegmentsGiveTheSamePixels) {
             };
             std::vector<LinePixel> forward = run(s0, s1), backward = run(s1, s0);
             std::reverse(backward.begin(), backward.end());
-            EXPECT_EQ(forward, backward) << "octant " << octant << " case " << n
-                                         << " algorithm " << algorithm;
+            EXPECT_EQ(forward, backward)
+                << "octant " << octant << " case " << n << " algorithm " << algorithm;
         }
     }
 }

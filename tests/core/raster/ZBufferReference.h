@@ -148,39 +148,35 @@ inline void renderZBufferReference(const Mesh& screenMesh, Framebuffer& fb,
                         : polygonOffset(format, material.offsetFactor, material.offsetUnits,
                                         depthSlope(t.x, t.y, t.z, settings.raster.subpixelBits),
                                         std::min({t.z[0], t.z[1], t.z[2]}),
-                                        std::max({t.z[0], t.z[1], t.z[2]}),
-                                        settings.decimalDigits);
+                                        std::max({t.z[0], t.z[1], t.z[2]}), settings.decimalDigits);
                 const int32_t id = mesh.faceIds.empty() ? int32_t(f) : int32_t(mesh.faceIds[f]);
-                rasterTriangle(t, band,
-                               [&](int x, int y, double depth, double b0, double b1, double b2) {
-                                   ++c.fragments;
-                                   if (!(depth >= 0.0 && depth <= 1.0)) {
-                                       ++c.depthClipped;
-                                       return;
-                                   }
-                                   ++c.depthTests;
-                                   const size_t i = fb.index(x, y);
-                                   const uint32_t incoming = encodeDepth(
-                                       format, offset == 0.0
-                                                   ? depth
-                                                   : std::clamp(depth + offset, 0.0, 1.0),
-                                       settings.decimalDigits);
-                                   if (!depthPasses(format, compare, incoming, stored[i]))
-                                       return;
-                                   ++c.depthPassed;
-                                   if (written[i])
-                                       ++c.overdraw;
-                                   written[i] = 1;
-                                   if (settings.depthWrite) {
-                                       stored[i] = incoming;
-                                       fb.depth[i] =
-                                           decodeDepth(format, incoming, settings.decimalDigits);
-                                   }
-                                   bool overflow = false;
-                                   fb.color[i] = shade(f, b0, b1, b2, &overflow);
-                                   fb.primId[i] = id;
-                                   fb.overflow[i] = overflow ? 1 : 0;
-                               });
+                rasterTriangle(
+                    t, band, [&](int x, int y, double depth, double b0, double b1, double b2) {
+                        ++c.fragments;
+                        if (!(depth >= 0.0 && depth <= 1.0)) {
+                            ++c.depthClipped;
+                            return;
+                        }
+                        ++c.depthTests;
+                        const size_t i = fb.index(x, y);
+                        const uint32_t incoming = encodeDepth(
+                            format, offset == 0.0 ? depth : std::clamp(depth + offset, 0.0, 1.0),
+                            settings.decimalDigits);
+                        if (!depthPasses(format, compare, incoming, stored[i]))
+                            return;
+                        ++c.depthPassed;
+                        if (written[i])
+                            ++c.overdraw;
+                        written[i] = 1;
+                        if (settings.depthWrite) {
+                            stored[i] = incoming;
+                            fb.depth[i] = decodeDepth(format, incoming, settings.decimalDigits);
+                        }
+                        bool overflow = false;
+                        fb.color[i] = shade(f, b0, b1, b2, &overflow);
+                        fb.primId[i] = id;
+                        fb.overflow[i] = overflow ? 1 : 0;
+                    });
             }
         });
         for (const ZBufferCounters& c : bandCounters)

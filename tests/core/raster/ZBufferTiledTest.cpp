@@ -427,8 +427,8 @@ TEST(ZBufferTiledCompare, EqualSecondPassRecoloursExactlyTheVisibleSurface) {
 // win every pixel of the overlap.
 TEST(ZBufferTiledOffset, PolygonOffsetCuresCoplanarZFighting) {
     const int w = 160, h = 120;
-    for (DepthFormat format : {DepthFormat::Unorm24, DepthFormat::Float32,
-                               DepthFormat::Float32Reversed}) {
+    for (DepthFormat format :
+         {DepthFormat::Unorm24, DepthFormat::Float32, DepthFormat::Float32Reversed}) {
         Mesh m;
         m.space = Space::Screen;
         const auto depth = [](double x, double y) { return 0.31 + 0.0011 * x + 0.0027 * y; };
@@ -440,7 +440,8 @@ TEST(ZBufferTiledOffset, PolygonOffsetCuresCoplanarZFighting) {
             }
         // Quad 0 along the diagonal 0–3, quad 1 along 1–2 (vertices 4..7).
         m.indices = {0, 1, 3, 0, 3, 2, 5, 7, 6, 5, 6, 4};
-        m.faceColors = std::vector<Vec3>{Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1)};
+        m.faceColors =
+            std::vector<Vec3>{Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1)};
         m.materials = {Material{}, Material{}};
         m.faceMaterials = std::vector<uint32_t>{0, 0, 1, 1};
         ZBufferSettings s;
@@ -473,8 +474,8 @@ TEST(ZBufferTiledOffset, PolygonOffsetCuresCoplanarZFighting) {
 // the same bytes as the reference.
 TEST(ZBufferTiledThreads, LargeFramesSameBytesForOneTwoFourThreads) {
     const int w = 640, h = 360;
-    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup,
-                           SceneKind::Grid, SceneKind::DenseSphere}) {
+    for (SceneKind kind : {SceneKind::Sphere, SceneKind::Overdraw, SceneKind::Soup, SceneKind::Grid,
+                           SceneKind::DenseSphere}) {
         const Mesh m = makeScene(kind, w, h, 11);
         ZBufferSettings s;
         Framebuffer ref(w, h);

@@ -71,8 +71,8 @@ TEST(RaycastPoint, CentreOnASharedEdgeIsInBothAndRenderedOnce) {
 TEST(RaycastWatertight, RaysThroughTheOuterBoundaryHit) {
     Mesh m;
     m.space = Space::Screen;
-    m.positions =
-        std::vector<Vec4>{{2.5, 1.5, 0.5, 1}, {9.5, 1.5, 0.5, 1}, {9.5, 6.5, 0.5, 1}, {2.5, 6.5, 0.5, 1}};
+    m.positions = std::vector<Vec4>{
+        {2.5, 1.5, 0.5, 1}, {9.5, 1.5, 0.5, 1}, {9.5, 6.5, 0.5, 1}, {2.5, 6.5, 0.5, 1}};
     m.indices = std::vector<uint32_t>{0, 1, 2, 0, 2, 3};
     int hits = 0;
     for (int y = 0; y < 10; ++y)
