@@ -72,6 +72,15 @@ std::array<int, 3> rgbAt(const Image& image, int x, int y) {
     return {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
 }
 
+/// Number of pixels whose RGB differs from the top-left pixel's (the background there).
+size_t pixelsUnlikeTheCorner(const Image& image) {
+    size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            n += rgbAt(image, x, y) != rgbAt(image, 0, 0);
+    return n;
+}
+
 /// Number of pixels whose RGB differs.
 size_t differingPixels(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height)
@@ -309,11 +318,7 @@ TEST_F(HardCase, SceneOneMillionFromTheOriginMatchesTheOriginInFloat64) {
     Image origin = render("lit_scene.json", movedScene(0, 1, "float64"));
     Image far = render("lit_scene.json", movedScene(1e6, 1, "float64"));
     ASSERT_EQ(origin.width, 160);
-    size_t covered = 0;
-    for (int y = 0; y < origin.height; ++y)
-        for (int x = 0; x < origin.width; ++x)
-            covered += rgbAt(origin, x, y) != rgbAt(origin, 0, 0);
-    EXPECT_GT(covered, 3000u);
+    EXPECT_GT(pixelsUnlikeTheCorner(origin), 3000u);
     // float64 keeps 1e6 · 2^-52 ≈ 2e-10 units: the same picture, pixel for pixel.
     EXPECT_EQ(differingPixels(origin, far), 0u);
 }
@@ -355,11 +360,7 @@ TEST_F(HardCase, MeshFileOneMillionFromTheOriginMatchesTheOneMovedThere) {
     const Image a = render("lit_scene.json", moved);
     const Image b = render("lit_scene.json", inFile);
     ASSERT_EQ(a.width, 160);
-    size_t covered = 0;
-    for (int y = 0; y < a.height; ++y)
-        for (int x = 0; x < a.width; ++x)
-            covered += rgbAt(a, x, y) != rgbAt(a, 0, 0);
-    EXPECT_GT(covered, 3000u);
+    EXPECT_GT(pixelsUnlikeTheCorner(a), 3000u);
     EXPECT_EQ(differingPixels(a, b), 0u);
 }
 
