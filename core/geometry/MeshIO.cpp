@@ -1132,6 +1132,45 @@ Mesh readStl(const std::string& path, std::string_view text) {
 
 } // namespace
 
+namespace {
+
+/// "UTF-16 little endian" and so on when `bytes` look like UTF-16 or UTF-32 text: a byte-order
+/// mark, or (for the formats that are text only) the zero bytes of ASCII stored as UTF-16 in
+/// the first line. Empty when they do not.
+std::string wideTextEncoding(std::string_view bytes, bool textOnly) {
+    const auto starts = [&](std::initializer_list<unsigned char> mark) {
+        if (bytes.size() < mark.size())
+            return false;
+        size_t i = 0;
+        for (unsigned char m : mark)
+            if ((unsigned char)bytes[i++] != m)
+                return false;
+        return true;
+    };
+    if (starts({0xFF, 0xFE, 0x00, 0x00}))
+        return "UTF-32 little endian";
+    if (starts({0x00, 0x00, 0xFE, 0xFF}))
+        return "UTF-32 big endian";
+    if (starts({0xFF, 0xFE}))
+        return "UTF-16 little endian";
+    if (starts({0xFE, 0xFF}))
+        return "UTF-16 big endian";
+    if (!textOnly || bytes.size() < 8)
+        return {};
+    // No mark: ASCII as UTF-16 has a zero byte at every odd (little endian) or even offset.
+    const size_t n = std::min<size_t>(bytes.size() & ~size_t(1), 64);
+    size_t zeroOdd = 0, zeroEven = 0;
+    for (size_t i = 0; i < n; ++i)
+        (i % 2 ? zeroOdd : zeroEven) += bytes[i] == '\0';
+    if (zeroOdd == n / 2 && zeroEven == 0)
+        return "UTF-16 little endian";
+    if (zeroEven == n / 2 && zeroOdd == 0)
+        return "UTF-16 big endian";
+    return {};
+}
+
+} // namespace
+
 Mesh readMeshFile(const std::string& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -1146,13 +1185,26 @@ Mesh readMeshFile(const std::string& path) {
     const FileBytes bytes = readWholeFile(path);
     if (bytes.size == 0)
         fail(path, "file is empty");
+    // A binary STL's 80-byte header may hold anything: only its text form is checked.
+    const bool binaryStl = ext == ".stl" && bytes.text().substr(0, 5) != "solid" &&
+                           bytes.text().substr(0, 8) != "\xEF\xBB\xBFsolid";
+    if (!binaryStl)
+        if (const std::string wide = wideTextEncoding(bytes.text(), ext == ".obj" || ext == ".off");
+            !wide.empty())
+            fail(path, "the file is " + wide +
+                           " text; mesh files are read as ASCII or UTF-8: "
+                           "save it in one of those");
+    // A UTF-8 byte-order mark (some editors write one) is not part of the first line.
+    std::string_view text = bytes.text();
+    if (!binaryStl && text.substr(0, 3) == "\xEF\xBB\xBF")
+        text.remove_prefix(3);
     if (ext == ".obj")
-        return readObj(path, bytes.text());
+        return readObj(path, text);
     if (ext == ".off")
-        return readOff(path, bytes.text());
+        return readOff(path, text);
     if (ext == ".ply")
-        return readPly(path, bytes.text());
-    return readStl(path, bytes.text());
+        return readPly(path, text);
+    return readStl(path, text);
 }
 
 } // namespace rf

@@ -585,5 +585,51 @@ TEST_F(AssimpModels, ClosedCubesAreOutward) {
     }
 }
 
+// Text in UTF-16 or UTF-32 is named as such (it used to read as a file without faces); a
+// UTF-8 byte-order mark is skipped, not read as part of the first keyword.
+TEST_F(MeshIOFile, WideTextIsNamedAndAUtf8MarkIsSkipped) {
+    const std::string ascii = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    const auto widen = [&](bool big, bool mark) {
+        std::string out;
+        if (mark)
+            out += big ? std::string("\xFE\xFF") : std::string("\xFF\xFE");
+        for (char c : ascii) {
+            if (big)
+                out += '\0';
+            out += c;
+            if (!big)
+                out += '\0';
+        }
+        return out;
+    };
+    int k = 0;
+    for (bool big : {false, true})
+        for (bool mark : {false, true})
+            for (const char* ext : {".obj", ".off"}) {
+                if (std::string(ext) == ".off" && !mark)
+                    continue; // OFF text starts "OFF": checked the same way as OBJ below
+                const std::string file =
+                    writeFile("wide" + std::to_string(k++) + ext, widen(big, mark));
+                try {
+                    readMeshFile(file);
+                    ADD_FAILURE() << file << " was read";
+                } catch (const InputError& e) {
+                    const std::string what = e.what();
+                    EXPECT_NE(what.find(big ? "UTF-16 big endian" : "UTF-16 little endian"),
+                              std::string::npos)
+                        << what;
+                    EXPECT_NE(what.find(file), std::string::npos) << what;
+                }
+            }
+    const Mesh marked = readMeshFile(writeFile("marked.obj", "\xEF\xBB\xBF" + ascii));
+    EXPECT_EQ(marked.vertexCount(), 3u);
+    EXPECT_EQ(marked.triangleCount(), 1u);
+    const Mesh markedPly = readMeshFile(writeFile(
+        "marked.ply", "\xEF\xBB\xBFply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 1\nproperty list uchar "
+                      "int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    EXPECT_EQ(markedPly.triangleCount(), 1u);
+}
+
 } // namespace
 } // namespace rf
