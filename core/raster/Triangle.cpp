@@ -49,6 +49,10 @@ PixelRect TriangleSetup::boundsIn(const PixelRect& rect) const {
     return {int(x0), int(y0), int(x1), int(y1)};
 }
 
+const char* fillRuleName(FillRule rule) {
+    return rule == FillRule::TopLeft ? "top_left" : "opengl";
+}
+
 TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
     const int s = settings.subpixelBits;
     if (s < 0 || s > 16)
@@ -56,6 +60,7 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
     TriangleSetup t;
     t.subpixelBits = s;
     t.perspective = settings.perspectiveCorrect;
+    t.fillRule = settings.fillRule;
     const double scale = std::ldexp(1.0, s); // vertex grid: 2^-s pixel
     const double wideLimit = rasterWideLimit(s), fastLimit = rasterFastLimit(s);
     bool wide = false;

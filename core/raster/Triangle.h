@@ -29,8 +29,20 @@ struct PixelRect {
     bool operator==(const PixelRect&) const = default;
 };
 
+/// Which triangle owns a pixel centre exactly on an edge. TopLeft: the triangle for which the
+/// edge is a top edge (horizontal, the triangle below it in image rows) or a left edge, as
+/// Direct3D states it with row 0 at the top. OpenGL: top-left in GL's window coordinates,
+/// where y grows upwards, as Mesa's llvmpipe applies it: a centre on a horizontal edge goes to
+/// the triangle above it in the image; left edges as before. Either way a centre on a shared
+/// edge is drawn exactly once.
+enum class FillRule { TopLeft, OpenGL };
+
+/// "top_left", "opengl".
+const char* fillRuleName(FillRule rule);
+
 /// @brief Rasterizer options. Defaults: 8 subpixel bits (vertices snap to 1/256 pixel),
-/// perspective-correct weights, no scissor (the caller's rectangle alone limits pixels).
+/// perspective-correct weights, no scissor (the caller's rectangle alone limits pixels), the
+/// top-left fill rule.
 struct RasterSettings {
     /// Vertex x, y are snapped to multiples of 2^-subpixelBits pixel; 0..16.
     int subpixelBits = 8;
@@ -38,6 +50,7 @@ struct RasterSettings {
     bool perspectiveCorrect = true;
     /// Further limits the pixels drawn (intersected with the framebuffer by the callers).
     std::optional<PixelRect> scissor;
+    FillRule fillRule = FillRule::TopLeft;
 };
 
 /// Orientation as seen on screen (the image as displayed, row 0 at the top). A mesh whose
@@ -64,6 +77,7 @@ struct TriangleSetup {
     bool swapped = false; ///< vertices 1 and 2 were exchanged to make the area positive
     bool perspective = true;
     int subpixelBits = 8;
+    FillRule fillRule = FillRule::TopLeft;
     int64_t x[3] = {0, 0, 0};
     int64_t y[3] = {0, 0, 0};
     double z[3] = {0, 0, 0};
@@ -106,9 +120,16 @@ inline int64_t floorDiv(int64_t a, int64_t b) { // b > 0
 /// already subtracted from e, so that a centre is inside ⇔ e_i ≥ 0 for all i. Edge i runs
 /// from vertex a = i+1 to b = i+2 (opposite vertex i):
 /// E_i(p) = (xb − xa)(py − ya) − (yb − ya)(px − xa) ≥ 0 inside.
+/// Whether a centre exactly on the edge a → b (b − a = (dx, dy), in a positive-area triangle
+/// with y down) belongs to the triangle: a left edge goes up (dy < 0); a horizontal edge going
+/// right is a top edge (TopLeft), one going left a bottom edge (OpenGL, y flipped).
+inline bool ownsEdge(FillRule rule, int64_t dx, int64_t dy) {
+    return dy < 0 || (dy == 0 && (rule == FillRule::TopLeft ? dx > 0 : dx < 0));
+}
+
 template <class T>
 void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int py0, T e[3],
-                   T dEx[3], T dEy[3], T bias[3]) {
+                   T dEx[3], T dEy[3], T bias[3], FillRule rule = FillRule::TopLeft) {
     const int64_t step = int64_t(1) << (s + 1);     // one pixel in units
     const int64_t half = int64_t(1) << s;           // half a pixel in units
     const int64_t cx0 = int64_t(px0) * step + half; // centre of the first pixel, in units
@@ -119,10 +140,8 @@ void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int p
         e[i] = T(dx) * T(cy0 - y[a]) - T(dy) * T(cx0 - x[a]);
         dEx[i] = -T(dy) * T(step);
         dEy[i] = T(dx) * T(step);
-        // Top-left rule (y down, positive area): a left edge goes up (dy < 0), a top edge is
-        // horizontal going right. Centres exactly on other edges are left to the neighbour.
-        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        bias[i] = topLeft ? T(0) : T(1);
+        // Centres exactly on an edge the triangle does not own are left to the neighbour.
+        bias[i] = ownsEdge(rule, dx, dy) ? T(0) : T(1);
         e[i] -= bias[i]; // inside ⇔ E − bias ≥ 0
     }
 }
@@ -131,7 +150,7 @@ void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int p
 template <class T, class F>
 uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment) {
     T e[3], dEx[3], dEy[3], bias[3];
-    edgeFunctions<T>(t.x, t.y, t.subpixelBits, r.x0, r.y0, e, dEx, dEy, bias);
+    edgeFunctions<T>(t.x, t.y, t.subpixelBits, r.x0, r.y0, e, dEx, dEy, bias, t.fillRule);
     const double area = double(e[0] + bias[0] + e[1] + bias[1] + e[2] + bias[2]);
     const double invArea = 1.0 / area;
     uint64_t count = 0;

@@ -124,7 +124,7 @@ enum class Fate : uint8_t { Raster, RasterEmpty, Culled, Degenerate, Offscreen }
 // triangle: the edge functions and top-left rule of scanInTile, evaluated directly.
 constexpr int kTinyPixels = 4;
 bool coversAnyCentre(const int64_t x[3], const int64_t y[3], const PixelRect& r, int64_t half,
-                     int64_t step) {
+                     int64_t step, FillRule rule) {
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px) {
             const int64_t cx = int64_t(px) * step + half, cy = int64_t(py) * step + half;
@@ -133,8 +133,7 @@ bool coversAnyCentre(const int64_t x[3], const int64_t y[3], const PixelRect& r,
                 const int a = (i + 1) % 3, b = (i + 2) % 3;
                 const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
                 const int64_t e = dx * (cy - y[a]) - dy * (cx - x[a]);
-                const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-                inside = topLeft ? e >= 0 : e > 0;
+                inside = detail::ownsEdge(rule, dx, dy) ? e >= 0 : e > 0;
             }
             if (inside)
                 return true;
@@ -234,7 +233,7 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     }
     t.invArea = 1.0 / double(sign > 0 ? area2 : -area2);
     if (!wide && t.bounds.width() * t.bounds.height() <= kTinyPixels &&
-        !coversAnyCentre(t.x, t.y, t.bounds, c.half, c.step))
+        !coversAnyCentre(t.x, t.y, t.bounds, c.half, c.step, c.raster->fillRule))
         return Fate::RasterEmpty;
     return Fate::Raster;
 }
@@ -265,6 +264,7 @@ struct TileState {
     PixelRect rect;
     bool depthWrite = true;    ///< a passing fragment stores its depth (glDepthMask)
     double decimalScale = 0.0; ///< 10^digits for the decimal depth format
+    FillRule fillRule = FillRule::TopLeft;
     // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
     // writes back unchanged) the entries after it.
     uint32_t stored[kTile * kTile + 4];
@@ -300,7 +300,7 @@ struct TileCounters {
 template <class T, DepthFormat F, DepthCompare C>
 void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCounters& c) {
     T e[3], dEx[3], dEy[3], bias[3];
-    detail::edgeFunctions<T>(t.x, t.y, s, r.x0, r.y0, e, dEx, dEy, bias);
+    detail::edgeFunctions<T>(t.x, t.y, s, r.x0, r.y0, e, dEx, dEy, bias, st.fillRule);
     const double invArea = t.invArea;
     const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
     const double offset = t.offset;
@@ -427,8 +427,7 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
         const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        const bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-        const int64_t bi = topLeft ? 0 : 1;
+        const int64_t bi = detail::ownsEdge(st.fillRule, dx, dy) ? 0 : 1;
         e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi; // inside ⇔ ≥ 0
         dEy[i] = dx * step;
         dEx[i] = -dy * step;
@@ -1300,6 +1299,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                            y1};
                 st.depthWrite = settings.depthWrite;
                 st.decimalScale = decimalScale;
+                st.fillRule = settings.raster.fillRule;
                 bool any = false;
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     any = any || !chunks[ci].bins[ti].empty();

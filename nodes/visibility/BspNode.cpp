@@ -18,6 +18,7 @@ void registerBsp(Registry& registry) {
     d.params = {
         subpixelBitsParam(),
         perspectiveCorrectParam(),
+        fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
     };

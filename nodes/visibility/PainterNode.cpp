@@ -21,6 +21,7 @@ void registerPainter(Registry& registry) {
                           "or centroid"),
         subpixelBitsParam(),
         perspectiveCorrectParam(),
+        fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
         ParamDecl::boolean("analyze", true,

@@ -26,6 +26,13 @@ inline ParamDecl perspectiveCorrectParam() {
                               "interpolate attributes perspective-correctly (off shows the "
                               "artefact)");
 }
+inline ParamDecl fillRuleParam() {
+    return ParamDecl::choice("fill_rule", "top_left", {"top_left", "opengl"},
+                             "owner of a pixel centre exactly on an edge: top_left (the "
+                             "triangle below a horizontal edge, in image rows, as Direct3D) or "
+                             "opengl (top-left with y up, as Mesa's llvmpipe: the triangle "
+                             "above); left edges either way");
+}
 inline ParamDecl cullBackfacesParam() {
     return ParamDecl::boolean("cull_backfaces", false, "drop triangles wound clockwise on screen");
 }
@@ -35,11 +42,12 @@ inline ParamDecl backgroundParam() {
                            [](const Json& v) { return checkVec3In(v, 0, 1); });
 }
 
-/// The subpixel_bits and perspective_correct params as kernel settings.
+/// The subpixel_bits, perspective_correct and fill_rule params as kernel settings.
 inline RasterSettings rasterSettings(const NodeContext& ctx) {
     RasterSettings settings;
     settings.subpixelBits = int(ctx.integer("subpixel_bits"));
     settings.perspectiveCorrect = ctx.boolean("perspective_correct");
+    settings.fillRule = ctx.string("fill_rule") == "opengl" ? FillRule::OpenGL : FillRule::TopLeft;
     return settings;
 }
 

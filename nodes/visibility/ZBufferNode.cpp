@@ -34,6 +34,7 @@ void registerZBuffer(Registry& registry) {
                            "later fragments test against the depth before it)"),
         subpixelBitsParam(),
         perspectiveCorrectParam(),
+        fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
         ParamDecl::json("scissor", Json(), "[x, y, width, height]",

@@ -245,6 +245,33 @@ TEST_P(TopLeft, EdgesThroughPixelCentres) {
     EXPECT_EQ(both, pixelsWhere([](int x, int y) { return x >= 0 && y >= 0 && x < 4 && y < 4; }));
 }
 
+// The 8×8 probe: two triangles splitting the square (0.5, 0.5)–(8.5, 8.5) along its diagonal,
+// every edge through pixel centres. Under top_left the square's top row and left column are
+// drawn and its bottom row and right column are not; under opengl (top-left with y up) the
+// bottom row and left column are drawn, the top row not. Either way the two triangles cover
+// the 8×8 block of drawn pixels exactly once between them.
+TEST_P(TopLeft, OpenGLRuleGivesHorizontalEdgesToTheTriangleAbove) {
+    for (FillRule rule : {FillRule::TopLeft, FillRule::OpenGL}) {
+        RasterSettings rs;
+        rs.subpixelBits = GetParam();
+        rs.fillRule = rule;
+        const Vec4 tl(0.5, 0.5, 0, 1), tr(8.5, 0.5, 0, 1), br(8.5, 8.5, 0, 1), bl(0.5, 8.5, 0, 1);
+        const Vec4 upper[3] = {tl, tr, br}, lower[3] = {tl, br, bl};
+        PixelSet both = cover(upper, rs);
+        for (auto p : cover(lower, rs))
+            EXPECT_TRUE(both.insert(p).second) << fillRuleName(rule) << ": drawn twice";
+        const bool gl = rule == FillRule::OpenGL;
+        PixelSet expected;
+        for (int y = gl ? 1 : 0; y < (gl ? 9 : 8); ++y)
+            for (int x = 0; x < 8; ++x)
+                expected.insert({x, y});
+        EXPECT_EQ(both, expected) << fillRuleName(rule);
+        // The diagonal is a left edge of the upper triangle under both rules.
+        const PixelSet upperOnly = cover(upper, rs);
+        EXPECT_TRUE(upperOnly.count({3, 3})) << fillRuleName(rule);
+    }
+}
+
 TEST_P(TopLeft, VertexOnACentreBelongsToExactlyOneOfTheTrianglesAroundIt) {
     RasterSettings rs;
     rs.subpixelBits = GetParam();

@@ -262,6 +262,7 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             s.frontFace = seed % 3 == 0 ? Winding::Clockwise : Winding::CounterClockwise;
             s.raster.subpixelBits = option == 3 ? 4 : 8;
             s.raster.perspectiveCorrect = option != 2;
+            s.raster.fillRule = option == 2 ? FillRule::OpenGL : FillRule::TopLeft;
             if (option == 1)
                 s.raster.scissor = PixelRect{17, 9, 190, 130};
             if (option == 2)
