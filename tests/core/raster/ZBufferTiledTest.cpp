@@ -348,9 +348,16 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
     // The scenes do exercise the test: fragments pass and fail, except for never and always.
     // Exact equality of a random fragment's stored depth with the buffer's is rare, so equal
     // may pass nothing and notequal fail nothing here (EqualSecondPass… covers them).
-    const bool rare = v.compare == DepthCompare::Equal || v.compare == DepthCompare::NotEqual;
-    EXPECT_EQ(totalPassed > 0, v.compare != DepthCompare::Never && (!rare || totalPassed > 0));
-    EXPECT_EQ(totalFailed > 0, v.compare != DepthCompare::Always && (!rare || totalFailed > 0));
+    if (v.compare == DepthCompare::Never) {
+        EXPECT_EQ(totalPassed, 0u);
+    } else if (v.compare != DepthCompare::Equal) {
+        EXPECT_GT(totalPassed, 0u);
+    }
+    if (v.compare == DepthCompare::Always) {
+        EXPECT_EQ(totalFailed, 0u);
+    } else if (v.compare != DepthCompare::NotEqual) {
+        EXPECT_GT(totalFailed, 0u);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(
