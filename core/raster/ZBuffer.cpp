@@ -836,49 +836,49 @@ bool lanesAvailable() {
 #endif
 }
 
-template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFn& fast, ScanFn& wide) {
-    fast = &scanInTile<int64_t, F, C>;
-    wide = &scanInTile<Int128, F, C>;
+// The scan of a triangle: fast (spans where they apply), wide (128-bit edge functions) and
+// pixels (the per-pixel loop: offset triangles, and the span loop's narrow fallback).
+struct ScanFns {
+    ScanFn fast, wide, pixels;
+};
+
+template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFns& fns) {
+    fns.pixels = &scanInTile<int64_t, F, C>;
+    fns.fast = fns.pixels;
+    fns.wide = &scanInTile<Int128, F, C>;
 #if RF_ZBUFFER_AVX2
     // The span loop and its block reject are for the tests where a passing fragment only
     // brings the stored depth nearer (the blocks' farthest bound stays true).
     if constexpr ((C == DepthCompare::Less || C == DepthCompare::LessEqual) &&
                   F != DepthFormat::Decimal)
         if (lanesAvailable() && vector)
-            fast = &scanInTileSpans<F, C>;
+            fns.fast = &scanInTileSpans<F, C>;
 #else
     (void)vector;
 #endif
 }
 
-template <DepthFormat F>
-void pickScanFor(DepthCompare compare, bool vector, ScanFn& fast, ScanFn& wide) {
+template <DepthFormat F> void pickScanFor(DepthCompare compare, bool vector, ScanFns& fns) {
     switch (compare) {
-    case DepthCompare::Never: return pickScan<F, DepthCompare::Never>(vector, fast, wide);
-    case DepthCompare::Less: return pickScan<F, DepthCompare::Less>(vector, fast, wide);
-    case DepthCompare::Equal: return pickScan<F, DepthCompare::Equal>(vector, fast, wide);
-    case DepthCompare::LessEqual: return pickScan<F, DepthCompare::LessEqual>(vector, fast, wide);
-    case DepthCompare::Greater: return pickScan<F, DepthCompare::Greater>(vector, fast, wide);
-    case DepthCompare::NotEqual: return pickScan<F, DepthCompare::NotEqual>(vector, fast, wide);
-    case DepthCompare::GreaterEqual:
-        return pickScan<F, DepthCompare::GreaterEqual>(vector, fast, wide);
-    case DepthCompare::Always: return pickScan<F, DepthCompare::Always>(vector, fast, wide);
+    case DepthCompare::Never: return pickScan<F, DepthCompare::Never>(vector, fns);
+    case DepthCompare::Less: return pickScan<F, DepthCompare::Less>(vector, fns);
+    case DepthCompare::Equal: return pickScan<F, DepthCompare::Equal>(vector, fns);
+    case DepthCompare::LessEqual: return pickScan<F, DepthCompare::LessEqual>(vector, fns);
+    case DepthCompare::Greater: return pickScan<F, DepthCompare::Greater>(vector, fns);
+    case DepthCompare::NotEqual: return pickScan<F, DepthCompare::NotEqual>(vector, fns);
+    case DepthCompare::GreaterEqual: return pickScan<F, DepthCompare::GreaterEqual>(vector, fns);
+    case DepthCompare::Always: return pickScan<F, DepthCompare::Always>(vector, fns);
     }
 }
 
-void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFn& fast,
-                   ScanFn& wide) {
+void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFns& fns) {
     switch (format) {
-    case DepthFormat::Unorm16:
-        return pickScanFor<DepthFormat::Unorm16>(compare, vector, fast, wide);
-    case DepthFormat::Unorm24:
-        return pickScanFor<DepthFormat::Unorm24>(compare, vector, fast, wide);
-    case DepthFormat::Float32:
-        return pickScanFor<DepthFormat::Float32>(compare, vector, fast, wide);
+    case DepthFormat::Unorm16: return pickScanFor<DepthFormat::Unorm16>(compare, vector, fns);
+    case DepthFormat::Unorm24: return pickScanFor<DepthFormat::Unorm24>(compare, vector, fns);
+    case DepthFormat::Float32: return pickScanFor<DepthFormat::Float32>(compare, vector, fns);
     case DepthFormat::Float32Reversed:
-        return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fast, wide);
-    case DepthFormat::Decimal:
-        return pickScanFor<DepthFormat::Decimal>(compare, vector, fast, wide);
+        return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fns);
+    case DepthFormat::Decimal: return pickScanFor<DepthFormat::Decimal>(compare, vector, fns);
     }
 }
 
@@ -1202,9 +1202,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         total += chunks[ci].counters;
 
     if (total.rasterized > 0) {
-        ScanFn scanFast, scanWide, scanPixels, unused;
-        scanFunctions(settings.format, settings.compare, settings.vectorScan, scanFast, scanWide);
-        scanFunctions(settings.format, settings.compare, false, scanPixels, unused);
+        ScanFns scan;
+        scanFunctions(settings.format, settings.compare, settings.vectorScan, scan);
         FrameContext fc{&mesh,
                         &fb,
                         &shading,
@@ -1263,7 +1262,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                     const PixelRect r = t.bounds.intersect(st.rect);
                     // Offset triangles take the per-pixel loop (the span loop's block reject
                     // bounds the depth by the vertices').
-                    (t.wide ? scanWide : t.offset != 0.0 ? scanPixels : scanFast)(t, r, s, st, c);
+                    (t.wide            ? scan.wide
+                     : t.offset != 0.0 ? scan.pixels
+                                       : scan.fast)(t, r, s, st, c);
                 }
             }
             ZBufferCounters& tc = tileCounters[ti];
