@@ -64,6 +64,7 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
     const double scale = std::ldexp(1.0, s); // vertex grid: 2^-s pixel
     const double wideLimit = rasterWideLimit(s), fastLimit = rasterFastLimit(s);
     bool wide = false;
+    double rx[3], ry[3]; // snapped − unsnapped, pixels
     for (int i = 0; i < 3; ++i) {
         const Vec4& p = v[i];
         if (!isFinite(p))
@@ -87,8 +88,11 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
         t.y[i] = 2 * std::llround(p.y * scale);
         t.z[i] = p.z;
         t.invW[i] = 1.0 / p.w;
+        rx[i] = double(t.x[i] / 2) / scale - p.x;
+        ry[i] = double(t.y[i] / 2) / scale - p.y;
     }
     t.wide = wide;
+    depthsOfUnsnappedPlane(t.x, t.y, rx, ry, 0.5 / scale, t.z);
     // Doubled signed area with y down: positive ⇔ clockwise as displayed.
     const auto ex = [&](int a, int b) { return t.x[b] - t.x[a]; };
     const auto ey = [&](int a, int b) { return t.y[b] - t.y[a]; };
@@ -113,6 +117,7 @@ TriangleSetup setupTriangle(const Vec4 v[3], const RasterSettings& settings) {
         std::swap(t.invW[1], t.invW[2]);
         t.swapped = true;
     }
+    t.unsnapped.set(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y);
     // Pixel px is a candidate when its centre (2px + 1)·2^s lies in [min, max].
     const int64_t half = int64_t(1) << s, step = int64_t(1) << (s + 1);
     const int64_t minX = std::min({t.x[0], t.x[1], t.x[2]});

@@ -1,10 +1,12 @@
 // screen space → fragments: triangle coverage by fixed-point edge functions with the top-left
-// fill rule, screen-linear depth and perspective-correct barycentric weights.
+// fill rule on the snapped vertices; screen-linear depth and perspective-correct barycentric
+// weights of the unsnapped triangle (snapping is for coverage only).
 #pragma once
 
 #include "core/Math.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -68,6 +70,71 @@ double rasterFastLimit(int subpixelBits);
 /// s = 8: ≈ 2.25e15, s = 16: ≈ 8.8e12). Beyond it setupTriangle throws InputError.
 double rasterWideLimit(int subpixelBits);
 
+/// Snapping is for coverage only: depth and the attribute weights follow the unsnapped
+/// triangle. Given the snapped vertices (x, y in units of 2^-(s+1) pixel, `unit` = 2^-(s+1))
+/// and each vertex's snapping offset r = snapped − unsnapped (pixels), replaces z with the
+/// depths at the snapped vertices of the plane through the unsnapped ones, so that the snapped
+/// weights' Σ λ_i z_i is the unsnapped plane's depth at every pixel centre. The unsnapped edge
+/// vectors are formed as snapped differences minus offset differences, which loses nothing to
+/// the vertices' magnitude. False (z unchanged) when the unsnapped triangle has no area or
+/// the plane's values are not finite.
+inline bool depthsOfUnsnappedPlane(const int64_t x[3], const int64_t y[3], const double rx[3],
+                                   const double ry[3], double unit, double z[3]) {
+    if (rx[0] == 0.0 && rx[1] == 0.0 && rx[2] == 0.0 && ry[0] == 0.0 && ry[1] == 0.0 &&
+        ry[2] == 0.0)
+        return true; // the vertices were on the grid already
+    const double ax1 = double(x[1] - x[0]) * unit - (rx[1] - rx[0]);
+    const double ay1 = double(y[1] - y[0]) * unit - (ry[1] - ry[0]);
+    const double ax2 = double(x[2] - x[0]) * unit - (rx[2] - rx[0]);
+    const double ay2 = double(y[2] - y[0]) * unit - (ry[2] - ry[0]);
+    const double area2 = ax1 * ay2 - ay1 * ax2;
+    if (area2 == 0.0 || !std::isfinite(area2))
+        return false;
+    const double dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+    const double gx = (dz1 * ay2 - dz2 * ay1) / area2;
+    const double gy = (dz2 * ax1 - dz1 * ax2) / area2;
+    double out[3];
+    for (int i = 0; i < 3; ++i) {
+        out[i] = z[i] + (gx * rx[i] + gy * ry[i]);
+        if (!std::isfinite(out[i]))
+            return false;
+    }
+    for (int i = 0; i < 3; ++i)
+        z[i] = out[i];
+    return true;
+}
+
+/// The unsnapped triangle's screen-linear weights at pixel centres, for attributes: edge j
+/// runs from vertex a = j+1 to b = j+2 (caller's order), and at centre (cx, cy)
+/// λ_j = (ex_j·(cy − ya_j) − ey_j·(cx − xa_j)) · invArea2. invArea2 = 0: the unsnapped
+/// triangle has no area (the caller uses the snapped weights).
+struct UnsnappedWeights {
+    double xa[3], ya[3], ex[3], ey[3];
+    double invArea2 = 0.0;
+
+    /// From the three unsnapped screen positions (pixels).
+    void set(double x0, double y0, double x1, double y1, double x2, double y2) {
+        const double xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
+        for (int j = 0; j < 3; ++j) {
+            const int a = (j + 1) % 3, b = (j + 2) % 3;
+            xa[j] = xs[a];
+            ya[j] = ys[a];
+            ex[j] = xs[b] - xs[a];
+            ey[j] = ys[b] - ys[a];
+        }
+        const double area2 = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
+        const double inv = 1.0 / area2;
+        invArea2 = area2 != 0.0 && std::isfinite(inv) && std::isfinite(area2) ? inv : 0.0;
+    }
+    bool usable() const { return invArea2 != 0.0; }
+    /// λ at the centre of pixel (px, py), in the caller's vertex order.
+    void at(int px, int py, double l[3]) const {
+        const double cx = double(px) + 0.5, cy = double(py) + 0.5;
+        for (int j = 0; j < 3; ++j)
+            l[j] = (ex[j] * (cy - ya[j]) - ey[j] * (cx - xa[j])) * invArea2;
+    }
+};
+
 /// A triangle prepared for scanning: snapped vertices in units of 2^-(s+1) pixel (vertices
 /// lie on even units, pixel centres (px + ½) on odd ones), oriented so that the doubled area
 /// is positive, plus the values interpolated per fragment.
@@ -80,8 +147,11 @@ struct TriangleSetup {
     FillRule fillRule = FillRule::TopLeft;
     int64_t x[3] = {0, 0, 0};
     int64_t y[3] = {0, 0, 0};
-    double z[3] = {0, 0, 0};
+    double z[3] = {0, 0, 0}; ///< at the snapped vertices, of the unsnapped depth plane
     double invW[3] = {1, 1, 1};
+    /// The unsnapped triangle (vertices in the caller's order), whose weights the attributes
+    /// take; not usable when it has no area, and the snapped weights are used instead.
+    UnsnappedWeights unsnapped;
     /// Pixels whose centres lie in the snapped bounding box (inclusive, may be huge).
     int64_t pxMin = 0, pyMin = 0, pxMax = -1, pyMax = -1;
 
@@ -153,6 +223,7 @@ uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment)
     edgeFunctions<T>(t.x, t.y, t.subpixelBits, r.x0, r.y0, e, dEx, dEy, bias, t.fillRule);
     const double area = double(e[0] + bias[0] + e[1] + bias[1] + e[2] + bias[2]);
     const double invArea = 1.0 / area;
+    const double invWc[3] = {t.invW[0], t.invW[t.swapped ? 2 : 1], t.invW[t.swapped ? 1 : 2]};
     uint64_t count = 0;
     for (int py = r.y0; py < r.y1; ++py) {
         T w0 = e[0], w1 = e[1], w2 = e[2];
@@ -164,6 +235,25 @@ uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment)
                 double l2 = double(w2 + bias[2]) * invArea;
                 // z/w is affine in screen space: depth = Σ λ_i z_i.
                 const double depth = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+                if (t.unsnapped.usable()) {
+                    // The unsnapped triangle's weights, in the caller's vertex order.
+                    double u[3];
+                    t.unsnapped.at(px, py, u);
+                    if (t.perspective) {
+                        const double q0 = u[0] * invWc[0], q1 = u[1] * invWc[1],
+                                     q2 = u[2] * invWc[2];
+                        const double inv = 1.0 / (q0 + q1 + q2);
+                        u[0] = q0 * inv;
+                        u[1] = q1 * inv;
+                        u[2] = q2 * inv;
+                    }
+                    onFragment(px, py, depth, u[0], u[1], u[2]);
+                    ++count;
+                    w0 += dEx[0];
+                    w1 += dEx[1];
+                    w2 += dEx[2];
+                    continue;
+                }
                 if (t.perspective) {
                     // Perspective-correct: b_i = (λ_i / w_i) / Σ_j (λ_j / w_j).
                     const double q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
@@ -194,7 +284,9 @@ uint64_t scanTriangle(const TriangleSetup& t, const PixelRect& r, F& onFragment)
 /// Calls onFragment(int x, int y, double depth, double b0, double b1, double b2) for every
 /// pixel of `clipRect` whose centre the prepared triangle covers, row by row from the top,
 /// left to right. b* are the weights of the caller's vertices 0, 1, 2 (perspective-correct
-/// when the setup asks for it, else screen-linear); depth is screen-linear. A pixel centre on
+/// when the setup asks for it, else screen-linear) and depth the screen-linear depth, both of
+/// the unsnapped triangle at the pixel centre: where snapping moved an edge across a centre
+/// they extrapolate a little past the triangle (a weight slightly below 0). A pixel centre on
 /// an edge shared by two triangles is covered by exactly one of them (top-left rule).
 template <class F>
 RasterResult rasterTriangle(const TriangleSetup& t, const PixelRect& clipRect, F&& onFragment) {

@@ -149,6 +149,7 @@ struct SetupContext {
     bool cull;
     Winding front;
     double scale, fastLimit, wideLimit;
+    double unit; ///< 1 / scale: the snapping grid, pixels
     int64_t half, step;
     int shift; ///< s + 1: step = 2^shift
 };
@@ -158,13 +159,14 @@ struct SetupContext {
 struct SnappedVertex {
     int64_t x, y;
     double z;
+    double rx, ry;  ///< snapped − unsnapped position, pixels
     uint32_t flags; ///< kVertexBad, kVertexWide
 };
 constexpr uint32_t kVertexBad = 1;  ///< not finite, w ≤ 0, 1/w not finite, or beyond wideLimit
 constexpr uint32_t kVertexWide = 2; ///< beyond fastLimit: 128-bit edge functions
 
 inline SnappedVertex snapVertex(const SetupContext& c, const Vec4& p) {
-    SnappedVertex v{0, 0, p.z, 0};
+    SnappedVertex v{0, 0, p.z, 0.0, 0.0, 0};
     const double m = std::max(std::abs(p.x), std::abs(p.y));
     const bool ok = isFinite(p) && p.w > 0.0 && std::isfinite(1.0 / p.w) && m <= c.wideLimit;
     if (!ok) {
@@ -174,6 +176,8 @@ inline SnappedVertex snapVertex(const SetupContext& c, const Vec4& p) {
     v.flags = m > c.fastLimit ? kVertexWide : 0;
     v.x = 2 * roundHalfAway(p.x * c.scale);
     v.y = 2 * roundHalfAway(p.y * c.scale);
+    v.rx = double(v.x / 2) * c.unit - p.x;
+    v.ry = double(v.y / 2) * c.unit - p.y;
     return v;
 }
 
@@ -223,9 +227,13 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     t.wide = wide;
     t.face = face;
     t.swapped = sign < 0;
+    double rx[3], ry[3];
     for (int i = 0; i < 3; ++i) {
         t.z[i] = v[i]->z;
+        rx[i] = v[i]->rx;
+        ry[i] = v[i]->ry;
     }
+    depthsOfUnsnappedPlane(t.x, t.y, rx, ry, 0.5 * c.unit, t.z);
     if (t.swapped) {
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
@@ -635,6 +643,26 @@ void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int 
     }
 }
 
+// The unsnapped triangle's weights (UnsnappedWeights::at, perspective-corrected with the 1/w
+// of the caller's vertices) at pixels px0 … px0 + n − 1 of row py.
+void runUnsnappedScalar(const UnsnappedWeights& u, const double invW[3], int px0, int n, int py,
+                        bool perspective, double* b0, double* b1, double* b2) {
+    for (int k = 0; k < n; ++k) {
+        double l[3];
+        u.at(px0 + k, py, l);
+        if (perspective) {
+            const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
+            const double inv = 1.0 / (q0 + q1 + q2);
+            l[0] = q0 * inv;
+            l[1] = q1 * inv;
+            l[2] = q2 * inv;
+        }
+        b0[k] = l[0];
+        b1[k] = l[1];
+        b2[k] = l[2];
+    }
+}
+
 #if RF_ZBUFFER_AVX2
 // The same four pixels at a time, exact: along the row each edge function is E + k·D with
 // integers E, D; while |E| + (n + 3)·|D| < 2^52 every lane's E + k·D is an integer below 2^52,
@@ -684,6 +712,38 @@ __attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const doubl
 }
 #endif
 
+#if RF_ZBUFFER_AVX2
+// runUnsnappedScalar four pixels at a time: per lane the same IEEE operations in the same
+// order (the centre double(px) + 0.5 is exact either way; no fused multiply-add).
+__attribute__((target("avx2"))) void runUnsnappedLanes(const UnsnappedWeights& u,
+                                                       const double invW[3], int px0, int n, int py,
+                                                       bool perspective, double* b0, double* b1,
+                                                       double* b2) {
+    const double cy = double(py) + 0.5;
+    double rowTerm[3];
+    for (int j = 0; j < 3; ++j)
+        rowTerm[j] = u.ex[j] * (cy - u.ya[j]);
+    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
+    const double inv2 = u.invArea2;
+    for (int k = 0; k < n; k += kLanes) {
+        const V4d cx = (double(px0 + k) + laneIndex) + 0.5;
+        V4d l0 = (rowTerm[0] - u.ey[0] * (cx - u.xa[0])) * inv2;
+        V4d l1 = (rowTerm[1] - u.ey[1] * (cx - u.xa[1])) * inv2;
+        V4d l2 = (rowTerm[2] - u.ey[2] * (cx - u.xa[2])) * inv2;
+        if (perspective) {
+            const V4d q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
+            const V4d inv = 1.0 / (q0 + q1 + q2);
+            l0 = q0 * inv;
+            l1 = q1 * inv;
+            l2 = q2 * inv;
+        }
+        std::memcpy(b0 + k, &l0, sizeof l0);
+        std::memcpy(b1 + k, &l1, sizeof l1);
+        std::memcpy(b2 + k, &l2, sizeof l2);
+    }
+}
+#endif
+
 // Shades every pixel of row py of the tile that a fragment passed, once, with the winner's
 // weights, a run of pixels with the same winner at a time: what depends only on the winning
 // triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
@@ -699,7 +759,9 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
     const uint32_t* indices = mesh.indices.data();
     uint64_t shaded = 0;
     const Setup* last = nullptr;
-    double invW[3] = {1, 1, 1};
+    double invW[3] = {1, 1, 1};  // the setup's vertex order (1 and 2 exchanged if swapped)
+    double invWu[3] = {1, 1, 1}; // the caller's vertex order
+    UnsnappedWeights unsnapped;
     Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
     Vec3f faceColor(1.0f);
     int32_t id = -1;
@@ -725,7 +787,7 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                     const uint32_t* v = &indices[3 * size_t(t->face)];
                     for (int k = 0; k < 3; ++k) {
                         __builtin_prefetch(&mesh.colors[v[k]]);
-                        __builtin_prefetch(&pos[v[k]].w);
+                        __builtin_prefetch(&pos[v[k]]);
                     }
                     seen = t;
                 }
@@ -753,23 +815,40 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                 if constexpr (K == SurfaceShading::Kind::VertexColors)
                     for (int k = 0; k < 3; ++k)
                         vc[k] = mesh.colors[v[k]];
-                if (kWeights && f.perspective) {
-                    // 1/w of the setup's vertices (1 and 2 exchanged when it swapped them).
-                    invW[0] = 1.0 / pos[v[0]].w;
-                    invW[1] = 1.0 / pos[v[t->swapped ? 2 : 1]].w;
-                    invW[2] = 1.0 / pos[v[t->swapped ? 1 : 2]].w;
+                if constexpr (kWeights) {
+                    const Vec4 &p0 = pos[v[0]], &p1 = pos[v[1]], &p2 = pos[v[2]];
+                    unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+                    if (f.perspective) {
+                        invWu[0] = 1.0 / p0.w;
+                        invWu[1] = 1.0 / p1.w;
+                        invWu[2] = 1.0 / p2.w;
+                        invW[0] = invWu[0];
+                        invW[1] = t->swapped ? invWu[2] : invWu[1];
+                        invW[2] = t->swapped ? invWu[1] : invWu[2];
+                    }
                 }
             }
             if constexpr (kWeights) {
-                bool done = false;
+                // The attributes follow the unsnapped triangle; the snapped one's weights
+                // only when the unsnapped triangle has no area.
+                if (unsnapped.usable()) {
 #if RF_ZBUFFER_AVX2
-                if (f.lanes)
-                    done = runWeightsLanes(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0,
-                                           b1, b2);
+                    if (f.lanes)
+                        runUnsnappedLanes(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
+                    else
 #endif
-                if (!done)
-                    runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
-                                     b2);
+                        runUnsnappedScalar(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
+                } else {
+                    bool done = false;
+#if RF_ZBUFFER_AVX2
+                    if (f.lanes)
+                        done = runWeightsLanes(*t, invW, px, n, py, f.subpixelBits, f.perspective,
+                                               b0, b1, b2);
+#endif
+                    if (!done)
+                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
+                                         b2);
+                }
             }
             Vec3f* color = &fb.color[rowIndex + size_t(px)];
             uint8_t* overflow = &fb.overflow[rowIndex + size_t(px)];
@@ -1110,6 +1189,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     sc.cull = settings.cullBackFaces;
     sc.front = settings.frontFace;
     sc.scale = std::ldexp(1.0, s);
+    sc.unit = std::ldexp(1.0, -s);
     sc.fastLimit = rasterFastLimit(s);
     sc.wideLimit = rasterWideLimit(s);
     sc.half = int64_t(1) << s;

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <random>
 #include <set>
 #include <tuple>
@@ -360,31 +361,68 @@ TEST(TriangleRaster, SubPixelTriangleAroundACentreGivesOneFiniteFragment) {
     EXPECT_EQ(calls, 1);
 }
 
+// The unsnapped triangle at the centre of pixel (px, py), in long double: its screen-linear
+// weights, perspective-correct weights, depth, and a bound on the error the kernel's double
+// evaluation may make of the weights (edge functions and area each rounded a few times,
+// divided by the area: the condition of the barycentric coordinates there).
+struct UnsnappedRef {
+    long double lin[3], persp[3], depth, bound;
+};
+
+UnsnappedRef unsnappedAt(const Vec4 v[3], int px, int py) {
+    using LD = long double;
+    const LD cx = LD(px) + 0.5L, cy = LD(py) + 0.5L;
+    const LD area2 = (LD(v[1].x) - v[0].x) * (LD(v[2].y) - v[0].y) -
+                     (LD(v[1].y) - v[0].y) * (LD(v[2].x) - v[0].x);
+    UnsnappedRef r{};
+    LD cond = std::abs((LD(v[1].x) - v[0].x) * (LD(v[2].y) - v[0].y)) +
+              std::abs((LD(v[1].y) - v[0].y) * (LD(v[2].x) - v[0].x));
+    LD q[3], qs = 0;
+    for (int j = 0; j < 3; ++j) {
+        const int a = (j + 1) % 3, b = (j + 2) % 3;
+        const LD ex = LD(v[b].x) - v[a].x, ey = LD(v[b].y) - v[a].y;
+        r.lin[j] = (ex * (cy - v[a].y) - ey * (cx - v[a].x)) / area2;
+        cond += std::abs(ex * (cy - v[a].y)) + std::abs(ey * (cx - v[a].x));
+        q[j] = r.lin[j] / LD(v[j].w);
+        qs += q[j];
+    }
+    r.depth = 0;
+    for (int j = 0; j < 3; ++j) {
+        r.persp[j] = q[j] / qs;
+        r.depth += r.lin[j] * LD(v[j].z);
+    }
+    r.bound = 16.0L * LD(std::numeric_limits<double>::epsilon()) * (1.0L + cond / std::abs(area2));
+    return r;
+}
+
 TEST(TriangleRaster, SliversSharingALongEdgeStayFiniteAndDisjoint) {
     for (int s : {0, 4, 8, 16}) {
         RasterSettings rs;
         rs.subpixelBits = s;
         // Two slivers, 60 px long and a few hundredths of a pixel wide, on both sides of
-        // one edge.
+        // one edge. Coverage is the snapped triangles' (disjoint); weights and depth are the
+        // unsnapped triangles' at each centre, extrapolated where snapping moved an edge
+        // across it.
         const Vec4 a(0.3, 0.2, 0.1, 1.0), b(60.7, 30.9, 0.9, 3.0);
         const Vec4 c(60.71, 30.93, 0.5, 2.0), d(60.69, 30.86, 0.5, 2.0);
         std::vector<int> hits(kW * kH, 0);
         uint64_t total = 0;
         for (const auto& tri : {std::array<Vec4, 3>{a, b, c}, std::array<Vec4, 3>{a, d, b}}) {
-            total +=
-                rasterTriangle(tri.data(), PixelRect::ofSize(kW, kH), rs,
-                               [&](int x, int y, double depth, double b0, double b1, double b2) {
-                                   ++hits[y * kW + x];
-                                   for (double w : {b0, b1, b2}) {
-                                       ASSERT_TRUE(std::isfinite(w));
-                                       ASSERT_GE(w, -1e-15);
-                                       ASSERT_LE(w, 1.0 + 1e-15);
-                                   }
-                                   ASSERT_NEAR(b0 + b1 + b2, 1.0, 1e-14);
-                                   ASSERT_GE(depth, 0.1 - 1e-15);
-                                   ASSERT_LE(depth, 0.9 + 1e-15);
-                               })
-                    .fragments;
+            total += rasterTriangle(
+                         tri.data(), PixelRect::ofSize(kW, kH), rs,
+                         [&](int x, int y, double depth, double b0, double b1, double b2) {
+                             ++hits[y * kW + x];
+                             const UnsnappedRef ref = unsnappedAt(tri.data(), x, y);
+                             const double w[3] = {b0, b1, b2};
+                             for (int i = 0; i < 3; ++i) {
+                                 ASSERT_TRUE(std::isfinite(w[i]));
+                                 // Perspective division: at most w_max/w_min (3) more.
+                                 ASSERT_NEAR(w[i], double(ref.persp[i]), double(8 * ref.bound));
+                             }
+                             ASSERT_NEAR(b0 + b1 + b2, 1.0, 1e-14);
+                             ASSERT_NEAR(depth, double(ref.depth), double(ref.bound));
+                         })
+                         .fragments;
         }
         for (int h : hits)
             ASSERT_LE(h, 1) << "s = " << s;
@@ -465,10 +503,12 @@ TEST(TriangleRange, HugeTrianglesUnderScissorTileTheScreen) {
 }
 
 // A coverage test written independently of the kernel: exact 128-bit edge functions at
-// every centre, the top-left rule stated on the caller's orientation, weights in long double.
+// every centre, the top-left rule stated on the caller's orientation; weights and depth of the
+// unsnapped triangle in long double.
 struct RefFragment {
     int x, y;
     long double b[3];
+    long double depth, bound;
 };
 
 std::vector<RefFragment> referenceCover(const Vec4 v[3], int s, PixelRect rect) {
@@ -497,10 +537,13 @@ std::vector<RefFragment> referenceCover(const Vec4 v[3], int s, PixelRect rect) 
             }
             if (!in)
                 continue;
-            RefFragment f{px, py, {}};
-            const long double sum = (long double)(e[0] + e[1] + e[2]);
+            RefFragment f{px, py, {}, 0, 0};
+            // Weights and depth: the unsnapped triangle's at the centre.
+            const UnsnappedRef u = unsnappedAt(v, px, py);
             for (int i = 0; i < 3; ++i)
-                f.b[i] = (long double)e[i] / sum;
+                f.b[i] = u.lin[i];
+            f.depth = u.depth;
+            f.bound = u.bound;
             out.push_back(f);
         }
     return out;
@@ -514,23 +557,26 @@ TEST(TriangleReference, MatchesExactBruteForceOnRandomTriangles) {
         const double spread = trial % 10 == 9 ? 2.0 * rasterFastLimit(s) : 40.0;
         std::uniform_real_distribution<double> coord(-spread, spread + 32.0);
         Vec4 v[3];
+        std::uniform_real_distribution<double> depth(0.0, 1.0);
         for (auto& p : v)
-            p = Vec4(coord(rng), coord(rng), 0.5, 1.0);
+            p = Vec4(coord(rng), coord(rng), depth(rng), 1.0);
         if (trial % 7 == 0) // share a vertex with the grid of centres
-            v[0] = Vec4(std::floor(v[0].x) + 0.5, std::floor(v[0].y) + 0.5, 0.5, 1.0);
+            v[0] = Vec4(std::floor(v[0].x) + 0.5, std::floor(v[0].y) + 0.5, v[0].z, 1.0);
         RasterSettings rs;
         rs.subpixelBits = s;
         rs.perspectiveCorrect = false;
         const PixelRect rect = PixelRect::ofSize(32, 32);
         const std::vector<RefFragment> ref = referenceCover(v, s, rect);
         size_t k = 0;
-        rasterTriangle(v, rect, rs, [&](int x, int y, double, double b0, double b1, double b2) {
+        rasterTriangle(v, rect, rs, [&](int x, int y, double d, double b0, double b1, double b2) {
             ASSERT_LT(k, ref.size()) << "trial " << trial;
             ASSERT_EQ(x, ref[k].x) << "trial " << trial;
             ASSERT_EQ(y, ref[k].y) << "trial " << trial;
             const double b[3] = {b0, b1, b2};
             for (int i = 0; i < 3; ++i)
-                ASSERT_NEAR(b[i], double(ref[k].b[i]), 1e-15) << "trial " << trial;
+                ASSERT_NEAR(b[i], double(ref[k].b[i]), double(ref[k].bound)) << "trial " << trial;
+            // The depth: snapped weights of the plane's values at the snapped vertices.
+            ASSERT_NEAR(d, double(ref[k].depth), double(ref[k].bound)) << "trial " << trial;
             ++k;
         });
         ASSERT_EQ(k, ref.size()) << "trial " << trial;

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -338,6 +340,75 @@ Mesh soup() {
                 m.indices.push_back(base + uint32_t(k));
     }
     return m;
+}
+
+// Snapping is for coverage only. On thin and nearly edge-on triangles (a fraction of a pixel
+// wide, depth changing fast across that width) every stored unorm24 depth is within one step
+// of the exact depth: the unsnapped triangle's plane at the pixel centre, in long double. The
+// same pixels interpolated from the snapped vertices, computed here in long double too, are
+// hundreds of steps off: what the bound guards against.
+TEST(ZBufferDepth, ThinAndEdgeOnTrianglesStoreTheUnsnappedPlanesDepth) {
+    using LD = long double;
+    constexpr LD kSteps = 16777215.0L;
+    std::mt19937_64 rng(2024);
+    std::uniform_real_distribution<double> pos(8.0, 56.0), angle(0.0, 6.283185307179586),
+        len(6.0, 40.0), depth(0.05, 0.95), logWidth(-3.0, 0.0);
+    LD worstUnsnapped = 0, worstSnapped = 0;
+    int pixels = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const double x0 = pos(rng), y0 = pos(rng), a = angle(rng), l = len(rng);
+        const double h = std::pow(10.0, logWidth(rng)); // width across the long edge, pixels
+        const double ux = std::cos(a), uy = std::sin(a);
+        const double t = std::uniform_real_distribution<double>(0.2, 0.8)(rng);
+        const Vec4 v[3] = {
+            Vec4(x0, y0, depth(rng), 1.0), Vec4(x0 + l * ux, y0 + l * uy, depth(rng), 1.0),
+            Vec4(x0 + t * l * ux - h * uy, y0 + t * l * uy + h * ux, depth(rng), 1.0)};
+        Mesh m = screenMesh();
+        for (const Vec4& p : v)
+            m.positions.push_back(p);
+        m.indices = {0, 1, 2};
+        ZBufferSettings s;
+        s.format = DepthFormat::Unorm24;
+        s.cullBackFaces = false;
+        Framebuffer fb(64, 64);
+        render(m, fb, s);
+        const LD area2 = (LD(v[1].x) - v[0].x) * (LD(v[2].y) - v[0].y) -
+                         (LD(v[1].y) - v[0].y) * (LD(v[2].x) - v[0].x);
+        const int sx[3] = {int(std::llround(v[0].x * 256)), int(std::llround(v[1].x * 256)),
+                           int(std::llround(v[2].x * 256))};
+        const int sy[3] = {int(std::llround(v[0].y * 256)), int(std::llround(v[1].y * 256)),
+                           int(std::llround(v[2].y * 256))};
+        const LD sArea2 =
+            (LD(sx[1]) - sx[0]) * (LD(sy[2]) - sy[0]) - (LD(sy[1]) - sy[0]) * (LD(sx[2]) - sx[0]);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                if (fb.primId[fb.index(x, y)] != 0)
+                    continue;
+                const LD cx = x + 0.5L, cy = y + 0.5L;
+                LD exact = 0, snapped = 0;
+                for (int j = 0; j < 3; ++j) {
+                    const int a0 = (j + 1) % 3, b0 = (j + 2) % 3;
+                    exact += ((LD(v[b0].x) - v[a0].x) * (cy - v[a0].y) -
+                              (LD(v[b0].y) - v[a0].y) * (cx - v[a0].x)) /
+                             area2 * LD(v[j].z);
+                    snapped += ((LD(sx[b0]) - sx[a0]) * (256 * cy - sy[a0]) -
+                                (LD(sy[b0]) - sy[a0]) * (256 * cx - sx[a0])) /
+                               sArea2 * LD(v[j].z);
+                }
+                ASSERT_GE(exact, 0.0L) << "trial " << trial; // else the fragment is clipped
+                ASSERT_LE(exact, 1.0L) << "trial " << trial;
+                const LD stored = std::round(LD(fb.depth[fb.index(x, y)]) * kSteps);
+                const LD err = std::abs(stored - exact * kSteps);
+                worstUnsnapped = std::max(worstUnsnapped, err);
+                worstSnapped = std::max(worstSnapped, std::abs(snapped - exact) * kSteps);
+                ASSERT_LE(err, 1.0L) << "trial " << trial << " pixel " << x << "," << y;
+                ++pixels;
+            }
+    }
+    EXPECT_GT(pixels, 1000);
+    EXPECT_GT(worstSnapped, 100.0L); // the cases are thin enough for snapping to matter
+    std::printf("thin triangles: %d pixels, worst %.3Lf unorm24 steps (snapped weights: %.0Lf)\n",
+                pixels, worstUnsnapped, worstSnapped);
 }
 
 TEST(ZBufferThreads, ByteIdenticalForEveryThreadCount) {
