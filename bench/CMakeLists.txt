@@ -22,13 +22,36 @@ if(PKG_CONFIG_FOUND)
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
 endif()
 if(OSMESA_FOUND)
-  add_executable(rasterflow_bench_mesa MesaPeer.cpp)
+  add_executable(rasterflow_bench_mesa MesaPeer.cpp GlPeer.cpp)
   target_link_libraries(rasterflow_bench_mesa PRIVATE RasterFlow::core RasterFlow::warnings
                         PkgConfig::OSMESA)
   target_compile_definitions(rasterflow_bench_mesa PRIVATE RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                              RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(rasterflow_bench_mesa rfplugin_nodes rfplugin_bench)
-else()
+endif()
+
+# rasterflow_mesa_tests (tests/mesa): Mesa's GL as a second opinion on the pictures. Not in
+# sanitizer builds (LLVM's JIT inside llvmpipe is not built for them).
+if(TARGET rasterflow_tests AND NOT RASTERFLOW_SANITIZE)
+  if(OSMESA_FOUND)
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+    add_executable(rasterflow_mesa_tests ${PROJECT_SOURCE_DIR}/tests/mesa/MesaAgreementTest.cpp
+                   GlPeer.cpp)
+    target_link_libraries(rasterflow_mesa_tests PRIVATE RasterFlow::core RasterFlow::warnings
+                          PkgConfig::OSMESA GTest::gtest_main)
+    target_compile_definitions(rasterflow_mesa_tests PRIVATE
+      RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin" RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(rasterflow_mesa_tests rfplugin_nodes rfplugin_bench)
+    gtest_discover_tests(rasterflow_mesa_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         DISCOVERY_TIMEOUT 60)
+  else()
+    # Without OSMesa the comparison cannot run: a failure under CI=true, a note elsewhere.
+    add_test(NAME MesaAgreement.OSMesaMissing
+             COMMAND sh -c "echo 'OSMesa not found: install libosmesa6-dev (scripts/install-deps.sh)'; test \"$CI\" != true")
+  endif()
+endif()
+if(NOT OSMESA_FOUND)
   message(STATUS "OSMesa not found (pkg-config osmesa): rasterflow_bench_mesa is not built")
 endif()
 

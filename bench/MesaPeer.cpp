@@ -13,12 +13,7 @@
 #include "core/engine/Engine.h"
 #include "core/io/Png.h"
 
-#define GL_GLEXT_PROTOTYPES
-#include <GL/gl.h>
-#include <GL/glext.h>
-#include <GL/osmesa.h>
-
-#include <glm/gtc/type_ptr.hpp>
+#include "GlPeer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -40,6 +35,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using namespace rf::glpeer;
 using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point start) {
@@ -77,64 +73,10 @@ rf::Graph loadScene(const fs::path& file) {
     return graph;
 }
 
-const rf::NodeDecl& declOf(const rf::GraphNode& node) { return *registry().find(node.type); }
-
-/// The one node of a type family ("visibility." matches every visibility node).
-const rf::GraphNode& nodeOfType(const rf::Graph& graph, const std::string& typePrefix) {
-    const rf::GraphNode* found = nullptr;
-    for (auto& node : graph.nodes)
-        if (node.type.rfind(typePrefix, 0) == 0) {
-            if (found)
-                throw rf::InputError(graph.file + ": the benchmark wants one " + typePrefix +
-                                     " node, found \"" + found->id + "\" and \"" + node.id + "\"");
-            found = &node;
-        }
-    if (!found)
-        throw rf::InputError(graph.file + ": the benchmark needs a " + typePrefix + " node");
-    return *found;
-}
-
-/// The output linked to `node.port`.
-std::string linkedOutput(const rf::Graph& graph, const std::string& node, const std::string& port) {
-    for (auto& link : graph.links)
-        if (link.to.node == node && link.to.port == port)
-            return link.from.str();
-    throw rf::InputError(graph.file + ": nothing is linked to " + node + "." + port);
-}
-
-/// The graph without its sinks (they write files); what they read becomes a probe.
-rf::Graph withoutSinks(const rf::Graph& graph, std::vector<std::string>& probes) {
-    rf::Graph out = graph;
-    std::set<std::string> sinks;
-    out.nodes.clear();
-    for (auto& node : graph.nodes) {
-        if (declOf(node).sink)
-            sinks.insert(node.id);
-        else
-            out.nodes.push_back(node);
-    }
-    out.links.clear();
-    for (auto& link : graph.links) {
-        if (sinks.count(link.to.node))
-            probes.push_back(link.from.str());
-        else
-            out.links.push_back(link);
-    }
-    return out;
-}
-
-rf::RunResult execute(const rf::Graph& graph, const std::vector<std::string>& probes,
-                      const rf::ExecOptions& options) {
-    std::vector<rf::Diagnostic> diagnostics;
-    rf::Plan plan = rf::planGraph(graph, registry(), probes, false, diagnostics);
-    rf::throwIfAny(diagnostics);
-    return rf::executeGraph(graph, registry(), plan, options);
-}
-
 /// Nodes that build the scene rather than render it: sources, and whatever still produces
 /// object-space geometry (the soup's shrink). Their time is not the pipeline's.
 bool isSceneBuilding(const rf::GraphNode& node) {
-    const rf::NodeDecl& decl = declOf(node);
+    const rf::NodeDecl& decl = declOf(registry(), node);
     if (decl.inputs.empty())
         return true;
     for (auto& out : decl.outputs)
@@ -145,208 +87,6 @@ bool isSceneBuilding(const rf::GraphNode& node) {
 
 // ---------------------------------------------------------------------------------------------
 // The GL side
-
-/// What GL draws: the world-space triangles after geometry.normals (the input of shade.lighting)
-/// and the camera, lights, material and visibility settings of the graph.
-struct PeerScene {
-    std::vector<float> positions; ///< xyz per vertex, world space
-    std::vector<float> normals;   ///< per vertex, world space
-    std::vector<uint32_t> indices;
-    rf::Camera camera;
-    rf::LightSet lights;
-    rf::Material material;
-    bool cull = false;
-    bool lequal = false;
-    rf::Vec3 background{0.0};
-    std::string depthFormat;
-};
-
-PeerScene peerScene(const rf::Graph& full) {
-    std::vector<std::string> unused;
-    const rf::Graph graph = withoutSinks(full, unused);
-    const rf::GraphNode& lighting = nodeOfType(graph, "shade.lighting");
-    const rf::GraphNode& visibility = nodeOfType(graph, "visibility.");
-    const std::string meshOut = linkedOutput(graph, lighting.id, "mesh");
-    const std::string lightsOut = linkedOutput(graph, lighting.id, "lights");
-    const std::string cameraOut = linkedOutput(graph, lighting.id, "camera");
-    rf::ExecOptions options;
-    options.outputDir = fs::temp_directory_path();
-    rf::RunResult run = execute(graph, {meshOut, lightsOut, cameraOut}, options);
-
-    auto mesh = std::dynamic_pointer_cast<const rf::Mesh>(run.values.at(meshOut));
-    auto lights = std::dynamic_pointer_cast<const rf::LightSet>(run.values.at(lightsOut));
-    auto camera = std::dynamic_pointer_cast<const rf::Camera>(run.values.at(cameraOut));
-    if (!mesh || !lights || !camera)
-        throw rf::RunError(graph.file + ": the inputs of \"" + lighting.id +
-                           "\" are not a mesh, lights and a camera");
-    if (mesh->normals.size() != mesh->vertexCount())
-        throw rf::InputError(graph.file + ": GL needs a normal per vertex at " + meshOut);
-    if (mesh->materials.size() != 1)
-        throw rf::InputError(graph.file + ": the GL peer draws one material, the mesh has " +
-                             std::to_string(mesh->materials.size()));
-    if (lights->lights.size() > 8)
-        throw rf::InputError(graph.file + ": fixed-function GL has 8 lights, the scene has " +
-                             std::to_string(lights->lights.size()));
-    const rf::Json lightingParams = rf::effectiveParams(lighting, declOf(lighting));
-    if (lightingParams["shading"] != "gouraud" || lightingParams["model"] != "blinn")
-        std::cerr << "note: " << graph.file << ": GL lights per vertex with Blinn's N·H; the graph"
-                  << " uses " << lightingParams["shading"] << " / " << lightingParams["model"]
-                  << ", so colours differ (coverage does not)\n";
-
-    PeerScene scene;
-    scene.positions.reserve(3 * mesh->vertexCount());
-    scene.normals.reserve(3 * mesh->vertexCount());
-    for (size_t v = 0; v < mesh->vertexCount(); ++v)
-        for (int c = 0; c < 3; ++c) {
-            scene.positions.push_back(float(mesh->positions[v][c]));
-            scene.normals.push_back(float(mesh->normals[v][c]));
-        }
-    scene.indices = mesh->indices;
-    scene.camera = *camera;
-    scene.lights = *lights;
-    scene.material = mesh->materials.front();
-    const rf::Json vis = rf::effectiveParams(visibility, declOf(visibility));
-    scene.cull = vis.value("cull_backfaces", false);
-    scene.lequal = vis.value("compare", std::string("less")) == "lequal";
-    if (vis.contains("background"))
-        for (int c = 0; c < 3; ++c)
-            scene.background[c] = vis["background"][size_t(c)].get<double>();
-    scene.depthFormat = vis.value("depth_format", std::string("float32"));
-    return scene;
-}
-
-void glCheck(const char* where) {
-    GLenum e = glGetError();
-    if (e != GL_NO_ERROR) {
-        std::ostringstream s;
-        s << "GL error 0x" << std::hex << e << " after " << where;
-        throw rf::RunError(s.str());
-    }
-}
-
-/// RGBA float of an RGB triple.
-std::vector<GLfloat> rgba(const rf::Vec3& c, double alpha = 1.0) {
-    return {GLfloat(c.x), GLfloat(c.y), GLfloat(c.z), GLfloat(alpha)};
-}
-
-/// An OSMesa context with an RGBA colour buffer and a 24-bit depth buffer, current.
-class OsMesa {
-public:
-    OsMesa(int width, int height) : width_(width), height_(height) {
-        const int attribs[] = {OSMESA_FORMAT,
-                               OSMESA_RGBA,
-                               OSMESA_DEPTH_BITS,
-                               24,
-                               OSMESA_STENCIL_BITS,
-                               0,
-                               OSMESA_ACCUM_BITS,
-                               0,
-                               OSMESA_PROFILE,
-                               OSMESA_COMPAT_PROFILE,
-                               0};
-        ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
-        if (!ctx_)
-            throw rf::RunError("OSMesaCreateContextAttribs failed");
-        pixels_.assign(size_t(width) * size_t(height) * 4, 0);
-        if (!OSMesaMakeCurrent(ctx_, pixels_.data(), GL_UNSIGNED_BYTE, width, height))
-            throw rf::RunError("OSMesaMakeCurrent failed");
-    }
-    ~OsMesa() { OSMesaDestroyContext(ctx_); }
-    OsMesa(const OsMesa&) = delete;
-    OsMesa& operator=(const OsMesa&) = delete;
-
-    /// The colour buffer, row 0 at the bottom (OSMesa's default, GL's window convention).
-    const std::vector<uint8_t>& pixels() const { return pixels_; }
-    int width() const { return width_; }
-    int height() const { return height_; }
-
-private:
-    OSMesaContext ctx_ = nullptr;
-    std::vector<uint8_t> pixels_;
-    int width_, height_;
-};
-
-/// Uploads the scene and sets the fixed-function state the graph describes:
-/// modelview = cameraFromWorld (the vertices are already in world space), projection =
-/// clipFromCamera (both GL conventions: the camera looks down −z, NDC z in [−1, 1]).
-GLsizei setUpGl(const PeerScene& scene) {
-    const rf::Camera& cam = scene.camera;
-    glViewport(0, 0, cam.width, cam.height);
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixd(glm::value_ptr(cam.clipFromCamera));
-    glMatrixMode(GL_MODELVIEW);
-    glLoadMatrixd(glm::value_ptr(cam.cameraFromWorld));
-
-    // I = Ia·ka + Σ Ip·[kd(N·L) + ks(N·H)^q]: the global ambient is Ia, each light has no
-    // ambient of its own and Ip as diffuse and specular; V is the real eye direction.
-    glEnable(GL_LIGHTING);
-    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(scene.lights.ambient).data());
-    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
-    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
-    const GLfloat black[4] = {0, 0, 0, 1};
-    for (size_t i = 0; i < scene.lights.lights.size(); ++i) {
-        const rf::Light& light = scene.lights.lights[i];
-        const GLenum id = GLenum(GL_LIGHT0 + i);
-        glEnable(id);
-        // Positions are given in world space; GL applies the current modelview (the view).
-        const GLfloat position[4] = {
-            GLfloat(light.type == rf::LightType::Point ? light.position.x : -light.direction.x),
-            GLfloat(light.type == rf::LightType::Point ? light.position.y : -light.direction.y),
-            GLfloat(light.type == rf::LightType::Point ? light.position.z : -light.direction.z),
-            light.type == rf::LightType::Point ? 1.0f : 0.0f};
-        glLightfv(id, GL_POSITION, position);
-        glLightfv(id, GL_AMBIENT, black);
-        glLightfv(id, GL_DIFFUSE, rgba(light.intensity).data());
-        glLightfv(id, GL_SPECULAR, rgba(light.intensity).data());
-    }
-    const rf::Material& m = scene.material;
-    glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, rgba(m.ka).data());
-    // The diffuse alpha is the alpha GL writes: 1 where drawn, against a clear alpha of 0.
-    glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, rgba(m.kd).data());
-    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, rgba(m.ks).data());
-    if (m.shininess > 128.0)
-        std::cerr << "note: GL's shininess stops at 128, the scene has " << m.shininess << "\n";
-    glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, GLfloat(std::min(m.shininess, 128.0)));
-    glShadeModel(GL_SMOOTH);
-
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(scene.lequal ? GL_LEQUAL : GL_LESS);
-    glClearDepth(1.0);
-    glClearColor(GLfloat(scene.background.x), GLfloat(scene.background.y),
-                 GLfloat(scene.background.z), 0.0f);
-    if (scene.cull) {
-        glEnable(GL_CULL_FACE);
-        glCullFace(GL_BACK);
-        glFrontFace(GL_CCW);
-    }
-    glCheck("setting up the state");
-
-    GLuint buffers[2];
-    glGenBuffers(2, buffers);
-    const size_t bytes = scene.positions.size() * sizeof(float);
-    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(2 * bytes), nullptr, GL_STATIC_DRAW);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), scene.positions.data());
-    glBufferSubData(GL_ARRAY_BUFFER, GLintptr(bytes), GLsizeiptr(bytes), scene.normals.data());
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glVertexPointer(3, GL_FLOAT, 0, nullptr);
-    glEnableClientState(GL_NORMAL_ARRAY);
-    glNormalPointer(GL_FLOAT, 0, reinterpret_cast<const void*>(bytes));
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(scene.indices.size() * sizeof(uint32_t)),
-                 scene.indices.data(), GL_STATIC_DRAW);
-    glCheck("uploading the buffers");
-    return GLsizei(scene.indices.size());
-}
-
-/// One frame: clear, draw every triangle, wait until the pixels are in memory.
-double glFrame(GLsizei indexCount) {
-    auto start = Clock::now();
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
-    glFinish();
-    return msSince(start);
-}
 
 /// The GL framebuffer as RasterFlow writes images: row 0 at the top, opaque; and its coverage
 /// (white where a triangle was drawn, from the alpha GL wrote).
@@ -378,7 +118,7 @@ void saveGlImages(const OsMesa& gl, const fs::path& colorFile, const fs::path& c
 /// "peer MEDIAN_MS MIN_MS FRAMES" and the renderer on stdout.
 int runPeer(const fs::path& graphFile, const fs::path& saveDir, double seconds) {
     const rf::Graph graph = loadScene(graphFile);
-    const PeerScene scene = peerScene(graph);
+    const PeerScene scene = peerScene(registry(), graph);
     OsMesa gl(scene.camera.width, scene.camera.height);
     GLint depthBits = 0;
     glGetIntegerv(GL_DEPTH_BITS, &depthBits);
@@ -498,7 +238,7 @@ RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& 
     options.cacheable = isSceneBuilding; // the stages under test always run
     options.outputDir = fs::temp_directory_path();
     const double cpuStart = processCpuMs();
-    rf::RunResult run = execute(graph, probes, options);
+    rf::RunResult run = execute(registry(), graph, probes, options);
     RfTiming t;
     t.cpuMs = (processCpuMs() - cpuStart) / repeat;
     t.repeat = repeat;
@@ -581,9 +321,9 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
     once.outputDir = rfOut;
     once.cache = &sceneCache;
     once.cacheable = isSceneBuilding;
-    const rf::RunResult first = execute(graph, {}, once);
+    const rf::RunResult first = execute(registry(), graph, {}, once);
     std::vector<std::string> probes;
-    const rf::Graph timed = withoutSinks(graph, probes);
+    const rf::Graph timed = withoutSinks(registry(), graph, probes);
     auto fb = std::dynamic_pointer_cast<const rf::Framebuffer>(first.values.at(probes.at(0)));
     if (!fb)
         throw rf::InputError(graph.file + ": the sink does not read a framebuffer");

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/vtk/") # tests/vtk links VTK: its own executable
+list(FILTER test_sources EXCLUDE REGEX "/mesa/") # tests/mesa links OSMesa: see bench/
 if(NOT RASTERFLOW_BUILD_BENCH)
   list(FILTER test_sources EXCLUDE REGEX "/bench/BenchScenesTest.cpp$") # needs rfplugin_bench
 endif()
