@@ -197,6 +197,22 @@ int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::
         }
         if (!any)
             out << "  none: every stage that runs does its full work\n";
+        header = false;
+        for (auto& run : result.nodes)
+            for (auto& [port, box] : run.bounds) {
+                if (!header)
+                    out << "\nbounding boxes (x, y, z of each geometry output, in its space):\n";
+                header = true;
+                out << "  " << run.id << "." << port << " @" << box["space"].get<std::string>()
+                    << ": ";
+                if (box["min"].is_null())
+                    out << "empty\n";
+                else
+                    out << "[" << box["min"][0].get<double>() << ", " << box["min"][1].get<double>()
+                        << ", " << box["min"][2].get<double>() << "] - ["
+                        << box["max"][0].get<double>() << ", " << box["max"][1].get<double>()
+                        << ", " << box["max"][2].get<double>() << "]\n";
+            }
     }
     if (!plan.probes.empty()) {
         out << "\nprobes:\n";

@@ -6,6 +6,7 @@ void registerBuiltins(rf::Registry& registry) {
     using namespace rf::nodes;
     registerMeshSource(registry);
     registerModelTransform(registry);
+    registerWorldTransform(registry);
     registerMerge(registry);
     registerNormals(registry);
     registerCamera(registry);

@@ -1,5 +1,7 @@
 #include "core/engine/Executor.h"
 
+#include "core/geometry/Bounds.h"
+
 #include "core/engine/Validate.h"
 
 #include <algorithm>
@@ -54,6 +56,34 @@ void ValueCache::store(uint64_t key, CachedNode node) {
     bytes_ += size;
 }
 
+namespace {
+
+// The box of a mesh, lines or points value (stats.json and explain report it per space).
+std::optional<Bounds> geometryBounds(const Value& value) {
+    if (auto* m = dynamic_cast<const Mesh*>(&value))
+        return boundsOf(*m);
+    if (auto* l = dynamic_cast<const Lines*>(&value))
+        return boundsOf(*l);
+    if (auto* p = dynamic_cast<const Points*>(&value))
+        return boundsOf(*p);
+    return std::nullopt;
+}
+
+Json boundsJson(const Value& value, const Bounds& b) {
+    Json j = Json::object();
+    j["space"] = spaceName(value.type().space);
+    if (b.empty()) {
+        j["min"] = nullptr;
+        j["max"] = nullptr;
+    } else {
+        j["min"] = {b.lo.x, b.lo.y, b.lo.z};
+        j["max"] = {b.hi.x, b.hi.y, b.hi.z};
+    }
+    return j;
+}
+
+} // namespace
+
 RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan& plan,
                        const ExecOptions& options) {
     RunResult result;
@@ -95,7 +125,12 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         auto publish = [&](const std::map<std::string, ValuePtr>& outputs) {
             for (auto& [port, value] : outputs) {
                 values[node.id + "." + port] = value;
-                run.outputs.push_back(port + ": " + value->describe());
+                std::string text = port + ": " + value->describe();
+                if (const std::optional<Bounds> b = geometryBounds(*value)) {
+                    text += ", bbox " + boundsText(*b);
+                    run.bounds[port] = boundsJson(*value, *b);
+                }
+                run.outputs.push_back(std::move(text));
             }
         };
         std::string who = "node \"" + node.id + "\" (" + node.type + "): ";
@@ -222,6 +257,8 @@ Json statsJson(const Graph& graph, const Plan& plan, const RunResult& result) {
             node["notes"] = run.notes;
         if (!run.outputs.empty())
             node["outputs"] = run.outputs;
+        if (!run.bounds.empty())
+            node["bounds"] = run.bounds;
         nodes[run.id] = node;
     }
     stats["nodes"] = nodes;

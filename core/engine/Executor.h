@@ -79,7 +79,9 @@ struct NodeRun {
     std::string shortcut;   ///< the planner's reason, when a shortcut replaced the work
     std::map<std::string, double> counters;
     std::vector<std::string> notes;
-    std::vector<std::string> outputs; ///< describe() of each output
+    std::vector<std::string> outputs; ///< describe() of each output (and a mesh's box)
+    /// Per output port of a mesh, lines or points: {"space", "min": [x, y, z], "max": […]}.
+    std::map<std::string, Json> bounds;
 };
 
 struct RunResult {

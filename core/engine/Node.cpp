@@ -141,6 +141,15 @@ ParamDecl&& ParamDecl::readUnlessConnected(const std::string& port) && {
     return std::move(*this);
 }
 
+ParamDecl&& ParamDecl::readWhenConnected(const std::string& port) && {
+    readWhenDoc = "input \"" + port + "\" is connected";
+    unreadReason = [port](const Json&, const std::set<std::string>& connected) {
+        return connected.count(port) ? std::string()
+                                     : "only read when input \"" + port + "\" is connected";
+    };
+    return std::move(*this);
+}
+
 std::string ParamDecl::typeName() const {
     switch (type) {
     case ParamType::Bool: return "boolean";

@@ -94,6 +94,8 @@ struct ParamDecl {
     ParamDecl&& readIf(std::string condition, std::function<std::string(const Json&)> why) &&;
     /// Read only when input `port` is not connected (it supplies the value otherwise).
     ParamDecl&& readUnlessConnected(const std::string& port) &&;
+    /// Read only when input `port` is connected (the param tells the node what to do with it).
+    ParamDecl&& readWhenConnected(const std::string& port) &&;
     /// "" when the node reads this param, else why not (see unreadReason).
     std::string unread(const Json& params, const std::set<std::string>& connected) const {
         return unreadReason ? unreadReason(params, connected) : "";

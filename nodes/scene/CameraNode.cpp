@@ -2,9 +2,11 @@
 #include "nodes/scene/CameraNode.h"
 
 #include "core/geometry/CameraMath.h"
+#include "core/geometry/Framing.h"
 #include "nodes/Common.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace rf::nodes {
 
@@ -81,10 +83,14 @@ void registerCamera(Registry& registry) {
     d.type = "scene.camera";
     d.brief = "→ camera: basis n = (eye − target)/|…|, u = up × n, v = n × u; perspective by "
               "fovy or by projection-plane distance d (x_p = x/(z/d)), or orthographic";
+    d.inputs = {optionalIn("fit", "mesh@world",
+                           "frame this mesh: its bounding sphere seen whole from azimuth_deg and "
+                           "elevation_deg, with margin; sets eye, target, near and far")};
     d.outputs = {outPort("camera", "camera", "the camera with its matrices and viewport")};
     d.params = {
-        ParamDecl::vec3("eye", Vec3(0, 0, 5), "centre of projection, world space"),
-        ParamDecl::vec3("target", Vec3(0.0), "the point looked at"),
+        ParamDecl::vec3("eye", Vec3(0, 0, 5), "centre of projection, world space")
+            .readUnlessConnected("fit"),
+        ParamDecl::vec3("target", Vec3(0.0), "the point looked at").readUnlessConnected("fit"),
         ParamDecl::vec3("up", Vec3(0, 1, 0), "up direction (not parallel to target − eye)"),
         ParamDecl::choice("projection", "perspective", {"perspective", "orthographic"},
                           "projection type"),
@@ -103,8 +109,9 @@ void registerCamera(Registry& registry) {
                           "projection-plane distance; 0 = use fovy_deg (perspective only)")
             .atLeast(0)
             .readWhen("projection", {"perspective"}),
-        ParamDecl::number("near", 0.1, "near plane distance (> 0 for perspective)"),
-        ParamDecl::number("far", 100.0, "far plane distance (> near)"),
+        ParamDecl::number("near", 0.1, "near plane distance (> 0 for perspective)")
+            .readUnlessConnected("fit"),
+        ParamDecl::number("far", 100.0, "far plane distance (> near)").readUnlessConnected("fit"),
         ParamDecl::json("window", nullptr, "null | [l, r, b, t]",
                         "window on the projection plane (orthographic box, or the d plane); "
                         "null = from fovy_deg and the aspect ratio",
@@ -118,6 +125,24 @@ void registerCamera(Registry& registry) {
                     }),
         ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1),
         ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1),
+        ParamDecl::number("azimuth_deg", 30.0,
+                          "fit: direction of the eye from the target, about +y from +z "
+                          "towards +x (0 = on +z, looking down −z)")
+            .atLeast(-360)
+            .atMost(360)
+            .readWhenConnected("fit"),
+        ParamDecl::number("elevation_deg", 20.0,
+                          "fit: height of the eye above the target's horizontal plane (90 = "
+                          "looking straight down)")
+            .atLeast(-90)
+            .atMost(90)
+            .readWhenConnected("fit"),
+        ParamDecl::number("margin", 1.1,
+                          "fit: the bounding sphere's radius is enlarged by this factor (1 = "
+                          "touching the frame)")
+            .atLeast(1)
+            .atMost(100)
+            .readWhenConnected("fit"),
     };
     d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
@@ -143,7 +168,21 @@ void registerCamera(Registry& registry) {
         return problems;
     };
     d.execute = [](NodeContext& ctx) {
-        ctx.setOutput("camera", std::make_shared<Camera>(cameraFromParams(ctx.params())));
+        Camera camera = cameraFromParams(ctx.params());
+        if (ctx.hasInput("fit")) {
+            const Sphere sphere = boundingSphere(*ctx.input<Mesh>("fit"));
+            frameSphere(camera, sphere,
+                        viewDirection(ctx.number("azimuth_deg"), ctx.number("elevation_deg")),
+                        ctx.number("margin"));
+            std::ostringstream note;
+            note.precision(6);
+            note << "fit: sphere centre [" << sphere.centre.x << ", " << sphere.centre.y << ", "
+                 << sphere.centre.z << "], radius " << sphere.radius << "; eye [" << camera.eye.x
+                 << ", " << camera.eye.y << ", " << camera.eye.z << "], near " << camera.near
+                 << ", far " << camera.far;
+            ctx.note(note.str());
+        }
+        ctx.setOutput("camera", std::make_shared<Camera>(std::move(camera)));
     };
     registry.add(std::move(d));
 }

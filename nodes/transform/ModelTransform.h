@@ -5,4 +5,5 @@
 
 namespace rf::nodes {
 void registerModelTransform(Registry& registry);
+void registerWorldTransform(Registry& registry);
 }

@@ -4,6 +4,8 @@
 #include "tests/bad-input/BadInput.h"
 #include "tests/Requires.h"
 
+#include "core/io/Png.h"
+
 #include <cctype>
 #include <set>
 
@@ -74,6 +76,48 @@ TEST_F(BadInputAssimpModels, RegularModelsRenderOrAreRefusedWithTheirName) {
     for (const auto& n : refused)
         list += " " + n;
     RecordProperty("refused", list);
+}
+
+// graphs/model.json frames any surface with one command: centred and fitted by
+// transform.model, seen whole by the fit camera. Every model that renders is drawn inside the
+// frame (its border rows and columns are background) and not lost in it (at least 1 % of the
+// pixels); the rest are refused with their name (point clouds, lines, broken files).
+TEST_F(BadInputAssimpModels, SurfacesRenderFramedByTheModelGraphWithOneCommand) {
+    auto files = models({"OBJ", "OFF", "PLY", "STL"});
+    std::set<std::string> rendered;
+    for (const auto& file : files) {
+        SCOPED_TRACE(file.string());
+        fs::remove_all(tmp("out"));
+        auto r = cli({"run", "graphs/model.json", "--set", "mesh.path=" + file.string(), "-o",
+                      tmp("out"), "--quiet"});
+        ASSERT_TRUE(r.exitCode == 0 || r.exitCode == 2) << describe(r);
+        if (r.exitCode == 2) {
+            EXPECT_TRUE(contains(r.err, file.string())) << describe(r);
+            continue;
+        }
+        rendered.insert(file.filename().string());
+        const Image image = readPng(tmp("out/image.png"));
+        const uint8_t* bg = image.rgba.data();
+        auto isBackground = [&](int x, int y) {
+            const uint8_t* p = &image.rgba[4 * (size_t(y) * size_t(image.width) + size_t(x))];
+            return p[0] == bg[0] && p[1] == bg[1] && p[2] == bg[2];
+        };
+        size_t drawn = 0;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                const bool border =
+                    x == 0 || y == 0 || x == image.width - 1 || y == image.height - 1;
+                if (border) {
+                    ASSERT_TRUE(isBackground(x, y)) << "drawn at the border: " << x << "," << y;
+                }
+                drawn += !isBackground(x, y);
+            }
+        EXPECT_GT(drawn, size_t(image.width) * size_t(image.height) / 100);
+    }
+    for (const char* name :
+         {"box.obj", "spider.obj", "WusonOBJ.obj", "Cube.off", "Wuson.off", "cube.ply", "Wuson.ply",
+          "Spider_binary.stl", "Wuson.stl", "sphereWithHole.stl"})
+        EXPECT_TRUE(rendered.count(name)) << name << " did not render";
 }
 
 TEST_F(BadInputAssimpModels, InvalidModelsAreRefused) {

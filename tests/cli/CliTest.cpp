@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -610,6 +611,49 @@ TEST_F(CliTest, ExplainShowsProbesAndNoPrune) {
     EXPECT_FALSE(contains(all.out, "does not run")) << all.out;
     EXPECT_TRUE(contains(all.out, "camera2 (scene.camera) -> camera: camera  [--no-prune]"))
         << all.out;
+}
+
+TEST_F(CliTest, ExplainReportsEachGeometryOutputsBoundingBoxInItsSpace) {
+    auto r = rasterflow({"explain", kSmall});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    auto at = r.out.find("\nbounding boxes (x, y, z of each geometry output, in its space):\n");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    // The procedural cube spans [-1, 1] on every axis.
+    EXPECT_TRUE(contains(r.out, "  mesh.mesh @object: [-1, -1, -1] - [1, 1, 1]\n")) << r.out;
+    auto box = [&](const std::string& label) {
+        auto from = r.out.find("  " + label + ": [", at);
+        EXPECT_NE(from, std::string::npos) << label << "\n" << r.out;
+        std::array<double, 6> v{};
+        if (from == std::string::npos)
+            return v;
+        std::string line = r.out.substr(from, r.out.find('\n', from) - from);
+        for (char& c : line)
+            if (c == '[' || c == ']' || c == ',')
+                c = ' ';
+        std::istringstream fields(line.substr(line.find(':') + 1));
+        std::string dash;
+        fields >> v[0] >> v[1] >> v[2] >> dash >> v[3] >> v[4] >> v[5];
+        EXPECT_EQ(dash, "-") << line;
+        return v;
+    };
+    // A rotated cube's box is wider than the cube and centred; the default camera looks
+    // down -z from (0, 0, 5), so camera space is world space moved by -5 in z.
+    auto world = box("model.mesh @world");
+    auto camera = box("view.mesh @camera");
+    for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_GT(world[size_t(axis) + 3], 1.0);
+        EXPECT_NEAR(world[size_t(axis)], -world[size_t(axis) + 3], 1e-5);
+    }
+    for (int k : {0, 1, 3, 4})
+        EXPECT_NEAR(camera[size_t(k)], world[size_t(k)], 1e-5);
+    EXPECT_NEAR(camera[2], world[2] - 5.0, 1e-5);
+    EXPECT_NEAR(camera[5], world[5] - 5.0, 1e-5);
+    // Screen space lies inside the 64x48 viewport.
+    auto screen = box("viewport.mesh @screen");
+    EXPECT_GE(screen[0], 0.0);
+    EXPECT_LE(screen[3], 64.0);
+    EXPECT_GE(screen[1], 0.0);
+    EXPECT_LE(screen[4], 48.0);
 }
 
 TEST_F(CliTest, ExplainOfABadGraphExits2) {
