@@ -45,6 +45,7 @@ Mesh shrinkTriangles(const Mesh& mesh, double factor) {
     }
     out.normals = perCorner(mesh.normals.vec(), mesh.indices.vec());
     out.colors = perCorner(mesh.colors.vec(), mesh.indices.vec());
+    out.texcoords = perCorner(mesh.texcoords.vec(), mesh.indices.vec());
     out.shadePositions = perCorner(mesh.shadePositions.vec(), mesh.indices.vec());
     out.shadeNormals = perCorner(mesh.shadeNormals.vec(), mesh.indices.vec());
     for (size_t v = 0; v < out.indices.size(); ++v)

@@ -14,8 +14,12 @@ std::string LightSet::describe() const {
 std::string Mesh::describe() const {
     std::ostringstream s;
     s << "mesh@" << spaceName(space) << ": " << vertexCount() << " vertices, " << triangleCount()
-      << " triangles" << (normals.empty() ? "" : ", vertex normals")
-      << (faceNormals.empty() ? "" : ", face normals") << (colors.empty() ? "" : ", colours");
+      << " triangles"
+      << (normals.empty() ? ""
+          : normalsGiven  ? ", vertex normals (the file's)"
+                          : ", vertex normals")
+      << (faceNormals.empty() ? "" : ", face normals") << (colors.empty() ? "" : ", colours")
+      << (texcoords.empty() ? "" : ", texture coordinates");
     return s.str();
 }
 
@@ -59,9 +63,9 @@ size_t LightSet::bytes() const { return sizeof(*this) + arrayBytes(lights); }
 
 size_t Mesh::bytes() const {
     return sizeof(*this) + arrayBytes(positions) + arrayBytes(normals) + arrayBytes(colors) +
-           arrayBytes(shadePositions) + arrayBytes(shadeNormals) + arrayBytes(indices) +
-           arrayBytes(faceIds) + arrayBytes(faceNormals) + arrayBytes(faceColors) +
-           arrayBytes(faceMaterials) + arrayBytes(materials) +
+           arrayBytes(texcoords) + arrayBytes(shadePositions) + arrayBytes(shadeNormals) +
+           arrayBytes(indices) + arrayBytes(faceIds) + arrayBytes(faceNormals) +
+           arrayBytes(faceColors) + arrayBytes(faceMaterials) + arrayBytes(materials) +
            (pixelLighting ? sizeof(PixelLighting) + arrayBytes(pixelLighting->lights.lights) : 0);
 }
 

@@ -90,6 +90,7 @@ struct Mesh : Value {
     SharedArray<Vec4> positions;         ///< w = 1 until clip space
     SharedArray<Vec3> normals;           ///< per vertex, in `space` (until camera space)
     SharedArray<Vec3> colors;            ///< per vertex RGB (lit colour once shaded)
+    SharedArray<Vec2> texcoords;         ///< per vertex texture coordinates (u, v) of a file
     SharedArray<Vec3> shadePositions;    ///< per vertex world position, for per-pixel lighting
     SharedArray<Vec3> shadeNormals;      ///< per vertex world normal, for per-pixel lighting
     SharedArray<uint32_t> indices;       ///< three per triangle
@@ -100,6 +101,10 @@ struct Mesh : Value {
     std::vector<Material> materials{Material{}};
     ShadingMode shading = ShadingMode::None;
     std::shared_ptr<const PixelLighting> pixelLighting; ///< set for Phong shading
+    /// `normals` are the ones a mesh file gave (OBJ vn, PLY nx ny nz), carried through the
+    /// transforms and clippers since: geometry.normals keeps them unless told to recompute.
+    /// Whatever computes vertex normals (computeVertexNormals, splitCreases) clears it.
+    bool normalsGiven = false;
 
     /// Records that the triangles wind counter-clockwise seen from outside (orientOutward would
     /// flip none) for exactly the current positions and indices buffers. The procedural shapes,

@@ -61,10 +61,11 @@ template <class V>
 vtkSmartPointer<vtkDoubleArray> vectorArray(const char* name, const std::vector<V>& values) {
     auto array = vtkSmartPointer<vtkDoubleArray>::New();
     array->SetName(name);
-    array->SetNumberOfComponents(3);
+    constexpr int components = V::length();
+    array->SetNumberOfComponents(components);
     array->SetNumberOfTuples(vtkIdType(values.size()));
     for (size_t i = 0; i < values.size(); ++i)
-        for (int c = 0; c < 3; ++c)
+        for (int c = 0; c < components; ++c)
             array->SetComponent(vtkIdType(i), c, double(values[i][c]));
     return array;
 }
@@ -189,6 +190,11 @@ vtkSmartPointer<vtkPolyData> polyDataFromMesh(const Mesh& mesh, const std::strin
     }
     if (!mesh.colors.empty())
         pd->AddArray(vectorArray("colors", mesh.colors));
+    if (!mesh.texcoords.empty()) {
+        auto texcoords = vectorArray("texcoords", mesh.texcoords);
+        pd->AddArray(texcoords);
+        pd->SetTCoords(texcoords);
+    }
     if (!mesh.shadePositions.empty())
         pd->AddArray(vectorArray("shade_positions", mesh.shadePositions));
     if (!mesh.shadeNormals.empty())

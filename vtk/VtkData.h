@@ -7,8 +7,9 @@
 // - every data set: field data rf_kind ("mesh", "lines", "points", "camera", "framebuffer",
 //   "image"), rf_space ("object" ... "screen", "none"), rf_name (NODE.PORT or sink name);
 // - mesh: points = positions x, y, z (double; in clip space the homogeneous x, y, z before the
-//   divide); one triangle cell per face. Point data: w, normals, colors, shade_positions,
-//   shade_normals (those the mesh has), outcode (clip space: six bits of −w ≤ x,y,z ≤ w, lecture
+//   divide); one triangle cell per face. Point data: w, normals, colors, texcoords (2
+//   components, the data set's texture coordinates), shade_positions, shade_normals (those the
+//   mesh has), outcode (clip space: six bits of −w ≤ x,y,z ≤ w, lecture
 //   order: top bottom right left far near), inside (clip space: 1 when outcode is 0). Cell
 //   data: face_id, face_normal, face_color, material (those the mesh has);
 // - lines: two points per segment, one line cell per segment; point data w (and outcode in

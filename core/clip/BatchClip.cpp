@@ -34,6 +34,7 @@ void checkMesh(const char* fn, const Mesh& in) {
     const size_t nv = in.vertexCount(), nt = in.triangleCount();
     checkPerVertex(fn, "normals", in.normals, nv);
     checkPerVertex(fn, "colors", in.colors, nv);
+    checkPerVertex(fn, "texcoords", in.texcoords, nv);
     checkPerVertex(fn, "shadePositions", in.shadePositions, nv);
     checkPerVertex(fn, "shadeNormals", in.shadeNormals, nv);
     checkPerFace(fn, "faceIds", in.faceIds, nt);
@@ -56,6 +57,7 @@ struct MeshBuilder {
     std::vector<uint32_t> remap;
     std::vector<Vec4> positions;
     std::vector<Vec3> normals, colors, shadePositions, shadeNormals;
+    std::vector<Vec2> texcoords;
     std::vector<uint32_t> indices, faceIds;
     std::vector<Vec3> faceNormals, faceColors;
     std::vector<uint32_t> faceMaterials;
@@ -66,6 +68,7 @@ struct MeshBuilder {
         out.materials = in.materials;
         out.shading = in.shading;
         out.pixelLighting = in.pixelLighting;
+        out.normalsGiven = in.normalsGiven;
         // Room for the common case, most triangles kept whole: no regrowth and copying.
         const size_t nv = in.vertexCount(), nf = in.triangleCount();
         positions.reserve(nv);
@@ -75,6 +78,8 @@ struct MeshBuilder {
                                      {&shadeNormals, &in.shadeNormals}})
             if (!source->empty())
                 array->reserve(nv);
+        if (!in.texcoords.empty())
+            texcoords.reserve(nv);
         indices.reserve(3 * nf);
         faceIds.reserve(nf);
         if (!in.faceNormals.empty())
@@ -94,6 +99,8 @@ struct MeshBuilder {
             normals.push_back(in.normals[i]);
         if (!in.colors.empty())
             colors.push_back(in.colors[i]);
+        if (!in.texcoords.empty())
+            texcoords.push_back(in.texcoords[i]);
         if (!in.shadePositions.empty())
             shadePositions.push_back(in.shadePositions[i]);
         if (!in.shadeNormals.empty())
@@ -104,7 +111,7 @@ struct MeshBuilder {
 
     /// a = b0·a0 + b1·a1 + b2·a2 for every per-vertex array; `position` is the clipper's.
     uint32_t cutVertex(const uint32_t tri[3], const Vec3& b, const Vec4& position) {
-        auto mix = [&](const SharedArray<Vec3>& a) {
+        auto mix = [&](const auto& a) {
             return b.x * a[tri[0]] + b.y * a[tri[1]] + b.z * a[tri[2]];
         };
         const auto index = uint32_t(positions.size());
@@ -113,6 +120,8 @@ struct MeshBuilder {
             normals.push_back(mix(in.normals));
         if (!in.colors.empty())
             colors.push_back(mix(in.colors));
+        if (!in.texcoords.empty())
+            texcoords.push_back(mix(in.texcoords));
         if (!in.shadePositions.empty())
             shadePositions.push_back(mix(in.shadePositions));
         if (!in.shadeNormals.empty())
@@ -146,6 +155,7 @@ struct MeshBuilder {
         out.positions = std::move(positions);
         out.normals = std::move(normals);
         out.colors = std::move(colors);
+        out.texcoords = std::move(texcoords);
         out.shadePositions = std::move(shadePositions);
         out.shadeNormals = std::move(shadeNormals);
         out.indices = std::move(indices);

@@ -42,9 +42,10 @@ struct ClipCounters {
 ///   sharing their vertices, an input vertex that survives a cut unchanged is shared as well, and
 ///   only cut vertices are new; vertices are renumbered in order of first use (unused ones
 ///   dropped).
-/// - Cut vertices get every per-vertex array (positions, normals, colors, shadePositions,
-///   shadeNormals) as b0·a0 + b1·a1 + b2·a2 with the clipper's weights (not renormalised:
-///   linear in clip space is what the rasterizer's perspective-correct interpolation assumes).
+/// - Cut vertices get every per-vertex array (positions, normals, colors, texcoords,
+///   shadePositions, shadeNormals) as b0·a0 + b1·a1 + b2·a2 with the clipper's weights (not
+///   renormalised: linear in clip space is what the rasterizer's perspective-correct interpolation
+///   assumes).
 /// - Each output triangle copies faceNormals, faceColors, faceMaterials of its source triangle;
 ///   faceIds too, and when the input has no faceIds the source triangle's index is used, so a
 ///   clipped triangle always keeps the id of the triangle it came from.

@@ -226,12 +226,14 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
     out.materials = in.materials;
     out.shading = in.shading;
     out.pixelLighting = in.pixelLighting;
+    out.normalsGiven = in.normalsGiven;
     if (count == 0)
         return out;
     auto reserve = [&](auto& dst, const auto& src) { dst.reserve(src.size() * count); };
     reserve(out.positions, in.positions);
     reserve(out.normals, in.normals);
     reserve(out.colors, in.colors);
+    reserve(out.texcoords, in.texcoords);
     reserve(out.shadePositions, in.shadePositions);
     reserve(out.shadeNormals, in.shadeNormals);
     reserve(out.faceNormals, in.faceNormals);
@@ -249,6 +251,7 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
         append(out.positions, c.positions);
         append(out.normals, c.normals);
         append(out.colors, c.colors);
+        append(out.texcoords, c.texcoords);
         append(out.shadePositions, c.shadePositions);
         append(out.shadeNormals, c.shadeNormals);
         append(out.faceNormals, c.faceNormals);
@@ -271,7 +274,8 @@ Mesh mergeMeshes(std::span<const Mesh* const> meshes) {
         throw InputError("merge: no meshes to merge");
     const Mesh& first = *meshes[0];
     uint64_t totalVertices = 0, totalIdRange = 0;
-    bool anyNormals = false, anyFaceNormals = false, anyColors = false;
+    bool anyNormals = false, anyFaceNormals = false, anyColors = false, anyTexcoords = false;
+    bool anyNormalsGiven = false;
     for (const Mesh* m : meshes) {
         if (m->space != first.space)
             throw InputError(std::string("merge: meshes are in different spaces (") +
@@ -291,6 +295,8 @@ Mesh mergeMeshes(std::span<const Mesh* const> meshes) {
         anyNormals = anyNormals || !m->normals.empty();
         anyFaceNormals = anyFaceNormals || !m->faceNormals.empty();
         anyColors = anyColors || !m->colors.empty();
+        anyTexcoords = anyTexcoords || !m->texcoords.empty();
+        anyNormalsGiven = anyNormalsGiven || m->normalsGiven;
     }
     if (totalVertices > (uint64_t(1) << 32) || totalIdRange > (uint64_t(1) << 32))
         throw InputError("merge: the merged mesh exceeds the 32-bit vertex or face id range");
@@ -317,6 +323,7 @@ Mesh mergeMeshes(std::span<const Mesh* const> meshes) {
     out.space = first.space;
     out.shading = first.shading;
     out.pixelLighting = first.pixelLighting;
+    out.normalsGiven = anyNormalsGiven;
     out.materials.clear();
     uint32_t idOffset = 0;
     auto append = [](auto& dst, const auto& src) { dst.insert(dst.end(), src.begin(), src.end()); };
@@ -355,6 +362,12 @@ Mesh mergeMeshes(std::span<const Mesh* const> meshes) {
                     }
                 append(out.colors, kd);
             }
+        }
+        if (anyTexcoords) {
+            if (!m->texcoords.empty())
+                append(out.texcoords, m->texcoords);
+            else // (0, 0) for the meshes that have none
+                out.texcoords.mut().resize(out.texcoords.size() + m->vertexCount(), Vec2(0.0));
         }
         append(out.shadePositions, m->shadePositions);
         append(out.shadeNormals, m->shadeNormals);

@@ -60,8 +60,11 @@ Mesh instanceMesh(const Mesh& in, std::span<const Mat4> outFromIn, Space outSpac
 ///  - normals / faceNormals: computed (area-weighted / cross product) for the meshes lacking them;
 ///  - colors (per-vertex kd from a file): filled with the kd of the vertex's first face's
 ///    material for the meshes lacking them;
+///  - texcoords: (0, 0) for the meshes lacking them;
 ///  - faceColors / shadePositions / shadeNormals: these come from shading, and all inputs must
 ///    then share the same shading mode (and pixelLighting), else InputError.
+/// The merged normals count as given (normalsGiven, kept by geometry.normals) when those of any
+/// input were: a file's normals are never dropped by merging.
 /// Throws InputError for no meshes, different spaces, or more than 2³² vertices or ids.
 /// A single mesh is passed on with its arrays shared.
 Mesh mergeMeshes(std::span<const Mesh* const> meshes);

@@ -222,13 +222,14 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
     const size_t nv = mesh.vertexCount();
     const bool hasN = mesh.normals.size() == nv && nv > 0;
     const bool hasC = mesh.colors.size() == nv && nv > 0;
+    const bool hasT = mesh.texcoords.size() == nv && nv > 0;
     const bool hasSP = mesh.shadePositions.size() == nv && nv > 0;
     const bool hasSN = mesh.shadeNormals.size() == nv && nv > 0;
     const size_t nf = mesh.triangleCount();
     for (uint32_t pi : tree.backToFront()) {
         const BspPiece& p = tree.pieces[pi];
         const uint32_t* src = &mesh.indices[3 * size_t(p.face)];
-        const auto mix = [&](const std::vector<Vec3>& a, const Vec3& w) {
+        const auto mix = [&](const auto& a, const Vec3& w) {
             return w.x * a[src[0]] + w.y * a[src[1]] + w.z * a[src[2]];
         };
         for (int k = 0; k < 3; ++k) {
@@ -238,6 +239,8 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
                 out.normals.push_back(mix(mesh.normals, p.bary[k]));
             if (hasC)
                 out.colors.push_back(mix(mesh.colors, p.bary[k]));
+            if (hasT)
+                out.texcoords.push_back(mix(mesh.texcoords, p.bary[k]));
             if (hasSP)
                 out.shadePositions.push_back(mix(mesh.shadePositions, p.bary[k]));
             if (hasSN)
