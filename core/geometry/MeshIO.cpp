@@ -6,6 +6,7 @@
 #include "core/geometry/Polygon.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -18,7 +19,10 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <tuple>
 #include <string_view>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #if __has_include(<sys/mman.h>)
@@ -203,9 +207,9 @@ std::optional<long long> parseInteger(std::string_view word) {
 std::string str(std::string_view word) { return std::string(word); }
 
 /// Walks the file line by line ('\n'-terminated, as std::getline splits them).
-class Lines {
+class TextLines {
 public:
-    explicit Lines(std::string_view text) : p_(text.data()), end_(text.data() + text.size()) {}
+    explicit TextLines(std::string_view text) : p_(text.data()), end_(text.data() + text.size()) {}
     /// The next line's words (comments cut with `comments`), or false at the end.
     bool next(std::vector<std::string_view>& words, bool comments) {
         if (p_ >= end_)
@@ -234,14 +238,31 @@ private:
 
 // ---- the mesh being read ------------------------------------------------------------------
 
-/// Vertices and faces exactly as the file has them, until finish() triangulates.
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+
+/// Vertices, faces, lines and points exactly as the file has them, until finish() triangulates.
 struct MeshBuilder {
     std::vector<Vec4> positions;
     std::vector<Vec3> colors;
+    std::vector<Vec3> normals;       ///< per vertex (PLY), or per vertex once the OBJ is split
+    std::vector<Vec2> texcoords;     ///< likewise
     std::vector<uint32_t> corners;   ///< every face's vertex indices, faces in file order
     std::vector<uint32_t> faceSizes; ///< corners per face, once a face is not a triangle
     size_t faceCount = 0;
     bool trianglesOnly = true; ///< every face so far is a triangle (faceSizes is not kept)
+    // OBJ: the vn and vt lists, and per corner its vn and vt index (kNone: none); the corner
+    // arrays stay empty while no corner names one.
+    std::vector<Vec3> objNormals;
+    std::vector<Vec2> objTexcoords;
+    std::vector<uint32_t> cornerNormals, cornerTexcoords;
+    /// Vertices splitCornerTuples appended: the file vertex each one is a copy of.
+    std::vector<uint32_t> origin;
+    size_t fileVertices = 0; ///< vertices the file lists (set by splitCornerTuples)
+    // Line and point elements: two vertex indices per segment, one per point.
+    std::vector<uint32_t> segments;
+    std::vector<uint32_t> points;
+    size_t lineElements = 0;
+    bool plyWithoutFaces = false; ///< a PLY file with vertices and no face element (or 0 faces)
 
     /// Reserves room for this many vertices and face corners (guesses: capacity that is never
     /// used costs address space only).
@@ -256,6 +277,24 @@ struct MeshBuilder {
                               ? std::numeric_limits<uint32_t>::max()
                               : uint32_t(index));
     }
+    /// The vt and vn index (0-based, kNone for none) of the corner added last.
+    void addCornerAttributes(uint32_t texcoord, uint32_t normal) {
+        for (auto [array, index] :
+             {std::pair{&cornerTexcoords, texcoord}, {&cornerNormals, normal}}) {
+            const bool first = index != kNone && array->empty();
+            if (first) // the corners before this one name none
+                array->assign(corners.size() - 1, kNone);
+            if (first || !array->empty())
+                array->push_back(index);
+        }
+    }
+    /// Forgets the corners from `first` on (a line the fast path gave up on).
+    void dropCorners(size_t first) {
+        corners.resize(first);
+        for (auto* array : {&cornerTexcoords, &cornerNormals})
+            if (array->size() > first)
+                array->resize(first);
+    }
     /// Ends a face of `size` corners (the last `size` added).
     void endFace(size_t size) {
         if (size != 3 && trianglesOnly) {
@@ -266,17 +305,89 @@ struct MeshBuilder {
             faceSizes.push_back(uint32_t(size));
         ++faceCount;
     }
+    /// The file vertex vertex i is at (i itself, or the one a copy was made of).
+    uint32_t pointOf(uint32_t i) const {
+        return i >= fileVertices && i - fileVertices < origin.size() ? origin[i - fileVertices] : i;
+    }
 };
 
-/// The length of the shortest cycle `ring` repeats: a face "1 2 3 4 1 2 3 4" goes round the
-/// quad 1 2 3 4 twice.
-size_t period(const std::vector<uint32_t>& ring) {
+/// One vertex per distinct (v, vt, vn) of the OBJ's face corners. Vertex v keeps its index with
+/// the vt and vn of its first corner; each further tuple of v becomes a new vertex, appended in
+/// order of first appearance, with v's position and colour. A vertex no corner uses gets normal
+/// (0, 0, 0) and texcoord (0, 0). Nothing changes when no corner names a vt or vn.
+void splitCornerTuples(const std::string& path, MeshBuilder& b) {
+    const size_t nv = b.positions.size();
+    b.fileVertices = nv;
+    const bool hasT = !b.cornerTexcoords.empty(), hasN = !b.cornerNormals.empty();
+    if (!hasT && !hasN)
+        return;
+    struct Tuple {
+        uint32_t v, t, n;
+        bool operator==(const Tuple&) const = default;
+    };
+    struct TupleHash {
+        size_t operator()(const Tuple& k) const {
+            uint64_t h = (uint64_t(k.v) * 0x9E3779B97F4A7C15ULL) ^ (uint64_t(k.t) << 32 | k.n);
+            h = (h ^ (h >> 31)) * 0xBF58476D1CE4E5B9ULL;
+            return size_t(h ^ (h >> 29));
+        }
+    };
+    std::vector<uint64_t> first(nv, ~uint64_t(0)); // (t << 32 | n) of v's first corner
+    std::unordered_map<Tuple, uint32_t, TupleHash> copies;
+    std::vector<uint32_t> tOf, nOf; // of every vertex, kNone where no corner gives one
+    tOf.assign(nv, kNone);
+    nOf.assign(nv, kNone);
+    for (size_t c = 0; c < b.corners.size(); ++c) {
+        const uint32_t v = b.corners[c];
+        const uint32_t t = hasT ? b.cornerTexcoords[c] : kNone;
+        const uint32_t n = hasN ? b.cornerNormals[c] : kNone;
+        const uint64_t key = uint64_t(t) << 32 | n;
+        if (first[v] == ~uint64_t(0)) {
+            first[v] = key;
+            tOf[v] = t;
+            nOf[v] = n;
+            continue;
+        }
+        if (first[v] == key)
+            continue;
+        const auto [it, added] = copies.try_emplace({v, t, n}, uint32_t(nv + b.origin.size()));
+        if (added) {
+            if (nv + b.origin.size() >= size_t(kNone))
+                fail(path, "more than 2^32 vertices after splitting the (v, vt, vn) corners");
+            b.origin.push_back(v);
+            tOf.push_back(t);
+            nOf.push_back(n);
+        }
+        b.corners[c] = it->second;
+    }
+    const size_t total = nv + b.origin.size();
+    b.positions.reserve(total);
+    for (uint32_t v : b.origin)
+        b.positions.push_back(b.positions[v]);
+    if (!b.colors.empty())
+        for (uint32_t v : b.origin)
+            b.colors.push_back(b.colors[v]);
+    if (hasN) {
+        b.normals.resize(total);
+        for (size_t i = 0; i < total; ++i)
+            b.normals[i] = nOf[i] == kNone ? Vec3(0.0) : b.objNormals[nOf[i]];
+    }
+    if (hasT) {
+        b.texcoords.resize(total);
+        for (size_t i = 0; i < total; ++i)
+            b.texcoords[i] = tOf[i] == kNone ? Vec2(0.0) : b.objTexcoords[tOf[i]];
+    }
+}
+
+/// The length of the shortest cycle `ring` repeats (`same` compares two vertices): a face
+/// "1 2 3 4 1 2 3 4" goes round the quad 1 2 3 4 twice.
+template <class Same> size_t period(const std::vector<uint32_t>& ring, Same same) {
     const size_t n = ring.size();
     for (size_t p = 3; 2 * p <= n; ++p) {
         if (n % p != 0)
             continue;
         size_t i = p;
-        while (i < n && ring[i] == ring[i - p])
+        while (i < n && same(ring[i], ring[i - p]))
             ++i;
         if (i == n)
             return p;
@@ -284,17 +395,42 @@ size_t period(const std::vector<uint32_t>& ring) {
     return n;
 }
 
+/// Why a file gives no mesh, and which source reads what it does hold.
+[[noreturn]] void failNoFaces(const std::string& path, const MeshBuilder& b) {
+    if (b.faceCount > 0)
+        fail(path, "mesh has no faces (each of its " + std::to_string(b.faceCount) +
+                       " faces is degenerate: fewer than 3 different vertices)");
+    if (!b.segments.empty())
+        fail(path, "mesh has no faces, only line elements (" +
+                       std::to_string(b.segments.size() / 2) +
+                       " segments): read the file with source.lines");
+    if (!b.points.empty())
+        fail(path, "mesh has no faces, only point elements (" + std::to_string(b.points.size()) +
+                       " points): read the file with source.points");
+    if (b.plyWithoutFaces && !b.positions.empty())
+        fail(path, "mesh has no faces: the file is a point cloud of " +
+                       std::to_string(b.positions.size()) +
+                       " vertices: read it with source.points");
+    if (!b.positions.empty())
+        fail(path, "mesh has no faces, only " + std::to_string(b.positions.size()) +
+                       " vertices (source.points reads them as points)");
+    fail(path, "mesh has no faces");
+}
+
 /// Triangles in face order: a triangle as it is, a polygon through PolygonTriangulator. A
 /// vertex repeated in a row (cyclically) is taken once and a cycle listed several times over
-/// once; a face left with fewer than 3 vertices is dropped as degenerate.
+/// once; a face left with fewer than 3 vertices is dropped as degenerate. Vertices are compared
+/// as the file's (two (v, vt, vn) vertices of one v are one vertex here).
 Mesh finish(const std::string& path, MeshBuilder& b) {
+    splitCornerTuples(path, b);
+    const auto same = [&b](uint32_t i, uint32_t j) { return b.pointOf(i) == b.pointOf(j); };
     std::vector<uint32_t> indices;
     if (b.trianglesOnly) {
         // Triangles only: the corners are the indices, less the degenerate triangles.
         size_t kept = 0;
         for (size_t at = 0; at < b.corners.size(); at += 3) {
             const uint32_t i = b.corners[at], j = b.corners[at + 1], k = b.corners[at + 2];
-            if (i != j && j != k && k != i) {
+            if (!same(i, j) && !same(j, k) && !same(k, i)) {
                 b.corners[kept++] = i;
                 b.corners[kept++] = j;
                 b.corners[kept++] = k;
@@ -312,16 +448,16 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
             at += size;
             ring.clear();
             for (uint32_t k = 0; k < size; ++k)
-                if (ring.empty() || ring.back() != face[k])
+                if (ring.empty() || !same(ring.back(), face[k]))
                     ring.push_back(face[k]);
-            while (ring.size() > 1 && ring.back() == ring.front())
+            while (ring.size() > 1 && same(ring.back(), ring.front()))
                 ring.pop_back();
-            ring.resize(period(ring));
+            ring.resize(period(ring, same));
             triangulator.triangulate(b.positions, ring, indices);
         }
     }
     if (indices.empty())
-        fail(path, "mesh has no faces");
+        failNoFaces(path, b);
     Mesh mesh;
     mesh.space = Space::Object;
     std::vector<uint32_t> faceIds(indices.size() / 3);
@@ -330,17 +466,36 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
     mesh.positions = std::move(b.positions);
     if (!b.colors.empty())
         mesh.colors = std::move(b.colors);
+    if (!b.normals.empty()) {
+        mesh.normals = std::move(b.normals);
+        mesh.normalsGiven = true;
+    }
+    if (!b.texcoords.empty())
+        mesh.texcoords = std::move(b.texcoords);
     mesh.indices = std::move(indices);
     mesh.faceIds = std::move(faceIds);
     return mesh;
 }
 
-// ---- OBJ: v x y z [r g b], f with 1-based indices (negative = relative), a/b/c forms -------
+// ---- OBJ: v [r g b], vt, vn, f v/vt/vn (1-based, negative = relative), l and p elements ----
 
-/// Reads OBJ line by line. Plain "v x y z" and "f i j k ..." lines (positive indices, numbers
-/// from_chars reads whole) take a fast path that scans the bytes once; any other line, and any
-/// line the fast path does not accept as it is, goes through the general path, which splits it
-/// into words and gives every error its message.
+/// The largest positive index of one kind an OBJ names and the first line naming it, checked
+/// against the count once the whole file is read (an index may name a later line).
+struct IndexRange {
+    long long max = 0;
+    size_t line = 0;
+    void note(long long index, size_t lineNo) {
+        if (index > max) {
+            max = index;
+            line = lineNo;
+        }
+    }
+};
+
+/// Reads OBJ line by line. Plain "v x y z", "vn x y z", "vt u v" and "f i j k ..." lines
+/// (positive indices, maybe as i/t/n, numbers from_chars reads whole) take a fast path that
+/// scans the bytes once; any other line, and any line the fast path does not accept as it is,
+/// goes through the general path, which splits it into words and gives every error its message.
 class ObjReader {
 public:
     ObjReader(const std::string& path, std::string_view text)
@@ -350,7 +505,7 @@ public:
         b_.reserve(text.size() / 48, text.size() / 6);
     }
 
-    Mesh read() {
+    MeshBuilder read() {
         while (p_ < end_) {
             ++lineNo_;
             const char* line = p_;
@@ -362,27 +517,66 @@ public:
                     continue;
                 if (q[0] == 'f' && fastFace(q + 1))
                     continue;
+            } else if (end_ - q > 2 && q[0] == 'v' && (q[2] == ' ' || q[2] == '\t')) {
+                if (q[1] == 'n' && fastNormal(q + 2))
+                    continue;
+                if (q[1] == 't' && fastTexcoord(q + 2))
+                    continue;
             }
             const void* found = std::memchr(line, '\n', size_t(end_ - line));
             const char* eol = found ? static_cast<const char*>(found) : end_;
             generalLine(line, eol);
             p_ = eol == end_ ? end_ : eol + 1;
         }
-        const long long vertexCount = static_cast<long long>(b_.positions.size());
-        if (maxIndex_ > vertexCount)
-            failAt(path_, maxIndexLine_,
-                   "face index " + std::to_string(maxIndex_) + " is out of range (the file has " +
-                       std::to_string(vertexCount) + " vertices)");
+        const size_t vertexCount = b_.positions.size();
+        checkRange(faceIndices_, "face index", vertexCount, "vertices");
+        checkRange(texcoordIndices_, "texture coordinate index", b_.objTexcoords.size(),
+                   "texture coordinates");
+        checkRange(normalIndices_, "normal index", b_.objNormals.size(), "normals");
+        checkRange(lineIndices_, "line element index", vertexCount, "vertices");
+        checkRange(pointIndices_, "point element index", vertexCount, "vertices");
+        checkEveryCorner(texcoordCorners_, "texture coordinate", "v/vt or v/vt/vn");
+        checkEveryCorner(normalCorners_, "normal", "v//vn or v/vt/vn");
         if (coloured_ > 0 && coloured_ < b_.positions.size())
             failAt(path_, firstPlainLine_,
                    "vertex " + std::to_string(firstPlain_) + " has no colour, but vertex " +
                        std::to_string(firstColoured_) +
                        " has one: give every vertex a colour (v x y z r g b) or none");
-        return finish(path_, b_);
+        return std::move(b_);
     }
 
 private:
+    /// Which face corners name a vt (or a vn): the first line with a corner that does and the
+    /// first with one that does not.
+    struct CornerUse {
+        size_t firstWith = 0, firstWithout = 0;
+        void note(bool with, size_t lineNo) {
+            size_t& first = with ? firstWith : firstWithout;
+            if (first == 0)
+                first = lineNo;
+        }
+    };
+
     static bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+    void checkRange(const IndexRange& range, const char* what, size_t count,
+                    const char* things) const {
+        if (range.max > static_cast<long long>(count))
+            failAt(path_, range.line,
+                   std::string(what) + " " + std::to_string(range.max) +
+                       " is out of range (the file has " + std::to_string(count) + " " + things +
+                       ")");
+    }
+
+    /// Either every face corner names a vt (vn) or none does: a vertex cannot have one only
+    /// in some of its faces.
+    void checkEveryCorner(const CornerUse& use, const char* what, const char* forms) const {
+        if (use.firstWith != 0 && use.firstWithout != 0)
+            failAt(path_, use.firstWithout,
+                   std::string("a face corner without a ") + what +
+                       " index, but the face on line " + std::to_string(use.firstWith) +
+                       " has one: give every face corner a " + what + " (" + forms + ") or none");
+    }
 
     /// Moves past the end of the line that q is in (q at '\n', '#' or the end).
     void nextLine(const char* q) {
@@ -393,65 +587,126 @@ private:
         p_ = q < end_ ? q + 1 : end_;
     }
 
-    /// "v x y z" with three finite numbers and nothing else; false (nothing read) otherwise.
-    bool fastVertex(const char* q) {
-        double xyz[3];
-        for (double& c : xyz) {
-            while (q < end_ && blank(*q))
-                ++q;
-            const auto r = std::from_chars(q, end_, c);
-            if (r.ec != std::errc() || (r.ptr < end_ && !isSpace(*r.ptr) && *r.ptr != '#') ||
-                !std::isfinite(c))
-                return false;
-            q = r.ptr;
-        }
-        while (q < end_ && blank(*q))
-            ++q;
-        if (q < end_ && *q != '\n' && *q != '#')
-            return false; // a weight or a colour follows
-        addVertex(xyz, nullptr);
-        nextLine(q);
-        return true;
-    }
-
-    /// "f i j k ..." with at least three positive indices (each maybe followed by /vt/vn) and
-    /// nothing else; false (nothing kept) otherwise.
-    bool fastFace(const char* q) {
-        const size_t first = b_.corners.size();
-        long long lineMax = 0;
+    /// Between `least` and `most` finite numbers and nothing else after q, into `out`: how many,
+    /// or 0 (nothing read) when the line is anything else. On success the line is consumed.
+    int fastNumbers(const char* q, double* out, int least, int most) {
+        int count = 0;
         for (;;) {
             while (q < end_ && blank(*q))
                 ++q;
             if (q == end_ || *q == '\n' || *q == '#')
                 break;
-            if (*q < '1' || *q > '9') {
-                b_.corners.resize(first);
-                return false;
-            }
-            long long index = 0;
-            int digits = 0;
-            while (q < end_ && static_cast<unsigned char>(*q - '0') < 10 && digits < 11) {
-                index = 10 * index + (*q++ - '0');
-                ++digits;
-            }
-            if (q < end_ && *q == '/')
-                while (q < end_ && !isSpace(*q) && *q != '#')
+            if (count == most)
+                return 0; // more follows: a weight or a colour, for the general path
+            double& c = out[count];
+            const auto r = std::from_chars(q, end_, c);
+            if (r.ec != std::errc() || (r.ptr < end_ && !isSpace(*r.ptr) && *r.ptr != '#') ||
+                !std::isfinite(c))
+                return 0;
+            q = r.ptr;
+            ++count;
+        }
+        if (count < least)
+            return 0;
+        nextLine(q);
+        return count;
+    }
+
+    /// "v x y z" with three finite numbers and nothing else; false (nothing read) otherwise.
+    bool fastVertex(const char* q) {
+        double xyz[3];
+        if (fastNumbers(q, xyz, 3, 3) == 0)
+            return false;
+        addVertex(xyz, nullptr);
+        return true;
+    }
+
+    /// "vn x y z" with three finite numbers and nothing else.
+    bool fastNormal(const char* q) {
+        double xyz[3];
+        if (fastNumbers(q, xyz, 3, 3) == 0)
+            return false;
+        b_.objNormals.emplace_back(xyz[0], xyz[1], xyz[2]);
+        return true;
+    }
+
+    /// "vt u [v [w]]" with finite numbers and nothing else (v defaults to 0, w is not kept).
+    bool fastTexcoord(const char* q) {
+        double uvw[3] = {0.0, 0.0, 0.0};
+        if (fastNumbers(q, uvw, 1, 3) == 0)
+            return false;
+        b_.objTexcoords.emplace_back(uvw[0], uvw[1]);
+        return true;
+    }
+
+    /// A positive index of at most 11 digits at q, which starts with a digit 1..9; −1 when it
+    /// is longer (left to the general path).
+    long long fastIndex(const char*& q) const {
+        long long index = 0;
+        int digits = 0;
+        while (q < end_ && static_cast<unsigned char>(*q - '0') < 10) {
+            if (++digits > 11)
+                return -1;
+            index = 10 * index + (*q++ - '0');
+        }
+        return index;
+    }
+
+    bool startsIndex(const char* q) const { return q < end_ && *q >= '1' && *q <= '9'; }
+
+    /// "f i j k ..." with at least three positive indices (each maybe i/t, i//n or i/t/n) and
+    /// nothing else; false (nothing kept) otherwise.
+    bool fastFace(const char* q) {
+        const size_t first = b_.corners.size();
+        long long lineMax[3] = {0, 0, 0}; // position, texcoord, normal
+        bool withT = false, withoutT = false, withN = false, withoutN = false;
+        const auto giveUp = [&] {
+            b_.dropCorners(first);
+            return false;
+        };
+        for (;;) {
+            while (q < end_ && blank(*q))
+                ++q;
+            if (q == end_ || *q == '\n' || *q == '#')
+                break;
+            if (!startsIndex(q))
+                return giveUp();
+            long long index[3] = {fastIndex(q), 0, 0}; // 0: not given
+            if (q < end_ && *q == '/') {
+                ++q;
+                if (startsIndex(q))
+                    index[1] = fastIndex(q);
+                if (q < end_ && *q == '/') {
                     ++q;
-            if ((q < end_ && !isSpace(*q) && *q != '#') || index > kMaxCount) {
-                b_.corners.resize(first);
-                return false;
+                    if (startsIndex(q))
+                        index[2] = fastIndex(q);
+                }
             }
-            lineMax = std::max(lineMax, index);
-            b_.corners.push_back(uint32_t(index - 1));
+            if ((q < end_ && !isSpace(*q) && *q != '#'))
+                return giveUp();
+            for (int k = 0; k < 3; ++k) {
+                if (index[k] < 0 || index[k] > kMaxCount)
+                    return giveUp();
+                lineMax[k] = std::max(lineMax[k], index[k]);
+            }
+            (index[1] ? withT : withoutT) = true;
+            (index[2] ? withN : withoutN) = true;
+            b_.corners.push_back(uint32_t(index[0] - 1));
+            b_.addCornerAttributes(index[1] ? uint32_t(index[1] - 1) : kNone,
+                                   index[2] ? uint32_t(index[2] - 1) : kNone);
         }
         const size_t size = b_.corners.size() - first;
-        if (size < 3) {
-            b_.corners.resize(first);
-            return false;
-        }
-        if (lineMax > maxIndex_) {
-            maxIndex_ = lineMax;
-            maxIndexLine_ = lineNo_;
+        if (size < 3)
+            return giveUp();
+        faceIndices_.note(lineMax[0], lineNo_);
+        texcoordIndices_.note(lineMax[1], lineNo_);
+        normalIndices_.note(lineMax[2], lineNo_);
+        for (auto [use, with, without] :
+             {std::tuple{&texcoordCorners_, withT, withoutT}, {&normalCorners_, withN, withoutN}}) {
+            if (with)
+                use->note(true, lineNo_);
+            if (without)
+                use->note(false, lineNo_);
         }
         b_.endFace(size);
         nextLine(q);
@@ -485,8 +740,31 @@ private:
             return;
         if (words_[0] == "v")
             generalVertex();
+        else if (words_[0] == "vn")
+            generalNormal();
+        else if (words_[0] == "vt")
+            generalTexcoord();
         else if (words_[0] == "f")
             generalFace();
+        else if (words_[0] == "l")
+            generalLineElement();
+        else if (words_[0] == "p")
+            generalPointElement();
+    }
+
+    /// words_[first .. first + count) as finite numbers; `what` names the element in messages
+    /// ("vertex 3", "normal 2") and `part` its numbers ("coordinate", "component").
+    void numbers(size_t first, size_t count, double* out, const std::string& what,
+                 const char* part) const {
+        for (size_t k = 0; k < count; ++k) {
+            const std::string_view word = words_[first + k];
+            const auto value = parseNumber(word);
+            if (!value)
+                failAt(path_, lineNo_, what + ": " + part + " '" + str(word) + "' is not a number");
+            if (!std::isfinite(*value))
+                failAt(path_, lineNo_, what + " has a non-finite " + part + " (" + str(word) + ")");
+            out[k] = *value;
+        }
     }
 
     void generalVertex() {
@@ -497,18 +775,7 @@ private:
                    "vertex " + std::to_string(vertex) + " needs 3 coordinates, got " +
                        std::to_string(words.size() - 1));
         double xyz[3];
-        for (size_t k = 1; k <= 3; ++k) {
-            const auto value = parseNumber(words[k]);
-            if (!value)
-                failAt(path_, lineNo_,
-                       "vertex " + std::to_string(vertex) + ": coordinate '" + str(words[k]) +
-                           "' is not a number");
-            if (!std::isfinite(*value))
-                failAt(path_, lineNo_,
-                       "vertex " + std::to_string(vertex) + " has a non-finite coordinate (" +
-                           str(words[k]) + ")");
-            xyz[k - 1] = *value;
-        }
+        numbers(1, 3, xyz, "vertex " + std::to_string(vertex), "coordinate");
         // "v x y z w" (a weight) carries no colour; "v x y z r g b" does.
         if (words.size() < 7) {
             addVertex(xyz, nullptr);
@@ -531,31 +798,128 @@ private:
         addVertex(xyz, &rgb);
     }
 
+    void generalNormal() {
+        const std::string what = "normal " + std::to_string(b_.objNormals.size() + 1);
+        if (words_.size() != 4)
+            failAt(path_, lineNo_,
+                   what + " needs 3 components (vn x y z), got " +
+                       std::to_string(words_.size() - 1));
+        double xyz[3];
+        numbers(1, 3, xyz, what, "component");
+        b_.objNormals.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+
+    void generalTexcoord() {
+        const std::string what = "texture coordinate " + std::to_string(b_.objTexcoords.size() + 1);
+        if (words_.size() < 2 || words_.size() > 4)
+            failAt(path_, lineNo_,
+                   what + " needs 1 to 3 components (vt u [v [w]]), got " +
+                       std::to_string(words_.size() - 1));
+        double uvw[3] = {0.0, 0.0, 0.0};
+        numbers(1, words_.size() - 1, uvw, what, "component");
+        b_.objTexcoords.emplace_back(uvw[0], uvw[1]);
+    }
+
+    /// One index of a face corner or element, 1-based or negative (relative to the `count`
+    /// `thing`s read so far): the 0-based index, range-checked at the end for positive ones.
+    long long resolveIndex(std::string_view text, std::string_view word, const char* what,
+                           size_t count, const char* thing, IndexRange& range) const {
+        const auto index = parseInteger(text);
+        if (!index) {
+            const std::string_view shown = text.empty() ? word : text;
+            failAt(path_, lineNo_,
+                   std::string(what) + " '" + str(shown) + "'" +
+                       (shown == word ? "" : " in '" + str(word) + "'") + " is not an integer");
+        }
+        if (*index == 0)
+            failAt(path_, lineNo_, std::string(what) + " 0 is invalid (OBJ indices start at 1)");
+        const auto n = static_cast<long long>(count);
+        if (*index < 0 && -*index > n)
+            failAt(path_, lineNo_,
+                   std::string("relative ") + what + " " + std::to_string(*index) +
+                       " points before the first " + thing + " (" + std::to_string(n) +
+                       " read so far)");
+        range.note(*index, lineNo_);
+        return *index < 0 ? n + *index : *index - 1;
+    }
+
+    /// "v", "v/vt", "v//vn" or "v/vt/vn" split at '/' into its (up to) three parts.
+    std::array<std::string_view, 3> cornerParts(std::string_view word, size_t& parts) const {
+        std::array<std::string_view, 3> part{};
+        parts = 0;
+        for (size_t from = 0;;) {
+            const size_t slash = word.find('/', from);
+            if (parts == 3)
+                failAt(path_, lineNo_,
+                       "face corner '" + str(word) + "' has more than 3 parts (v/vt/vn)");
+            part[parts++] =
+                word.substr(from, slash == std::string_view::npos ? slash : slash - from);
+            if (slash == std::string_view::npos)
+                return part;
+            from = slash + 1;
+        }
+    }
+
     void generalFace() {
         const auto& words = words_;
         if (words.size() < 4)
             failAt(path_, lineNo_,
                    "face has " + std::to_string(words.size() - 1) + " vertices, needs at least 3");
-        const long long vertexCount = static_cast<long long>(b_.positions.size());
         for (size_t k = 1; k < words.size(); ++k) {
             // "v", "v/vt", "v//vn", "v/vt/vn": the position index comes first.
-            const auto index = parseInteger(words[k].substr(0, words[k].find('/')));
-            if (!index)
-                failAt(path_, lineNo_, "face index '" + str(words[k]) + "' is not an integer");
-            if (*index == 0)
-                failAt(path_, lineNo_, "face index 0 is invalid (OBJ indices start at 1)");
-            if (*index < 0 && -*index > vertexCount)
-                failAt(path_, lineNo_,
-                       "relative face index " + std::to_string(*index) +
-                           " points before the first vertex (" + std::to_string(vertexCount) +
-                           " read so far)");
-            if (*index > maxIndex_) {
-                maxIndex_ = *index;
-                maxIndexLine_ = lineNo_;
-            }
-            b_.addCorner(*index < 0 ? vertexCount + *index : *index - 1);
+            size_t parts = 0;
+            const auto part = cornerParts(words[k], parts);
+            b_.addCorner(resolveIndex(part[0], words[k], "face index", b_.positions.size(),
+                                      "vertex", faceIndices_));
+            uint32_t t = kNone, n = kNone;
+            if (parts > 1 && !part[1].empty())
+                t = uint32_t(resolveIndex(part[1], words[k], "texture coordinate index",
+                                          b_.objTexcoords.size(), "texture coordinate",
+                                          texcoordIndices_));
+            if (parts > 2 && !part[2].empty())
+                n = uint32_t(resolveIndex(part[2], words[k], "normal index", b_.objNormals.size(),
+                                          "normal", normalIndices_));
+            texcoordCorners_.note(t != kNone, lineNo_);
+            normalCorners_.note(n != kNone, lineNo_);
+            b_.addCornerAttributes(t, n);
         }
         b_.endFace(words.size() - 1);
+    }
+
+    /// The vertex index of an l or p element's word "v" or "v/vt" (a vt is checked, not kept).
+    uint32_t elementVertex(std::string_view word, const char* what, IndexRange& range) {
+        size_t parts = 0;
+        const auto part = cornerParts(word, parts);
+        if (parts > 2)
+            failAt(path_, lineNo_,
+                   std::string(what) + " '" + str(word) + "' has more than 2 parts (v/vt)");
+        if (parts == 2 && !part[1].empty())
+            resolveIndex(part[1], word, "texture coordinate index", b_.objTexcoords.size(),
+                         "texture coordinate", texcoordIndices_);
+        return uint32_t(resolveIndex(part[0], word, what, b_.positions.size(), "vertex", range));
+    }
+
+    /// "l v1 v2 ... vn": the polyline's segments (v1, v2), (v2, v3), ..., (vn−1, vn).
+    void generalLineElement() {
+        if (words_.size() < 3)
+            failAt(path_, lineNo_,
+                   "line element has " + std::to_string(words_.size() - 1) +
+                       " vertices, needs at least 2");
+        uint32_t previous = elementVertex(words_[1], "line element index", lineIndices_);
+        for (size_t k = 2; k < words_.size(); ++k) {
+            const uint32_t v = elementVertex(words_[k], "line element index", lineIndices_);
+            b_.segments.insert(b_.segments.end(), {previous, v});
+            previous = v;
+        }
+        ++b_.lineElements;
+    }
+
+    /// "p v1 v2 ...": one point per vertex named.
+    void generalPointElement() {
+        if (words_.size() < 2)
+            failAt(path_, lineNo_, "point element names no vertex");
+        for (size_t k = 1; k < words_.size(); ++k)
+            b_.points.push_back(elementVertex(words_[k], "point element index", pointIndices_));
     }
 
     const std::string& path_;
@@ -564,19 +928,19 @@ private:
     size_t lineNo_ = 0;
     MeshBuilder b_;
     std::vector<std::string_view> words_;
-    long long maxIndex_ = 0; ///< the largest positive index, first seen on maxIndexLine_
-    size_t maxIndexLine_ = 0;
+    IndexRange faceIndices_, texcoordIndices_, normalIndices_, lineIndices_, pointIndices_;
+    CornerUse texcoordCorners_, normalCorners_;
     // Colours: how many vertices have one, and the first vertex with and without one.
     size_t coloured_ = 0, firstColoured_ = 0, firstPlain_ = 0, firstPlainLine_ = 0;
 };
 
-Mesh readObj(const std::string& path, std::string_view text) {
+MeshBuilder readObj(const std::string& path, std::string_view text) {
     return ObjReader(path, text).read();
 }
 
 // ---- OFF (text): header [ST][C][N][4]OFF, counts nv nf ne, nv vertex lines, nf face lines ----
-Mesh readOff(const std::string& path, std::string_view text) {
-    Lines lines(text);
+MeshBuilder readOff(const std::string& path, std::string_view text) {
+    TextLines lines(text);
     std::vector<std::string_view> words;
     if (!lines.nextWithWords(words, true))
         fail(path, "file is empty");
@@ -671,7 +1035,7 @@ Mesh readOff(const std::string& path, std::string_view text) {
         }
         b.endFace(size_t(*count));
     }
-    return finish(path, b);
+    return b;
 }
 
 // ---- PLY: header, then every element record, ascii or binary -------------------------------
@@ -714,7 +1078,24 @@ size_t plyTypeSize(PlyType type) {
 bool isFloatType(PlyType type) { return type == PlyType::Float32 || type == PlyType::Float64; }
 
 /// What a property is to the mesh.
-enum class PlyRole : uint8_t { Other, X, Y, Z, Red, Green, Blue, Alpha, FaceIndices };
+enum class PlyRole : uint8_t {
+    Other,
+    X,
+    Y,
+    Z,
+    Red,
+    Green,
+    Blue,
+    Alpha,
+    NX,
+    NY,
+    NZ,
+    U,
+    V,
+    FaceIndices,
+    Edge1,
+    Edge2
+};
 
 struct PlyProperty {
     std::string name;
@@ -804,11 +1185,31 @@ size_t minRecordSize(const PlyElement& e, bool ascii) {
 }
 
 constexpr std::pair<std::string_view, PlyRole> kVertexRoles[] = {
-    {"x", PlyRole::X},        {"y", PlyRole::Y},         {"z", PlyRole::Z},
-    {"red", PlyRole::Red},    {"green", PlyRole::Green}, {"blue", PlyRole::Blue},
-    {"alpha", PlyRole::Alpha}};
+    {"x", PlyRole::X},         {"y", PlyRole::Y},         {"z", PlyRole::Z},
+    {"red", PlyRole::Red},     {"green", PlyRole::Green}, {"blue", PlyRole::Blue},
+    {"alpha", PlyRole::Alpha}, {"nx", PlyRole::NX},       {"ny", PlyRole::NY},
+    {"nz", PlyRole::NZ},       {"u", PlyRole::U},         {"v", PlyRole::V},
+    {"s", PlyRole::U},         {"t", PlyRole::V},         {"texture_u", PlyRole::U},
+    {"texture_v", PlyRole::V}, {"texture_s", PlyRole::U}, {"texture_t", PlyRole::V}};
 
-Mesh readPly(const std::string& path, std::string_view text) {
+/// How many properties of `e` have each role.
+std::array<int, size_t(PlyRole::Edge2) + 1> roleCounts(const PlyElement& e) {
+    std::array<int, size_t(PlyRole::Edge2) + 1> counts{};
+    for (const auto& p : e.properties)
+        ++counts[size_t(p.role)];
+    return counts;
+}
+
+/// The names of the properties of `e` with one of `roles`, comma-separated.
+std::string namesWith(const PlyElement& e, std::initializer_list<PlyRole> roles) {
+    std::string names;
+    for (const auto& p : e.properties)
+        if (std::find(roles.begin(), roles.end(), p.role) != roles.end())
+            names += (names.empty() ? "" : ", ") + p.name;
+    return names;
+}
+
+MeshBuilder readPly(const std::string& path, std::string_view text) {
     size_t pos = 0;
     size_t lineNo = 0;
     auto nextLine = [&](std::string_view& out) {
@@ -853,7 +1254,8 @@ Mesh readPly(const std::string& path, std::string_view text) {
             if (!count || *count < 0 || *count > kMaxCount)
                 failAt(path, lineNo, "invalid element count '" + str(words[2]) + "'");
             for (const auto& e : elements)
-                if (e.name == words[1] && (e.name == "vertex" || e.name == "face"))
+                if (e.name == words[1] &&
+                    (e.name == "vertex" || e.name == "face" || e.name == "edge"))
                     failAt(path, lineNo, "a second '" + e.name + "' element");
             elements.push_back({str(words[1]), *count, {}});
         } else if (words[0] == "property") {
@@ -885,54 +1287,88 @@ Mesh readPly(const std::string& path, std::string_view text) {
     if (!ascii && !bigEndian && format != "binary_little_endian")
         fail(path, "unknown PLY format '" + str(format) + "'");
 
-    long long vertexCount = 0;
-    bool hasColour = false;
+    long long vertexCount = 0, faceCount = -1;
+    bool hasColour = false, hasNormal = false, hasTexcoord = false;
     for (auto& e : elements) {
         if (e.name == "vertex") {
             vertexCount = e.count;
-            int found[3] = {0, 0, 0}, colours = 0;
             for (auto& p : e.properties) {
                 if (p.isList)
                     continue;
                 for (const auto& [name, role] : kVertexRoles)
                     if (p.name == name)
                         p.role = role;
-                if (p.role == PlyRole::X || p.role == PlyRole::Y || p.role == PlyRole::Z)
-                    ++found[int(p.role) - int(PlyRole::X)];
-                if (p.role == PlyRole::Red || p.role == PlyRole::Green || p.role == PlyRole::Blue)
-                    ++colours;
             }
+            const auto counts = roleCounts(e);
             for (int k = 0; k < 3; ++k)
-                if (found[k] != 1)
+                if (counts[size_t(PlyRole::X) + size_t(k)] != 1)
                     fail(path, std::string("the vertex element needs one property '") +
-                                   char('x' + k) + "', it has " + std::to_string(found[k]));
-            hasColour = colours == 3;
+                                   char('x' + k) + "', it has " +
+                                   std::to_string(counts[size_t(PlyRole::X) + size_t(k)]));
+            hasColour = counts[size_t(PlyRole::Red)] + counts[size_t(PlyRole::Green)] +
+                            counts[size_t(PlyRole::Blue)] ==
+                        3;
+            // Normals: nx, ny, nz all or none; texture coordinates: one u (u, s, texture_u or
+            // texture_s) and one v (v, t, texture_v or texture_t), or neither.
+            const int nx = counts[size_t(PlyRole::NX)], ny = counts[size_t(PlyRole::NY)],
+                      nz = counts[size_t(PlyRole::NZ)];
+            hasNormal = nx == 1 && ny == 1 && nz == 1;
+            if (!hasNormal && nx + ny + nz > 0)
+                fail(path, "the vertex element has normal properties " +
+                               namesWith(e, {PlyRole::NX, PlyRole::NY, PlyRole::NZ}) +
+                               ": give one each of nx, ny and nz, or none");
+            const int u = counts[size_t(PlyRole::U)], v = counts[size_t(PlyRole::V)];
+            hasTexcoord = u == 1 && v == 1;
+            if (!hasTexcoord && u + v > 0)
+                fail(path, "the vertex element has texture coordinate properties " +
+                               namesWith(e, {PlyRole::U, PlyRole::V}) +
+                               ": give one u (u, s, texture_u) and one v (v, t, texture_v), or "
+                               "none");
         } else if (e.name == "face") {
+            faceCount = e.count;
             for (auto& p : e.properties)
                 if (p.isList && (p.name == "vertex_indices" || p.name == "vertex_index"))
                     p.role = PlyRole::FaceIndices;
+        } else if (e.name == "edge") {
+            for (auto& p : e.properties)
+                if (!p.isList && (p.name == "vertex1" || p.name == "vertex2"))
+                    p.role = p.name == "vertex1" ? PlyRole::Edge1 : PlyRole::Edge2;
+            const auto counts = roleCounts(e);
+            if (counts[size_t(PlyRole::Edge1)] != 1 || counts[size_t(PlyRole::Edge2)] != 1)
+                fail(path, "the edge element needs one property 'vertex1' and one 'vertex2'");
         }
     }
 
     MeshBuilder b;
+    b.plyWithoutFaces = faceCount <= 0;
     PlyBody body(path, text, pos, ascii, bigEndian);
     for (const auto& e : elements) {
         const bool isVertex = e.name == "vertex";
+        const bool isEdge = e.name == "edge";
         if (isVertex) {
             // A count is only a claim: reserve no more than the rest of the file can hold.
-            const size_t fits = body.remaining() / minRecordSize(e, ascii);
-            long long faces = 0;
-            for (const auto& f : elements)
-                if (f.name == "face")
-                    faces = f.count;
-            b.reserve(std::min(size_t(e.count), fits),
-                      std::min(3 * size_t(faces), body.remaining() / 2));
+            const size_t fits =
+                std::min(size_t(e.count), body.remaining() / minRecordSize(e, ascii));
+            b.reserve(fits, std::min(3 * size_t(std::max(0LL, faceCount)), body.remaining() / 2));
             if (hasColour)
-                b.colors.reserve(std::min(size_t(e.count), fits));
+                b.colors.reserve(fits);
+            if (hasNormal)
+                b.normals.reserve(fits);
+            if (hasTexcoord)
+                b.texcoords.reserve(fits);
         }
+        const auto vertexIndex = [&](double value, long long record) {
+            if (!(value >= 0) || value >= double(vertexCount) || value != std::floor(value))
+                fail(path, e.name + " " + std::to_string(record) + ": vertex index " +
+                               std::to_string(value) + " is out of range [0, " +
+                               std::to_string(vertexCount) + ")");
+            return static_cast<long long>(value);
+        };
         for (long long i = 0; i < e.count; ++i) {
             Vec4 position(0.0, 0.0, 0.0, 1.0);
-            Vec3 rgb(0.0);
+            Vec3 rgb(0.0), normal(0.0);
+            Vec2 uv(0.0);
+            uint32_t ends[2] = {0, 0};
             for (const auto& p : e.properties) {
                 if (!p.isList) {
                     const double value = body.read(p.valueType, e, i);
@@ -944,6 +1380,21 @@ Mesh readPly(const std::string& path, std::string_view text) {
                             fail(path, "vertex " + std::to_string(i) +
                                            " has a non-finite coordinate (" + p.name + ")");
                         position[int(p.role) - int(PlyRole::X)] = value;
+                        break;
+                    case PlyRole::NX:
+                    case PlyRole::NY:
+                    case PlyRole::NZ:
+                        if (!std::isfinite(value))
+                            fail(path, "vertex " + std::to_string(i) +
+                                           " has a non-finite normal component (" + p.name + ")");
+                        normal[int(p.role) - int(PlyRole::NX)] = value;
+                        break;
+                    case PlyRole::U:
+                    case PlyRole::V:
+                        if (!std::isfinite(value))
+                            fail(path, "vertex " + std::to_string(i) +
+                                           " has a non-finite texture coordinate (" + p.name + ")");
+                        uv[int(p.role) - int(PlyRole::U)] = value;
                         break;
                     case PlyRole::Red:
                     case PlyRole::Green:
@@ -967,6 +1418,10 @@ Mesh readPly(const std::string& path, std::string_view text) {
                             rgb[int(p.role) - int(PlyRole::Red)] = value / 255.0;
                         }
                         break;
+                    case PlyRole::Edge1:
+                    case PlyRole::Edge2:
+                        ends[int(p.role) - int(PlyRole::Edge1)] = uint32_t(vertexIndex(value, i));
+                        break;
                     default: break;
                     }
                     continue;
@@ -980,13 +1435,8 @@ Mesh readPly(const std::string& path, std::string_view text) {
                                    " vertices, needs at least 3");
                 for (long k = 0; k < long(count); ++k) {
                     const double value = body.read(p.valueType, e, i);
-                    if (!indices)
-                        continue;
-                    if (!(value >= 0) || value >= double(vertexCount) || value != std::floor(value))
-                        fail(path, "face " + std::to_string(i) + ": vertex index " +
-                                       std::to_string(value) + " is out of range [0, " +
-                                       std::to_string(vertexCount) + ")");
-                    b.addCorner(static_cast<long long>(value));
+                    if (indices)
+                        b.addCorner(vertexIndex(value, i));
                 }
                 if (indices)
                     b.endFace(size_t(count));
@@ -995,10 +1445,17 @@ Mesh readPly(const std::string& path, std::string_view text) {
                 b.positions.push_back(position);
                 if (hasColour)
                     b.colors.push_back(rgb);
+                if (hasNormal)
+                    b.normals.push_back(normal);
+                if (hasTexcoord)
+                    b.texcoords.push_back(uv);
+            } else if (isEdge) {
+                b.segments.insert(b.segments.end(), {ends[0], ends[1]});
+                ++b.lineElements;
             }
         }
     }
-    return finish(path, b);
+    return b;
 }
 
 // ---- STL: binary is 80 + 4 + 50·n bytes; ascii is solid / facet / vertex x y z ------------
@@ -1052,7 +1509,7 @@ private:
     std::vector<uint32_t> slots_; ///< vertex index + 1; 0 = empty
 };
 
-Mesh readStl(const std::string& path, std::string_view text) {
+MeshBuilder readStl(const std::string& path, std::string_view text) {
     MeshBuilder b;
     if (text.size() >= 84) {
         uint32_t n = 0;
@@ -1080,7 +1537,7 @@ Mesh readStl(const std::string& path, std::string_view text) {
                 }
             }
             b.faceCount = n;
-            return finish(path, b);
+            return b;
         }
     }
     if (text.compare(0, 5, "solid") != 0) {
@@ -1093,7 +1550,7 @@ Mesh readStl(const std::string& path, std::string_view text) {
         }
         fail(path, "not an STL file (neither 'solid' text nor a binary header)");
     }
-    Lines lines(text);
+    TextLines lines(text);
     std::vector<std::string_view> words;
     size_t facets = 0, vertices = 0;
     VertexWelder welder(text.size() / 256);
@@ -1127,7 +1584,7 @@ Mesh readStl(const std::string& path, std::string_view text) {
                        std::to_string(vertices) + " vertices (truncated?)");
     // The corners of facet f are vertex lines 3f, 3f + 1, 3f + 2.
     b.faceCount = facets;
-    return finish(path, b);
+    return b;
 }
 
 } // namespace
@@ -1171,7 +1628,10 @@ std::string wideTextEncoding(std::string_view bytes, bool textOnly) {
 
 } // namespace
 
-Mesh readMeshFile(const std::string& path) {
+namespace {
+
+/// The file's vertices, faces, lines and points, as read (no triangulation yet).
+MeshBuilder readFileContents(const std::string& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!fs::exists(path, ec))
@@ -1205,6 +1665,56 @@ Mesh readMeshFile(const std::string& path) {
     if (ext == ".ply")
         return readPly(path, text);
     return readStl(path, text);
+}
+
+} // namespace
+
+Mesh readMeshFile(const std::string& path) {
+    MeshBuilder b = readFileContents(path);
+    return finish(path, b);
+}
+
+Lines readLinesFile(const std::string& path) {
+    const MeshBuilder b = readFileContents(path);
+    if (b.segments.empty()) {
+        const std::string holds = b.faceCount > 0 ? "faces (" + std::to_string(b.faceCount) +
+                                                        "): read it with source.mesh"
+                                  : !b.points.empty() || b.plyWithoutFaces
+                                      ? "points: read it with source.points"
+                                      : std::to_string(b.positions.size()) +
+                                            " vertices (source.points reads them as points)";
+        fail(path, "the file has no line elements (OBJ 'l', PLY 'edge'), only " + holds);
+    }
+    Lines lines;
+    lines.space = Space::Object;
+    const size_t n = b.segments.size() / 2;
+    lines.points.reserve(b.segments.size());
+    for (uint32_t v : b.segments)
+        lines.points.push_back(b.positions[v]);
+    lines.ids.resize(n);
+    for (size_t s = 0; s < n; ++s)
+        lines.ids[s] = uint32_t(s);
+    return lines;
+}
+
+Points readPointsFile(const std::string& path) {
+    const MeshBuilder b = readFileContents(path);
+    if (b.positions.empty())
+        fail(path, "the file has no vertices");
+    Points points;
+    points.space = Space::Object;
+    const bool elements = !b.points.empty();
+    const size_t n = elements ? b.points.size() : b.positions.size();
+    points.positions.reserve(n);
+    points.ids.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t v = elements ? b.points[i] : uint32_t(i);
+        points.positions.push_back(b.positions[v]);
+        if (!b.colors.empty())
+            points.colors.push_back(b.colors[v]);
+        points.ids[i] = uint32_t(i);
+    }
+    return points;
 }
 
 } // namespace rf

@@ -1,6 +1,8 @@
-// → lines@S: explicit segments with labels and colours, in the space a param names.
+// → lines@S: explicit segments with labels and colours, or the line elements of a file, in the
+// space a param names.
 #include "nodes/source/LinesSource.h"
 
+#include "core/geometry/MeshIO.h"
 #include "nodes/Common.h"
 
 #include <cmath>
@@ -52,23 +54,43 @@ Vec4 toPoint(const Json& v) {
 void registerLinesSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.lines";
-    d.brief = "→ lines@S: explicit segments (z defaults to 0, w to 1), in the space `space` names";
+    d.brief = "→ lines@S: explicit segments (z defaults to 0, w to 1) or the line elements of an "
+              "OBJ/PLY file, in the space `space` names";
     PortDecl out = outPort("lines", "lines@any", "the segments");
     out.spaceParam = "space";
     d.outputs = {out};
     d.params = {
         ParamDecl::choice("space", "screen", {"object", "world", "camera", "clip", "ndc", "screen"},
                           "the space the coordinates are written in"),
+        ParamDecl::string("file", "",
+                          "a file whose line elements are the segments, relative to the graph "
+                          "file: OBJ 'l' polylines (consecutive vertices make segments), PLY "
+                          "'edge' elements; read exactly. Empty: the `segments` param"),
         ParamDecl::json("segments", Json::array(), "[{from, to, label, color}, ...]",
-                        "the segments", checkSegments),
+                        "the segments", checkSegments)
+            .readIf("file is empty",
+                    [](const Json& p) {
+                        return p["file"].get<std::string>().empty()
+                                   ? ""
+                                   : "only read when file is empty (the file's segments are used)";
+                    }),
         ParamDecl::json("color", Json::array({1.0, 1.0, 1.0}), "[r, g, b]",
-                        "colour of segments that give none",
+                        "colour of segments that give none (every segment of a file)",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),
     };
     d.execute = [](NodeContext& ctx) {
         auto lines = std::make_shared<Lines>();
         lines->space = *parseSpace(ctx.string("space"));
         Vec3 color = toVec3(ctx.json("color"));
+        if (const std::string file = ctx.string("file"); !file.empty()) {
+            const Space space = lines->space;
+            *lines = readLinesFile(ctx.resolvePath(file).string());
+            lines->space = space;
+            lines->colors.assign(lines->segmentCount(), color);
+            ctx.count("segments", double(lines->segmentCount()));
+            ctx.setOutput("lines", lines);
+            return;
+        }
         uint32_t id = 0;
         for (auto& s : ctx.json("segments")) {
             lines->points.push_back(toPoint(s["from"]));

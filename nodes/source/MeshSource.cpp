@@ -29,8 +29,9 @@ std::string checkRadii(const Json& v) {
 void registerMeshSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.mesh";
-    d.brief = "→ mesh@S: a mesh file (OBJ/OFF/PLY/STL, read exactly) or a procedural shape, in "
-              "the space `space` names (object unless told)";
+    d.brief = "→ mesh@S: a mesh file (OBJ/OFF/PLY/STL, read exactly, with the file's vertex "
+              "colours, normals and texture coordinates) or a procedural shape, in the space "
+              "`space` names (object unless told)";
     PortDecl out = outPort("mesh", "mesh@any", "triangles, face ids 0..F−1, one material");
     out.spaceParam = "space";
     d.outputs = {out};

@@ -1,6 +1,8 @@
-// → points@S: explicit points with colours, in the space a param names.
+// → points@S: explicit points with colours, or the points of a file, in the space a param
+// names.
 #include "nodes/source/PointsSource.h"
 
+#include "core/geometry/MeshIO.h"
 #include "nodes/Common.h"
 
 #include <cmath>
@@ -34,23 +36,46 @@ std::string checkPoints(const Json& v) {
 void registerPointsSource(Registry& registry) {
     NodeDecl d;
     d.type = "source.points";
-    d.brief = "→ points@S: explicit points (z defaults to 0, w to 1), in the space `space` names";
+    d.brief = "→ points@S: explicit points (z defaults to 0, w to 1) or the points of a mesh "
+              "file, in the space `space` names";
     PortDecl out = outPort("points", "points@any", "the points");
     out.spaceParam = "space";
     d.outputs = {out};
     d.params = {
         ParamDecl::choice("space", "screen", {"object", "world", "camera", "clip", "ndc", "screen"},
                           "the space the coordinates are written in"),
+        ParamDecl::string("file", "",
+                          "a file whose points are read, relative to the graph file: the "
+                          "vertices OBJ 'p' elements name, or every vertex of a file without "
+                          "them (a PLY point cloud, OBJ 'v' lines, OFF, STL), with their "
+                          "colours; read exactly. Empty: the `points` param"),
         ParamDecl::json("points", Json::array(), "[{at, color, label}, ...]", "the points",
-                        checkPoints),
+                        checkPoints)
+            .readIf("file is empty",
+                    [](const Json& p) {
+                        return p["file"].get<std::string>().empty()
+                                   ? ""
+                                   : "only read when file is empty (the file's points are used)";
+                    }),
         ParamDecl::json("color", Json::array({1.0, 1.0, 1.0}), "[r, g, b]",
-                        "colour of points that give none",
+                        "colour of points that give none (a file's, when it has no vertex "
+                        "colours)",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),
     };
     d.execute = [](NodeContext& ctx) {
         auto points = std::make_shared<Points>();
         points->space = *parseSpace(ctx.string("space"));
         Vec3 color = toVec3(ctx.json("color"));
+        if (const std::string file = ctx.string("file"); !file.empty()) {
+            const Space space = points->space;
+            *points = readPointsFile(ctx.resolvePath(file).string());
+            points->space = space;
+            if (points->colors.empty())
+                points->colors.assign(points->positions.size(), color);
+            ctx.count("points", double(points->positions.size()));
+            ctx.setOutput("points", points);
+            return;
+        }
         uint32_t id = 0;
         for (auto& p : ctx.json("points")) {
             const Json& at = p["at"];

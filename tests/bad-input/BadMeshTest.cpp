@@ -126,6 +126,33 @@ std::vector<BadMesh> badMeshes() {
          "malformed format line"},
         {"format_no_version.ply", "ply\nformat ascii\nelement vertex 0\nend_header\n",
          "malformed format line"},
+        // normals and texture coordinates: indices out of range, in some corners only, not
+        // finite; PLY normals with a component missing
+        {"normal_index.obj", kTriObj + "vn 0 0 1\nf 1//1 2//1 3//2\n",
+         "normal_index.obj:5: normal index 2 is out of range (the file has 1 normals)"},
+        {"texcoord_index.obj", kTriObj + "vt 0 0\nf 1/1 2/3 3/1\n",
+         "texcoord_index.obj:5: texture coordinate index 3 is out of range"},
+        {"relative_normal.obj", kTriObj + "vn 0 0 1\nf 1//-2 2//1 3//1\n",
+         "relative_normal.obj:5: relative normal index -2 points before the first normal"},
+        {"some_normals.obj", kTriObj + "vn 0 0 1\nf 1//1 2//1 3//1\nf 3 2 1\n",
+         "some_normals.obj:6: a face corner without a normal index"},
+        {"nan_normal.obj", kTriObj + "vn 0 0 nan\nf 1//1 2//1 3//1\n",
+         "nan_normal.obj:4: normal 1 has a non-finite component"},
+        {"partial_normal.ply",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float nx\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+         "3 0 1 2\n",
+         "normal properties nx: give one each of nx, ny and nz"},
+        // lines and points only: source.mesh names the source that reads them
+        {"polyline.obj", kTriObj + "l 1 2 3\n",
+         "only line elements (2 segments): read the file "
+         "with source.lines"},
+        {"points.obj", kTriObj + "p 1 2 3\n", "read the file with source.points"},
+        {"cloud.ply",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+         "point cloud of 3 vertices: read it with source.points"},
         // not the format the extension says
         {"not_ply.ply", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not a PLY file"},
         {"not_off.off", kTriObj + "f 1 2 3\n", "not an OFF file"},
@@ -151,6 +178,40 @@ TEST_F(BadInputMesh, EveryBadMeshIsRefusedNamingTheFileAndTheProblem) {
             writeGraph("g.json", meshPipeline({{"shape", "file"}, {"path", mesh}}));
         expectRunRefused(graph, c.file, c.problem);
     }
+}
+
+/// source.lines reading `file` → raster.lines → sink.image.
+json linesPipeline(const std::string& file) {
+    return json{{"format", "rasterflow/1"},
+                {"nodes",
+                 {{"lines", {{"type", "source.lines"}, {"params", {{"file", file}}}}},
+                  {"raster", {{"type", "raster.lines"}}},
+                  {"image", {{"type", "sink.image"}, {"params", {{"file", "image.png"}}}}}}},
+                {"links", json::array({json::array({"lines.lines", "raster.lines"}),
+                                       json::array({"raster.framebuffer", "image.image"})})}};
+}
+
+TEST_F(BadInputMesh, LineFilesWithBadElementsAreRefusedNamingFileAndLine) {
+    const std::vector<BadMesh> cases{
+        {"out_of_range.obj", kTriObj + "l 1 2 7\n",
+         "out_of_range.obj:4: line element index 7 is out of range (the file has 3 vertices)"},
+        {"short.obj", kTriObj + "l 2\n", "short.obj:4: line element has 1 vertices"},
+        {"zero.obj", kTriObj + "l 0 1\n", "zero.obj:4: line element index 0 is invalid"},
+        {"mesh.obj", kTriObj + "f 1 2 3\n", "no line elements (OBJ 'l', PLY 'edge'), only faces"},
+        {"edge.ply",
+         "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+         "property float z\nelement edge 1\nproperty int vertex1\nproperty int vertex2\n"
+         "end_header\n0 0 0\n1 0 0\n0 2\n",
+         "edge 0: vertex index 2"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.file);
+        const std::string file = writeFile(c.file, c.bytes);
+        expectRunRefused(writeGraph("g.json", linesPipeline(file)), c.file, c.problem);
+    }
+    // A good polyline renders.
+    writeFile("good.obj", "v 2 2 0\nv 20 2 0\nv 20 15 0\nl 1 2 3\n");
+    expectRuns(writeGraph("g.json", linesPipeline("good.obj")));
 }
 
 TEST_F(BadInputMesh, RelativePathsAreNamedAsWritten) {

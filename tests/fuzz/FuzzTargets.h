@@ -86,6 +86,13 @@ inline bool meshInputAs(const uint8_t* data, size_t size, const std::string& ext
                 throw std::logic_error("readMeshFile returned a non-finite position");
         if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size())
             throw std::logic_error("readMeshFile returned colours for the wrong vertex count");
+        if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+            throw std::logic_error("readMeshFile returned normals for the wrong vertex count");
+        if (!mesh.texcoords.empty() && mesh.texcoords.size() != mesh.positions.size())
+            throw std::logic_error("readMeshFile returned texcoords for the wrong vertex count");
+        for (const auto& n : mesh.normals)
+            if (!isFinite(n))
+                throw std::logic_error("readMeshFile returned a non-finite normal");
         return true;
     } catch (const InputError& e) {
         (void)e.what();
@@ -93,9 +100,43 @@ inline bool meshInputAs(const uint8_t* data, size_t size, const std::string& ext
     }
 }
 
+/// The same bytes through readLinesFile and readPointsFile: segments come in pairs of finite
+/// points, points are finite, ids and colours match the counts.
+inline void linesAndPointsInputAs(const uint8_t* data, size_t size, const std::string& ext) {
+    const auto file = scratchDir() / ("input" + ext);
+    {
+        std::ofstream out(file, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    }
+    try {
+        const Lines lines = readLinesFile(file.string());
+        if (lines.points.size() % 2 != 0 || lines.ids.size() != lines.segmentCount())
+            throw std::logic_error("readLinesFile returned inconsistent segments");
+        for (const auto& p : lines.points)
+            if (!isFinite(p))
+                throw std::logic_error("readLinesFile returned a non-finite point");
+    } catch (const InputError& e) {
+        (void)e.what();
+    }
+    try {
+        const Points points = readPointsFile(file.string());
+        if (points.ids.size() != points.positions.size() ||
+            (!points.colors.empty() && points.colors.size() != points.positions.size()))
+            throw std::logic_error("readPointsFile returned inconsistent points");
+        for (const auto& p : points.positions)
+            if (!isFinite(p))
+                throw std::logic_error("readPointsFile returned a non-finite point");
+    } catch (const InputError& e) {
+        (void)e.what();
+    }
+}
+
 inline void meshInput(const uint8_t* data, size_t size) {
-    for (const auto& ext : meshExtensions())
+    for (const auto& ext : meshExtensions()) {
         meshInputAs(data, size, ext);
+        if (ext == ".obj" || ext == ".ply")
+            linesAndPointsInputAs(data, size, ext);
+    }
 }
 
 } // namespace rf::fuzz

@@ -519,15 +519,33 @@ TEST_F(AssimpModels, RegularOnesLoad) {
         size_t vertices, triangles;
     };
     for (Expect e :
-         {Expect{"OBJ/box.obj", 8, 12}, Expect{"OBJ/spider.obj", 762, 1368},
-          Expect{"OFF/Cube.off", 8, 12}, Expect{"PLY/cube.ply", 8, 12},
-          Expect{"PLY/cube_binary.ply", 8, 12}, Expect{"STL/triangle.stl", 3, 1},
-          Expect{"STL/Spider_binary.stl", 722, 1312}, Expect{"STL/Spider_ascii.stl", 722, 1312}}) {
+         {Expect{"OBJ/box.obj", 8, 12},
+          // 762 "v" lines; its faces name 974 distinct (v, vt, vn) tuples, one vertex each.
+          Expect{"OBJ/spider.obj", 974, 1368}, Expect{"OFF/Cube.off", 8, 12},
+          Expect{"PLY/cube.ply", 8, 12}, Expect{"PLY/cube_binary.ply", 8, 12},
+          Expect{"STL/triangle.stl", 3, 1}, Expect{"STL/Spider_binary.stl", 722, 1312},
+          Expect{"STL/Spider_ascii.stl", 722, 1312}}) {
         Mesh mesh = readMeshFile(model(e.rel));
         expectWellFormed(mesh);
         EXPECT_EQ(mesh.vertexCount(), e.vertices) << e.rel;
         EXPECT_EQ(mesh.triangleCount(), e.triangles) << e.rel;
     }
+}
+
+TEST_F(AssimpModels, ObjNormalsAndTexcoordsAreThoseOfTheCorners) {
+    const Mesh mesh = readMeshFile(model("OBJ/spider.obj"));
+    ASSERT_EQ(mesh.normals.size(), mesh.vertexCount());
+    ASSERT_EQ(mesh.texcoords.size(), mesh.vertexCount());
+    EXPECT_TRUE(mesh.normalsGiven);
+    // The first 762 vertices are the file's "v" lines, in order; the copies repeat them.
+    size_t copies = 0;
+    for (size_t v = 762; v < mesh.vertexCount(); ++v)
+        for (size_t w = 0; w < 762; ++w)
+            if (mesh.positions[w] == mesh.positions[v]) {
+                ++copies;
+                break;
+            }
+    EXPECT_EQ(copies, mesh.vertexCount() - 762);
 }
 
 TEST_F(AssimpModels, ObjVertexColours) {
