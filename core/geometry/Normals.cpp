@@ -1,12 +1,17 @@
 // mesh@S → mesh@S: face normals by cross product, vertex normals by averaging, orientation.
 #include "core/geometry/Normals.h"
 
+#include "core/Error.h"
 #include "core/Parallel.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
+#include <string>
 #include <unordered_map>
+#include <utility>
 
 namespace rf {
 
@@ -33,6 +38,65 @@ Vec3 normalizeOrZero(const Vec3& v) {
     return v / len;
 }
 
+/// v / |v| after dividing v by its largest component: the same direction, exactly
+/// normalize(±1, ±1, ±1) for a sum along an axis or a diagonal, and no overflow.
+Vec3 normalizeScaled(const Vec3& v) {
+    const double s = maxAbs(v);
+    if (!(s > 0.0) || !std::isfinite(s))
+        return Vec3(0.0);
+    return normalizeOrZero(v / s);
+}
+
+/// The angle at p1 between p2 − p1 and p3 − p1, atan2(|e1 × e2|, e1 · e2), the edges scaled
+/// by their largest component (exact for the right angles and halves of them of a cube).
+double cornerAngle(const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+    Vec3 e1 = p2 - p1, e2 = p3 - p1;
+    const double s1 = maxAbs(e1), s2 = maxAbs(e2);
+    if (!(s1 > 0.0) || !(s2 > 0.0) || !std::isfinite(s1) || !std::isfinite(s2))
+        return 0.0;
+    e1 /= s1;
+    e2 /= s2;
+    return std::atan2(glm::length(glm::cross(e1, e2)), glm::dot(e1, e2));
+}
+
+/// What triangle (p[0], p[1], p[2]) adds to the normal of its corner k.
+Vec3 contribution(NormalWeighting weighting, const Vec3 p[3], int k) {
+    switch (weighting) {
+    case NormalWeighting::Area: {
+        // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by area.
+        const Vec3 c = glm::cross(p[1] - p[0], p[2] - p[0]);
+        return isFinite(c) ? c : faceNormal(p[0], p[1], p[2]); // overflow: the direction only
+    }
+    case NormalWeighting::Plain: return faceNormal(p[0], p[1], p[2]);
+    case NormalWeighting::Angle: {
+        const Vec3 n = faceNormal(p[0], p[1], p[2]);
+        if (n == Vec3(0.0))
+            return n;
+        return n * cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+    }
+    }
+    return Vec3(0.0);
+}
+
+Vec3 normalizeSum(NormalWeighting weighting, const Vec3& sum) {
+    return weighting == NormalWeighting::Angle ? normalizeScaled(sum) : normalizeOrZero(sum);
+}
+
+/// cos(deg) for deg in [0, 180], exact where the cosine is a double: 0°, 60°, 90°, 120°, 180°.
+double cosDegrees(double deg) {
+    if (deg == 0.0)
+        return 1.0;
+    if (deg == 60.0)
+        return 0.5;
+    if (deg == 90.0)
+        return 0.0;
+    if (deg == 120.0)
+        return -0.5;
+    if (deg == 180.0)
+        return -1.0;
+    return std::cos(deg * (std::numbers::pi / 180.0));
+}
+
 } // namespace
 
 Vec3 faceNormal(const Vec3& p1, const Vec3& p2, const Vec3& p3) {
@@ -56,6 +120,11 @@ void computeFaceNormals(Mesh& mesh, int threads) {
 }
 
 void computeVertexNormals(Mesh& mesh, bool areaWeighted, int threads) {
+    computeVertexNormals(mesh, areaWeighted ? NormalWeighting::Area : NormalWeighting::Plain,
+                         threads);
+}
+
+void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads) {
     const Mesh& in = mesh;
     const size_t faces = in.triangleCount(), vertices = in.vertexCount();
     const Vec4* p = in.positions.data();
@@ -78,27 +147,196 @@ void computeVertexNormals(Mesh& mesh, bool areaWeighted, int threads) {
                     const uint32_t* t = idx + 3 * f;
                     if (!owned(t[0]) && !owned(t[1]) && !owned(t[2]))
                         continue;
-                    const Vec3 p1 = xyz(p[t[0]]), p2 = xyz(p[t[1]]), p3 = xyz(p[t[2]]);
-                    Vec3 contribution;
-                    if (areaWeighted) {
-                        // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by
-                        // area.
-                        contribution = glm::cross(p2 - p1, p3 - p1);
-                        if (!isFinite(contribution)) // overflow: fall back to the direction only
-                            contribution = faceNormal(p1, p2, p3);
-                    } else {
-                        contribution = faceNormal(p1, p2, p3);
+                    const Vec3 corners[3] = {xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]])};
+                    if (weighting == NormalWeighting::Angle) {
+                        for (int k = 0; k < 3; ++k)
+                            if (owned(t[k]))
+                                sum[t[k]] += contribution(weighting, corners, k);
+                        continue;
                     }
+                    const Vec3 c = contribution(weighting, corners, 0); // the same at every corner
                     for (int k = 0; k < 3; ++k)
                         if (owned(t[k]))
-                            sum[t[k]] += contribution;
+                            sum[t[k]] += c;
                 }
                 for (uint64_t v = lo; v < hi; ++v)
-                    sum[v] = normalizeOrZero(sum[v]);
+                    sum[v] = normalizeSum(weighting, sum[v]);
             }
         },
         1);
     mesh.normals = std::move(normals);
+    mesh.normalsGiven = false;
+}
+
+size_t computeCreaseNormals(Mesh& mesh, double creaseAngleDeg, NormalWeighting weighting,
+                            int threads) {
+    if (!(creaseAngleDeg >= 0.0 && creaseAngleDeg <= 180.0))
+        throw InputError("crease angle must be in [0, 180] degrees, got " +
+                         std::to_string(creaseAngleDeg));
+    const Mesh& in = mesh; // reads never detach the shared arrays
+    const size_t faces = in.triangleCount(), vertices = in.vertexCount();
+    const Vec4* p = in.positions.data();
+    const uint32_t* idx = in.indices.data();
+    for (size_t i = 0; i < in.indices.size(); ++i)
+        if (idx[i] >= vertices)
+            throw InputError("triangle " + std::to_string(i / 3) + " uses vertex " +
+                             std::to_string(idx[i]) + " of " + std::to_string(vertices));
+    if (creaseAngleDeg == 180.0) { // no two triangles bend by more: nothing is split
+        computeVertexNormals(mesh, weighting, threads);
+        return 0;
+    }
+    if (3 * uint64_t(faces) > std::numeric_limits<uint32_t>::max())
+        throw InputError("crease splitting takes at most 2^32 triangle corners, the mesh has " +
+                         std::to_string(3 * uint64_t(faces)));
+    const double cosLimit = cosDegrees(creaseAngleDeg);
+
+    std::vector<Vec3> faceN(faces);
+    parallelFor(faces, threads, [&](size_t begin, size_t end) {
+        for (size_t f = begin; f < end; ++f) {
+            const uint32_t* t = idx + 3 * f;
+            faceN[f] = faceNormal(xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]]));
+        }
+    });
+
+    // The corners c = 3f + k of vertex v, in triangle order: corners[first[v] .. first[v + 1]).
+    std::vector<uint32_t> first(vertices + 1, 0);
+    for (size_t c = 0; c < 3 * faces; ++c)
+        ++first[idx[c] + 1];
+    for (size_t v = 0; v < vertices; ++v)
+        first[v + 1] += first[v];
+    std::vector<uint32_t> corners(3 * faces);
+    {
+        std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+        for (size_t c = 0; c < 3 * faces; ++c)
+            corners[fill[idx[c]]++] = uint32_t(c);
+    }
+
+    // 1. Per vertex, its smooth groups: label[c] is the group of corner c around its vertex,
+    // groups numbered 0, 1, ... in the order of their first corner; groups[v] counts them.
+    std::vector<uint32_t> label(3 * faces, 0);
+    std::vector<uint32_t> groups(vertices, 0);
+    parallelFor(
+        vertices, threads,
+        [&](size_t begin, size_t end) {
+            std::vector<uint32_t> parent;
+            std::vector<std::pair<uint32_t, uint32_t>> edges; // (other end w, local corner)
+            std::vector<uint32_t> names;
+            auto find = [&](uint32_t i) {
+                while (parent[i] != i)
+                    i = parent[i] = parent[parent[i]];
+                return i;
+            };
+            for (size_t v = begin; v < end; ++v) {
+                const uint32_t* around = corners.data() + first[v];
+                const uint32_t m = first[v + 1] - first[v];
+                if (m == 0)
+                    continue;
+                parent.resize(m);
+                edges.clear();
+                for (uint32_t i = 0; i < m; ++i) {
+                    parent[i] = i;
+                    const uint32_t c = around[i], f = c / 3;
+                    if (faceN[f] == Vec3(0.0))
+                        continue; // a zero-area triangle joins nothing
+                    for (uint32_t k = 1; k <= 2; ++k) {
+                        const uint32_t w = idx[3 * f + (c % 3 + k) % 3];
+                        if (w != v)
+                            edges.emplace_back(w, i);
+                    }
+                }
+                // Triangles around v that share the edge (v, w) are joined when they bend by no
+                // more than the crease angle: n1 · n2 ≥ cos(angle).
+                std::sort(edges.begin(), edges.end());
+                for (size_t a = 0; a < edges.size();) {
+                    size_t b = a;
+                    while (b < edges.size() && edges[b].first == edges[a].first)
+                        ++b;
+                    for (size_t i = a; i < b; ++i)
+                        for (size_t j = i + 1; j < b; ++j) {
+                            const uint32_t ci = around[edges[i].second];
+                            const uint32_t cj = around[edges[j].second];
+                            if (glm::dot(faceN[ci / 3], faceN[cj / 3]) >= cosLimit) {
+                                const uint32_t ri = find(edges[i].second);
+                                const uint32_t rj = find(edges[j].second);
+                                if (ri != rj)
+                                    parent[std::max(ri, rj)] = std::min(ri, rj);
+                            }
+                        }
+                    a = b;
+                }
+                // Groups named in corner order; zero-area corners take group 0.
+                names.assign(m, std::numeric_limits<uint32_t>::max());
+                uint32_t count = 0;
+                for (uint32_t i = 0; i < m; ++i) {
+                    const uint32_t c = around[i];
+                    if (faceN[c / 3] == Vec3(0.0))
+                        continue;
+                    uint32_t& name = names[find(i)];
+                    if (name == std::numeric_limits<uint32_t>::max())
+                        name = count++;
+                    label[c] = name;
+                }
+                groups[v] = std::max<uint32_t>(count, 1);
+            }
+        },
+        1024);
+
+    // 2. Copies: group g ≥ 1 of vertex v becomes vertex vertices + copyStart[v] + g − 1.
+    std::vector<uint64_t> copyStart(vertices + 1, 0);
+    for (size_t v = 0; v < vertices; ++v)
+        copyStart[v + 1] = copyStart[v] + (groups[v] > 1 ? groups[v] - 1 : 0);
+    const uint64_t copies = copyStart[vertices];
+    if (vertices + copies > uint64_t(std::numeric_limits<uint32_t>::max()))
+        throw InputError("crease splitting would give more than 2^32 vertices");
+    const size_t total = vertices + size_t(copies);
+    auto vertexOf = [&](size_t v, uint32_t g) {
+        return g == 0 ? uint32_t(v) : uint32_t(vertices + copyStart[v] + g - 1);
+    };
+
+    // 3. Each group's normal: its corners' contributions, added in triangle order.
+    std::vector<Vec3> normals(total, Vec3(0.0));
+    parallelFor(vertices, threads, [&](size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v)
+            for (uint32_t i = first[v]; i < first[v + 1]; ++i) {
+                const uint32_t c = corners[i], f = c / 3;
+                const uint32_t* t = idx + 3 * f;
+                const Vec3 pts[3] = {xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]])};
+                normals[vertexOf(v, label[c])] += contribution(weighting, pts, int(c % 3));
+            }
+        for (size_t v = begin; v < end; ++v)
+            for (uint32_t g = 0; g < std::max(groups[v], 1u); ++g) {
+                Vec3& n = normals[vertexOf(v, g)];
+                n = normalizeSum(weighting, n);
+            }
+    });
+
+    if (copies > 0) {
+        const bool outward = in.orientedOutward();
+        // Every per-vertex array gets v's entry again for each copy of v.
+        auto extend = [&](auto& array) {
+            if (array.empty())
+                return;
+            auto& a = array.mut();
+            a.reserve(total);
+            for (size_t v = 0; v < vertices; ++v)
+                for (uint32_t g = 1; g < groups[v]; ++g)
+                    a.push_back(a[v]);
+        };
+        extend(mesh.positions);
+        extend(mesh.colors);
+        extend(mesh.texcoords);
+        extend(mesh.shadePositions);
+        extend(mesh.shadeNormals);
+        uint32_t* outIndices = mesh.indices.mutableData();
+        for (size_t c = 0; c < 3 * faces; ++c)
+            if (label[c] != 0)
+                outIndices[c] = vertexOf(outIndices[c], label[c]);
+        if (outward) // the same triangles, wound the same way, at the same points
+            mesh.markOrientedOutward();
+    }
+    mesh.normals = std::move(normals);
+    mesh.normalsGiven = false;
+    return size_t(copies);
 }
 
 double signedVolume(const Mesh& mesh) {
@@ -280,7 +518,7 @@ size_t orientOutward(Mesh& mesh) {
             if (f < faceNormalCount)
                 outFaceNormals[f] = -outFaceNormals[f];
         }
-        if (!mesh.normals.empty())
+        if (!mesh.normals.empty() && !mesh.normalsGiven)
             computeVertexNormals(mesh, true);
     }
     mesh.markOrientedOutward();

@@ -1,4 +1,5 @@
-// mesh@S → mesh@S: face normals (p2 − p1) × (p3 − p1), vertex normals, outward orientation.
+// mesh@S → mesh@S: face normals (p2 − p1) × (p3 − p1), vertex normals (the file's, or averaged
+// with creases split), outward orientation.
 #include "nodes/geometry/NormalsNode.h"
 
 #include "core/geometry/Normals.h"
@@ -20,14 +21,29 @@ void registerNormals(Registry& registry) {
     NodeDecl d;
     d.type = "geometry.normals";
     d.brief = "mesh@S → mesh@S: face normals from (p2 − p1) × (p3 − p1), vertex normals as the "
-              "average of adjacent faces, optional outward orientation";
+              "file gave them or the average of adjacent faces (split at creases), optional "
+              "outward orientation";
     d.inputs = {inPort("mesh", "mesh@any", "a mesh in any space before clip")};
     d.outputs = {outPort("mesh", "mesh@any", "the same mesh with normals", "mesh")};
     d.params = {
         ParamDecl::choice("compute", "both", {"face", "vertex", "both"},
                           "which normals to compute"),
-        ParamDecl::choice("weighting", "area", {"area", "plain"},
-                          "vertex normal = area-weighted or plain average of face normals")
+        ParamDecl::choiceOf("weighting", NormalWeighting::Area,
+                            "vertex normal = average of the face normals around it weighted by "
+                            "area, plain, or by the face's angle at the vertex (angle: the same "
+                            "however polygons were triangulated)")
+            .readWhen("compute", {"vertex", "both"}),
+        ParamDecl::boolean("recompute", false,
+                           "compute vertex normals even when the mesh file gave them (OBJ vn, "
+                           "PLY nx ny nz); false keeps the file's")
+            .readWhen("compute", {"vertex", "both"}),
+        ParamDecl::number("crease_angle", 180.0,
+                          "crease angle in degrees: a vertex whose faces bend by more than this "
+                          "across an edge around it gets one copy per smooth group, each with "
+                          "its group's normal (30: a cube's faces stay flat under Gouraud); 180 "
+                          "never splits")
+            .atLeast(0)
+            .atMost(180)
             .readWhen("compute", {"vertex", "both"}),
         ParamDecl::boolean("orient", true,
                            "flip the winding of a closed mesh whose normals point inward"),
@@ -71,8 +87,20 @@ void registerNormals(Registry& registry) {
         std::string compute = ctx.string("compute");
         if (compute != "vertex")
             computeFaceNormals(*out, ctx.threads());
-        if (compute != "face")
-            computeVertexNormals(*out, ctx.string("weighting") == "area", ctx.threads());
+        if (compute != "face") {
+            const bool given = out->normalsGiven && out->normals.size() == out->vertexCount();
+            if (given && !ctx.boolean("recompute")) {
+                ctx.note("vertex normals: the mesh file's, kept (recompute: true computes them)");
+            } else {
+                const auto weighting = ctx.choice<NormalWeighting>("weighting");
+                const size_t copies = computeCreaseNormals(*out, ctx.number("crease_angle"),
+                                                           weighting, ctx.threads());
+                ctx.count("crease_copies", double(copies));
+                if (copies)
+                    ctx.note("split vertices at creases into " + std::to_string(copies) +
+                             " more copies (" + std::to_string(out->vertexCount()) + " vertices)");
+            }
+        }
         ctx.setOutput("mesh", out);
     };
     registry.add(std::move(d));

@@ -1,12 +1,17 @@
 // Face and vertex normals and orientation: the lecture's PQT/PTQ example, degenerate cases,
-// huge coordinates, and orientOutward on flipped closed meshes.
+// huge coordinates, orientOutward on flipped closed meshes, angle weighting and crease
+// splitting (a cube's exact face normals at 30°, its exact diagonals at 180°).
 #include "core/geometry/Normals.h"
 
+#include "core/Error.h"
+#include "core/geometry/MeshIO.h"
 #include "core/geometry/Procedural.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <tuple>
 
 namespace rf {
 namespace {
@@ -193,6 +198,164 @@ TEST(Normals, OrientOutwardRecomputesVertexNormals) {
     orientOutward(inside);
     for (size_t v = 0; v < inside.vertexCount(); ++v)
         EXPECT_GT(glm::dot(inside.normals[v], sphere.normals[v]), 0.99);
+}
+
+TEST(Normals, OrientOutwardKeepsTheFilesNormals) {
+    const Mesh sphere = makeIcosphere(1, 1.0);
+    Mesh given = flipSome(sphere, 1);
+    given.outwardMark = {};
+    given.normalsGiven = true;
+    const std::vector<Vec3> before = given.normals;
+    EXPECT_GT(orientOutward(given), 0u);
+    EXPECT_EQ(given.normals.vec(), before);
+}
+
+// ---- angle weighting and creases ------------------------------------------------------------
+
+/// graphs/meshes/cube.obj: corners (±1, ±1, ±1), 8 shared vertices, 6 quads → 12 triangles.
+Mesh fileCube() { return readMeshFile(RF_SOURCE_DIR "/graphs/meshes/cube.obj"); }
+
+/// The outward axis of a cube face: ±e_k, k the coordinate its corners share.
+Vec3 faceAxis(const Mesh& m, size_t f) {
+    const Vec4 a = m.positions[m.indices[3 * f]], b = m.positions[m.indices[3 * f + 1]],
+               c = m.positions[m.indices[3 * f + 2]];
+    Vec3 axis(0.0);
+    for (int k = 0; k < 3; ++k)
+        if (a[k] == b[k] && b[k] == c[k])
+            axis[k] = a[k];
+    return axis;
+}
+
+TEST(CreaseNormals, CubeAt30DegreesGets24VerticesWithTheFaceNormals) {
+    for (auto weighting : {NormalWeighting::Area, NormalWeighting::Plain, NormalWeighting::Angle}) {
+        SCOPED_TRACE(choiceName(weighting));
+        Mesh m = fileCube();
+        ASSERT_EQ(m.vertexCount(), 8u);
+        const Mesh before = m;
+        EXPECT_EQ(computeCreaseNormals(m, 30.0, weighting), 16u);
+        ASSERT_EQ(m.vertexCount(), 24u);
+        ASSERT_EQ(m.normals.size(), 24u);
+        // Triangles, their order and their face ids are those of the file; each corner is at the
+        // same point as before and its normal is exactly the face's axis vector.
+        ASSERT_EQ(m.triangleCount(), before.triangleCount());
+        EXPECT_EQ(m.faceIds.vec(), before.faceIds.vec());
+        std::set<std::tuple<double, double, double, double, double, double>> vertices;
+        for (size_t f = 0; f < m.triangleCount(); ++f) {
+            const Vec3 axis = faceAxis(before, f);
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t v = m.indices[3 * f + size_t(k)];
+                EXPECT_EQ(m.positions[v], before.positions[before.indices[3 * f + size_t(k)]]);
+                EXPECT_EQ(m.normals[v], axis) << "face " << f;
+                const Vec4 p = m.positions[v];
+                vertices.insert({p.x, p.y, p.z, axis.x, axis.y, axis.z});
+            }
+        }
+        EXPECT_EQ(vertices.size(), 24u); // each (corner, face) once: no vertex left unused
+        for (const Vec3& n : m.normals)
+            EXPECT_EQ(std::abs(n.x) + std::abs(n.y) + std::abs(n.z), 1.0);
+    }
+}
+
+TEST(CreaseNormals, CubeAt180DegreesAngleWeightedIsTheDiagonal) {
+    Mesh m = fileCube();
+    EXPECT_EQ(computeCreaseNormals(m, 180.0, NormalWeighting::Angle), 0u);
+    ASSERT_EQ(m.vertexCount(), 8u);
+    // Every corner has a 90° angle on each of its three faces (one triangle, or two halves of
+    // 45°), so its normal is normalize(±1, ±1, ±1) exactly.
+    const double c = 1.0 / std::sqrt(3.0);
+    for (size_t v = 0; v < 8; ++v) {
+        const Vec4 p = m.positions[v];
+        EXPECT_EQ(m.normals[v], Vec3(p.x * c, p.y * c, p.z * c)) << "vertex " << v;
+    }
+    // Area weighting leans towards the quad a corner shares two triangles with (as before).
+    Mesh area = fileCube();
+    computeCreaseNormals(area, 180.0, NormalWeighting::Area);
+    size_t diagonal = 0;
+    for (size_t v = 0; v < 8; ++v)
+        diagonal += std::abs(std::abs(area.normals[v].x) - c) < 1e-12 &&
+                    std::abs(std::abs(area.normals[v].y) - c) < 1e-12;
+    EXPECT_LT(diagonal, 8u);
+}
+
+TEST(CreaseNormals, CubeAt90DegreesIsStillSmooth) {
+    // Neighbouring cube faces bend by exactly 90°, which is not more than 90°: no split.
+    Mesh m = fileCube();
+    EXPECT_EQ(computeCreaseNormals(m, 90.0, NormalWeighting::Angle), 0u);
+    EXPECT_EQ(computeCreaseNormals(m, 89.9, NormalWeighting::Angle), 16u);
+}
+
+TEST(CreaseNormals, WithoutSplitsTheNormalsAreComputeVertexNormalsBitForBit) {
+    const Mesh sphere = makeIcosphere(3, 1.5);
+    for (auto weighting : {NormalWeighting::Area, NormalWeighting::Plain, NormalWeighting::Angle}) {
+        SCOPED_TRACE(choiceName(weighting));
+        Mesh creased = sphere, plain = sphere;
+        EXPECT_EQ(computeCreaseNormals(creased, 45.0, weighting), 0u);
+        computeVertexNormals(plain, weighting);
+        EXPECT_EQ(creased.normals.vec(), plain.normals.vec());
+        EXPECT_TRUE(creased.positions.sharesWith(sphere.positions));
+        EXPECT_TRUE(creased.indices.sharesWith(sphere.indices));
+        EXPECT_TRUE(creased.orientedOutward());
+    }
+}
+
+TEST(CreaseNormals, CopiesCarryEveryPerVertexAttribute) {
+    Mesh m = fileCube();
+    std::vector<Vec3> colors;
+    std::vector<Vec2> texcoords;
+    for (size_t v = 0; v < 8; ++v) {
+        colors.emplace_back(double(v) / 8, 0.5, 1.0 - double(v) / 8);
+        texcoords.emplace_back(double(v), -double(v));
+    }
+    m.colors = colors;
+    m.texcoords = texcoords;
+    m.normalsGiven = true;
+    orientOutward(m);
+    ASSERT_TRUE(m.orientedOutward());
+    const Mesh before = m;
+    computeCreaseNormals(m, 30.0, NormalWeighting::Area);
+    const Mesh& out = m; // reads through const: a write would detach (and unmark) the arrays
+    ASSERT_EQ(out.colors.size(), 24u);
+    ASSERT_EQ(out.texcoords.size(), 24u);
+    for (size_t c = 0; c < out.indices.size(); ++c) {
+        EXPECT_EQ(out.colors[out.indices[c]], colors[before.indices[c]]);
+        EXPECT_EQ(out.texcoords[out.indices[c]], texcoords[before.indices[c]]);
+    }
+    // Vertex v keeps index v for its first face; the copies follow in vertex order.
+    for (size_t v = 0; v < 8; ++v)
+        EXPECT_EQ(out.positions[v], before.positions[v]);
+    EXPECT_FALSE(out.normalsGiven);
+    EXPECT_TRUE(out.orientedOutward()); // the same triangles, wound the same way
+}
+
+TEST(CreaseNormals, ZeroAreaTrianglesMakeNoCopies) {
+    // Two triangles folded by 90° along the edge 0–1, and a zero-area triangle on vertex 0.
+    Mesh m;
+    m.positions = {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {2, 0, 0, 1}};
+    m.indices = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+    EXPECT_EQ(computeCreaseNormals(m, 30.0, NormalWeighting::Area), 2u); // vertices 0 and 1
+    ASSERT_EQ(m.vertexCount(), 7u);
+    EXPECT_EQ(m.normals[m.indices[0]], Vec3(0, 0, 1));
+    EXPECT_EQ(m.normals[m.indices[3]], Vec3(0, 1, 0));
+    EXPECT_EQ(m.indices[6], 0u); // the zero-area corner goes with vertex 0's first group
+}
+
+TEST(CreaseNormals, SameBytesOnAnyThreadCount) {
+    // 24576 vertices (several chunks of every parallel loop); the tube bends by 30° a step.
+    const Mesh torus = makeTorus(1.0, 0.3, 2048, 12);
+    Mesh one = torus, three = torus;
+    const size_t copies = computeCreaseNormals(one, 20.0, NormalWeighting::Angle, 1);
+    EXPECT_GT(copies, 0u);
+    EXPECT_EQ(computeCreaseNormals(three, 20.0, NormalWeighting::Angle, 3), copies);
+    EXPECT_EQ(one.normals.vec(), three.normals.vec());
+    EXPECT_EQ(one.indices.vec(), three.indices.vec());
+    EXPECT_EQ(one.positions.vec(), three.positions.vec());
+}
+
+TEST(CreaseNormals, AngleOutsideTheRangeIsRefused) {
+    Mesh m = fileCube();
+    EXPECT_THROW(computeCreaseNormals(m, -1.0, NormalWeighting::Area), InputError);
+    EXPECT_THROW(computeCreaseNormals(m, 181.0, NormalWeighting::Area), InputError);
+    EXPECT_THROW(computeCreaseNormals(m, std::nan(""), NormalWeighting::Area), InputError);
 }
 
 } // namespace
