@@ -1,8 +1,14 @@
 #include "apps/Commands.h"
 
 #include "apps/Probes.h"
+#include "core/io/TextFile.h"
 
+#include <fcntl.h>
+#include <stdio.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <fstream>
@@ -39,6 +45,25 @@ PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options
     return prepared;
 }
 
+namespace {
+
+// Every staging folder of this process and its target (kept after the folder is gone: the
+// error that removed it is printed later).
+std::vector<std::pair<std::string, std::string>>& stagingNames() {
+    static std::vector<std::pair<std::string, std::string>> names;
+    return names;
+}
+
+} // namespace
+
+std::string withTargetPaths(std::string message) {
+    for (auto& [from, to] : stagingNames())
+        for (size_t at = message.find(from); at != std::string::npos;
+             at = message.find(from, at + to.size()))
+            message.replace(at, from.size(), to);
+    return message;
+}
+
 StagingDir::StagingDir(const std::filesystem::path& target) {
     namespace fs = std::filesystem;
     target_ = fs::absolute(target).lexically_normal();
@@ -65,6 +90,7 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
                ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
     fs::remove_all(staging_);
     fs::create_directories(staging_);
+    stagingNames().emplace_back(staging_.string(), target_.string());
 }
 
 StagingDir::~StagingDir() {
@@ -74,9 +100,42 @@ StagingDir::~StagingDir() {
 }
 
 void StagingDir::commit() {
-    std::filesystem::remove_all(target_);
-    std::filesystem::rename(staging_, target_);
-    committed_ = true;
+    // The finished folder replaces the previous one in one step: moved in when there is none
+    // (RENAME_NOREPLACE), else swapped with it (RENAME_EXCHANGE), the previous one then removed
+    // from the staging name. Several runs committing to the same folder at once each get a
+    // complete folder in place for a moment, and the last one stays: never a mix of two runs,
+    // never "Directory not empty".
+    std::error_code ec;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(),
+                        RENAME_NOREPLACE) == 0) {
+            committed_ = true;
+            return;
+        }
+        if (errno == EEXIST || errno == ENOTEMPTY) {
+            if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(),
+                            RENAME_EXCHANGE) == 0) {
+                committed_ = true;
+                std::filesystem::remove_all(staging_, ec);
+                return;
+            }
+            if (errno == ENOENT)
+                continue; // the previous folder went away in between: move in again
+        }
+        if (errno == EINVAL || errno == ENOSYS) {
+            // A file system without atomic exchange: replace in two steps.
+            std::filesystem::remove_all(target_, ec);
+            if (::rename(staging_.c_str(), target_.c_str()) == 0) {
+                committed_ = true;
+                return;
+            }
+            if (errno == EEXIST || errno == ENOTEMPTY)
+                continue; // another run moved its folder in between
+        }
+        break;
+    }
+    throw RunError(target_.string() + ": cannot move the finished output into place (from " +
+                   staging_.string() + "): " + std::strerror(errno));
 }
 
 int runCommand(const RunOptions& options, std::ostream& out) {
@@ -95,15 +154,14 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     exec.outputDir = staging.path();
     exec.noPrune = options.noPrune;
     RunResult result = executeGraph(graph, registry, prepared.plan, exec);
-
     for (auto& probe : prepared.plan.probes)
         writeProbe(*result.values.at(probe.str()), probe.str(), staging.path() / "probes");
     // The graph's file name comes from the command line and need not be UTF-8: replaced
     // (U+FFFD) rather than thrown on by dump().
-    std::ofstream(staging.path() / "stats.json")
-        << statsJson(graph, prepared.plan, result)
-               .dump(2, ' ', false, Json::error_handler_t::replace)
-        << "\n";
+    writeFileChecked(staging.path() / "stats.json",
+                     statsJson(graph, prepared.plan, result)
+                             .dump(2, ' ', false, Json::error_handler_t::replace) +
+                         "\n");
     staging.commit();
     if (!options.quiet) {
         std::vector<std::string> names;

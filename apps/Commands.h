@@ -59,6 +59,10 @@ private:
     bool committed_ = false;
 };
 
+/// `message` with each staging folder's name replaced by its target's, so an error names a
+/// file as the user will look for it ("out/stats.json", not "out/.out.partial-123/...").
+std::string withTargetPaths(std::string message);
+
 int runCommand(const RunOptions& options, std::ostream& out);
 int validateCommand(const GraphOptions& options, std::ostream& out);
 /// Prints the plan; unless `staticOnly`, also runs the graph (outputs discarded) to report the

@@ -291,6 +291,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             p.error = e.what();
             p.exitCode = 2;
             continue;
+        } catch (const WriteError&) {
+            throw; // not the variant's fault: the whole comparison stops
         } catch (const std::exception& e) {
             p.error = e.what();
             p.exitCode = 1;
@@ -503,13 +505,17 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         auto& p = prepared[i];
         for (size_t s = 0; s < std::max<size_t>(1, sinks.size()); ++s) {
             std::string label = p.variant.label + (int(i) == referenceIndex ? " (ref)" : "") +
-                                (p.ok() && p.pareto[s] ? " *" : "");
+                                (p.ok() && s < p.pareto.size() && p.pareto[s] ? " *" : "");
             out << std::left << std::setw(4) << p.number << std::setw(width)
                 << label.substr(0, size_t(width) - 1);
             if (sinks.size() > 1)
                 out << std::setw(12) << sinks[s].substr(0, 11);
             if (!p.ok()) {
                 out << "failed: " << p.error.substr(0, p.error.find('\n')) << "\n";
+                break;
+            }
+            if (sinks.empty()) { // the reference failed: nothing to compare with
+                out << "not compared: the reference failed\n";
                 break;
             }
             const FramebufferDiff& d = p.diffs[s];

@@ -2,8 +2,8 @@
 
 #include "core/Error.h"
 #include "core/io/Png.h"
+#include "core/io/TextFile.h"
 
-#include <fstream>
 
 #if RF_WITH_VTK
 #include "vtk/VtkData.h"
@@ -16,7 +16,7 @@ std::vector<std::filesystem::path> writeProbe(const Value& value, const std::str
     std::vector<std::filesystem::path> files;
     std::filesystem::create_directories(dir);
     auto text = dir / (name + ".txt");
-    std::ofstream(text) << value.describe() << "\n";
+    writeFileChecked(text, value.describe() + "\n");
     files.push_back(text);
     if (auto fb = dynamic_cast<const Framebuffer*>(&value)) {
         for (auto [plane, suffix] : {std::pair{FramebufferPlane::Color, ".color.png"},

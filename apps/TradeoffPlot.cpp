@@ -1,6 +1,7 @@
 #include "apps/TradeoffPlot.h"
 
 #include "apps/VtkDisplay.h"
+#include "core/io/TextFile.h"
 
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
@@ -10,6 +11,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotPoints.h>
@@ -110,14 +112,17 @@ bool writeTradeoffPlot(const std::vector<TradeoffPoint>& points, const std::stri
     grab->ReadFrontBufferOff();
     grab->Update();
     vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(file.c_str());
+    writer->WriteToMemoryOn();
     writer->SetInputConnection(grab->GetOutputPort());
     writer->Write();
-    if (writer->GetErrorCode() != 0) {
+    vtkUnsignedCharArray* png = writer->GetResult();
+    if (writer->GetErrorCode() != 0 || !png || png->GetNumberOfValues() == 0) {
         if (why)
-            *why = file.string() + ": cannot write PNG";
+            *why = file.string() + ": cannot encode the plot as PNG";
         return false;
     }
+    writeFileChecked(file, std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                            size_t(png->GetNumberOfValues())));
     return true;
 }
 

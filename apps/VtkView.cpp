@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/io/Png.h"
+#include "core/io/TextFile.h"
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -908,12 +909,15 @@ void showPanels(const std::vector<Panel>& panels, const WindowOptions& options) 
         grab->ReadFrontBufferOff();
         grab->Update();
         auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-        writer->SetFileName(options.screenshot.c_str());
+        writer->WriteToMemoryOn();
         writer->SetInputConnection(grab->GetOutputPort());
         writer->Write();
-        if (!std::filesystem::is_regular_file(options.screenshot) ||
-            std::filesystem::file_size(options.screenshot) == 0)
-            throw RunError(options.screenshot + ": cannot write the screenshot");
+        vtkUnsignedCharArray* png = writer->GetResult();
+        if (writer->GetErrorCode() != 0 || !png || png->GetNumberOfValues() == 0)
+            throw RunError(options.screenshot + ": cannot encode the screenshot as PNG");
+        writeFileChecked(options.screenshot,
+                         std::string_view(reinterpret_cast<const char*>(png->GetPointer(0)),
+                                          size_t(png->GetNumberOfValues())));
         return;
     }
     auto interactor = vtkSmartPointer<vtkRenderWindowInteractor>::New();

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <csignal>
 
 #include <iostream>
 
@@ -37,6 +38,9 @@ std::string withErrorTag(const std::string& message) {
 
 int main(int argc, char** argv) {
     rf::keepFreedMemory();
+    // A write past the file size limit (ulimit -f) would end the process by SIGXFSZ without a
+    // word; ignored, the write fails with "File too large" and the error names the file.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"RasterFlow: the classic 3-D graphics pipeline as a graph of nodes.\n"
                  "Exit codes: 0 success, 2 bad input (graph, params, mesh file, command line),\n"
                  "1 failure while running.",
@@ -179,13 +183,13 @@ int main(int argc, char** argv) {
         if (*inspectCmd)
             return rf::cli::inspectCommand(inspect, std::cout, std::cerr);
     } catch (const rf::InputError& e) {
-        std::cerr << withErrorTag(e.what()) << "\n";
+        std::cerr << withErrorTag(rf::cli::withTargetPaths(e.what())) << "\n";
         return 2;
     } catch (const rf::RunError& e) {
-        std::cerr << withErrorTag(e.what()) << "\n";
+        std::cerr << withErrorTag(rf::cli::withTargetPaths(e.what())) << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << rf::cli::withTargetPaths(e.what()) << "\n";
         return 1;
     }
     return 2;

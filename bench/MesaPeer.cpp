@@ -12,6 +12,7 @@
 #include "core/Memory.h"
 #include "core/engine/Engine.h"
 #include "core/io/Png.h"
+#include "core/io/TextFile.h"
 
 #include "GlPeer.h"
 
@@ -486,11 +487,7 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
     for (auto& [name, text] :
          {std::pair{"results.md", md.str()}, std::pair{"results.csv", csv.str()},
           std::pair{"stages.csv", stages.str()}}) {
-        std::ofstream f(outDir / name);
-        f << text;
-        f.close();
-        if (!f)
-            throw rf::RunError("cannot write " + (outDir / name).string());
+        rf::writeFileChecked(outDir / name, text);
     }
     std::cout << "\nwritten: " << (outDir / "results.md").string() << ", results.csv, stages.csv,"
               << " and per scene RasterFlow's image (SCENE/image.png) and GL's (SCENE-mesa.png)\n";

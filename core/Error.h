@@ -39,4 +39,12 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// A file could not be written in full (disk full, quota, file size limit, permissions): a
+/// RunError that no caller reports as one variant's failure; the whole command stops, and
+/// nothing claims to have been written.
+class WriteError : public RunError {
+public:
+    using RunError::RunError;
+};
+
 } // namespace rf

@@ -1,6 +1,7 @@
 #include "vtk/VtkData.h"
 
 #include "core/Error.h"
+#include "core/io/TextFile.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -20,7 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 namespace rf::vtk {
@@ -151,8 +152,12 @@ template <class Writer> void writeXml(vtkDataObject* data, const std::filesystem
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();
     writer->SetCompressorTypeToZLib();
+    // Written to memory, then to the file through CheckedFile: VTK's own file output does not
+    // report a full disk reliably.
+    writer->WriteToOutputStringOn();
     if (writer->Write() != 1)
-        throw RunError(file.string() + ": cannot write the VTK file");
+        throw RunError(file.string() + ": cannot encode the VTK file");
+    writeFileChecked(file, writer->GetOutputString());
 }
 
 std::string xmlEscape(const std::string& text) {
@@ -442,7 +447,7 @@ void writeRunPvd(const std::filesystem::path& runDir) {
     auto target = runDir / "run.pvd";
     auto temp = runDir / (".run.pvd." + std::to_string(::getpid()));
     {
-        std::ofstream out(temp);
+        std::ostringstream out;
         out << "<?xml version=\"1.0\"?>\n"
             << "<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
         for (size_t i = 0; i < files.size(); ++i) {
@@ -452,8 +457,7 @@ void writeRunPvd(const std::filesystem::path& runDir) {
                 << "\" file=\"" << xmlEscape(rel) << "\"/>\n";
         }
         out << "  </Collection>\n</VTKFile>\n";
-        if (!out)
-            throw RunError(target.string() + ": cannot write");
+        writeFileChecked(temp, out.str());
     }
     std::filesystem::rename(temp, target);
 }

@@ -153,6 +153,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 shortcut = decideShortcut(*decl, probe, consumers, options.noPrune);
             } catch (const InputError& e) {
                 throw InputError(fail(e.what()));
+            } catch (const WriteError& e) {
+                throw WriteError(fail(e.what()).front().str());
             } catch (const std::exception& e) {
                 throw RunError(fail(e.what()).front().str());
             }
@@ -197,6 +199,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 throw InputError(fail(e.what()));
             } catch (const std::bad_alloc&) {
                 throw RunError(fail("out of memory").front().str());
+            } catch (const WriteError& e) {
+                throw WriteError(fail(e.what()).front().str());
             } catch (const std::exception& e) {
                 throw RunError(fail(e.what()).front().str());
             }

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/io/TextFile.h"
 
 #include <png.h>
 
@@ -20,24 +21,40 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<FILE, FileCloser>;
 } // namespace
 
-void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+namespace {
+
+struct PngBuffer {
+    std::string bytes;
+};
+
+void appendToBuffer(png_structp png, png_bytep data, png_size_t size) {
+    auto* buffer = static_cast<PngBuffer*>(png_get_io_ptr(png));
+    try {
+        buffer->bytes.append(reinterpret_cast<const char*>(data), size);
+    } catch (const std::bad_alloc&) {
+        png_error(png, "out of memory");
+    }
+}
+
+void flushNothing(png_structp) {}
+
+} // namespace
+
+std::string encodePng(const Image& image, int compression) {
     if (compression < 0 || compression > 9)
-        throw RunError(file.string() + ": PNG compression must be in 0..9, got " +
-                       std::to_string(compression));
-    FilePtr f(std::fopen(file.c_str(), "wb"));
-    if (!f)
-        throw RunError(file.string() + ": cannot create file");
+        throw RunError("PNG compression must be in 0..9, got " + std::to_string(compression));
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        throw RunError(file.string() + ": out of memory writing PNG");
+        throw RunError("out of memory encoding a PNG");
     }
+    PngBuffer buffer;
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        throw RunError(file.string() + ": cannot write PNG");
+        throw RunError("cannot encode PNG (out of memory?)");
     }
-    png_init_io(png, f.get());
+    png_set_write_fn(png, &buffer, appendToBuffer, flushNothing);
     png_set_compression_level(png, compression);
     // Up (subtract the row above) is one pass and suits rendered images; trying every filter
     // on every row costs more than the fast zlib levels themselves.
@@ -50,8 +67,17 @@ void writePng(const std::filesystem::path& file, const Image& image, int compres
         png_write_row(png, image.rgba.data() + size_t(y) * size_t(image.width) * 4);
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    if (std::fflush(f.get()) != 0)
-        throw RunError(file.string() + ": cannot write PNG (disk full?)");
+    return std::move(buffer.bytes);
+}
+
+void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+    std::string bytes;
+    try {
+        bytes = encodePng(image, compression);
+    } catch (const RunError& e) {
+        throw RunError(file.string() + ": " + e.what());
+    }
+    writeFileChecked(file, bytes);
 }
 
 Image readPng(const std::filesystem::path& file) {

@@ -4,6 +4,7 @@
 #include "core/Values.h"
 
 #include <filesystem>
+#include <string>
 
 namespace rf {
 
@@ -13,9 +14,12 @@ constexpr int kPngFastCompression = 1;
 /// Writes an RGBA8 PNG. `compression` is zlib's level, 0 (stored) .. 9 (smallest, slowest);
 /// up to 3 every row gets the cheap Up filter, above it libpng picks a filter per row.
 /// The pixels are the same at every level. Failure (folder missing, disk full, a level out
-/// of range) throws RunError naming the file.
+/// of range) throws RunError naming the file and the system's reason; the file is written
+/// through CheckedFile after the whole PNG is encoded in memory.
 void writePng(const std::filesystem::path& file, const Image& image,
               int compression = kPngFastCompression);
+/// The bytes of the PNG writePng writes (for files written otherwise, e.g. a data URI).
+std::string encodePng(const Image& image, int compression = kPngFastCompression);
 /// Reads a PNG as RGBA8; a missing or broken file throws InputError naming it.
 Image readPng(const std::filesystem::path& file);
 

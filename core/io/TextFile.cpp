@@ -3,29 +3,56 @@
 #include "core/Error.h"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 namespace rf {
 
-void writeFileChecked(const std::filesystem::path& file, std::string_view content) {
-    auto fail = [&](const char* what) {
-        throw RunError(file.string() + ": " + what + ": " + std::strerror(errno));
-    };
+CheckedFile::CheckedFile(const std::filesystem::path& file) : file_(file) {
     errno = 0;
-    std::FILE* f = std::fopen(file.c_str(), "wb");
-    if (!f)
-        fail("cannot create file");
-    const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-    const bool flushed = written && std::fflush(f) == 0;
-    const int savedErrno = errno;
-    const bool closed = std::fclose(f) == 0;
-    if (!written || !flushed) {
-        errno = savedErrno;
-        fail("cannot write file");
+    f_ = std::fopen(file.c_str(), "wb");
+    if (!f_)
+        fail("cannot create file", errno);
+}
+
+CheckedFile::~CheckedFile() {
+    if (f_)
+        std::fclose(f_);
+}
+
+void CheckedFile::fail(const char* what, int error) {
+    if (f_) {
+        std::fclose(f_);
+        f_ = nullptr;
     }
-    if (!closed)
-        fail("cannot write file");
+    throw WriteError(file_.string() + ": " + what + ": " +
+                   (error ? std::strerror(error) : "short write"));
+}
+
+void CheckedFile::write(const void* data, size_t size) {
+    if (!f_)
+        throw WriteError(file_.string() + ": write after close");
+    errno = 0;
+    if (size && std::fwrite(data, 1, size, f_) != size)
+        fail("cannot write file", errno);
+}
+
+void CheckedFile::close() {
+    if (!f_)
+        return;
+    errno = 0;
+    if (std::fflush(f_) != 0)
+        fail("cannot write file", errno);
+    std::FILE* f = f_;
+    f_ = nullptr;
+    errno = 0;
+    if (std::fclose(f) != 0)
+        throw WriteError(file_.string() + ": cannot write file: " + std::strerror(errno));
+}
+
+void writeFileChecked(const std::filesystem::path& file, std::string_view content) {
+    CheckedFile out(file);
+    out.write(content);
+    out.close();
 }
 
 } // namespace rf

@@ -3,7 +3,7 @@
 
 #include "core/io/Png.h"
 
-#include <fstream>
+#include "core/io/TextFile.h"
 
 namespace rf::nodes {
 
@@ -21,14 +21,12 @@ std::string checkFileName(const Json& v) {
 
 void writeRaw(const std::filesystem::path& file, const Framebuffer& fb) {
     // Little-endian planes after a one-line text header, for scripts that want exact values.
-    std::ofstream out(file, std::ios::binary);
-    out << "RFBUF1 " << fb.width << " " << fb.height << " depth:f64 primid:i32\n";
-    out.write(reinterpret_cast<const char*>(fb.depth.data()),
-              std::streamsize(fb.depth.size() * sizeof(double)));
-    out.write(reinterpret_cast<const char*>(fb.primId.data()),
-              std::streamsize(fb.primId.size() * sizeof(int32_t)));
-    if (!out)
-        throw RunError(file.string() + ": cannot write");
+    CheckedFile out(file);
+    out.write("RFBUF1 " + std::to_string(fb.width) + " " + std::to_string(fb.height) +
+              " depth:f64 primid:i32\n");
+    out.write(fb.depth.data(), fb.depth.size() * sizeof(double));
+    out.write(fb.primId.data(), fb.primId.size() * sizeof(int32_t));
+    out.close();
 }
 
 } // namespace

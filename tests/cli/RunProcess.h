@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,10 +30,15 @@ struct ProcessResult {
 
 /// Runs `program args...` in folder `cwd`, stdin from /dev/null, stdout and stderr captured
 /// separately. A child still running after `timeoutSeconds` is killed (timedOut = true).
+/// `fileSizeLimit` ≥ 0 sets the child's RLIMIT_FSIZE (bytes per file; the child keeps the
+/// default SIGXFSZ action, so a program that does not ignore it dies by that signal).
 inline ProcessResult runProcess(const std::string& program, const std::vector<std::string>& args,
-                                const std::filesystem::path& cwd, int timeoutSeconds = 120) {
+                                const std::filesystem::path& cwd, int timeoutSeconds = 120,
+                                long long fileSizeLimit = -1) {
     int outPipe[2], errPipe[2];
-    if (::pipe(outPipe) != 0 || ::pipe(errPipe) != 0)
+    // Close-on-exec, so children started at the same time from other threads do not hold
+    // each other's pipes open.
+    if (::pipe2(outPipe, O_CLOEXEC) != 0 || ::pipe2(errPipe, O_CLOEXEC) != 0)
         throw std::runtime_error("pipe() failed");
     std::vector<std::string> argvStrings{program};
     argvStrings.insert(argvStrings.end(), args.begin(), args.end());
@@ -58,6 +64,11 @@ inline ProcessResult runProcess(const std::string& program, const std::vector<st
         ::close(errPipe[1]);
         if (::chdir(cwdString.c_str()) != 0)
             ::_exit(126);
+        if (fileSizeLimit >= 0) {
+            rlimit limit{rlim_t(fileSizeLimit), rlim_t(fileSizeLimit)};
+            if (::setrlimit(RLIMIT_FSIZE, &limit) != 0)
+                ::_exit(125);
+        }
         ::execv(program.c_str(), argv.data());
         ::_exit(127);
     }
