@@ -16,6 +16,13 @@ target_compile_definitions(rasterflow_tests PRIVATE
 gtest_discover_tests(rasterflow_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      DISCOVERY_TIMEOUT 60)
 
+# make soak (not in ctest): every graph rendered hundreds of times in one process.
+add_executable(rasterflow_soak soak/Soak.cpp)
+target_link_libraries(rasterflow_soak PRIVATE RasterFlow::core RasterFlow::warnings)
+target_compile_definitions(rasterflow_soak PRIVATE
+  RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+add_dependencies(rasterflow_soak rfplugin_nodes)
+
 # Plugins the plugin tests load: kept out of bin/ so the CLI never picks them up.
 foreach(plugin BadAbiPlugin NotAPlugin)
   add_library(${plugin} MODULE plugins/${plugin}.cpp)
