@@ -1,6 +1,7 @@
 #include "apps/Commands.h"
 
 #include "apps/Probes.h"
+#include "core/engine/MemoryEstimate.h"
 #include "core/io/TextFile.h"
 
 #include <fcntl.h>
@@ -42,7 +43,24 @@ PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options
         prepared.plan =
             planGraph(prepared.graph, registry, options.probes, options.noPrune, diagnostics);
     throwIfAny(diagnostics);
+    checkMemory(prepared.graph, registry, prepared.plan, options.maxMemory);
     return prepared;
+}
+
+void checkMemory(const Graph& graph, const Registry& registry, const Plan& plan,
+                 const std::string& maxMemory) {
+    double budget = defaultMemoryBudget();
+    std::string from = "three quarters of the physical memory; --max-memory sets it";
+    if (!maxMemory.empty()) {
+        const std::optional<double> parsed = parseByteSize(maxMemory);
+        if (!parsed)
+            throw InputError("--max-memory " + maxMemory +
+                             ": error: expected a size in bytes with an optional K, M, G or T "
+                             "suffix, e.g. 512M or 2G");
+        budget = *parsed;
+        from = "--max-memory " + maxMemory;
+    }
+    checkMemoryBudget(graph, estimateMemory(graph, registry, plan), budget, from);
 }
 
 namespace {
@@ -272,6 +290,11 @@ int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::
                         << ", " << box["max"][2].get<double>() << "]\n";
             }
     }
+    out << "\nmemory: " << estimateMemory(graph, registry, plan).describe()
+        << " estimated before running; the budget is "
+        << bytesText(options.maxMemory.empty() ? defaultMemoryBudget()
+                                               : parseByteSize(options.maxMemory).value_or(0))
+        << "\n";
     if (!plan.probes.empty()) {
         out << "\nprobes:\n";
         for (auto& p : plan.probes)

@@ -18,6 +18,7 @@ struct GraphOptions {
     std::vector<std::string> probes;
     std::vector<std::string> plugins;
     bool noPrune = false;
+    std::string maxMemory; ///< --max-memory ("" = three quarters of physical memory)
 };
 
 struct RunOptions : GraphOptions {
@@ -38,6 +39,11 @@ struct PreparedGraph {
     Plan plan;
 };
 PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options);
+
+/// Refuses (InputError, exit 2) a graph whose memory estimate exceeds `maxMemory` (text of
+/// --max-memory; "" = defaultMemoryBudget()), before anything runs.
+void checkMemory(const Graph& graph, const Registry& registry, const Plan& plan,
+                 const std::string& maxMemory);
 
 /// A folder next to `target` that becomes `target` only when commit() is called; otherwise it
 /// is removed. The target must be new, empty, or an earlier run's output (it has a

@@ -250,6 +250,9 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     for (size_t i = 0; i < variants.size(); ++i)
         prepared.push_back(prepareVariant(base, registry, variants[i], int(i + 1), diagnostics));
     throwIfAny(diagnostics);
+    // Variants run one after another: each must fit the budget on its own.
+    for (auto& p : prepared)
+        checkMemory(p.graph, registry, p.plan, options.maxMemory);
     int referenceIndex = options.reference == "exact" ? 0 : -1;
     if (referenceIndex < 0) {
         for (size_t i = 0; i < prepared.size(); ++i)

@@ -17,6 +17,7 @@ struct CompareOptions {
     std::vector<std::string> sets;     ///< NODE.PARAM=V1,V2,...
     std::vector<std::string> variants; ///< explicit: "NODE=TYPE; NODE.PARAM=JSON; ..."
     std::vector<std::string> plugins;
+    std::string maxMemory; ///< as GraphOptions::maxMemory, for each variant
     std::string reference = "exact"; ///< "exact", a variant number (1-based) or label
     int colorThreshold = 0;          ///< 8-bit levels a channel may differ by (diffs)
     double depthThreshold = 0.0;     ///< depth difference still counted as equal (diffs)

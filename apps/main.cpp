@@ -27,6 +27,10 @@ void addGraphOptions(CLI::App* cmd, rf::cli::GraphOptions& o, bool overrides) {
         cmd->add_flag("--no-prune", o.noPrune, "run every node, even those nothing reads");
     }
     cmd->add_option("--plugin", o.plugins, "load a plugin library FILE (repeatable)");
+    cmd->add_option("--max-memory", o.maxMemory,
+                    "refuse, before running, a graph whose estimated memory exceeds SIZE "
+                    "(bytes, or with K, M, G, T: 512M, 2G; default three quarters of the "
+                    "physical memory)");
 }
 
 /// Messages that carry no "error:" tag yet (no location) get one.
@@ -122,6 +126,9 @@ int main(int argc, char** argv) {
     compareCmd->add_option("-o,--output", compare.outDir,
                            "output folder (default out/<graph name>-compare/)");
     compareCmd->add_option("--plugin", compare.plugins, "load a plugin library FILE (repeatable)");
+    compareCmd->add_option("--max-memory", compare.maxMemory,
+                           "refuse, before running, a variant whose estimated memory exceeds "
+                           "SIZE (as for run)");
 
     auto addWindowOptions = [](CLI::App* cmd, rf::cli::WindowArgs& w) {
         cmd->add_option("--screenshot", w.screenshot,

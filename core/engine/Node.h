@@ -145,6 +145,14 @@ struct ExactCounterpart {
     Json params = Json::object();
 };
 
+/// How big a node's outputs are, for the memory estimate made before anything runs: the
+/// geometry's vertex and triangle counts and the pixels of the frame it is drawn into.
+struct SizeEstimate {
+    double vertices = 0;
+    double triangles = 0;
+    double pixels = 0;
+};
+
 /// Everything the engine knows about a node type.
 struct NodeDecl {
     std::string type;
@@ -160,6 +168,12 @@ struct NodeDecl {
     ShortcutFn shortcut;
     /// What the exact reference uses in place of this type (unset: this type as it is).
     std::optional<ExactCounterpart> exact;
+    /// Optional: the size of what this node produces, from its params (defaults filled in),
+    /// what its inputs bring (summed; see SizeEstimate) and the graph file's folder. Unset,
+    /// a node produces what it receives. Used for the memory estimate before a run.
+    std::function<SizeEstimate(const Json& params, const SizeEstimate& inputs,
+                               const std::filesystem::path& graphDir)>
+        estimateSize;
 
     const PortDecl* findInput(const std::string& name) const;
     const PortDecl* findOutput(const std::string& name) const;

@@ -109,6 +109,13 @@ void registerLinesRaster(Registry& registry) {
         ctx.count("tie_columns", ties);
         ctx.setOutput("framebuffer", fb);
     };
+    // Into the camera's frame when one is linked, else one of width × height.
+    d.estimateSize = [](const Json& p, const SizeEstimate& in, const std::filesystem::path&) {
+        SizeEstimate out = in;
+        if (out.pixels == 0)
+            out.pixels = p["width"].get<double>() * p["height"].get<double>();
+        return out;
+    };
     registry.add(std::move(d));
 }
 

@@ -184,6 +184,10 @@ void registerCamera(Registry& registry) {
         }
         ctx.setOutput("camera", std::make_shared<Camera>(std::move(camera)));
     };
+    // The camera's viewport is the size of every frame drawn through it.
+    d.estimateSize = [](const Json& p, const SizeEstimate&, const std::filesystem::path&) {
+        return SizeEstimate{0, 0, p["width"].get<double>() * p["height"].get<double>()};
+    };
     registry.add(std::move(d));
 }
 

@@ -5,6 +5,9 @@
 #include "core/geometry/Procedural.h"
 #include "nodes/Common.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace rf::nodes {
 
 namespace {
@@ -91,6 +94,40 @@ void registerMeshSource(Registry& registry) {
         if (isFile && p["path"].get<std::string>().empty())
             problems.push_back("param \"shape\": shape \"file\" needs a \"path\"");
         return problems;
+    };
+    d.estimateSize = [](const Json& p, const SizeEstimate&, const std::filesystem::path& dir) {
+        SizeEstimate size;
+        const std::string shape = p["shape"].get<std::string>();
+        if (shape == "file") {
+            // From the file's size: a binary STL's triangle count exactly (three vertices
+            // each); for text and PLY one vertex and one triangle per 16 bytes, more than any
+            // OBJ, OFF or PLY holds (a face line or a binary vertex is longer).
+            std::filesystem::path path(p["path"].get<std::string>());
+            if (path.is_relative())
+                path = dir / path;
+            std::error_code ec;
+            const double bytes = double(std::filesystem::file_size(path, ec));
+            if (ec)
+                return size; // validate and the run say what is wrong with the file
+            const bool stl = path.extension() == ".stl" || path.extension() == ".STL";
+            size.triangles = stl ? std::max(0.0, (bytes - 84) / 50) : bytes / 16;
+            size.vertices = stl ? 3 * size.triangles : bytes / 16;
+        } else if (shape == "cube") {
+            size = {8, 12, 0};
+        } else if (shape == "icosphere") {
+            const double faces = 20 * std::pow(4.0, double(p["level"].get<int64_t>()));
+            size = {faces / 2 + 2, faces, 0};
+        } else if (shape == "grid") {
+            const double n = double(p["n"].get<int64_t>());
+            size = {(n + 1) * (n + 1), 2 * n * n, 0};
+        } else if (shape == "torus") {
+            const double u = p["segments"][0].get<double>(), v = p["segments"][1].get<double>();
+            size = {u * v, 2 * u * v, 0};
+        } else {
+            const double count = double(p["count"].get<int64_t>());
+            size = {3 * count, count, 0};
+        }
+        return size;
     };
     d.execute = [](NodeContext& ctx) {
         const std::string shape = ctx.string("shape");

@@ -6,6 +6,8 @@
 #include "core/geometry/Transform.h"
 #include "nodes/Common.h"
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace rf::nodes {
@@ -131,6 +133,13 @@ void registerModelTransform(Registry& registry) {
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
     };
     d.exact = float64Counterpart();
+    d.estimateSize = [](const Json& p, const SizeEstimate& in, const std::filesystem::path&) {
+        SizeEstimate out = in;
+        const double copies = std::max<double>(1, double(p["instances"].size()));
+        out.vertices *= copies;
+        out.triangles *= copies;
+        return out;
+    };
     registry.add(std::move(d));
 }
 

@@ -648,6 +648,8 @@ TEST_F(CliTest, ExplainReportsEachGeometryOutputsBoundingBoxInItsSpace) {
         EXPECT_NEAR(camera[size_t(k)], world[size_t(k)], 1e-5);
     EXPECT_NEAR(camera[2], world[2] - 5.0, 1e-5);
     EXPECT_NEAR(camera[5], world[5] - 5.0, 1e-5);
+    // The memory estimate, after the run's findings.
+    EXPECT_NE(r.out.find("\nmemory: about ", at), std::string::npos) << r.out;
     // Screen space lies inside the 64x48 viewport.
     auto screen = box("viewport.mesh @screen");
     EXPECT_GE(screen[0], 0.0);

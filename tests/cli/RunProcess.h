@@ -31,10 +31,11 @@ struct ProcessResult {
 /// Runs `program args...` in folder `cwd`, stdin from /dev/null, stdout and stderr captured
 /// separately. A child still running after `timeoutSeconds` is killed (timedOut = true).
 /// `fileSizeLimit` ≥ 0 sets the child's RLIMIT_FSIZE (bytes per file; the child keeps the
-/// default SIGXFSZ action, so a program that does not ignore it dies by that signal).
+/// default SIGXFSZ action, so a program that does not ignore it dies by that signal);
+/// `addressSpaceLimit` ≥ 0 its RLIMIT_AS (ulimit -v, in bytes).
 inline ProcessResult runProcess(const std::string& program, const std::vector<std::string>& args,
                                 const std::filesystem::path& cwd, int timeoutSeconds = 120,
-                                long long fileSizeLimit = -1) {
+                                long long fileSizeLimit = -1, long long addressSpaceLimit = -1) {
     int outPipe[2], errPipe[2];
     // Close-on-exec, so children started at the same time from other threads do not hold
     // each other's pipes open.
@@ -67,6 +68,11 @@ inline ProcessResult runProcess(const std::string& program, const std::vector<st
         if (fileSizeLimit >= 0) {
             rlimit limit{rlim_t(fileSizeLimit), rlim_t(fileSizeLimit)};
             if (::setrlimit(RLIMIT_FSIZE, &limit) != 0)
+                ::_exit(125);
+        }
+        if (addressSpaceLimit >= 0) {
+            rlimit limit{rlim_t(addressSpaceLimit), rlim_t(addressSpaceLimit)};
+            if (::setrlimit(RLIMIT_AS, &limit) != 0)
                 ::_exit(125);
         }
         ::execv(program.c_str(), argv.data());
