@@ -133,6 +133,11 @@ TEST_F(MemoryEstimateTest, AnAllocationFailureUnderAnAddressSpaceLimitIsALocated
     // An icosphere of level 8 (1.3M triangles) through the default graph needs a few hundred
     // MiB; under a 600 MiB address space (the process maps about 250 MiB before it runs) an
     // allocation fails: the node that failed is named, exit 1, no crash, nothing written.
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer reserves terabytes of address space for its shadow memory: under any
+    // RLIMIT_AS the sanitized executable cannot start. The normal build runs this test.
+    GTEST_SKIP() << "not under AddressSanitizer (its shadow memory needs the address space)";
+#endif
     const std::string out = tmp("out");
     auto r = test::runProcess(test::rasterflowExe(),
                               {"run", "graphs/default.json", "-o", out, "--set",
