@@ -2,6 +2,9 @@
 
 #include "apps/TradeoffPlot.h"
 #include "core/compare/FramebufferDiff.h"
+#include "core/compare/Timing.h"
+#include "core/engine/Topology.h"
+#include "core/engine/Validate.h"
 #include "core/io/Png.h"
 #include "core/io/TextFile.h"
 
@@ -14,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace rf::cli {
@@ -160,7 +164,13 @@ struct PreparedVariant {
     std::vector<const Framebuffer*> framebuffers; ///< per reference sink (null: none)
     std::vector<FramebufferDiff> diffs;           ///< per reference sink, against the reference
     std::vector<bool> pareto;                     ///< per reference sink
-    double minMs = 0;
+    /// The nodes this variant changes (type or params differ from the graph as written, or
+    /// a node upstream does), timed apart from the others.
+    std::set<std::string> changed;
+    double sharedMs = 0;       ///< the median time of the stages it does not change
+    TimeInterval time;         ///< a round's total: every stage but the sinks
+    TimeInterval changedTime;  ///< the changed stages alone
+    TimeOrder vsReference = TimeOrder::NoMeasurableDifference;
     bool ok() const { return error.empty(); }
     std::string name() const; ///< "N-label", for file names
 };
@@ -182,6 +192,114 @@ PreparedVariant prepareVariant(const Graph& base, const Registry& registry, cons
     for (auto& d : own)
         diagnostics.push_back({d.loc, "variant \"" + v.label + "\": " + d.message});
     return p;
+}
+
+/// A budget for --pick: METRIC OP VALUE.
+struct Budget {
+    std::string metric; ///< "" = the plotted metric
+    std::string op;     ///< ">=", "<=", ">" or "<"
+    double value = 0;
+    std::string text;
+};
+
+const std::vector<std::string>& pickMetrics() {
+    static const std::vector<std::string> names = {
+        "psnr_db",          "id_mismatch_percent", "id_mismatch_pixels", "color_mean_error",
+        "color_max_error",  "color_diff_pixels",   "depth_max_error",    "depth_mean_error",
+        "depth_diff_pixels"};
+    return names;
+}
+
+double metricValue(const FramebufferDiff& d, const std::string& name) {
+    if (name == "psnr_db")
+        return d.psnr;
+    if (name == "id_mismatch_percent")
+        return d.idMismatchPercent();
+    if (name == "id_mismatch_pixels")
+        return double(d.idMismatches);
+    if (name == "color_mean_error")
+        return d.colorMeanError;
+    if (name == "color_max_error")
+        return d.colorMaxError;
+    if (name == "color_diff_pixels")
+        return double(d.colorDiffPixels);
+    if (name == "depth_max_error")
+        return d.depthMaxError;
+    if (name == "depth_mean_error")
+        return d.depthMeanError;
+    return double(d.depthDiffPixels);
+}
+
+Budget parseBudget(const std::string& text) {
+    Budget b;
+    b.text = text;
+    size_t at = text.find_first_of("<>");
+    auto bad = [&](const std::string& why) {
+        std::string names;
+        for (auto& m : pickMetrics())
+            names += (names.empty() ? "" : ", ") + m;
+        return InputError("--pick " + text + ": error: " + why +
+                          "; expected METRIC OP VALUE with OP one of >=, <=, >, < and METRIC one "
+                          "of " + names + " (or OP VALUE for --metric's error), e.g. psnr_db>=40");
+    };
+    if (at == std::string::npos)
+        throw bad("no comparison");
+    auto trim = [](std::string s) {
+        s.erase(0, s.find_first_not_of(' '));
+        s.erase(s.find_last_not_of(' ') + 1);
+        return s;
+    };
+    b.metric = trim(text.substr(0, at));
+    b.op = text.substr(at, at + 1 < text.size() && text[at + 1] == '=' ? 2 : 1);
+    const std::string number = trim(text.substr(at + b.op.size()));
+    if (!b.metric.empty() &&
+        std::find(pickMetrics().begin(), pickMetrics().end(), b.metric) == pickMetrics().end())
+        throw bad("unknown metric \"" + b.metric + "\"");
+    size_t used = 0;
+    try {
+        b.value = std::stod(number, &used);
+    } catch (...) {
+        used = 0;
+    }
+    if (number.empty() || used != number.size() || std::isnan(b.value))
+        throw bad("\"" + number + "\" is not a number");
+    return b;
+}
+
+bool meets(double value, const Budget& b) {
+    if (b.op == ">=")
+        return value >= b.value;
+    if (b.op == "<=")
+        return value <= b.value;
+    if (b.op == ">")
+        return value > b.value;
+    return value < b.value;
+}
+
+/// The nodes of `g` that differ from `base` (the graph as written): another type or other
+/// effective params, or a changed node upstream. Sinks are not counted: they run every round
+/// anyway and write what the variant drew.
+std::set<std::string> changedNodes(const Graph& base, const Graph& g, const Registry& registry) {
+    std::set<std::string> changed;
+    const LinkIndex links = indexLinks(g);
+    for (int i : topologicalOrder(g)) {
+        const GraphNode& node = g.nodes[size_t(i)];
+        const NodeDecl* decl = registry.find(node.type);
+        if (!decl || decl->sink)
+            continue;
+        bool differs = true;
+        if (const int at = base.findNode(node.id); at >= 0) {
+            const GraphNode& before = base.nodes[size_t(at)];
+            if (const NodeDecl* beforeDecl = registry.find(before.type))
+                differs = before.type != node.type ||
+                          effectiveParams(before, *beforeDecl) != effectiveParams(node, *decl);
+        }
+        for (const IndexedLink& in : links.incoming[size_t(i)])
+            differs = differs || changed.count(g.nodes[size_t(in.from)].id) > 0;
+        if (differs)
+            changed.insert(node.id);
+    }
+    return changed;
 }
 
 const Framebuffer* sinkFramebuffer(const PreparedVariant& p, const std::string& sink) {
@@ -223,9 +341,82 @@ std::string csvField(const std::string& text) {
     return out + "\"";
 }
 
+/// The timed rounds: every variant that ran once more per round, interleaved (forward in even
+/// rounds, backward in odd ones, so drift and warm-up hit all alike), every stage but the
+/// sinks run afresh (no cache: each round is a whole frame, and the outputs are already
+/// known). A round's total is the sum of its stages' times, split into the stages the
+/// variant changes and the others. At least options.repeat rounds; then until every
+/// variant's interval of its total is within ± options.targetPercent of its median, or
+/// options.maxRuns rounds.
+void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
+                  const Registry& registry, const CompareOptions& options, bool progress) {
+    const size_t n = prepared.size();
+    std::vector<std::vector<double>> totals(n), changedSamples(n), sharedSamples(n);
+    std::vector<Plan> plans(n);
+    for (size_t i = 0; i < n; ++i) {
+        auto& p = prepared[i];
+        if (!p.ok())
+            continue;
+        p.changed = changedNodes(base, p.graph, registry);
+        plans[i] = p.plan;
+        for (size_t k = 0; k < p.graph.nodes.size(); ++k) {
+            const NodeDecl* decl = registry.find(p.graph.nodes[k].type);
+            if (decl && decl->sink)
+                plans[i].runs[k] = false; // what a variant draws is written once, not timed
+        }
+    }
+    const int minRounds = std::max(1, options.repeat);
+    const int maxRounds = std::max(minRounds, options.maxRuns);
+    for (int round = 0; round < maxRounds; ++round) {
+        for (size_t k = 0; k < n; ++k) {
+            const size_t i = round % 2 ? n - 1 - k : k;
+            auto& p = prepared[i];
+            if (!p.ok())
+                continue;
+            if (progress)
+                std::cerr << "\r[round " << round + 1 << "] " << p.variant.label << "\033[K"
+                          << std::flush;
+            ExecOptions exec;
+            exec.threads = options.threads;
+            RunResult r;
+            try {
+                r = executeGraph(p.graph, registry, plans[i], exec);
+            } catch (const std::exception& e) {
+                p.error = std::string("failed in a timed round: ") + e.what();
+                p.exitCode = 1;
+                continue;
+            }
+            double changedMs = 0, sharedMs = 0;
+            for (auto& run : r.nodes)
+                if (run.ran && !run.ms.empty())
+                    (p.changed.count(run.id) ? changedMs : sharedMs) += run.ms.front();
+            changedSamples[i].push_back(changedMs);
+            sharedSamples[i].push_back(sharedMs);
+            totals[i].push_back(changedMs + sharedMs);
+        }
+        if (round + 1 < minRounds)
+            continue;
+        bool precise = true;
+        for (size_t i = 0; i < n; ++i)
+            if (prepared[i].ok() && medianInterval(totals[i]).relativeHalfWidth() * 100.0 >
+                                        options.targetPercent)
+                precise = false;
+        if (precise)
+            break;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        prepared[i].time = medianInterval(totals[i]);
+        prepared[i].changedTime = medianInterval(changedSamples[i]);
+        prepared[i].sharedMs = medianInterval(sharedSamples[i]).median;
+    }
+}
+
 } // namespace
 
 int compareCommand(const CompareOptions& options, std::ostream& out) {
+    std::optional<Budget> budget;
+    if (!options.pick.empty())
+        budget = parseBudget(options.pick); // a bad budget is a bad command line: before work
     Registry registry;
     loadPlugins(registry, options.plugins);
     std::vector<Diagnostic> diagnostics;
@@ -283,7 +474,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                       << "\033[K" << std::flush;
         ExecOptions exec;
         exec.threads = options.threads;
-        exec.repeat = options.repeat;
+        exec.repeat = 1; // the timed rounds below repeat, interleaved
         exec.cache = &cache;
         exec.outputDir = staging.path() / "variants" / p.name();
         std::filesystem::create_directories(exec.outputDir);
@@ -301,10 +492,11 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             p.exitCode = 1;
             continue;
         }
-        for (auto& run : p.result.nodes)
-            if (!run.ms.empty())
-                p.minMs += *std::min_element(run.ms.begin(), run.ms.end());
     }
+    timeInRounds(prepared, base, registry, options, progress);
+    for (auto& p : prepared)
+        if (p.ok() && prepared[size_t(referenceIndex)].ok())
+            p.vsReference = compareTimes(p.time, prepared[size_t(referenceIndex)].time);
     if (progress)
         std::cerr << "\r\033[K" << std::flush;
 
@@ -375,20 +567,25 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         p.pareto.assign(sinks.size(), false);
         if (!p.ok())
             continue;
+        // q dominates p when it is no slower (faster, or no measurable difference: the
+        // intervals overlap) and no worse, and better in one of the two.
         for (size_t s = 0; s < sinks.size(); ++s) {
             bool front = true;
-            for (auto& q : prepared)
-                if (&q != &p && q.ok() && q.result.totalMs <= p.result.totalMs &&
-                    errorOf(q, s) <= errorOf(p, s) &&
-                    (q.result.totalMs < p.result.totalMs || errorOf(q, s) < errorOf(p, s)))
+            for (auto& q : prepared) {
+                if (&q == &p || !q.ok())
+                    continue;
+                if (dominates(q.time, errorOf(q, s), p.time, errorOf(p, s)))
                     front = false;
+            }
             p.pareto[s] = front;
         }
     }
 
     // compare.csv (one row per variant and sink) and compare.json.
     std::ostringstream csv;
-    csv << "variant,label,sink,reference,status,total_ms_median,total_ms_min,id_mismatch_pixels,"
+    csv << "variant,label,sink,reference,status,total_ms_median,total_ms_min,total_ms_ci_low,"
+           "total_ms_ci_high,runs,changed_ms_median,changed_ms_ci_low,changed_ms_ci_high,"
+           "shared_ms,vs_reference,id_mismatch_pixels,"
            "id_mismatch_percent,color_diff_pixels,color_max_error,color_mean_error,psnr_db,"
            "depth_diff_pixels,depth_max_error,depth_mean_error,coverage_xor,coverage_delta,"
            "pareto,error\n";
@@ -417,14 +614,18 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                 << csvField(s < sinks.size() ? sinks[s] : "") << "," << isRef << "," << status;
             if (p.ok()) {
                 const FramebufferDiff& d = p.diffs[s];
-                csv << "," << number(p.result.totalMs) << "," << number(p.minMs) << ","
+                csv << "," << number(p.time.median) << "," << number(p.time.min) << ","
+                    << number(p.time.lo) << "," << number(p.time.hi) << "," << p.time.runs << ","
+                    << number(p.changedTime.median) << "," << number(p.changedTime.lo) << ","
+                    << number(p.changedTime.hi) << "," << number(p.sharedMs) << ","
+                    << csvField(isRef ? "reference" : timeOrderName(p.vsReference)) << ","
                     << d.idMismatches << "," << number(d.idMismatchPercent()) << ","
                     << d.colorDiffPixels << "," << number(d.colorMaxError) << ","
                     << number(d.colorMeanError) << "," << number(d.psnr) << "," << d.depthDiffPixels
                     << "," << number(d.depthMaxError) << "," << number(d.depthMeanError) << ","
                     << d.coverageXor << "," << d.coverageDelta << "," << p.pareto[s] << ",";
             } else {
-                csv << ",,,,,,,,,,,,,,," << csvField(p.error);
+                csv << ",,,,,,,,,,,,,,,,,,,,,,,," << csvField(p.error);
             }
             csv << "\n";
         }
@@ -436,8 +637,20 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             list.push_back(entry);
             continue;
         }
-        entry["total_ms_median"] = p.result.totalMs;
-        entry["total_ms_min"] = p.minMs;
+        entry["total_ms_median"] = p.time.median;
+        entry["total_ms_min"] = p.time.min;
+        entry["timing"] = {
+            {"runs", p.time.runs},
+            {"total_ms", {{"median", p.time.median},
+                          {"ci_low", p.time.lo},
+                          {"ci_high", p.time.hi},
+                          {"confidence", p.time.confidence}}},
+            {"changed_ms", {{"median", p.changedTime.median},
+                            {"ci_low", p.changedTime.lo},
+                            {"ci_high", p.changedTime.hi}}},
+            {"changed_nodes", p.changed},
+            {"shared_ms", p.sharedMs},
+            {"vs_reference", isRef ? "reference" : timeOrderName(p.vsReference)}};
         Json perSink = Json::object();
         for (size_t s = 0; s < sinks.size(); ++s) {
             const auto& d = p.diffs[s];
@@ -482,7 +695,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         for (size_t s = 0; s < sinks.size() && prepared[i].ok(); ++s)
             points.push_back(
                 {prepared[i].variant.label + (sinks.size() > 1 ? " [" + sinks[s] + "]" : ""),
-                 prepared[i].result.totalMs, errorOf(prepared[i], s), bool(prepared[i].pareto[s]),
+                 prepared[i].time.median, errorOf(prepared[i], s), bool(prepared[i].pareto[s]),
                  int(i) == referenceIndex});
     std::string why;
     bool plotted =
@@ -500,9 +713,10 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     width = std::min(width, 90);
     out << std::left << std::setw(4) << "#" << std::setw(width) << "variant"
         << (sinks.size() > 1 ? "sink        " : "") << std::right << std::setw(11) << "ms"
-        << std::setw(12) << "id mism %" << std::setw(12) << "colour err" << std::setw(10) << "PSNR"
-        << std::setw(12) << "depth err"
-        << "\n";
+        << std::setw(8) << "±%" << std::setw(6) << "runs" << std::setw(12) << "id mism %"
+        << std::setw(12) << "colour err" << std::setw(10) << "PSNR" << std::setw(12)
+        << "depth err"
+        << "  vs reference\n";
     int exitCode = 0;
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
@@ -523,19 +737,60 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             }
             const FramebufferDiff& d = p.diffs[s];
             out << std::right << std::fixed << std::setprecision(2) << std::setw(11)
-                << p.result.totalMs << std::setprecision(3) << std::setw(12)
+                << p.time.median << std::setprecision(1) << std::setw(8)
+                << p.time.relativeHalfWidth() * 100.0 << std::setw(6) << p.time.runs
+                << std::setprecision(3) << std::setw(12)
                 << d.idMismatchPercent() << std::setprecision(5) << std::setw(12)
                 << d.colorMeanError << std::setprecision(1) << std::setw(10)
                 << (std::isinf(d.psnr) ? std::string("inf") : number(d.psnr, 4)) << std::scientific
                 << std::setprecision(2) << std::setw(12) << d.depthMaxError << std::defaultfloat
+                << "  " << (int(i) == referenceIndex ? "-" : timeOrderName(p.vsReference))
                 << "\n";
         }
         if (!p.ok())
             exitCode = std::max(exitCode, p.exitCode);
     }
-    out << "* on the Pareto front. Wrote " << outDir.string()
+    out << "ms: the median of the timed rounds, ± half its 95 % interval (order statistics); "
+           "* on the Pareto front (no faster variant with no more error: intervals that overlap "
+           "are no measurable difference). Wrote " << outDir.string()
         << "/ (compare.csv, compare.json, diff/, variants/" << (plotted ? ", tradeoff.png" : "")
         << ")\n";
+    if (budget) {
+        // Every sink must meet the budget; the fastest by median wins, the next is shown with
+        // whether the two differ measurably.
+        const std::string metricName = budget->metric.empty() ? metric : budget->metric;
+        std::vector<const PreparedVariant*> meeting;
+        for (auto& p : prepared) {
+            if (!p.ok() || sinks.empty())
+                continue;
+            bool all = true;
+            for (size_t s = 0; s < sinks.size(); ++s)
+                all = all && meets(metricValue(p.diffs[s], metricName), *budget);
+            if (all)
+                meeting.push_back(&p);
+        }
+        std::stable_sort(meeting.begin(), meeting.end(),
+                         [](const PreparedVariant* a, const PreparedVariant* b) {
+                             return a->time.median < b->time.median;
+                         });
+        const std::string shown =
+            budget->metric.empty() ? metricName + budget->text : budget->text;
+        auto describeVariant = [](const PreparedVariant& p) {
+            return std::to_string(p.number) + " " + p.variant.label + ", " + p.time.str() +
+                   " (" + std::to_string(p.time.runs) + " runs)";
+        };
+        if (meeting.empty()) {
+            out << "pick " << shown << ": no variant meets it\n";
+        } else {
+            out << "pick " << shown << ": " << describeVariant(*meeting[0]);
+            if (meeting.size() > 1)
+                out << "; next best: " << describeVariant(*meeting[1]) << ", "
+                    << (compareTimes(meeting[0]->time, meeting[1]->time) == TimeOrder::Faster
+                            ? "measurably slower"
+                            : "no measurable difference");
+            out << "\n";
+        }
+    }
     if (!plotted && !points.empty())
         std::cerr << "note: tradeoff.png not written: " << why << "\n";
     for (auto& p : prepared)

@@ -23,7 +23,11 @@ struct CompareOptions {
     double depthThreshold = 0.0;     ///< depth difference still counted as equal (diffs)
     std::string outDir;
     std::string metric = "auto"; ///< y axis of tradeoff.png
-    int repeat = 3;
+    int repeat = 5;          ///< the fewest timed rounds
+    int maxRuns = 40;        ///< the most timed rounds
+    double targetPercent = 3; ///< stop when every variant's interval is within ± this % of
+                              ///< its median
+    std::string pick;         ///< "METRIC>=VALUE": print the fastest variant meeting it
     int threads = 1;
 };
 

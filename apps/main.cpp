@@ -119,8 +119,22 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "id_mismatch_percent", "color_mean_error"}));
     compareCmd
         ->add_option("--repeat", compare.repeat,
-                     "runs of each stage a variant changes; times are medians")
+                     "the fewest timed rounds (each runs every variant's changed stages once, "
+                     "interleaved ABAB...); times are medians with a 95 % interval")
         ->check(CLI::Range(1, 1000));
+    compareCmd
+        ->add_option("--max-runs", compare.maxRuns,
+                     "the most timed rounds: rounds stop earlier when every variant's interval "
+                     "is within --target of its median")
+        ->check(CLI::Range(1, 10000));
+    compareCmd
+        ->add_option("--target", compare.targetPercent,
+                     "the interval's half-width to reach, in % of the median")
+        ->check(CLI::Range(0.1, 100.0));
+    compareCmd->add_option("--pick", compare.pick,
+                           "a budget, METRIC OP VALUE (OP: >=, <=, >, <), e.g. 'psnr_db>=40' or "
+                           "'id_mismatch_percent<=0.1' (or OP VALUE alone for --metric's "
+                           "error): print the fastest variant that meets it, and the next best");
     compareCmd->add_option("--threads", compare.threads, "worker threads")
         ->check(CLI::Range(1, 256));
     compareCmd->add_option("-o,--output", compare.outDir,

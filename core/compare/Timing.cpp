@@ -62,6 +62,13 @@ TimeOrder compareTimes(const TimeInterval& a, const TimeInterval& b) {
     return TimeOrder::NoMeasurableDifference;
 }
 
+bool dominates(const TimeInterval& qTime, double qError, const TimeInterval& pTime,
+               double pError) {
+    const TimeOrder t = compareTimes(qTime, pTime);
+    return t != TimeOrder::Slower && qError <= pError &&
+           (t == TimeOrder::Faster || qError < pError);
+}
+
 const char* timeOrderName(TimeOrder order) {
     switch (order) {
     case TimeOrder::Faster: return "faster";

@@ -36,4 +36,10 @@ TimeOrder compareTimes(const TimeInterval& a, const TimeInterval& b);
 
 const char* timeOrderName(TimeOrder order); ///< "faster", "slower", "no measurable difference"
 
+/// Pareto dominance with measured times: q (time, error) dominates p when q is not slower
+/// (faster, or no measurable difference) and has no more error, and is better in one of the
+/// two: faster, or with less error. Overlapping times with equal error dominate neither way.
+bool dominates(const TimeInterval& qTime, double qError, const TimeInterval& pTime,
+               double pError);
+
 } // namespace rf

@@ -105,7 +105,8 @@ TEST_F(CompareTest, WritesTheDocumentedFiles) {
     std::string header;
     std::getline(csv, header);
     EXPECT_EQ(header, "variant,label,sink,reference,status,total_ms_median,total_ms_min,"
-                      "id_mismatch_pixels,id_mismatch_percent,color_diff_pixels,color_max_error,"
+                      "total_ms_ci_low,total_ms_ci_high,runs,changed_ms_median,changed_ms_ci_low,"
+                      "changed_ms_ci_high,shared_ms,vs_reference,id_mismatch_pixels,id_mismatch_percent,color_diff_pixels,color_max_error,"
                       "color_mean_error,psnr_db,depth_diff_pixels,depth_max_error,"
                       "depth_mean_error,coverage_xor,coverage_delta,pareto,error");
     int rows = 0;
@@ -276,6 +277,87 @@ TEST_F(CompareTest, BadSwapsAreRefusedBeforeAnythingRuns) {
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_NE(r.err.find("--reference 7: error: no such variant"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(tmp("bad")));
+}
+
+} // namespace
+
+namespace {
+
+TEST_F(CompareTest, TimedRoundsGiveIntervalsAndSplitChangedFromSharedStages) {
+    auto r = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16,float32",
+                         "--repeat", "4", "--max-runs", "7", "-o", tmp("t")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json j = readJson(tmp("t") + "/compare.json");
+    for (auto& v : j["variants"]) {
+        SCOPED_TRACE(v["label"].get<std::string>());
+        const json& t = v["timing"];
+        const int runs = t["runs"];
+        EXPECT_GE(runs, 4);
+        EXPECT_LE(runs, 7);
+        const json& total = t["total_ms"];
+        EXPECT_LE(total["ci_low"].get<double>(), total["median"].get<double>());
+        EXPECT_LE(total["median"].get<double>(), total["ci_high"].get<double>());
+        EXPECT_EQ(v["total_ms_median"], total["median"]);
+        EXPECT_LE(v["total_ms_min"].get<double>(), total["median"].get<double>());
+        // A round's total is its changed stages plus the others.
+        EXPECT_LE(t["changed_ms"]["median"].get<double>(), total["median"].get<double>());
+        EXPECT_GE(t["shared_ms"].get<double>(), 0.0);
+    }
+    // Variant 1 changes visibility (its depth format) and nothing upstream of it; the exact
+    // reference changes the precision of every stage it sets to float64.
+    EXPECT_EQ(j["variants"][1]["timing"]["changed_nodes"], json::array({"visibility"}));
+    EXPECT_GT(j["variants"][0]["timing"]["changed_nodes"].size(), 1u);
+    EXPECT_EQ(j["variants"][0]["timing"]["vs_reference"], "reference");
+    for (int i : {1, 2}) {
+        const std::string verdict = j["variants"][i]["timing"]["vs_reference"];
+        EXPECT_TRUE(verdict == "faster" || verdict == "slower" ||
+                    verdict == "no measurable difference")
+            << verdict;
+    }
+}
+
+TEST_F(CompareTest, PickPrintsTheFastestVariantThatMeetsTheBudget) {
+    // unorm16 gives about 29 % of the pixels to the far plane; float32 and unorm24 none (the
+    // planes have one colour: it is the ids that differ).
+    auto r = rasterflow({"compare", kZfight, "--set",
+                         "visibility.depth_format=unorm16,float32,unorm24", "--repeat", "3",
+                         "--max-runs", "5", "--pick", "id_mismatch_percent<=1", "-o", tmp("p")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    json j = readJson(tmp("p") + "/compare.json");
+    const std::string prefix = "pick id_mismatch_percent<=1: ";
+    const auto at = r.out.find(prefix);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+    // The picked variant meets the budget, and no variant that meets it has a smaller median.
+    const int picked = std::stoi(line.substr(prefix.size()));
+    auto mismatch = [&](int v) {
+        return j["variants"][v]["sinks"]["image"]["id_mismatch_percent"].get<double>();
+    };
+    EXPECT_LE(mismatch(picked), 1.0) << line;
+    for (int v = 0; v < 4; ++v) {
+        if (mismatch(v) <= 1.0) {
+            EXPECT_LE(j["variants"][picked]["total_ms_median"].get<double>(),
+                      j["variants"][v]["total_ms_median"].get<double>())
+                << line;
+        }
+    }
+    EXPECT_GT(mismatch(1), 1.0);
+    EXPECT_NE(picked, 1) << line;
+    EXPECT_NE(line.find("; next best: "), std::string::npos) << line;
+
+    auto none = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16",
+                            "--repeat", "1", "--max-runs", "1", "--pick", "color_max_error<0",
+                            "-o", tmp("n")});
+    ASSERT_EQ(none.exitCode, 0) << describe(none);
+    EXPECT_NE(none.out.find("pick color_max_error<0: no variant meets it\n"), std::string::npos)
+        << none.out;
+
+    auto bad = rasterflow({"compare", kZfight, "--set", "visibility.depth_format=unorm16",
+                           "--pick", "psnr=40", "-o", tmp("b")});
+    EXPECT_EQ(bad.exitCode, 2) << describe(bad);
+    EXPECT_NE(bad.err.find("--pick psnr=40: error: no comparison"), std::string::npos)
+        << bad.err;
+    EXPECT_FALSE(fs::exists(tmp("b")));
 }
 
 } // namespace

@@ -104,5 +104,32 @@ TEST(Timing, IdenticalVariantsAreNoMeasurableDifferenceAndSeparatedOnesAreOrdere
     EXPECT_STREQ(timeOrderName(TimeOrder::NoMeasurableDifference), "no measurable difference");
 }
 
+TEST(Timing, TheParetoFrontRestsOnlyOnSeparatedIntervals) {
+    auto interval = [](double lo, double median, double hi) {
+        TimeInterval t;
+        t.lo = lo;
+        t.median = median;
+        t.hi = hi;
+        t.runs = 20;
+        return t;
+    };
+    const TimeInterval fast = interval(8, 9, 10), overlapping = interval(9.5, 10.3, 11),
+                       slow = interval(12, 13, 14);
+    // 8.9 ms against 10.3 ms with overlapping intervals: no measurable difference, so with
+    // equal error neither dominates, and with less error the slower-looking one is on the
+    // front too.
+    EXPECT_EQ(compareTimes(fast, overlapping), TimeOrder::NoMeasurableDifference);
+    EXPECT_FALSE(dominates(fast, 0.5, overlapping, 0.5));
+    EXPECT_FALSE(dominates(overlapping, 0.5, fast, 0.5));
+    EXPECT_FALSE(dominates(fast, 0.5, overlapping, 0.2));
+    EXPECT_TRUE(dominates(overlapping, 0.2, fast, 0.5)); // as fast, measurably, and better
+    // Separated: the faster one with no more error dominates; with more error neither does.
+    EXPECT_EQ(compareTimes(fast, slow), TimeOrder::Faster);
+    EXPECT_EQ(compareTimes(slow, fast), TimeOrder::Slower);
+    EXPECT_TRUE(dominates(fast, 0.5, slow, 0.5));
+    EXPECT_FALSE(dominates(fast, 0.6, slow, 0.5));
+    EXPECT_FALSE(dominates(slow, 0.1, fast, 0.5));
+}
+
 } // namespace
 } // namespace rf
