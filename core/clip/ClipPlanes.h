@@ -5,8 +5,10 @@
 
 #include "core/Error.h"
 #include "core/Math.h"
+#include "core/clip/Expansion.h"
 #include "core/clip/Outcode.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -78,6 +80,10 @@ template <class T> T crossing(T d0, T d1) {
     return d0 / den;
 }
 
+/// d_k of a point, exactly: an affine distance evaluated without rounding (see ExactLine in
+/// LineClip.cpp). Points and plane constants come scaled by the same power of two, `s`.
+using ExactDistance = Expansion<4>;
+
 /// L(t) = (1 − t)·a + t·b, exact at t = 0 and t = 1.
 template <class T, class V> V lerp(const V& a, const V& b, T t) { return (T(1) - t) * a + t * b; }
 
@@ -102,6 +108,18 @@ template <class T> struct WindowPlanes {
         case 1: p.x = r; break;
         case 2: p.y = b; break;
         default: p.y = t; break;
+        }
+    }
+    double maxConstant() const {
+        return std::max(
+            {std::abs(double(l)), std::abs(double(r)), std::abs(double(b)), std::abs(double(t))});
+    }
+    ExactDistance distExact(int k, const V2<double>& p, double s) const {
+        switch (k) {
+        case 0: return ExactDistance::difference(p.x, double(l) * s);
+        case 1: return ExactDistance::difference(double(r) * s, p.x);
+        case 2: return ExactDistance::difference(p.y, double(b) * s);
+        default: return ExactDistance::difference(double(t) * s, p.y);
         }
     }
 };
@@ -137,22 +155,43 @@ template <class T> struct BoxPlanes {
         default: p.y = t; break;
         }
     }
+    double maxConstant() const {
+        return std::max({std::abs(double(l)), std::abs(double(r)), std::abs(double(b)),
+                         std::abs(double(t)), std::abs(double(n)), std::abs(double(f))});
+    }
+    ExactDistance distExact(int k, const V3<double>& p, double sc) const {
+        const bool up = s > T(0);
+        switch (k) {
+        case 0:
+            return up ? ExactDistance::difference(p.z, double(n) * sc)
+                      : ExactDistance::difference(double(n) * sc, p.z);
+        case 1:
+            return up ? ExactDistance::difference(double(f) * sc, p.z)
+                      : ExactDistance::difference(p.z, double(f) * sc);
+        case 2: return ExactDistance::difference(p.x, double(l) * sc);
+        case 3: return ExactDistance::difference(double(r) * sc, p.x);
+        case 4: return ExactDistance::difference(p.y, double(b) * sc);
+        default: return ExactDistance::difference(double(t) * sc, p.y);
+        }
+    }
 };
 
-/// Homogeneous clip volume. k: 0 near w + z, 1 far w − z, 2 left g·w + x, 3 right g·w − x,
-/// 4 bottom g·w + y, 5 top g·w − y, 6 the w ≥ ε plane w − ε (bit 6 = kOutW). g is the
-/// guard-band factor of the x and y planes (1 = the exact volume). The w plane goes first so
-/// the six volume planes have the last word on every snapped coordinate.
+/// Homogeneous clip volume. k: 0 near, 1 far, 2 left g·w + x, 3 right g·w − x, 4 bottom
+/// g·w + y, 5 top g·w − y, 6 the w ≥ ε plane w − ε (bit 6 = kOutW). Standard depth (GL):
+/// −w ≤ z ≤ w, near w + z, far w − z. Reversed depth: 0 ≤ z ≤ w, near w − z (z = w), far z
+/// (z = 0). g is the guard-band factor of the x and y planes (1 = the exact volume). The w plane
+/// goes first so the six volume planes have the last word on every snapped coordinate.
 template <class T> struct HomogeneousPlanes {
     using Point = V4<T>;
     static constexpr int kCount = 7;
     static constexpr std::array<int, 7> kOrder{6, 0, 1, 2, 3, 4, 5};
     T g = T(1);
     T wEps = T(kDefaultWEpsilon);
+    bool reversed = false;
     T dist(int k, const Point& p) const {
         switch (k) {
-        case 0: return p.w + p.z;
-        case 1: return p.w - p.z;
+        case 0: return reversed ? p.w - p.z : p.w + p.z;
+        case 1: return reversed ? p.z : p.w - p.z;
         case 2: return g * p.w + p.x;
         case 3: return g * p.w - p.x;
         case 4: return g * p.w + p.y;
@@ -162,13 +201,37 @@ template <class T> struct HomogeneousPlanes {
     }
     void snap(int k, Point& p) const {
         switch (k) {
-        case 0: p.z = -p.w; break;
-        case 1: p.z = p.w; break;
+        case 0: p.z = reversed ? p.w : -p.w; break;
+        case 1: p.z = reversed ? T(0) : p.w; break;
         case 2: p.x = -(g * p.w); break;
         case 3: p.x = g * p.w; break;
         case 4: p.y = -(g * p.w); break;
         case 5: p.y = g * p.w; break;
         default: p.w = wEps; break;
+        }
+    }
+    double maxConstant() const { return std::abs(double(wEps)); }
+    ExactDistance distExact(int k, const V4<double>& p, double s) const {
+        // g·w ± c, with g·w split exactly when g ≠ 1.
+        const auto side = [&](double c) {
+            if (g == T(1))
+                return ExactDistance::difference(p.w, -c);
+            double gw, e;
+            twoProduct(double(g), p.w, gw, e);
+            ExactDistance d = ExactDistance::difference(gw, -c);
+            d.add(e);
+            return d;
+        };
+        switch (k) {
+        case 0:
+            return reversed ? ExactDistance::difference(p.w, p.z)
+                            : ExactDistance::difference(p.w, -p.z);
+        case 1: return reversed ? ExactDistance::of(p.z) : ExactDistance::difference(p.w, p.z);
+        case 2: return side(p.x);
+        case 3: return side(-p.x);
+        case 4: return side(p.y);
+        case 5: return side(-p.y);
+        default: return ExactDistance::difference(p.w, double(wEps) * s);
         }
     }
 };

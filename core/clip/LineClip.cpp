@@ -35,13 +35,147 @@ void clampOnto(const Planes& planes, typename Planes::Point& p, unsigned mask) {
             planes.snap(k, p);
 }
 
+/// The line L(t) = (1 − t)·P0 + t·P1 against a plane set, with every decision exact. The
+/// distances d_k(P0), d_k(P1) are held as exact expansions of the endpoints (and the planes'
+/// constants) scaled by one power of two, 2^-E, that brings the largest magnitude to [1, 2):
+/// the scaling is exact, and no product formed below can overflow. Where L crosses plane k,
+/// d_j = (d0_k·d1_j − d1_k·d0_j) / (d0_k − d1_k), so which side of plane j the crossing lies on,
+/// and with it the order of two crossings, is the sign of an exact expansion; each coordinate
+/// of the crossing, (d0_k·P1 − d1_k·P0) / (d0_k − d1_k), is one division of the exact numerator
+/// and denominator, each rounded once. The arithmetic is in double for float32 inputs too (a
+/// float is a double, and products of floats scaled this way never leave double's range).
+template <class Planes> class ExactLine {
+public:
+    using Point = typename Planes::Point;
+    using T = typename Point::value_type;
+    static constexpr int kDims = Point::length();
+    using PointD = glm::vec<kDims, double, glm::defaultp>;
+
+    ExactLine(const Planes& planes, const Point& P0, const Point& P1, unsigned mask)
+        : P0_(P0), P1_(P1) {
+        double m = planes.maxConstant();
+        for (int i = 0; i < kDims; ++i)
+            m = std::max({m, std::abs(double(P0[i])), std::abs(double(P1[i]))});
+        exp_ = m > 0.0 ? std::ilogb(m) : 0;
+        const double s = std::ldexp(1.0, -exp_);
+        for (int i = 0; i < kDims; ++i) {
+            a_[i] = std::ldexp(double(P0[i]), -exp_);
+            b_[i] = std::ldexp(double(P1[i]), -exp_);
+        }
+        for (int k = 0; k < Planes::kCount; ++k)
+            if ((mask >> k) & 1u) {
+                d0_[size_t(k)] = planes.distExact(k, a_, s);
+                d1_[size_t(k)] = planes.distExact(k, b_, s);
+            }
+    }
+
+    /// Whether plane j holds (d_j ≥ 0) where the line crosses plane k (d0_k ≠ d1_k).
+    bool insideAtCrossing(int j, int k) const {
+        if (j == k)
+            return true;
+        const ExactDistance &d0k = d0_[size_t(k)], &d1k = d1_[size_t(k)];
+        Expansion<2 * kCrossTerms> num;
+        num.addProduct(d0k, d1_[size_t(j)]);
+        Expansion<kCrossTerms> cross;
+        cross.addProduct(d1k, d0_[size_t(j)]);
+        num.subtract(cross);
+        Expansion<8> den = difference(k);
+        return num.sign() * den.sign() >= 0;
+    }
+
+    /// The outcode (over `mask`) of the point where the line crosses plane k, exactly.
+    unsigned codeAtCrossing(int k, unsigned mask) const {
+        unsigned code = 0;
+        for (int j = 0; j < Planes::kCount; ++j)
+            if (((mask >> j) & 1u) && !insideAtCrossing(j, k))
+                code |= 1u << j;
+        return code;
+    }
+
+    /// t_k = d0_k / (d0_k − d1_k), from the exact numerator and denominator.
+    double param(int k) const {
+        const double t = d0_[size_t(k)].value() / difference(k).value();
+        return std::clamp(t, 0.0, 1.0);
+    }
+
+    /// The point where the line crosses plane k: every coordinate within a few units in the
+    /// last place of the exact one (see LineClip.h), and between the endpoints' coordinates.
+    Point cut(int k) const {
+        const ExactDistance &d0 = d0_[size_t(k)], &d1 = d1_[size_t(k)];
+        if (d1.n == 0) // P1 is on the plane
+            return P1_;
+        if (d0.n == 0)
+            return P0_;
+        const double den = difference(k).value();
+        Point p;
+        for (int i = 0; i < kDims; ++i) {
+            if (P0_[i] == P1_[i]) {
+                p[i] = P0_[i];
+                continue;
+            }
+            Expansion<2 * kProductTerms> num;
+            num.addProduct(d0, b_[i]);
+            Expansion<kProductTerms> other;
+            other.addProduct(d1, a_[i]);
+            num.subtract(other);
+            const double v =
+                std::clamp(num.value() / den, std::min(a_[i], b_[i]), std::max(a_[i], b_[i]));
+            p[i] = T(std::ldexp(v, exp_));
+            p[i] = std::clamp(p[i], std::min(P0_[i], P1_[i]), std::max(P0_[i], P1_[i]));
+        }
+        return p;
+    }
+
+private:
+    /// Terms of an exact distance times a double (two per component), and times another.
+    static constexpr int kProductTerms = 2 * 4;
+    static constexpr int kCrossTerms = 4 * kProductTerms;
+    Expansion<8> difference(int k) const {
+        Expansion<8> den;
+        den.add(d0_[size_t(k)]);
+        den.subtract(d1_[size_t(k)]);
+        return den;
+    }
+
+    Point P0_, P1_;
+    PointD a_{}, b_{}; ///< the endpoints scaled by 2^-exp_
+    int exp_ = 0;
+    std::array<ExactDistance, Planes::kCount> d0_{}, d1_{};
+};
+
+/// The visible part's endpoints from the planes that cut them (−1: the endpoint is kept): the
+/// exact crossing, its cut coordinate set on the plane, any other coordinate rounded a unit
+/// outside a plane (at a corner) set on that one.
+template <class Planes>
+RawClip<typename Planes::Point>
+clippedBy(const Planes& planes, const ExactLine<Planes>& line, const typename Planes::Point& P0,
+          const typename Planes::Point& P1, unsigned mask, int k0, int k1) {
+    RawClip<typename Planes::Point> res;
+    res.outcome = ClipOutcome::Clipped;
+    res.p0 = P0, res.p1 = P1, res.t0 = 0.0, res.t1 = 1.0;
+    if (k0 >= 0) {
+        res.p0 = line.cut(k0);
+        planes.snap(k0, res.p0);
+        res.t0 = line.param(k0);
+    }
+    if (k1 >= 0) {
+        res.p1 = line.cut(k1);
+        planes.snap(k1, res.p1);
+        res.t1 = line.param(k1);
+    }
+    clampOnto(planes, res.p0, mask);
+    clampOnto(planes, res.p1, mask);
+    res.t1 = std::max(res.t1, res.t0); // equal crossings (a corner) rounded apart
+    res.moved0 = res.p0 != P0;
+    res.moved1 = res.p1 != P1;
+    return res;
+}
+
 template <class Planes, class Trace>
 RawClip<typename Planes::Point>
 cohenSutherlandT(const typename Planes::Point& P0, const typename Planes::Point& P1,
                  const Planes& planes, unsigned mask, Trace&& trace) {
-    using Point = typename Planes::Point;
-    using T = typename Point::value_type;
-    RawClip<Point> res;
+    RawClip<typename Planes::Point> res;
     unsigned c0 = codeOf(planes, P0, mask);
     unsigned c1 = codeOf(planes, P1, mask);
     trace(c0, c1);
@@ -53,75 +187,42 @@ cohenSutherlandT(const typename Planes::Point& P0, const typename Planes::Point&
     if ((c0 & c1) != 0)
         return res;
 
-    Point p0 = P0, p1 = P1;
-    T t0 = T(0), t1 = T(1);
-    auto finish = [&](ClipOutcome outcome) {
-        res.outcome = outcome;
-        if (outcome == ClipOutcome::Clipped) {
-            res.p0 = p0, res.p1 = p1, res.t0 = double(t0), res.t1 = double(t1);
-            res.moved0 = p0 != P0;
-            res.moved1 = p1 != P1;
-        }
-        return res;
-    };
+    // An endpoint outside boundary k is replaced by the crossing of boundary k with the input
+    // line, whose outcode is then exact: the visible part ends on the planes k0 and k1.
+    const ExactLine<Planes> line(planes, P0, P1, mask);
+    int k0 = -1, k1 = -1;
     for (int pass = 0; pass < 3; ++pass) {
         for (int k : Planes::kOrder) {
             const unsigned bit = 1u << k;
-            const bool out0 = (c0 & bit) != 0;
-            const bool out1 = (c1 & bit) != 0;
-            if (!((mask & bit) && (out0 || out1)))
+            if (!(mask & bit) || !((c0 | c1) & bit))
                 continue;
-            // The crossing of boundary k on the original segment: t = d0 / (d0 − d1).
-            const T d0 = planes.dist(k, P0);
-            const T d1 = planes.dist(k, P1);
-            if (out0) {
-                const T t = d0 != d1 ? crossing(d0, d1) : t0;
-                if (t > t0) {
-                    t0 = std::min(t, t1);
-                    p0 = lerp(P0, P1, t0);
-                }
-                planes.snap(k, p0);
-                c0 = codeOf(planes, p0, mask);
+            if (c0 & bit) {
+                k0 = k;
+                c0 = line.codeAtCrossing(k, mask);
             } else {
-                const T t = d0 != d1 ? crossing(d0, d1) : t1;
-                if (t < t1) {
-                    t1 = std::max(t, t0);
-                    p1 = lerp(P0, P1, t1);
-                }
-                planes.snap(k, p1);
-                c1 = codeOf(planes, p1, mask);
+                k1 = k;
+                c1 = line.codeAtCrossing(k, mask);
             }
             trace(c0, c1);
+            if ((c0 & c1) != 0) {
+                res.outcome = ClipOutcome::Rejected;
+                return res;
+            }
             if ((c0 | c1) == 0)
-                return finish(ClipOutcome::Clipped);
-            if ((c0 & c1) != 0)
-                return finish(ClipOutcome::Rejected);
+                return clippedBy(planes, line, P0, P1, mask, k0, k1);
         }
     }
-    // Only rounding can leave a code set after three passes: the endpoints are within rounding
-    // of the region, so clamp them onto it.
-    clampOnto(planes, p0, mask);
-    clampOnto(planes, p1, mask);
-    return finish(ClipOutcome::Clipped);
+    // Not reached: with exact outcodes each boundary moves an endpoint at most once.
+    return clippedBy(planes, line, P0, P1, mask, k0, k1);
 }
 
 template <class Planes>
 RawClip<typename Planes::Point> liangBarskyT(const typename Planes::Point& P0,
                                              const typename Planes::Point& P1, const Planes& planes,
                                              unsigned mask) {
-    using Point = typename Planes::Point;
-    using T = typename Point::value_type;
-    RawClip<Point> res;
-    std::array<T, Planes::kCount> d0{}, d1{};
-    unsigned c0 = 0, c1 = 0;
-    for (int k = 0; k < Planes::kCount; ++k) {
-        if (!((mask >> k) & 1u))
-            continue;
-        d0[size_t(k)] = planes.dist(k, P0);
-        d1[size_t(k)] = planes.dist(k, P1);
-        c0 |= d0[size_t(k)] < 0 ? 1u << k : 0u;
-        c1 |= d1[size_t(k)] < 0 ? 1u << k : 0u;
-    }
+    RawClip<typename Planes::Point> res;
+    const unsigned c0 = codeOf(planes, P0, mask);
+    const unsigned c1 = codeOf(planes, P1, mask);
     if ((c0 | c1) == 0) {
         res.outcome = ClipOutcome::TrivialAccept;
         res.p0 = P0, res.p1 = P1, res.t0 = 0.0, res.t1 = 1.0;
@@ -130,44 +231,29 @@ RawClip<typename Planes::Point> liangBarskyT(const typename Planes::Point& P0,
     if ((c0 & c1) != 0)
         return res;
 
-    // Entering boundaries raise t0, leaving boundaries lower t1.
-    T t0 = T(0), t1 = T(1);
+    // Entering boundaries (P0 outside) raise t0, leaving ones (P1 outside) lower t1. Crossing k
+    // comes after crossing k0 of an entering boundary when the line is still outside k at
+    // k0's crossing, and before crossing k1 of a leaving one when it is already outside there.
+    const ExactLine<Planes> line(planes, P0, P1, mask);
     int k0 = -1, k1 = -1;
     for (int k : Planes::kOrder) {
-        if (!((mask >> k) & 1u))
+        const unsigned bit = 1u << k;
+        if (!(mask & bit))
             continue;
-        const T a = d0[size_t(k)], b = d1[size_t(k)];
-        if (a < 0) {
-            const T t = crossing(a, b);
-            if (t > t0)
-                t0 = t, k0 = k;
-        } else if (b < 0) {
-            const T t = crossing(a, b);
-            if (t < t1)
-                t1 = t, k1 = k;
+        if (c0 & bit) {
+            if (k0 < 0 || !line.insideAtCrossing(k, k0))
+                k0 = k;
+        } else if (c1 & bit) {
+            if (k1 < 0 || !line.insideAtCrossing(k, k1))
+                k1 = k;
         }
     }
-    if (t0 > t1) {
+    // Nothing is visible when the line leaves through k1 before it enters through k0.
+    if (k0 >= 0 && k1 >= 0 && !line.insideAtCrossing(k1, k0)) {
         res.outcome = ClipOutcome::Rejected;
         return res;
     }
-    Point p0 = P0, p1 = P1;
-    if (k0 >= 0) {
-        p0 = lerp(P0, P1, t0);
-        planes.snap(k0, p0);
-    }
-    if (k1 >= 0) {
-        p1 = lerp(P0, P1, t1);
-        planes.snap(k1, p1);
-    }
-    // Interpolated coordinates may sit one rounding outside another boundary.
-    clampOnto(planes, p0, mask);
-    clampOnto(planes, p1, mask);
-    res.outcome = ClipOutcome::Clipped;
-    res.p0 = p0, res.p1 = p1, res.t0 = double(t0), res.t1 = double(t1);
-    res.moved0 = p0 != P0;
-    res.moved1 = p1 != P1;
-    return res;
+    return clippedBy(planes, line, P0, P1, mask, k0, k1);
 }
 
 /// Back to double; an endpoint that was not cut is returned exactly as given.

@@ -44,13 +44,30 @@ struct OutcodePair {
 
 // Cohen–Sutherland as in the lecture: trivial accept (both codes 0) and reject (AND ≠ 0); else
 // the boundaries are visited in the order of the lecture's example (l, r, b, t; in 3-D near,
-// far first), and an endpoint outside the boundary is replaced by the intersection of the
-// segment with it, until the segment is trivially accepted or rejected. t is always taken on
-// the original segment, so t0/t1 are exact parameters of the input. At most three passes over
-// the boundaries (one is enough in exact arithmetic; a second absorbs rounding); after that the
-// endpoints are within rounding of the region and are clamped onto it.
-// Non-finite endpoint: InputError naming it; with Precision::Float32 the inputs are rounded to
-// float, everything is computed in float, and an input that overflows float is an InputError.
+// far first), and an endpoint outside the boundary is replaced by the intersection of the input
+// line with it, until the segment is trivially accepted or rejected.
+//
+// Exact at every magnitude (both algorithms, every region, float32 and float64): each decision
+// — which side of a boundary a crossing lies on, which of two crossings comes first, whether
+// anything is visible — is made exactly, with expansions of the endpoints scaled by a power of
+// two (core/clip/Expansion.h), and
+//  - the cut coordinate of a cut endpoint equals the boundary exactly (x = l, y = t, z = −w …);
+//  - every other coordinate is the exact intersection of the input line with the boundary,
+//    rounded: its relative error is at most 5·2^-53 in float64 (one rounding each of the exact
+//    numerator and denominator and of their quotient), and at most 2^-24 + 2^-50 in float32 (the
+//    same, then the rounding to float), plus half the smallest subnormal for a result that
+//    falls in the subnormal range; a coordinate of a corner may instead be set exactly on the
+//    second boundary when it rounds a unit outside it;
+//  - so a cut endpoint lies on the input line to within those few units in the last place of
+//    its own coordinates, not of the endpoints', whatever the endpoints' magnitude (1e-30 and
+//    1e30 mixed, up to DBL_MAX), and nothing overflows for finite input.
+// In float64 this holds while every nonzero coordinate and bound is within a factor 2^450 of
+// the largest (beyond that, products of the scaled values can underflow and the bound gains an
+// absolute 2^-1000 of the largest magnitude); in float32 it always holds. t0/t1 are the crossings'
+// parameters rounded (relative error a few units of 2^-53). An endpoint that was not cut is
+// returned as given. Non-finite endpoint: InputError naming it; with Precision::Float32 the inputs
+// are rounded to float first (an input that overflows float is an InputError) and every result is a
+// float.
 
 LineClip2D cohenSutherland2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window,
                              Precision precision = Precision::Float64);
@@ -65,6 +82,7 @@ LineClipHomogeneous cohenSutherlandClip(Vec4 p0, Vec4 p1, Precision precision = 
 // Liang–Barsky: with d_k(P) the inside distance to boundary k, the visible interval is
 // t0 = max over entering boundaries (d_k(P0) < 0) of d_k(P0) / (d_k(P0) − d_k(P1)) and
 // t1 = min over leaving boundaries (d_k(P1) < 0) of the same; nothing is visible when t0 > t1.
+// The maxima, minima and t0 > t1 are decided exactly and the endpoints computed as above.
 // Trivial accept/reject are reported by the same outcode tests as Cohen–Sutherland.
 
 LineClip2D liangBarsky2D(Vec2 p0, Vec2 p1, const ClipWindow2D& window,
