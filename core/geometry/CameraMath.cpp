@@ -3,6 +3,7 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -38,21 +39,31 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     if (!isFinite(eye) || !isFinite(target) || !isFinite(up))
         fail("eye, target and up must be finite, got eye " + str(eye) + ", target " + str(target) +
              ", up " + str(up));
+    // A direction whose squared length would overflow or underflow is divided by its largest
+    // component first (length then in [1, √3]), so the test below depends on directions only.
+    const auto unit = [](const Vec3& a) {
+        const double len = glm::length(a);
+        if (len > 1e-150 && len < 1e150)
+            return a / len;
+        const Vec3 s = a / std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)});
+        return s / glm::length(s);
+    };
     const Vec3 back = eye - target;
-    const double dist = glm::length(back);
-    if (!(dist > 0.0))
+    if (!isFinite(back))
+        fail("eye " + str(eye) + " and target " + str(target) + " are too far apart to subtract");
+    if (back == Vec3(0.0))
         fail("eye and target are the same point " + str(eye) + "; there is no view direction");
-    const double upLen = glm::length(up);
-    if (!(upLen > 0.0))
+    if (up == Vec3(0.0))
         fail("up must not be the zero vector");
-    const Vec3 n = back / dist;
-    const Vec3 side = glm::cross(up / upLen, n);
+    const Vec3 n = unit(back);
+    const Vec3 side = glm::cross(unit(up), n);
     const double sideLen = glm::length(side);
     // |up × n| = sin θ of the angle between the unit vectors. Each component of the cross
     // product carries an absolute rounding error of a few ulps of 1, so the direction of
     // u = (up × n)/|up × n| is uncertain by about 1e-16 / sin θ radians: up to sin θ = 1e-10
     // (1e-6 rad of doubt) the basis is sound; only an up vector closer to the view direction
-    // than that is refused. The test is relative: up is normalized first.
+    // than that is refused. The test is relative: up and the view direction are normalized
+    // first, so it holds for any magnitude of either (1e-300 or 1e300 alike).
     if (!(sideLen >= kMinUpSine))
         fail("up " + str(up) + " is parallel to the view direction (target − eye = " + str(-back) +
              ") within a sine of 1e-10; choose an up vector that is not along the view "
@@ -60,6 +71,12 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     Basis b;
     b.n = n;
     b.u = side / sideLen;
+    // Near the limit the same rounding also tilts u out of the plane ⟂ n, by up to
+    // 1e-16 / sin θ; one Gram–Schmidt step puts it back, so the basis stays orthonormal to
+    // rounding (only its roll about n keeps that uncertainty). Not needed, and not done, for
+    // an up vector well away from the view direction.
+    if (sideLen < 1e-3)
+        b.u = glm::normalize(b.u - glm::dot(b.u, n) * n);
     b.v = glm::cross(b.n, b.u);
     return b;
 }

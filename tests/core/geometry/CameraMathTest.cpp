@@ -64,6 +64,54 @@ TEST(CameraMath, UpNearlyAlongTheViewDirection) {
     EXPECT_THROW(finalizeCamera(tooClose), InputError);
 }
 
+// Both sides of the tolerance, sin θ ≥ 1e-10 between up and the view direction, with sin θ
+// taken from a long double evaluation of |up × d| / (|up| |d|) (independent of the code): a
+// margin of 1 % either side of the boundary, in several directions and at magnitudes from
+// 1e-300 to 1e300 of up and of eye − target (whose squares would underflow or overflow).
+TEST(CameraMath, UpToleranceIsRelativeAndHoldsOnBothSides) {
+    using LD = long double;
+    const auto sine = [](const Vec3& a, const Vec3& b) {
+        const LD ax = a.x, ay = a.y, az = a.z, bx = b.x, by = b.y, bz = b.z;
+        const LD cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+        return std::sqrt(cx * cx + cy * cy + cz * cz) /
+               (std::sqrt(ax * ax + ay * ay + az * az) * std::sqrt(bx * bx + by * by + bz * bz));
+    };
+    int accepted = 0, refused = 0;
+    for (Vec3 dir : {Vec3(0, -1, 0), Vec3(0.6, 0, -0.8), Vec3(1, 2, -3)})
+        for (Vec3 side : {Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0.3, -0.4, 0.5)})
+            for (double margin : {1.01, 0.99})
+                for (double upScale : {1.0, 1e-300, 1e300, 3e-7})
+                    for (double distScale : {1.0, 1e-290, 1e290}) {
+                        const Vec3 d = glm::normalize(dir);
+                        const Vec3 perp = glm::normalize(side - glm::dot(side, d) * d);
+                        if (!isFinite(perp))
+                            continue;
+                        const Vec3 up = upScale * (-d + 1e-10 * margin * perp);
+                        const Vec3 eye = distScale * Vec3(0.5, 0.25, 2.0);
+                        const Vec3 target = eye + distScale * dir;
+                        const LD sinTheta = sine(up, target - eye);
+                        ASSERT_NEAR(double(sinTheta), 1e-10 * margin, 1e-13);
+                        Camera c = makeCamera(eye, target, up);
+                        if (margin > 1) {
+                            EXPECT_NO_THROW(finalizeCamera(c))
+                                << "sin " << double(sinTheta) << " scale " << upScale << ", "
+                                << distScale;
+                            // The basis is orthonormal and looks along dir.
+                            EXPECT_NEAR(glm::dot(c.n, d), -1.0, 1e-15);
+                            EXPECT_NEAR(glm::dot(c.u, c.n), 0.0, 1e-15);
+                            EXPECT_NEAR(glm::length(c.u), 1.0, 1e-15);
+                            ++accepted;
+                        } else {
+                            EXPECT_THROW(finalizeCamera(c), InputError)
+                                << "sin " << double(sinTheta) << " scale " << upScale << ", "
+                                << distScale;
+                            ++refused;
+                        }
+                    }
+    EXPECT_GT(accepted, 50);
+    EXPECT_GT(refused, 50);
+}
+
 TEST(CameraMath, BasisOblique) {
     // eye (1,2,3), target (4,6,3): n = −(3,4,0)/5; up (0,0,1) not perpendicular to n is fine:
     // u = normalize(up × n) = (4,−3,0)/5, v = n × u = (0,0,1).
