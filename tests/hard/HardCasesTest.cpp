@@ -67,6 +67,22 @@ protected:
     int runs_ = 0;
 };
 
+/// The primitive-id plane of a sink.image FILE.raw (header line, depth f64, id i32).
+std::vector<int32_t> primIdsOf(const std::string& rawFile) {
+    std::ifstream in(rawFile, std::ios::binary);
+    std::string magic;
+    int width = 0, height = 0;
+    in >> magic >> width >> height;
+    in.ignore(1 << 20, '\n');
+    EXPECT_EQ(magic, "RFBUF1") << rawFile;
+    const size_t n = size_t(std::max(0, width)) * size_t(std::max(0, height));
+    in.seekg(std::streamoff(n * sizeof(double)), std::ios::cur);
+    std::vector<int32_t> ids(n);
+    in.read(reinterpret_cast<char*>(ids.data()), std::streamsize(n * sizeof(int32_t)));
+    EXPECT_TRUE(in.good()) << rawFile;
+    return ids;
+}
+
 std::array<int, 3> rgbAt(const Image& image, int x, int y) {
     const size_t i = 4 * (size_t(y) * size_t(image.width) + size_t(x));
     return {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
@@ -326,7 +342,8 @@ TEST_F(HardCase, SceneOneMillionFromTheOriginMatchesTheOriginInFloat64) {
 // The same through mesh files: a torus written with %.17g at the origin and placed 1e6 away by
 // transform.model, against the torus written 1e6 away in the file itself. The reader keeps
 // every coordinate as the double its text names (a float32 reader kept 1/16 of a unit there),
-// so the world positions are the same doubles and the pictures the same, pixel for pixel.
+// so the world positions are the same doubles and the pictures the same, pixel for pixel; the
+// primitive-id planes too (the same triangle seen at every pixel, not only the same colour).
 TEST_F(HardCase, MeshFileOneMillionFromTheOriginMatchesTheOneMovedThere) {
     const double t = 1e6;
     const Mesh torus = makeTorus(1.0, 0.4, 48, 24);
@@ -357,11 +374,26 @@ TEST_F(HardCase, MeshFileOneMillionFromTheOriginMatchesTheOneMovedThere) {
     moved.push_back("mesh.path=" + tmp("torus_origin.obj"));
     inFile.push_back("mesh.path=" + tmp("torus_far.obj"));
     inFile[0] = setVec3("model.translate", 0, 0, 0); // movedScene's first: the translation
+    moved.push_back("image.raw=true");
+    inFile.push_back("image.raw=true");
+    const int first = runs_;
     const Image a = render("lit_scene.json", moved);
     const Image b = render("lit_scene.json", inFile);
     ASSERT_EQ(a.width, 160);
     EXPECT_GT(pixelsUnlikeTheCorner(a), 3000u);
     EXPECT_EQ(differingPixels(a, b), 0u);
+    const std::vector<int32_t> idsA =
+        primIdsOf(tmp("out" + std::to_string(first)) + "/image.png.raw");
+    const std::vector<int32_t> idsB =
+        primIdsOf(tmp("out" + std::to_string(first + 1)) + "/image.png.raw");
+    ASSERT_EQ(idsA.size(), size_t(160 * 120));
+    size_t covered = 0, differ = 0;
+    for (size_t i = 0; i < idsA.size(); ++i) {
+        covered += idsA[i] >= 0;
+        differ += idsA[i] != idsB[i];
+    }
+    EXPECT_GT(covered, 3000u);
+    EXPECT_EQ(differ, 0u) << "of " << covered << " covered pixels";
 }
 
 TEST_F(HardCase, SceneOneMillionFromTheOriginInFloat32StaysNearTheObject) {
