@@ -15,7 +15,8 @@ std::string Mesh::describe() const {
     std::ostringstream s;
     s << "mesh@" << spaceName(space) << ": " << vertexCount() << " vertices, " << triangleCount()
       << " triangles" << (normals.empty() ? "" : ", vertex normals")
-      << (faceNormals.empty() ? "" : ", face normals") << (colors.empty() ? "" : ", colours");
+      << (faceNormals.empty() ? "" : ", face normals") << (colors.empty() ? "" : ", colours")
+      << (depthRange == DepthRange::Reversed ? ", reversed depth" : "");
     return s.str();
 }
 
@@ -32,8 +33,14 @@ std::string Points::describe() const {
 std::string Camera::describe() const {
     std::ostringstream s;
     s << "camera: " << (projection == ProjectionKind::Perspective ? "perspective" : "orthographic")
-      << ", eye (" << eye.x << ", " << eye.y << ", " << eye.z << "), near " << near << ", far "
-      << far << ", " << width << "x" << height;
+      << ", eye (" << eye.x << ", " << eye.y << ", " << eye.z << "), near " << near;
+    if (infiniteFar)
+        s << ", infinite far";
+    else
+        s << ", far " << far;
+    if (depth == DepthRange::Reversed)
+        s << ", reversed depth";
+    s << ", " << width << "x" << height;
     return s.str();
 }
 

@@ -81,6 +81,22 @@ struct PixelLighting {
     Precision precision = Precision::Float32;
 };
 
+/// Where clip-space z and screen depth put the near and far planes (the camera's `depth`;
+/// transform.projection gives it to the mesh, and the clippers, the viewport and the visibility
+/// stages read it there).
+enum class DepthRange {
+    /// −w ≤ z ≤ w, near at z = −w, far at z = w (OpenGL); screen depth (z/w + 1)/2: 0 at near,
+    /// 1 at far.
+    Standard,
+    /// 0 ≤ z ≤ w, near at z = w, far at z = 0; screen depth z/w: 1 at near, 0 at far, computed
+    /// without the cancellation of 1 − d, so depth keeps its relative precision far away.
+    Reversed,
+};
+template <> struct ChoiceNames<DepthRange> {
+    static constexpr std::array<std::pair<DepthRange, std::string_view>, 2> values{
+        {{DepthRange::Standard, "standard"}, {DepthRange::Reversed, "reversed"}}};
+};
+
 /// A triangle mesh as structure-of-arrays. Per-vertex arrays are empty or have one entry per
 /// position; per-face arrays are empty or have one entry per triangle. Every array is shared:
 /// copying a Mesh copies no element, and a stage replaces only the arrays it changes (a write
@@ -100,6 +116,8 @@ struct Mesh : Value {
     std::vector<Material> materials{Material{}};
     ShadingMode shading = ShadingMode::None;
     std::shared_ptr<const PixelLighting> pixelLighting; ///< set for Phong shading
+    /// In clip and screen space: how z holds depth (set by transform.projection).
+    DepthRange depthRange = DepthRange::Standard;
 
     /// Records that the triangles wind counter-clockwise seen from outside (orientOutward would
     /// flip none) for exactly the current positions and indices buffers. The procedural shapes,
@@ -155,7 +173,9 @@ enum class ProjectionKind { Perspective, Orthographic };
 
 /// A camera with its derived basis and matrices.
 /// @brief cameraFromWorld uses the look-at basis u, v, n (n points from the target to the eye,
-/// so the camera looks down −n); clipFromCamera is the normalizing projection.
+/// so the camera looks down −n); clipFromCamera is the normalizing projection (transform.projection
+/// takes x, y and w from it and computes z exactly, see clipDepth). Defaults: standard depth,
+/// a finite far plane.
 struct Camera : Value {
     Vec3 eye{0.0, 0.0, 5.0};
     Vec3 target{0.0};
@@ -164,7 +184,11 @@ struct Camera : Value {
     double fovyDeg = 45.0;
     double d = 0.0; ///< projection-plane distance; 0 when fovy is used
     double near = 0.1;
-    double far = 100.0;
+    double far = 100.0; ///< not used when infiniteFar
+    /// Perspective only: no far plane (far → ∞): depth n/(distance) reversed, 1 − n/(distance)
+    /// standard.
+    bool infiniteFar = false;
+    DepthRange depth = DepthRange::Standard;
     double left = -1, right = 1, bottom = -1, top = 1; ///< window on the near/projection plane
     int width = 640;
     int height = 480;

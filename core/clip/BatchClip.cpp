@@ -66,6 +66,7 @@ struct MeshBuilder {
         out.materials = in.materials;
         out.shading = in.shading;
         out.pixelLighting = in.pixelLighting;
+        out.depthRange = in.depthRange;
         // Room for the common case, most triangles kept whole: no regrowth and copying.
         const size_t nv = in.vertexCount(), nf = in.triangleCount();
         positions.reserve(nv);
@@ -250,16 +251,19 @@ Mesh clipMeshHomogeneous(const Mesh& in, ClipMethod method, double guardBand, Pr
     if (precision == Precision::Float32) {
         HomogeneousPlanes<float> planes;
         planes.g = float(g);
+        planes.reversed = in.depthRange == DepthRange::Reversed;
         codes = vertexCodes(in, planes, kClipPlanesAll, identity);
     } else {
         HomogeneousPlanes<double> planes;
         planes.g = g;
+        planes.reversed = in.depthRange == DepthRange::Reversed;
         codes = vertexCodes(in, planes, kClipPlanesAll, identity);
     }
     return clipMesh(in, codes, counters, [&](const uint32_t tri[3]) {
         const std::array<Vec4, 3> p{in.positions[tri[0]], in.positions[tri[1]],
                                     in.positions[tri[2]]};
-        return clipTriangleHomogeneous(p, kClipPlanesAll, precision, g);
+        return clipTriangleHomogeneous(p, kClipPlanesAll, precision, g, kDefaultWEpsilon,
+                                       in.depthRange);
     });
 }
 

@@ -25,9 +25,11 @@ unsigned outcode3D(Vec3 p, const ClipBox3D& box) {
     return detail::codeOf(detail::BoxPlanes<double>(box), p, 0x3Fu);
 }
 
-unsigned outcodeClip(Vec4 pClip) {
+unsigned outcodeClip(Vec4 pClip, bool reversed) {
     detail::checkPoint("outcodeClip", "pClip", pClip);
-    return detail::codeOf(detail::HomogeneousPlanes<double>{}, pClip, 0x3Fu);
+    detail::HomogeneousPlanes<double> planes;
+    planes.reversed = reversed;
+    return detail::codeOf(planes, pClip, 0x3Fu);
 }
 
 std::string outcodeString(unsigned code, int bits) {
@@ -39,7 +41,7 @@ std::string outcodeString(unsigned code, int bits) {
 
 bool insideWindow(Vec2 p, const ClipWindow2D& window) { return outcode2D(p, window) == 0; }
 bool insideBox(Vec3 p, const ClipBox3D& box) { return outcode3D(p, box) == 0; }
-bool insideClipVolume(Vec4 pClip) { return outcodeClip(pClip) == 0; }
+bool insideClipVolume(Vec4 pClip, bool reversed) { return outcodeClip(pClip, reversed) == 0; }
 
 double intersectPlane(Vec3 p0, Vec3 p1, Vec4 plane) {
     detail::checkPoint("intersectPlane", "P0", p0);

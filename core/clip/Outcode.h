@@ -49,8 +49,9 @@ unsigned outcode2D(Vec2 p, const ClipWindow2D& window);
 /// Outcode of `p` against `box` (six bits, kOut3Top … kOut3Near). Non-finite p: InputError.
 unsigned outcode3D(Vec3 p, const ClipBox3D& box);
 /// Outcode of a clip-space point against the OpenGL volume −w ≤ x ≤ w, −w ≤ y ≤ w, −w ≤ z ≤ w
-/// (near is z = −w, far is z = w). Six bits as outcode3D. Non-finite p: InputError.
-unsigned outcodeClip(Vec4 pClip);
+/// (near is z = −w, far is z = w); `reversed`: 0 ≤ z ≤ w instead (near z = w, far z = 0, the
+/// camera's reversed depth). Six bits as outcode3D. Non-finite p: InputError.
+unsigned outcodeClip(Vec4 pClip, bool reversed = false);
 
 /// The code written as the lecture does, most significant bit first: outcodeString(9, 4) = "1001".
 std::string outcodeString(unsigned code, int bits);
@@ -58,7 +59,7 @@ std::string outcodeString(unsigned code, int bits);
 /// Point clipping (closed regions: points on the boundary are inside). Non-finite: InputError.
 bool insideWindow(Vec2 p, const ClipWindow2D& window);
 bool insideBox(Vec3 p, const ClipBox3D& box);
-bool insideClipVolume(Vec4 pClip);
+bool insideClipVolume(Vec4 pClip, bool reversed = false);
 
 /// t where L(t) = (1 − t)·P0 + t·P1 meets the plane A·x + B·y + C·z + D = 0, plane = (A, B, C, D):
 /// with d(P) = A·x + B·y + C·z + D, d(L(t)) = (1 − t)·d0 + t·d1 = 0 gives t = d0 / (d0 − d1).

@@ -139,7 +139,8 @@ void checkWindowArgs(const char* fn, double l, double r, double b, double t) {
 } // namespace
 
 ClippedPolygon clipTriangleHomogeneous(std::span<const Vec4, 3> pClip, unsigned planeMask,
-                                       Precision precision, double guardBand, double wEps) {
+                                       Precision precision, double guardBand, double wEps,
+                                       DepthRange range) {
     const char* fn = "clipTriangleHomogeneous";
     static const char* kNames[3] = {"pClip[0]", "pClip[1]", "pClip[2]"};
     for (int i = 0; i < 3; ++i)
@@ -156,17 +157,19 @@ ClippedPolygon clipTriangleHomogeneous(std::span<const Vec4, 3> pClip, unsigned 
         HomogeneousPlanes<float> planes;
         planes.g = float(guardBand);
         planes.wEps = float(wEps);
+        planes.reversed = range == DepthRange::Reversed;
         return clipTriangleT(input, planes, mask, &fromVec4);
     }
     HomogeneousPlanes<double> planes;
     planes.g = guardBand;
     planes.wEps = wEps;
+    planes.reversed = range == DepthRange::Reversed;
     return clipTriangleT(input, planes, mask, &fromVec4);
 }
 
 ClippedPolygon clipTriangleGuardBand(std::span<const Vec4, 3> pClip, double guardBand,
-                                     Precision precision, double wEps) {
-    return clipTriangleHomogeneous(pClip, kClipPlanesAll, precision, guardBand, wEps);
+                                     Precision precision, double wEps, DepthRange range) {
+    return clipTriangleHomogeneous(pClip, kClipPlanesAll, precision, guardBand, wEps, range);
 }
 
 Frustum makePerspectiveFrustum(double fovyDeg, double aspect, double near, double far) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/Math.h"
+#include "core/Values.h"
 #include "core/clip/LineClip.h"
 #include "core/clip/Outcode.h"
 
@@ -54,17 +55,21 @@ struct ClippedPolygon {
 /// t = d_in / (d_in − d_out), always measured from its inside vertex, so a shared edge gives the
 /// same point in both triangles; the cut coordinate is then set exactly on the plane.
 /// guardBand = g ≥ 1 widens the x/y planes. Precision::Float32 rounds the inputs to float and
-/// computes in float. Non-finite input, g < 1 or wEps < 0: InputError.
+/// computes in float. With DepthRange::Reversed the depth planes are those of 0 ≤ z ≤ w (near
+/// w − z, snapped to z = w; far z, snapped to z = 0). Non-finite input, g < 1 or wEps < 0:
+/// InputError.
 ClippedPolygon clipTriangleHomogeneous(std::span<const Vec4, 3> pClip,
                                        unsigned planeMask = kClipPlanesAll,
                                        Precision precision = Precision::Float64,
-                                       double guardBand = 1.0, double wEps = kDefaultWEpsilon);
+                                       double guardBand = 1.0, double wEps = kDefaultWEpsilon,
+                                       DepthRange range = DepthRange::Standard);
 
 /// Guard-band clipping: only near, far, w ≥ ε and |x|, |y| ≤ g·w are clipped analytically; what
 /// lies between the viewport and the guard band is left to the rasterizer's scissor.
 ClippedPolygon clipTriangleGuardBand(std::span<const Vec4, 3> pClip, double guardBand,
                                      Precision precision = Precision::Float64,
-                                     double wEps = kDefaultWEpsilon);
+                                     double wEps = kDefaultWEpsilon,
+                                     DepthRange range = DepthRange::Standard);
 
 // Frustum plane indices (same bit order as outcode3D: planes[k] ↔ bit 1 << k).
 inline constexpr int kFrustumNear = 0;

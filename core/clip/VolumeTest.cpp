@@ -22,8 +22,10 @@ template <class Outcode> VolumeTest classify(const Mesh& mesh, Outcode outcode) 
 } // namespace
 
 VolumeTest classifyClipSpace(const Mesh& mesh) {
-    return classify(
-        mesh, [](const Vec4& p) { return outcodeClip(p) | (p.w > kDefaultWEpsilon ? 0u : kOutW); });
+    const bool reversed = mesh.depthRange == DepthRange::Reversed;
+    return classify(mesh, [reversed](const Vec4& p) {
+        return outcodeClip(p, reversed) | (p.w > kDefaultWEpsilon ? 0u : kOutW);
+    });
 }
 
 VolumeTest classifyFrustum(const Mesh& mesh, const Frustum& frustum) {

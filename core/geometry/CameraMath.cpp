@@ -2,6 +2,7 @@
 #include "core/geometry/CameraMath.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -93,7 +94,97 @@ Mat4 cameraFromBasis(const Basis& b, const Vec3& eye) {
     return m;
 }
 
+template <class T> T clipDepthIn(const DepthMap& map, T n, T f, T zCamera, T wCamera) {
+    const T e = -zCamera; // distance in front of the eye (times w)
+    const bool standard = map.range == DepthRange::Standard;
+    if (map.projection == ProjectionKind::Perspective) {
+        if (map.infiniteFar)
+            return standard ? e - T(2) * n * wCamera : n * wCamera;
+        if (standard) {
+            const T r = (e - n * wCamera) / (f - n); // 0 at near, 1 at far, exactly
+            return T(2) * f * r - e;
+        }
+        return n * ((f * wCamera - e) / (f - n)); // n·1 at near, n·0 at far
+    }
+    if (standard)
+        return T(2) * ((e - n * wCamera) / (f - n)) - wCamera;
+    return (f * wCamera - e) / (f - n);
+}
+
+/// The z row of clipFromCamera for clipDepth's map, as coefficients of z and w.
+void setDepthRow(Mat4& m, const DepthMap& map) {
+    const double n = map.near, f = map.far;
+    double a, b;
+    if (map.projection == ProjectionKind::Perspective) {
+        if (map.infiniteFar) {
+            a = map.range == DepthRange::Standard ? -1.0 : 0.0; // z_clip = −z − 2n or n
+            b = map.range == DepthRange::Standard ? -2.0 * n : n;
+        } else { // reversed: z_clip = n(f + z)/(f − n)
+            a = n / (f - n);
+            b = n * f / (f - n);
+        }
+    } else { // reversed: z_clip = (f + z)/(f − n)
+        a = 1.0 / (f - n);
+        b = f / (f - n);
+    }
+    m[0][2] = 0.0;
+    m[1][2] = 0.0;
+    m[2][2] = a;
+    m[3][2] = b;
+}
+
 } // namespace
+
+DepthMap depthMapOf(const Camera& camera) {
+    DepthMap map;
+    map.projection = camera.projection;
+    map.range = camera.depth;
+    map.near = camera.near;
+    map.far = camera.far;
+    map.infiniteFar = camera.infiniteFar;
+    return map;
+}
+
+double clipDepth(const DepthMap& map, double zCamera, double wCamera) {
+    return clipDepthIn(map, map.near, map.far, zCamera, wCamera);
+}
+
+float clipDepth(const DepthMap& map, float zCamera, float wCamera) {
+    const float n = float(map.near), f = float(map.far);
+    if (!map.infiniteFar && !(f > n && std::isfinite(2.0f * f)))
+        return float(clipDepthIn(map, map.near, map.far, double(zCamera), double(wCamera)));
+    return clipDepthIn(map, n, f, zCamera, wCamera);
+}
+
+SharedArray<Vec4> projectToClip(std::span<const Vec4> pCamera, const Camera& camera,
+                                Precision precision, int threads) {
+    const DepthMap map = depthMapOf(camera);
+    std::vector<Vec4> out(pCamera.size());
+    const Vec4* src = pCamera.data();
+    Vec4* dst = out.data();
+    if (precision == Precision::Float64) {
+        const Mat4& m = camera.clipFromCamera;
+        parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                Vec4 p = m * src[i];
+                p.z = clipDepth(map, src[i].z, src[i].w);
+                dst[i] = p;
+            }
+        });
+    } else {
+        // transformPoints' float32 path (the matrix rounded to float once), z by clipDepth.
+        const Mat4f m(camera.clipFromCamera);
+        parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                const Vec4f q(src[i]);
+                Vec4f p = m * q;
+                p.z = clipDepth(map, q.z, q.w);
+                dst[i] = Vec4(p);
+            }
+        });
+    }
+    return out;
+}
 
 Mat4 lookAtMatrix(const Vec3& eye, const Vec3& target, const Vec3& up) {
     return cameraFromBasis(lookAtBasis(eye, target, up), eye);
@@ -131,7 +222,9 @@ void finalizeCamera(Camera& camera) {
                      camera.bottom, camera.top})
         if (!std::isfinite(x))
             fail("near, far, fovy, d and the window must be finite");
-    if (!(camera.near < camera.far))
+    if (camera.infiniteFar && camera.projection != ProjectionKind::Perspective)
+        fail("infinite_far needs a perspective projection (an orthographic box has a far face)");
+    if (!camera.infiniteFar && !(camera.near < camera.far))
         fail("near (" + str(camera.near) + ") must be smaller than far (" + str(camera.far) + ")");
     const double aspect = double(camera.width) / double(camera.height);
     if (camera.projection == ProjectionKind::Perspective) {
@@ -172,6 +265,8 @@ void finalizeCamera(Camera& camera) {
         camera.clipFromCamera = frustumMatrix(s * camera.left, s * camera.right, s * camera.bottom,
                                               s * camera.top, camera.near, camera.far);
     }
+    if (camera.depth == DepthRange::Reversed || camera.infiniteFar)
+        setDepthRow(camera.clipFromCamera, depthMapOf(camera));
 }
 
 Vec3 projectToPlane(const Vec3& pCamera, double d) {

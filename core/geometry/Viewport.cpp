@@ -39,24 +39,26 @@ std::string divideProblem(const Vec4& pClip) {
 
 /// Window-to-viewport of NDC to pixels, the divide done first: the three steps in closed form.
 template <typename T>
-glm::tvec4<T, glm::defaultp> toScreen(const glm::tvec4<T, glm::defaultp>& pClip, T width,
-                                      T height) {
+glm::tvec4<T, glm::defaultp> toScreen(const glm::tvec4<T, glm::defaultp>& pClip, T width, T height,
+                                      bool reversed) {
     const T invW = T(1) / pClip.w;
     const T xNdc = pClip.x * invW, yNdc = pClip.y * invW, zNdc = pClip.z * invW;
-    // u = 0 + (x + 1)·W/2, v = H + (y + 1)·(0 − H)/2, depth = (z + 1)/2.
+    // u = 0 + (x + 1)·W/2, v = H + (y + 1)·(0 − H)/2, depth = (z + 1)/2 (reversed: z, which
+    // keeps the relative precision of z_clip/w_clip where depth goes to 0).
     return {(xNdc + T(1)) * (width * T(0.5)), height - (yNdc + T(1)) * (height * T(0.5)),
-            (zNdc + T(1)) * T(0.5), pClip.w};
+            reversed ? zNdc : (zNdc + T(1)) * T(0.5), pClip.w};
 }
 
 /// The same into a viewport at (x0, y0): u = x0 + …, v = (y0 + H) − … (x0 = y0 = 0 adds
 /// exact zeros, so the bytes are those of toScreen).
 template <typename T>
 glm::tvec4<T, glm::defaultp> toViewport(const glm::tvec4<T, glm::defaultp>& pClip, T x0, T y0,
-                                        T width, T height) {
+                                        T width, T height, bool reversed) {
     const T invW = T(1) / pClip.w;
     const T xNdc = pClip.x * invW, yNdc = pClip.y * invW, zNdc = pClip.z * invW;
     return {x0 + (xNdc + T(1)) * (width * T(0.5)),
-            (y0 + height) - (yNdc + T(1)) * (height * T(0.5)), (zNdc + T(1)) * T(0.5), pClip.w};
+            (y0 + height) - (yNdc + T(1)) * (height * T(0.5)),
+            reversed ? zNdc : (zNdc + T(1)) * T(0.5), pClip.w};
 }
 
 } // namespace
@@ -79,11 +81,11 @@ Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double
     return toViewport * scale * toOrigin;
 }
 
-Vec4 screenFromClip(const Vec4& pClip, int width, int height) {
+Vec4 screenFromClip(const Vec4& pClip, int width, int height, DepthRange range) {
     requireSize(width, height);
     if (std::string problem = divideProblem(pClip); !problem.empty())
         throw InputError("viewport: vertex " + problem);
-    return toScreen<double>(pClip, double(width), double(height));
+    return toScreen<double>(pClip, double(width), double(height), range == DepthRange::Reversed);
 }
 
 Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads) {
@@ -100,6 +102,7 @@ Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precisio
         throw InputError("viewport: size must be at least 1 × 1, got " +
                          std::to_string(rect.width) + " × " + std::to_string(rect.height));
     const double x0 = rect.x, y0 = rect.y, width = rect.width, height = rect.height;
+    const bool reversed = clip.depthRange == DepthRange::Reversed;
     Mesh screen = clip; // shares every array but the positions
     screen.space = Space::Screen;
     const size_t n = clip.positions.size();
@@ -122,10 +125,10 @@ Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precisio
                 return;
             }
             if (precision == Precision::Float64) {
-                dst[i] = toViewport<double>(p, x0, y0, width, height);
+                dst[i] = toViewport<double>(p, x0, y0, width, height, reversed);
             } else {
                 const glm::vec4 r = toViewport<float>(glm::vec4(p), float(x0), float(y0),
-                                                      float(width), float(height));
+                                                      float(width), float(height), reversed);
                 if (!(r.w > 0.0f)) { // w rounded to 0 in float
                     noteBad(i);
                     return;
@@ -144,6 +147,21 @@ Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precisio
     }
     screen.positions = std::move(out);
     return screen;
+}
+
+Mesh standardDepthMesh(const Mesh& screen) {
+    if (screen.depthRange != DepthRange::Reversed)
+        return screen;
+    Mesh out = screen;
+    const size_t n = screen.positions.size();
+    std::vector<Vec4> positions(n);
+    const Vec4* src = screen.positions.data();
+    for (size_t i = 0; i < n; ++i)
+        positions[i] = Vec4(src[i].x, src[i].y, 1.0 - src[i].z, src[i].w);
+    out.positions = std::move(positions);
+    out.depthRange = DepthRange::Standard;
+    out.outwardMark = {};
+    return out;
 }
 
 Lines viewportLines(const Lines& clip, const ViewportRect& rect, Precision precision) {

@@ -16,15 +16,22 @@ Mat4 windowToViewport(double xmin, double xmax, double ymin, double ymax, double
 /// pNdc = pClip.xyz / pClip.w, then NDC [−1, 1]² → pixels [0, W] × [0, H] with y flipped
 /// (windowToViewport(−1, 1, −1, 1, 0, W, H, 0)), so NDC y = +1 is row 0 at the top.
 /// Returns (x_pixels, y_pixels, depth = (z_ndc + 1)/2 ∈ [0, 1] inside the frustum, w_clip):
-/// w_clip is kept for perspective-correct interpolation.
+/// w_clip is kept for perspective-correct interpolation. With DepthRange::Reversed depth is
+/// z_ndc itself (1 at near, 0 at far), never formed as 1 − d.
 /// Throws InputError when w ≤ 0 (the vertex is at or behind the eye: the mesh must be clipped
 /// first) or a coordinate is not finite.
-Vec4 screenFromClip(const Vec4& pClip, int width, int height);
+Vec4 screenFromClip(const Vec4& pClip, int width, int height,
+                    DepthRange range = DepthRange::Standard);
 
 /// screenFromClip for every vertex (in `precision`) on `threads` workers (0 = every core, same
 /// bytes for any count); the mesh moves to Space::Screen and shares every other array with
-/// `clip`. Errors name the first vertex that cannot be divided.
+/// `clip` (its depthRange too, which picks the depth map of screenFromClip). Errors name the
+/// first vertex that cannot be divided.
 Mesh viewportMesh(const Mesh& clip, int width, int height, Precision precision, int threads = 1);
+
+/// A screen mesh with reversed depth (z = depth z/w, 1 near) as standard depth 1 − z (0 near),
+/// depthRange Standard; every other array shared. A standard mesh is returned as it is.
+Mesh standardDepthMesh(const Mesh& screen);
 
 /// A viewport rectangle in pixels: x, y of its top-left corner (row 0 at the top), its size.
 struct ViewportRect {

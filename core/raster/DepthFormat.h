@@ -66,6 +66,18 @@ constexpr bool depthPasses(DepthFormat format, DepthCompare compare, uint32_t in
                                                   : compareStored(compare, incoming, stored);
 }
 
+/// The compare with its operands exchanged (less ↔ greater, lequal ↔ gequal; the symmetric ones
+/// unchanged): a test in depth terms on depths stored in reversed order (1 near, 0 far).
+constexpr DepthCompare mirrored(DepthCompare compare) {
+    switch (compare) {
+    case DepthCompare::Less: return DepthCompare::Greater;
+    case DepthCompare::LessEqual: return DepthCompare::GreaterEqual;
+    case DepthCompare::Greater: return DepthCompare::Less;
+    case DepthCompare::GreaterEqual: return DepthCompare::LessEqual;
+    default: return compare;
+    }
+}
+
 /// Distance between adjacent stored values around `depth` (the depth resolution there):
 /// 1/(2^n − 1) for unorm, the float spacing of d (or of 1 − d when reversed) for float.
 double depthStep(DepthFormat format, double depth, int digits = kDefaultDecimalDigits);

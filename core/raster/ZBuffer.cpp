@@ -596,6 +596,7 @@ struct FrameContext {
     Framebuffer* fb;
     const SurfaceShading* shading;
     DepthFormat format;
+    bool reversedRange; ///< the mesh's depth is reversed (1 near): fb.depth gets 1 − decoded
     int subpixelBits;
     bool perspective;
     bool lanes;          ///< weights four pixels at a time (AVX2)
@@ -815,6 +816,9 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                         depth[k] = double(from[k]) / f.decimalScale;
                     break;
                 }
+                if (f.reversedRange)
+                    for (int k = 0; k < n; ++k)
+                        depth[k] = 1.0 - depth[k];
             }
             std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
             px = end;
@@ -1087,6 +1091,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     // The tiles cover the drawn rect; with a scissor the rest is cleared beforehand. Either
     // way the depth buffer starts at the far plane.
     const bool startFar = clear;
+    const bool reversedRange = mesh.depthRange == DepthRange::Reversed;
     if (clear && rect != PixelRect::ofSize(fb.width, fb.height)) {
         clearFramebuffer(fb, *settings.clearTo, threads);
         clear = false;
@@ -1179,11 +1184,16 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             ++ch.counters.rasterized;
             if (anyOffset) {
                 const Material& material = mesh.materialOf(f);
-                if (material.offsetFactor != 0.0 || material.offsetUnits != 0.0)
+                if (material.offsetFactor != 0.0 || material.offsetUnits != 0.0) {
+                    // Reversed depth: farther is smaller, and the coarsest stored values are
+                    // at the largest depth, as in the standard order.
                     t.offset = polygonOffset(
                         settings.format, material.offsetFactor, material.offsetUnits,
                         depthSlope(t.x, t.y, t.z, s), std::min({t.z[0], t.z[1], t.z[2]}),
                         std::max({t.z[0], t.z[1], t.z[2]}), settings.decimalDigits);
+                    if (reversedRange)
+                        t.offset = -t.offset;
+                }
             }
             const uint32_t k = uint32_t(ch.setups.size());
             ch.setups.push_back(t);
@@ -1203,11 +1213,16 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
 
     if (total.rasterized > 0) {
         ScanFns scan;
-        scanFunctions(settings.format, settings.compare, settings.vectorScan, scan);
+        // Reversed depth stores larger values nearer: the test in depth terms is the mirrored
+        // one on stored values (less → greater), and the buffer starts at 0.
+        scanFunctions(settings.format,
+                      reversedRange ? mirrored(settings.compare) : settings.compare,
+                      settings.vectorScan, scan);
         FrameContext fc{&mesh,
                         &fb,
                         &shading,
                         settings.format,
+                        reversedRange,
                         s,
                         settings.raster.perspectiveCorrect,
                         settings.vectorScan && lanesAvailable(),
@@ -1231,7 +1246,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         const DepthFormat format = settings.format;
         std::vector<ZBufferCounters> tileCounters(tileCount);
         const int digits = settings.decimalDigits;
-        const uint32_t far = encodeDepth(format, 1.0, digits);
+        const uint32_t far = encodeDepth(format, reversedRange ? 0.0 : 1.0, digits);
         // Depth testing of tile ti's triangles in mesh order, from the stored depth the
         // framebuffer starts with.
         const auto drawTile = [&](TileState& st, size_t ti) {
@@ -1248,8 +1263,10 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 }
                 const double* depth = &fb.depth[fb.index(0, py)];
                 for (int px = st.rect.x0; px < st.rect.x1; ++px)
-                    st.stored[row + px] =
-                        depth[px] == 1.0 ? far : encodeDepth(format, depth[px], digits);
+                    st.stored[row + px] = depth[px] == 1.0 ? far
+                                          : reversedRange
+                                              ? encodeDepth(format, 1.0 - depth[px], digits)
+                                              : encodeDepth(format, depth[px], digits);
             }
             for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
                 st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);

@@ -92,7 +92,12 @@ SurfaceShading defaultSurfaceShading(const Mesh& mesh);
 /// starts from fb.depth (encoded in `format`), so a cleared framebuffer (depth 1) starts at
 /// the far plane; with settings.clearTo it starts cleared. Triangles are set up once, binned into
 /// screen tiles in mesh order; each tile is owned by one thread, so the result is the same bytes
-/// for every thread count. `counters` is overwritten. Throws InputError for bad indices, faceIds of
+/// for every thread count. A mesh with DepthRange::Reversed (depth z/w: 1 near, 0 far) is
+/// stored as it is (float32: float(z/w), with its relative precision), the buffer starts at
+/// encoded depth 0 and the stored test is mirrored(compare), so `compare` keeps its meaning in
+/// depth terms (less: the nearer fragment wins); fb.depth still holds 0 near, 1 far
+/// (1 − the decoded value) and the framebuffer's depth 1 maps to stored 0. `counters` is
+/// overwritten. Throws InputError for bad indices, faceIds of
 /// the wrong size, non-finite or out-of-range vertices, w ≤ 0, or a framebuffer whose arrays do not
 /// match its size.
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
