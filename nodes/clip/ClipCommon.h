@@ -44,6 +44,7 @@ inline std::optional<Shortcut> clipShortcut(VolumeTest test) {
                         empty->materials = mesh->materials;
                         empty->shading = mesh->shading;
                         empty->pixelLighting = mesh->pixelLighting;
+                        empty->depthRange = mesh->depthRange;
                         ctx.setOutput("mesh", empty);
                     }};
 }

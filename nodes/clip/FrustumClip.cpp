@@ -7,16 +7,18 @@
 namespace rf::nodes {
 
 namespace {
-/// The camera's view volume as six camera-space planes.
+/// The camera's view volume as six camera-space planes. An infinite far plane (perspective only)
+/// is put at 2^1000, beyond any distance whose projection is finite in float64.
 Frustum frustumOf(const Camera& c) {
     if (c.projection == ProjectionKind::Orthographic)
         return makeOrthographicFrustum(c.left, c.right, c.bottom, c.top, c.near, c.far);
+    const double far = c.infiniteFar ? 0x1p1000 : c.far;
     if (c.d > 0) {
         // The window lies on the plane z = −d; scaled to the near plane it is the same pyramid.
         double s = c.near / c.d;
-        return makeWindowFrustum(c.left * s, c.right * s, c.bottom * s, c.top * s, c.near, c.far);
+        return makeWindowFrustum(c.left * s, c.right * s, c.bottom * s, c.top * s, c.near, far);
     }
-    return makeWindowFrustum(c.left, c.right, c.bottom, c.top, c.near, c.far);
+    return makeWindowFrustum(c.left, c.right, c.bottom, c.top, c.near, far);
 }
 } // namespace
 

@@ -10,7 +10,8 @@ void registerHomogeneousClip(Registry& registry) {
     NodeDecl d;
     d.type = "clip.homogeneous";
     d.brief = "clip space → clip space: Sutherland–Hodgman against the six planes −w ≤ x,y,z ≤ w "
-              "(and w ≥ ε), before the divide; every attribute interpolated";
+              "(0 ≤ z ≤ w with the camera's reversed depth, and w ≥ ε), before the divide; every "
+              "attribute interpolated";
     d.inputs = {inPort("mesh", "mesh@clip", "projected triangles")};
     d.outputs = {outPort("mesh", "mesh@clip", "triangles inside the view volume, face ids kept")};
     d.params = {precisionParam()};

@@ -30,6 +30,7 @@ std::string paramOfCameraError(const std::string& message) {
     for (auto [prefix, param] : {std::pair{"eye and target", "target"},
                                  {"up", "up"},
                                  {"near", "near"},
+                                 {"infinite_far", "infinite_far"},
                                  {"fovy", "fovy_deg"},
                                  {"projection-plane", "d"},
                                  {"the window", "window"}})
@@ -49,6 +50,8 @@ Camera cameraFromParams(const Json& p) {
     camera.d = p["d"].get<double>();
     camera.near = p["near"].get<double>();
     camera.far = p["far"].get<double>();
+    camera.infiniteFar = p["infinite_far"].get<bool>();
+    camera.depth = *choiceFromName<DepthRange>(p["depth_range"].get<std::string>());
     camera.width = p["width"].get<int>();
     camera.height = p["height"].get<int>();
     double aspect = double(camera.width) / double(camera.height);
@@ -104,7 +107,15 @@ void registerCamera(Registry& registry) {
             .atLeast(0)
             .readWhen("projection", {"perspective"}),
         ParamDecl::number("near", 0.1, "near plane distance (> 0 for perspective)"),
-        ParamDecl::number("far", 100.0, "far plane distance (> near)"),
+        ParamDecl::number("far", 100.0, "far plane distance (> near; not used with infinite_far)"),
+        ParamDecl::boolean("infinite_far", false,
+                           "perspective only: no far plane (the limit far → ∞), nothing is "
+                           "clipped for distance; an error with an orthographic projection"),
+        ParamDecl::choice("depth_range", "standard", {"standard", "reversed"},
+                          "clip z and screen depth: standard −w ≤ z ≤ w, depth 0 at near, 1 at "
+                          "far; reversed 0 ≤ z ≤ w, depth z/w: 1 at near, 0 at far, kept in "
+                          "relative precision (the z-buffer then clears to 0 and compares "
+                          "greater)"),
         ParamDecl::json("window", nullptr, "null | [l, r, b, t]",
                         "window on the projection plane (orthographic box, or the d plane); "
                         "null = from fovy_deg and the aspect ratio",

@@ -1,7 +1,8 @@
-// camera → clip: the normalizing perspective or orthographic matrix (before the divide).
+// camera → clip: the normalizing perspective or orthographic matrix (before the divide), z exact
+// at the near and far planes.
 #include "nodes/transform/ProjectionTransform.h"
 
-#include "core/geometry/Transform.h"
+#include "core/geometry/CameraMath.h"
 #include "nodes/Common.h"
 
 namespace rf::nodes {
@@ -9,8 +10,9 @@ namespace rf::nodes {
 void registerProjectionTransform(Registry& registry) {
     NodeDecl d;
     d.type = "transform.projection";
-    d.brief = "camera → clip: p_clip = clipFromCamera · p_camera; the view volume becomes "
-              "−w ≤ x, y, z ≤ w";
+    d.brief = "camera → clip: p_clip = clipFromCamera · p_camera, z computed so the near and far "
+              "planes land exactly on z = −w and z = w; the view volume becomes −w ≤ x, y, z ≤ w "
+              "(0 ≤ z ≤ w, near at z = w, with the camera's reversed depth)";
     d.inputs = {inPort("mesh", "mesh@camera", "the scene in camera coordinates"),
                 inPort("camera", "camera", "the camera (its projection)")};
     d.outputs = {outPort("mesh", "mesh@clip", "homogeneous clip coordinates, w kept")};
@@ -20,8 +22,8 @@ void registerProjectionTransform(Registry& registry) {
         auto camera = ctx.input<Camera>("camera");
         auto out = std::make_shared<Mesh>(*mesh); // shares every array but the positions
         out->space = Space::Clip;
-        out->positions = transformPoints(mesh->positions, camera->clipFromCamera, ctx.precision(),
-                                         ctx.threads());
+        out->positions = projectToClip(mesh->positions, *camera, ctx.precision(), ctx.threads());
+        out->depthRange = camera->depth;
         out->outwardMark = {};
         ctx.count("vertices", double(out->vertexCount()));
         ctx.setOutput("mesh", out);

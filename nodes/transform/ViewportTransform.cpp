@@ -29,8 +29,9 @@ ViewportRect viewportRect(const NodeContext& ctx, const Camera& camera) {
 void registerViewportTransform(Registry& registry) {
     NodeDecl d;
     d.type = "transform.viewport";
-    d.brief = "clip → screen: divide by w, then NDC [−1, 1]² → pixels [0, W] × [0, H] (row 0 at "
-              "the top), depth (z + 1)/2, w kept";
+    d.brief =
+        "clip → screen: divide by w, then NDC [−1, 1]² → pixels [0, W] × [0, H] (row 0 at "
+        "the top), depth (z + 1)/2 (z with the camera's reversed depth: 1 near, 0 far), w kept";
     d.inputs = {inPort("mesh", "mesh@clip", "clipped geometry (w > 0 everywhere)"),
                 inPort("camera", "camera", "gives the viewport size")};
     d.outputs = {outPort("mesh", "mesh@screen", "(x px, y px, depth in [0, 1], w)")};

@@ -23,7 +23,7 @@ void registerBsp(Registry& registry) {
         backgroundParam(),
     };
     d.execute = [](NodeContext& ctx) {
-        auto mesh = ctx.input<Mesh>("mesh");
+        auto mesh = withStandardDepth(ctx.input<Mesh>("mesh"));
         BspSettings settings;
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");

@@ -35,7 +35,7 @@ void registerPainter(Registry& registry) {
                     }),
     };
     d.execute = [](NodeContext& ctx) {
-        auto mesh = ctx.input<Mesh>("mesh");
+        auto mesh = withStandardDepth(ctx.input<Mesh>("mesh"));
         PainterSettings settings;
         settings.key = *parsePainterKey(ctx.string("key"));
         settings.raster = rasterSettings(ctx);

@@ -23,7 +23,7 @@ void registerRaycast(Registry& registry) {
             .atMost(4096),
     };
     d.execute = [](NodeContext& ctx) {
-        auto mesh = ctx.input<Mesh>("mesh");
+        auto mesh = withStandardDepth(ctx.input<Mesh>("mesh"));
         RaycastSettings settings;
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.cellSize = int(ctx.integer("cell_size"));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/engine/Node.h"
+#include "core/geometry/Viewport.h"
 #include "core/raster/Triangle.h"
 #include "core/raster/ZBuffer.h"
 #include "nodes/Common.h"
@@ -40,6 +41,15 @@ inline ParamDecl backgroundParam() {
     return ParamDecl::json("background", Json::array({0.06, 0.06, 0.08}), "[r, g, b]",
                            "colour of pixels no triangle covers",
                            [](const Json& v) { return checkVec3In(v, 0, 1); });
+}
+
+/// The mesh with standard screen depth (standardDepthMesh), for the stages that order by depth
+/// and have no reversed buffer (painter, raycast, BSP); their framebuffer depth is then the
+/// z-buffer's, so --swap compares like with like.
+inline std::shared_ptr<const Mesh> withStandardDepth(std::shared_ptr<const Mesh> mesh) {
+    if (mesh->depthRange != DepthRange::Reversed)
+        return mesh;
+    return std::make_shared<Mesh>(standardDepthMesh(*mesh));
 }
 
 /// The subpixel_bits, perspective_correct and fill_rule params as kernel settings.

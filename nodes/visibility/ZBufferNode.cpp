@@ -17,8 +17,10 @@ void registerZBuffer(Registry& registry) {
     d.params = {
         ParamDecl::choice("depth_format", "float32",
                           {"unorm16", "unorm24", "float32", "float32_reversed", "decimal"},
-                          "how depth is stored (reversed: 1 − z in float, compare greater; "
-                          "decimal: rounded to decimal_digits digits, as in the lecture)"),
+                          "how depth is stored (float32_reversed: 1 − z in float, compare "
+                          "greater; decimal: rounded to decimal_digits digits, as in the "
+                          "lecture); for reversed-Z precision far away use float32 with the "
+                          "camera's depth_range reversed"),
         ParamDecl::integer("decimal_digits", kDefaultDecimalDigits,
                            "digits of the decimal depth format: 0.89485 stores as 0.895 with 3")
             .atLeast(1)
@@ -28,7 +30,9 @@ void registerZBuffer(Registry& registry) {
             "compare", "less",
             {"never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always"},
             "depth test, in depth terms (less: the nearer fragment wins), as "
-            "glDepthFunc"),
+            "glDepthFunc; with the camera's reversed depth_range the buffer holds z/w (1 near), "
+            "is cleared to 0 and the stored test is the mirrored one (less → greater, lequal → "
+            "gequal), so the same value keeps the nearer fragment"),
         ParamDecl::boolean("depth_write", true,
                            "a passing fragment stores its depth (off: as glDepthMask(GL_FALSE), "
                            "later fragments test against the depth before it)"),

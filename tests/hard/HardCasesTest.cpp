@@ -396,6 +396,29 @@ TEST_F(HardCase, MeshFileOneMillionFromTheOriginMatchesTheOneMovedThere) {
     EXPECT_EQ(differ, 0u) << "of " << covered << " covered pixels";
 }
 
+// The camera's depth_range and infinite_far through the CLI: reversed depth (clip 0 ≤ z ≤ w,
+// z-buffer storing z/w, cleared to 0, mirrored compare) and an infinite far plane order the
+// torus's surfaces as standard depth does, so the picture is the same pixel for pixel; an
+// infinite far plane with an orthographic camera is refused with exit 2, naming the param.
+TEST_F(HardCase, ReversedDepthAndInfiniteFarGiveTheSamePicture) {
+    const Image standard = render("lit_scene.json", {});
+    ASSERT_EQ(standard.width, 160);
+    for (const std::vector<std::string>& sets :
+         {std::vector<std::string>{"camera.depth_range=reversed"},
+          std::vector<std::string>{"camera.infinite_far=true"},
+          std::vector<std::string>{"camera.depth_range=reversed", "camera.infinite_far=true"},
+          std::vector<std::string>{"camera.depth_range=reversed", "clip.precision=float64",
+                                   "projection.precision=float64"}}) {
+        const Image other = render("lit_scene.json", sets);
+        EXPECT_EQ(differingPixels(standard, other), 0u) << sets[0] << " " << sets.back();
+    }
+    auto r = run("lit_scene.json", {"camera.projection=orthographic", "camera.infinite_far=true"},
+                 "ortho");
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("param \"infinite_far\""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("orthographic"), std::string::npos) << r.err;
+}
+
 TEST_F(HardCase, SceneOneMillionFromTheOriginInFloat32StaysNearTheObject) {
     // At 1e6 a float keeps 1/16 of a unit (ulp(1e6) = 2^-4), against a torus tube of radius
     // 0.4: the picture changes. What float32 must still do is bound the change. Each camera
