@@ -2,7 +2,9 @@
 #include "core/geometry/CameraMath.h"
 
 #include "core/Error.h"
+#include "core/Parallel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -38,21 +40,31 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     if (!isFinite(eye) || !isFinite(target) || !isFinite(up))
         fail("eye, target and up must be finite, got eye " + str(eye) + ", target " + str(target) +
              ", up " + str(up));
+    // A direction whose squared length would overflow or underflow is divided by its largest
+    // component first (length then in [1, √3]), so the test below depends on directions only.
+    const auto unit = [](const Vec3& a) {
+        const double len = glm::length(a);
+        if (len > 1e-150 && len < 1e150)
+            return a / len;
+        const Vec3 s = a / std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)});
+        return s / glm::length(s);
+    };
     const Vec3 back = eye - target;
-    const double dist = glm::length(back);
-    if (!(dist > 0.0))
+    if (!isFinite(back))
+        fail("eye " + str(eye) + " and target " + str(target) + " are too far apart to subtract");
+    if (back == Vec3(0.0))
         fail("eye and target are the same point " + str(eye) + "; there is no view direction");
-    const double upLen = glm::length(up);
-    if (!(upLen > 0.0))
+    if (up == Vec3(0.0))
         fail("up must not be the zero vector");
-    const Vec3 n = back / dist;
-    const Vec3 side = glm::cross(up / upLen, n);
+    const Vec3 n = unit(back);
+    const Vec3 side = glm::cross(unit(up), n);
     const double sideLen = glm::length(side);
     // |up × n| = sin θ of the angle between the unit vectors. Each component of the cross
     // product carries an absolute rounding error of a few ulps of 1, so the direction of
     // u = (up × n)/|up × n| is uncertain by about 1e-16 / sin θ radians: up to sin θ = 1e-10
     // (1e-6 rad of doubt) the basis is sound; only an up vector closer to the view direction
-    // than that is refused. The test is relative: up is normalized first.
+    // than that is refused. The test is relative: up and the view direction are normalized
+    // first, so it holds for any magnitude of either (1e-300 or 1e300 alike).
     if (!(sideLen >= kMinUpSine))
         fail("up " + str(up) + " is parallel to the view direction (target − eye = " + str(-back) +
              ") within a sine of 1e-10; choose an up vector that is not along the view "
@@ -60,6 +72,12 @@ Basis lookAtBasis(const Vec3& eye, const Vec3& target, const Vec3& up) {
     Basis b;
     b.n = n;
     b.u = side / sideLen;
+    // Near the limit the same rounding also tilts u out of the plane ⟂ n, by up to
+    // 1e-16 / sin θ; one Gram–Schmidt step puts it back, so the basis stays orthonormal to
+    // rounding (only its roll about n keeps that uncertainty). Not needed, and not done, for
+    // an up vector well away from the view direction.
+    if (sideLen < 1e-3)
+        b.u = glm::normalize(b.u - glm::dot(b.u, n) * n);
     b.v = glm::cross(b.n, b.u);
     return b;
 }
@@ -76,7 +94,97 @@ Mat4 cameraFromBasis(const Basis& b, const Vec3& eye) {
     return m;
 }
 
+template <class T> T clipDepthIn(const DepthMap& map, T n, T f, T zCamera, T wCamera) {
+    const T e = -zCamera; // distance in front of the eye (times w)
+    const bool standard = map.range == DepthRange::Standard;
+    if (map.projection == ProjectionKind::Perspective) {
+        if (map.infiniteFar)
+            return standard ? e - T(2) * n * wCamera : n * wCamera;
+        if (standard) {
+            const T r = (e - n * wCamera) / (f - n); // 0 at near, 1 at far, exactly
+            return T(2) * f * r - e;
+        }
+        return n * ((f * wCamera - e) / (f - n)); // n·1 at near, n·0 at far
+    }
+    if (standard)
+        return T(2) * ((e - n * wCamera) / (f - n)) - wCamera;
+    return (f * wCamera - e) / (f - n);
+}
+
+/// The z row of clipFromCamera for clipDepth's map, as coefficients of z and w.
+void setDepthRow(Mat4& m, const DepthMap& map) {
+    const double n = map.near, f = map.far;
+    double a, b;
+    if (map.projection == ProjectionKind::Perspective) {
+        if (map.infiniteFar) {
+            a = map.range == DepthRange::Standard ? -1.0 : 0.0; // z_clip = −z − 2n or n
+            b = map.range == DepthRange::Standard ? -2.0 * n : n;
+        } else { // reversed: z_clip = n(f + z)/(f − n)
+            a = n / (f - n);
+            b = n * f / (f - n);
+        }
+    } else { // reversed: z_clip = (f + z)/(f − n)
+        a = 1.0 / (f - n);
+        b = f / (f - n);
+    }
+    m[0][2] = 0.0;
+    m[1][2] = 0.0;
+    m[2][2] = a;
+    m[3][2] = b;
+}
+
 } // namespace
+
+DepthMap depthMapOf(const Camera& camera) {
+    DepthMap map;
+    map.projection = camera.projection;
+    map.range = camera.depth;
+    map.near = camera.near;
+    map.far = camera.far;
+    map.infiniteFar = camera.infiniteFar;
+    return map;
+}
+
+double clipDepth(const DepthMap& map, double zCamera, double wCamera) {
+    return clipDepthIn(map, map.near, map.far, zCamera, wCamera);
+}
+
+float clipDepth(const DepthMap& map, float zCamera, float wCamera) {
+    const float n = float(map.near), f = float(map.far);
+    if (!map.infiniteFar && !(f > n && std::isfinite(2.0f * f)))
+        return float(clipDepthIn(map, map.near, map.far, double(zCamera), double(wCamera)));
+    return clipDepthIn(map, n, f, zCamera, wCamera);
+}
+
+SharedArray<Vec4> projectToClip(std::span<const Vec4> pCamera, const Camera& camera,
+                                Precision precision, int threads) {
+    const DepthMap map = depthMapOf(camera);
+    std::vector<Vec4> out(pCamera.size());
+    const Vec4* src = pCamera.data();
+    Vec4* dst = out.data();
+    if (precision == Precision::Float64) {
+        const Mat4& m = camera.clipFromCamera;
+        parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                Vec4 p = m * src[i];
+                p.z = clipDepth(map, src[i].z, src[i].w);
+                dst[i] = p;
+            }
+        });
+    } else {
+        // transformPoints' float32 path (the matrix rounded to float once), z by clipDepth.
+        const Mat4f m(camera.clipFromCamera);
+        parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                const Vec4f q(src[i]);
+                Vec4f p = m * q;
+                p.z = clipDepth(map, q.z, q.w);
+                dst[i] = Vec4(p);
+            }
+        });
+    }
+    return out;
+}
 
 Mat4 lookAtMatrix(const Vec3& eye, const Vec3& target, const Vec3& up) {
     return cameraFromBasis(lookAtBasis(eye, target, up), eye);
@@ -114,7 +222,9 @@ void finalizeCamera(Camera& camera) {
                      camera.bottom, camera.top})
         if (!std::isfinite(x))
             fail("near, far, fovy, d and the window must be finite");
-    if (!(camera.near < camera.far))
+    if (camera.infiniteFar && camera.projection != ProjectionKind::Perspective)
+        fail("infinite_far needs a perspective projection (an orthographic box has a far face)");
+    if (!camera.infiniteFar && !(camera.near < camera.far))
         fail("near (" + str(camera.near) + ") must be smaller than far (" + str(camera.far) + ")");
     const double aspect = double(camera.width) / double(camera.height);
     if (camera.projection == ProjectionKind::Perspective) {
@@ -155,6 +265,8 @@ void finalizeCamera(Camera& camera) {
         camera.clipFromCamera = frustumMatrix(s * camera.left, s * camera.right, s * camera.bottom,
                                               s * camera.top, camera.near, camera.far);
     }
+    if (camera.depth == DepthRange::Reversed || camera.infiniteFar)
+        setDepthRow(camera.clipFromCamera, depthMapOf(camera));
 }
 
 Vec3 projectToPlane(const Vec3& pCamera, double d) {
