@@ -5,7 +5,7 @@ rasterflow_add_plugin(rfplugin_bench SOURCES BenchPlugin.cpp ShrinkTriangles.cpp
 # rasterflow_bench: the Google Benchmark cases (every other .cpp here).
 find_package(benchmark)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER bench_sources EXCLUDE REGEX "/(BenchPlugin|ShrinkTriangles|MesaPeer)\\.cpp$")
+list(FILTER bench_sources EXCLUDE REGEX "/(BenchPlugin|ShrinkTriangles|MesaPeer|GlPeer)\\.cpp$")
 if(bench_sources AND benchmark_FOUND)
   add_executable(rasterflow_bench ${bench_sources})
   target_link_libraries(rasterflow_bench PRIVATE RasterFlow::core RasterFlow::warnings
