@@ -109,7 +109,8 @@ Vec3f idColor(int32_t id) {
     }
 }
 
-Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads) {
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads,
+                           ColorEncoding encoding) {
     Image image;
     image.width = fb.width;
     image.height = fb.height;
@@ -125,6 +126,9 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int th
     parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             Vec3 c(fb.color[i]);
+            if (encoding == ColorEncoding::Srgb &&
+                (plane == FramebufferPlane::Color || plane == FramebufferPlane::Overflow))
+                c = Vec3(srgbFromLinear(c.x), srgbFromLinear(c.y), srgbFromLinear(c.z));
             switch (plane) {
             case FramebufferPlane::Color: break;
             case FramebufferPlane::Depth: {

@@ -3,6 +3,7 @@
 
 #include "core/Values.h"
 
+#include <cmath>
 #include <filesystem>
 
 namespace rf {
@@ -28,11 +29,27 @@ template <> struct ChoiceNames<FramebufferPlane> {
          {FramebufferPlane::Overflow, "overflow"}}};
 };
 
-/// Colour: round(255·c) per channel (linear, no gamma). Depth: grey, near = white, far and
-/// empty = black, stretched over the depth range present. Primitive id: a distinct colour per
-/// id, black where nothing was drawn. Overflow: the colour, with overflowed pixels magenta.
-/// Pixels are converted on `threads` workers (0 = every core), the same bytes for any count.
-Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads = 1);
+/// How colour is written into 8 bits: as it is (linear, as GL writes a framebuffer without
+/// GL_FRAMEBUFFER_SRGB) or through the sRGB transfer function, for display.
+enum class ColorEncoding { Linear, Srgb };
+
+/// Colour: round(255·c) per channel, c linear or sRGB-encoded (srgbFromLinear) by `encoding`.
+/// Depth: grey, near = white, far and empty = black, stretched over the depth range present.
+/// Primitive id: a distinct colour per id, black where nothing was drawn. Overflow: the colour
+/// (encoded as the colour plane), with overflowed pixels magenta. Pixels are converted on
+/// `threads` workers (0 = every core), the same bytes for any count.
+Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads = 1,
+                           ColorEncoding encoding = ColorEncoding::Linear);
+
+/// The sRGB transfer function (IEC 61966-2-1) of a linear value c, clamped to [0, 1] first:
+/// 12.92·c for c ≤ 0.0031308, else 1.055·c^(1/2.4) − 0.055 (0.5 → 0.7353569830524495).
+inline double srgbFromLinear(double c) {
+    if (!(c > 0.0))
+        return 0.0;
+    if (c >= 1.0)
+        return 1.0;
+    return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
 
 /// The 8-bit value a colour channel is written as: round(255·c), clamped to [0, 255].
 inline uint8_t colorByte(double c) {

@@ -46,6 +46,10 @@ void registerImageSink(Registry& registry) {
                             "which plane of a framebuffer to write (depth and id in false colour)"),
         ParamDecl::boolean("raw", false,
                            "also write FILE.raw with the exact depth (f64) and id (i32) planes"),
+        ParamDecl::boolean("srgb", false,
+                           "write colour through the sRGB transfer function (for display; "
+                           "linear 0.5 → 188) instead of linear, as GL writes (0.5 → 128)")
+            .readWhen("buffer", {"color", "overflow"}),
         ParamDecl::integer("compression", kPngFastCompression,
                            "zlib level of the PNG: 1 fast, 9 smallest file, 0 uncompressed "
                            "(the pixels are the same)")
@@ -58,14 +62,19 @@ void registerImageSink(Registry& registry) {
         const int compression = int(ctx.integer("compression"));
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
-            writePng(
-                file,
-                imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer"), ctx.threads()),
-                compression);
+            const ColorEncoding encoding =
+                ctx.boolean("srgb") ? ColorEncoding::Srgb : ColorEncoding::Linear;
+            writePng(file,
+                     imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer"),
+                                          ctx.threads(), encoding),
+                     compression);
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);
             ctx.count("pixels", double(fb->width) * fb->height);
         } else if (auto image = std::dynamic_pointer_cast<const Image>(value)) {
+            if (ctx.boolean("srgb"))
+                throw InputError("param \"srgb\" encodes a framebuffer's linear colour; the "
+                                 "image on \"image\" is already 8-bit");
             writePng(file, *image, compression);
             ctx.count("pixels", double(image->width) * image->height);
         } else {

@@ -76,6 +76,40 @@ TEST(Png, ColourBytesAreRoundedToNearestOnEveryThreadCount) {
         EXPECT_EQ(imageFromFramebuffer(fb, FramebufferPlane::Color, threads).rgba, one.rgba);
 }
 
+TEST(Png, SrgbTransferFunctionAtKnownValues) {
+    // IEC 61966-2-1: 12.92·c up to 0.0031308, 1.055·c^(1/2.4) − 0.055 above.
+    EXPECT_EQ(srgbFromLinear(0.0), 0.0);
+    EXPECT_EQ(srgbFromLinear(1.0), 1.0);
+    EXPECT_EQ(srgbFromLinear(-0.5), 0.0);
+    EXPECT_EQ(srgbFromLinear(2.0), 1.0);
+    EXPECT_EQ(srgbFromLinear(std::nan("")), 0.0);
+    EXPECT_DOUBLE_EQ(srgbFromLinear(0.001), 0.01292);
+    EXPECT_NEAR(srgbFromLinear(0.5), 0.7353569830524495, 1e-15);
+    EXPECT_NEAR(srgbFromLinear(0.18), 0.46135612950044164, 1e-15); // photographic mid grey
+    EXPECT_NEAR(srgbFromLinear(0.214041140482232), 0.5, 1e-12);
+    // The two pieces meet at the threshold (to the 1e-7 the standard's constants give).
+    EXPECT_NEAR(srgbFromLinear(0.0031308), 1.055 * std::pow(0.0031308, 1 / 2.4) - 0.055, 1e-7);
+    EXPECT_EQ(colorByte(srgbFromLinear(0.5)), 188);
+    EXPECT_EQ(colorByte(0.5), 128);
+}
+
+TEST(Png, SrgbEncodingChangesColourNotDepthOrIds) {
+    Framebuffer fb(3, 1);
+    fb.color = {Vec3f(0.5f, 0.18f, 0.0f), Vec3f(1.0f, 0.001f, 0.25f), Vec3f(0.0f)};
+    fb.depth = {0.2, 0.4, 1.0};
+    fb.primId = {0, 1, -1};
+    const Image linear = imageFromFramebuffer(fb, FramebufferPlane::Color);
+    const Image srgb = imageFromFramebuffer(fb, FramebufferPlane::Color, 1, ColorEncoding::Srgb);
+    EXPECT_EQ(std::vector<uint8_t>(linear.rgba.begin(), linear.rgba.begin() + 8),
+              (std::vector<uint8_t>{128, 46, 0, 255, 255, 0, 64, 255}));
+    // 0.18 → 0.46136 → 117.65 → 118; 0.25 → 0.53715 → 136.97 → 137.
+    EXPECT_EQ(std::vector<uint8_t>(srgb.rgba.begin(), srgb.rgba.begin() + 8),
+              (std::vector<uint8_t>{188, 118, 0, 255, 255, 3, 137, 255}));
+    for (auto plane : {FramebufferPlane::Depth, FramebufferPlane::PrimitiveId})
+        EXPECT_EQ(imageFromFramebuffer(fb, plane, 1, ColorEncoding::Srgb).rgba,
+                  imageFromFramebuffer(fb, plane, 1).rgba);
+}
+
 TEST(Png, CompressionOutOfRangeIsAnError) {
     const fs::path file = fs::temp_directory_path() / "rasterflow-png-level.png";
     EXPECT_THROW(writePng(file, testImage(), 10), RunError);
