@@ -20,6 +20,7 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 set(CMAKE_BUILD_RPATH "$ORIGIN")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(RasterflowInstallDirs) # the installed tree's folders and the RPATHs between them
 include(RasterflowHelpers)
 include(Sanitizers) # RASTERFLOW_SANITIZE, RASTERFLOW_FUZZ
 
@@ -50,6 +51,8 @@ endif()
 add_subdirectory(nodes)
 add_subdirectory(plugins)
 add_subdirectory(apps)
+
+include(RasterflowInstall) # cmake --install: the CLI, its plugins, headers, RasterFlowConfig
 
 if(RASTERFLOW_BUILD_TESTS)
   enable_testing()

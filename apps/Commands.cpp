@@ -1,5 +1,6 @@
 #include "apps/Commands.h"
 
+#include "apps/Graphviz.h"
 #include "apps/Probes.h"
 
 #include <unistd.h>
@@ -18,15 +19,30 @@ std::filesystem::path executableDir() {
     return ec ? std::filesystem::current_path() : exe.parent_path();
 }
 
-void loadPlugins(Registry& registry, const std::vector<std::string>& extra) {
-    loadDefaultPlugins(registry, executableDir());
-    for (auto& file : extra)
-        loadPlugin(registry, file);
+PluginPath pluginPath(const PluginOptions& options) {
+    return pluginSearchPath(executableDir(), options.pluginPaths);
 }
 
-PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options) {
+PluginPath loadPlugins(Registry& registry, const PluginOptions& options) {
+    PluginPath path = pluginPath(options);
+    loadDefaultPlugins(registry, executableDir());
+    for (auto& plugin : options.plugins)
+        loadPluginArgument(registry, path, plugin);
+    return path;
+}
+
+Graph loadGraphAndPlugins(Registry& registry, const std::string& file, const PluginOptions& options,
+                          std::vector<Diagnostic>& diagnostics) {
+    PluginPath path = loadPlugins(registry, options);
+    Graph graph = loadGraph(file, diagnostics);
+    loadGraphPlugins(registry, graph, path, diagnostics);
+    registry.setAvailablePlugins(path.available());
+    return graph;
+}
+
+PreparedGraph prepareGraph(Registry& registry, const GraphOptions& options) {
     std::vector<Diagnostic> diagnostics;
-    PreparedGraph prepared{loadGraph(options.graph, diagnostics), {}};
+    PreparedGraph prepared{loadGraphAndPlugins(registry, options.graph, options, diagnostics), {}};
     for (auto& swap : options.swaps)
         applySwap(prepared.graph, registry, swap, diagnostics);
     for (auto& set : options.sets)
@@ -60,28 +76,46 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
                              ": error: output folder holds files that are "
                              "not a RasterFlow run (no stats.json); choose another -o DIR");
     }
-    fs::create_directories(target_.parent_path());
+    // The folder's parent must exist or be creatable, and take the staging folder.
+    auto cannot = [&](const std::string& what, const fs::path& path, const std::error_code& e) {
+        return InputError(target.string() + ": error: cannot " + what + " " + path.string() + ": " +
+                          e.message() + "; choose another -o DIR");
+    };
+    fs::create_directories(target_.parent_path(), ec);
+    if (ec)
+        throw cannot("create the folder", target_.parent_path(), ec);
     staging_ = target_.parent_path() /
                ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
-    fs::remove_all(staging_);
-    fs::create_directories(staging_);
+    fs::remove_all(staging_, ec);
+    fs::create_directories(staging_, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove_all(staging_, ignored);
+        staging_.clear();
+        throw cannot("write into the folder", target_.parent_path(), ec);
+    }
 }
 
 StagingDir::~StagingDir() {
     std::error_code ec;
-    if (!committed_)
+    if (!committed_ && !staging_.empty())
         std::filesystem::remove_all(staging_, ec);
 }
 
 void StagingDir::commit() {
-    std::filesystem::remove_all(target_);
-    std::filesystem::rename(staging_, target_);
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::remove_all(target_, ec);
+    if (!ec)
+        fs::rename(staging_, target_, ec);
+    if (ec)
+        throw InputError(target_.string() + ": error: cannot replace the output folder: " +
+                         ec.message() + "; choose another -o DIR");
     committed_ = true;
 }
 
 int runCommand(const RunOptions& options, std::ostream& out) {
     Registry registry;
-    loadPlugins(registry, options.plugins);
     PreparedGraph prepared = prepareGraph(registry, options);
     const Graph& graph = prepared.graph;
 
@@ -120,23 +154,27 @@ int runCommand(const RunOptions& options, std::ostream& out) {
 
 int validateCommand(const GraphOptions& options, std::ostream& out) {
     Registry registry;
-    loadPlugins(registry, options.plugins);
     PreparedGraph prepared = prepareGraph(registry, options);
+    std::vector<Diagnostic> diagnostics;
+    checkInputFiles(prepared.graph, registry, diagnostics); // what running would read
+    throwIfAny(diagnostics);
     out << options.graph << ": ok (" << prepared.graph.nodes.size() << " nodes, "
         << prepared.graph.links.size() << " links)\n";
     return 0;
 }
 
-int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::ostream& out) {
+int explainCommand(const ExplainOptions& options, std::ostream& out) {
     Registry registry;
-    loadPlugins(registry, options.plugins);
     PreparedGraph prepared = prepareGraph(registry, options);
     const Graph& graph = prepared.graph;
     const Plan& plan = prepared.plan;
-    if (dot) {
+    if (!options.svg.empty())
+        writeSvg(graph.dot(), options.svg);
+    if (options.dot) {
         out << graph.dot();
         return 0;
     }
+
     auto types = resolveOutputTypes(graph, registry);
     out << graph.file << ": " << graph.nodes.size() << " nodes, " << graph.links.size()
         << " links\n\nruns, in this order:\n";
@@ -167,7 +205,7 @@ int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::
         out << "  " << graph.nodes[i].id << " (" << graph.nodes[i].type << "): " << plan.reasons[i]
             << "\n";
     }
-    if (!staticOnly) {
+    if (!options.staticOnly) {
         // The data-dependent rules decide while the graph runs: run it where nothing is kept.
         auto scratch = std::filesystem::temp_directory_path() /
                        ("rasterflow-explain-" + std::to_string(::getpid()));
@@ -251,7 +289,7 @@ Json declJson(const NodeDecl& decl, const Registry& registry) {
 
 } // namespace
 
-int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostream& out) {
+int nodesCommand(const PluginOptions& plugins, bool json, std::ostream& out) {
     Registry registry;
     loadPlugins(registry, plugins);
     if (json) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/engine/Engine.h"
+#include "core/engine/PluginPath.h"
 
 #include <filesystem>
 #include <iosfwd>
@@ -10,13 +11,18 @@
 
 namespace rf::cli {
 
+/// The plugins a verb loads besides the default ones, and where names are looked up.
+struct PluginOptions {
+    std::vector<std::string> plugins;     ///< --plugin FILE or NAME
+    std::vector<std::string> pluginPaths; ///< --plugin-path DIR, searched first
+};
+
 /// Options shared by the verbs that read a graph.
-struct GraphOptions {
+struct GraphOptions : PluginOptions {
     std::string graph;
     std::vector<std::string> sets;
     std::vector<std::string> swaps;
     std::vector<std::string> probes;
-    std::vector<std::string> plugins;
     bool noPrune = false;
 };
 
@@ -27,17 +33,28 @@ struct RunOptions : GraphOptions {
     bool quiet = false;
 };
 
-/// Loads the built-in plugin and every plugin found next to the executable, in
-/// RASTERFLOW_PLUGIN_PATH and given with --plugin.
-void loadPlugins(Registry& registry, const std::vector<std::string>& extra);
+/// This executable's plugin search path: the --plugin-path folders, RASTERFLOW_PLUGIN_PATH,
+/// the executable's folder and the installed plugin folder.
+PluginPath pluginPath(const PluginOptions& options);
 
-/// A loaded, overridden and validated graph with its plan; throws InputError with every
-/// problem found.
+/// Loads every plugin of the default folders (the executable's and the installed plugin
+/// folder), then each --plugin (a file, or a name looked up on the plugin path); returns the
+/// plugin path.
+PluginPath loadPlugins(Registry& registry, const PluginOptions& options);
+
+/// Loads the plugins (as loadPlugins), then the graph file and the plugins it names; problems
+/// in the graph go to `diagnostics`. Unknown node types are then hinted with the plugins on
+/// the plugin path that may provide them.
+Graph loadGraphAndPlugins(Registry& registry, const std::string& file, const PluginOptions& options,
+                          std::vector<Diagnostic>& diagnostics);
+
+/// A loaded, overridden and validated graph with its plan (plugins loaded into `registry` as
+/// loadGraphAndPlugins does); throws InputError with every problem found.
 struct PreparedGraph {
     Graph graph;
     Plan plan;
 };
-PreparedGraph prepareGraph(const Registry& registry, const GraphOptions& options);
+PreparedGraph prepareGraph(Registry& registry, const GraphOptions& options);
 
 /// A folder next to `target` that becomes `target` only when commit() is called; otherwise it
 /// is removed. The target must be new, empty, or an earlier run's output (it has a
@@ -59,12 +76,19 @@ private:
     bool committed_ = false;
 };
 
+struct ExplainOptions : GraphOptions {
+    bool dot = false;        ///< print the graph as Graphviz DOT instead
+    std::string svg;         ///< also write the graph as SVG here (Graphviz's dot)
+    bool staticOnly = false; ///< do not run the graph
+};
+
 int runCommand(const RunOptions& options, std::ostream& out);
 int validateCommand(const GraphOptions& options, std::ostream& out);
 /// Prints the plan; unless `staticOnly`, also runs the graph (outputs discarded) to report the
-/// planner's data-dependent decisions.
-int explainCommand(const GraphOptions& options, bool dot, bool staticOnly, std::ostream& out);
-int nodesCommand(const std::vector<std::string>& plugins, bool json, std::ostream& out);
+/// planner's data-dependent decisions. With `dot`, prints the graph as DOT instead; with
+/// `svg`, writes it as SVG too.
+int explainCommand(const ExplainOptions& options, std::ostream& out);
+int nodesCommand(const PluginOptions& plugins, bool json, std::ostream& out);
 
 /// The folder the running executable is in.
 std::filesystem::path executableDir();

@@ -227,9 +227,8 @@ std::string csvField(const std::string& text) {
 
 int compareCommand(const CompareOptions& options, std::ostream& out) {
     Registry registry;
-    loadPlugins(registry, options.plugins);
     std::vector<Diagnostic> diagnostics;
-    Graph base = loadGraph(options.graph, diagnostics);
+    Graph base = loadGraphAndPlugins(registry, options.graph, options, diagnostics);
     validateGraph(base, registry, diagnostics);
     throwIfAny(diagnostics);
 

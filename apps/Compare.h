@@ -11,15 +11,14 @@
 
 namespace rf::cli {
 
-struct CompareOptions {
+struct CompareOptions : PluginOptions {
     std::string graph;
     std::vector<std::string> swaps;    ///< NODE=TYPE_A,TYPE_B,...
     std::vector<std::string> sets;     ///< NODE.PARAM=V1,V2,...
     std::vector<std::string> variants; ///< explicit: "NODE=TYPE; NODE.PARAM=JSON; ..."
-    std::vector<std::string> plugins;
-    std::string reference = "exact"; ///< "exact", a variant number (1-based) or label
-    int colorThreshold = 0;          ///< 8-bit levels a channel may differ by (diffs)
-    double depthThreshold = 0.0;     ///< depth difference still counted as equal (diffs)
+    std::string reference = "exact";   ///< "exact", a variant number (1-based) or label
+    int colorThreshold = 0;            ///< 8-bit levels a channel may differ by (diffs)
+    double depthThreshold = 0.0;       ///< depth difference still counted as equal (diffs)
     std::string outDir;
     std::string metric = "auto"; ///< y axis of tradeoff.png
     int repeat = 3;

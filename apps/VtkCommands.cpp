@@ -184,7 +184,6 @@ int viewCommand(const ViewOptions& options, std::ostream& out, std::ostream& err
 
 int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostream& err) {
     Registry registry;
-    loadPlugins(registry, options.plugins);
     GraphOptions base = options;
     base.probes.clear();
     PreparedGraph first = prepareGraph(registry, base); // every graph error, before anything runs

@@ -14,6 +14,15 @@
 
 namespace {
 
+void addPluginOptions(CLI::App* cmd, rf::cli::PluginOptions& o) {
+    cmd->add_option("--plugin", o.plugins,
+                    "load a plugin: a FILE (a path with a '/' or ending in .so) or a NAME, the "
+                    "file rfplugin_NAME.so on the plugin path (repeatable)");
+    cmd->add_option("--plugin-path", o.pluginPaths,
+                    "look plugin names up in folder DIR first, before RASTERFLOW_PLUGIN_PATH, "
+                    "the executable's folder and the installed plugin folder (repeatable)");
+}
+
 void addGraphOptions(CLI::App* cmd, rf::cli::GraphOptions& o, bool overrides) {
     cmd->add_option("GRAPH", o.graph, "graph file (JSON, format rasterflow/1)")->required();
     if (overrides) {
@@ -25,7 +34,7 @@ void addGraphOptions(CLI::App* cmd, rf::cli::GraphOptions& o, bool overrides) {
                         "also save the value on NODE.PORT (into DIR/probes/), repeatable");
         cmd->add_flag("--no-prune", o.noPrune, "run every node, even those nothing reads");
     }
-    cmd->add_option("--plugin", o.plugins, "load a plugin library FILE (repeatable)");
+    addPluginOptions(cmd, o);
 }
 
 /// Messages that carry no "error:" tag yet (no location) get one.
@@ -42,6 +51,10 @@ int main(int argc, char** argv) {
                  "1 failure while running.",
                  "rasterflow"};
     app.require_subcommand(1);
+    app.set_version_flag("--version",
+                         "rasterflow " RASTERFLOW_VERSION " (plugin ABI " +
+                             std::to_string(rf::kPluginAbiVersion) + ")",
+                         "print the version and exit");
     app.set_help_all_flag("--help-all", "help for every verb");
 
     rf::cli::RunOptions run;
@@ -60,21 +73,21 @@ int main(int argc, char** argv) {
         "validate", "check a graph (types, params, links, spaces, cycles) without running it");
     addGraphOptions(validateCmd, validate, true);
 
-    rf::cli::GraphOptions explain;
-    bool dot = false;
+    rf::cli::ExplainOptions explain;
     auto* explainCmd = app.add_subcommand(
         "explain", "print the execution order, and which nodes do not run and why");
     addGraphOptions(explainCmd, explain, true);
-    explainCmd->add_flag("--dot", dot, "print the graph as Graphviz DOT instead");
-    bool staticOnly = false;
-    explainCmd->add_flag("--static", staticOnly,
+    explainCmd->add_flag("--dot", explain.dot, "print the graph as Graphviz DOT instead");
+    explainCmd->add_option("--svg", explain.svg,
+                           "also write the graph as SVG into FILE (Graphviz's dot -Tsvg)");
+    explainCmd->add_flag("--static", explain.staticOnly,
                          "do not run the graph: omit the decisions that depend on its data");
 
-    std::vector<std::string> nodePlugins;
+    rf::cli::PluginOptions nodePlugins;
     bool json = false;
     auto* nodesCmd = app.add_subcommand("nodes", "list every node type with its ports and params");
     nodesCmd->add_flag("--json", json, "as JSON");
-    nodesCmd->add_option("--plugin", nodePlugins, "load a plugin library FILE (repeatable)");
+    addPluginOptions(nodesCmd, nodePlugins);
 
     rf::cli::CompareOptions compare;
     auto* compareCmd = app.add_subcommand(
@@ -117,7 +130,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 256));
     compareCmd->add_option("-o,--output", compare.outDir,
                            "output folder (default out/<graph name>-compare/)");
-    compareCmd->add_option("--plugin", compare.plugins, "load a plugin library FILE (repeatable)");
+    addPluginOptions(compareCmd, compare);
 
     auto addWindowOptions = [](CLI::App* cmd, rf::cli::WindowArgs& w) {
         cmd->add_option("--screenshot", w.screenshot,
@@ -158,6 +171,8 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "error: " << e.what() << "\n(rasterflow --help, or rasterflow VERB --help)\n";
         return 2;
@@ -169,7 +184,7 @@ int main(int argc, char** argv) {
         if (*validateCmd)
             return rf::cli::validateCommand(validate, std::cout);
         if (*explainCmd)
-            return rf::cli::explainCommand(explain, dot, staticOnly, std::cout);
+            return rf::cli::explainCommand(explain, std::cout);
         if (*compareCmd)
             return rf::cli::compareCommand(compare, std::cout);
         if (*nodesCmd)

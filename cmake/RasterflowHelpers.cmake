@@ -11,11 +11,6 @@ if("$ENV{CI}" STREQUAL "true")
   target_compile_options(rasterflow_warnings INTERFACE -Werror)
 endif()
 
-# rasterflow_add_plugin(Name SOURCES a.cpp b.cpp ...): a shared library of nodes, loaded by
-# the CLI with dlopen and found next to the executable.
-function(rasterflow_add_plugin name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
-  add_library(${name} MODULE ${ARG_SOURCES})
-  set_target_properties(${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
-  target_link_libraries(${name} PRIVATE RasterFlow::core RasterFlow::warnings ${ARG_LIBRARIES})
-endfunction()
+# rasterflow_add_plugin(Name SOURCES a.cpp b.cpp ... [LIBRARIES ...]), also installed for
+# plugins built outside the tree.
+include(${CMAKE_CURRENT_LIST_DIR}/RasterFlowPlugin.cmake)

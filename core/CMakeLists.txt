@@ -21,20 +21,31 @@ endforeach()
 add_library(rasterflow_kernels SHARED ${kernel_sources})
 add_library(RasterFlow::kernels ALIAS rasterflow_kernels)
 target_include_directories(rasterflow_kernels PRIVATE ${kernel_include}
-                           INTERFACE ${PROJECT_SOURCE_DIR})
+                           INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                     $<INSTALL_INTERFACE:${RASTERFLOW_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rasterflow_kernels
   PUBLIC glm::glm Threads::Threads
   PRIVATE OpenMeshCore PNG::PNG TBB::tbb RasterFlow::warnings)
 target_compile_definitions(rasterflow_kernels PUBLIC GLM_FORCE_XYZW_ONLY)
+target_compile_features(rasterflow_kernels PUBLIC cxx_std_20)
 
 add_library(rasterflow_engine SHARED ${engine_sources})
 add_library(RasterFlow::engine ALIAS rasterflow_engine)
-target_include_directories(rasterflow_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rasterflow_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${RASTERFLOW_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rasterflow_engine
   PUBLIC RasterFlow::kernels nlohmann_json::nlohmann_json
   PRIVATE ${CMAKE_DL_LIBS} RasterFlow::warnings)
+# Where an installed executable finds the plugins that load by default, from its own folder.
+target_compile_definitions(rasterflow_engine
+  PRIVATE RASTERFLOW_PLUGIN_DIR_FROM_BIN="${RASTERFLOW_PLUGINDIR_FROM_BINDIR}")
 
 # What nodes, plugins, the CLI and the tests link: the engine and the kernels.
 add_library(rasterflow_core INTERFACE)
 add_library(RasterFlow::core ALIAS rasterflow_core)
 target_link_libraries(rasterflow_core INTERFACE RasterFlow::engine RasterFlow::kernels)
+
+# Installed as RasterFlow::core, ::engine and ::kernels (cmake/RasterflowInstall.cmake).
+set_target_properties(rasterflow_kernels PROPERTIES EXPORT_NAME kernels INSTALL_RPATH "$ORIGIN")
+set_target_properties(rasterflow_engine PROPERTIES EXPORT_NAME engine INSTALL_RPATH "$ORIGIN")
+set_target_properties(rasterflow_core PROPERTIES EXPORT_NAME core)

@@ -10,6 +10,7 @@ packages=(
   libvtk9-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev            # make bench-mesa: Mesa's GL (llvmpipe, softpipe) as the peer
   assimp-testmodels
+  graphviz                  # rasterflow explain --svg (dot -Tsvg)
   clang libclang-rt-14-dev  # make fuzz: clang with libFuzzer
 )
 

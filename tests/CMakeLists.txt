@@ -24,13 +24,19 @@ foreach(plugin BadAbiPlugin NotAPlugin)
   target_link_libraries(${plugin} PRIVATE RasterFlow::core)
   add_dependencies(rasterflow_tests ${plugin})
 endforeach()
-add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example)
+# A plugin loaded by name from testplugins/ (--plugin-path) by the CLI tests.
+rasterflow_add_plugin(rfplugin_testfiles SOURCES plugins/FileParamPlugin.cpp)
+set_target_properties(rfplugin_testfiles PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                      ${PROJECT_BINARY_DIR}/testplugins)
+add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example rfplugin_testfiles)
 target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  RF_PROJECT_VERSION="${PROJECT_VERSION}"
   RF_WITH_VTK=$<BOOL:${RASTERFLOW_WITH_VTK}>)
 
 if(RASTERFLOW_WITH_VTK)
   add_subdirectory(vtk)
 endif()
+add_subdirectory(sdk) # the installed tree and a plugin built outside it
 if(RASTERFLOW_FUZZ)
   add_subdirectory(fuzz) # libFuzzer targets, `make fuzz`
 endif()

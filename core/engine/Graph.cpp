@@ -22,6 +22,12 @@ int Graph::findNode(const std::string& id) const {
 Json Graph::canonical(const Registry& registry) const {
     Json out = Json::object();
     out["format"] = kGraphFormat;
+    if (!plugins.empty()) {
+        Json names = Json::array();
+        for (auto& p : plugins)
+            names.push_back(p.name);
+        out["plugins"] = names;
+    }
     Json jsonNodes = Json::object();
     for (auto& node : nodes) {
         const NodeDecl* decl = registry.find(node.type);
@@ -36,14 +42,29 @@ Json Graph::canonical(const Registry& registry) const {
     return out;
 }
 
+namespace {
+/// Text inside a DOT string: quotes and backslashes escaped (a file name may hold either).
+std::string dotEscaped(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        if (c == '"' || c == '\\')
+            out += '\\';
+        out += c;
+    }
+    return out;
+}
+} // namespace
+
 std::string Graph::dot() const {
     std::ostringstream s;
-    s << "digraph \"" << name << "\" {\n  rankdir=LR;\n  node [shape=box];\n";
+    s << "digraph \"" << dotEscaped(name) << "\" {\n  rankdir=LR;\n  node [shape=box];\n";
     for (auto& node : nodes)
-        s << "  \"" << node.id << "\" [label=\"" << node.id << "\\n" << node.type << "\"];\n";
+        s << "  \"" << dotEscaped(node.id) << "\" [label=\"" << dotEscaped(node.id) << "\\n"
+          << dotEscaped(node.type) << "\"];\n";
     for (auto& link : links)
-        s << "  \"" << link.from.node << "\" -> \"" << link.to.node << "\" [label=\""
-          << link.from.port << " -> " << link.to.port << "\"];\n";
+        s << "  \"" << dotEscaped(link.from.node) << "\" -> \"" << dotEscaped(link.to.node)
+          << "\" [label=\"" << dotEscaped(link.from.port) << " -> " << dotEscaped(link.to.port)
+          << "\"];\n";
     s << "}\n";
     return s.str();
 }

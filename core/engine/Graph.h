@@ -41,12 +41,19 @@ struct GraphLink {
     SourceLoc loc;
 };
 
+/// A plugin a graph names ("plugins": ["example"]): loaded from the plugin path by name.
+struct GraphPlugin {
+    std::string name;
+    SourceLoc loc;
+};
+
 struct Graph {
     std::string file;          ///< as given on the command line
     std::filesystem::path dir; ///< relative paths resolve against this
     std::string name;          ///< file stem: default output folder name
     std::vector<GraphNode> nodes;
     std::vector<GraphLink> links;
+    std::vector<GraphPlugin> plugins; ///< names only, checked by the loader
 
     int findNode(const std::string& id) const;
     /// The graph in canonical form (every param written, defaults filled in).

@@ -1,5 +1,7 @@
 #include "core/engine/GraphFile.h"
 
+#include "core/engine/PluginPath.h"
+
 #include <optional>
 
 namespace rf {
@@ -29,6 +31,39 @@ bool validNodeId(const std::string& id) {
     return true;
 }
 
+/// Why a graph's "plugins" entry is refused ("" when it is a valid name). A graph names its
+/// plugins; a path in it (absolute, with '/' or '..') or a file name is never loaded.
+std::string pluginEntryProblem(const std::string& entry, const std::filesystem::path& graphDir) {
+    namespace fs = std::filesystem;
+    const bool path = fs::path(entry).is_absolute() ||
+                      entry.find_first_of("/\\") != std::string::npos ||
+                      entry.find("..") != std::string::npos;
+    const bool file = entry.size() > 3 && entry.compare(entry.size() - 3, 3, ".so") == 0;
+    if (!path && !file)
+        return pluginNameProblem(entry);
+    std::string message = "plugin \"" + entry + "\": a graph names its plugins and never gives ";
+    if (path) {
+        std::error_code ec;
+        fs::path full =
+            fs::path(entry).is_absolute() ? fs::path(entry) : fs::absolute(graphDir / entry, ec);
+        full = full.lexically_normal();
+        if (!full.has_filename() && full != full.root_path()) // "a/.." normalizes to "a/"
+            full = full.parent_path();
+        message += "a path (this one is " + full.string() + ")";
+    } else {
+        message += "a file name";
+    }
+    // The name of a file rfplugin_NAME.so, when there is one, is what to write instead.
+    std::string stem = fs::path(entry).stem().string();
+    if (stem.rfind("rfplugin_", 0) == 0)
+        stem = stem.substr(9);
+    message += "; write its name";
+    if (pluginNameProblem(stem).empty())
+        message += " (\"" + stem + "\" for " + pluginFileName(stem) + ")";
+    return message + " and put its folder on the plugin path (--plugin-path DIR or "
+                     "RASTERFLOW_PLUGIN_PATH)";
+}
+
 } // namespace
 
 Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
@@ -47,11 +82,12 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
         return graph;
     }
     for (auto& [key, value] : root.items()) {
-        if (key != "format" && key != "nodes" && key != "links" && key != "description")
+        if (key != "format" && key != "nodes" && key != "links" && key != "description" &&
+            key != "plugins")
             error(doc.keyLocOf("/" + jsonPointerEscape(key)),
                   "unknown key \"" + key +
                       "\" at the top level (expected format, description, "
-                      "nodes, links)");
+                      "plugins, nodes, links)");
     }
     if (!root.contains("format")) {
         error(doc.locOf(""), std::string("missing \"format\": expected \"") + kGraphFormat + "\"");
@@ -61,6 +97,31 @@ Graph parseGraph(const LocatedJson& doc, std::vector<Diagnostic>& diagnostics) {
     }
     if (root.contains("description") && !root["description"].is_string())
         error(doc.locOf("/description"), "\"description\" must be a string");
+
+    if (root.contains("plugins")) {
+        const Json& plugins = root["plugins"];
+        if (!plugins.is_array()) {
+            error(doc.locOf("/plugins"),
+                  "\"plugins\" must be an array of plugin names, got " + kindOf(plugins));
+        } else {
+            for (size_t i = 0; i < plugins.size(); ++i) {
+                SourceLoc loc = doc.locOf("/plugins/" + std::to_string(i));
+                if (!plugins[i].is_string()) {
+                    error(loc, "plugin " + std::to_string(i + 1) +
+                                   ": expected a plugin name (a string), got " +
+                                   kindOf(plugins[i]));
+                    continue;
+                }
+                std::string name = plugins[i].get<std::string>();
+                if (std::string problem = pluginEntryProblem(name, graph.dir); !problem.empty())
+                    error(loc, problem.rfind("plugin \"", 0) == 0
+                                   ? problem
+                                   : "plugin \"" + name + "\": " + problem);
+                else
+                    graph.plugins.push_back({name, loc});
+            }
+        }
+    }
 
     if (!root.contains("nodes")) {
         error(doc.locOf(""), "missing \"nodes\": expected an object of node id -> node");

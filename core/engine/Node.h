@@ -54,6 +54,9 @@ struct ParamDecl {
     std::function<std::string(const Json& params, const std::set<std::string>& connected)>
         unreadReason;
     std::string readWhenDoc; ///< the condition in words, for `nodes` ("" = always read)
+    /// A string param naming a file the node reads, relative to the graph file's folder:
+    /// `rasterflow validate` checks that it exists and can be read (see readsFile()).
+    bool inputFile = false;
 
     static ParamDecl boolean(std::string name, bool def, std::string doc);
     static ParamDecl integer(std::string name, long long def, std::string doc);
@@ -94,6 +97,12 @@ struct ParamDecl {
     ParamDecl&& readIf(std::string condition, std::function<std::string(const Json&)> why) &&;
     /// Read only when input `port` is not connected (it supplies the value otherwise).
     ParamDecl&& readUnlessConnected(const std::string& port) &&;
+    /// The value (a string) names a file the node reads, relative to the graph file; an empty
+    /// string names none.
+    ParamDecl&& readsFile() && {
+        inputFile = true;
+        return std::move(*this);
+    }
     /// "" when the node reads this param, else why not (see unreadReason).
     std::string unread(const Json& params, const std::set<std::string>& connected) const {
         return unreadReason ? unreadReason(params, connected) : "";

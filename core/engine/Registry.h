@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,13 +27,39 @@ public:
     /// Which plugin file registered a type.
     std::string originOf(const std::string& type) const;
 
-    /// The plugin currently registering (set by the loader).
-    void setOrigin(std::string origin) { origin_ = std::move(origin); }
+    /// The plugin currently registering and its file's full path (set by the loader).
+    void setOrigin(std::string origin, std::filesystem::path file = {}) {
+        origin_ = std::move(origin);
+        originFile_ = std::move(file);
+    }
+
+    /// Whether a plugin file (by canonical path) is loaded; the loader records each it loads.
+    bool isLoaded(const std::filesystem::path& canonicalFile) const {
+        return loaded_.count(canonicalFile.string()) > 0;
+    }
+    void markLoaded(const std::filesystem::path& canonicalFile) {
+        loaded_.insert(canonicalFile.string());
+    }
+
+    /// Plugins found on the plugin path that are not loaded, by name (rfplugin_NAME.so), for
+    /// the hint on an unknown node type.
+    void setAvailablePlugins(std::map<std::string, std::filesystem::path> plugins) {
+        available_ = std::move(plugins);
+    }
+    /// For a type no loaded plugin registers: which plugin on the plugin path may provide it
+    /// (the one whose name is the type's prefix, "example" for "example.tint"), as a hint
+    /// naming its file and how to load it; "" when none. Plugins are matched by file name and
+    /// never loaded for the hint: loading a library runs its code.
+    std::string pluginHint(const std::string& type) const;
 
 private:
     std::map<std::string, NodeDecl> decls_;
     std::map<std::string, std::string> origins_;
+    std::map<std::string, std::filesystem::path> originFiles_;
     std::string origin_ = "built in";
+    std::filesystem::path originFile_;
+    std::set<std::string> loaded_;
+    std::map<std::string, std::filesystem::path> available_;
 };
 
 /// What a plugin's one exported function, `rasterflow_plugin`, returns.
@@ -42,11 +69,15 @@ struct PluginInfo {
     void (*registerNodes)(Registry&);
 };
 
-/// Loads one plugin file. Missing, unreadable, not a plugin, or built for another ABI:
-/// InputError naming the file and the reason.
+/// Loads one plugin file, once: a file already loaded into `registry` (the same canonical
+/// path) is skipped. Missing, unreadable, not a plugin, or built for another ABI: InputError
+/// with one diagnostic, located at the file's full path, giving the reason.
 void loadPlugin(Registry& registry, const std::filesystem::path& file);
 
-/// Loads every `rfplugin_*.so` in `exeDir`, then in each folder of RASTERFLOW_PLUGIN_PATH.
+/// Loads every `rfplugin_*.so` in `dir`, in name order (nothing when it is not a folder).
+void loadPluginFolder(Registry& registry, const std::filesystem::path& dir);
+
+/// Loads every `rfplugin_*.so` of the default plugin folders of `exeDir` (PluginPath.h).
 void loadDefaultPlugins(Registry& registry, const std::filesystem::path& exeDir);
 
 } // namespace rf

@@ -3,6 +3,9 @@
 #include "core/engine/Suggest.h"
 #include "core/engine/Topology.h"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <set>
 #include <unordered_map>
 
@@ -110,11 +113,13 @@ void validateGraph(const Graph& graph, const Registry& registry,
             continue; // already reported by the loader
         const NodeDecl* decl = registry.find(node.type);
         if (!decl) {
+            std::string plugin = registry.pluginHint(node.type);
             std::string hint = registry.closest(node.type);
             error(node.typeLoc, "node \"" + node.id + "\": unknown node type \"" + node.type +
                                     "\"" +
-                                    (hint.empty() ? " (rasterflow nodes lists them)"
-                                                  : " (did you mean \"" + hint + "\"?)"));
+                                    (!plugin.empty() ? ": " + plugin
+                                     : hint.empty()  ? " (rasterflow nodes lists them)"
+                                                     : " (did you mean \"" + hint + "\"?)"));
             continue;
         }
         bool paramsOk = true;
@@ -245,6 +250,46 @@ void validateGraph(const Graph& graph, const Registry& registry,
     if (!graph.nodes.empty() && topologicalOrder(validLinks, &cycle).empty()) {
         auto first = cycle.substr(0, cycle.find(' '));
         error(graph.nodes[size_t(graph.findNode(first))].loc, "cycle: " + cycle);
+    }
+}
+
+void checkInputFiles(const Graph& graph, const Registry& registry,
+                     std::vector<Diagnostic>& diagnostics) {
+    namespace fs = std::filesystem;
+    std::unordered_map<std::string, std::set<std::string>> linkedPorts;
+    for (auto& link : graph.links)
+        linkedPorts[link.to.node].insert(link.to.port);
+    for (auto& node : graph.nodes) {
+        const NodeDecl* decl = registry.find(node.type);
+        if (!decl)
+            continue;
+        const Json params = effectiveParams(node, *decl);
+        for (auto& p : decl->params) {
+            if (!p.inputFile || !params[p.name].is_string() ||
+                !p.unread(params, linkedPorts[node.id]).empty())
+                continue;
+            const std::string written = params[p.name].get<std::string>();
+            if (written.empty())
+                continue; // names no file; the node's own checks say whether it needs one
+            std::error_code ec;
+            fs::path file =
+                fs::path(written).is_absolute() ? fs::path(written) : graph.dir / written;
+            file = fs::absolute(file, ec).lexically_normal();
+            std::string problem;
+            if (!fs::exists(file, ec))
+                problem = "does not exist";
+            else if (fs::is_directory(file, ec))
+                problem = "is a folder, not a file";
+            else if (std::FILE* f = std::fopen(file.c_str(), "rb"))
+                std::fclose(f);
+            else
+                problem = std::string("cannot be read: ") + std::strerror(errno);
+            if (problem.empty())
+                continue;
+            auto loc = node.paramLocs.count(p.name) ? node.paramLocs.at(p.name) : node.loc;
+            diagnostics.push_back({loc, "node \"" + node.id + "\": param \"" + p.name +
+                                            "\": file " + file.string() + " " + problem});
+        }
     }
 }
 

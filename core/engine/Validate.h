@@ -12,6 +12,12 @@ namespace rf {
 void validateGraph(const Graph& graph, const Registry& registry,
                    std::vector<Diagnostic>& diagnostics);
 
+/// Every file a node will read (a param declared ParamDecl::readsFile that the node reads with
+/// its params, not empty) exists, is a file and can be read; resolved against the graph's
+/// folder. Assumes the graph validated; appends a problem per file, with its full path.
+void checkInputFiles(const Graph& graph, const Registry& registry,
+                     std::vector<Diagnostic>& diagnostics);
+
 /// The params of a node with every default filled in (assumes the graph validated).
 Json effectiveParams(const GraphNode& node, const NodeDecl& decl);
 

@@ -42,7 +42,8 @@ void registerMeshSource(Registry& registry) {
         ParamDecl::choice("shape", "cube", {"file", "cube", "icosphere", "grid", "torus", "soup"},
                           "where the triangles come from"),
         ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file")
-            .readWhen("shape", {"file"}),
+            .readWhen("shape", {"file"})
+            .readsFile(),
         ParamDecl::number("size", 2.0, "edge of the cube, side of the grid")
             .above(0)
             .readWhen("shape", {"cube", "grid"}),

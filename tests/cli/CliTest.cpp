@@ -1,13 +1,18 @@
 // End-to-end tests of the rasterflow command line: the executable is run as a child process
 // from the repository root, and its exit code, stdout, stderr and output folder are checked.
+#include "core/engine/Registry.h"
 #include "core/io/Png.h"
+#include "tests/Requires.h"
 #include "tests/cli/RunProcess.h"
 #include "tests/TempDirTest.h"
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -220,11 +225,61 @@ TEST_F(CliTest, ValidateAFolderExits2) {
     EXPECT_EQ(r.err, "tests/cli/graphs: error: is a folder, not a graph file\n");
 }
 
-TEST_F(CliTest, ValidateDoesNotRunNodes) {
-    // The mesh file is missing, but only running would read it.
+TEST_F(CliTest, ValidateRefusesAMissingMeshFileWithItsFullPath) {
     auto r = rasterflow({"validate", kMissingMesh});
-    EXPECT_EQ(r.exitCode, 0) << describe(r);
-    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, kMissingMesh + ":5:79: error: node \"mesh\": param \"path\": file " +
+                         (fs::path(RF_SOURCE_DIR) / "tests/cli/graphs/no-such-mesh.obj").string() +
+                         " does not exist\n");
+}
+
+/// A graph reading the mesh file `path` (relative to the graph), for the validate tests.
+std::string meshFileGraph(const std::string& path) {
+    return R"({"format": "rasterflow/1", "nodes": {
+  "mesh": {"type": "source.mesh", "params": {"shape": "file", "path": ")" +
+           path + R"("}},
+  "model": {"type": "transform.model"}, "camera": {"type": "scene.camera"},
+  "view": {"type": "transform.view"}, "projection": {"type": "transform.projection"},
+  "viewport": {"type": "transform.viewport"}, "visibility": {"type": "visibility.zbuffer"},
+  "image": {"type": "sink.image"}},
+ "links": [["mesh.mesh", "model.mesh"], ["model.mesh", "view.mesh"], ["camera.camera", "view.camera"],
+  ["view.mesh", "projection.mesh"], ["camera.camera", "projection.camera"],
+  ["projection.mesh", "viewport.mesh"], ["camera.camera", "viewport.camera"],
+  ["viewport.mesh", "visibility.mesh"], ["camera.camera", "visibility.camera"],
+  ["visibility.framebuffer", "image.image"]]})";
+}
+
+TEST_F(CliTest, ValidateChecksMeshFilesWithoutReadingTheirTriangles) {
+    // A folder where the file should be.
+    fs::create_directories(tmp_ / "folder.obj");
+    const std::string folder = writeFile("folder.json", meshFileGraph("folder.obj"));
+    auto f = rasterflow({"validate", folder});
+    EXPECT_EQ(f.exitCode, 2) << describe(f);
+    EXPECT_EQ(f.err, folder + ":2:71: error: node \"mesh\": param \"path\": file " +
+                         tmp("folder.obj") + " is a folder, not a file\n");
+
+    // A file that exists but is not a mesh: validate does not parse it (no node runs), run does.
+    writeFile("garbage.obj", "this is not an OBJ file\n");
+    const std::string garbage = writeFile("garbage.json", meshFileGraph("garbage.obj"));
+    auto v = rasterflow({"validate", garbage});
+    EXPECT_EQ(v.exitCode, 0) << describe(v);
+    EXPECT_EQ(v.err, "");
+    auto r = rasterflow({"run", garbage, "-o", tmp("out")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_FALSE(fs::exists(tmp("out")));
+
+    // A file without read permission (root reads anything: checked for other users).
+    if (::geteuid() != 0) {
+        writeFile("locked.obj", "v 0 0 0\n");
+        fs::permissions(tmp_ / "locked.obj", fs::perms::none);
+        const std::string locked = writeFile("locked.json", meshFileGraph("locked.obj"));
+        auto l = rasterflow({"validate", locked});
+        fs::permissions(tmp_ / "locked.obj", fs::perms::owner_all);
+        EXPECT_EQ(l.exitCode, 2) << describe(l);
+        EXPECT_EQ(l.err, locked + ":2:71: error: node \"mesh\": param \"path\": file " +
+                             tmp("locked.obj") + " cannot be read: Permission denied\n");
+    }
 }
 
 // --- run ---------------------------------------------------------------------------------
@@ -535,6 +590,43 @@ TEST_F(CliTest, BadCommandLinesExit2) {
     EXPECT_EQ(tmpEntries(), std::vector<std::string>{});
 }
 
+TEST_F(CliTest, VersionPrintsTheProjectVersion) {
+    auto r = rasterflow({"--version"});
+    EXPECT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.out, std::string("rasterflow ") + RF_PROJECT_VERSION + " (plugin ABI " +
+                         std::to_string(rf::kPluginAbiVersion) + ")\n");
+    EXPECT_EQ(r.err, "");
+}
+
+TEST_F(CliTest, AnUnknownVerbListsEveryVerb) {
+    auto r = rasterflow({"frobnicate"});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err, "error: unknown verb \"frobnicate\"; the verbs are run, validate, explain, "
+                     "nodes, compare, view, inspect\n(rasterflow --help)\n");
+}
+
+TEST_F(CliTest, AnOutputFolderThatCannotBeMadeExits2WithAPlainMessage) {
+    // Below a regular file: no folder can be made there, whoever runs the test.
+    writeFile("file.txt", "not a folder");
+    const std::string out = tmp("file.txt") + "/out";
+    auto r = rasterflow({"run", kSmall, "-o", out});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err, out + ": error: cannot create the folder " + tmp("file.txt") +
+                         ": Not a directory; choose another -o DIR\n");
+    EXPECT_EQ(tmpEntries(), std::vector<std::string>{"file.txt"});
+
+    // A folder without write permission (root may write anywhere: checked for other users).
+    if (::geteuid() != 0) {
+        fs::create_directories(tmp_ / "locked");
+        fs::permissions(tmp_ / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+        auto locked = rasterflow({"run", kSmall, "-o", tmp("locked") + "/out"});
+        fs::permissions(tmp_ / "locked", fs::perms::owner_all);
+        EXPECT_EQ(locked.exitCode, 2) << describe(locked);
+        EXPECT_EQ(locked.err, tmp("locked") + "/out: error: cannot write into the folder " +
+                                  tmp("locked") + ": Permission denied; choose another -o DIR\n");
+    }
+}
+
 TEST_F(CliTest, HelpExits0AndPrintsUsage) {
     auto run = rasterflow({"run", "--help"});
     EXPECT_EQ(run.exitCode, 0) << describe(run);
@@ -617,6 +709,53 @@ TEST_F(CliTest, ExplainOfABadGraphExits2) {
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_EQ(r.out, "");
     EXPECT_EQ(r.err, readText(fs::path(RF_SOURCE_DIR) / "tests/graphs/bad/cycle.expected"));
+}
+
+bool haveDot() { return std::system("command -v dot > /dev/null 2>&1") == 0; }
+
+TEST_F(CliTest, ExplainSvgDrawsEveryGraphWithGraphviz) {
+    RF_REQUIRE(haveDot(), "Graphviz's dot not found: install graphviz (scripts/install-deps.sh)");
+    for (auto& entry : fs::directory_iterator(fs::path(RF_SOURCE_DIR) / "graphs")) {
+        if (entry.path().extension() != ".json")
+            continue;
+        SCOPED_TRACE(entry.path().string());
+        const std::string svg = tmp(entry.path().stem().string() + ".svg");
+        auto r = rasterflow({"explain", entry.path().string(), "--static", "--svg", svg});
+        ASSERT_EQ(r.exitCode, 0) << describe(r);
+        EXPECT_TRUE(contains(readText(svg), "<svg")) << svg;
+    }
+    // A graph file name that needs escaping in DOT.
+    const std::string odd =
+        writeFile("we\"ird\\name.json", readText(fs::path(RF_SOURCE_DIR) / kSmall));
+    auto dot = rasterflow({"explain", odd, "--dot"});
+    ASSERT_EQ(dot.exitCode, 0) << describe(dot);
+    EXPECT_EQ(dot.out.rfind("digraph \"we\\\"ird\\\\name\" {", 0), 0u) << dot.out;
+    auto svg = rasterflow({"explain", odd, "--dot", "--svg", tmp("odd.svg")});
+    EXPECT_EQ(svg.exitCode, 0) << describe(svg);
+    EXPECT_EQ(svg.out, dot.out);
+    EXPECT_TRUE(contains(readText(tmp("odd.svg")), "<svg"));
+}
+
+TEST_F(CliTest, ExplainSvgWithoutGraphvizSaysWhatToInstall) {
+    const char* path = std::getenv("PATH");
+    const std::string saved = path ? path : "";
+    ::setenv("PATH", tmp("empty").c_str(), 1); // the child finds no dot
+    auto r = rasterflow({"explain", kSmall, "--static", "--svg", tmp("x.svg")});
+    ::setenv("PATH", saved.c_str(), 1);
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err, tmp("x.svg") + ": error: writing SVG needs Graphviz's dot, which is not "
+                                    "installed (apt-get install graphviz); --dot prints the DOT "
+                                    "text for any other renderer\n");
+    EXPECT_FALSE(fs::exists(tmp("x.svg")));
+}
+
+TEST_F(CliTest, ExplainSvgIntoAFolderThatCannotBeWrittenExits2BeforeRunning) {
+    const std::string svg = tmp("no-such-folder") + "/graph.svg";
+    auto r = rasterflow({"explain", kSmall, "--svg", svg});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, svg + ": error: cannot write the SVG file: No such file or directory "
+                           "(--svg FILE)\n");
 }
 
 TEST_F(CliTest, ExplainDotIsAGraphvizDigraph) {

@@ -64,10 +64,19 @@ TEST(PluginTest, MissingOrForeignFilesAreRefused) {
     EXPECT_EQ(loadError(text).rfind(text + ": error: cannot load plugin: ", 0), 0u);
 }
 
+TEST(PluginTest, TheSameFileLoadedTwiceRegistersOnce) {
+    Registry registry;
+    loadPlugin(registry, RF_BUILD_DIR "/plugins/rfplugin_example.so");
+    EXPECT_NO_THROW(loadPlugin(registry, RF_BUILD_DIR "/plugins/../plugins/rfplugin_example.so"));
+    EXPECT_NE(registry.find("example.tint"), nullptr);
+}
+
 TEST(PluginTest, TypeRegisteredTwiceIsAnError) {
     Registry registry;
     loadPlugin(registry, RF_BUILD_DIR "/plugins/rfplugin_example.so");
-    EXPECT_THROW(loadPlugin(registry, RF_BUILD_DIR "/plugins/rfplugin_example.so"), InputError);
+    NodeDecl again;
+    again.type = "example.tint";
+    EXPECT_THROW(registry.add(again), InputError);
 }
 
 } // namespace
