@@ -175,6 +175,7 @@ void loadGraphPlugins(Registry& registry, const Graph& graph, const PluginPath& 
         auto file = path.find(plugin.name);
         if (!file) {
             diagnostics.push_back({plugin.loc, path.notFound(plugin.name)});
+            registry.markNotLoaded(plugin.name);
             continue;
         }
         try {
@@ -185,6 +186,7 @@ void loadGraphPlugins(Registry& registry, const Graph& graph, const PluginPath& 
                                      ? std::string(e.what())
                                      : file->string() + ": " + e.diagnostics().front().message;
             diagnostics.push_back({plugin.loc, "plugin \"" + plugin.name + "\": " + reason});
+            registry.markNotLoaded(plugin.name);
         }
     }
 }

@@ -13,7 +13,7 @@
 namespace rf {
 
 /// Bumped whenever NodeDecl, NodeContext or the value types change layout.
-constexpr int kPluginAbiVersion = 1;
+constexpr int kPluginAbiVersion = 2;
 
 class Registry {
 public:
@@ -52,6 +52,11 @@ public:
     /// never loaded for the hint: loading a library runs its code.
     std::string pluginHint(const std::string& type) const;
 
+    /// A plugin a graph names that could not be loaded (already reported at its name): the
+    /// graph's types with its name as prefix are then not reported as unknown a second time.
+    void markNotLoaded(const std::string& name) { notLoaded_.insert(name); }
+    bool notLoaded(const std::string& name) const { return notLoaded_.count(name) > 0; }
+
 private:
     std::map<std::string, NodeDecl> decls_;
     std::map<std::string, std::string> origins_;
@@ -60,6 +65,7 @@ private:
     std::filesystem::path originFile_;
     std::set<std::string> loaded_;
     std::map<std::string, std::filesystem::path> available_;
+    std::set<std::string> notLoaded_;
 };
 
 /// What a plugin's one exported function, `rasterflow_plugin`, returns.

@@ -113,6 +113,13 @@ void validateGraph(const Graph& graph, const Registry& registry,
             continue; // already reported by the loader
         const NodeDecl* decl = registry.find(node.type);
         if (!decl) {
+            const std::string prefix = node.type.substr(0, node.type.find('.'));
+            if (node.type.find('.') != std::string::npos && registry.notLoaded(prefix)) {
+                error(node.typeLoc, "node \"" + node.id + "\": node type \"" + node.type +
+                                        "\" is unknown while plugin \"" + prefix +
+                                        "\", which the graph names, is not loaded (above)");
+                continue;
+            }
             std::string plugin = registry.pluginHint(node.type);
             std::string hint = registry.closest(node.type);
             error(node.typeLoc, "node \"" + node.id + "\": unknown node type \"" + node.type +

@@ -89,6 +89,11 @@ TEST_F(PluginsCliTest, APluginNotOnThePathIsRefusedNamingEveryFolderSearched) {
     EXPECT_TRUE(contains(r.err, " (the installed plugin folder, missing); add its folder with "
                                 "--plugin-path DIR or RASTERFLOW_PLUGIN_PATH\n"))
         << r.err;
+    // Its node type is not reported as unknown a second time, as if misspelt.
+    EXPECT_TRUE(contains(r.err, kTint + ":13:28: error: node \"tint\": node type \"example.tint\" "
+                                        "is unknown while plugin \"example\", which the graph "
+                                        "names, is not loaded (above)\n"))
+        << r.err;
 }
 
 TEST_F(PluginsCliTest, APathInAGraphIsNeverLoaded) {

@@ -53,7 +53,7 @@ elseif(STEP STREQUAL "build")
   file(REMOVE_RECURSE ${plugin_build})
   set(configure ${CMAKE_COMMAND} -S ${SOURCE_DIR}/plugins/example -B ${plugin_build}
       -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
-      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
   if(CXX_LAUNCHER)
     list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER})
   endif()
@@ -66,6 +66,12 @@ elseif(STEP STREQUAL "build")
   # It was built against the installed tree, not this build's.
   file(READ ${plugin_build}/CMakeCache.txt cache)
   expect_match("${cache}" "RasterFlow_DIR:PATH=${prefix}/${CMAKEDIR}")
+  # What the headers need came with RasterFlow::core: the installed include folder, C++20 and
+  # GLM's layout definition (without it glm::vec would differ between plugin and engine).
+  file(READ ${plugin_build}/compile_commands.json commands)
+  expect_match("${commands}" "-DGLM_FORCE_XYZW_ONLY")
+  expect_match("${commands}" "-std=(c|gnu)\\+\\+(20|2a)")
+  expect_match("${commands}" "-isystem ${prefix}/${INCLUDEDIR}|-I${prefix}/${INCLUDEDIR}")
 
 elseif(STEP STREQUAL "run")
   set(graph ${SOURCE_DIR}/tests/cli/graphs/tint.json)
@@ -76,6 +82,8 @@ elseif(STEP STREQUAL "run")
               -o ${out_dir}/flag -q)
   expect_file(${out_dir}/flag/tinted.png)
   expect_file(${out_dir}/flag/stats.json)
+  file(READ ${out_dir}/flag/stats.json stats) # the plugin's node ran
+  expect_match("${stats}" "\"type\": \"example\\.tint\"")
   # The same through RASTERFLOW_PLUGIN_PATH.
   run_checked(0 out ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH
               RASTERFLOW_PLUGIN_PATH=${plugin_build} ${rasterflow} run ${graph} -o ${out_dir}/env -q)
