@@ -38,10 +38,6 @@ namespace {
 using namespace rf::glpeer;
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 /// CPU time of the whole process (every thread), in ms.
 double processCpuMs() {
     timespec t{};
