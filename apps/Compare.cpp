@@ -418,9 +418,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     if (!options.pick.empty())
         budget = parseBudget(options.pick); // a bad budget is a bad command line: before work
     Registry registry;
-    loadPlugins(registry, options.plugins);
     std::vector<Diagnostic> diagnostics;
-    Graph base = loadGraph(options.graph, diagnostics);
+    Graph base = loadGraphAndPlugins(registry, options.graph, options, diagnostics);
     validateGraph(base, registry, diagnostics);
     throwIfAny(diagnostics);
 

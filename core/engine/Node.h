@@ -54,6 +54,9 @@ struct ParamDecl {
     std::function<std::string(const Json& params, const std::set<std::string>& connected)>
         unreadReason;
     std::string readWhenDoc; ///< the condition in words, for `nodes` ("" = always read)
+    /// A string param naming a file the node reads, relative to the graph file's folder:
+    /// `rasterflow validate` checks that it exists and can be read (see readsFile()).
+    bool inputFile = false;
 
     static ParamDecl boolean(std::string name, bool def, std::string doc);
     static ParamDecl integer(std::string name, long long def, std::string doc);
@@ -96,6 +99,12 @@ struct ParamDecl {
     ParamDecl&& readUnlessConnected(const std::string& port) &&;
     /// Read only when input `port` is connected (the param tells the node what to do with it).
     ParamDecl&& readWhenConnected(const std::string& port) &&;
+    /// The value (a string) names a file the node reads, relative to the graph file; an empty
+    /// string names none.
+    ParamDecl&& readsFile() && {
+        inputFile = true;
+        return std::move(*this);
+    }
     /// "" when the node reads this param, else why not (see unreadReason).
     std::string unread(const Json& params, const std::set<std::string>& connected) const {
         return unreadReason ? unreadReason(params, connected) : "";
