@@ -7,12 +7,18 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
 #include <algorithm>
+#include <csignal>
+#include <mutex>
+#include <set>
+#include <thread>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -83,6 +89,43 @@ namespace {
 
 // Every staging folder of this process and its target (kept after the folder is gone: the
 // error that removed it is printed later).
+// The staging folders that exist now, for the stop handler; and the lock it and commit()
+// take, so a stop never removes a folder while it is being moved into place.
+std::mutex& stagingLock() {
+    static std::mutex lock;
+    return lock;
+}
+std::set<std::string>& liveStaging() {
+    static std::set<std::string> live;
+    return live;
+}
+
+/// Staging folders of `target` left by runs that are gone (killed, crashed): removed, with a
+/// note. A folder of a run still going (its process exists) is left alone.
+void removeStaleStaging(const std::filesystem::path& target) {
+    namespace fs = std::filesystem;
+    const std::string prefix = "." + target.filename().string() + ".partial-";
+    std::error_code ec;
+    for (auto& entry : fs::directory_iterator(target.parent_path(), ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind(prefix, 0) != 0)
+            continue;
+        const std::string digits = name.substr(prefix.size());
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+            digits.size() > 9)
+            continue;
+        const pid_t pid = pid_t(std::stol(digits));
+        if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH)
+            continue;
+        std::error_code removed;
+        fs::remove_all(entry.path(), removed);
+        if (!removed)
+            std::cerr << "note: removed " << entry.path().string()
+                      << ", the unfinished output of a run that stopped (process " << pid
+                      << " is gone)\n";
+    }
+}
+
 std::vector<std::pair<std::string, std::string>>& stagingNames() {
     static std::vector<std::pair<std::string, std::string>> names;
     return names;
@@ -127,6 +170,7 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
     fs::create_directories(target_.parent_path(), ec);
     if (ec)
         throw cannot("create the folder", target_.parent_path(), ec);
+    removeStaleStaging(target_);
     staging_ = target_.parent_path() /
                ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
     fs::remove_all(staging_, ec);
@@ -138,15 +182,51 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
         throw cannot("write into the folder", target_.parent_path(), ec);
     }
     stagingNames().emplace_back(staging_.string(), target_.string());
+    std::lock_guard<std::mutex> guard(stagingLock());
+    liveStaging().insert(staging_.string());
 }
 
 StagingDir::~StagingDir() {
     std::error_code ec;
+    std::lock_guard<std::mutex> guard(stagingLock());
     if (!committed_ && !staging_.empty())
         std::filesystem::remove_all(staging_, ec);
+    liveStaging().erase(staging_.string());
+}
+
+void installStopHandler() {
+    // SIGINT and SIGTERM are blocked in every thread (the workers inherit the mask) and taken
+    // by one thread of their own, where removing folders is safe: it removes the unfinished
+    // output and ends the process with 128 + the signal's number, as a shell reports it.
+    sigset_t stops;
+    sigemptyset(&stops);
+    sigaddset(&stops, SIGINT);
+    sigaddset(&stops, SIGTERM);
+    if (pthread_sigmask(SIG_BLOCK, &stops, nullptr) != 0)
+        return;
+    std::thread([stops] {
+        int signal = 0;
+        if (sigwait(&stops, &signal) != 0)
+            return;
+        std::lock_guard<std::mutex> guard(stagingLock());
+        std::string removed;
+        for (const std::string& folder : liveStaging()) {
+            std::error_code ec;
+            std::filesystem::remove_all(folder, ec);
+            removed += " " + withTargetPaths(folder);
+        }
+        std::cerr << "\nrasterflow: stopped by " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
+                  << (removed.empty() ? std::string()
+                                      : "; the unfinished output was removed, the previous one "
+                                        "kept:" + removed)
+                  << std::endl;
+        std::_Exit(128 + signal);
+    }).detach();
 }
 
 void StagingDir::commit() {
+    std::lock_guard<std::mutex> guard(stagingLock());
+    liveStaging().erase(staging_.string());
     // The finished folder replaces the previous one in one step: moved in when there is none
     // (RENAME_NOREPLACE), else swapped with it (RENAME_EXCHANGE), the previous one then removed
     // from the staging name. Several runs committing to the same folder at once each get a

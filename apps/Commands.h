@@ -86,6 +86,11 @@ private:
 /// file as the user will look for it ("out/stats.json", not "out/.out.partial-123/...").
 std::string withTargetPaths(std::string message);
 
+/// Ctrl-C (SIGINT) and SIGTERM stop the process cleanly: the unfinished staging folders are
+/// removed (the previous output stays), a message says so, the exit code is 128 + the
+/// signal's number. Call once, before any thread is started.
+void installStopHandler();
+
 struct ExplainOptions : GraphOptions {
     bool dot = false;        ///< print the graph as Graphviz DOT instead
     std::string svg;         ///< also write the graph as SVG here (Graphviz's dot)

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     // A write past the file size limit (ulimit -f) would end the process by SIGXFSZ without a
     // word; ignored, the write fails with "File too large" and the error names the file.
     std::signal(SIGXFSZ, SIG_IGN);
+    rf::cli::installStopHandler();
     CLI::App app{"RasterFlow: the classic 3-D graphics pipeline as a graph of nodes.\n"
                  "Exit codes: 0 success, 2 bad input (graph, params, mesh file, command line),\n"
                  "1 failure while running.",
