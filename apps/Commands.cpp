@@ -265,6 +265,41 @@ void StagingDir::commit() {
                    staging_.string() + "): " + std::strerror(errno));
 }
 
+Progress::Progress(bool enabled)
+    : enabled_(enabled), terminal_(::isatty(2) == 1), start_(std::chrono::steady_clock::now()),
+      lastLine_(start_) {}
+
+Progress::~Progress() { clear(); }
+
+void Progress::clear() {
+    if (drawn_ && terminal_)
+        std::cerr << "\r\033[K" << std::flush;
+    drawn_ = false;
+}
+
+void Progress::update(const std::string& what, double fraction) {
+    if (!enabled_)
+        return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 1.0)
+        return;
+    if (!terminal_ && std::chrono::duration<double>(now - lastLine_).count() < 2.0 && drawn_)
+        return;
+    lastLine_ = now;
+    std::ostringstream line;
+    line << "[" << std::setw(3) << int(std::lround(100.0 * fraction)) << " %] " << what << ", "
+         << std::fixed << std::setprecision(1) << elapsed << " s";
+    if (fraction > 0.05)
+        line << ", about " << std::setprecision(0) << std::max(0.0, elapsed / fraction - elapsed)
+             << " s left";
+    if (terminal_)
+        std::cerr << "\r" << line.str() << "\033[K" << std::flush;
+    else
+        std::cerr << "progress: " << line.str() << "\n";
+    drawn_ = true;
+}
+
 int runCommand(const RunOptions& options, std::ostream& out) {
     Registry registry;
     PreparedGraph prepared = prepareGraph(registry, options);
@@ -279,7 +314,12 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     exec.repeat = options.repeat;
     exec.outputDir = staging.path();
     exec.noPrune = options.noPrune;
+    Progress progress(!options.quiet);
+    exec.progress = [&](size_t done, size_t total, const GraphNode& node) {
+        progress.update(node.id + " (" + node.type + ")", total ? double(done) / double(total) : 0);
+    };
     RunResult result = executeGraph(graph, registry, prepared.plan, exec);
+    progress.clear();
     for (auto& probe : prepared.plan.probes)
         writeProbe(*result.values.at(probe.str()), probe.str(), staging.path() / "probes");
     // The graph's file name comes from the command line and need not be UTF-8: replaced

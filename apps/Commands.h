@@ -4,6 +4,7 @@
 #include "core/engine/Engine.h"
 #include "core/engine/PluginPath.h"
 
+#include <chrono>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -85,6 +86,25 @@ private:
 /// `message` with each staging folder's name replaced by its target's, so an error names a
 /// file as the user will look for it ("out/stats.json", not "out/.out.partial-123/...").
 std::string withTargetPaths(std::string message);
+
+/// @brief Progress on stderr once a command has taken about a second: the stage, the share of
+/// the stages done and an estimate of the time left, as one line redrawn when stderr is a
+/// terminal, else as plain lines at most every two seconds. Disabled: prints nothing.
+class Progress {
+public:
+    explicit Progress(bool enabled);
+    ~Progress(); ///< clears the line on a terminal
+    Progress(const Progress&) = delete;
+    Progress& operator=(const Progress&) = delete;
+    void update(const std::string& what, double fraction);
+    void clear();
+
+private:
+    bool enabled_;
+    bool terminal_;
+    bool drawn_ = false;
+    std::chrono::steady_clock::time_point start_, lastLine_;
+};
 
 /// Ctrl-C (SIGINT) and SIGTERM stop the process cleanly: the unfinished staging folders are
 /// removed (the previous output stays), a message says so, the exit code is 128 + the

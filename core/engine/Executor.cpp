@@ -116,10 +116,15 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
     using Clock = std::chrono::steady_clock;
     auto runStart = Clock::now();
     std::map<std::string, ValuePtr>& values = result.values;
+    const size_t running = size_t(std::count(plan.runs.begin(), plan.runs.end(), true));
+    size_t done = 0;
     for (int i : plan.order) {
         if (!plan.runs[size_t(i)])
             continue;
         const GraphNode& node = graph.nodes[size_t(i)];
+        if (options.progress)
+            options.progress(done, running, node);
+        ++done;
         const NodeDecl* decl = registry.find(node.type);
         NodeRun& run = result.nodes[size_t(i)];
         auto publish = [&](const std::map<std::string, ValuePtr>& outputs) {

@@ -67,6 +67,8 @@ struct ExecOptions {
     /// Which nodes use the cache (unset: every node but sinks, which never do).
     std::function<bool(const GraphNode&)> cacheable;
     bool noPrune = false; ///< never take a planner shortcut
+    /// Called before each node that runs: how many of the `total` running nodes are done.
+    std::function<void(size_t done, size_t total, const GraphNode& node)> progress;
 };
 
 struct NodeRun {

@@ -112,3 +112,39 @@ TEST_F(StopTest, TheNextRunRemovesAStagingFolderLeftByARunThatDied) {
 
 } // namespace
 } // namespace rf::test
+
+namespace rf::test {
+namespace {
+
+TEST_F(StopTest, ARunOfSecondsReportsProgressOnStderrAndAShortOneDoesNot) {
+    const std::vector<std::string> slow = {"run",     "graphs/default.json",
+                                           "--set",   "mesh.shape=icosphere",
+                                           "--set",   "mesh.level=7",
+                                           "--repeat", "25"};
+    auto withOut = [&](std::vector<std::string> args, const std::string& out) {
+        args.push_back("-o");
+        args.push_back(tmp(out));
+        return args;
+    };
+    auto r = rasterflow(withOut(slow, "slow"));
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    // Not a terminal: plain lines, "progress: [ NN %] NODE (TYPE), T s, ...".
+    const auto at = r.err.find("progress: [");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(" %] ", at), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no redrawing when not a terminal";
+
+    std::vector<std::string> quiet = withOut(slow, "quiet");
+    quiet.push_back("--quiet");
+    auto q = rasterflow(quiet);
+    ASSERT_EQ(q.exitCode, 0) << describe(q);
+    EXPECT_EQ(q.err, "");
+    EXPECT_EQ(q.out, "");
+
+    auto fast = rasterflow({"run", "tests/cli/graphs/small.json", "-o", tmp("fast")});
+    ASSERT_EQ(fast.exitCode, 0) << describe(fast);
+    EXPECT_EQ(fast.err, "");
+}
+
+} // namespace
+} // namespace rf::test
