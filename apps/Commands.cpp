@@ -1,6 +1,7 @@
 #include "apps/Commands.h"
 
 #include "apps/Graphviz.h"
+#include "apps/Compare.h"
 #include "apps/Probes.h"
 #include "core/engine/MemoryEstimate.h"
 #include "core/io/TextFile.h"
@@ -12,6 +13,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <algorithm>
@@ -300,7 +303,149 @@ void Progress::update(const std::string& what, double fraction) {
     drawn_ = true;
 }
 
+std::vector<std::string> sweepValues(const std::string& sweep) {
+    const auto eq = sweep.find('=');
+    auto bad = [&](const std::string& why) {
+        return InputError("--sweep " + sweep + ": error: " + why +
+                          "; expected NODE.PARAM=START:STOP:STEP (STOP left out) or "
+                          "NODE.PARAM=V1,V2,...");
+    };
+    if (eq == std::string::npos || sweep.substr(0, eq).find('.') == std::string::npos)
+        throw bad("no NODE.PARAM=");
+    const std::string range = sweep.substr(eq + 1);
+    std::vector<std::string> values;
+    if (std::count(range.begin(), range.end(), ':') == 2 && range.find(',') == std::string::npos) {
+        double v[3];
+        size_t from = 0;
+        for (int k = 0; k < 3; ++k) {
+            const size_t to = k < 2 ? range.find(':', from) : range.size();
+            const std::string part = range.substr(from, to - from);
+            size_t used = 0;
+            try {
+                v[k] = std::stod(part, &used);
+            } catch (...) {
+                used = 0;
+            }
+            if (part.empty() || used != part.size() || !std::isfinite(v[k]))
+                throw bad("\"" + part + "\" is not a number");
+            from = to + 1;
+        }
+        if (!(v[2] != 0) || (v[1] - v[0]) / v[2] <= 0)
+            throw bad("the step does not lead from START towards STOP");
+        const double count = std::ceil((v[1] - v[0]) / v[2] - 1e-9);
+        if (count > 100000)
+            throw bad("more than 100000 frames");
+        for (int64_t k = 0; k < int64_t(count); ++k) {
+            Json value = v[0] + double(k) * v[2];
+            values.push_back(value.dump());
+        }
+    } else {
+        for (auto& part : splitTopLevel(range))
+            if (!part.empty())
+                values.push_back(part);
+    }
+    if (values.empty())
+        throw bad("no values");
+    return values;
+}
+
+namespace {
+
+/// --sweep: one frame per value into one folder, the stages that do not change computed once
+/// (one value cache for all frames); each sink.image writes FILE_NNNN.png (frame_NNNN.png when
+/// the graph has one image sink); stats.json is the last frame's with a "sweep" list.
+int sweepCommand(const RunOptions& options, std::ostream& out) {
+    const std::vector<std::string> values = sweepValues(options.sweep);
+    const std::string assignment = options.sweep.substr(0, options.sweep.find('='));
+    Registry registry;
+    PreparedGraph first = prepareGraph(registry, options); // every error before any frame
+    std::vector<std::string> imageSinks;
+    for (auto& node : first.graph.nodes)
+        if (node.type == "sink.image")
+            imageSinks.push_back(node.id);
+    std::filesystem::path outDir = options.outDir.empty()
+                                       ? std::filesystem::path("out") / first.graph.name
+                                       : std::filesystem::path(options.outDir);
+    StagingDir staging(outDir);
+    ValueCache cache;
+    Progress progress(!options.quiet);
+    Json frames = Json::array();
+    Json lastStats;
+    double wallMs = 0;
+    std::vector<std::string> files;
+    for (size_t k = 0; k < values.size(); ++k) {
+        char number[32];
+        std::snprintf(number, sizeof number, "%04zu", k);
+        RunOptions frame = options;
+        frame.sets.push_back(assignment + "=" + values[k]);
+        for (auto& sink : imageSinks) {
+            std::string stem = "frame";
+            if (imageSinks.size() > 1) {
+                const GraphNode& node = first.graph.nodes[size_t(first.graph.findNode(sink))];
+                stem = node.params.contains("file")
+                           ? std::filesystem::path(node.params["file"].get<std::string>())
+                                 .replace_extension()
+                                 .string()
+                           : "image";
+            }
+            frame.sets.push_back(sink + ".file=\"" + stem + "_" + number + ".png\"");
+        }
+        PreparedGraph prepared = prepareGraph(registry, frame);
+        ExecOptions exec;
+        exec.threads = options.threads;
+        exec.repeat = options.repeat;
+        exec.outputDir = staging.path();
+        exec.noPrune = options.noPrune;
+        exec.cache = &cache;
+        exec.progress = [&](size_t done, size_t total, const GraphNode& node) {
+            progress.update("frame " + std::to_string(k + 1) + "/" +
+                                std::to_string(values.size()) + ": " + node.id,
+                            (double(k) + (total ? double(done) / double(total) : 0)) /
+                                double(values.size()));
+        };
+        RunResult result = executeGraph(prepared.graph, registry, prepared.plan, exec);
+        wallMs += result.wallMs;
+        Json cached = Json::array();
+        for (auto& run : result.nodes)
+            if (run.cached)
+                cached.push_back(run.id);
+        Json written = Json::array();
+        for (auto& sink : imageSinks) {
+            const GraphNode& node = prepared.graph.nodes[size_t(prepared.graph.findNode(sink))];
+            written.push_back(node.params["file"]);
+            files.push_back(node.params["file"].get<std::string>());
+        }
+        frames.push_back({{"value", Json::parse(values[k], nullptr, false).is_discarded()
+                                        ? Json(values[k])
+                                        : Json::parse(values[k])},
+                          {"files", written},
+                          {"total_ms", result.totalMs},
+                          {"reused", cached}});
+        if (k + 1 == values.size()) {
+            for (auto& probe : prepared.plan.probes)
+                writeProbe(*result.values.at(probe.str()), probe.str(),
+                           staging.path() / "probes");
+            lastStats = statsJson(prepared.graph, prepared.plan, result);
+        }
+    }
+    progress.clear();
+    lastStats["sweep"] = {{"param", assignment}, {"frames", frames}};
+    writeFileChecked(staging.path() / "stats.json",
+                     lastStats.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+    staging.commit();
+    if (!options.quiet)
+        out << "wrote " << outDir.string() << "/ (" << values.size() << " frames of "
+            << assignment << ": " << (files.empty() ? "no image sink" : files.front())
+            << (files.size() > 1 ? " ... " + files.back() : "") << ", stats.json) in "
+            << std::fixed << std::setprecision(1) << wallMs << " ms\n";
+    return 0;
+}
+
+} // namespace
+
 int runCommand(const RunOptions& options, std::ostream& out) {
+    if (!options.sweep.empty())
+        return sweepCommand(options, out);
     Registry registry;
     PreparedGraph prepared = prepareGraph(registry, options);
     const Graph& graph = prepared.graph;

@@ -29,6 +29,7 @@ struct GraphOptions : PluginOptions {
 };
 
 struct RunOptions : GraphOptions {
+    std::string sweep; ///< --sweep NODE.PARAM=START:STOP:STEP or =V1,V2,...: one frame each
     std::string outDir;
     int threads = 1;
     int repeat = 1;
@@ -118,6 +119,11 @@ struct ExplainOptions : GraphOptions {
 };
 
 int runCommand(const RunOptions& options, std::ostream& out);
+
+/// The values of --sweep's right-hand side: START:STOP:STEP (STOP left out, as a range:
+/// 0:360:36 gives 0, 36, ..., 324) or a comma-separated list of JSON values; InputError when
+/// it is neither, or would give no frame or more than 100000.
+std::vector<std::string> sweepValues(const std::string& sweep);
 int validateCommand(const GraphOptions& options, std::ostream& out);
 /// Prints the plan; unless `staticOnly`, also runs the graph (outputs discarded) to report the
 /// planner's data-dependent decisions. With `dot`, prints the graph as DOT instead; with

@@ -76,6 +76,10 @@ int main(int argc, char** argv) {
     runCmd->add_option("--repeat", run.repeat, "run N times; stats.json gives median times")
         ->check(CLI::Range(1, 10000));
     runCmd->add_flag("-q,--quiet", run.quiet, "print nothing on success");
+    runCmd->add_option("--sweep", run.sweep,
+                       "a sequence: NODE.PARAM=START:STOP:STEP (STOP left out) or "
+                       "NODE.PARAM=V1,V2,...; one frame per value (frame_0000.png, ...), the "
+                       "stages the param does not change computed once");
 
     rf::cli::GraphOptions validate;
     auto* validateCmd = app.add_subcommand(
