@@ -2,10 +2,13 @@
 # Regenerates the "What accuracy costs" tables and plots: runs `rasterflow compare` on every
 # graphs/tradeoff_*.json, writes docs/tradeoffs/NAME.png (the plot) and puts one Markdown
 # table per graph into README.md between the tradeoffs:begin and tradeoffs:end markers.
+# Each variant is timed in interleaved rounds until its 95 % interval is within ±3 % of its
+# median (at least REPEAT rounds, at most 40): ★ marks the Pareto front drawn on those
+# intervals, and "no measurable difference" is said where they overlap.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BUILD:-build}/bin/rasterflow
-repeat=${REPEAT:-5}
+repeat=${REPEAT:-10}
 run=()
 if [ -z "${DISPLAY:-}" ]; then run=(xvfb-run -a); fi
 mkdir -p docs/tradeoffs
@@ -24,19 +27,21 @@ compare() { # NAME TITLE ARGS...
     echo
     echo "\`rasterflow compare graphs/$name.json $*\`"
     echo
-    echo "| variant | ms (median) | id mismatches | mean colour error | PSNR (dB) | max depth error |"
-    echo "|---|---:|---:|---:|---:|---:|"
+    echo "| variant | ms: median [95 % interval] (runs) | vs reference | id mismatches | mean colour error | PSNR (dB) | max depth error |"
+    echo "|---|---:|---|---:|---:|---:|---:|"
     # compare.csv is RFC 4180 (labels may hold quoted commas): read it with a CSV parser.
     python3 - "$out/compare.csv" <<'PY'
 import csv, sys
 for r in csv.DictReader(open(sys.argv[1])):
     label = r["label"] + (" (reference)" if r["reference"] == "1" else "")
     if r["status"] != "ok":
-        print(f"| {label} | failed: {r['error']} | | | | |")
+        print(f"| {label} | failed: {r['error']} | | | | | |")
         continue
     if r["pareto"] == "1":
         label += " ★"
-    print(f"| {label} | {float(r['total_ms_median']):.2f} | {r['id_mismatch_pixels']} "
+    verdict = "" if r["reference"] == "1" else r["vs_reference"]
+    print(f"| {label} | {float(r['total_ms_median']):.2f} [{float(r['total_ms_ci_low']):.2f}, "
+          f"{float(r['total_ms_ci_high']):.2f}] ({r['runs']}) | {verdict} | {r['id_mismatch_pixels']} "
           f"({float(r['id_mismatch_percent']):.3f}%) | {float(r['color_mean_error']):.5f} | "
           f"{r['psnr_db']} | {float(r['depth_max_error']):.2g} |")
 PY
