@@ -296,4 +296,55 @@ std::vector<int32_t> drawFaceIds(const PeerScene& scene, const OsMesa& gl) {
     return ids;
 }
 
+std::vector<std::vector<PixelXY>> glLinePixels(const std::vector<ScreenSegment>& segments,
+                                               const OsMesa& gl) {
+    const int w = gl.width(), h = gl.height();
+    glViewport(0, 0, w, h);
+    // x_window = x, y_window = h − y: screen row j is GL row h − 1 − j.
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0.0, double(w), double(h), 0.0, -1.0, 1.0);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_LIGHTING);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_DITHER);
+    glDisable(GL_LINE_SMOOTH);
+    glDisable(GL_LINE_STIPPLE);
+    glDisable(GL_MULTISAMPLE);
+    glLineWidth(1.0f);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glDisableClientState(GL_COLOR_ARRAY);
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    glCheck("setting up the line state");
+
+    std::vector<std::vector<PixelXY>> out;
+    out.reserve(segments.size());
+    std::vector<uint8_t> rgba(size_t(w) * size_t(h) * 4);
+    for (const ScreenSegment& s : segments) {
+        glClear(GL_COLOR_BUFFER_BIT);
+        glColor4ub(255, 255, 255, 255);
+        glBegin(GL_LINES);
+        glVertex2f(GLfloat(s.x0), GLfloat(s.y0));
+        glVertex2f(GLfloat(s.x1), GLfloat(s.y1));
+        glEnd();
+        glFinish();
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+        glCheck("drawing a line");
+        std::vector<PixelXY> pixels;
+        for (int row = 0; row < h; ++row)
+            for (int x = 0; x < w; ++x)
+                if (rgba[(size_t(row) * size_t(w) + size_t(x)) * 4 + 3] != 0)
+                    pixels.push_back({x, h - 1 - row});
+        std::sort(pixels.begin(), pixels.end());
+        out.push_back(std::move(pixels));
+    }
+    return out;
+}
+
 } // namespace rf::glpeer

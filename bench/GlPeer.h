@@ -1,7 +1,8 @@
 // Mesa's fixed-function GL in OSMesa as RasterFlow's peer: a graph's world-space scene (what
 // shade.lighting reads, with its camera, lights and material) drawn by GL, and the graph
 // helpers both sides need. Used by the speed comparison (MesaPeer.cpp, `make bench-mesa`) and
-// by the agreement test (tests/mesa), which also reads back the primitive id GL shows.
+// by the agreement test (tests/mesa), which also reads back the primitive id GL shows and the
+// pixels GL sets for a line.
 #pragma once
 
 #include "core/engine/Engine.h"
@@ -86,5 +87,23 @@ std::vector<uint8_t> topDown(const OsMesa& gl);
 /// colour that encodes its id + 1 in 24 bits (no dithering, so the bytes come back exact).
 /// Leaves lighting off and the scene's buffers unbound.
 std::vector<int32_t> drawFaceIds(const PeerScene& scene, const OsMesa& gl);
+
+/// A segment in RasterFlow's screen coordinates (pixels, y down, row 0 at the top).
+struct ScreenSegment {
+    double x0, y0, x1, y1;
+};
+
+/// A pixel, row 0 at the top.
+struct PixelXY {
+    int x, y;
+    auto operator<=>(const PixelXY&) const = default;
+};
+
+/// The pixels GL sets for each segment, drawn alone (one pass each) as GL_LINES, width 1, no
+/// smoothing, no depth test, no blending, with glOrtho(0, w, h, 0) so that GL's window
+/// coordinates are the screen coordinates with y flipped (window y = h − y). The vertices go to
+/// GL as float32; the caller gives values float32 holds exactly. Sorted by (x, y) per segment.
+std::vector<std::vector<PixelXY>> glLinePixels(const std::vector<ScreenSegment>& segments,
+                                               const OsMesa& gl);
 
 } // namespace rf::glpeer
