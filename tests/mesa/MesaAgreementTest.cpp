@@ -329,9 +329,10 @@ class MesaLines : public ::testing::TestWithParam<std::string> {};
 
 // Away from its ends a segment takes, in each major column, the pixel it passes through at the
 // column's centre in both. Where it passes exactly through a pixel boundary there (a tie column)
-// llvmpipe takes the pixel above (x-major) or to the left (y-major), as its top-left rule does
-// for the parallelogram it draws; DDA takes the one below or to the right, Bresenham the one on
-// the side of the lower-major endpoint: tie columns are counted apart. At the ends GL's
+// each breaks the tie its own way: llvmpipe by the edge functions of the parallelogram it draws
+// (the side depends on the segment's direction and endpoints), the lecture's incremental DDA as
+// its accumulated m falls, Bresenham on the side of the lower-major endpoint; tie columns are
+// counted apart. At the ends GL's
 // diamond-exit rule leaves out the last pixel unless the segment leaves its diamond, and RasterFlow
 // draws every column from the first endpoint's pixel to the last one's, so the counts may differ
 // by up to 2. Bresenham moves the endpoints to their pixels' centres first, so it draws another
