@@ -98,9 +98,10 @@ protected:
         for (auto& [size, files] : sizes) {
             if (size == 0)
                 continue;
-            // stats.json and compare.json hold timings, so their size varies by a few bytes
-            // from run to run: cut those well inside.
-            const long long limit = (long long)size - (size > 256 ? 64 : 1);
+            // stats.json and compare.json hold timings (and compare.json run counts), so their
+            // size varies from run to run by tens of bytes: cut those well inside (a tenth).
+            const long long limit =
+                (long long)size - (size > 256 ? std::max<long long>(64, (long long)size / 10) : 1);
             auto r = rasterflowLimited(withOut(target), limit);
             SCOPED_TRACE("RLIMIT_FSIZE " + std::to_string(limit) + " (cuts " + files.front() +
                          ")");
