@@ -1,4 +1,4 @@
-add_executable(rasterflow main.cpp Commands.cpp Probes.cpp Compare.cpp Graphviz.cpp)
+add_executable(rasterflow main.cpp Commands.cpp Probes.cpp Compare.cpp Graphviz.cpp Report.cpp)
 target_link_libraries(rasterflow PRIVATE RasterFlow::core RasterFlow::warnings CLI11::CLI11)
 target_compile_definitions(rasterflow PRIVATE RASTERFLOW_VERSION="${PROJECT_VERSION}")
 if(RASTERFLOW_WITH_VTK)

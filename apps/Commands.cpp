@@ -2,6 +2,7 @@
 
 #include "apps/Graphviz.h"
 #include "apps/Probes.h"
+#include "apps/Report.h"
 #include "core/engine/MemoryEstimate.h"
 #include "core/io/TextFile.h"
 
@@ -204,10 +205,11 @@ int runCommand(const RunOptions& options, std::ostream& out) {
         writeProbe(*result.values.at(probe.str()), probe.str(), staging.path() / "probes");
     // The graph's file name comes from the command line and need not be UTF-8: replaced
     // (U+FFFD) rather than thrown on by dump().
+    const Json stats = statsJson(graph, prepared.plan, result);
     writeFileChecked(staging.path() / "stats.json",
-                     statsJson(graph, prepared.plan, result)
-                             .dump(2, ' ', false, Json::error_handler_t::replace) +
-                         "\n");
+                     stats.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+    if (options.report)
+        writeRunReport(staging.path(), stats, &graph, &registry, &result, options.commandLine);
     staging.commit();
     if (!options.quiet) {
         std::vector<std::string> names;

@@ -32,6 +32,8 @@ struct RunOptions : GraphOptions {
     int threads = 1;
     int repeat = 1;
     bool quiet = false;
+    bool report = false;     ///< also write report.html
+    std::string commandLine; ///< shown in report.html
 };
 
 /// This executable's plugin search path: the --plugin-path folders, RASTERFLOW_PLUGIN_PATH,

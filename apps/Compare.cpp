@@ -1,5 +1,6 @@
 #include "apps/Compare.h"
 
+#include "apps/Report.h"
 #include "apps/TradeoffPlot.h"
 #include "core/compare/FramebufferDiff.h"
 #include "core/compare/Timing.h"
@@ -703,6 +704,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                           metric == "id_mismatch_percent" ? "primitive-id mismatches (% of pixels)"
                                                           : "mean colour error per channel",
                           staging.path() / "tradeoff.png", &why);
+    if (options.report)
+        writeCompareReport(staging.path(), json, options.commandLine);
     staging.commit();
 
     // The table on stdout: one row per variant and sink.
@@ -753,7 +756,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
            "* on the Pareto front (no faster variant with no more error: intervals that overlap "
            "are no measurable difference). Wrote " << outDir.string()
         << "/ (compare.csv, compare.json, diff/, variants/" << (plotted ? ", tradeoff.png" : "")
-        << ")\n";
+        << (options.report ? ", report.html" : "") << ")\n";
     if (budget) {
         // Every sink must meet the budget; the fastest by median wins, the next is shown with
         // whether the two differ measurably.

@@ -28,6 +28,8 @@ struct CompareOptions : PluginOptions {
                               ///< its median
     std::string pick;         ///< "METRIC>=VALUE": print the fastest variant meeting it
     int threads = 1;
+    bool report = false;     ///< also write report.html
+    std::string commandLine; ///< shown in report.html
 };
 
 /// One variant: the overrides that make it, and its label ("vis=visibility.painter").

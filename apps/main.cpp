@@ -2,6 +2,7 @@
 #include "apps/Commands.h"
 #include "apps/VtkCommands.h"
 #include "apps/Compare.h"
+#include "apps/Report.h"
 
 #include "core/Memory.h"
 #include "core/engine/Suggest.h"
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
     runCmd->add_option("--repeat", run.repeat, "run N times; stats.json gives median times")
         ->check(CLI::Range(1, 10000));
     runCmd->add_flag("-q,--quiet", run.quiet, "print nothing on success");
+    runCmd->add_flag("--report", run.report,
+                     "also write report.html: the graph, times, counters and images in one "
+                     "self-contained page");
 
     rf::cli::GraphOptions validate;
     auto* validateCmd = app.add_subcommand(
@@ -152,6 +156,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 256));
     compareCmd->add_option("-o,--output", compare.outDir,
                            "output folder (default out/<graph name>-compare/)");
+    compareCmd->add_flag("--report", compare.report,
+                         "also write report.html: the variants table, the error-against-time "
+                         "plot and each variant's images in one self-contained page");
     addPluginOptions(compareCmd, compare);
     compareCmd->add_option("--max-memory", compare.maxMemory,
                            "refuse, before running, a variant whose estimated memory exceeds "
@@ -175,6 +182,13 @@ int main(int argc, char** argv) {
                    "and screen geometry and the framebuffer (needs VTK)");
     addGraphOptions(inspectCmd, inspect, true);
     addWindowOptions(inspectCmd, inspect);
+
+    rf::cli::ReportOptions report;
+    auto* reportCmd = app.add_subcommand(
+        "report", "write report.html for an existing run or compare output folder (from its "
+                  "stats.json or compare.json and the images there)");
+    reportCmd->add_option("DIR", report.dir, "a folder written by run or compare")->required();
+    addPluginOptions(reportCmd, report);
 
     if (argc > 1 && argv[1][0] != '-') {
         std::vector<std::string> verbs;
@@ -203,7 +217,11 @@ int main(int argc, char** argv) {
         return 2;
     }
 
+    const std::string commandLine = rf::cli::commandLineText(argc, argv);
+    run.commandLine = compare.commandLine = report.commandLine = commandLine;
     try {
+        if (*reportCmd)
+            return rf::cli::reportCommand(report, std::cout);
         if (*runCmd)
             return rf::cli::runCommand(run, std::cout);
         if (*validateCmd)

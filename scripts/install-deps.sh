@@ -11,6 +11,7 @@ packages=(
   libosmesa6-dev            # make bench-mesa: Mesa's GL (llvmpipe, softpipe) as the peer
   assimp-testmodels
   graphviz                  # rasterflow explain --svg (dot -Tsvg)
+  chromium                  # tests of report.html in a real browser (headless)
   clang libclang-rt-14-dev  # make fuzz: clang with libFuzzer
 )
 

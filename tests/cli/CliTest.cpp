@@ -603,7 +603,7 @@ TEST_F(CliTest, AnUnknownVerbListsEveryVerb) {
     auto r = rasterflow({"frobnicate"});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_EQ(r.err, "error: unknown verb \"frobnicate\"; the verbs are run, validate, explain, "
-                     "nodes, compare, view, inspect\n(rasterflow --help)\n");
+                     "nodes, compare, view, inspect, report\n(rasterflow --help)\n");
 }
 
 TEST_F(CliTest, AnOutputFolderThatCannotBeMadeExits2WithAPlainMessage) {
