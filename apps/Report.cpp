@@ -229,7 +229,7 @@ img.full{max-width:100%;image-rendering:pixelated;border:1px solid #999;margin-t
 summary{list-style:none;cursor:zoom-in}summary::-webkit-details-marker{display:none}
 .dims,.note{font-size:11px;color:#777}.missing{width:160px;height:90px;line-height:90px;background:#eee;color:#999;font-size:12px}
 .variant{background:#fff;border:1px solid #ddd;padding:8px;margin:10px 0}
-svg text{font-family:system-ui,sans-serif}
+svg text{font-family:system-ui,sans-serif}.wide{overflow-x:auto}td.small{max-width:300px;overflow-wrap:anywhere}
 )";
 
 const char* kSortScript = R"(<script>
@@ -412,6 +412,12 @@ std::string timeBar(const NodeInfo& n, double scaleMs) {
     return s.str();
 }
 
+/// A JSON value as text, cut to 60 characters.
+std::string shortJson(const Json& value) {
+    std::string text = value.dump();
+    return text.size() > 60 ? text.substr(0, 57) + "…" : text;
+}
+
 std::vector<fs::path> pngsIn(const fs::path& dir) {
     std::vector<fs::path> files;
     std::error_code ec;
@@ -465,9 +471,9 @@ void writeRunReport(const fs::path& dir, const Json& stats, const Graph* graph,
                 const Json params = effectiveParams(node, *decl);
                 for (auto& p : decl->params)
                     if (params.contains(p.name) && params.at(p.name) != p.defaultValue)
-                        n.changedParams.emplace_back(p.name, params.at(p.name).dump() +
+                        n.changedParams.emplace_back(p.name, shortJson(params.at(p.name)) +
                                                                  " (default " +
-                                                                 p.defaultValue.dump() + ")");
+                                                                 shortJson(p.defaultValue) + ")");
                 for (auto& p : decl->inputs)
                     n.inputs.push_back({p.name, p.type.str()});
                 for (auto& p : decl->outputs) {
@@ -515,7 +521,7 @@ void writeRunReport(const fs::path& dir, const Json& stats, const Graph* graph,
     double maxMs = 0;
     for (auto& n : nodes)
         maxMs = std::max(maxMs, n.ms); // whiskers past the slowest median are cut
-    html << "<h2>Nodes</h2>\n<table class=\"sortable\"><thead><tr><th>#</th><th>node</th>"
+    html << "<h2>Nodes</h2>\n<div class=\"wide\"><table class=\"sortable\"><thead><tr><th>#</th><th>node</th>"
             "<th>type</th><th>status</th><th>ms (median)</th><th>time</th><th>runs</th>"
             "<th>counters</th><th>params not at their default</th><th>notes</th></tr></thead>"
             "<tbody>\n";
@@ -551,7 +557,7 @@ void writeRunReport(const fs::path& dir, const Json& stats, const Graph* graph,
             html << htmlEscape(note) << "<br>";
         html << "</td></tr>\n";
     }
-    html << "</tbody></table>\n";
+    html << "</tbody></table></div>\n";
     if (nodes.size() && nodes.front().runs > 1)
         html << "<p class=\"small\">bar: the median; whisker: min – max over the runs</p>\n";
 
@@ -638,6 +644,7 @@ std::string tradeoffSvg(const std::vector<VariantRow>& rows, const std::string& 
             s << fixed(sx(r->median), 1) << "," << fixed(sy(r->errorValue), 1) << " ";
         s << "\"/>\n";
     }
+    std::vector<std::pair<double, double>> labels; // where labels went
     for (auto& r : rows) {
         if (!r.ok)
             continue;
@@ -655,9 +662,20 @@ std::string tradeoffSvg(const std::vector<VariantRow>& rows, const std::string& 
         else
             s << "<circle cx=\"" << fixed(px, 1) << "\" cy=\"" << fixed(py, 1) << "\" r=\"5\" fill=\""
               << (r.pareto ? "#e90" : "#69c") << "\" stroke=\"#000\"/>";
-        // Labels right of the point, or left of it in the right half (kept inside the plot).
+        // Labels right of the point, or left of it in the right half (kept inside the plot),
+        // moved down past the labels already placed there.
         const bool leftSide = px > (left + W - right) / 2;
-        s << svgText(leftSide ? px - 8 : px + 8, py - 7,
+        double ly = py - 7;
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (auto& [qx, qy] : labels)
+                if (std::abs(qx - px) < 90 && std::abs(qy - ly) < 12) {
+                    ly = qy + 13;
+                    moved = true;
+                }
+        }
+        labels.emplace_back(px, ly);
+        s << svgText(leftSide ? px - 8 : px + 8, ly,
                      r.label + (r.reference ? " (reference)" : "") + (r.pareto ? " *" : ""),
                      leftSide ? "font-size=\"11\" text-anchor=\"end\"" : "font-size=\"11\"");
         s << "</g>\n";
@@ -732,7 +750,7 @@ void writeCompareReport(const fs::path& dir, const Json& compare, const std::str
     html << commandSection(commandLine);
     html << "<h2>Variants</h2>\n<p class=\"small\">click a column to sort; * on the Pareto front "
             "(no variant measurably faster with no more error)</p>\n";
-    html << "<table class=\"sortable\"><thead><tr><th>#</th><th>variant</th><th>ms (median)</th>"
+    html << "<div class=\"wide\"><table class=\"sortable\"><thead><tr><th>#</th><th>variant</th><th>ms (median)</th>"
             "<th>95 % interval</th><th>runs</th><th>changed ms</th><th>shared ms</th>"
             "<th>vs reference</th><th>id mism %"
          << (metric == "id_mismatch_percent" ? " (plotted)" : "") << "</th><th>colour err"
@@ -762,7 +780,7 @@ void writeCompareReport(const fs::path& dir, const Json& compare, const std::str
              << cell(r.psnr, 1) << cell(r.depthMax, 0, true) << "<td data-v=\"" << r.pareto
              << "\">" << (r.pareto ? "★" : "") << "</td></tr>\n";
     }
-    html << "</tbody></table>\n";
+    html << "</tbody></table></div>\n";
     html << "<h2>Error against time</h2>\n" << tradeoffSvg(rows, metric);
     html << "<p class=\"small\">square: the reference; orange: on the Pareto front (dashed line "
             "joins it); bars: the 95 % interval of the median time</p>\n";
@@ -853,8 +871,12 @@ int reportCommand(const ReportOptions& options, std::ostream& out) {
             throw InputError(file.string() + ": error: not valid JSON: " + e.what());
         }
     };
+    // The folder does not record the command that made it: the page shows this one.
+    const std::string commandLine =
+        options.commandLine + "\n(written afresh from the folder; the command line that made "
+                              "the folder is not recorded in it)";
     if (fs::exists(dir / "compare.json", ec)) {
-        writeCompareReport(dir, readJson(dir / "compare.json"), options.commandLine);
+        writeCompareReport(dir, readJson(dir / "compare.json"), commandLine);
     } else if (fs::exists(dir / "stats.json", ec)) {
         const Json stats = readJson(dir / "stats.json");
         Registry registry;
@@ -871,7 +893,7 @@ int reportCommand(const ReportOptions& options, std::ostream& out) {
             // The page is drawn from stats.json alone.
         }
         writeRunReport(dir, stats, graph ? &*graph : nullptr, graph ? &registry : nullptr,
-                       nullptr, options.commandLine);
+                       nullptr, commandLine);
     } else {
         throw InputError(options.dir + ": error: not a RasterFlow output folder (no stats.json "
                                        "or compare.json)");
