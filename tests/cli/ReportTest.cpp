@@ -153,6 +153,9 @@ TEST_F(ReportTest, RunPageShowsEveryNodeInTheBrowser) {
     const std::string html = readText(page);
     expectSelfContained(html);
     EXPECT_NE(html.find("--report"), std::string::npos) << "the command line is shown";
+    // The sink's 640-pixel image: a thumbnail that opens the full image on click.
+    EXPECT_NE(html.find("<img class=\"thumb\""), std::string::npos);
+    EXPECT_NE(html.find("<img class=\"full\""), std::string::npos);
 
     auto dom = chromium(page, {"--dump-dom"});
     ASSERT_EQ(dom.exitCode, 0) << dom.err;
@@ -201,6 +204,30 @@ TEST_F(ReportTest, ComparePageShowsEveryVariantInTheBrowser) {
     auto again = rasterflow({"report", out});
     ASSERT_EQ(again.exitCode, 0) << again.err;
     EXPECT_TRUE(fs::exists(page));
+}
+
+TEST_F(ReportTest, PrunedNodesAreGreyedWithThePlannersReasonAndOverridesAreListed) {
+    const std::string out = tmp("pruned");
+    auto r = rasterflow({"run", "tests/cli/graphs/pruned.json", "-o", out, "--set",
+                         "camera.fovy_deg=50", "--report", "-q"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string html = readText(fs::path(out) / "report.html");
+    const auto stats = nlohmann::json::parse(readText(fs::path(out) / "stats.json"));
+    int pruned = 0;
+    for (auto& [id, node] : stats.at("nodes").items()) {
+        if (node.at("ran"))
+            continue;
+        ++pruned;
+        // Its row is greyed and gives the planner's reason in full.
+        const size_t row = html.find("<tr class=\"pruned\"><td class=\"num\">");
+        ASSERT_NE(row, std::string::npos);
+        EXPECT_NE(html.find("<code>" + id + "</code>", row), std::string::npos) << id;
+        EXPECT_NE(html.find("pruned: " + node.at("pruned").get<std::string>()),
+                  std::string::npos)
+            << id;
+    }
+    EXPECT_EQ(pruned, 2); // spare and camera2: nothing reads them
+    EXPECT_NE(html.find("<code>fovy_deg</code> = 50 (default 45.0)"), std::string::npos);
 }
 
 TEST_F(ReportTest, ReportOfAFolderThatIsNoOutputIsABadInput) {
