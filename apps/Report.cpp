@@ -633,7 +633,7 @@ std::string tradeoffSvg(const std::vector<VariantRow>& rows, const std::string& 
     // The Pareto front, joined in order of time.
     std::vector<const VariantRow*> front;
     for (auto& r : rows)
-        if (r.ok && r.pareto)
+        if (r.ok && r.pareto && std::isfinite(r.median) && !std::isnan(r.errorValue))
             front.push_back(&r);
     std::sort(front.begin(), front.end(),
               [](const VariantRow* a, const VariantRow* b) { return a->median < b->median; });
@@ -646,8 +646,8 @@ std::string tradeoffSvg(const std::vector<VariantRow>& rows, const std::string& 
     }
     std::vector<std::pair<double, double>> labels; // where labels went
     for (auto& r : rows) {
-        if (!r.ok)
-            continue;
+        if (!r.ok || !std::isfinite(r.median) || std::isnan(r.errorValue))
+            continue; // failed, or not compared (the reference failed)
         const double px = sx(r.median), py = sy(r.errorValue);
         s << "<g class=\"point\"><title>" << htmlEscape(r.label) << ": " << general(r.median)
           << " ms [" << general(r.lo) << ", " << general(r.hi) << "], " << htmlEscape(metric)

@@ -230,6 +230,23 @@ TEST_F(ReportTest, PrunedNodesAreGreyedWithThePlannersReasonAndOverridesAreListe
     EXPECT_NE(html.find("<code>fovy_deg</code> = 50 (default 45.0)"), std::string::npos);
 }
 
+TEST_F(ReportTest, AFailingVariantIsARowThatSaysWhy) {
+    const std::string broken = writeFile("broken.obj", "v 0 0 0\nthis is not OBJ\n");
+    const std::string out = tmp("out");
+    auto r = rasterflow({"compare", "graphs/default.json", "--variant", "mesh.radii=[1,0.3]",
+                         "--variant", "mesh.shape=file; mesh.path=\"" + broken + "\"",
+                         "--reference", "1", "--repeat", "1", "--max-runs", "1", "-o", out,
+                         "--report"});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    const std::string html = readText(fs::path(out) / "report.html");
+    EXPECT_NE(html.find("mesh.shape=file; mesh.path=&quot;"), std::string::npos);
+    EXPECT_NE(html.find("class=\"warn\">failed: "), std::string::npos);
+    EXPECT_NE(html.find("broken.obj"), std::string::npos);
+    // No coordinate or number of the variant that has none is printed as "nan".
+    for (const char* bad : {"\"nan", "\"-nan", ">nan<", ",nan", "nan,", " nan"})
+        EXPECT_EQ(html.find(bad), std::string::npos) << bad;
+}
+
 TEST_F(ReportTest, ReportOfAFolderThatIsNoOutputIsABadInput) {
     auto r = rasterflow({"report", tmp("")});
     EXPECT_EQ(r.exitCode, 2);
