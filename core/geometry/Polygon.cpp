@@ -2,6 +2,8 @@
 // every orientation test exact.
 #include "core/geometry/Polygon.h"
 
+#include "core/clip/Expansion.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,19 +15,8 @@ constexpr double kEpsilon = 0x1p-53; // half an ulp of 1
 /// Shewchuk's bound on the error of the floating-point orientation (ccwerrboundA).
 constexpr double kOrientErrorBound = (3.0 + 16.0 * kEpsilon) * kEpsilon;
 
-/// x + y = a + b exactly, x = fl(a + b) (Knuth's two-sum).
-inline void twoSum(double a, double b, double& x, double& y) {
-    x = a + b;
-    const double bVirtual = x - a;
-    const double aVirtual = x - bVirtual;
-    y = (a - aVirtual) + (b - bVirtual);
-}
-
-/// x + y = a · b exactly, x = fl(a · b), unless the product underflows.
-inline void twoProduct(double a, double b, double& x, double& y) {
-    x = a * b;
-    y = std::fma(a, b, -x);
-}
+using detail::twoProduct; // exact sums and products, shared with the clippers
+using detail::twoSum;
 
 /// e[0..n) is an expansion (non-overlapping components, increasing magnitude, no zeros);
 /// adds b to it in place and returns the new length, at most n + 1 (Shewchuk's
