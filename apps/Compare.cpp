@@ -353,6 +353,8 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
                   const Registry& registry, const CompareOptions& options, bool progress) {
     const size_t n = prepared.size();
     std::vector<std::vector<double>> totals(n), changedSamples(n), sharedSamples(n);
+    // Per variant and node: its time in each round (compare.json's per-node medians).
+    std::vector<std::vector<std::vector<double>>> nodeSamples(n);
     std::vector<Plan> plans(n);
     for (size_t i = 0; i < n; ++i) {
         auto& p = prepared[i];
@@ -388,9 +390,14 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
                 continue;
             }
             double changedMs = 0, sharedMs = 0;
-            for (auto& run : r.nodes)
-                if (run.ran && !run.ms.empty())
-                    (p.changed.count(run.id) ? changedMs : sharedMs) += run.ms.front();
+            nodeSamples[i].resize(r.nodes.size());
+            for (size_t j = 0; j < r.nodes.size(); ++j) {
+                const NodeRun& run = r.nodes[j];
+                if (!run.ran || run.ms.empty())
+                    continue;
+                (p.changed.count(run.id) ? changedMs : sharedMs) += run.ms.front();
+                nodeSamples[i][j].push_back(run.ms.front());
+            }
             changedSamples[i].push_back(changedMs);
             sharedSamples[i].push_back(sharedMs);
             totals[i].push_back(changedMs + sharedMs);
@@ -409,6 +416,12 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
         prepared[i].time = medianInterval(totals[i]);
         prepared[i].changedTime = medianInterval(changedSamples[i]);
         prepared[i].sharedMs = medianInterval(sharedSamples[i]).median;
+        // The rounds' times replace the first run's single one, node by node (the sinks,
+        // not run in the rounds, keep theirs).
+        auto& nodes = prepared[i].result.nodes;
+        for (size_t j = 0; j < nodeSamples[i].size() && j < nodes.size(); ++j)
+            if (!nodeSamples[i][j].empty())
+                nodes[j].ms = nodeSamples[i][j];
     }
 }
 
