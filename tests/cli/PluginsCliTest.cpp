@@ -1,6 +1,7 @@
 // Plugins on the command line: a graph that names its plugins, --plugin NAME and --plugin-path,
 // RASTERFLOW_PLUGIN_PATH, paths in a graph refused, a file named twice loaded once, and the
 // hint for a node type a plugin on the path may provide.
+#include "tests/ScopedEnv.h"
 #include "tests/TempDirTest.h"
 #include "tests/cli/RunProcess.h"
 
@@ -19,6 +20,7 @@ namespace fs = std::filesystem;
 using rf::test::describe;
 using rf::test::rasterflow;
 using rf::test::readText;
+using rf::test::ScopedEnv;
 
 const std::string kTint = "tests/cli/graphs/tint.json";       // names "example", uses example.tint
 const std::string kPlugins = RF_BUILD_DIR "/plugins";         // rfplugin_example.so
@@ -27,28 +29,6 @@ const std::string kTestPlugins = RF_BUILD_DIR "/testplugins"; // rfplugin_testfi
 bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
-
-/// Sets an environment variable (inherited by the child) for one scope.
-class ScopedEnv {
-public:
-    ScopedEnv(const char* name, const std::string& value) : name_(name) {
-        if (const char* old = std::getenv(name))
-            old_ = old;
-        ::setenv(name, value.c_str(), 1);
-    }
-    ~ScopedEnv() {
-        if (old_)
-            ::setenv(name_, old_->c_str(), 1);
-        else
-            ::unsetenv(name_);
-    }
-    ScopedEnv(const ScopedEnv&) = delete;
-    ScopedEnv& operator=(const ScopedEnv&) = delete;
-
-private:
-    const char* name_;
-    std::optional<std::string> old_;
-};
 
 /// The graph of tint.json with its "plugins" entry replaced (nullopt: no "plugins" key).
 std::string tintGraph(const std::optional<std::string>& pluginsJson) {

@@ -2,6 +2,7 @@
 // however often it is named, and the hint that names the plugin an unknown node type may be in.
 #include "core/engine/Engine.h"
 #include "core/engine/PluginPath.h"
+#include "tests/ScopedEnv.h"
 #include "tests/TempDirTest.h"
 #include "tests/engine/FakeNodes.h"
 
@@ -34,27 +35,7 @@ protected:
     }
 };
 
-/// Sets an environment variable for one scope and restores it after.
-class ScopedEnv {
-public:
-    ScopedEnv(const char* name, const std::string& value) : name_(name) {
-        if (const char* old = std::getenv(name))
-            old_ = old;
-        ::setenv(name, value.c_str(), 1);
-    }
-    ~ScopedEnv() {
-        if (old_)
-            ::setenv(name_, old_->c_str(), 1);
-        else
-            ::unsetenv(name_);
-    }
-    ScopedEnv(const ScopedEnv&) = delete;
-    ScopedEnv& operator=(const ScopedEnv&) = delete;
-
-private:
-    const char* name_;
-    std::optional<std::string> old_;
-};
+using test::ScopedEnv;
 
 TEST(PluginNames, AreTheFileRfpluginNameSo) {
     EXPECT_EQ(pluginFileName("example"), "rfplugin_example.so");
