@@ -136,8 +136,8 @@ void BM_TriangleKernel(benchmark::State& state) {
     report(state, m, fragments);
 }
 
-// renderZBuffer into a framebuffer created and cleared per frame, with a workspace kept from
-// frame to frame (and case to case), as the node keeps its pool.
+// renderZBuffer into a framebuffer and workspace kept from frame to frame (and case to case),
+// cleared as it draws, as the node's pools keep them.
 void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull,
                  bool vectorScan = true) {
     const auto shade = defaultSurfaceShading(m);
@@ -146,9 +146,10 @@ void zbufferCase(benchmark::State& state, const Mesh& m, int threads, bool cull,
     s.cullBackFaces = cull;
     s.vectorScan = vectorScan;
     ZBufferCounters c;
+    s.clearTo = Vec3f(0.0f);
     static ZBufferWorkspace workspace;
+    static Framebuffer fb(kWidth, kHeight);
     for (auto _ : state) {
-        Framebuffer fb(kWidth, kHeight);
         renderZBuffer(m, fb, s, shade, c, workspace);
         benchmark::DoNotOptimize(fb.primId.data());
     }

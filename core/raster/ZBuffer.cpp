@@ -94,6 +94,8 @@ using detail::Int128;
 
 // Tiles of kTile × kTile pixels; each is owned by one worker for the whole frame.
 constexpr int kTile = 64;
+// The pixels a lane loop handles at once (AVX2).
+constexpr int kMaxLanes = 4;
 
 // A triangle set up for scanning, kept once per frame in mesh order. Vertices are in the
 // units of TriangleSetup (2^-(s+1) pixel, oriented so the doubled area is positive).
@@ -273,10 +275,10 @@ struct TileState {
     bool depthWrite = true;    ///< a passing fragment stores its depth (glDepthMask)
     double decimalScale = 0.0; ///< 10^digits for the decimal depth format
     FillRule fillRule = FillRule::TopLeft;
-    // kLanes − 1 entries of padding: a group of lanes starting in the last column reads (and
-    // writes back unchanged) the entries after it.
-    uint32_t stored[kTile * kTile + 4];
-    const Setup* winner[kTile * kTile + 4];
+    // kMaxLanes − 1 entries of padding: a group of lanes starting in the last column reads
+    // (and writes back unchanged) the entries after it.
+    uint32_t stored[kTile * kTile + kMaxLanes];
+    const Setup* winner[kTile * kTile + kMaxLanes];
     /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
     /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
     /// values nearer, so the bound stays true between refreshes.
@@ -357,50 +359,74 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
 }
 
 #if RF_ZBUFFER_AVX2
-// Four pixels of a row at a time, exact: the edge functions are integers below 2^51 here
-// (checked per triangle and tile), so double holds them and their sums without rounding, and
-// double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
-// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: the build does
-// not enable FMA). GCC vector extensions; without AVX the compiler uses SSE2 pairs.
-// The helpers below are internal and inlined: the 32-byte vector ABI note does not apply.
+// W = 4 pixels of a row at a time (AVX2), exact: the edge functions are integers below 2^51
+// here (checked per triangle and tile), so double holds them and their sums without rounding,
+// and double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
+// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: neither the build
+// nor the target attribute enables FMA). GCC vector extensions; the loops are written for a
+// lane count W and inlined into entry points whose target attribute decides the code. Eight
+// lanes with AVX-512 were measured too: slower on this code (the span bookkeeping per row,
+// not the lane arithmetic, is what a pixel costs), so they are not built.
+// The helpers below are internal and inlined: the vector ABI note does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
-typedef double V4d __attribute__((vector_size(32)));
-typedef int64_t V4l __attribute__((vector_size(32)));
-typedef float V4f __attribute__((vector_size(16)));
-typedef int32_t V4i __attribute__((vector_size(16)));
-constexpr int kLanes = 4;
+template <int W> struct Lanes;
+template <> struct Lanes<4> {
+    typedef double D __attribute__((vector_size(32)));
+    typedef int64_t L __attribute__((vector_size(32)));
+    typedef float F __attribute__((vector_size(16)));
+    typedef int32_t I __attribute__((vector_size(16)));
+    static constexpr D index = {0.0, 1.0, 2.0, 3.0};
+    static constexpr L indexL = {0, 1, 2, 3};
+};
 constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
 
-__attribute__((target("avx2"))) inline bool anyLane(V4l m) {
-    return !_mm256_testz_si256(__m256i(m), __m256i(m));
-}
-inline V4d selectOrZero(V4l m, V4d v) { return (V4d)((V4l)v & m); }
+#define RF_TARGET_AVX2 __attribute__((target("avx2")))
 
-template <DepthFormat F> inline V4i encodeLanes(V4d d) { // d ∈ [0,1] in every lane
+template <class L> [[gnu::always_inline]] inline bool anyLane(L m) {
+    int64_t any = 0;
+    for (int i = 0; i < int(sizeof(L) / sizeof(int64_t)); ++i)
+        any |= m[i];
+    return any != 0;
+}
+template <class L, class D> [[gnu::always_inline]] inline D selectOrZero(L m, D v) {
+    return (D)((L)v & m);
+}
+template <class L> [[gnu::always_inline]] inline uint64_t sumLanes(L v) {
+    int64_t sum = 0;
+    for (int i = 0; i < int(sizeof(L) / sizeof(int64_t)); ++i)
+        sum += v[i];
+    return uint64_t(sum);
+}
+
+template <int W, DepthFormat F>
+[[gnu::always_inline]] inline typename Lanes<W>::I encodeLanes(typename Lanes<W>::D d) {
+    using X = Lanes<W>; // d ∈ [0,1] in every lane
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
         const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
-        const V4d v = d * k;
-        const V4i t = __builtin_convertvector(v, V4i); // truncation: v ≥ 0
-        const V4d frac = v - __builtin_convertvector(t, V4d);
-        return t - __builtin_convertvector(frac >= 0.5, V4i); // round half away from zero
+        const typename X::D v = d * k;
+        const typename X::I t = __builtin_convertvector(v, typename X::I); // truncation: v ≥ 0
+        const typename X::D frac = v - __builtin_convertvector(t, typename X::D);
+        // round half away from zero
+        return t - __builtin_convertvector(frac >= 0.5, typename X::I);
     } else if constexpr (F == DepthFormat::Float32) {
-        return (V4i) __builtin_convertvector(d + 0.0, V4f);
+        return (typename X::I) __builtin_convertvector(d + 0.0, typename X::F);
     } else {
-        return (V4i) __builtin_convertvector(1.0 - d, V4f);
+        return (typename X::I) __builtin_convertvector(1.0 - d, typename X::F);
     }
 }
 
-template <DepthFormat F, DepthCompare C>
-inline V4i passesLanes(V4i incoming, V4i stored) { // stored values are below 2^31: signed is fine
+template <DepthFormat F, DepthCompare C, class I>
+[[gnu::always_inline]] inline I passesLanes(I incoming, I stored) {
+    // stored values are below 2^31: signed is fine
     if constexpr (F == DepthFormat::Float32Reversed)
         return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
     else
         return C == DepthCompare::Less ? incoming < stored : incoming <= stored;
 }
 
-// Whether every edge function over r (and kLanes − 1 pixels past its right end) stays below
-// 2^51 in magnitude.
-inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t half) {
+// Whether every edge function over r (and W − 1 pixels past its right end) stays below 2^51
+// in magnitude.
+inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t half, int w) {
     const double limit = 0x1p51;
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
@@ -408,7 +434,7 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
         const double cyA = std::abs(double(int64_t(r.y0) * step + half - t.y[a]));
         const double cyB = std::abs(double(int64_t(r.y1) * step + half - t.y[a]));
         const double cxA = std::abs(double(int64_t(r.x0) * step + half - t.x[a]));
-        const double cxB = std::abs(double(int64_t(r.x1 + kLanes) * step + half - t.x[a]));
+        const double cxB = std::abs(double(int64_t(r.x1 + w) * step + half - t.x[a]));
         if (dx * std::max(cyA, cyB) + dy * std::max(cxA, cxB) + double(step) >= limit)
             return false;
     }
@@ -419,19 +445,21 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
 // (a division estimate, then exact integer steps to the first and last covered centre), so
 // only covered pixels are visited and counted. With the block reject below, a span's part in
 // an 8×8 block where no fragment of the triangle can pass is only counted.
-template <DepthFormat F, DepthCompare C>
-__attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const PixelRect& r, int s,
-                                                     TileState& st, TileCounters& c) {
+template <int W, DepthFormat F, DepthCompare C>
+[[gnu::always_inline]] inline void scanSpans(const Setup& t, const PixelRect& r, int s,
+                                             TileState& st, TileCounters& c) {
+    using D = typename Lanes<W>::D;
+    using L = typename Lanes<W>::L;
+    using I = typename Lanes<W>::I;
     const int64_t step = int64_t(1) << (s + 1);
     const int64_t half = int64_t(1) << s;
-    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half))
+    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half, W))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
     const int64_t cx0 = int64_t(r.x0) * step + half;
     const int64_t cy0 = int64_t(r.y0) * step + half;
     int64_t e[3], dEy[3], dEx[3];
-    V4d lane[3], bias[3];
+    D lane[3], bias[3];
     double dExd[3];
-    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
         const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
@@ -440,15 +468,14 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
         dEy[i] = dx * step;
         dEx[i] = -dy * step;
         dExd[i] = double(dEx[i]);
-        lane[i] = laneIndex * dExd[i]; // exact: integers below 2^51
-        bias[i] = V4d{} + double(bi);
+        lane[i] = Lanes<W>::index * dExd[i]; // exact: integers below 2^51
+        bias[i] = D{} + double(bi);
     }
     const double invArea = t.invArea;
     const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
     const int tx = st.rect.x0, ty = st.rect.y0;
     const int64_t width = r.width();
-    const V4l laneL = {0, 1, 2, 3};
-    const V4l self = V4l{} + int64_t(reinterpret_cast<intptr_t>(&t));
+    const L self = L{} + int64_t(reinterpret_cast<intptr_t>(&t));
     // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
     // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
     // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
@@ -466,7 +493,7 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
     };
     uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
     uint64_t fragments = 0;
-    V4l clipped = {}, passed = {}, over = {};
+    L clipped = {}, passed = {}, over = {};
     for (int py = r.y0; py < r.y1; ++py) {
         // Covered k = px − x0 of this row: [kLo, kHi).
         int64_t kLo = 0, kHi = width;
@@ -501,8 +528,8 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
         }
         if (kLo < kHi) {
             fragments += uint64_t(kHi - kLo);
-            const V4d row0 = double(e[0]) + lane[0], row1 = double(e[1]) + lane[1],
-                      row2 = double(e[2]) + lane[2];
+            const D row0 = double(e[0]) + lane[0], row1 = double(e[1]) + lane[1],
+                    row2 = double(e[2]) + lane[2];
             uint32_t* stored = st.stored + (py - ty) * kTile - tx;
             const Setup** winner = st.winner + (py - ty) * kTile - tx;
             const int blockRow = ((py - ty) >> 3) * (kTile / 8);
@@ -515,34 +542,34 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
                     sx = segEnd;
                     continue;
                 }
-                for (int px = sx; px < segEnd; px += kLanes) {
+                for (int px = sx; px < segEnd; px += W) {
                     // E at px: the row's start plus (px − x0)·dEx, exact (below 2^52).
                     const double off = double(px - r.x0);
-                    const V4d w0 = row0 + off * dExd[0], w1 = row1 + off * dExd[1],
-                              w2 = row2 + off * dExd[2];
-                    const V4l valid = (V4l{} + int64_t(px)) + laneL < int64_t(segEnd);
-                    const V4d l0 = (w0 + bias[0]) * invArea;
-                    const V4d l1 = (w1 + bias[1]) * invArea;
-                    const V4d l2 = (w2 + bias[2]) * invArea;
-                    const V4d depth = l0 * z0 + l1 * z1 + l2 * z2;
-                    const V4l inRange = valid & (depth >= 0.0) & (depth <= 1.0);
+                    const D w0 = row0 + off * dExd[0], w1 = row1 + off * dExd[1],
+                            w2 = row2 + off * dExd[2];
+                    const L valid = (L{} + int64_t(px)) + Lanes<W>::indexL < int64_t(segEnd);
+                    const D l0 = (w0 + bias[0]) * invArea;
+                    const D l1 = (w1 + bias[1]) * invArea;
+                    const D l2 = (w2 + bias[2]) * invArea;
+                    const D depth = l0 * z0 + l1 * z1 + l2 * z2;
+                    const L inRange = valid & (depth >= 0.0) & (depth <= 1.0);
                     clipped -= valid & ~inRange;
-                    V4i old;
+                    I old;
                     std::memcpy(&old, stored + px, sizeof old);
-                    const V4i incoming = encodeLanes<F>(selectOrZero(inRange, depth));
-                    const V4l pass =
-                        inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), V4l);
+                    const I incoming = encodeLanes<W, F>(selectOrZero(inRange, depth));
+                    const L pass =
+                        inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), L);
                     if (anyLane(pass)) {
                         if (st.depthWrite) {
-                            const V4i pass32 = __builtin_convertvector(pass, V4i);
-                            const V4i next = (incoming & pass32) | (old & ~pass32);
+                            const I pass32 = __builtin_convertvector(pass, I);
+                            const I next = (incoming & pass32) | (old & ~pass32);
                             std::memcpy(stored + px, &next, sizeof next);
                         }
-                        V4l who;
+                        L who;
                         std::memcpy(&who, winner + px, sizeof who);
                         passed -= pass;
                         over -= pass & (who != 0);
-                        const V4l nextWho = (self & pass) | (who & ~pass);
+                        const L nextWho = (self & pass) | (who & ~pass);
                         std::memcpy(winner + px, &nextWho, sizeof nextWho);
                         if (blockReject)
                             dirty |= uint64_t(1) << b;
@@ -562,12 +589,17 @@ __attribute__((target("avx2"))) void scanInTileSpans(const Setup& t, const Pixel
         const int b = std::countr_zero(dirty);
         st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
     }
-    const auto sum = [](V4l v) { return uint64_t(v[0] + v[1] + v[2] + v[3]); };
     c.fragments += fragments;
-    c.depthClipped += sum(clipped);
-    c.depthTests += fragments - sum(clipped);
-    c.depthPassed += sum(passed);
-    c.overdraw += sum(over);
+    c.depthClipped += sumLanes(clipped);
+    c.depthTests += fragments - sumLanes(clipped);
+    c.depthPassed += sumLanes(passed);
+    c.overdraw += sumLanes(over);
+}
+
+template <DepthFormat F, DepthCompare C>
+RF_TARGET_AVX2 void scanInTileSpans(const Setup& t, const PixelRect& r, int s, TileState& st,
+                                    TileCounters& c) {
+    scanSpans<4, F, C>(t, r, s, st, c);
 }
 
 #endif // RF_ZBUFFER_AVX2
@@ -599,6 +631,17 @@ inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int 
     b[2] = t.swapped ? l[1] : l[2];
 }
 
+// The lane loops of the resolve, compiled for one instruction set (weights: false when the run
+// is outside the range where lanes are exact; the caller then computes them one at a time).
+struct ResolveLanes {
+    bool (*weights)(const Setup&, const double*, int, int, int, int, bool, double*, double*,
+                    double*);
+    void (*unsnapped)(const UnsnappedWeights&, const double*, int, int, int, bool, double*,
+                      double*, double*);
+    void (*vertexColors)(const double*, const double*, const double*, const Vec3*, int, Vec3f*);
+    void (*depths)(DepthFormat, const uint32_t*, int, bool, double, double*);
+};
+
 struct FrameContext {
     const Mesh* mesh;
     Framebuffer* fb;
@@ -607,7 +650,7 @@ struct FrameContext {
     bool reversedRange; ///< the mesh's depth is reversed (1 near): fb.depth gets 1 − decoded
     int subpixelBits;
     bool perspective;
-    bool lanes;          ///< weights four pixels at a time (AVX2)
+    const ResolveLanes* lanes; ///< the four-pixel loops (AVX2); null: one pixel at a time
     bool depthWrite;     ///< off: the depth plane keeps what it held (1 when the frame clears)
     double decimalScale; ///< 10^digits for the decimal depth format
     bool clear;          ///< pixels no fragment reached get the background: the frame clears
@@ -625,9 +668,11 @@ void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
 
 // Above this many bytes of setups binned into a band, its tiles are resolved one at a time.
 constexpr size_t kBandResolveBytes = 256 * 1024;
+// Above this many, the resolve prefetches each row's winners before shading it.
+constexpr size_t kBandPrefetchBytes = 2 * 1024 * 1024;
 
 // Longest run of pixels resolveRow handles at once (a tile row), plus lane padding.
-constexpr int kRunBuffer = kTile + 4;
+constexpr int kRunBuffer = kTile + kMaxLanes;
 
 // The weights weightsAt gives at pixels px0 … px0 + n − 1 of row py, into b0, b1, b2.
 void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int py, int s,
@@ -665,15 +710,17 @@ void runUnsnappedScalar(const UnsnappedWeights& u, const double invW[3], int px0
 }
 
 #if RF_ZBUFFER_AVX2
-// The same four pixels at a time, exact: along the row each edge function is E + k·D with
-// integers E, D; while |E| + (n + 3)·|D| < 2^52 every lane's E + k·D is an integer below 2^52,
-// which double holds exactly, so each lane computes double(E_k) · invArea and the
+// runWeightsScalar W pixels at a time, exact: along the row each edge function is E + k·D with
+// integers E, D; while |E| + (n + W − 1)·|D| < 2^52 every lane's E + k·D is an integer below
+// 2^52, which double holds exactly, so each lane computes double(E_k) · invArea and the
 // perspective division as weightsAt does (no fused multiply-add). False when the run is
 // outside that range (the caller then uses runWeightsScalar); b0, b1, b2 hold n rounded up to
-// a multiple of four entries.
-__attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const double invW[3], int px0,
-                                                     int n, int py, int s, bool perspective,
-                                                     double* b0, double* b1, double* b2) {
+// a multiple of W entries.
+template <int W>
+[[gnu::always_inline]] inline bool weightsLanes(const Setup& t, const double invW[3], int px0,
+                                                int n, int py, int s, bool perspective,
+                                                double* b0, double* b1, double* b2) {
+    using D = typename Lanes<W>::D;
     if (t.wide)
         return false;
     const int64_t step = int64_t(1) << (s + 1);
@@ -686,21 +733,20 @@ __attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const doubl
         const int64_t edge = dx * (cy - t.y[a]) - dy * (cx - t.x[a]);
         e[i] = double(edge);
         d[i] = -double(dy) * double(step); // exact: step is a power of two
-        if (std::abs(e[i]) + double(n + kLanes) * std::abs(d[i]) >= 0x1p52)
+        if (std::abs(e[i]) + double(n + W) * std::abs(d[i]) >= 0x1p52)
             return false;
     }
-    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
     const double invArea = t.invArea;
     double* out1 = t.swapped ? b2 : b1;
     double* out2 = t.swapped ? b1 : b2;
-    for (int k = 0; k < n; k += kLanes) {
-        const V4d kk = double(k) + laneIndex;
-        V4d l0 = (e[0] + kk * d[0]) * invArea;
-        V4d l1 = (e[1] + kk * d[1]) * invArea;
-        V4d l2 = (e[2] + kk * d[2]) * invArea;
+    for (int k = 0; k < n; k += W) {
+        const D kk = double(k) + Lanes<W>::index;
+        D l0 = (e[0] + kk * d[0]) * invArea;
+        D l1 = (e[1] + kk * d[1]) * invArea;
+        D l2 = (e[2] + kk * d[2]) * invArea;
         if (perspective) {
-            const V4d q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
-            const V4d inv = 1.0 / (q0 + q1 + q2);
+            const D q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
+            const D inv = 1.0 / (q0 + q1 + q2);
             l0 = q0 * inv;
             l1 = q1 * inv;
             l2 = q2 * inv;
@@ -711,29 +757,27 @@ __attribute__((target("avx2"))) bool runWeightsLanes(const Setup& t, const doubl
     }
     return true;
 }
-#endif
 
-#if RF_ZBUFFER_AVX2
-// runUnsnappedScalar four pixels at a time: per lane the same IEEE operations in the same
-// order (the centre double(px) + 0.5 is exact either way; no fused multiply-add).
-__attribute__((target("avx2"))) void runUnsnappedLanes(const UnsnappedWeights& u,
-                                                       const double invW[3], int px0, int n, int py,
-                                                       bool perspective, double* b0, double* b1,
-                                                       double* b2) {
+// runUnsnappedScalar W pixels at a time: per lane the same IEEE operations in the same order
+// (the centre double(px) + 0.5 is exact either way; no fused multiply-add).
+template <int W>
+[[gnu::always_inline]] inline void unsnappedLanes(const UnsnappedWeights& u, const double invW[3],
+                                                  int px0, int n, int py, bool perspective,
+                                                  double* b0, double* b1, double* b2) {
+    using D = typename Lanes<W>::D;
     const double cy = double(py) + 0.5;
     double rowTerm[3];
     for (int j = 0; j < 3; ++j)
         rowTerm[j] = u.ex[j] * (cy - u.ya[j]);
-    const V4d laneIndex = {0.0, 1.0, 2.0, 3.0};
     const double inv2 = u.invArea2;
-    for (int k = 0; k < n; k += kLanes) {
-        const V4d cx = (double(px0 + k) + laneIndex) + 0.5;
-        V4d l0 = (rowTerm[0] - u.ey[0] * (cx - u.xa[0])) * inv2;
-        V4d l1 = (rowTerm[1] - u.ey[1] * (cx - u.xa[1])) * inv2;
-        V4d l2 = (rowTerm[2] - u.ey[2] * (cx - u.xa[2])) * inv2;
+    for (int k = 0; k < n; k += W) {
+        const D cx = (double(px0 + k) + Lanes<W>::index) + 0.5;
+        D l0 = (rowTerm[0] - u.ey[0] * (cx - u.xa[0])) * inv2;
+        D l1 = (rowTerm[1] - u.ey[1] * (cx - u.xa[1])) * inv2;
+        D l2 = (rowTerm[2] - u.ey[2] * (cx - u.xa[2])) * inv2;
         if (perspective) {
-            const V4d q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
-            const V4d inv = 1.0 / (q0 + q1 + q2);
+            const D q0 = l0 * invW[0], q1 = l1 * invW[1], q2 = l2 * invW[2];
+            const D inv = 1.0 / (q0 + q1 + q2);
             l0 = q0 * inv;
             l1 = q1 * inv;
             l2 = q2 * inv;
@@ -743,6 +787,84 @@ __attribute__((target("avx2"))) void runUnsnappedLanes(const UnsnappedWeights& u
         std::memcpy(b2 + k, &l2, sizeof l2);
     }
 }
+
+// color[k] = Vec3f(b0[k]·vc[0] + b1[k]·vc[1] + b2[k]·vc[2]) for k < n, W pixels at a time:
+// per channel the same products and sums in the same order as the Vec3 expression, then the
+// same rounding to float.
+template <int W>
+[[gnu::always_inline]] inline void vertexColorLanes(const double* b0, const double* b1,
+                                                    const double* b2, const Vec3 vc[3], int n,
+                                                    Vec3f* color) {
+    using D = typename Lanes<W>::D;
+    using F = typename Lanes<W>::F;
+    for (int k = 0; k < n; k += W) {
+        D l0, l1, l2;
+        std::memcpy(&l0, b0 + k, sizeof l0);
+        std::memcpy(&l1, b1 + k, sizeof l1);
+        std::memcpy(&l2, b2 + k, sizeof l2);
+        F ch[3];
+        for (int c = 0; c < 3; ++c)
+            ch[c] = __builtin_convertvector(l0 * vc[0][c] + l1 * vc[1][c] + l2 * vc[2][c], F);
+        const int m = std::min(W, n - k);
+        for (int j = 0; j < m; ++j)
+            color[k + j] = Vec3f(ch[0][j], ch[1][j], ch[2][j]);
+    }
+}
+
+// The depth plane's values of n stored depths: decodeDepth of each (then 1 − it for a
+// reversed range), W at a time, the same IEEE operations per lane as per value.
+template <int W>
+[[gnu::always_inline]] inline void decodeDepthLanes(DepthFormat format, const uint32_t* from,
+                                                    int n, bool reversedRange,
+                                                    double decimalScale, double* depth) {
+    using D = typename Lanes<W>::D;
+    using F = typename Lanes<W>::F;
+    using I = typename Lanes<W>::I;
+    for (int k = 0; k < n; k += W) {
+        I raw;
+        std::memcpy(&raw, from + k, sizeof raw);
+        D v;
+        switch (format) {
+        case DepthFormat::Unorm16: v = __builtin_convertvector(raw, D) / 65535.0; break;
+        case DepthFormat::Unorm24: v = __builtin_convertvector(raw, D) / 16777215.0; break;
+        case DepthFormat::Float32: v = __builtin_convertvector((F)raw, D); break;
+        case DepthFormat::Float32Reversed: v = 1.0 - __builtin_convertvector((F)raw, D); break;
+        case DepthFormat::Decimal: v = __builtin_convertvector(raw, D) / decimalScale; break;
+        }
+        if (reversedRange)
+            v = 1.0 - v;
+        const int m = std::min(W, n - k);
+        if (m == W)
+            std::memcpy(depth + k, &v, sizeof v);
+        else
+            for (int j = 0; j < m; ++j)
+                depth[k + j] = v[j];
+    }
+}
+
+#define RF_RESOLVE_LANES(W, TARGET)                                                               \
+    struct ResolveLanesOf##W {                                                                    \
+        TARGET static bool weights(const Setup& t, const double* invW, int px0, int n, int py,    \
+                                   int s, bool perspective, double* b0, double* b1, double* b2) { \
+            return weightsLanes<W>(t, invW, px0, n, py, s, perspective, b0, b1, b2);              \
+        }                                                                                         \
+        TARGET static void unsnapped(const UnsnappedWeights& u, const double* invW, int px0,      \
+                                     int n, int py, bool perspective, double* b0, double* b1,     \
+                                     double* b2) {                                                \
+            unsnappedLanes<W>(u, invW, px0, n, py, perspective, b0, b1, b2);                      \
+        }                                                                                         \
+        TARGET static void vertexColors(const double* b0, const double* b1, const double* b2,     \
+                                        const Vec3* vc, int n, Vec3f* color) {                    \
+            vertexColorLanes<W>(b0, b1, b2, vc, n, color);                                        \
+        }                                                                                         \
+        TARGET static void depths(DepthFormat format, const uint32_t* from, int n,                \
+                                  bool reversedRange, double decimalScale, double* depth) {       \
+            decodeDepthLanes<W>(format, from, n, reversedRange, decimalScale, depth);             \
+        }                                                                                         \
+        static constexpr ResolveLanes table{&weights, &unsnapped, &vertexColors, &depths};        \
+    };
+RF_RESOLVE_LANES(4, RF_TARGET_AVX2)
+#undef RF_RESOLVE_LANES
 #endif
 
 // Shades every pixel of row py of the tile that a fragment passed, once, with the winner's
@@ -750,7 +872,7 @@ __attribute__((target("avx2"))) void runUnsnappedLanes(const UnsnappedWeights& u
 // triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
 // run are computed together. With f.clear the pixels no fragment reached are cleared.
 template <SurfaceShading::Kind K>
-uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
+uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool prefetch) {
     constexpr bool kWeights =
         K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     Framebuffer& fb = *f.fb;
@@ -766,16 +888,17 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
     Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
     Vec3f faceColor(1.0f);
     int32_t id = -1;
-    alignas(32) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
+    alignas(64) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
     {
         const int row = (py - st.rect.y0) * kTile - st.rect.x0;
         const size_t rowIndex = fb.index(0, py);
         const Setup* const* winner = st.winner + row;
         const uint32_t* stored = st.stored + row;
-        if constexpr (K == SurfaceShading::Kind::VertexColors) {
+        if (K == SurfaceShading::Kind::VertexColors && prefetch) {
             // Small triangles give a new winner every pixel or two, and each needs its setup,
             // its indices, then its vertices: a chain of cache misses. Walking the row once
-            // per link first lets the misses of different winners overlap.
+            // per link first lets the misses of different winners overlap (where the setups
+            // fit in the cache, the walks cost more than they save).
             const Setup* seen = nullptr;
             for (int px = st.rect.x0; px < st.rect.x1; ++px)
                 if (const Setup* t = winner[px]; t && t != seen) {
@@ -833,29 +956,24 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
                 // The attributes follow the unsnapped triangle; the snapped one's weights
                 // only when the unsnapped triangle has no area.
                 if (unsnapped.usable()) {
-#if RF_ZBUFFER_AVX2
                     if (f.lanes)
-                        runUnsnappedLanes(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
+                        f.lanes->unsnapped(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
                     else
-#endif
                         runUnsnappedScalar(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
-                } else {
-                    bool done = false;
-#if RF_ZBUFFER_AVX2
-                    if (f.lanes)
-                        done = runWeightsLanes(*t, invW, px, n, py, f.subpixelBits, f.perspective,
-                                               b0, b1, b2);
-#endif
-                    if (!done)
-                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
-                                         b2);
+                } else if (!f.lanes || !f.lanes->weights(*t, invW, px, n, py, f.subpixelBits,
+                                                         f.perspective, b0, b1, b2)) {
+                    runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
+                                     b2);
                 }
             }
             Vec3f* color = &fb.color[rowIndex + size_t(px)];
             uint8_t* overflow = &fb.overflow[rowIndex + size_t(px)];
             if constexpr (K == SurfaceShading::Kind::VertexColors) {
-                for (int k = 0; k < n; ++k)
-                    color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
+                if (f.lanes)
+                    f.lanes->vertexColors(b0, b1, b2, vc, n, color);
+                else
+                    for (int k = 0; k < n; ++k)
+                        color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
                 std::fill(overflow, overflow + n, uint8_t(0));
             } else if constexpr (K == SurfaceShading::Kind::Custom) {
                 for (int k = 0; k < n; ++k) {
@@ -872,6 +990,8 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py) {
             if (!f.depthWrite) {
                 if (f.clear)
                     std::fill(depth, depth + n, 1.0);
+            } else if (f.lanes) {
+                f.lanes->depths(f.format, from, n, f.reversedRange, f.decimalScale, depth);
             } else {
                 switch (f.format) {
                 case DepthFormat::Unorm16:
@@ -919,6 +1039,17 @@ bool lanesAvailable() {
 #endif
 }
 
+// The resolve's lane loops (null: one pixel at a time).
+const ResolveLanes* resolveLanes(bool vector) {
+#if RF_ZBUFFER_AVX2
+    if (vector && lanesAvailable())
+        return &ResolveLanesOf4::table;
+#else
+    (void)vector;
+#endif
+    return nullptr;
+}
+
 // The scan of a triangle: fast (spans where they apply), wide (128-bit edge functions) and
 // pixels (the per-pixel loop: offset triangles, and the span loop's narrow fallback).
 struct ScanFns {
@@ -933,9 +1064,10 @@ template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFns& fns
     // The span loop and its block reject are for the tests where a passing fragment only
     // brings the stored depth nearer (the blocks' farthest bound stays true).
     if constexpr ((C == DepthCompare::Less || C == DepthCompare::LessEqual) &&
-                  F != DepthFormat::Decimal)
-        if (lanesAvailable() && vector)
+                  F != DepthFormat::Decimal) {
+        if (vector && lanesAvailable())
             fns.fast = &scanInTileSpans<F, C>;
+    }
 #else
     (void)vector;
 #endif
@@ -1305,12 +1437,12 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         reversedRange,
                         s,
                         settings.raster.perspectiveCorrect,
-                        settings.vectorScan && lanesAvailable(),
+                        resolveLanes(settings.vectorScan),
                         settings.depthWrite,
                         decimalScale,
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f))};
-        uint64_t (*resolve)(const FrameContext&, const TileState&, int) = nullptr;
+        uint64_t (*resolve)(const FrameContext&, const TileState&, int, bool) = nullptr;
         switch (shading.kind) {
         case SurfaceShading::Kind::White: resolve = &resolveRow<SurfaceShading::Kind::White>; break;
         case SurfaceShading::Kind::FaceColors:
@@ -1389,6 +1521,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     bandSetups += chunks[ci].bins[ty * size_t(tilesX) + size_t(tx)].size();
             const bool tileAtATime = bandSetups * sizeof(Setup) > kBandResolveBytes;
+            const bool prefetch = bandSetups * sizeof(Setup) > kBandPrefetchBytes;
             uint64_t shaded = 0;
             for (int tx = 0; tx < tilesX; ++tx) {
                 const size_t ti = ty * size_t(tilesX) + size_t(tx);
@@ -1407,7 +1540,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 drawTile(st, ti);
                 if (tileAtATime) {
                     for (int py = y0; py < y1; ++py)
-                        shaded += resolve(fc, st, py);
+                        shaded += resolve(fc, st, py, prefetch);
                     drawn[size_t(tx)] = 2; // resolved
                 }
             }
@@ -1415,7 +1548,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 for (int tx = 0; tx < tilesX; ++tx) {
                     const TileState& st = states[size_t(tx)];
                     if (drawn[size_t(tx)] == 1)
-                        shaded += resolve(fc, st, py);
+                        shaded += resolve(fc, st, py, prefetch);
                     else if (drawn[size_t(tx)] == 0 && clear)
                         clearRow(fb, py, st.rect.x0, st.rect.x1, fc.background);
                 }

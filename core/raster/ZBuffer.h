@@ -29,8 +29,9 @@ struct ZBufferSettings {
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
-    /// Scan spans four pixels at a time (AVX2, when the CPU has it); off = one pixel at a time.
-    /// The bytes are the same either way; the switch is there to test and measure that.
+    /// Scan spans and resolve runs four pixels at a time (AVX2, when the CPU has it); off = one
+    /// pixel at a time. The bytes are the same either way; the switch is there to test and
+    /// measure that.
     bool vectorScan = true;
     /// When set, the frame starts from `fb` cleared to this background (depth 1, id −1, no
     /// overflow, as clearFramebuffer leaves it), done inside the kernel: each pixel is written
