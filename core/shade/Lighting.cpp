@@ -7,7 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(RF_NO_AVX2_PATH)
+#include <immintrin.h>
+#endif
 
 namespace rf {
 
@@ -102,6 +107,153 @@ Vec3 finish(const Vec3& lit, bool clamp, bool markOverflow, LightingCounters* co
         return kOverflowColor;
     return clamp ? clamped : lit;
 }
+
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(RF_NO_AVX2_PATH)
+#define RF_LIGHTING_LANES 1
+// Gouraud in float32 for eight vertices at a time (AVX2): per lane exactly the operations of
+// evaluate<float> in the same order — the same products, sums, square roots and divisions,
+// IEEE in every lane, no fused multiply-add (neither the build nor the target enables it) —
+// and std::pow per lane, so every colour and counter is the scalar one's. A lane that would
+// leave the common path (a normal that is not finite, a vector whose length is 0 or not
+// finite, which evaluate handles by rescaling) is marked and lit by evaluate instead.
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef float V8f __attribute__((vector_size(32)));
+typedef int32_t V8i __attribute__((vector_size(32)));
+constexpr int kLightLanes = 8;
+
+struct V8x3 {
+    V8f x, y, z;
+};
+#define RF_LANES_TARGET __attribute__((target("avx2")))
+[[gnu::always_inline]] RF_LANES_TARGET inline V8f dot3(const V8x3& a, const V8x3& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+[[gnu::always_inline]] RF_LANES_TARGET inline V8i isFiniteLanes(V8f v) {
+    const V8f big = V8f{} + std::numeric_limits<float>::max();
+    return (v == v) & (v <= big) & (v >= -big);
+}
+// v / |v| where |v| > 0 and finite; the lanes where it is not are or-ed into `slow`.
+[[gnu::always_inline]] RF_LANES_TARGET inline void normalizeLanes(V8x3& v, V8i& slow) {
+    const V8f len = V8f(_mm256_sqrt_ps(__m256(dot3(v, v))));
+    slow |= ~((len > 0.0f) & isFiniteLanes(len));
+    v.x /= len;
+    v.y /= len;
+    v.z /= len;
+}
+
+// Lights vertices [v0, v0 + 8) of `in` (every one with material 0, kd per vertex when
+// vertexKd), into dst as finish() leaves them.
+RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material,
+                                                 const Vec3* vertexKd,
+                                                 const LightSet& lights, const Vec3& eye,
+                                                 ReflectionModel model, bool clamp,
+                                                 bool markOverflow, size_t v0, Vec3* dst,
+                                                 LightingCounters& counters) {
+    float px[8], py[8], pz[8], nx[8], ny[8], nz[8], kr[8], kg[8], kb[8];
+    V8i slow{};
+    int32_t diffuseLane[8];
+    for (int j = 0; j < kLightLanes; ++j) {
+        const Vec4& p = in.positions[v0 + size_t(j)];
+        const Vec3& n = in.normals[v0 + size_t(j)];
+        const Vec3& kd = vertexKd ? vertexKd[v0 + size_t(j)] : material.kd;
+        px[j] = float(p.x), py[j] = float(p.y), pz[j] = float(p.z);
+        nx[j] = float(n.x), ny[j] = float(n.y), nz[j] = float(n.z);
+        kr[j] = float(kd.x), kg[j] = float(kd.y), kb[j] = float(kd.z);
+        diffuseLane[j] = nonZero(kd) ? -1 : 0;
+        slow[j] = isFinite(n) ? 0 : -1;
+    }
+    const auto load = [](const float* a) {
+        V8f v;
+        std::memcpy(&v, a, sizeof v);
+        return v;
+    };
+    V8i diffuse;
+    std::memcpy(&diffuse, diffuseLane, sizeof diffuse);
+    const V8x3 kd{load(kr), load(kg), load(kb)};
+    const V8x3 p{load(px), load(py), load(pz)};
+    V8x3 N{load(nx), load(ny), load(nz)};
+    const V3<float> ka(material.ka), ks(material.ks);
+    const float q = float(material.shininess);
+    const V3<float> ambient = V3<float>(lights.ambient) * ka;
+    V8x3 color{V8f{} + ambient.x, V8f{} + ambient.y, V8f{} + ambient.z};
+    normalizeLanes(N, slow);
+    const bool specular = nonZero(material.ks);
+    const V3<float> eyeF(eye);
+    V8x3 V{eyeF.x - p.x, eyeF.y - p.y, eyeF.z - p.z};
+    if (specular) {
+        V8i eyeAtPoint{};
+        normalizeLanes(V, eyeAtPoint);
+        slow |= eyeAtPoint; // V = N there: rare, left to evaluate
+    }
+    V8i diffuseTerms{}, specularTerms{};
+    for (const Light& light : lights.lights) {
+        V8x3 L;
+        if (light.type == LightType::Point) {
+            const V3<float> lp(light.position);
+            L = {lp.x - p.x, lp.y - p.y, lp.z - p.z};
+        } else {
+            const V3<float> d = -V3<float>(light.direction);
+            L = {V8f{} + d.x, V8f{} + d.y, V8f{} + d.z};
+        }
+        normalizeLanes(L, slow);
+        const V8f nDotL = dot3(N, L);
+        const V8i lit = nDotL > 0.0f;
+        const V3<float> Ip(light.intensity);
+        const V8i diffuseHere = lit & diffuse;
+        diffuseTerms -= diffuseHere;
+        color.x = diffuseHere ? color.x + Ip.x * kd.x * nDotL : color.x;
+        color.y = diffuseHere ? color.y + Ip.y * kd.y * nDotL : color.y;
+        color.z = diffuseHere ? color.z + Ip.z * kd.z * nDotL : color.z;
+        if (!specular)
+            continue;
+        specularTerms -= lit;
+        V8f s = V8f{} + 1.0f; // q = 0: x^0 = 1 for every lit point
+        if (q != 0.0f) {
+            V8f cosAlpha;
+            if (model == ReflectionModel::Phong) {
+                const V8x3 R{2.0f * N.x * nDotL - L.x, 2.0f * N.y * nDotL - L.y,
+                             2.0f * N.z * nDotL - L.z};
+                cosAlpha = dot3(R, V);
+            } else {
+                V8x3 H{L.x + V.x, L.y + V.y, L.z + V.z};
+                normalizeLanes(H, slow);
+                cosAlpha = dot3(N, H);
+            }
+            for (int j = 0; j < kLightLanes; ++j)
+                s[j] = lit[j] && cosAlpha[j] > 0.0f ? std::pow(std::min(cosAlpha[j], 1.0f), q)
+                                                    : 0.0f;
+        }
+        const float sx = Ip.x * ks.x, sy = Ip.y * ks.y, sz = Ip.z * ks.z;
+        color.x = lit ? color.x + sx * s : color.x;
+        color.y = lit ? color.y + sy * s : color.y;
+        color.z = lit ? color.z + sz * s : color.z;
+    }
+    for (int j = 0; j < kLightLanes; ++j) {
+        const size_t v = v0 + size_t(j);
+        Vec3 lit;
+        if (slow[j]) {
+            Material m = material;
+            if (vertexKd)
+                m.kd = vertexKd[v];
+            lit = evaluate<float>(m, lights, xyz(in.positions[v]), in.normals[v], eye, model,
+                                  &counters);
+        } else {
+            lit = Vec3(V3<float>(color.x[j], color.y[j], color.z[j]));
+            ++counters.evaluations;
+            counters.diffuseTerms += diffuseTerms[j] ? uint64_t(diffuseTerms[j]) : 0;
+            counters.specularTerms += specularTerms[j] ? uint64_t(specularTerms[j]) : 0;
+        }
+        dst[v] = finish(lit, clamp, markOverflow, &counters, nullptr);
+    }
+}
+
+bool lightingLanesAvailable() {
+    static const bool lanes = __builtin_cpu_supports("avx2");
+    return lanes;
+}
+#else
+#define RF_LIGHTING_LANES 0
+#endif
 
 /// Material of the first triangle using each vertex.
 std::vector<uint32_t> vertexMaterialFaces(const Mesh& mesh) {
@@ -210,9 +362,20 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
         std::vector<Vec3> colors(vertices);
         Vec3* dst = colors.data();
         chunkCounters.resize((vertices + kParallelGrain - 1) / kParallelGrain);
+#if RF_LIGHTING_LANES
+        const bool lanes = precision == Precision::Float32 && !perFaceMaterials && needNormals &&
+                           lightingLanesAvailable();
+#endif
         parallelFor(vertices, threads, [&](size_t begin, size_t end) {
             LightingCounters& local = chunkCounters[begin / kParallelGrain];
-            for (size_t v = begin; v < end; ++v) {
+            size_t first = begin;
+#if RF_LIGHTING_LANES
+            if (lanes)
+                for (; first + kLightLanes <= end; first += kLightLanes)
+                    gouraudLanes(in, in.materials.at(0), hasVertexKd ? world.colors.data() : nullptr,
+                                 lights, eye, model, clamp, markOverflow, first, dst, local);
+#endif
+            for (size_t v = first; v < end; ++v) {
                 Material material =
                     perFaceMaterials ? in.materialOf(materialFace[v]) : in.materials.at(0);
                 if (hasVertexKd)

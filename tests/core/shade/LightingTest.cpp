@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 
 namespace rf {
 namespace {
@@ -359,6 +362,85 @@ TEST(ShadeMesh, GouraudLightsVertices) {
     out = shadeMesh(noNormals, lights, kEye, ShadingMode::Gouraud, ReflectionModel::Blinn, true,
                     false, Precision::Float64, c);
     EXPECT_EQ(out.normals.size(), sphere.vertexCount());
+}
+
+// Gouraud in float32 lights eight vertices at a time where the CPU has AVX2: every colour and
+// counter must be what evaluateLighting gives vertex by vertex, also for the vertices that
+// leave the common path (zero, tiny, huge and non-finite normals, the eye or a point light at
+// the vertex, L = −V in Blinn, kd = 0), for both models, q = 0 and several lights.
+TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    const Vec3 eye(0.3, -0.2, 4.0);
+    Mesh m;
+    m.space = Space::World;
+    const size_t n = 8 * 40 + 5; // a tail the lanes do not cover
+    for (size_t v = 0; v < n; ++v) {
+        m.positions.push_back(Vec4(u(rng), u(rng), u(rng), 1.0));
+        m.normals.push_back(Vec3(u(rng), u(rng), u(rng)));
+        m.colors.push_back(Vec3(0.5 + 0.25 * u(rng), 0.5, 0.5 + 0.25 * u(rng)));
+    }
+    for (size_t v = 0; v + 2 < n; v += 3)
+        m.indices.insert(m.indices.end(), {uint32_t(v), uint32_t(v + 1), uint32_t(v + 2)});
+    const double inf = std::numeric_limits<double>::infinity();
+    m.normals[3] = Vec3(0.0);
+    m.normals[9] = Vec3(1e-30, 0.0, 2e-30);  // |N|² underflows in float
+    m.normals[10] = Vec3(3e20, -1e20, 1e20); // |N|² overflows in float
+    m.normals[17] = Vec3(std::nan(""), 0.0, 1.0);
+    m.normals[18] = Vec3(inf, 0.0, 0.0);
+    m.positions[25] = Vec4(eye, 1.0);            // the eye at the vertex: V = N
+    m.positions[33] = Vec4(1.0, 2.0, 3.0, 1.0); // the point light at the vertex
+    m.colors[40] = Vec3(0.0);                    // kd = 0: no diffuse term
+    m.colors[41] = Vec3(0.0, 0.0, 0.0);
+    // L = −V for the directional light at vertex 50 (Blinn's H = 0).
+    const Vec3 p50(0.25, 0.5, -0.75);
+    m.positions[50] = Vec4(p50, 1.0);
+    LightSet lights;
+    lights.ambient = Vec3(0.1, 0.15, 0.2);
+    Light point;
+    point.position = Vec3(1.0, 2.0, 3.0);
+    point.intensity = Vec3(0.9, 0.8, 0.7);
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = glm::normalize(eye - p50); // shines along V: L = −V at vertex 50
+    sun.intensity = Vec3(0.5, 0.6, 0.7);
+    lights.lights = {point, sun};
+    for (const double q : {32.0, 0.0, 7.5})
+        for (const ReflectionModel model : {ReflectionModel::Blinn, ReflectionModel::Phong})
+            for (const bool vertexKd : {true, false})
+                for (const bool clamp : {true, false}) {
+                    Mesh in = m;
+                    in.materials = {Material{Vec3(0.2, 0.3, 0.1), Vec3(0.7, 0.0, 0.4),
+                                             Vec3(0.5, 0.4, 0.3), q}};
+                    if (!vertexKd)
+                        in.colors.clear();
+                    LightingCounters c, expected;
+                    const Mesh out = shadeMesh(in, lights, eye, ShadingMode::Gouraud, model, clamp,
+                                               false, Precision::Float32, c, 2);
+                    ASSERT_EQ(out.colors.size(), n);
+                    for (size_t v = 0; v < n; ++v) {
+                        Material material = in.materials[0];
+                        if (vertexKd)
+                            material.kd = in.colors[v];
+                        const Vec3 lit =
+                            evaluateLighting(material, lights, Vec3(in.positions[v]),
+                                             in.normals[v], eye, model, Precision::Float32,
+                                             &expected);
+                        bool over = false;
+                        const Vec3 clamped = clampColor(lit, &over);
+                        expected.overflows += over ? 1 : 0;
+                        const Vec3 want = clamp ? clamped : lit;
+                        for (int k = 0; k < 3; ++k)
+                            EXPECT_EQ(std::memcmp(&out.colors[v][k], &want[k], sizeof(double)), 0)
+                                << "vertex " << v << " channel " << k << ": " << out.colors[v][k]
+                                << " vs " << want[k] << " (q " << q << ", model "
+                                << int(model) << ", vertex kd " << vertexKd << ")";
+                    }
+                    EXPECT_EQ(c.evaluations, expected.evaluations);
+                    EXPECT_EQ(c.diffuseTerms, expected.diffuseTerms);
+                    EXPECT_EQ(c.specularTerms, expected.specularTerms);
+                    EXPECT_EQ(c.overflows, expected.overflows);
+                }
 }
 
 TEST(ShadeMesh, VertexColoursActAsKd) {
