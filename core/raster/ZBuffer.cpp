@@ -631,17 +631,6 @@ inline void weightsAt(const Setup& t, const double invW[3], int px, int py, int 
     b[2] = t.swapped ? l[1] : l[2];
 }
 
-// The lane loops of the resolve, compiled for one instruction set (weights: false when the run
-// is outside the range where lanes are exact; the caller then computes them one at a time).
-struct ResolveLanes {
-    bool (*weights)(const Setup&, const double*, int, int, int, int, bool, double*, double*,
-                    double*);
-    void (*unsnapped)(const UnsnappedWeights&, const double*, int, int, int, bool, double*,
-                      double*, double*);
-    void (*vertexColors)(const double*, const double*, const double*, const Vec3*, int, Vec3f*);
-    void (*depths)(DepthFormat, const uint32_t*, int, bool, double, double*);
-};
-
 struct FrameContext {
     const Mesh* mesh;
     Framebuffer* fb;
@@ -650,7 +639,6 @@ struct FrameContext {
     bool reversedRange; ///< the mesh's depth is reversed (1 near): fb.depth gets 1 − decoded
     int subpixelBits;
     bool perspective;
-    const ResolveLanes* lanes; ///< the four-pixel loops (AVX2); null: one pixel at a time
     bool depthWrite;     ///< off: the depth plane keeps what it held (1 when the frame clears)
     double decimalScale; ///< 10^digits for the decimal depth format
     bool clear;          ///< pixels no fragment reached get the background: the frame clears
@@ -708,6 +696,21 @@ void runUnsnappedScalar(const UnsnappedWeights& u, const double invW[3], int px0
         b2[k] = l[2];
     }
 }
+
+// The resolve's lane loops (defined with the AVX2 path; declared for every build, so the
+// resolve's body, which calls them only when its kLanes is true, compiles everywhere).
+template <int W>
+bool weightsLanes(const Setup& t, const double invW[3], int px0, int n, int py, int s,
+                  bool perspective, double* b0, double* b1, double* b2);
+template <int W>
+void unsnappedLanes(const UnsnappedWeights& u, const double invW[3], int px0, int n, int py,
+                    bool perspective, double* b0, double* b1, double* b2);
+template <int W>
+void vertexColorLanes(const double* b0, const double* b1, const double* b2, const Vec3 vc[3],
+                      int n, Vec3f* color);
+template <int W>
+void decodeDepthLanes(DepthFormat format, const uint32_t* from, int n, bool reversedRange,
+                      double decimalScale, double* depth);
 
 #if RF_ZBUFFER_AVX2
 // runWeightsScalar W pixels at a time, exact: along the row each edge function is E + k·D with
@@ -842,37 +845,17 @@ template <int W>
     }
 }
 
-#define RF_RESOLVE_LANES(W, TARGET)                                                               \
-    struct ResolveLanesOf##W {                                                                    \
-        TARGET static bool weights(const Setup& t, const double* invW, int px0, int n, int py,    \
-                                   int s, bool perspective, double* b0, double* b1, double* b2) { \
-            return weightsLanes<W>(t, invW, px0, n, py, s, perspective, b0, b1, b2);              \
-        }                                                                                         \
-        TARGET static void unsnapped(const UnsnappedWeights& u, const double* invW, int px0,      \
-                                     int n, int py, bool perspective, double* b0, double* b1,     \
-                                     double* b2) {                                                \
-            unsnappedLanes<W>(u, invW, px0, n, py, perspective, b0, b1, b2);                      \
-        }                                                                                         \
-        TARGET static void vertexColors(const double* b0, const double* b1, const double* b2,     \
-                                        const Vec3* vc, int n, Vec3f* color) {                    \
-            vertexColorLanes<W>(b0, b1, b2, vc, n, color);                                        \
-        }                                                                                         \
-        TARGET static void depths(DepthFormat format, const uint32_t* from, int n,                \
-                                  bool reversedRange, double decimalScale, double* depth) {       \
-            decodeDepthLanes<W>(format, from, n, reversedRange, decimalScale, depth);             \
-        }                                                                                         \
-        static constexpr ResolveLanes table{&weights, &unsnapped, &vertexColors, &depths};        \
-    };
-RF_RESOLVE_LANES(4, RF_TARGET_AVX2)
-#undef RF_RESOLVE_LANES
 #endif
 
 // Shades every pixel of row py of the tile that a fragment passed, once, with the winner's
 // weights, a run of pixels with the same winner at a time: what depends only on the winning
 // triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
 // run are computed together. With f.clear the pixels no fragment reached are cleared.
-template <SurfaceShading::Kind K>
-uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool prefetch) {
+// kLanes: the lane loops (AVX2) are inlined here; the body is compiled once per entry point
+// below, whose target attribute decides the code.
+template <SurfaceShading::Kind K, bool kLanes>
+[[gnu::always_inline]] inline uint64_t resolveRowBody(const FrameContext& f, const TileState& st,
+                                                      int py, bool prefetch) {
     constexpr bool kWeights =
         K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     Framebuffer& fb = *f.fb;
@@ -956,21 +939,26 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool pre
                 // The attributes follow the unsnapped triangle; the snapped one's weights
                 // only when the unsnapped triangle has no area.
                 if (unsnapped.usable()) {
-                    if (f.lanes)
-                        f.lanes->unsnapped(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
+                    if constexpr (kLanes)
+                        unsnappedLanes<kMaxLanes>(unsnapped, invWu, px, n, py, f.perspective, b0,
+                                                  b1, b2);
                     else
                         runUnsnappedScalar(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
-                } else if (!f.lanes || !f.lanes->weights(*t, invW, px, n, py, f.subpixelBits,
-                                                         f.perspective, b0, b1, b2)) {
-                    runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
-                                     b2);
+                } else {
+                    bool done = false;
+                    if constexpr (kLanes)
+                        done = weightsLanes<kMaxLanes>(*t, invW, px, n, py, f.subpixelBits,
+                                                       f.perspective, b0, b1, b2);
+                    if (!done)
+                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0,
+                                         b1, b2);
                 }
             }
             Vec3f* color = &fb.color[rowIndex + size_t(px)];
             uint8_t* overflow = &fb.overflow[rowIndex + size_t(px)];
             if constexpr (K == SurfaceShading::Kind::VertexColors) {
-                if (f.lanes)
-                    f.lanes->vertexColors(b0, b1, b2, vc, n, color);
+                if constexpr (kLanes)
+                    vertexColorLanes<kMaxLanes>(b0, b1, b2, vc, n, color);
                 else
                     for (int k = 0; k < n; ++k)
                         color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
@@ -990,8 +978,9 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool pre
             if (!f.depthWrite) {
                 if (f.clear)
                     std::fill(depth, depth + n, 1.0);
-            } else if (f.lanes) {
-                f.lanes->depths(f.format, from, n, f.reversedRange, f.decimalScale, depth);
+            } else if constexpr (kLanes) {
+                decodeDepthLanes<kMaxLanes>(f.format, from, n, f.reversedRange, f.decimalScale,
+                                            depth);
             } else {
                 switch (f.format) {
                 case DepthFormat::Unorm16:
@@ -1026,6 +1015,19 @@ uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool pre
     return shaded;
 }
 
+template <SurfaceShading::Kind K>
+uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool prefetch) {
+    return resolveRowBody<K, false>(f, st, py, prefetch);
+}
+
+#if RF_ZBUFFER_AVX2
+template <SurfaceShading::Kind K>
+RF_TARGET_AVX2 uint64_t resolveRowLanes(const FrameContext& f, const TileState& st, int py,
+                                        bool prefetch) {
+    return resolveRowBody<K, true>(f, st, py, prefetch);
+}
+#endif
+
 using ScanFn = void (*)(const Setup&, const PixelRect&, int, TileState&, TileCounters&);
 
 // Whether the four-lane loops can run here (AVX2 without FMA, so no contraction changes a
@@ -1039,15 +1041,16 @@ bool lanesAvailable() {
 #endif
 }
 
-// The resolve's lane loops (null: one pixel at a time).
-const ResolveLanes* resolveLanes(bool vector) {
+using ResolveFn = uint64_t (*)(const FrameContext&, const TileState&, int, bool);
+
+template <SurfaceShading::Kind K> ResolveFn pickResolve(bool lanes) {
 #if RF_ZBUFFER_AVX2
-    if (vector && lanesAvailable())
-        return &ResolveLanesOf4::table;
+    if (lanes)
+        return &resolveRowLanes<K>;
 #else
-    (void)vector;
+    (void)lanes;
 #endif
-    return nullptr;
+    return &resolveRow<K>;
 }
 
 // The scan of a triangle: fast (spans where they apply), wide (128-bit edge functions) and
@@ -1437,22 +1440,24 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         reversedRange,
                         s,
                         settings.raster.perspectiveCorrect,
-                        resolveLanes(settings.vectorScan),
                         settings.depthWrite,
                         decimalScale,
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f))};
-        uint64_t (*resolve)(const FrameContext&, const TileState&, int, bool) = nullptr;
+        const bool lanes = settings.vectorScan && lanesAvailable();
+        ResolveFn resolve = nullptr;
         switch (shading.kind) {
-        case SurfaceShading::Kind::White: resolve = &resolveRow<SurfaceShading::Kind::White>; break;
+        case SurfaceShading::Kind::White:
+            resolve = pickResolve<SurfaceShading::Kind::White>(lanes);
+            break;
         case SurfaceShading::Kind::FaceColors:
-            resolve = &resolveRow<SurfaceShading::Kind::FaceColors>;
+            resolve = pickResolve<SurfaceShading::Kind::FaceColors>(lanes);
             break;
         case SurfaceShading::Kind::VertexColors:
-            resolve = &resolveRow<SurfaceShading::Kind::VertexColors>;
+            resolve = pickResolve<SurfaceShading::Kind::VertexColors>(lanes);
             break;
         case SurfaceShading::Kind::Custom:
-            resolve = &resolveRow<SurfaceShading::Kind::Custom>;
+            resolve = pickResolve<SurfaceShading::Kind::Custom>(lanes);
             break;
         }
         const DepthFormat format = settings.format;
