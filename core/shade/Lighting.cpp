@@ -143,12 +143,10 @@ struct V8x3 {
 
 // Lights vertices [v0, v0 + 8) of `in` (every one with material 0, kd per vertex when
 // vertexKd), into dst as finish() leaves them.
-RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material,
-                                                 const Vec3* vertexKd,
-                                                 const LightSet& lights, const Vec3& eye,
-                                                 ReflectionModel model, bool clamp,
-                                                 bool markOverflow, size_t v0, Vec3* dst,
-                                                 LightingCounters& counters) {
+RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, const Vec3* vertexKd,
+                                  const LightSet& lights, const Vec3& eye, ReflectionModel model,
+                                  bool clamp, bool markOverflow, size_t v0, Vec3* dst,
+                                  LightingCounters& counters) {
     float px[8], py[8], pz[8], nx[8], ny[8], nz[8], kr[8], kg[8], kb[8];
     V8i slow{};
     int32_t diffuseLane[8];
@@ -220,8 +218,8 @@ RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material,
                 cosAlpha = dot3(N, H);
             }
             for (int j = 0; j < kLightLanes; ++j)
-                s[j] = lit[j] && cosAlpha[j] > 0.0f ? std::pow(std::min(cosAlpha[j], 1.0f), q)
-                                                    : 0.0f;
+                s[j] =
+                    lit[j] && cosAlpha[j] > 0.0f ? std::pow(std::min(cosAlpha[j], 1.0f), q) : 0.0f;
         }
         const float sx = Ip.x * ks.x, sy = Ip.y * ks.y, sz = Ip.z * ks.z;
         color.x = lit ? color.x + sx * s : color.x;
@@ -372,8 +370,9 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
 #if RF_LIGHTING_LANES
             if (lanes)
                 for (; first + kLightLanes <= end; first += kLightLanes)
-                    gouraudLanes(in, in.materials.at(0), hasVertexKd ? world.colors.data() : nullptr,
-                                 lights, eye, model, clamp, markOverflow, first, dst, local);
+                    gouraudLanes(in, in.materials.at(0),
+                                 hasVertexKd ? world.colors.data() : nullptr, lights, eye, model,
+                                 clamp, markOverflow, first, dst, local);
 #endif
             for (size_t v = first; v < end; ++v) {
                 Material material =
