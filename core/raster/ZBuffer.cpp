@@ -382,11 +382,9 @@ constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
 
 #define RF_TARGET_AVX2 __attribute__((target("avx2")))
 
-template <class L> [[gnu::always_inline]] inline bool anyLane(L m) {
-    int64_t any = 0;
-    for (int i = 0; i < int(sizeof(L) / sizeof(int64_t)); ++i)
-        any |= m[i];
-    return any != 0;
+// (A loop over the lanes here cost a seventh of the scan: one test instruction instead.)
+[[gnu::always_inline]] RF_TARGET_AVX2 inline bool anyLane(Lanes<4>::L m) {
+    return !_mm256_testz_si256(__m256i(m), __m256i(m));
 }
 template <class L, class D> [[gnu::always_inline]] inline D selectOrZero(L m, D v) {
     return (D)((L)v & m);
@@ -446,7 +444,7 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
 // only covered pixels are visited and counted. With the block reject below, a span's part in
 // an 8×8 block where no fragment of the triangle can pass is only counted.
 template <int W, DepthFormat F, DepthCompare C>
-[[gnu::always_inline]] inline void scanSpans(const Setup& t, const PixelRect& r, int s,
+[[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r, int s,
                                              TileState& st, TileCounters& c) {
     using D = typename Lanes<W>::D;
     using L = typename Lanes<W>::L;
