@@ -91,7 +91,7 @@ size_t Camera::bytes() const { return sizeof(*this); }
 
 size_t Framebuffer::bytes() const {
     return sizeof(*this) + arrayBytes(color) + arrayBytes(depth) + arrayBytes(primId) +
-           arrayBytes(overflow);
+           arrayBytes(overflow) + arrayBytes(triangle);
 }
 
 size_t Image::bytes() const { return sizeof(*this) + arrayBytes(rgba); }

@@ -213,6 +213,14 @@ struct Framebuffer : Value {
     std::vector<double> depth;     ///< stored depth, decoded to [0,1] (1 = far)
     std::vector<int32_t> primId;   ///< face id of the visible triangle, −1 for none
     std::vector<uint8_t> overflow; ///< 1 where lighting exceeded 1 before clamping
+    /// The G-buffer, when the visibility node made one (visibility.zbuffer's `gbuffer`), else
+    /// empty: per pixel the index of the winning triangle of the screen mesh the visibility
+    /// drew, −1 for none. With that mesh and the raster settings below, pixelWeights
+    /// (core/raster/ZBuffer.h) gives every pixel's interpolation weights exactly as the
+    /// visibility computed them, so a shade.* node can shade after visibility.
+    std::vector<int32_t> triangle;
+    int gbufferSubpixelBits = 8;    ///< the visibility's subpixel_bits
+    bool gbufferPerspective = true; ///< the visibility's perspective_correct
     Framebuffer() = default;
     Framebuffer(int w, int h, Vec3f background = Vec3f(0.0f));
     size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }

@@ -13,6 +13,7 @@
 #include "nodes/scene/CameraNode.h"
 #include "nodes/scene/LightsNode.h"
 #include "nodes/scene/Merge.h"
+#include "nodes/shade/DeferredNode.h"
 #include "nodes/shade/LightingNode.h"
 #include "nodes/sink/ImageSink.h"
 #include "nodes/source/LinesSource.h"

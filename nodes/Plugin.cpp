@@ -20,6 +20,7 @@ void registerBuiltins(rf::Registry& registry) {
     registerPainter(registry);
     registerRaycast(registry);
     registerBsp(registry);
+    registerDeferredShading(registry);
     registerHomogeneousClip(registry);
     registerFrustumClip(registry);
     registerGuardBandClip(registry);

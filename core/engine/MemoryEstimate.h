@@ -14,10 +14,10 @@ namespace rf {
 /// Bytes the estimate counts per element of a value kept while the graph runs: every array a
 /// mesh can carry (position, normal, colour, texture coordinates, the world position and
 /// normal for per-pixel lighting; three indices, face id, normal, colour, material), a
-/// framebuffer's colour, depth, id and overflow planes, an image's RGBA8.
+/// framebuffer's colour, depth, id and overflow planes and its G-buffer, an image's RGBA8.
 constexpr double kMeshBytesPerVertex = 32 + 24 + 24 + 16 + 24 + 24;
 constexpr double kMeshBytesPerTriangle = 12 + 4 + 24 + 24 + 4;
-constexpr double kFramebufferBytesPerPixel = 25;
+constexpr double kFramebufferBytesPerPixel = 25 + 4;
 constexpr double kImageBytesPerPixel = 4;
 
 /// One node's share of the estimate.

@@ -641,15 +641,19 @@ struct FrameContext {
     double decimalScale; ///< 10^digits for the decimal depth format
     bool clear;          ///< pixels no fragment reached get the background: the frame clears
     Vec3f background;    ///< when clear
+    bool gbuffer;        ///< fb.triangle gets each shaded pixel's triangle
 };
 
-// Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow.
+// Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow
+// (and no triangle in the G-buffer, when there is one).
 void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
     const size_t i0 = fb.index(x0, y), i1 = fb.index(x1, y);
     std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
     std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
     std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
     std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
+    if (!fb.triangle.empty())
+        std::fill(fb.triangle.begin() + i0, fb.triangle.begin() + i1, -1);
 }
 
 // Above this many bytes of setups binned into a band, its tiles are resolved one at a time.
@@ -1007,6 +1011,9 @@ template <SurfaceShading::Kind K, bool kLanes>
                         depth[k] = 1.0 - depth[k];
             }
             std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
+            if (f.gbuffer)
+                std::fill(&fb.triangle[rowIndex + size_t(px)],
+                          &fb.triangle[rowIndex + size_t(px)] + n, int32_t(face));
             px = end;
         }
     }
@@ -1223,6 +1230,8 @@ void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
     fb.depth.resize(n);
     fb.primId.resize(n);
     fb.overflow.resize(n);
+    if (!fb.triangle.empty())
+        fb.triangle.resize(n);
     if (threads <= 0)
         threads = int(std::max(1u, std::thread::hardware_concurrency()));
     constexpr size_t kRows = 64;
@@ -1233,7 +1242,63 @@ void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
         std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
         std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
         std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
+        if (!fb.triangle.empty())
+            std::fill(fb.triangle.begin() + i0, fb.triangle.begin() + i1, -1);
     });
+}
+
+void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits,
+                  bool perspective, double b[3]) {
+    const Mesh& mesh = screenMesh;
+    if (face >= mesh.triangleCount())
+        throw InputError("G-buffer: triangle " + std::to_string(face) + " of a mesh of " +
+                         std::to_string(mesh.triangleCount()) +
+                         " (is it the mesh the visibility drew?)");
+    const uint32_t* v = &mesh.indices[3 * face];
+    for (int k = 0; k < 3; ++k)
+        if (v[k] >= mesh.vertexCount())
+            throw InputError("G-buffer: triangle " + std::to_string(face) + " uses vertex " +
+                             std::to_string(v[k]) + " of " + std::to_string(mesh.vertexCount()));
+    const Vec4 &p0 = mesh.positions[v[0]], &p1 = mesh.positions[v[1]], &p2 = mesh.positions[v[2]];
+    // As resolveRow does for a run of one pixel.
+    double invWu[3] = {1, 1, 1};
+    if (perspective) {
+        invWu[0] = 1.0 / p0.w;
+        invWu[1] = 1.0 / p1.w;
+        invWu[2] = 1.0 / p2.w;
+    }
+    UnsnappedWeights unsnapped;
+    unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+    if (unsnapped.usable()) {
+        runUnsnappedScalar(unsnapped, invWu, px, 1, py, perspective, &b[0], &b[1], &b[2]);
+        return;
+    }
+    RasterSettings raster;
+    raster.subpixelBits = subpixelBits;
+    SetupContext sc;
+    sc.raster = &raster;
+    sc.rect = PixelRect{-(1 << 30), -(1 << 30), 1 << 30, 1 << 30}; // not offscreen: it won a pixel
+    sc.cull = false;
+    sc.front = Winding::CounterClockwise;
+    sc.scale = std::ldexp(1.0, subpixelBits);
+    sc.unit = std::ldexp(1.0, -subpixelBits);
+    sc.fastLimit = rasterFastLimit(subpixelBits);
+    sc.wideLimit = rasterWideLimit(subpixelBits);
+    sc.half = int64_t(1) << subpixelBits;
+    sc.step = int64_t(1) << (subpixelBits + 1);
+    sc.shift = subpixelBits + 1;
+    const SnappedVertex snapped[3] = {snapVertex(sc, p0), snapVertex(sc, p1), snapVertex(sc, p2)};
+    const SnappedVertex* sv[3] = {&snapped[0], &snapped[1], &snapped[2]};
+    Setup t;
+    const bool bad = (snapped[0].flags | snapped[1].flags | snapped[2].flags) & kVertexBad;
+    const Fate fate = bad ? Fate::Degenerate : prepare(sc, sv, uint32_t(face), t);
+    if (fate == Fate::Degenerate || fate == Fate::Offscreen) {
+        b[0] = b[1] = b[2] = 1.0 / 3.0; // no area either way: the z-buffer never draws it
+        return;
+    }
+    const double invW[3] = {invWu[0], t.swapped ? invWu[2] : invWu[1],
+                            t.swapped ? invWu[1] : invWu[2]};
+    runWeightsScalar(t, invW, px, 1, py, subpixelBits, perspective, &b[0], &b[1], &b[2]);
 }
 
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
@@ -1278,6 +1343,17 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     const size_t n = size_t(fb.width) * size_t(fb.height);
     if (fb.overflow.size() != n)
         fb.overflow.assign(n, 0);
+    if (!settings.gbuffer) {
+        fb.triangle.clear();
+    } else {
+        if (mesh.triangleCount() > size_t(std::numeric_limits<int32_t>::max()))
+            throw InputError("z-buffer: a G-buffer holds at most 2^31 − 1 triangles, the mesh has " +
+                             std::to_string(mesh.triangleCount()));
+        if (fb.triangle.size() != n)
+            fb.triangle.assign(n, -1);
+        fb.gbufferSubpixelBits = settings.raster.subpixelBits;
+        fb.gbufferPerspective = settings.raster.perspectiveCorrect;
+    }
     const int s = settings.raster.subpixelBits;
     if (s < 0 || s > 16) { // setupTriangle's message for the first triangle, as it would fail
         if (faces == 0) {
@@ -1441,7 +1517,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         settings.depthWrite,
                         decimalScale,
                         clear,
-                        settings.clearTo.value_or(Vec3f(0.0f))};
+                        settings.clearTo.value_or(Vec3f(0.0f)),
+                        settings.gbuffer};
         const bool lanes = settings.vectorScan && lanesAvailable();
         ResolveFn resolve = nullptr;
         switch (shading.kind) {

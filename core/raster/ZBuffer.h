@@ -38,6 +38,10 @@ struct ZBufferSettings {
     /// once, by the tile that owns it, instead of a clearing pass before the frame. `fb`
     /// needs only its width and height; its arrays are resized.
     std::optional<Vec3f> clearTo;
+    /// Also write the G-buffer (fb.triangle: the winning triangle of screenMesh per pixel, −1
+    /// for none, with the raster settings that pixelWeights needs); off: fb.triangle is left
+    /// empty.
+    bool gbuffer = false;
 };
 
 /// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,
@@ -103,6 +107,16 @@ SurfaceShading defaultSurfaceShading(const Mesh& mesh);
 /// match its size.
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters);
+
+/// The interpolation weights of the caller's vertices 0, 1, 2 of triangle `face` of
+/// `screenMesh` at pixel (px, py), exactly as renderZBuffer computes them for that pixel's
+/// colour when the triangle wins it (the unsnapped triangle's weights at the pixel centre,
+/// perspective-corrected with 1/w when `perspective`; the weights of the triangle snapped with
+/// `subpixelBits` when the unsnapped one has no area). With a G-buffer: pixelWeights(mesh,
+/// fb.triangle[i], x, y, fb.gbufferSubpixelBits, fb.gbufferPerspective, b). Throws InputError
+/// for a face or vertex index out of range.
+void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits,
+                  bool perspective, double b[3]);
 
 /// Memory renderZBuffer keeps from one frame to the next (triangle setups, tile bins), so a
 /// frame does not pay for fresh pages. One frame at a time: not shared by concurrent calls.

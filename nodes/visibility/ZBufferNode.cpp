@@ -41,6 +41,10 @@ void registerZBuffer(Registry& registry) {
         fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
+        ParamDecl::boolean("gbuffer", false,
+                           "also keep the G-buffer: per pixel the triangle that won it, so a "
+                           "shade.* node after visibility (shade.deferred, a plugin's) can "
+                           "shade from it"),
         ParamDecl::json("scissor", Json(), "[x, y, width, height]",
                         "only pixels inside this rectangle are drawn (as glScissor, y from the "
                         "top); null = the whole framebuffer",
@@ -64,6 +68,7 @@ void registerZBuffer(Registry& registry) {
                 PixelRect{x, y, x + scissor[2].get<int>(), y + scissor[3].get<int>()};
         }
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
+        settings.gbuffer = ctx.boolean("gbuffer");
         settings.threads = ctx.threads();
         auto fb = framebuffers->uncleared(ctx);
         settings.clearTo = Vec3f(toVec3(ctx.json("background")));

@@ -1,6 +1,7 @@
 // Plugins on the command line: a graph that names its plugins, --plugin NAME and --plugin-path,
 // RASTERFLOW_PLUGIN_PATH, paths in a graph refused, a file named twice loaded once, and the
 // hint for a node type a plugin on the path may provide.
+#include "core/io/Png.h"
 #include "tests/ScopedEnv.h"
 #include "tests/TempDirTest.h"
 #include "tests/cli/RunProcess.h"
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,36 @@ TEST_F(PluginsCliTest, AGraphNamesItsPluginAndRunsWithThePluginPath) {
     EXPECT_TRUE(fs::is_regular_file(out + "/tinted.png"));
     auto stats = nlohmann::json::parse(readText(out + "/stats.json"));
     EXPECT_EQ(stats["nodes"]["tint"]["type"], "example.tint");
+}
+
+// Per-pixel work in a plugin (plugins/example/cel.json): example.cel shades the z-buffer's G-buffer
+// in crisp bands, while shade.deferred beside it gives back exactly the picture of default.json,
+// whose z-buffer shades Phong itself.
+TEST_F(PluginsCliTest, TheCelPluginShadesTheGBufferInBands) {
+    const std::string out = tmp("cel"), reference = tmp("default");
+    auto r =
+        rasterflow({"run", "plugins/example/cel.json", "--plugin-path", kPlugins, "-o", out, "-q"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    r = rasterflow({"run", "graphs/default.json", "-o", reference, "-q"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(readText(out + "/phong.png"), readText(reference + "/image.png"));
+    const auto colours = [](const rf::Image& image) {
+        std::set<uint32_t> seen;
+        for (size_t i = 0; i + 3 < image.rgba.size(); i += 4)
+            seen.insert(uint32_t(image.rgba[i]) << 16 | uint32_t(image.rgba[i + 1]) << 8 |
+                        image.rgba[i + 2]);
+        return seen.size();
+    };
+    const rf::Image cel = rf::readPng(out + "/cel.png");
+    const rf::Image phong = rf::readPng(out + "/phong.png");
+    // Two lights of three bands each (and none), a highlight or not, the background: at most
+    // 4 · 4 · 2 · 2 + 1 flat tones; Phong's smooth gradients have thousands.
+    EXPECT_LE(colours(cel), 65u);
+    EXPECT_GT(colours(phong), 2000u);
+    auto stats = nlohmann::json::parse(readText(out + "/stats.json"));
+    EXPECT_EQ(stats["nodes"]["cel"]["counters"]["shaded_pixels"],
+              stats["nodes"]["phong"]["counters"]["shaded_pixels"]);
+    EXPECT_GT(stats["nodes"]["cel"]["counters"]["shaded_pixels"].get<double>(), 50000.0);
 }
 
 TEST_F(PluginsCliTest, ThePluginPathCanComeFromTheEnvironment) {
