@@ -433,11 +433,15 @@ int sweepCommand(const RunOptions& options, std::ostream& out) {
     lastStats["sweep"] = {{"param", assignment}, {"frames", frames}};
     writeFileChecked(staging.path() / "stats.json",
                      lastStats.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+    if (options.report)
+        writeRunReport(staging.path(), lastStats, &first.graph, &registry, nullptr,
+                       options.commandLine);
     staging.commit();
     if (!options.quiet)
         out << "wrote " << outDir.string() << "/ (" << values.size() << " frames of "
             << assignment << ": " << (files.empty() ? "no image sink" : files.front())
-            << (files.size() > 1 ? " ... " + files.back() : "") << ", stats.json) in "
+            << (files.size() > 1 ? " ... " + files.back() : "") << ", stats.json"
+            << (options.report ? ", report.html" : "") << ") in "
             << std::fixed << std::setprecision(1) << wallMs << " ms\n";
     return 0;
 }

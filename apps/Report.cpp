@@ -563,7 +563,49 @@ void writeRunReport(const fs::path& dir, const Json& stats, const Graph* graph,
 
     ImageEmbedder images;
     std::ostringstream pictures;
-    auto sinkImages = pngsIn(dir);
+    // A sequence (run --sweep): one row per frame, its value, time and pictures.
+    std::set<std::string> frameFiles;
+    if (stats.contains("sweep") && stats.at("sweep").contains("frames")) {
+        const Json& sweep = stats.at("sweep");
+        const Json& frames = sweep.at("frames");
+        double slowest = 0;
+        for (auto& f : frames)
+            slowest = std::max(slowest, number(f, "total_ms"));
+        pictures << "<h2>Sweep of <code>" << htmlEscape(sweep.value("param", "")) << "</code>: "
+                 << frames.size() << " frames</h2>\n<p class=\"small\">the table above is the "
+                 << "last frame's; each frame computes again only the stages the param "
+                    "changes (reused: the stages taken from the frames before)</p>\n"
+                 << "<div class=\"wide\"><table class=\"sortable\"><thead><tr><th>#</th>"
+                    "<th>value</th><th>ms</th><th>time</th><th>reused</th><th>images</th></tr>"
+                    "</thead><tbody>\n";
+        for (size_t k = 0; k < frames.size(); ++k) {
+            const Json& f = frames[k];
+            const double ms = number(f, "total_ms");
+            pictures << "<tr><td class=\"num\">" << k << "</td><td><code>"
+                     << htmlEscape(shortJson(f.value("value", Json()))) << "</code></td>"
+                     << "<td class=\"num\" data-v=\"" << ms << "\">" << fixed(ms, 3)
+                     << "</td><td class=\"bar\" data-v=\"" << ms << "\"><svg width=\"160\" "
+                     << "height=\"12\"><rect x=\"0\" y=\"1\" height=\"10\" width=\""
+                     << (slowest > 0 ? 160.0 * ms / slowest : 0.0)
+                     << "\" fill=\"#4a7bd0\"/></svg></td><td class=\"small\">";
+            if (f.contains("reused"))
+                for (auto& id : f.at("reused"))
+                    pictures << htmlEscape(id.get<std::string>()) << " ";
+            pictures << "</td><td>";
+            if (f.contains("files"))
+                for (auto& file : f.at("files")) {
+                    const std::string name = file.get<std::string>();
+                    frameFiles.insert(name);
+                    pictures << images.figure(dir / name, name);
+                }
+            pictures << "</td></tr>\n";
+        }
+        pictures << "</tbody></table></div>\n";
+    }
+    std::vector<fs::path> sinkImages;
+    for (auto& f : pngsIn(dir))
+        if (!frameFiles.count(f.filename().string()))
+            sinkImages.push_back(f);
     if (!sinkImages.empty()) {
         pictures << "<h2>Images (sinks)</h2>\n";
         for (auto& f : sinkImages)

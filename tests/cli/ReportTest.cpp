@@ -176,6 +176,25 @@ TEST_F(ReportTest, RunPageShowsEveryNodeInTheBrowser) {
         EXPECT_NE(html2.find("data-node=\"" + id + "\""), std::string::npos) << id;
 }
 
+// run --sweep --report: one row per frame with its value, time and picture.
+TEST_F(ReportTest, ASweepsPageShowsEveryFrame) {
+    const std::string out = tmp("sweep");
+    auto r = rasterflow({"run", "graphs/default.json", "--sweep", "camera.fovy_deg=30,40,50", "-o",
+                         out, "--report"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
+    const std::string html = readText(fs::path(out) / "report.html");
+    expectSelfContained(html);
+    EXPECT_NE(html.find("Sweep of <code>camera.fovy_deg</code>: 3 frames"), std::string::npos);
+    for (const std::string frame : {"frame_0000.png", "frame_0001.png", "frame_0002.png"})
+        EXPECT_NE(html.find("<figcaption>" + frame), std::string::npos) << frame;
+    EXPECT_EQ(html.find("Images (sinks)"), std::string::npos) << "frames are not listed twice";
+    // rasterflow report DIR: the same section from the folder alone.
+    auto again = rasterflow({"report", out});
+    ASSERT_EQ(again.exitCode, 0) << again.err;
+    EXPECT_NE(readText(fs::path(out) / "report.html").find("Sweep of"), std::string::npos);
+}
+
 TEST_F(ReportTest, ComparePageShowsEveryVariantInTheBrowser) {
     RF_REQUIRE(haveChromium(), "chromium is not installed (apt-get install chromium)");
     const std::string out = tmp("compare");
