@@ -350,7 +350,7 @@ std::string csvField(const std::string& text) {
 /// variant's interval of its total is within ± options.targetPercent of its median, or
 /// options.maxRuns rounds.
 void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
-                  const Registry& registry, const CompareOptions& options, bool progress) {
+                  const Registry& registry, const CompareOptions& options, Progress& progress) {
     const size_t n = prepared.size();
     std::vector<std::vector<double>> totals(n), changedSamples(n), sharedSamples(n);
     // Per variant and node: its time in each round (compare.json's per-node medians).
@@ -376,9 +376,12 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
             auto& p = prepared[i];
             if (!p.ok())
                 continue;
-            if (progress)
-                std::cerr << "\r[round " << round + 1 << "] " << p.variant.label << "\033[K"
-                          << std::flush;
+            // The fewest rounds after the first runs are what is sure to come.
+            const double expected = double(n) * double(1 + minRounds);
+            progress.update("timed round " + std::to_string(round + 1) + ", variant " +
+                                std::to_string(i + 1) + "/" + std::to_string(n) + ": " +
+                                p.variant.label,
+                            std::min(0.99, (double(n) * double(1 + round) + double(k)) / expected));
             ExecOptions exec;
             exec.threads = options.threads;
             RunResult r;
@@ -476,15 +479,16 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                                        ? std::filesystem::path("out") / (base.name + "-compare")
                                        : std::filesystem::path(options.outDir);
     StagingDir staging(outDir);
-    const bool progress = ::isatty(2);
+    Progress progress(!options.quiet);
+    const int minRounds = std::max(1, options.repeat);
     ValueCache cache; // stages upstream of what a variant changes run once for all
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
         if (!p.ok())
             continue;
-        if (progress)
-            std::cerr << "\r[" << i + 1 << "/" << prepared.size() << "] " << p.variant.label
-                      << "\033[K" << std::flush;
+        progress.update("variant " + std::to_string(i + 1) + "/" +
+                            std::to_string(prepared.size()) + ": " + p.variant.label,
+                        double(i) / (double(prepared.size()) * double(1 + minRounds)));
         ExecOptions exec;
         exec.threads = options.threads;
         exec.repeat = 1; // the timed rounds below repeat, interleaved
@@ -510,8 +514,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     for (auto& p : prepared)
         if (p.ok() && prepared[size_t(referenceIndex)].ok())
             p.vsReference = compareTimes(p.time, prepared[size_t(referenceIndex)].time);
-    if (progress)
-        std::cerr << "\r\033[K" << std::flush;
+    progress.clear();
 
     // The reference's sinks that receive a framebuffer, in file order: one row each.
     PreparedVariant& reference = prepared[size_t(referenceIndex)];

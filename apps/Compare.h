@@ -29,6 +29,7 @@ struct CompareOptions : PluginOptions {
     std::string pick;         ///< "METRIC>=VALUE": print the fastest variant meeting it
     int threads = 1;
     bool report = false;     ///< also write report.html
+    bool quiet = false;      ///< no progress on stderr
     std::string commandLine; ///< shown in report.html
 };
 

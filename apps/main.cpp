@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 256));
     compareCmd->add_option("-o,--output", compare.outDir,
                            "output folder (default out/<graph name>-compare/)");
+    compareCmd->add_flag("-q,--quiet", compare.quiet,
+                         "no progress on stderr (the table still goes to stdout)");
     compareCmd->add_flag("--report", compare.report,
                          "also write report.html: the variants table, the error-against-time "
                          "plot and each variant's images in one self-contained page");

@@ -146,5 +146,30 @@ TEST_F(StopTest, ARunOfSecondsReportsProgressOnStderrAndAShortOneDoesNot) {
     EXPECT_EQ(fast.err, "");
 }
 
+TEST_F(StopTest, ACompareOfSecondsReportsProgressOnStderrUnlessQuiet) {
+    const std::vector<std::string> slow = {
+        "compare", "graphs/default.json",       "--set", "mesh.shape=icosphere",
+        "--set",   "mesh.level=7",              "--set", "visibility.depth_format=unorm24,float32",
+        "--repeat", "8",                        "--max-runs", "8"};
+    auto withOut = [&](std::vector<std::string> args, const std::string& out) {
+        args.push_back("-o");
+        args.push_back(tmp(out));
+        return args;
+    };
+    auto r = rasterflow(withOut(slow, "slow"));
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    const auto at = r.err.find("progress: [");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("variant ", at), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no redrawing when not a terminal";
+
+    std::vector<std::string> quiet = withOut(slow, "quiet");
+    quiet.push_back("--quiet");
+    auto q = rasterflow(quiet);
+    ASSERT_EQ(q.exitCode, 0) << describe(q);
+    EXPECT_EQ(q.err.find("progress:"), std::string::npos) << q.err;
+    EXPECT_NE(q.out.find("depth_format=float32"), std::string::npos) << "the table still prints";
+}
+
 } // namespace
 } // namespace rf::test
