@@ -2,6 +2,7 @@
 #include "apps/VtkCommands.h"
 
 #include "apps/VtkView.h"
+#include "core/engine/Suggest.h"
 
 #include <unistd.h>
 
@@ -74,11 +75,14 @@ struct InspectPlan {
     std::vector<Endpoint> geometry; ///< one per space, along the pipeline
     std::optional<Endpoint> framebuffer;
     std::optional<Endpoint> camera;
+    std::string sink;               ///< the sink whose branch is shown ("" when none)
+    std::vector<std::string> sinks; ///< every sink of the graph, in pipeline order
 };
 
-/// The main chain: from the framebuffer a sink reads (else the last framebuffer, else the last
-/// geometry output) back up through the geometry inputs; the last port of each space on it.
-InspectPlan planInspection(const Graph& graph, const Registry& registry) {
+/// The main chain: from the framebuffer a sink reads (`sink`, else the last such sink, else
+/// the last framebuffer, else the last geometry output) back up through the geometry inputs;
+/// the last port of each space on it. Throws InputError when `sink` is not a sink of the graph.
+InspectPlan planInspection(const Graph& graph, const Registry& registry, const std::string& sink) {
     auto types = resolveOutputTypes(graph, registry);
     auto order = topologicalOrder(graph);
     std::map<std::string, int> rank;
@@ -96,16 +100,36 @@ InspectPlan planInspection(const Graph& graph, const Registry& registry) {
         if (type.isGeometry())
             geometry.push_back(e);
     }
+    for (int i : order)
+        if (const NodeDecl* decl = registry.find(graph.nodes[size_t(i)].type); decl && decl->sink)
+            plan.sinks.push_back(graph.nodes[size_t(i)].id);
+    if (!sink.empty() && std::find(plan.sinks.begin(), plan.sinks.end(), sink) == plan.sinks.end()) {
+        std::string list;
+        for (auto& s : plan.sinks)
+            list += (list.empty() ? "" : ", ") + s;
+        throw InputError(graph.file + ": --sink " + sink + ": no such sink" +
+                         didYouMean(sink, plan.sinks) + "; the graph's sinks: " +
+                         (list.empty() ? "none" : list));
+    }
+    std::optional<Endpoint> sinkGeometry; // what a chosen sink reads when it is no framebuffer
     for (auto& link : graph.links) {
         auto it = types.find(link.from.str());
         int to = graph.findNode(link.to.node);
-        if (it == types.end() || it->second.kind != PayloadKind::Framebuffer || to < 0)
+        if (it == types.end() || to < 0)
             continue;
         auto* decl = registry.find(graph.nodes[size_t(to)].type);
-        if (decl && decl->sink && (!plan.framebuffer || later(link.from, *plan.framebuffer)))
+        if (!decl || !decl->sink || (!sink.empty() && link.to.node != sink))
+            continue;
+        if (it->second.kind == PayloadKind::Framebuffer &&
+            (!plan.framebuffer || later(link.from, *plan.framebuffer))) {
             plan.framebuffer = link.from;
+            plan.sink = link.to.node;
+        } else if (!sink.empty() && it->second.isGeometry()) {
+            sinkGeometry = link.from;
+            plan.sink = sink;
+        }
     }
-    if (!plan.framebuffer && !framebuffers.empty())
+    if (!plan.framebuffer && !framebuffers.empty() && !sinkGeometry)
         plan.framebuffer = *std::max_element(framebuffers.begin(), framebuffers.end(),
                                              [&](auto& a, auto& b) { return later(b, a); });
 
@@ -113,6 +137,9 @@ InspectPlan planInspection(const Graph& graph, const Registry& registry) {
     std::string node;
     if (plan.framebuffer) {
         node = plan.framebuffer->node;
+    } else if (sinkGeometry) {
+        chain.push_back(*sinkGeometry);
+        node = sinkGeometry->node;
     } else if (!geometry.empty()) {
         auto last = *std::max_element(geometry.begin(), geometry.end(),
                                       [&](auto& a, auto& b) { return later(b, a); });
@@ -187,7 +214,7 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
     GraphOptions base = options;
     base.probes.clear();
     PreparedGraph first = prepareGraph(registry, base); // every graph error, before anything runs
-    InspectPlan inspect = planInspection(first.graph, registry);
+    InspectPlan inspect = planInspection(first.graph, registry, options.sink);
 
     GraphOptions probed = options;
     for (auto& e : inspect.geometry)
@@ -264,6 +291,14 @@ int inspectCommand(const InspectOptions& options, std::ostream& out, std::ostrea
     if (panels.empty()) {
         err << "error: " << options.graph << ": no geometry or framebuffer port to show\n";
         return 2;
+    }
+    if (inspect.sinks.size() > 1) {
+        std::string others;
+        for (auto& s : inspect.sinks)
+            if (s != inspect.sink)
+                others += (others.empty() ? "" : ", ") + s;
+        err << "note: showing the branch of sink " << inspect.sink << "; the others (" << others
+            << ") with --sink NODE\n";
     }
     vtk::showPanels(panels, window);
     if (!options.screenshot.empty())

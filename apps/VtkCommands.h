@@ -20,7 +20,9 @@ struct ViewOptions : WindowArgs {
     std::string path;
 };
 
-struct InspectOptions : GraphOptions, WindowArgs {};
+struct InspectOptions : GraphOptions, WindowArgs {
+    std::string sink; ///< the branch that ends in this sink ("" = the last sink)
+};
 
 /// Whether this build has the VTK viewer.
 bool haveVtkViewer();

@@ -188,6 +188,9 @@ int main(int argc, char** argv) {
         "inspect", "run a graph and show its stages side by side: object, world, camera, clip "
                    "and screen geometry and the framebuffer (needs VTK)");
     addGraphOptions(inspectCmd, inspect, true);
+    inspectCmd->add_option("--sink", inspect.sink,
+                           "with several sinks, show the branch that ends in sink NODE "
+                           "(default: the last sink in pipeline order)");
     addWindowOptions(inspectCmd, inspect);
 
     rf::cli::ReportOptions report;

@@ -102,4 +102,32 @@ TEST_F(VtkRenderTest, InspectOfSwappedStagesGivesADifferentPicture) {
     EXPECT_GT(differingFraction(rf::readPng(tmp_ / "a.png"), rf::readPng(tmp_ / "b.png")), 0.02);
 }
 
+// A graph with several sinks: --sink picks the branch shown; the others are named on stderr,
+// and a wrong name is a bad input with the sinks listed.
+TEST_F(VtkRenderTest, InspectShowsTheBranchOfTheSinkAsked) {
+    const std::string graph = "graphs/shading_flat_gouraud_phong.json";
+    auto flat = rasterflow({"inspect", graph, "--sink", "flat_image", "--screenshot",
+                            (tmp_ / "flat.png").string(), "--size", "800x400"});
+    ASSERT_EQ(flat.exitCode, 0) << describe(flat);
+    EXPECT_NE(flat.out.find("flat_visibility.framebuffer"), std::string::npos) << flat.out;
+    EXPECT_EQ(flat.out.find("phong_"), std::string::npos) << flat.out;
+    EXPECT_NE(flat.err.find("the others (gouraud_image, phong_image) with --sink NODE"),
+              std::string::npos)
+        << flat.err;
+    auto phong = rasterflow({"inspect", graph, "--screenshot", (tmp_ / "phong.png").string(),
+                             "--size", "800x400"});
+    ASSERT_EQ(phong.exitCode, 0) << describe(phong);
+    EXPECT_NE(phong.out.find("phong_visibility.framebuffer"), std::string::npos) << phong.out;
+    EXPECT_GT(differingFraction(rf::readPng(tmp_ / "flat.png"), rf::readPng(tmp_ / "phong.png")),
+              0.005);
+    auto wrong = rasterflow({"inspect", graph, "--sink", "flat_imag", "--screenshot",
+                             (tmp_ / "never.png").string()});
+    EXPECT_EQ(wrong.exitCode, 2) << describe(wrong);
+    EXPECT_NE(wrong.err.find("--sink flat_imag: no such sink (did you mean \"flat_image\"?); "
+                             "the graph's sinks: flat_image, gouraud_image, phong_image"),
+              std::string::npos)
+        << wrong.err;
+    EXPECT_FALSE(fs::exists(tmp_ / "never.png"));
+}
+
 } // namespace
