@@ -204,8 +204,14 @@ int viewCommand(const ViewOptions& options, std::ostream& out, std::ostream& err
     if (!vtk::haveDisplay())
         return noDisplay("view", shellWord(options.path), options, err);
     vtk::showPanels(panels, window);
-    if (!options.screenshot.empty())
-        out << "wrote " << options.screenshot << " (" << panels.size() << " panels)\n";
+    if (!options.screenshot.empty()) {
+        out << "wrote " << options.screenshot << " (" << panels.size() << " panels:";
+        std::set<std::string> named;
+        for (auto& panel : panels)
+            if (named.insert(panel.title).second)
+                out << " " << panel.title;
+        out << ")\n";
+    }
     return 0;
 }
 

@@ -28,6 +28,7 @@
 #include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTextRenderer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkXMLDataElement.h>
@@ -39,6 +40,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <map>
 
 namespace rf::vtk {
@@ -136,13 +138,51 @@ vtkSmartPointer<vtkActor> pointActor(const Vec3& p, const Vec3& color, double si
     return actor;
 }
 
+// `s` with line breaks put at spaces so that no line is wider than `widthPx` in `prop`'s font
+// (a word wider than that stays whole on its line).
+std::string wrapToWidth(const std::string& s, vtkTextProperty* prop, int widthPx) {
+    vtkTextRenderer* renderer = vtkTextRenderer::GetInstance();
+    if (!renderer || widthPx <= 0)
+        return s;
+    const auto width = [&](const std::string& line) {
+        int box[4] = {0, 0, 0, 0};
+        return renderer->GetBoundingBox(prop, line, box, 72) ? box[1] - box[0] : 0;
+    };
+    std::string out;
+    std::istringstream lines(s);
+    std::string line;
+    bool firstLine = true;
+    while (std::getline(lines, line)) {
+        if (!firstLine)
+            out += "\n";
+        firstLine = false;
+        std::string current;
+        size_t at = 0;
+        while (at <= line.size()) {
+            const size_t space = std::min(line.find(' ', at), line.size());
+            const std::string word = line.substr(at, space - at);
+            const std::string candidate = current.empty() ? word : current + " " + word;
+            if (!current.empty() && !word.empty() && width(candidate) > widthPx) {
+                out += current + "\n";
+                current = word;
+            } else {
+                current = candidate;
+            }
+            at = space + 1;
+        }
+        out += current;
+    }
+    return out;
+}
+
 vtkSmartPointer<vtkTextActor> text(const std::string& s, double x, double y, int size,
-                                   const Vec3& color, bool bold, bool top, bool right = false) {
+                                   const Vec3& color, bool bold, bool top, bool right = false,
+                                   int widthPx = 0) {
     auto actor = vtkSmartPointer<vtkTextActor>::New();
-    actor->SetInput(s.c_str());
     auto* prop = actor->GetTextProperty();
     prop->SetFontSize(size);
     prop->SetBold(bold);
+    actor->SetInput(wrapToWidth(s, prop, widthPx).c_str());
     prop->SetColor(color.x, color.y, color.z);
     prop->SetShadow(1);
     if (right)
@@ -830,8 +870,14 @@ std::vector<Panel> panelsFromPath(const std::filesystem::path& path) {
         Item item{data, name.empty() ? f.stem().string() : name};
         (fieldString(data, "rf_kind") == "camera" ? cameras : items).push_back(item);
     }
-    if (items.empty())
-        items = cameras;
+    // The frustum is drawn in the world and camera space panels; without one, each camera
+    // probe is a panel of its own, so the folder's camera is not lost.
+    const bool frustumShown = std::any_of(items.begin(), items.end(), [](const Item& item) {
+        const int rank = spaceRank(item.data);
+        return rank == int(Space::World) || rank == int(Space::Camera);
+    });
+    if (!frustumShown)
+        items.insert(items.end(), cameras.begin(), cameras.end());
     std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
         return spaceRank(a.data) < spaceRank(b.data);
     });
@@ -894,11 +940,14 @@ void showPanels(const std::vector<Panel>& panels, const WindowOptions& options) 
             caption = buildGeometry(renderer, panel, poly, px);
         double margin = 8.0 / cellW, marginY = 6.0 / cellH;
         renderer->AddViewProp(text(panel.title, margin, 1 - marginY, font, kTextColor, true, true));
+        // Subtitle and caption wrapped to the panel, not cut at its edge.
+        const int textWidth = cellW - 16;
         renderer->AddViewProp(text(panel.subtitle, margin, 1 - marginY - (font + 6.0) / cellH,
-                                   std::max(10, font - 4), kDimText, false, true));
+                                   std::max(10, font - 4), kDimText, false, true, false,
+                                   textWidth));
         if (!caption.empty())
-            renderer->AddViewProp(
-                text(caption, margin, marginY, std::max(10, font - 4), kDimText, false, false));
+            renderer->AddViewProp(text(caption, margin, marginY, std::max(10, font - 4), kDimText,
+                                       false, false, false, textWidth));
     }
 
     if (offscreen) {

@@ -90,6 +90,12 @@ TEST_F(VtkRenderTest, ViewScreenshotsOfDifferentStagesDiffer) {
                               (tmp_ / "run.png").string(), "--size", "1200x400"});
     ASSERT_EQ(folder.exitCode, 0) << describe(folder);
     EXPECT_GT(distinctColors(rf::readPng(tmp_ / "run.png")), size_t(1000));
+    // No world or camera space panel to draw the frustum in: the camera is a panel of its own,
+    // last, after the stages in pipeline order.
+    EXPECT_NE(folder.out.find(": mesh.mesh projection.mesh viewport.mesh visibility.framebuffer "
+                              "camera.camera)"),
+              std::string::npos)
+        << folder.out;
 }
 
 TEST_F(VtkRenderTest, InspectOfSwappedStagesGivesADifferentPicture) {
