@@ -45,6 +45,9 @@ std::string Camera::describe() const {
     if (depth == DepthRange::Reversed)
         s << ", reversed depth";
     s << ", " << width << "x" << height;
+    if (supersample > 1)
+        s << " (" << supersample << "x" << supersample << " samples per pixel of " << width / supersample
+          << "x" << height / supersample << ")";
     return s.str();
 }
 

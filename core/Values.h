@@ -195,8 +195,12 @@ struct Camera : Value {
     bool infiniteFar = false;
     DepthRange depth = DepthRange::Standard;
     double left = -1, right = 1, bottom = -1, top = 1; ///< window on the near/projection plane
-    int width = 640;
-    int height = 480;
+    int width = 640;  ///< of the framebuffer: the picture's width × supersample
+    int height = 480; ///< of the framebuffer: the picture's height × supersample
+    /// Samples per pixel along each axis (supersampling): the framebuffer has supersample²
+    /// samples per pixel of the picture, which filter.resolve brings back to
+    /// width / supersample × height / supersample.
+    int supersample = 1;
     Vec3 u{1, 0, 0}, v{0, 1, 0}, n{0, 0, 1};
     Mat4 cameraFromWorld{1.0};
     Mat4 clipFromCamera{1.0};

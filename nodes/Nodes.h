@@ -10,6 +10,7 @@
 #include "nodes/clip/PointClip.h"
 #include "nodes/geometry/NormalsNode.h"
 #include "nodes/raster/LinesRaster.h"
+#include "nodes/raster/ResolveNode.h"
 #include "nodes/scene/CameraNode.h"
 #include "nodes/scene/LightsNode.h"
 #include "nodes/scene/Merge.h"

@@ -31,6 +31,7 @@ void registerBuiltins(rf::Registry& registry) {
     registerLineClip(registry);
     registerLineClip2D(registry);
     registerLinesRaster(registry);
+    registerResolve(registry);
     registerImageSink(registry);
 }
 } // namespace

@@ -54,8 +54,9 @@ Camera cameraFromParams(const Json& p) {
     camera.far = p["far"].get<double>();
     camera.infiniteFar = p["infinite_far"].get<bool>();
     camera.depth = *choiceFromName<DepthRange>(p["depth_range"].get<std::string>());
-    camera.width = p["width"].get<int>();
-    camera.height = p["height"].get<int>();
+    camera.supersample = p["supersample"].get<int>();
+    camera.width = p["width"].get<int>() * camera.supersample;
+    camera.height = p["height"].get<int>() * camera.supersample;
     double aspect = double(camera.width) / double(camera.height);
     if (!p["window"].is_null()) {
         camera.left = p["window"][0].get<double>();
@@ -137,6 +138,12 @@ void registerCamera(Registry& registry) {
                     }),
         ParamDecl::integer("width", 640, "viewport width in pixels").atLeast(1),
         ParamDecl::integer("height", 480, "viewport height in pixels").atLeast(1),
+        ParamDecl::integer("supersample", 1,
+                           "samples per pixel along each axis (supersampling, ordered grid): "
+                           "the stages draw width·N × height·N samples, filter.resolve filters "
+                           "them back to width × height")
+            .atLeast(1)
+            .atMost(16),
         ParamDecl::number("azimuth_deg", 30.0,
                           "fit: direction of the eye from the target, about +y from +z "
                           "towards +x (0 = on +z, looking down −z)")
@@ -158,9 +165,12 @@ void registerCamera(Registry& registry) {
     };
     d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
-        double pixels = p["width"].get<double>() * p["height"].get<double>();
+        const double n = p["supersample"].get<double>();
+        double pixels = p["width"].get<double>() * p["height"].get<double>() * n * n;
         if (pixels > kMaxPixels) {
-            problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() + " = " +
+            problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() +
+                               (n > 1 ? " with supersample " + p["supersample"].dump() : "") +
+                               " = " +
                                std::to_string((long long)(pixels / (1 << 20))) + " Mpixels needs " +
                                std::to_string((long long)(pixels * 25 / (1 << 20))) +
                                " MiB of framebuffer memory; the limit is " +
@@ -198,7 +208,8 @@ void registerCamera(Registry& registry) {
     };
     // The camera's viewport is the size of every frame drawn through it.
     d.estimateSize = [](const Json& p, const SizeEstimate&, const std::filesystem::path&) {
-        return SizeEstimate{0, 0, p["width"].get<double>() * p["height"].get<double>()};
+        const double n = p["supersample"].get<double>();
+        return SizeEstimate{0, 0, p["width"].get<double>() * p["height"].get<double>() * n * n};
     };
     registry.add(std::move(d));
 }
