@@ -112,6 +112,10 @@ Variant exactVariant(const Graph& graph, const Registry& registry) {
         while (decl->exact) {
             for (auto& [name, value] : decl->exact->params.items())
                 params[name] = value;
+            const std::string& keep = decl->exact->keepTypeWhen;
+            if (!keep.empty() && node.type == decl->type && node.params.contains(keep) &&
+                node.params[keep] == Json(true))
+                break;
             const NodeDecl* next =
                 decl->exact->type.empty() ? nullptr : registry.find(decl->exact->type);
             if (!next || std::find(seen.begin(), seen.end(), next->type) != seen.end())
@@ -628,7 +632,12 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         for (size_t s = 0; s < std::max<size_t>(1, sinks.size()); ++s) {
             csv << p.number << "," << csvField(p.variant.label) << ","
                 << csvField(s < sinks.size() ? sinks[s] : "") << "," << isRef << "," << status;
-            if (p.ok()) {
+            if (p.ok() && s >= p.diffs.size()) { // the reference failed: nothing to compare with
+                csv << "," << number(p.time.median) << "," << number(p.time.min) << ","
+                    << number(p.time.lo) << "," << number(p.time.hi) << "," << p.time.runs
+                    << std::string(18, ',') // 17 empty columns, then error
+                    << csvField("not compared: the reference failed");
+            } else if (p.ok()) {
                 const FramebufferDiff& d = p.diffs[s];
                 csv << "," << number(p.time.median) << "," << number(p.time.min) << ","
                     << number(p.time.lo) << "," << number(p.time.hi) << "," << p.time.runs << ","
@@ -641,7 +650,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                     << "," << number(d.depthMaxError) << "," << number(d.depthMeanError) << ","
                     << d.coverageXor << "," << d.coverageDelta << "," << p.pareto[s] << ",";
             } else {
-                csv << ",,,,,,,,,,,,,,,,,,,,,,,," << csvField(p.error);
+                csv << std::string(23, ',') << csvField(p.error); // 22 empty columns, error
             }
             csv << "\n";
         }

@@ -16,6 +16,7 @@
 #include "nodes/scene/Merge.h"
 #include "nodes/shade/DeferredNode.h"
 #include "nodes/shade/LightingNode.h"
+#include "nodes/shade/TextureNode.h"
 #include "nodes/sink/ImageSink.h"
 #include "nodes/source/LinesSource.h"
 #include "nodes/source/MeshSource.h"

@@ -21,6 +21,7 @@ void registerBuiltins(rf::Registry& registry) {
     registerRaycast(registry);
     registerBsp(registry);
     registerDeferredShading(registry);
+    registerTexture(registry);
     registerHomogeneousClip(registry);
     registerFrustumClip(registry);
     registerGuardBandClip(registry);

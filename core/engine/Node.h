@@ -152,6 +152,9 @@ using ShortcutFn =
 struct ExactCounterpart {
     std::string type;
     Json params = Json::object();
+    /// A boolean param of this node that, when true, keeps its type (the counterpart cannot
+    /// do what it asks; the params above still apply where this type has them), or "".
+    std::string keepTypeWhen = {};
 };
 
 /// How big a node's outputs are, for the memory estimate made before anything runs: the

@@ -11,6 +11,18 @@ namespace rf {
 
 void shadeGBuffer(Framebuffer& fb, const Mesh& screenMesh, const FragmentShader& shade, int threads,
                   DeferredCounters& counters) {
+    if (!shade)
+        throw InputError("deferred shading: no fragment shader given");
+    shadeGBufferPixels(
+        fb, screenMesh,
+        [&shade](size_t face, int, int, const double b[3], bool* over) {
+            return shade(face, b[0], b[1], b[2], over);
+        },
+        threads, counters);
+}
+
+void shadeGBufferPixels(Framebuffer& fb, const Mesh& screenMesh, const PixelShader& shade,
+                        int threads, DeferredCounters& counters) {
     const size_t n = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
     if (fb.triangle.empty())
         throw InputError("the framebuffer has no G-buffer: set \"gbuffer\": true on the "
@@ -20,7 +32,7 @@ void shadeGBuffer(Framebuffer& fb, const Mesh& screenMesh, const FragmentShader&
                          " pixels, the framebuffer " + std::to_string(fb.width) + "x" +
                          std::to_string(fb.height));
     if (!shade)
-        throw InputError("deferred shading: no fragment shader given");
+        throw InputError("deferred shading: no pixel shader given");
     const size_t faces = screenMesh.triangleCount();
     for (size_t i = 0; i < n; ++i)
         if (fb.triangle[i] >= 0 && size_t(fb.triangle[i]) >= faces)
@@ -46,7 +58,7 @@ void shadeGBuffer(Framebuffer& fb, const Mesh& screenMesh, const FragmentShader&
                     pixelWeights(screenMesh, size_t(face), int(x), int(y), fb.gbufferSubpixelBits,
                                  fb.gbufferPerspective, b);
                     bool over = false;
-                    fb.color[i] = shade(size_t(face), b[0], b[1], b[2], &over);
+                    fb.color[i] = shade(size_t(face), int(x), int(y), b, &over);
                     fb.overflow[i] = over ? 1 : 0;
                     ++c.shaded;
                 }

@@ -4,6 +4,7 @@
 #include "core/raster/ZBuffer.h"
 
 #include <cstdint>
+#include <functional>
 
 namespace rf {
 
@@ -20,7 +21,16 @@ struct DeferredCounters {
 /// core) in fixed chunks, so the bytes do not depend on the count; `shade` is called from
 /// several threads at once. Throws InputError when fb has no G-buffer (or one of another
 /// size) or a triangle index does not fit the mesh.
-void shadeGBuffer(Framebuffer& fb, const Mesh& screenMesh, const FragmentShader& shade,
-                  int threads, DeferredCounters& counters);
+void shadeGBuffer(Framebuffer& fb, const Mesh& screenMesh, const FragmentShader& shade, int threads,
+                  DeferredCounters& counters);
+
+/// A shader that also gets the pixel (x, y), for work that looks at the neighbourhood (a
+/// texture's level of detail from the weights at x + 1 and y + 1, say).
+using PixelShader =
+    std::function<Vec3f(size_t face, int x, int y, const double b[3], bool* overflow)>;
+
+/// shadeGBuffer with a PixelShader.
+void shadeGBufferPixels(Framebuffer& fb, const Mesh& screenMesh, const PixelShader& shade,
+                        int threads, DeferredCounters& counters);
 
 } // namespace rf

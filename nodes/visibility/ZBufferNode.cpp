@@ -94,9 +94,12 @@ void registerZBuffer(Registry& registry) {
         ctx.count("shaded_pixels", double(counters.shaded));
         ctx.setOutput("framebuffer", fb);
     };
+    // With a G-buffer (a shade.* node reads it) the reference stays a z-buffer, at its most
+    // exact settings: ray casting keeps no G-buffer.
     d.exact = ExactCounterpart{
         "visibility.raycast",
-        Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}}};
+        Json{{"depth_format", "float32"}, {"subpixel_bits", 16}, {"perspective_correct", true}},
+        "gbuffer"};
     registry.add(std::move(d));
 }
 

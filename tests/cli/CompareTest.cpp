@@ -180,6 +180,39 @@ TEST_F(CompareTest, AFailingVariantDoesNotStopTheOthers) {
     EXPECT_NE(rows[1].find(",failed,"), std::string::npos) << rows[1];
 }
 
+TEST_F(CompareTest, AFailingReferenceLeavesTheOthersTimedButNotCompared) {
+    // The reference (variant 1) reads a mesh file that is not a mesh: the others still run and
+    // are timed, their rows say they were not compared, and every CSV row has the header's
+    // columns.
+    const std::string broken = tmp("broken.obj");
+    std::ofstream(broken) << "v 0 0 0\nthis is not OBJ\n";
+    auto r = rasterflow({"compare", "graphs/default.json", "--variant",
+                         "mesh.shape=file; mesh.path=\"" + broken + "\"", "--variant",
+                         "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1", "-o",
+                         tmp("out")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.out.find("not compared: the reference failed"), std::string::npos) << r.out;
+    std::ifstream csv(tmp("out") + "/compare.csv");
+    std::string line;
+    std::vector<std::string> rows;
+    while (std::getline(csv, line))
+        rows.push_back(line);
+    ASSERT_EQ(rows.size(), 3u);
+    const auto columns = [](const std::string& row) { // commas outside quotes, plus one
+        size_t n = 1;
+        bool quoted = false;
+        for (char c : row) {
+            quoted = c == '"' ? !quoted : quoted;
+            n += !quoted && c == ',';
+        }
+        return n;
+    };
+    for (const std::string& row : rows)
+        EXPECT_EQ(columns(row), columns(rows[0])) << row;
+    EXPECT_NE(rows[2].find(",ok,"), std::string::npos) << rows[2];
+    EXPECT_NE(rows[2].find("not compared: the reference failed"), std::string::npos) << rows[2];
+}
+
 TEST_F(CompareTest, ExplicitVariantsTieAParamToASwap) {
     // The guard-band size only where the guard band is the clipper.
     auto r = rasterflow(

@@ -1,0 +1,170 @@
+// Texture mapping after visibility: a mip chain, filtered lookups, wrap modes, level of detail.
+#include "core/shade/Texture.h"
+
+#include "core/Error.h"
+#include "core/raster/ZBuffer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rf {
+
+MipChain buildMipChain(const Image& image) {
+    if (image.width <= 0 || image.height <= 0 ||
+        image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)
+        throw InputError("texture: the image is empty or its size does not match its pixels");
+    MipChain chain;
+    MipChain::Level base;
+    base.width = image.width;
+    base.height = image.height;
+    base.texels.resize(size_t(image.width) * size_t(image.height));
+    for (size_t i = 0; i < base.texels.size(); ++i)
+        base.texels[i] =
+            Vec3f(float(image.rgba[4 * i]) / 255.0f, float(image.rgba[4 * i + 1]) / 255.0f,
+                  float(image.rgba[4 * i + 2]) / 255.0f);
+    chain.levels.push_back(std::move(base));
+    while (chain.levels.back().width > 1 || chain.levels.back().height > 1) {
+        const MipChain::Level& up = chain.levels.back();
+        MipChain::Level down;
+        down.width = std::max(1, up.width / 2);
+        down.height = std::max(1, up.height / 2);
+        down.texels.resize(size_t(down.width) * size_t(down.height));
+        for (int y = 0; y < down.height; ++y)
+            for (int x = 0; x < down.width; ++x) {
+                Vec3 sum(0.0);
+                int count = 0;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const int sx = 2 * x + dx, sy = 2 * y + dy;
+                        if (sx < up.width && sy < up.height) {
+                            sum += Vec3(up.texels[size_t(sy) * size_t(up.width) + size_t(sx)]);
+                            ++count;
+                        }
+                    }
+                down.texels[size_t(y) * size_t(down.width) + size_t(x)] =
+                    Vec3f(sum / double(count));
+            }
+        chain.levels.push_back(std::move(down));
+    }
+    return chain;
+}
+
+double wrapTexel(double t, int size, TextureWrap wrap) {
+    const double n = double(size);
+    switch (wrap) {
+    case TextureWrap::Repeat: {
+        const double r = t - n * std::floor(t / n);
+        return r >= n ? 0.0 : r; // t just below a multiple of n rounds up to n
+    }
+    case TextureWrap::Clamp: return std::clamp(t, 0.0, std::nextafter(n, 0.0));
+    case TextureWrap::Mirror: {
+        double r = t - 2 * n * std::floor(t / (2 * n)); // [0, 2n)
+        if (r >= 2 * n)
+            r = 0.0;
+        if (r < n)
+            return r;
+        const double back = 2 * n - r; // (0, n]
+        return back >= n ? std::nextafter(n, 0.0) : back;
+    }
+    }
+    return 0.0;
+}
+
+double levelOfDetail(const Vec2& dUVdx, const Vec2& dUVdy, int width, int height) {
+    const double ax = std::hypot(dUVdx.x * width, dUVdx.y * height);
+    const double ay = std::hypot(dUVdy.x * width, dUVdy.y * height);
+    const double rho = std::max(ax, ay);
+    return rho > 0.0 ? std::log2(rho) : -1e9;
+}
+
+namespace {
+
+Vec3 texel(const MipChain::Level& level, int x, int y) {
+    return Vec3(level.texels[size_t(y) * size_t(level.width) + size_t(x)]);
+}
+
+// Texel coordinates of (u, v) in a level: x from the left, y from the top row, texel centres
+// at k + ½.
+Vec2 texelCoords(const MipChain::Level& level, Vec2 uv) {
+    return Vec2(uv.x * level.width, (1.0 - uv.y) * level.height);
+}
+
+Vec3 nearest(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
+    const Vec2 t = texelCoords(level, uv);
+    const int x = std::min(level.width - 1, int(wrapTexel(t.x, level.width, wrap)));
+    const int y = std::min(level.height - 1, int(wrapTexel(t.y, level.height, wrap)));
+    return texel(level, x, y);
+}
+
+Vec3 bilinear(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
+    const Vec2 t = texelCoords(level, uv) - 0.5; // between the centres
+    const double fx = std::floor(t.x), fy = std::floor(t.y);
+    const double ax = t.x - fx, ay = t.y - fy;
+    const auto at = [&](double x, double y) {
+        const int ix = std::min(level.width - 1, int(wrapTexel(x + 0.5, level.width, wrap)));
+        const int iy = std::min(level.height - 1, int(wrapTexel(y + 0.5, level.height, wrap)));
+        return texel(level, ix, iy);
+    };
+    return (1 - ay) * ((1 - ax) * at(fx, fy) + ax * at(fx + 1, fy)) +
+           ay * ((1 - ax) * at(fx, fy + 1) + ax * at(fx + 1, fy + 1));
+}
+
+} // namespace
+
+Vec3 sampleTexture(const MipChain& chain, Vec2 uv, double lod, TextureFilter filter,
+                   TextureWrap wrap) {
+    if (chain.levels.empty())
+        return Vec3(1.0);
+    switch (filter) {
+    case TextureFilter::Nearest: return nearest(chain.levels[0], uv, wrap);
+    case TextureFilter::Bilinear: return bilinear(chain.levels[0], uv, wrap);
+    case TextureFilter::Trilinear: {
+        const double top = double(chain.levels.size() - 1);
+        const double l = std::clamp(lod, 0.0, top);
+        const int l0 = int(std::floor(l));
+        const double f = l - l0;
+        const Vec3 a = bilinear(chain.levels[size_t(l0)], uv, wrap);
+        if (f == 0.0 || l0 + 1 > int(top))
+            return a;
+        return (1 - f) * a + f * bilinear(chain.levels[size_t(l0 + 1)], uv, wrap);
+    }
+    }
+    return Vec3(1.0);
+}
+
+void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& chain,
+                    const TextureOptions& options, int threads, DeferredCounters& counters) {
+    const Mesh& m = screenMesh;
+    if (m.texcoords.size() != m.vertexCount())
+        throw InputError("the mesh has no texture coordinates (" +
+                         std::to_string(m.texcoords.size()) + " for " +
+                         std::to_string(m.vertexCount()) +
+                         " vertices): read them from a mesh file (OBJ vt, PLY u v)");
+    if (chain.levels.empty())
+        throw InputError("texture: no image");
+    const int bits = fb.gbufferSubpixelBits;
+    const auto uvAt = [&m, &options, bits](size_t face, int x, int y) {
+        double b[3];
+        pixelWeights(m, face, x, y, bits, options.perspective, b);
+        const uint32_t* v = &m.indices[3 * face];
+        return b[0] * m.texcoords[v[0]] + b[1] * m.texcoords[v[1]] + b[2] * m.texcoords[v[2]];
+    };
+    const int w0 = chain.levels[0].width, h0 = chain.levels[0].height;
+    const size_t width = size_t(std::max(0, fb.width));
+    // Each pixel's call reads the colour and flag that fb holds for it before they are
+    // replaced with what it returns.
+    shadeGBufferPixels(
+        fb, m,
+        [&](size_t face, int x, int y, const double*, bool* over) {
+            const Vec2 uv = uvAt(face, x, y);
+            const double lod =
+                levelOfDetail(uvAt(face, x + 1, y) - uv, uvAt(face, x, y + 1) - uv, w0, h0);
+            const Vec3 t = sampleTexture(chain, uv, lod, options.filter, options.wrap);
+            const size_t i = size_t(y) * width + size_t(x);
+            *over = fb.overflow[i] != 0;
+            return options.modulate ? Vec3f(Vec3(fb.color[i]) * t) : Vec3f(t);
+        },
+        threads, counters);
+}
+
+} // namespace rf
