@@ -1,5 +1,5 @@
 // Ray casting in screen space: point-in-triangle weights and ties, watertight fans and grids at
-// many angles, the nearest hit against the camera-space intersection, the grid against brute
+// many angles, the nearest hit against the camera-space intersection, the BVH against brute
 // force, agreement with the float32 z-buffer except on edge pixels, threads, degenerate input.
 #include "core/visibility/Raycast.h"
 
@@ -83,7 +83,7 @@ TEST(RaycastWatertight, RaysThroughTheOuterBoundaryHit) {
             hits += h.hit;
         }
     EXPECT_EQ(hits, 8 * 6);
-    // The same through the grid-accelerated renderer, with both windings.
+    // The same through the BVH-accelerated renderer, with both windings.
     for (bool flip : {false, true}) {
         Mesh r = m;
         if (flip)
@@ -229,7 +229,7 @@ TEST(RaycastNearest, OrthographicPicksTheSmallerDepthThenTheLowerFace) {
     EXPECT_DOUBLE_EQ(fb.depth[fb.index(10, 10)], 0.4);
 }
 
-TEST(RaycastGrid, EqualsBruteForceOnARandomSoup) {
+TEST(RaycastBvh, EqualsBruteForceOnARandomSoupForEveryLeafSize) {
     Mesh m = screenMesh();
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-10, 90), z(-0.1, 1.1), w(0.5, 4);
@@ -239,10 +239,10 @@ TEST(RaycastGrid, EqualsBruteForceOnARandomSoup) {
         const Vec4 c = a + Vec4(u(rng) * 0.2 - 2, u(rng) * 0.2 - 2, 0, 0);
         addTriangle(m, a, Vec4(b.x, b.y, z(rng), w(rng)), Vec4(c.x, c.y, z(rng), w(rng)), i);
     }
-    for (int cell : {0, 1, 7, 200}) {
+    for (int leaf : {1, 2, 4, 7, kMaxRaycastLeafSize}) {
         Framebuffer fb(80, 60);
         RaycastSettings s;
-        s.cellSize = cell;
+        s.leafSize = leaf;
         const RaycastCounters c = cast(m, fb, s);
         int diff = 0;
         for (int y = 0; y < 60; ++y)
@@ -252,7 +252,7 @@ TEST(RaycastGrid, EqualsBruteForceOnARandomSoup) {
                 if (h.hit)
                     diff += fb.depth[fb.index(x, y)] != h.depth;
             }
-        EXPECT_EQ(diff, 0) << "cell " << cell;
+        EXPECT_EQ(diff, 0) << "leaf size " << leaf;
         EXPECT_GT(c.depthClipped, 0u);
         EXPECT_EQ(c.rays, 80u * 60u);
     }
@@ -354,7 +354,7 @@ TEST(RaycastDegenerate, ZeroAreaSliversAndSubpixelTrianglesGiveNoNaN) {
     EXPECT_TRUE(allFinite(fb));
     EXPECT_EQ(fb.primId[fb.index(30, 30)], 4); // the sub-pixel triangle holds (30.5, 30.5)
     EXPECT_GE(c.degenerate, 2u);
-    EXPECT_EQ(c.culled + c.degenerate + c.offscreen + c.gridded, c.trianglesIn);
+    EXPECT_EQ(c.culled + c.degenerate + c.offscreen + c.inBvh, c.trianglesIn);
 }
 
 TEST(RaycastInput, BadValuesThrowInputError) {
@@ -369,6 +369,11 @@ TEST(RaycastInput, BadValuesThrowInputError) {
     RaycastSettings s;
     s.threads = -1;
     EXPECT_THROW(cast(m, fb, s), InputError);
+    s.threads = 1;
+    for (int leaf : {0, -3, kMaxRaycastLeafSize + 1}) {
+        s.leafSize = leaf;
+        EXPECT_THROW(cast(m, fb, s), InputError) << leaf;
+    }
     m.faceIds.push_back(3);
     EXPECT_THROW(cast(m, fb), InputError);
 }
