@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace rf {
@@ -128,16 +129,16 @@ inline RayResult sampleOf(const RayTriangle& t, const RayEdges& g, double px, do
     return RayResult::Hit;
 }
 
-RayHit hitOf(const RayTriangle& t, const RaySample& s) {
+RayHit hitOf(uint32_t face, bool swapped, const RaySample& s) {
     RayHit h;
     h.hit = true;
-    h.face = t.face;
+    h.face = face;
     h.depth = s.depth;
     h.invW = s.invW;
     const double sumQ = s.q[0] + s.q[1] + s.q[2];
     h.b[0] = s.q[0] / sumQ;
-    h.b[1] = (t.swapped ? s.q[2] : s.q[1]) / sumQ;
-    h.b[2] = (t.swapped ? s.q[1] : s.q[2]) / sumQ;
+    h.b[1] = (swapped ? s.q[2] : s.q[1]) / sumQ;
+    h.b[2] = (swapped ? s.q[1] : s.q[2]) / sumQ;
     return h;
 }
 
@@ -156,9 +157,26 @@ double maxInvWOf(const RayTriangle& t) {
     return t.constW ? m : m * (1.0 + 1e-12) + 1e-300;
 }
 
+// A triangle in the BVH: its pixel box, the bound on its hits' 1/w, its face index and the
+// middle of its 1/w range. The ray test is set up again from the mesh's shared arrays when a
+// tile reaches the triangle, so the hierarchy adds 32 bytes per triangle, not a copy of the
+// geometry.
+struct BvhRef {
+    PixelRect box;
+    double maxInvW;
+    uint32_t face;
+    float midInvW;
+};
+
+// The centroid the build bins on axis a: the pixel box's centre (doubled) in x and y, the
+// middle of the 1/w range in depth.
+inline float centroidOf(const BvhRef& r, int a) {
+    return a == 0 ? float(r.box.x0 + r.box.x1) : a == 1 ? float(r.box.y0 + r.box.y1) : r.midInvW;
+}
+
 // A flat BVH node: a box of pixels (those whose centres may hit a triangle under it) and the
 // largest 1/w there, the near end of the box along every ray. Interior nodes (count = 0) have
-// their children at first and first + 1; leaves hold triangles [first, first + count).
+// their children at first and first + 1; leaves hold refs [first, first + count).
 struct BvhNode {
     PixelRect box;
     double maxInvW = kNoHit;
@@ -168,136 +186,253 @@ struct BvhNode {
 
 struct Bvh {
     std::vector<BvhNode> nodes;
-    std::vector<RayTriangle> tris; // in leaf order
+    std::unique_ptr<BvhRef[]> refs; // in leaf order
     uint64_t leaves = 0;
     uint64_t depth = 0;
 };
 
-PixelRect unite(const PixelRect& a, const PixelRect& b) {
-    if (a.empty())
-        return b;
-    if (b.empty())
-        return a;
-    return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1),
-            std::max(a.y1, b.y1)};
+// The box of no pixels, which grow() turns into the box of what is added.
+constexpr PixelRect kNoPixels = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
+                                 std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
+
+inline void grow(PixelRect& a, const PixelRect& b) {
+    a.x0 = std::min(a.x0, b.x0);
+    a.y0 = std::min(a.y0, b.y0);
+    a.x1 = std::max(a.x1, b.x1);
+    a.y1 = std::max(a.y1, b.y1);
 }
 
 // Rays that enter a box, the SAH's area: rays run along the depth axis, one per pixel centre.
-double raysInto(const PixelRect& r) { return double(r.width()) * double(r.height()); }
+inline double raysInto(const PixelRect& r) {
+    return r.empty() ? 0.0 : double(r.x1 - r.x0) * double(r.y1 - r.y0);
+}
 
-// Binned SAH over the centroids (pixel-box centre x, y and the middle of the 1/w range): for
-// each axis, 16 bins; the split minimizing N_left·rays(left) + N_right·rays(right) wins.
-// Ranges of at most leafSize triangles become leaves; a range whose centroids cannot be told
-// apart is halved in its order.
-Bvh buildBvh(std::vector<RayTriangle> tris, int leafSize) {
-    constexpr int kBins = 16;
-    Bvh bvh;
-    const size_t n = tris.size();
-    std::vector<std::array<double, 3>> centroid(n);
-    std::vector<double> maxInvW(n);
-    for (size_t k = 0; k < n; ++k) {
-        const RayTriangle& t = tris[k];
-        const double lo = std::min({t.invW[0], t.invW[1], t.invW[2]});
-        const double hi = std::max({t.invW[0], t.invW[1], t.invW[2]});
-        centroid[k] = {0.5 * (double(t.bounds.x0) + double(t.bounds.x1)),
-                       0.5 * (double(t.bounds.y0) + double(t.bounds.y1)),
-                       std::min(0.5 * lo + 0.5 * hi, 1e300)};
-        maxInvW[k] = maxInvWOf(t);
+BvhRef refOf(const RayTriangle& t) {
+    const double lo = std::min({t.invW[0], t.invW[1], t.invW[2]});
+    const double hi = std::max({t.invW[0], t.invW[1], t.invW[2]});
+    return {t.bounds, maxInvWOf(t), t.face, float(std::min(0.5 * lo + 0.5 * hi, 1e30))};
+}
+
+// What a range of refs spans: the node's box and 1/w bound, and the centroids' bounds.
+struct RangeBounds {
+    PixelRect box = kNoPixels;
+    double maxInvW = kNoHit;
+    float cmin[3] = {INFINITY, INFINITY, INFINITY};
+    float cmax[3] = {-INFINITY, -INFINITY, -INFINITY};
+
+    void add(const BvhRef& r) {
+        grow(box, r.box);
+        maxInvW = std::max(maxInvW, r.maxInvW);
+        for (int a = 0; a < 3; ++a) {
+            cmin[a] = std::min(cmin[a], centroidOf(r, a));
+            cmax[a] = std::max(cmax[a], centroidOf(r, a));
+        }
     }
-    std::vector<uint32_t> order(n);
-    for (size_t k = 0; k < n; ++k)
-        order[k] = uint32_t(k);
+};
+
+RangeBounds boundsOf(const BvhRef* first, const BvhRef* last) {
+    RangeBounds b;
+    for (const BvhRef* r = first; r != last; ++r)
+        b.add(*r);
+    return b;
+}
+
+constexpr int kBins = 16;
+
+inline int binOf(float c, float lo, float scale) {
+    return std::min(kBins - 1, int((c - lo) * scale));
+}
+
+// Splits [first, last) (more than one ref) in place by binned SAH: for each axis, 16 bins over
+// the centroids' extent; the plane minimizing N_left·rays(left) + N_right·rays(right) wins.
+// A range whose centroids cannot be told apart is halved in its order. Returns the first ref of
+// the right half and both halves' bounds. Two passes: binning, and a partition that gathers
+// the halves' bounds.
+BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBounds& left,
+                   RangeBounds& right) {
+    struct Bin {
+        PixelRect box = kNoPixels;
+        uint32_t count = 0;
+    };
+    float scale[3];
+    bool usable[3];
+    for (int a = 0; a < 3; ++a) {
+        const float extent = rb.cmax[a] - rb.cmin[a];
+        usable[a] = extent > 0.0f && std::isfinite(extent);
+        scale[a] = usable[a] ? float(kBins) / extent : 0.0f;
+    }
+    // A large range is binned from every stride-th ref: the plane is chosen from about 16k
+    // of them (a plane with both sides non-empty there splits the whole range too).
+    const size_t stride = std::max<size_t>(1, size_t(last - first) / 16384);
+    Bin bins[3][kBins];
+    uint32_t count = 0;
+    for (const BvhRef* r = first; r < last; r += stride, ++count)
+        for (int a = 0; a < 3; ++a) {
+            Bin& bin = bins[a][binOf(centroidOf(*r, a), rb.cmin[a], scale[a])];
+            grow(bin.box, r->box);
+            ++bin.count;
+        }
+    int bestAxis = -1, bestBin = 0;
+    double bestCost = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        if (!usable[a])
+            continue;
+        // Right-hand sums, then a left-to-right sweep over the kBins − 1 split planes.
+        double rightCost[kBins];
+        PixelRect box = kNoPixels;
+        uint32_t n = 0;
+        for (int b = kBins - 1; b > 0; --b) {
+            n += bins[a][b].count;
+            grow(box, bins[a][b].box);
+            rightCost[b] = raysInto(box) * double(n);
+        }
+        box = kNoPixels;
+        n = 0;
+        for (int b = 0; b < kBins - 1; ++b) {
+            n += bins[a][b].count;
+            grow(box, bins[a][b].box);
+            if (n == 0 || n == count)
+                continue;
+            const double cost = raysInto(box) * double(n) + rightCost[b + 1];
+            if (cost < bestCost) {
+                bestCost = cost;
+                bestAxis = a;
+                bestBin = b;
+            }
+        }
+    }
+    left = {};
+    right = {};
+    if (bestAxis < 0) {
+        BvhRef* mid = first + (last - first) / 2;
+        left = boundsOf(first, mid);
+        right = boundsOf(mid, last);
+        return mid;
+    }
+    const int a = bestAxis;
+    const auto goesLeft = [&](const BvhRef& r) {
+        return binOf(centroidOf(r, a), rb.cmin[a], scale[a]) <= bestBin;
+    };
+    BvhRef* i = first;
+    BvhRef* j = last;
+    for (;;) {
+        while (i < j && goesLeft(*i))
+            left.add(*i++);
+        while (i < j && !goesLeft(*(j - 1)))
+            right.add(*--j);
+        if (i >= j)
+            break;
+        std::swap(*i, *(j - 1));
+        left.add(*i++);
+        right.add(*--j);
+    }
+    return i;
+}
+
+struct SubtreeStats {
+    uint64_t leaves = 0, depth = 0;
+};
+
+// Builds the subtree of refs [begin, end) with its root appended to `nodes`, children of a node
+// side by side, leaves of at most leafSize refs.
+SubtreeStats buildSubtree(BvhRef* refs, uint32_t begin, uint32_t end,
+                          const RangeBounds& bounds, int leafSize, std::vector<BvhNode>& nodes) {
     struct Task {
         uint32_t begin, end, node, depth;
+        RangeBounds bounds;
     };
-    bvh.nodes.reserve(n == 0 ? 1 : 2 * ((n + size_t(leafSize) - 1) / size_t(leafSize)));
-    bvh.nodes.emplace_back();
-    std::vector<Task> tasks{{0, uint32_t(n), 0, 1}};
+    SubtreeStats st;
+    std::vector<Task> tasks{{begin, end, uint32_t(nodes.size()), 1, bounds}};
+    nodes.emplace_back();
     while (!tasks.empty()) {
         const Task task = tasks.back();
         tasks.pop_back();
-        bvh.depth = std::max<uint64_t>(bvh.depth, task.depth);
+        st.depth = std::max<uint64_t>(st.depth, task.depth);
         BvhNode node;
-        double cmin[3] = {INFINITY, INFINITY, INFINITY}, cmax[3] = {-INFINITY, -INFINITY, -INFINITY};
-        for (uint32_t i = task.begin; i < task.end; ++i) {
-            const uint32_t k = order[i];
-            node.box = unite(node.box, tris[k].bounds);
-            node.maxInvW = std::max(node.maxInvW, maxInvW[k]);
-            for (int a = 0; a < 3; ++a) {
-                cmin[a] = std::min(cmin[a], centroid[k][size_t(a)]);
-                cmax[a] = std::max(cmax[a], centroid[k][size_t(a)]);
-            }
-        }
-        const uint32_t count = task.end - task.begin;
-        if (count <= uint32_t(leafSize)) {
+        node.box = task.bounds.box;
+        node.maxInvW = task.bounds.maxInvW;
+        if (task.end - task.begin <= uint32_t(leafSize)) {
             node.first = task.begin;
-            node.count = count;
-            bvh.nodes[task.node] = node;
-            ++bvh.leaves;
+            node.count = task.end - task.begin;
+            nodes[task.node] = node;
+            ++st.leaves;
             continue;
         }
-        int bestAxis = -1, bestBin = 0;
-        double bestCost = INFINITY;
-        for (int a = 0; a < 3; ++a) {
-            const double extent = cmax[a] - cmin[a];
-            if (!(extent > 0.0) || !std::isfinite(extent))
-                continue;
-            const double scale = kBins / extent;
-            uint32_t binCount[kBins] = {};
-            PixelRect binBox[kBins];
-            for (uint32_t i = task.begin; i < task.end; ++i) {
-                const uint32_t k = order[i];
-                const int b = std::min(kBins - 1, int((centroid[k][size_t(a)] - cmin[a]) * scale));
-                ++binCount[b];
-                binBox[b] = unite(binBox[b], tris[k].bounds);
-            }
-            // Right-hand sums, then a left-to-right sweep over the kBins − 1 split planes.
-            double rightCost[kBins];
-            PixelRect box;
-            uint32_t right = 0;
-            for (int b = kBins - 1; b > 0; --b) {
-                right += binCount[b];
-                box = unite(box, binBox[b]);
-                rightCost[b] = raysInto(box) * double(right);
-            }
-            box = {};
-            uint32_t left = 0;
-            for (int b = 0; b < kBins - 1; ++b) {
-                left += binCount[b];
-                box = unite(box, binBox[b]);
-                if (left == 0 || left == count)
-                    continue;
-                const double cost = raysInto(box) * double(left) + rightCost[b + 1];
-                if (cost < bestCost) {
-                    bestCost = cost;
-                    bestAxis = a;
-                    bestBin = b;
-                }
-            }
-        }
-        uint32_t mid = task.begin + count / 2;
-        if (bestAxis >= 0) {
-            const int a = bestAxis;
-            const double scale = kBins / (cmax[a] - cmin[a]);
-            const double lo = cmin[a];
-            uint32_t* split = std::partition(
-                order.data() + task.begin, order.data() + task.end, [&](uint32_t k) {
-                    return std::min(kBins - 1, int((centroid[k][size_t(a)] - lo) * scale)) <=
-                           bestBin;
-                });
-            mid = uint32_t(split - order.data());
-        }
-        node.first = uint32_t(bvh.nodes.size());
-        node.count = 0;
-        bvh.nodes[task.node] = node;
-        bvh.nodes.emplace_back();
-        bvh.nodes.emplace_back();
-        tasks.push_back({mid, task.end, node.first + 1, task.depth + 1});
-        tasks.push_back({task.begin, mid, node.first, task.depth + 1});
+        RangeBounds left, right;
+        const uint32_t mid = uint32_t(
+            splitRange(refs + task.begin, refs + task.end, task.bounds, left, right) - refs);
+        node.first = uint32_t(nodes.size());
+        nodes[task.node] = node;
+        nodes.emplace_back();
+        nodes.emplace_back();
+        tasks.push_back({mid, task.end, node.first + 1, task.depth + 1, right});
+        tasks.push_back({task.begin, mid, node.first, task.depth + 1, left});
     }
-    bvh.tris.reserve(n);
-    for (uint32_t k : order)
-        bvh.tris.push_back(tris[k]);
+    return st;
+}
+
+// The BVH over `refs`. The top levels are split on the calling thread until every range holds
+// at most 1/16 of the refs (or is a leaf); those subtrees are built on `threads` workers and
+// spliced in range order, so the tree is the same for every thread count.
+Bvh buildBvh(std::unique_ptr<BvhRef[]> refs, uint32_t n, int leafSize, int threads) {
+    Bvh bvh;
+    const uint32_t subtreeSize = std::max<uint32_t>(n / 16, 4096);
+    struct Pending {
+        uint32_t begin, end, node, depth;
+        RangeBounds bounds;
+    };
+    std::vector<Pending> subtrees;
+    std::vector<Pending> top{{0, n, 0, 1, boundsOf(refs.get(), refs.get() + n)}};
+    bvh.nodes.emplace_back();
+    while (!top.empty()) {
+        const Pending p = top.back();
+        top.pop_back();
+        if (p.end - p.begin <= subtreeSize) {
+            subtrees.push_back(p);
+            continue;
+        }
+        RangeBounds left, right;
+        const uint32_t mid = uint32_t(
+            splitRange(refs.get() + p.begin, refs.get() + p.end, p.bounds, left, right) -
+            refs.get());
+        BvhNode node;
+        node.box = p.bounds.box;
+        node.maxInvW = p.bounds.maxInvW;
+        node.first = uint32_t(bvh.nodes.size());
+        bvh.nodes[p.node] = node;
+        bvh.nodes.emplace_back();
+        bvh.nodes.emplace_back();
+        bvh.depth = std::max<uint64_t>(bvh.depth, p.depth);
+        top.push_back({mid, p.end, node.first + 1, p.depth + 1, right});
+        top.push_back({p.begin, mid, node.first, p.depth + 1, left});
+    }
+    std::vector<std::vector<BvhNode>> parts(subtrees.size());
+    std::vector<SubtreeStats> stats(subtrees.size());
+    parallelFor(
+        subtrees.size(), threads,
+        [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                const Pending& p = subtrees[i];
+                stats[i] =
+                    buildSubtree(refs.get(), p.begin, p.end, p.bounds, leafSize, parts[i]);
+            }
+        },
+        1);
+    // Splice: a subtree's root takes its placeholder; its other nodes (local index ≥ 1, never
+    // a root) go to the end, so a local child index i becomes base + i − 1.
+    for (size_t i = 0; i < subtrees.size(); ++i) {
+        const uint32_t base = uint32_t(bvh.nodes.size());
+        std::vector<BvhNode>& part = parts[i];
+        for (BvhNode& node : part)
+            if (node.count == 0)
+                node.first = base + node.first - 1;
+        bvh.nodes[subtrees[i].node] = part[0];
+        bvh.nodes.insert(bvh.nodes.end(), part.begin() + 1, part.end());
+        bvh.leaves += stats[i].leaves;
+        bvh.depth = std::max<uint64_t>(bvh.depth, subtrees[i].depth - 1 + stats[i].depth);
+        std::vector<BvhNode>().swap(part);
+    }
+    bvh.refs = std::move(refs);
     return bvh;
 }
 
@@ -309,8 +444,8 @@ struct TileRay {
     double invW = kNoHit;
     double depth = 0.0;
     uint32_t face = 0;
-    uint32_t tri = 0;
     bool hit = false;
+    bool swapped = false;
     RaySample sample;
 };
 
@@ -319,9 +454,8 @@ struct TraceCounters {
 };
 
 // Casts the rays of tile `tile` (inside the framebuffer) through the BVH and writes the hits.
-void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh,
-               Framebuffer& fb, const FragmentShader& shade, std::vector<uint32_t>& stack,
-               TraceCounters& c) {
+void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh, Framebuffer& fb,
+               const FragmentShader& shade, std::vector<uint32_t>& stack, TraceCounters& c) {
     TileRay rays[kTile * kTile];
     const auto at = [&](int x, int y) -> TileRay& {
         return rays[(y - tile.y0) * kTile + (x - tile.x0)];
@@ -359,10 +493,15 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh,
         }
         bool changed = false;
         for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-            const RayTriangle& t = bvh.tris[k];
-            const PixelRect tr = t.bounds.intersect(tile);
-            if (tr.empty())
+            const BvhRef& ref = bvh.refs[k];
+            const PixelRect tr = ref.box.intersect(tile);
+            if (tr.empty() || ref.maxInvW < tileFarthest)
                 continue;
+            Vec4 v[3];
+            gatherTriangle(mesh, ref.face, v);
+            RayTriangle t;
+            double area2;
+            prepare(v, ref.face, t, area2); // true: it was when the ref was made
             const RayEdges g = edgesOf(t);
             for (int y = tr.y0; y < tr.y1; ++y)
                 for (int x = tr.x0; x < tr.x1; ++x) {
@@ -381,7 +520,7 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh,
                         ray.invW = s.invW;
                         ray.depth = s.depth;
                         ray.face = t.face;
-                        ray.tri = k;
+                        ray.swapped = t.swapped;
                         ray.sample = s;
                         changed = true;
                     }
@@ -396,7 +535,7 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh,
             if (!ray.hit)
                 continue;
             ++c.hits;
-            const RayHit h = hitOf(bvh.tris[ray.tri], ray.sample);
+            const RayHit h = hitOf(ray.face, ray.swapped, ray.sample);
             const size_t i = fb.index(x, y);
             bool overflow = false;
             fb.color[i] = shade(h.face, h.b[0], h.b[1], h.b[2], &overflow);
@@ -438,7 +577,7 @@ RayHit castRayAtTriangle(const Vec4 v[3], uint32_t face, int x, int y) {
     RaySample s;
     if (sampleOf(t, edgesOf(t), x + 0.5, y + 0.5, s) != RayResult::Hit)
         return {};
-    return hitOf(t, s);
+    return hitOf(t.face, t.swapped, s);
 }
 
 RayHit castRayBruteForce(const Mesh& mesh, int x, int y) {
@@ -465,37 +604,52 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
     RaycastCounters c;
     const size_t faces = mesh.triangleCount();
     c.trianglesIn = faces;
-    std::vector<RayTriangle> tris;
-    tris.reserve(faces);
-    for (size_t f = 0; f < faces; ++f) {
-        Vec4 v[3];
-        gatherTriangle(mesh, f, v);
-        RayTriangle t;
-        double area2;
-        if (!prepare(v, uint32_t(f), t, area2)) {
-            ++c.degenerate;
-            continue;
+    // Set-up in fixed chunks of faces on the workers: each chunk writes its kept refs to the
+    // front of its own slots, then the chunks are closed up in order.
+    std::unique_ptr<BvhRef[]> refs(new BvhRef[std::max<size_t>(faces, 1)]);
+    struct ChunkCounts {
+        uint64_t kept = 0, degenerate = 0, culled = 0, offscreen = 0;
+    };
+    std::vector<ChunkCounts> chunks((faces + kParallelGrain - 1) / kParallelGrain);
+    parallelFor(faces, threads, [&](size_t begin, size_t end) {
+        ChunkCounts& cc = chunks[begin / kParallelGrain];
+        for (size_t f = begin; f < end; ++f) {
+            Vec4 v[3];
+            gatherTriangle(mesh, f, v);
+            RayTriangle t;
+            double area2;
+            if (!prepare(v, uint32_t(f), t, area2)) {
+                ++cc.degenerate;
+                continue;
+            }
+            const Winding w = area2 > 0.0 ? Winding::Clockwise : Winding::CounterClockwise;
+            if (settings.cullBackFaces && w != settings.frontFace) {
+                ++cc.culled;
+                continue;
+            }
+            t.bounds = t.bounds.intersect(rect);
+            if (t.bounds.empty()) {
+                ++cc.offscreen;
+                continue;
+            }
+            refs[begin + cc.kept++] = refOf(t);
         }
-        const Winding w = area2 > 0.0 ? Winding::Clockwise : Winding::CounterClockwise;
-        if (settings.cullBackFaces && w != settings.frontFace) {
-            ++c.culled;
-            continue;
-        }
-        t.bounds = t.bounds.intersect(rect);
-        if (t.bounds.empty()) {
-            ++c.offscreen;
-            continue;
-        }
-        tris.push_back(t);
+    });
+    for (size_t k = 0; k < chunks.size(); ++k) {
+        const ChunkCounts& cc = chunks[k];
+        std::copy_n(refs.get() + k * kParallelGrain, cc.kept, refs.get() + c.inBvh);
+        c.inBvh += cc.kept;
+        c.degenerate += cc.degenerate;
+        c.culled += cc.culled;
+        c.offscreen += cc.offscreen;
     }
-    c.inBvh = tris.size();
-    if (rect.empty() || tris.empty()) {
+    if (rect.empty() || c.inBvh == 0) {
         counters = c;
         if (times)
             *times = {msSince(t0), 0.0};
         return;
     }
-    const Bvh bvh = buildBvh(std::move(tris), settings.leafSize);
+    const Bvh bvh = buildBvh(std::move(refs), uint32_t(c.inBvh), settings.leafSize, threads);
     c.nodes = bvh.nodes.size();
     c.leaves = bvh.leaves;
     c.bvhDepth = bvh.depth;
