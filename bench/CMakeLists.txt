@@ -13,6 +13,12 @@ if(bench_sources AND benchmark_FOUND)
   # The planner cases run whole graphs with the built-in nodes plugin.
   target_compile_definitions(rasterflow_bench PRIVATE RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
   add_dependencies(rasterflow_bench rfplugin_nodes)
+  # RaycastBench.cpp times visibility.embree's kernel beside the textbook ray caster.
+  if(RASTERFLOW_WITH_EMBREE)
+    target_sources(rasterflow_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/embree/EmbreeRaycast.cpp)
+    target_link_libraries(rasterflow_bench PRIVATE embree)
+    target_compile_definitions(rasterflow_bench PRIVATE RF_WITH_EMBREE=1)
+  endif()
 endif()
 
 # rasterflow_bench_mesa (make bench-mesa): the scenes through RasterFlow and through Mesa's

@@ -1,12 +1,18 @@
 // Ray casting at 1920×1080: visibility.raycast's BVH (build + trace, reported apart) against the
-// uniform-grid ray caster it replaced, kept here as the baseline, on icosphere levels 6 and 8
-// (81920 and 1310720 triangles, the camera of VisibilityBench, back faces kept) and on 2000
-// large overlapping triangles (about 200 under each pixel), at 1 and 2 threads. Each case
-// first checks that the two give the same bytes. One framebuffer per case, reused.
+// uniform-grid ray caster it replaced, kept here as the baseline, and (when built with Embree)
+// visibility.embree's kernel in Embree's default configuration (medium build, rtcIntersect1)
+// and its fastest (low-quality build, 4×4 packets), on icosphere levels 6 and 8 (81920 and
+// 1310720 triangles, the camera of VisibilityBench, back faces kept) and on 2000 large
+// overlapping triangles (about 200 under each pixel), at 1 and 2 threads. Each BVH case first
+// checks that the BVH and the grid give the same bytes. One framebuffer per case, reused.
 #include "core/geometry/Procedural.h"
 #include "core/raster/Tiles.h"
 #include "core/visibility/Raycast.h"
 #include "core/visibility/ScreenTriangles.h"
+
+#if RF_WITH_EMBREE
+#include "plugins/embree/EmbreeRaycast.h"
+#endif
 
 #include <benchmark/benchmark.h>
 
@@ -311,11 +317,49 @@ void BM_RaycastGrid(benchmark::State& state) {
     }
 }
 
-// Grid and BVH alternate per scene and thread count, so each pair is measured under the same
-// load.
+#if RF_WITH_EMBREE
+// Args: scene, threads, and 0 = Embree's default (medium build, one ray per call) or 1 = its
+// fastest here (low-quality build, 4×4 packets).
+void BM_RaycastEmbree(benchmark::State& state) {
+    const int id = int(state.range(0)), threads = int(state.range(1));
+    const Mesh& m = scene(id);
+    const FragmentShader shade = defaultFragmentShader(m);
+    Framebuffer fb(kWidth, kHeight);
+    EmbreeSettings s;
+    s.threads = threads;
+    s.quality = state.range(2) ? EmbreeQuality::Low : EmbreeQuality::Medium;
+    s.packets = state.range(2) != 0;
+    EmbreeCounters c;
+    RaycastTimes t;
+    double buildMs = 0, traceMs = 0;
+    for (auto _ : state) {
+        renderEmbree(m, fb, s, shade, c, &t);
+        buildMs += t.buildMs;
+        traceMs += t.traceMs;
+        benchmark::DoNotOptimize(fb.primId.data());
+    }
+    const double n = double(state.iterations());
+    state.counters["build_ms"] = buildMs / n;
+    state.counters["trace_ms"] = traceMs / n;
+    state.counters["rays/s"] = traceMs > 0 ? double(c.rays) * n / (traceMs * 1e-3) : 0.0;
+}
+#endif
+
+// The ray casters alternate per scene and thread count, so each group is measured under the
+// same load.
 const bool kRegistered = [] {
     for (int id : {6, 8, 0})
-        for (int threads : {1, 2})
+        for (int threads : {1, 2}) {
+#if RF_WITH_EMBREE
+            for (int config : {0, 1})
+                benchmark::RegisterBenchmark(config ? "BM_RaycastEmbreePackets"
+                                                    : "BM_RaycastEmbreeDefault",
+                                             BM_RaycastEmbree)
+                    ->Args({id, threads, config})
+                    ->ArgNames({"scene", "threads", "packets"})
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
+#endif
             for (auto [name, fn] : {std::pair{"BM_RaycastGrid", &BM_RaycastGrid},
                                     std::pair{"BM_RaycastBvh", &BM_RaycastBvh}})
                 benchmark::RegisterBenchmark(name, fn)
@@ -323,6 +367,7 @@ const bool kRegistered = [] {
                     ->ArgNames({"scene", "threads"})
                     ->Unit(benchmark::kMillisecond)
                     ->UseRealTime();
+        }
     return true;
 }();
 

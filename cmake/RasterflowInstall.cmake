@@ -14,6 +14,9 @@ set(rf_default_plugins rfplugin_nodes)
 if(TARGET rfplugin_vtk)
   list(APPEND rf_default_plugins rfplugin_vtk)
 endif()
+if(TARGET rfplugin_embree)
+  list(APPEND rf_default_plugins rfplugin_embree)
+endif()
 install(TARGETS ${rf_default_plugins} LIBRARY DESTINATION ${RASTERFLOW_INSTALL_PLUGINDIR})
 
 install(TARGETS rasterflow_kernels rasterflow_engine rasterflow_core EXPORT RasterFlowTargets

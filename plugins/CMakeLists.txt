@@ -3,3 +3,4 @@ add_subdirectory(example)
 # build/plugins/, not next to the executable, and not installed.
 set_target_properties(rfplugin_example PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
 add_subdirectory(vtk)
+add_subdirectory(embree)

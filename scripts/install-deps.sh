@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev            # make bench-mesa: Mesa's GL (llvmpipe, softpipe) as the peer
+  libembree-dev             # visibility.embree: Intel Embree 3 beside the textbook ray caster
   assimp-testmodels
   graphviz                  # rasterflow explain --svg (dot -Tsvg)
   chromium                  # tests of report.html in a real browser (headless)

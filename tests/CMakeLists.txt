@@ -4,6 +4,7 @@ include(GoogleTest)
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/vtk/") # tests/vtk links VTK: its own executable
 list(FILTER test_sources EXCLUDE REGEX "/mesa/") # tests/mesa links OSMesa: see bench/
+list(FILTER test_sources EXCLUDE REGEX "/embree/") # tests/embree links Embree: its own executable
 if(NOT RASTERFLOW_BUILD_BENCH)
   list(FILTER test_sources EXCLUDE REGEX "/bench/BenchScenesTest.cpp$") # needs rfplugin_bench
 endif()
@@ -42,6 +43,13 @@ target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINA
 
 if(RASTERFLOW_WITH_VTK)
   add_subdirectory(vtk)
+endif()
+if(RASTERFLOW_WITH_EMBREE)
+  add_subdirectory(embree)
+else()
+  # Without Embree the comparison cannot run: a failure under CI=true, a note elsewhere.
+  add_test(NAME EmbreeAgreement.EmbreeMissing
+           COMMAND sh -c "echo 'Embree 3 not found: install libembree-dev (scripts/install-deps.sh)'; test \"$CI\" != true")
 endif()
 add_subdirectory(sdk) # the installed tree and a plugin built outside it
 if(RASTERFLOW_FUZZ)
