@@ -195,11 +195,12 @@ struct Bvh {
 constexpr PixelRect kNoPixels = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
                                  std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
 
+// Written as one store of four selected values so that it compiles to conditional moves, not
+// branches (the build's hottest loop).
 inline void grow(PixelRect& a, const PixelRect& b) {
-    a.x0 = std::min(a.x0, b.x0);
-    a.y0 = std::min(a.y0, b.y0);
-    a.x1 = std::max(a.x1, b.x1);
-    a.y1 = std::max(a.y1, b.y1);
+    const int x0 = b.x0 < a.x0 ? b.x0 : a.x0, y0 = b.y0 < a.y0 ? b.y0 : a.y0;
+    const int x1 = b.x1 > a.x1 ? b.x1 : a.x1, y1 = b.y1 > a.y1 ? b.y1 : a.y1;
+    a = {x0, y0, x1, y1};
 }
 
 // Rays that enter a box, the SAH's area: rays run along the depth axis, one per pixel centre.
