@@ -5,12 +5,16 @@
 #include "core/visibility/ScreenTriangles.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <memory>
+#include <new>
+#include <type_traits>
 #include <vector>
+
+#include <sys/mman.h>
 
 namespace rf {
 
@@ -184,9 +188,39 @@ struct BvhNode {
     uint32_t count = 0;
 };
 
+// An array of trivially copyable values left uninitialized (malloc), so that only the pages
+// written are ever touched: a large BVH's node array is sized for the most nodes it could have.
+struct FreeDeleter {
+    void operator()(void* p) const { std::free(p); }
+};
+template <class T> using RawArray = std::unique_ptr<T[], FreeDeleter>;
+template <class T> RawArray<T> rawArray(size_t n) {
+    static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+    const size_t bytes = std::max<size_t>(n, 1) * sizeof(T);
+    constexpr size_t kHugePage = size_t(2) << 20;
+    void* p = nullptr;
+    if (bytes >= 2 * kHugePage) {
+        // Large arrays in 2 MiB pages where the kernel offers them (transparent huge pages on
+        // request): the first touch of each 4 KiB page of a large BVH costs a page fault, a
+        // good part of the build on a virtual machine.
+        const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+        p = std::aligned_alloc(kHugePage, rounded);
+#ifdef MADV_HUGEPAGE
+        if (p)
+            madvise(p, rounded, MADV_HUGEPAGE); // a hint: failure leaves 4 KiB pages
+#endif
+    } else {
+        p = std::malloc(bytes);
+    }
+    if (!p)
+        throw std::bad_alloc();
+    return RawArray<T>(static_cast<T*>(p));
+}
+
 struct Bvh {
-    std::vector<BvhNode> nodes;
-    std::unique_ptr<BvhRef[]> refs; // in leaf order
+    RawArray<BvhNode> nodes; // root at 0; unused slots between subtrees are never read
+    RawArray<BvhRef> refs;   // in leaf order
+    uint64_t nodeCount = 0;
     uint64_t leaves = 0;
     uint64_t depth = 0;
 };
@@ -331,20 +365,21 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
 }
 
 struct SubtreeStats {
-    uint64_t leaves = 0, depth = 0;
+    uint64_t nodes = 0, leaves = 0, depth = 0;
 };
 
-// Builds the subtree of refs [begin, end) with its root appended to `nodes`, children of a node
-// side by side, leaves of at most leafSize refs.
-SubtreeStats buildSubtree(BvhRef* refs, uint32_t begin, uint32_t end,
-                          const RangeBounds& bounds, int leafSize, std::vector<BvhNode>& nodes) {
+// Builds the subtree of refs [begin, end) whose root is nodes[root], children of a node side by
+// side from nodes[next] on (at most 2·(end − begin) − 2 of them), leaves of at most leafSize
+// refs.
+SubtreeStats buildSubtree(BvhRef* refs, uint32_t begin, uint32_t end, const RangeBounds& bounds,
+                          int leafSize, BvhNode* nodes, uint32_t root, uint32_t next) {
     struct Task {
         uint32_t begin, end, node, depth;
         RangeBounds bounds;
     };
     SubtreeStats st;
-    std::vector<Task> tasks{{begin, end, uint32_t(nodes.size()), 1, bounds}};
-    nodes.emplace_back();
+    st.nodes = 1;
+    std::vector<Task> tasks{{begin, end, root, 1, bounds}};
     while (!tasks.empty()) {
         const Task task = tasks.back();
         tasks.pop_back();
@@ -362,10 +397,11 @@ SubtreeStats buildSubtree(BvhRef* refs, uint32_t begin, uint32_t end,
         RangeBounds left, right;
         const uint32_t mid = uint32_t(
             splitRange(refs + task.begin, refs + task.end, task.bounds, left, right) - refs);
-        node.first = uint32_t(nodes.size());
+        node.first = next;
+        node.count = 0;
         nodes[task.node] = node;
-        nodes.emplace_back();
-        nodes.emplace_back();
+        next += 2;
+        st.nodes += 2;
         tasks.push_back({mid, task.end, node.first + 1, task.depth + 1, right});
         tasks.push_back({task.begin, mid, node.first, task.depth + 1, left});
     }
@@ -373,9 +409,9 @@ SubtreeStats buildSubtree(BvhRef* refs, uint32_t begin, uint32_t end,
 }
 
 // The BVH over `refs`. The top levels are split on the calling thread until every range holds
-// at most 1/16 of the refs (or is a leaf); those subtrees are built on `threads` workers and
-// spliced in range order, so the tree is the same for every thread count.
-Bvh buildBvh(std::unique_ptr<BvhRef[]> refs, uint32_t n, int leafSize, int threads) {
+// at most 1/16 of the refs (or is a leaf); those subtrees are built on `threads` workers, each
+// into its own stretch of the node array, so the tree is the same for every thread count.
+Bvh buildBvh(RawArray<BvhRef> refs, uint32_t n, int leafSize, int threads) {
     Bvh bvh;
     const uint32_t subtreeSize = std::max<uint32_t>(n / 16, 4096);
     struct Pending {
@@ -384,7 +420,7 @@ Bvh buildBvh(std::unique_ptr<BvhRef[]> refs, uint32_t n, int leafSize, int threa
     };
     std::vector<Pending> subtrees;
     std::vector<Pending> top{{0, n, 0, 1, boundsOf(refs.get(), refs.get() + n)}};
-    bvh.nodes.emplace_back();
+    std::vector<BvhNode> topNodes(1);
     while (!top.empty()) {
         const Pending p = top.back();
         top.pop_back();
@@ -399,39 +435,39 @@ Bvh buildBvh(std::unique_ptr<BvhRef[]> refs, uint32_t n, int leafSize, int threa
         BvhNode node;
         node.box = p.bounds.box;
         node.maxInvW = p.bounds.maxInvW;
-        node.first = uint32_t(bvh.nodes.size());
-        bvh.nodes[p.node] = node;
-        bvh.nodes.emplace_back();
-        bvh.nodes.emplace_back();
+        node.first = uint32_t(topNodes.size());
+        topNodes[p.node] = node;
+        topNodes.resize(topNodes.size() + 2);
         bvh.depth = std::max<uint64_t>(bvh.depth, p.depth);
         top.push_back({mid, p.end, node.first + 1, p.depth + 1, right});
         top.push_back({p.begin, mid, node.first, p.depth + 1, left});
     }
-    std::vector<std::vector<BvhNode>> parts(subtrees.size());
+    // Subtree i's root is its placeholder among the top nodes; its other nodes go to a stretch
+    // of 2·count − 2 slots after the top nodes and the earlier subtrees' stretches.
+    std::vector<uint32_t> base(subtrees.size());
+    size_t slots = topNodes.size();
+    for (size_t i = 0; i < subtrees.size(); ++i) {
+        base[i] = uint32_t(slots);
+        slots += 2 * size_t(subtrees[i].end - subtrees[i].begin) - 2;
+    }
+    bvh.nodes = rawArray<BvhNode>(slots);
+    std::copy(topNodes.begin(), topNodes.end(), bvh.nodes.get());
     std::vector<SubtreeStats> stats(subtrees.size());
     parallelFor(
         subtrees.size(), threads,
         [&](size_t b, size_t e) {
             for (size_t i = b; i < e; ++i) {
                 const Pending& p = subtrees[i];
-                stats[i] =
-                    buildSubtree(refs.get(), p.begin, p.end, p.bounds, leafSize, parts[i]);
+                stats[i] = buildSubtree(refs.get(), p.begin, p.end, p.bounds, leafSize,
+                                        bvh.nodes.get(), p.node, base[i]);
             }
         },
         1);
-    // Splice: a subtree's root takes its placeholder; its other nodes (local index ≥ 1, never
-    // a root) go to the end, so a local child index i becomes base + i − 1.
+    bvh.nodeCount = topNodes.size();
     for (size_t i = 0; i < subtrees.size(); ++i) {
-        const uint32_t base = uint32_t(bvh.nodes.size());
-        std::vector<BvhNode>& part = parts[i];
-        for (BvhNode& node : part)
-            if (node.count == 0)
-                node.first = base + node.first - 1;
-        bvh.nodes[subtrees[i].node] = part[0];
-        bvh.nodes.insert(bvh.nodes.end(), part.begin() + 1, part.end());
+        bvh.nodeCount += stats[i].nodes - 1; // the root is a top node
         bvh.leaves += stats[i].leaves;
         bvh.depth = std::max<uint64_t>(bvh.depth, subtrees[i].depth - 1 + stats[i].depth);
-        std::vector<BvhNode>().swap(part);
     }
     bvh.refs = std::move(refs);
     return bvh;
@@ -607,7 +643,7 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
     c.trianglesIn = faces;
     // Set-up in fixed chunks of faces on the workers: each chunk writes its kept refs to the
     // front of its own slots, then the chunks are closed up in order.
-    std::unique_ptr<BvhRef[]> refs(new BvhRef[std::max<size_t>(faces, 1)]);
+    RawArray<BvhRef> refs = rawArray<BvhRef>(faces);
     struct ChunkCounts {
         uint64_t kept = 0, degenerate = 0, culled = 0, offscreen = 0;
     };
@@ -651,7 +687,7 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
         return;
     }
     const Bvh bvh = buildBvh(std::move(refs), uint32_t(c.inBvh), settings.leafSize, threads);
-    c.nodes = bvh.nodes.size();
+    c.nodes = bvh.nodeCount;
     c.leaves = bvh.leaves;
     c.bvhDepth = bvh.depth;
     const double buildMs = msSince(t0);
