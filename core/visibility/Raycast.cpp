@@ -296,9 +296,9 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
         usable[a] = extent > 0.0f && std::isfinite(extent);
         scale[a] = usable[a] ? float(kBins) / extent : 0.0f;
     }
-    // A large range is binned from every stride-th ref: the plane is chosen from about 16k
+    // A large range is binned from every stride-th ref: the plane is chosen from about 4k
     // of them (a plane with both sides non-empty there splits the whole range too).
-    const size_t stride = std::max<size_t>(1, size_t(last - first) / 16384);
+    const size_t stride = std::max<size_t>(1, size_t(last - first) / 4096);
     Bin bins[3][kBins];
     uint32_t count = 0;
     for (const BvhRef* r = first; r < last; r += stride, ++count)
