@@ -1,7 +1,7 @@
 #include "plugins/embree/EmbreeRaycast.h"
 
 #include "core/Error.h"
-#include "core/Parallel.h"
+#include "core/raster/Tiles.h"
 #include "core/visibility/ScreenTriangles.h"
 
 #include <embree3/rtcore.h>
@@ -174,60 +174,57 @@ void renderEmbree(const Mesh& mesh, Framebuffer& fb, const EmbreeSettings& setti
         fb.primId[i] = primIdOf(mesh, h.face);
         fb.overflow[i] = overflow ? 1 : 0;
     };
-    parallelFor(
-        size_t(rowBlocks), threads,
-        [&](size_t begin, size_t end) {
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            for (size_t block = begin; block < end; ++block) {
-                EmbreeCounters& bc = blockCounters[block];
-                const int y0 = rect.y0 + 4 * int(block), y1 = std::min(rect.y1, y0 + 4);
-                if (!settings.packets) {
-                    for (int y = y0; y < y1; ++y)
-                        for (int x = rect.x0; x < rect.x1; ++x) {
-                            RTCRayHit rh{};
-                            rh.ray.org_x = float(x + 0.5);
-                            rh.ray.org_y = float(y + 0.5);
-                            rh.ray.org_z = 0.0f;
-                            rh.ray.dir_z = 1.0f;
-                            rh.ray.tnear = 0.0f;
-                            rh.ray.tfar = 1.0f;
-                            rh.ray.mask = std::numeric_limits<unsigned>::max();
-                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                            rtcIntersect1(scene.get(), &context, &rh);
-                            ++bc.rays;
-                            if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-                                write(x, y, rh.hit.primID, rh.hit.u, rh.hit.v, bc);
-                        }
-                    continue;
+    // Bands of 4 rows on std::threads: on parallelFor, with an Embree device alive, the
+    // calling thread was seen to cast every ray itself (no oneTBB worker joined in).
+    runBands(size_t(rowBlocks), threads, [&](size_t block) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        EmbreeCounters& bc = blockCounters[block];
+        const int y0 = rect.y0 + 4 * int(block), y1 = std::min(rect.y1, y0 + 4);
+        if (!settings.packets) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = rect.x0; x < rect.x1; ++x) {
+                    RTCRayHit rh{};
+                    rh.ray.org_x = float(x + 0.5);
+                    rh.ray.org_y = float(y + 0.5);
+                    rh.ray.org_z = 0.0f;
+                    rh.ray.dir_z = 1.0f;
+                    rh.ray.tnear = 0.0f;
+                    rh.ray.tfar = 1.0f;
+                    rh.ray.mask = std::numeric_limits<unsigned>::max();
+                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                    rtcIntersect1(scene.get(), &context, &rh);
+                    ++bc.rays;
+                    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+                        write(x, y, rh.hit.primID, rh.hit.u, rh.hit.v, bc);
                 }
-                // 4×4 pixels per packet.
-                for (int x0 = rect.x0; x0 < rect.x1; x0 += 4) {
-                    alignas(64) RTCRayHit16 rh{};
-                    alignas(64) int valid[16];
-                    for (int k = 0; k < 16; ++k) {
-                        const int x = x0 + k % 4, y = y0 + k / 4;
-                        valid[k] = x < rect.x1 && y < y1 ? -1 : 0;
-                        rh.ray.org_x[k] = float(x + 0.5);
-                        rh.ray.org_y[k] = float(y + 0.5);
-                        rh.ray.dir_z[k] = 1.0f;
-                        rh.ray.tfar[k] = 1.0f;
-                        rh.ray.mask[k] = std::numeric_limits<unsigned>::max();
-                        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                    }
-                    rtcIntersect16(valid, scene.get(), &context, &rh);
-                    for (int k = 0; k < 16; ++k) {
-                        if (!valid[k])
-                            continue;
-                        ++bc.rays;
-                        if (rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
-                            write(x0 + k % 4, y0 + k / 4, rh.hit.primID[k], rh.hit.u[k],
-                                  rh.hit.v[k], bc);
-                    }
-                }
+            return;
+        }
+        // 4×4 pixels per packet.
+        for (int x0 = rect.x0; x0 < rect.x1; x0 += 4) {
+            alignas(64) RTCRayHit16 rh{};
+            alignas(64) int valid[16];
+            for (int k = 0; k < 16; ++k) {
+                const int x = x0 + k % 4, y = y0 + k / 4;
+                valid[k] = x < rect.x1 && y < y1 ? -1 : 0;
+                rh.ray.org_x[k] = float(x + 0.5);
+                rh.ray.org_y[k] = float(y + 0.5);
+                rh.ray.dir_z[k] = 1.0f;
+                rh.ray.tfar[k] = 1.0f;
+                rh.ray.mask[k] = std::numeric_limits<unsigned>::max();
+                rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
             }
-        },
-        1);
+            rtcIntersect16(valid, scene.get(), &context, &rh);
+            for (int k = 0; k < 16; ++k) {
+                if (!valid[k])
+                    continue;
+                ++bc.rays;
+                if (rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
+                    write(x0 + k % 4, y0 + k / 4, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k],
+                          bc);
+            }
+        }
+    });
     check(device.get(), "trace");
     for (const EmbreeCounters& b : blockCounters) {
         c.rays += b.rays;
