@@ -274,12 +274,13 @@ RangeBounds boundsOf(const BvhRef* first, const BvhRef* last) {
 
 constexpr int kBins = 16;
 
-inline int binOf(float c, float lo, float scale) {
-    return std::min(kBins - 1, int((c - lo) * scale));
+inline int binOf(float c, float lo, float scale, int bins) {
+    return std::min(bins - 1, int((c - lo) * scale));
 }
 
-// Splits [first, last) (more than one ref) in place by binned SAH: for each axis, 16 bins over
-// the centroids' extent; the plane minimizing N_left·rays(left) + N_right·rays(right) wins.
+// Splits [first, last) (more than one ref) in place by binned SAH: for each axis, up to 16
+// bins over the centroids' extent; the plane minimizing N_left·rays(left) +
+// N_right·rays(right) wins.
 // A range whose centroids cannot be told apart is halved in its order. Returns the first ref of
 // the right half and both halves' bounds. Two passes: binning, and a partition that gathers
 // the halves' bounds.
@@ -289,12 +290,14 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
         PixelRect box = kNoPixels;
         uint32_t count = 0;
     };
+    // As many bins as refs, up to 16: a small range has few planes worth trying.
+    const int nb = int(std::clamp<ptrdiff_t>(last - first, 2, kBins));
     float scale[3];
     bool usable[3];
     for (int a = 0; a < 3; ++a) {
         const float extent = rb.cmax[a] - rb.cmin[a];
         usable[a] = extent > 0.0f && std::isfinite(extent);
-        scale[a] = usable[a] ? float(kBins) / extent : 0.0f;
+        scale[a] = usable[a] ? float(nb) / extent : 0.0f;
     }
     // A large range is binned from every stride-th ref: the plane is chosen from about 4k
     // of them (a plane with both sides non-empty there splits the whole range too).
@@ -303,7 +306,7 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
     uint32_t count = 0;
     for (const BvhRef* r = first; r < last; r += stride, ++count)
         for (int a = 0; a < 3; ++a) {
-            Bin& bin = bins[a][binOf(centroidOf(*r, a), rb.cmin[a], scale[a])];
+            Bin& bin = bins[a][binOf(centroidOf(*r, a), rb.cmin[a], scale[a], nb)];
             grow(bin.box, r->box);
             ++bin.count;
         }
@@ -312,18 +315,18 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
     for (int a = 0; a < 3; ++a) {
         if (!usable[a])
             continue;
-        // Right-hand sums, then a left-to-right sweep over the kBins − 1 split planes.
+        // Right-hand sums, then a left-to-right sweep over the nb − 1 split planes.
         double rightCost[kBins];
         PixelRect box = kNoPixels;
         uint32_t n = 0;
-        for (int b = kBins - 1; b > 0; --b) {
+        for (int b = nb - 1; b > 0; --b) {
             n += bins[a][b].count;
             grow(box, bins[a][b].box);
             rightCost[b] = raysInto(box) * double(n);
         }
         box = kNoPixels;
         n = 0;
-        for (int b = 0; b < kBins - 1; ++b) {
+        for (int b = 0; b < nb - 1; ++b) {
             n += bins[a][b].count;
             grow(box, bins[a][b].box);
             if (n == 0 || n == count)
@@ -346,7 +349,7 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
     }
     const int a = bestAxis;
     const auto goesLeft = [&](const BvhRef& r) {
-        return binOf(centroidOf(r, a), rb.cmin[a], scale[a]) <= bestBin;
+        return binOf(centroidOf(r, a), rb.cmin[a], scale[a], nb) <= bestBin;
     };
     BvhRef* i = first;
     BvhRef* j = last;
