@@ -299,13 +299,19 @@ BvhRef* splitRange(BvhRef* first, BvhRef* last, const RangeBounds& rb, RangeBoun
         usable[a] = extent > 0.0f && std::isfinite(extent);
         scale[a] = usable[a] ? float(nb) / extent : 0.0f;
     }
+    // Depth is binned only where x and y separate the refs poorly: when the (doubled) centroids
+    // spread over less than the box in both, the boxes overlap a lot and a split in depth
+    // lets the near half hide the far one; elsewhere a split in x or y does as well.
+    usable[2] = usable[2] && rb.cmax[0] - rb.cmin[0] < float(rb.box.x1 - rb.box.x0) &&
+                rb.cmax[1] - rb.cmin[1] < float(rb.box.y1 - rb.box.y0);
     // A large range is binned from every stride-th ref: the plane is chosen from about 4k
     // of them (a plane with both sides non-empty there splits the whole range too).
     const size_t stride = std::max<size_t>(1, size_t(last - first) / 4096);
     Bin bins[3][kBins];
     uint32_t count = 0;
+    const int axes = usable[2] ? 3 : 2;
     for (const BvhRef* r = first; r < last; r += stride, ++count)
-        for (int a = 0; a < 3; ++a) {
+        for (int a = 0; a < axes; ++a) {
             Bin& bin = bins[a][binOf(centroidOf(*r, a), rb.cmin[a], scale[a], nb)];
             grow(bin.box, r->box);
             ++bin.count;
