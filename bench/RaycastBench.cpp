@@ -3,7 +3,7 @@
 // visibility.embree's kernel in Embree's default configuration (medium build, rtcIntersect1)
 // and its fastest (low-quality build, 4×4 packets), on icosphere levels 6 and 8 (81920 and
 // 1310720 triangles, the camera of VisibilityBench, back faces kept) and on 2000 large
-// overlapping triangles (about 200 under each pixel), at 1 and 2 threads. Each BVH case first
+// overlapping triangles (about 100 under each pixel), at 1 and 2 threads. Each BVH case first
 // checks that the BVH and the grid give the same bytes. One framebuffer per case, reused.
 #include "core/geometry/Procedural.h"
 #include "core/raster/Tiles.h"
@@ -54,7 +54,7 @@ const Mesh& sphere(int level) {
     return cache.emplace(level, std::move(m)).first->second;
 }
 
-// 2000 triangles of side about 600 px spread over the frame at random depths and w: about 200
+// 2000 triangles of side about 600 px spread over the frame at random depths and w: about 100
 // cover each pixel.
 const Mesh& largeOverlapping() {
     static const Mesh m = [] {
