@@ -44,10 +44,25 @@ struct RayEdges {
 
 bool lexLess(const Vec4& a, const Vec4& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 
+// The pixels whose centres lie in the bounding box of v (the same for any vertex order).
+PixelRect centreBounds(const Vec4 v[3]) {
+    const double x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
+    const double y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
+    // Pixel p is a candidate when its centre p + ½ lies in [min, max]; clamp before int.
+    const auto lo = [](double m) { return std::ceil(std::clamp(m - 0.5, -1e9, 1e9)); };
+    const auto hi = [](double m) { return std::floor(std::clamp(m - 0.5, -1e9, 1e9)) + 1.0; };
+    return {int(lo(x0)), int(lo(y0)), int(hi(x1)), int(hi(y1))};
+}
+
+// The doubled signed area of screen triangle v (y down: > 0 is clockwise on screen).
+inline double doubledArea(const Vec4 v[3]) {
+    return (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+}
+
 // False when the doubled area is zero or not finite.
 bool prepare(const Vec4 in[3], uint32_t face, RayTriangle& t, double& area2) {
     Vec4 v[3] = {in[0], in[1], in[2]};
-    area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+    area2 = doubledArea(v);
     if (!(area2 != 0.0) || !std::isfinite(area2))
         return false;
     t.face = face;
@@ -65,12 +80,7 @@ bool prepare(const Vec4 in[3], uint32_t face, RayTriangle& t, double& area2) {
     }
     t.constZ = t.z[0] == t.z[1] && t.z[1] == t.z[2];
     t.constW = t.invW[0] == t.invW[1] && t.invW[1] == t.invW[2];
-    const double x0 = std::min({v[0].x, v[1].x, v[2].x}), x1 = std::max({v[0].x, v[1].x, v[2].x});
-    const double y0 = std::min({v[0].y, v[1].y, v[2].y}), y1 = std::max({v[0].y, v[1].y, v[2].y});
-    // Pixel p is a candidate when its centre p + ½ lies in [min, max]; clamp before int.
-    const auto lo = [](double m) { return std::ceil(std::clamp(m - 0.5, -1e9, 1e9)); };
-    const auto hi = [](double m) { return std::floor(std::clamp(m - 0.5, -1e9, 1e9)) + 1.0; };
-    t.bounds = {int(lo(x0)), int(lo(y0)), int(hi(x1)), int(hi(y1))};
+    t.bounds = centreBounds(v);
     return true;
 }
 
@@ -151,14 +161,15 @@ inline bool nearer(const RayHit& a, const RayHit& b) {
     return a.invW > b.invW || (a.invW == b.invW && a.depth < b.depth);
 }
 
-// A bound on the 1/w of any hit on t: Σ λ_i ≤ 1 + 3u and three more roundings keep the
-// interpolated 1/w within a relative 1e-15 of the largest vertex 1/w (plus an absolute margin
-// for subnormals). +∞ when a vertex 1/w is so large that the sum may overflow.
-double maxInvWOf(const RayTriangle& t) {
-    const double m = std::max({t.invW[0], t.invW[1], t.invW[2]});
+// A bound on the 1/w of any hit on triangle v: the largest vertex 1/w (1/w is monotone, so it
+// is 1/min w), padded: Σ λ_i ≤ 1 + 3u and three more roundings keep the interpolated 1/w within
+// a relative 1e-15 of it (plus an absolute margin for subnormals). +∞ when it is so large that
+// the sum may overflow.
+double maxInvWOf(double minW) {
+    const double m = 1.0 / minW;
     if (!(m <= 1e300))
         return std::numeric_limits<double>::infinity();
-    return t.constW ? m : m * (1.0 + 1e-12) + 1e-300;
+    return m * (1.0 + 1e-12) + 1e-300;
 }
 
 // A triangle in the BVH: its pixel box, the bound on its hits' 1/w, its face index and the
@@ -242,10 +253,10 @@ inline double raysInto(const PixelRect& r) {
     return r.empty() ? 0.0 : double(r.x1 - r.x0) * double(r.y1 - r.y0);
 }
 
-BvhRef refOf(const RayTriangle& t) {
-    const double lo = std::min({t.invW[0], t.invW[1], t.invW[2]});
-    const double hi = std::max({t.invW[0], t.invW[1], t.invW[2]});
-    return {t.bounds, maxInvWOf(t), t.face, float(std::min(0.5 * lo + 0.5 * hi, 1e30))};
+BvhRef refOf(const Vec4 v[3], uint32_t face, const PixelRect& box) {
+    const double minW = std::min({v[0].w, v[1].w, v[2].w});
+    const double maxW = std::max({v[0].w, v[1].w, v[2].w});
+    return {box, maxInvWOf(minW), face, float(std::min(0.5 / maxW + 0.5 / minW, 1e30))};
 }
 
 // What a range of refs spans: the node's box and 1/w bound, and the centroids' bounds.
@@ -547,7 +558,7 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh, Framebuf
             gatherTriangle(mesh, ref.face, v);
             RayTriangle t;
             double area2;
-            prepare(v, ref.face, t, area2); // true: it was when the ref was made
+            prepare(v, ref.face, t, area2); // true: the ref passed the same area test
             const RayEdges g = edgesOf(t);
             for (int y = tr.y0; y < tr.y1; ++y)
                 for (int x = tr.x0; x < tr.x1; ++x) {
@@ -662,9 +673,9 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
         for (size_t f = begin; f < end; ++f) {
             Vec4 v[3];
             gatherTriangle(mesh, f, v);
-            RayTriangle t;
-            double area2;
-            if (!prepare(v, uint32_t(f), t, area2)) {
+            // What prepare decides, without setting up the ray test (done per tile later).
+            const double area2 = doubledArea(v);
+            if (!(area2 != 0.0) || !std::isfinite(area2)) {
                 ++cc.degenerate;
                 continue;
             }
@@ -673,17 +684,18 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
                 ++cc.culled;
                 continue;
             }
-            t.bounds = t.bounds.intersect(rect);
-            if (t.bounds.empty()) {
+            const PixelRect box = centreBounds(v).intersect(rect);
+            if (box.empty()) {
                 ++cc.offscreen;
                 continue;
             }
-            refs[begin + cc.kept++] = refOf(t);
+            refs[begin + cc.kept++] = refOf(v, uint32_t(f), box);
         }
     });
     for (size_t k = 0; k < chunks.size(); ++k) {
         const ChunkCounts& cc = chunks[k];
-        std::copy_n(refs.get() + k * kParallelGrain, cc.kept, refs.get() + c.inBvh);
+        if (k * kParallelGrain != c.inBvh)
+            std::copy_n(refs.get() + k * kParallelGrain, cc.kept, refs.get() + c.inBvh);
         c.inBvh += cc.kept;
         c.degenerate += cc.degenerate;
         c.culled += cc.culled;
