@@ -182,6 +182,7 @@ inline bool nearer(const RayHit& a, const RayHit& b) {
 void renderRaycast(const Mesh& mesh, Framebuffer& fb, int threads, const FragmentShader& shade) {
     const PixelRect rect = beginScreenDraw("raycast", mesh, fb, shade);
     std::vector<RayTriangle> tris;
+    tris.reserve(mesh.triangleCount());
     for (size_t f = 0; f < mesh.triangleCount(); ++f) {
         Vec4 v[3];
         gatherTriangle(mesh, f, v);
