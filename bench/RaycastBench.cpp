@@ -81,7 +81,6 @@ const Mesh& largeOverlapping() {
 // cells about the mean bounding-box side, each pixel testing every triangle of its cell.
 namespace grid {
 
-
 // A triangle ready for ray tests, vertices reordered to positive doubled area (y down) when
 // `swapped`. Edge i runs from vertex i+1 to i+2 and is stored with its endpoints in canonical
 // order: E_i(p) = s_i·(dx_i (p_y − ay_i) − dy_i (p_x − ax_i)).

@@ -449,9 +449,9 @@ Bvh buildBvh(RawArray<BvhRef> refs, uint32_t n, int leafSize, int threads) {
             continue;
         }
         RangeBounds left, right;
-        const uint32_t mid = uint32_t(
-            splitRange(refs.get() + p.begin, refs.get() + p.end, p.bounds, left, right) -
-            refs.get());
+        const uint32_t mid =
+            uint32_t(splitRange(refs.get() + p.begin, refs.get() + p.end, p.bounds, left, right) -
+                     refs.get());
         BvhNode node;
         node.box = p.bounds.box;
         node.maxInvW = p.bounds.maxInvW;
@@ -603,8 +603,7 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh, Framebuf
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-        .count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 } // namespace

@@ -48,7 +48,8 @@ void registerRaycast(Registry& registry) {
         ctx.count("build_ms", times.buildMs);
         ctx.count("trace_ms", times.traceMs);
         // Rays per second of tracing; 0 when the trace was too short to time.
-        ctx.count("rays_per_s", times.traceMs > 0.0 ? double(c.rays) / (times.traceMs * 1e-3) : 0.0);
+        ctx.count("rays_per_s",
+                  times.traceMs > 0.0 ? double(c.rays) / (times.traceMs * 1e-3) : 0.0);
         ctx.setOutput("framebuffer", fb);
     };
     registry.add(std::move(d));

@@ -46,8 +46,7 @@ void check(RTCDevice device, const char* what) {
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-        .count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 RTCBuildQuality buildQuality(EmbreeQuality q) {
@@ -132,9 +131,9 @@ void renderEmbree(const Mesh& mesh, Framebuffer& fb, const EmbreeSettings& setti
     RTCGeometry geometry = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     check(device.get(), "new geometry");
     rtcSetGeometryBuildQuality(geometry, buildQuality(settings.quality));
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
     auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), faceOf.size()));
     if (!vertices || !indices) {
@@ -220,8 +219,7 @@ void renderEmbree(const Mesh& mesh, Framebuffer& fb, const EmbreeSettings& setti
                     continue;
                 ++bc.rays;
                 if (rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID)
-                    write(x0 + k % 4, y0 + k / 4, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k],
-                          bc);
+                    write(x0 + k % 4, y0 + k / 4, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], bc);
             }
         }
     });

@@ -33,10 +33,9 @@ Agreement compare(const Framebuffer& a, const Framebuffer& b) {
             ++r.mismatches;
             continue;
         }
-        r.agreeingWithOtherBytes +=
-            std::memcmp(&a.depth[i], &b.depth[i], sizeof(double)) != 0 ||
-            std::memcmp(&a.color[i], &b.color[i], sizeof(Vec3f)) != 0 ||
-            a.overflow[i] != b.overflow[i];
+        r.agreeingWithOtherBytes += std::memcmp(&a.depth[i], &b.depth[i], sizeof(double)) != 0 ||
+                                    std::memcmp(&a.color[i], &b.color[i], sizeof(Vec3f)) != 0 ||
+                                    a.overflow[i] != b.overflow[i];
     }
     return r;
 }

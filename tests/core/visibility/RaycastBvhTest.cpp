@@ -126,8 +126,8 @@ TEST(RaycastBvh, CoplanarAndDuplicateTrianglesEqualBruteForce) {
         addQuad(m, 4, 4, 40, 30, 0.5, 0.5, k);
     // Coplanar overlapping quads on a slanted plane, triangulated differently.
     addQuad(m, 10, 10, 60, 44, 0.3, 0.7, 3);
-    addTriangle(m, {20, 10, 0.3 + 0.4 * 10 / 50, 1}, {60, 10, 0.7, 1}, {20, 44, 0.3 + 0.4 * 10 / 50, 1},
-                4);
+    addTriangle(m, {20, 10, 0.3 + 0.4 * 10 / 50, 1}, {60, 10, 0.7, 1},
+                {20, 44, 0.3 + 0.4 * 10 / 50, 1}, 4);
     // Perspective triangles sharing one plane: 1/w and depth affine in x.
     const auto p = [](double x, double y) {
         const double depth = 0.2 + 0.01 * x;
@@ -154,7 +154,7 @@ TEST(RaycastBvh, SharedEdgesThroughPixelCentresEqualBruteForce) {
     uint32_t id = 1000;
     for (double cx : {20.5, 60.5}) {
         const double cy = 40.5;
-        const double rim[8][2] = {{10, 0}, {10, 10}, {5, 10}, {0, 10},
+        const double rim[8][2] = {{10, 0},   {10, 10}, {5, 10},    {0, 10},
                                   {-10, 10}, {-10, 0}, {-10, -10}, {10, -10}};
         for (int k = 0; k < 8; ++k) {
             const double* a = rim[k];
