@@ -12,12 +12,12 @@
 
 namespace rf {
 
-/// @brief Defaults: no culling, one thread, leaves of at most 4 triangles.
+/// @brief Defaults: no culling, one thread, leaves of at most 8 triangles.
 struct RaycastSettings {
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1;  ///< ≥ 1; 0 = one per hardware thread
-    int leafSize = 4; ///< most triangles in a BVH leaf, in [1, kMaxRaycastLeafSize]
+    int leafSize = 8; ///< most triangles in a BVH leaf, in [1, kMaxRaycastLeafSize]
 };
 
 constexpr int kMaxRaycastLeafSize = 64;

@@ -18,7 +18,7 @@ void registerRaycast(Registry& registry) {
     d.params = {
         cullBackfacesParam(),
         backgroundParam(),
-        ParamDecl::integer("leaf_size", 4, "most triangles in a leaf of the hierarchy")
+        ParamDecl::integer("leaf_size", 8, "most triangles in a leaf of the hierarchy")
             .atLeast(1)
             .atMost(kMaxRaycastLeafSize),
     };

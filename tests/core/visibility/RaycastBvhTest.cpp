@@ -44,7 +44,7 @@ Framebuffer bruteForce(const Mesh& m, int width, int height) {
     return fb;
 }
 
-Framebuffer raycast(const Mesh& m, int width, int height, int leafSize = 4, int threads = 1,
+Framebuffer raycast(const Mesh& m, int width, int height, int leafSize = 8, int threads = 1,
                     RaycastCounters* counters = nullptr) {
     Framebuffer fb(width, height);
     RaycastSettings s;
@@ -68,7 +68,7 @@ int differences(const Framebuffer& a, const Framebuffer& b) {
 
 void expectSameAsBruteForce(const Mesh& m, int width, int height, const std::string& what) {
     const Framebuffer ref = bruteForce(m, width, height);
-    for (int leaf : {1, 4, 16}) {
+    for (int leaf : {1, 4, 8, 16}) {
         RaycastCounters c;
         const Framebuffer fb = raycast(m, width, height, leaf, 1, &c);
         EXPECT_EQ(differences(ref, fb), 0) << what << ", leaf size " << leaf;
@@ -233,10 +233,10 @@ TEST(RaycastBvh, SameBytesAndCountersForOneTwoFourThreads) {
     };
     for (const auto& [name, m] : scenes) {
         RaycastCounters c1;
-        const Framebuffer ref = raycast(m, W, H, 4, 1, &c1);
+        const Framebuffer ref = raycast(m, W, H, 8, 1, &c1);
         for (int t : {2, 4}) {
             RaycastCounters ct;
-            const Framebuffer fb = raycast(m, W, H, 4, t, &ct);
+            const Framebuffer fb = raycast(m, W, H, 8, t, &ct);
             EXPECT_TRUE(sameBytes(ref, fb)) << name << ", " << t << " threads";
             EXPECT_EQ(ct, c1) << name << ", " << t << " threads";
         }
