@@ -438,11 +438,11 @@ int sweepCommand(const RunOptions& options, std::ostream& out) {
                        options.commandLine);
     staging.commit();
     if (!options.quiet)
-        out << "wrote " << outDir.string() << "/ (" << values.size() << " frames of "
-            << assignment << ": " << (files.empty() ? "no image sink" : files.front())
+        out << "wrote " << outDir.string() << "/ (" << values.size() << " frames of " << assignment
+            << ": " << (files.empty() ? "no image sink" : files.front())
             << (files.size() > 1 ? " ... " + files.back() : "") << ", stats.json"
-            << (options.report ? ", report.html" : "") << ") in "
-            << std::fixed << std::setprecision(1) << wallMs << " ms\n";
+            << (options.report ? ", report.html" : "") << ") in " << std::fixed
+            << std::setprecision(1) << wallMs << " ms\n";
     return 0;
 }
 

@@ -490,8 +490,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         auto& p = prepared[i];
         if (!p.ok())
             continue;
-        progress.update("variant " + std::to_string(i + 1) + "/" +
-                            std::to_string(prepared.size()) + ": " + p.variant.label,
+        progress.update("variant " + std::to_string(i + 1) + "/" + std::to_string(prepared.size()) +
+                            ": " + p.variant.label,
                         double(i) / (double(prepared.size()) * double(1 + minRounds)));
         ExecOptions exec;
         exec.threads = options.threads;

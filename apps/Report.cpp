@@ -571,8 +571,9 @@ void writeRunReport(const fs::path& dir, const Json& stats, const Graph* graph,
         double slowest = 0;
         for (auto& f : frames)
             slowest = std::max(slowest, number(f, "total_ms"));
-        pictures << "<h2>Sweep of <code>" << htmlEscape(sweep.value("param", "")) << "</code>: "
-                 << frames.size() << " frames</h2>\n<p class=\"small\">the table above is the "
+        pictures << "<h2>Sweep of <code>" << htmlEscape(sweep.value("param", ""))
+                 << "</code>: " << frames.size()
+                 << " frames</h2>\n<p class=\"small\">the table above is the "
                  << "last frame's; each frame computes again only the stages the param "
                     "changes (reused: the stages taken from the frames before)</p>\n"
                  << "<div class=\"wide\"><table class=\"sortable\"><thead><tr><th>#</th>"

@@ -103,13 +103,14 @@ InspectPlan planInspection(const Graph& graph, const Registry& registry, const s
     for (int i : order)
         if (const NodeDecl* decl = registry.find(graph.nodes[size_t(i)].type); decl && decl->sink)
             plan.sinks.push_back(graph.nodes[size_t(i)].id);
-    if (!sink.empty() && std::find(plan.sinks.begin(), plan.sinks.end(), sink) == plan.sinks.end()) {
+    if (!sink.empty() &&
+        std::find(plan.sinks.begin(), plan.sinks.end(), sink) == plan.sinks.end()) {
         std::string list;
         for (auto& s : plan.sinks)
             list += (list.empty() ? "" : ", ") + s;
         throw InputError(graph.file + ": --sink " + sink + ": no such sink" +
-                         didYouMean(sink, plan.sinks) + "; the graph's sinks: " +
-                         (list.empty() ? "none" : list));
+                         didYouMean(sink, plan.sinks) +
+                         "; the graph's sinks: " + (list.empty() ? "none" : list));
     }
     std::optional<Endpoint> sinkGeometry; // what a chosen sink reads when it is no framebuffer
     for (auto& link : graph.links) {

@@ -46,8 +46,8 @@ std::string Camera::describe() const {
         s << ", reversed depth";
     s << ", " << width << "x" << height;
     if (supersample > 1)
-        s << " (" << supersample << "x" << supersample << " samples per pixel of " << width / supersample
-          << "x" << height / supersample << ")";
+        s << " (" << supersample << "x" << supersample << " samples per pixel of "
+          << width / supersample << "x" << height / supersample << ")";
     return s.str();
 }
 

@@ -156,6 +156,25 @@ struct SetupContext {
     int shift; ///< s + 1: step = 2^shift
 };
 
+// The context of a frame drawn with `raster`'s subpixel bits into `rect` (raster is kept by
+// reference).
+SetupContext setupContext(const RasterSettings& raster, PixelRect rect, bool cull, Winding front) {
+    const int s = raster.subpixelBits;
+    SetupContext sc;
+    sc.raster = &raster;
+    sc.rect = rect;
+    sc.cull = cull;
+    sc.front = front;
+    sc.scale = std::ldexp(1.0, s);
+    sc.unit = std::ldexp(1.0, -s);
+    sc.fastLimit = rasterFastLimit(s);
+    sc.wideLimit = rasterWideLimit(s);
+    sc.half = int64_t(1) << s;
+    sc.step = int64_t(1) << (s + 1);
+    sc.shift = s + 1;
+    return sc;
+}
+
 // A vertex snapped once for all the triangles that use it: x, y in units of 2^-(s+1) pixel
 // (even: the pixel centres are the odd multiples), the depth, and whether it can be drawn.
 struct SnappedVertex {
@@ -444,8 +463,8 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
 // only covered pixels are visited and counted. With the block reject below, a span's part in
 // an 8×8 block where no fragment of the triangle can pass is only counted.
 template <int W, DepthFormat F, DepthCompare C>
-[[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r, int s,
-                                             TileState& st, TileCounters& c) {
+[[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r,
+                                                            int s, TileState& st, TileCounters& c) {
     using D = typename Lanes<W>::D;
     using L = typename Lanes<W>::L;
     using I = typename Lanes<W>::I;
@@ -708,8 +727,8 @@ template <int W>
 void unsnappedLanes(const UnsnappedWeights& u, const double invW[3], int px0, int n, int py,
                     bool perspective, double* b0, double* b1, double* b2);
 template <int W>
-void vertexColorLanes(const double* b0, const double* b1, const double* b2, const Vec3 vc[3],
-                      int n, Vec3f* color);
+void vertexColorLanes(const double* b0, const double* b1, const double* b2, const Vec3 vc[3], int n,
+                      Vec3f* color);
 template <int W>
 void decodeDepthLanes(DepthFormat format, const uint32_t* from, int n, bool reversedRange,
                       double decimalScale, double* depth);
@@ -723,8 +742,8 @@ void decodeDepthLanes(DepthFormat format, const uint32_t* from, int n, bool reve
 // a multiple of W entries.
 template <int W>
 [[gnu::always_inline]] inline bool weightsLanes(const Setup& t, const double invW[3], int px0,
-                                                int n, int py, int s, bool perspective,
-                                                double* b0, double* b1, double* b2) {
+                                                int n, int py, int s, bool perspective, double* b0,
+                                                double* b1, double* b2) {
     using D = typename Lanes<W>::D;
     if (t.wide)
         return false;
@@ -819,9 +838,9 @@ template <int W>
 // The depth plane's values of n stored depths: decodeDepth of each (then 1 − it for a
 // reversed range), W at a time, the same IEEE operations per lane as per value.
 template <int W>
-[[gnu::always_inline]] inline void decodeDepthLanes(DepthFormat format, const uint32_t* from,
-                                                    int n, bool reversedRange,
-                                                    double decimalScale, double* depth) {
+[[gnu::always_inline]] inline void decodeDepthLanes(DepthFormat format, const uint32_t* from, int n,
+                                                    bool reversedRange, double decimalScale,
+                                                    double* depth) {
     using D = typename Lanes<W>::D;
     using F = typename Lanes<W>::F;
     using I = typename Lanes<W>::I;
@@ -952,8 +971,8 @@ template <SurfaceShading::Kind K, bool kLanes>
                         done = weightsLanes<kMaxLanes>(*t, invW, px, n, py, f.subpixelBits,
                                                        f.perspective, b0, b1, b2);
                     if (!done)
-                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0,
-                                         b1, b2);
+                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
+                                         b2);
                 }
             }
             Vec3f* color = &fb.color[rowIndex + size_t(px)];
@@ -1275,18 +1294,10 @@ void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpi
     }
     RasterSettings raster;
     raster.subpixelBits = subpixelBits;
-    SetupContext sc;
-    sc.raster = &raster;
-    sc.rect = PixelRect{-(1 << 30), -(1 << 30), 1 << 30, 1 << 30}; // not offscreen: it won a pixel
-    sc.cull = false;
-    sc.front = Winding::CounterClockwise;
-    sc.scale = std::ldexp(1.0, subpixelBits);
-    sc.unit = std::ldexp(1.0, -subpixelBits);
-    sc.fastLimit = rasterFastLimit(subpixelBits);
-    sc.wideLimit = rasterWideLimit(subpixelBits);
-    sc.half = int64_t(1) << subpixelBits;
-    sc.step = int64_t(1) << (subpixelBits + 1);
-    sc.shift = subpixelBits + 1;
+    // Not culled, and a rect no triangle that won a pixel is outside of.
+    const SetupContext sc =
+        setupContext(raster, PixelRect{-(1 << 30), -(1 << 30), 1 << 30, 1 << 30}, false,
+                     Winding::CounterClockwise);
     const SnappedVertex snapped[3] = {snapVertex(sc, p0), snapVertex(sc, p1), snapVertex(sc, p2)};
     const SnappedVertex* sv[3] = {&snapped[0], &snapped[1], &snapped[2]};
     Setup t;
@@ -1347,8 +1358,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         fb.triangle.clear();
     } else {
         if (mesh.triangleCount() > size_t(std::numeric_limits<int32_t>::max()))
-            throw InputError("z-buffer: a G-buffer holds at most 2^31 − 1 triangles, the mesh has " +
-                             std::to_string(mesh.triangleCount()));
+            throw InputError(
+                "z-buffer: a G-buffer holds at most 2^31 − 1 triangles, the mesh has " +
+                std::to_string(mesh.triangleCount()));
         if (fb.triangle.size() != n)
             fb.triangle.assign(n, -1);
         fb.gbufferSubpixelBits = settings.raster.subpixelBits;
@@ -1397,18 +1409,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     std::vector<Chunk>& chunks = workspace.impl_->chunks;
     if (chunks.size() < chunkCount)
         chunks.resize(chunkCount);
-    SetupContext sc;
-    sc.raster = &settings.raster;
-    sc.rect = rect;
-    sc.cull = settings.cullBackFaces;
-    sc.front = settings.frontFace;
-    sc.scale = std::ldexp(1.0, s);
-    sc.unit = std::ldexp(1.0, -s);
-    sc.fastLimit = rasterFastLimit(s);
-    sc.wideLimit = rasterWideLimit(s);
-    sc.half = int64_t(1) << s;
-    sc.step = int64_t(1) << (s + 1);
-    sc.shift = s + 1;
+    const SetupContext sc =
+        setupContext(settings.raster, rect, settings.cullBackFaces, settings.frontFace);
     const Vec4* positions = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
     if (settings.format == DepthFormat::Decimal &&

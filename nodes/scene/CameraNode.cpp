@@ -170,8 +170,8 @@ void registerCamera(Registry& registry) {
         if (pixels > kMaxPixels) {
             problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() +
                                (n > 1 ? " with supersample " + p["supersample"].dump() : "") +
-                               " = " +
-                               std::to_string((long long)(pixels / (1 << 20))) + " Mpixels needs " +
+                               " = " + std::to_string((long long)(pixels / (1 << 20))) +
+                               " Mpixels needs " +
                                std::to_string((long long)(pixels * 25 / (1 << 20))) +
                                " MiB of framebuffer memory; the limit is " +
                                std::to_string(int(kMaxPixels / (1 << 20))) + " Mpixels (" +

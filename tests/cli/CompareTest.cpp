@@ -186,10 +186,10 @@ TEST_F(CompareTest, AFailingReferenceLeavesTheOthersTimedButNotCompared) {
     // columns.
     const std::string broken = tmp("broken.obj");
     std::ofstream(broken) << "v 0 0 0\nthis is not OBJ\n";
-    auto r = rasterflow({"compare", "graphs/default.json", "--variant",
-                         "mesh.shape=file; mesh.path=\"" + broken + "\"", "--variant",
-                         "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1", "-o",
-                         tmp("out")});
+    auto r =
+        rasterflow({"compare", "graphs/default.json", "--variant",
+                    "mesh.shape=file; mesh.path=\"" + broken + "\"", "--variant",
+                    "mesh.radii=[1,0.4]", "--reference", "1", "--repeat", "1", "-o", tmp("out")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
     EXPECT_NE(r.out.find("not compared: the reference failed"), std::string::npos) << r.out;
     std::ifstream csv(tmp("out") + "/compare.csv");

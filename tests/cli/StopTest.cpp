@@ -116,17 +116,19 @@ TEST_F(StopTest, TheNextRunRemovesAStagingFolderLeftByARunThatDied) {
 namespace rf::test {
 namespace {
 
+/// `args` with "-o DIR" after them.
+std::vector<std::string> withOutput(std::vector<std::string> args, const std::string& dir) {
+    args.push_back("-o");
+    args.push_back(dir);
+    return args;
+}
+
 TEST_F(StopTest, ARunOfSecondsReportsProgressOnStderrAndAShortOneDoesNot) {
     const std::vector<std::string> slow = {"run",     "graphs/default.json",
                                            "--set",   "mesh.shape=icosphere",
                                            "--set",   "mesh.level=7",
                                            "--repeat", "25"};
-    auto withOut = [&](std::vector<std::string> args, const std::string& out) {
-        args.push_back("-o");
-        args.push_back(tmp(out));
-        return args;
-    };
-    auto r = rasterflow(withOut(slow, "slow"));
+    auto r = rasterflow(withOutput(slow, tmp("slow")));
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     // Not a terminal: plain lines, "progress: [ NN %] NODE (TYPE), T s, ...".
     const auto at = r.err.find("progress: [");
@@ -134,7 +136,7 @@ TEST_F(StopTest, ARunOfSecondsReportsProgressOnStderrAndAShortOneDoesNot) {
     EXPECT_NE(r.err.find(" %] ", at), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no redrawing when not a terminal";
 
-    std::vector<std::string> quiet = withOut(slow, "quiet");
+    std::vector<std::string> quiet = withOutput(slow, tmp("quiet"));
     quiet.push_back("--quiet");
     auto q = rasterflow(quiet);
     ASSERT_EQ(q.exitCode, 0) << describe(q);
@@ -147,23 +149,20 @@ TEST_F(StopTest, ARunOfSecondsReportsProgressOnStderrAndAShortOneDoesNot) {
 }
 
 TEST_F(StopTest, ACompareOfSecondsReportsProgressOnStderrUnlessQuiet) {
-    const std::vector<std::string> slow = {
-        "compare", "graphs/default.json",       "--set", "mesh.shape=icosphere",
-        "--set",   "mesh.level=7",              "--set", "visibility.depth_format=unorm24,float32",
-        "--repeat", "8",                        "--max-runs", "8"};
-    auto withOut = [&](std::vector<std::string> args, const std::string& out) {
-        args.push_back("-o");
-        args.push_back(tmp(out));
-        return args;
-    };
-    auto r = rasterflow(withOut(slow, "slow"));
+    const std::vector<std::string> slow = {"compare",    "graphs/default.json",
+                                           "--set",      "mesh.shape=icosphere",
+                                           "--set",      "mesh.level=7",
+                                           "--set",      "visibility.depth_format=unorm24,float32",
+                                           "--repeat",   "8",
+                                           "--max-runs", "8"};
+    auto r = rasterflow(withOutput(slow, tmp("slow")));
     ASSERT_EQ(r.exitCode, 0) << describe(r);
     const auto at = r.err.find("progress: [");
     ASSERT_NE(at, std::string::npos) << r.err;
     EXPECT_NE(r.err.find("variant ", at), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no redrawing when not a terminal";
 
-    std::vector<std::string> quiet = withOut(slow, "quiet");
+    std::vector<std::string> quiet = withOutput(slow, tmp("quiet"));
     quiet.push_back("--quiet");
     auto q = rasterflow(quiet);
     ASSERT_EQ(q.exitCode, 0) << describe(q);

@@ -120,14 +120,14 @@ TEST_F(VtkRenderTest, InspectShowsTheBranchOfTheSinkAsked) {
     EXPECT_NE(flat.err.find("the others (gouraud_image, phong_image) with --sink NODE"),
               std::string::npos)
         << flat.err;
-    auto phong = rasterflow({"inspect", graph, "--screenshot", (tmp_ / "phong.png").string(),
-                             "--size", "800x400"});
+    auto phong = rasterflow(
+        {"inspect", graph, "--screenshot", (tmp_ / "phong.png").string(), "--size", "800x400"});
     ASSERT_EQ(phong.exitCode, 0) << describe(phong);
     EXPECT_NE(phong.out.find("phong_visibility.framebuffer"), std::string::npos) << phong.out;
     EXPECT_GT(differingFraction(rf::readPng(tmp_ / "flat.png"), rf::readPng(tmp_ / "phong.png")),
               0.005);
-    auto wrong = rasterflow({"inspect", graph, "--sink", "flat_imag", "--screenshot",
-                             (tmp_ / "never.png").string()});
+    auto wrong = rasterflow(
+        {"inspect", graph, "--sink", "flat_imag", "--screenshot", (tmp_ / "never.png").string()});
     EXPECT_EQ(wrong.exitCode, 2) << describe(wrong);
     EXPECT_NE(wrong.err.find("--sink flat_imag: no such sink (did you mean \"flat_image\"?); "
                              "the graph's sinks: flat_image, gouraud_image, phong_image"),

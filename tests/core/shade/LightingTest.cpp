@@ -388,9 +388,9 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     m.normals[10] = Vec3(3e20, -1e20, 1e20); // |N|² overflows in float
     m.normals[17] = Vec3(std::nan(""), 0.0, 1.0);
     m.normals[18] = Vec3(inf, 0.0, 0.0);
-    m.positions[25] = Vec4(eye, 1.0);            // the eye at the vertex: V = N
+    m.positions[25] = Vec4(eye, 1.0);           // the eye at the vertex: V = N
     m.positions[33] = Vec4(1.0, 2.0, 3.0, 1.0); // the point light at the vertex
-    m.colors[40] = Vec3(0.0);                    // kd = 0: no diffuse term
+    m.colors[40] = Vec3(0.0);                   // kd = 0: no diffuse term
     m.colors[41] = Vec3(0.0, 0.0, 0.0);
     // L = −V for the directional light at vertex 50 (Blinn's H = 0).
     const Vec3 p50(0.25, 0.5, -0.75);
@@ -410,8 +410,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
             for (const bool vertexKd : {true, false})
                 for (const bool clamp : {true, false}) {
                     Mesh in = m;
-                    in.materials = {Material{Vec3(0.2, 0.3, 0.1), Vec3(0.7, 0.0, 0.4),
-                                             Vec3(0.5, 0.4, 0.3), q}};
+                    in.materials = {
+                        Material{Vec3(0.2, 0.3, 0.1), Vec3(0.7, 0.0, 0.4), Vec3(0.5, 0.4, 0.3), q}};
                     if (!vertexKd)
                         in.colors.clear();
                     LightingCounters c, expected;
@@ -423,9 +423,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
                         if (vertexKd)
                             material.kd = in.colors[v];
                         const Vec3 lit =
-                            evaluateLighting(material, lights, Vec3(in.positions[v]),
-                                             in.normals[v], eye, model, Precision::Float32,
-                                             &expected);
+                            evaluateLighting(material, lights, Vec3(in.positions[v]), in.normals[v],
+                                             eye, model, Precision::Float32, &expected);
                         bool over = false;
                         const Vec3 clamped = clampColor(lit, &over);
                         expected.overflows += over ? 1 : 0;
@@ -433,8 +432,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
                         for (int k = 0; k < 3; ++k)
                             EXPECT_EQ(std::memcmp(&out.colors[v][k], &want[k], sizeof(double)), 0)
                                 << "vertex " << v << " channel " << k << ": " << out.colors[v][k]
-                                << " vs " << want[k] << " (q " << q << ", model "
-                                << int(model) << ", vertex kd " << vertexKd << ")";
+                                << " vs " << want[k] << " (q " << q << ", model " << int(model)
+                                << ", vertex kd " << vertexKd << ")";
                     }
                     EXPECT_EQ(c.evaluations, expected.evaluations);
                     EXPECT_EQ(c.diffuseTerms, expected.diffuseTerms);
