@@ -74,8 +74,10 @@ void registerTexture(Registry& registry) {
         std::shared_ptr<const MipChain> chain;
         try {
             chain = cache->get(file);
-        } catch (const InputError& e) {
-            throw InputError(file.string() + ": " + e.what());
+        } catch (const InputError& e) { // name the file once
+            const std::string what = e.what();
+            throw InputError(what.rfind(file.string(), 0) == 0 ? what
+                                                               : file.string() + ": " + what);
         }
         TextureOptions options;
         options.filter = ctx.choice<TextureFilter>("filter");

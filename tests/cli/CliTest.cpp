@@ -190,6 +190,19 @@ TEST_F(CliTest, ValidateAcceptsTheDefaultGraph) {
     EXPECT_EQ(r.err, "");
 }
 
+TEST_F(CliTest, ABrokenTextureIsABadInputNamingTheFileOnce) {
+    const std::string broken = tmp("broken.png");
+    std::ofstream(broken) << "not a PNG";
+    auto r = rasterflow({"run", "graphs/tradeoff_texture_filter.json", "--set",
+                         "texture.file=\"" + broken + "\"", "-o", tmp("out")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_NE(r.err.find("node \"texture\" (shade.texture): " + broken + ": not a PNG file"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find(broken + ": " + broken), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp("out")));
+}
+
 TEST_F(CliTest, ValidateRefusesAParamTheNodeWillNotRead) {
     // graphs/default.json's mesh is a torus: the cube's and grid's edge is not read.
     auto r = rasterflow({"validate", "graphs/default.json", "--set", "mesh.size=5"});
