@@ -25,7 +25,7 @@ struct Value {
 using ValuePtr = std::shared_ptr<const Value>;
 
 /// Phong material of the lecture: I = Ia·ka + Σ Ip·[kd(N·L) + ks(R·V)^q].
-/// @brief Defaults: ka 0.1, kd 0.7, ks 0.3 (grey), shininess 32.
+/// @brief Defaults: ka 0.1, kd 0.7, ks 0.3 (grey), shininess 32, no name, no texture.
 struct Material {
     Vec3 ka{0.1};
     Vec3 kd{0.7};
@@ -35,6 +35,10 @@ struct Material {
     /// triangles: their fragments' depths move by factor·slope + units·r (see polygonOffset).
     double offsetFactor = 0.0;
     double offsetUnits = 0.0;
+    std::string name{}; ///< as an OBJ's material library names it (empty: the source's own)
+    /// The diffuse texture (an OBJ material's map_Kd), a path as found beside its library;
+    /// empty for none. shade.texture looks it up when it is given no file of its own.
+    std::string diffuseMap{};
 };
 
 enum class LightType { Point, Directional };

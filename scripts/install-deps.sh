@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libglm-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libpng-dev
+  libjpeg62-turbo-dev       # JPEG textures (OBJ materials' map_Kd)
   libtbb-dev  # thread pool of the geometry stages
   libgtest-dev libgmock-dev libbenchmark-dev
   libvtk9-dev xvfb xauth libgl1-mesa-dri

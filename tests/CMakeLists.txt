@@ -11,7 +11,7 @@ endif()
 add_executable(rasterflow_tests ${test_sources} engine/FakeNodes.cpp
                ${PROJECT_SOURCE_DIR}/bench/ShrinkTriangles.cpp) # the benchmark soup's kernel
 target_link_libraries(rasterflow_tests PRIVATE RasterFlow::core RasterFlow::warnings
-                      GTest::gtest_main OpenMeshCore)
+                      GTest::gtest_main OpenMeshCore JPEG::JPEG)
 target_compile_definitions(rasterflow_tests PRIVATE
   RF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RF_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 gtest_discover_tests(rasterflow_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -13,7 +13,7 @@
 namespace rf {
 
 /// Bumped whenever NodeDecl, NodeContext or the value types change layout.
-constexpr int kPluginAbiVersion = 3;
+constexpr int kPluginAbiVersion = 4;
 
 class Registry {
 public:

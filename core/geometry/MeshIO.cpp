@@ -236,6 +236,15 @@ private:
     size_t number_ = 0;
 };
 
+/// A file name as a material library writes it, as a path here: '\\' (Windows) as '/', and a
+/// leading "./" dropped.
+std::filesystem::path materialPath(std::string name) {
+    std::replace(name.begin(), name.end(), '\\', '/');
+    while (name.size() > 2 && name[0] == '.' && name[1] == '/')
+        name.erase(0, 2);
+    return std::filesystem::path(name);
+}
+
 // ---- the mesh being read ------------------------------------------------------------------
 
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
@@ -263,6 +272,18 @@ struct MeshBuilder {
     std::vector<uint32_t> points;
     size_t lineElements = 0;
     bool plyWithoutFaces = false; ///< a PLY file with vertices and no face element (or 0 faces)
+    // OBJ materials: the libraries mtllib names (as written, with their line), the names usemtl
+    // gives (in order of first use), and per face the index of its name (kNone: before any
+    // usemtl); faceNames stays empty while no face has a name.
+    std::vector<std::pair<std::string, size_t>> libraries;
+    std::vector<std::string> materialNames;
+    std::vector<uint32_t> faceNames;
+    uint32_t currentName = kNone;
+    /// Once the names are resolved (resolveMaterials): [0] the source's own material, then one
+    /// per name a library defines; per face the index into it. Both empty for one material.
+    std::vector<Material> materials;
+    std::vector<uint32_t> faceMaterials;
+    std::vector<std::string> notes; ///< what the reader let pass, for the source to report
 
     /// Reserves room for this many vertices and face corners (guesses: capacity that is never
     /// used costs address space only).
@@ -303,6 +324,10 @@ struct MeshBuilder {
         }
         if (!trianglesOnly)
             faceSizes.push_back(uint32_t(size));
+        if (currentName != kNone) { // from the first usemtl on (the faces before: none)
+            faceNames.resize(faceCount, kNone);
+            faceNames.push_back(currentName);
+        }
         ++faceCount;
     }
     /// The file vertex vertex i is at (i itself, or the one a copy was made of).
@@ -425,12 +450,17 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
     splitCornerTuples(path, b);
     const auto same = [&b](uint32_t i, uint32_t j) { return b.pointOf(i) == b.pointOf(j); };
     std::vector<uint32_t> indices;
+    std::vector<uint32_t> triangleMaterials; // per triangle, when the faces have materials
     if (b.trianglesOnly) {
         // Triangles only: the corners are the indices, less the degenerate triangles.
         size_t kept = 0;
+        const size_t faceCount = b.corners.size() / 3;
+        std::vector<bool> keptFace(b.faceMaterials.empty() ? 0 : faceCount);
         for (size_t at = 0; at < b.corners.size(); at += 3) {
             const uint32_t i = b.corners[at], j = b.corners[at + 1], k = b.corners[at + 2];
             if (!same(i, j) && !same(j, k) && !same(k, i)) {
+                if (!keptFace.empty())
+                    keptFace[at / 3] = true;
                 b.corners[kept++] = i;
                 b.corners[kept++] = j;
                 b.corners[kept++] = k;
@@ -438,12 +468,18 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
         }
         b.corners.resize(kept);
         indices = std::move(b.corners);
+        if (!b.faceMaterials.empty())
+            for (size_t f = 0; f < faceCount; ++f)
+                if (keptFace[f])
+                    triangleMaterials.push_back(b.faceMaterials[f]);
     } else {
         indices.reserve(b.corners.size() + b.corners.size() / 2);
         PolygonTriangulator triangulator;
         std::vector<uint32_t> ring;
         size_t at = 0;
-        for (uint32_t size : b.faceSizes) {
+        for (size_t f = 0; f < b.faceSizes.size(); ++f) {
+            const uint32_t size = b.faceSizes[f];
+            const size_t before = indices.size();
             const uint32_t* face = b.corners.data() + at;
             at += size;
             ring.clear();
@@ -454,6 +490,9 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
                 ring.pop_back();
             ring.resize(period(ring, same));
             triangulator.triangulate(b.positions, ring, indices);
+            if (!b.faceMaterials.empty())
+                triangleMaterials.insert(triangleMaterials.end(), (indices.size() - before) / 3,
+                                         b.faceMaterials[f]);
         }
     }
     if (indices.empty())
@@ -474,6 +513,10 @@ Mesh finish(const std::string& path, MeshBuilder& b) {
         mesh.texcoords = std::move(b.texcoords);
     mesh.indices = std::move(indices);
     mesh.faceIds = std::move(faceIds);
+    if (!b.materials.empty()) {
+        mesh.materials = std::move(b.materials);
+        mesh.faceMaterials = std::move(triangleMaterials);
+    }
     return mesh;
 }
 
@@ -542,6 +585,7 @@ public:
                    "vertex " + std::to_string(firstPlain_) + " has no colour, but vertex " +
                        std::to_string(firstColoured_) +
                        " has one: give every vertex a colour (v x y z r g b) or none");
+        resolveMaterials();
         return std::move(b_);
     }
 
@@ -576,6 +620,61 @@ private:
                    std::string("a face corner without a ") + what +
                        " index, but the face on line " + std::to_string(use.firstWith) +
                        " has one: give every face corner a " + what + " (" + forms + ") or none");
+    }
+
+    /// The materials the faces name, from the libraries mtllib names (beside the OBJ): [0]
+    /// is the source's own, for faces before any usemtl and for names no library defines; a
+    /// library that is not there and a name it does not define are notes, not errors (the
+    /// geometry is whole without them). A library that is there is read strictly.
+    void resolveMaterials() {
+        if (b_.faceNames.empty())
+            return;
+        const std::filesystem::path dir = std::filesystem::path(path_).parent_path();
+        std::vector<Material> defined;
+        for (const auto& [written, line] : b_.libraries) {
+            // "mtllib a.mtl b.mtl": several files, unless the whole text names one.
+            std::vector<std::string> names{written};
+            if (!std::filesystem::is_regular_file(dir / materialPath(written))) {
+                std::vector<std::string_view> parts;
+                splitWords(written.data(), written.data() + written.size(), parts, false);
+                if (parts.size() > 1)
+                    names.assign(parts.begin(), parts.end());
+            }
+            for (const auto& name : names) {
+                const std::filesystem::path file = dir / materialPath(name);
+                if (!std::filesystem::is_regular_file(file)) {
+                    b_.notes.push_back(path_ + ":" + std::to_string(line) + ": material library '" +
+                                       name +
+                                       "' not found beside the file: its materials are not used");
+                    continue;
+                }
+                auto library = readMaterialLibrary(file.string());
+                defined.insert(defined.end(), library.begin(), library.end());
+            }
+        }
+        b_.materials = {Material{}};
+        std::vector<uint32_t> indexOfName(b_.materialNames.size(), 0);
+        for (size_t n = 0; n < b_.materialNames.size(); ++n) {
+            const auto found = std::find_if(defined.begin(), defined.end(), [&](const Material& m) {
+                return m.name == b_.materialNames[n];
+            });
+            if (found == defined.end()) {
+                b_.notes.push_back(path_ + ":" + std::to_string(useLines_[n]) + ": material '" +
+                                   b_.materialNames[n] +
+                                   "' is not defined by a material library: its faces use the "
+                                   "source's material");
+                continue;
+            }
+            indexOfName[n] = uint32_t(b_.materials.size());
+            b_.materials.push_back(*found);
+        }
+        if (b_.materials.size() == 1) {
+            b_.materials.clear();
+            return;
+        }
+        b_.faceMaterials.resize(b_.faceNames.size());
+        for (size_t f = 0; f < b_.faceNames.size(); ++f)
+            b_.faceMaterials[f] = b_.faceNames[f] == kNone ? 0 : indexOfName[b_.faceNames[f]];
     }
 
     /// Moves past the end of the line that q is in (q at '\n', '#' or the end).
@@ -750,6 +849,35 @@ private:
             generalLineElement();
         else if (words_[0] == "p")
             generalPointElement();
+        else if (words_[0] == "mtllib")
+            b_.libraries.emplace_back(restOfLine(line, eol), lineNo_);
+        else if (words_[0] == "usemtl")
+            useMaterial(restOfLine(line, eol));
+    }
+
+    /// The text after the line's first word, without a comment and surrounding blanks (a
+    /// material or file name may hold spaces).
+    static std::string restOfLine(const char* line, const char* eol) {
+        const char* q = line;
+        while (q < eol && isSpace(*q))
+            ++q;
+        while (q < eol && !isSpace(*q))
+            ++q;
+        const char* e = std::find(q, eol, '#');
+        while (q < e && isSpace(*q))
+            ++q;
+        while (e > q && isSpace(e[-1]))
+            --e;
+        return std::string(q, e);
+    }
+
+    void useMaterial(const std::string& name) {
+        const auto found = std::find(b_.materialNames.begin(), b_.materialNames.end(), name);
+        b_.currentName = uint32_t(found - b_.materialNames.begin());
+        if (found == b_.materialNames.end()) {
+            b_.materialNames.push_back(name);
+            useLines_.push_back(lineNo_);
+        }
     }
 
     /// words_[first .. first + count) as finite numbers; `what` names the element in messages
@@ -928,6 +1056,7 @@ private:
     size_t lineNo_ = 0;
     MeshBuilder b_;
     std::vector<std::string_view> words_;
+    std::vector<size_t> useLines_; ///< per material name, the line that used it first
     IndexRange faceIndices_, texcoordIndices_, normalIndices_, lineIndices_, pointIndices_;
     CornerUse texcoordCorners_, normalCorners_;
     // Colours: how many vertices have one, and the first vertex with and without one.
@@ -1669,8 +1798,90 @@ MeshBuilder readFileContents(const std::string& path) {
 
 } // namespace
 
-Mesh readMeshFile(const std::string& path) {
+std::vector<Material> readMaterialLibrary(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        fail(path, "material library not found");
+    const FileBytes bytes = readWholeFile(path);
+    TextLines lines(bytes.text());
+    std::vector<std::string_view> words;
+    std::vector<Material> materials;
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    const auto current = [&](std::string_view what) -> Material& {
+        if (materials.empty())
+            failAt(path, lines.number(), "'" + str(what) + "' before the first newmtl");
+        return materials.back();
+    };
+    // "Ka r [g b]": one value for all three or three, finite and ≥ 0 ("spectral" and "xyz"
+    // forms are refused).
+    const auto colour = [&](std::string_view what) {
+        if (words.size() != 2 && words.size() != 4)
+            failAt(path, lines.number(),
+                   "'" + str(what) + "' needs 1 or 3 numbers (r [g b]), got " +
+                       std::to_string(words.size() - 1));
+        Vec3 c;
+        for (size_t k = 1; k < words.size(); ++k) {
+            const auto v = parseNumber(words[k]);
+            if (!v || !std::isfinite(*v) || *v < 0)
+                failAt(path, lines.number(),
+                       "'" + str(what) + "': '" + str(words[k]) +
+                           "' is not a finite number ≥ 0 (the spectral and xyz forms are not "
+                           "read)");
+            c[int(k - 1)] = *v;
+        }
+        if (words.size() == 2)
+            c = Vec3(c.x);
+        return c;
+    };
+    while (lines.nextWithWords(words, true)) {
+        const std::string_view key = words[0];
+        if (key == "newmtl") {
+            const char* start = words.size() > 1 ? words[1].data() : words[0].data() + 6;
+            const char* end = words.back().data() + words.back().size();
+            Material m;
+            m.name = std::string(start, size_t(std::max<std::ptrdiff_t>(0, end - start)));
+            materials.push_back(std::move(m));
+        } else if (key == "Ka") {
+            current(key).ka = colour(key);
+        } else if (key == "Kd") {
+            current(key).kd = colour(key);
+        } else if (key == "Ks") {
+            current(key).ks = colour(key);
+        } else if (key == "Ns") {
+            const auto v = words.size() == 2 ? parseNumber(words[1]) : std::nullopt;
+            if (!v || !std::isfinite(*v) || *v < 0 || *v > 1e9)
+                failAt(path, lines.number(), "'Ns' needs one number in [0, 1e9]");
+            current(key).shininess = *v;
+        } else if (key == "map_Kd") {
+            // Options (-o u v w, -s u v w, -clamp on, ...) come before the file name, which is
+            // the rest of the line (it may hold spaces).
+            size_t k = 1;
+            while (k < words.size() && words[k].size() > 1 && words[k][0] == '-' &&
+                   !std::isdigit(static_cast<unsigned char>(words[k][1]))) {
+                ++k;
+                while (k + 1 < words.size() && parseNumber(words[k]))
+                    ++k;
+                if (k + 1 < words.size() && (words[k] == "on" || words[k] == "off"))
+                    ++k;
+            }
+            if (k >= words.size())
+                failAt(path, lines.number(), "'map_Kd' names no file");
+            const char* start = words[k].data();
+            const char* end = words.back().data() + words.back().size();
+            Material& m = current(key);
+            m.diffuseMap =
+                (dir / materialPath(std::string(start, size_t(end - start)))).lexically_normal();
+        }
+        // Everything else (d, Tr, illum, Ni, Tf, Ke, the other maps) does not take part in
+        // the lecture's lighting and is left out.
+    }
+    return materials;
+}
+
+Mesh readMeshFile(const std::string& path, std::vector<std::string>* notes) {
     MeshBuilder b = readFileContents(path);
+    if (notes)
+        notes->insert(notes->end(), b.notes.begin(), b.notes.end());
     return finish(path, b);
 }
 

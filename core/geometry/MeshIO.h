@@ -5,6 +5,7 @@
 #include "core/Values.h"
 
 #include <string>
+#include <vector>
 
 namespace rf {
 
@@ -55,7 +56,24 @@ namespace rf {
 /// [0, 1], an OBJ with colours on some vertices only, an OBJ whose corners name a vt (vn) in
 /// some faces only, a PLY with some of nx, ny, nz or one of u, v only, an index out of range
 /// (position, vt or vn; naming the line or face), binary OFF and nOFF. Nothing is printed.
-Mesh readMeshFile(const std::string& path);
+///
+/// OBJ materials: "mtllib" libraries (beside the OBJ, '\\' read as '/') are read with
+/// readMaterialLibrary, and each face takes the material its last "usemtl" names:
+/// mesh.materials[0] is left for the source's own material (faces before any usemtl, and those
+/// of a name no library defines), then one per name used, in order of first use; faceMaterials
+/// per triangle. A library that is missing and a name no library defines are not errors: they
+/// are added to `notes` (when given), and the faces keep material 0. Without usemtl, or with
+/// no name defined, the mesh has the one default material and no faceMaterials.
+Mesh readMeshFile(const std::string& path, std::vector<std::string>* notes = nullptr);
+
+/// Reads a Wavefront material library (.mtl): per "newmtl NAME" (the rest of the line, spaces
+/// and all) a Material with that name and its "Ka", "Kd", "Ks" (r [g b], finite, ≥ 0), "Ns"
+/// (the shininess, [0, 1e9]) and "map_Kd" (the diffuse texture: its options are read past and
+/// not applied; the file name is the rest of the line, '\\' as '/', relative to the library's
+/// folder). Other statements (d, illum, Ni, Tf, other maps) are left out. Throws InputError
+/// ("PATH:LINE: reason") for a missing file, a malformed colour or exponent, or a statement
+/// before the first newmtl.
+std::vector<Material> readMaterialLibrary(const std::string& path);
 
 /// Reads the line elements of a file as segments in Space::Object (w = 1), ids 0..n−1, no
 /// colours or labels: OBJ "l v1 v2 ... vn" is a polyline, its segments (v1, v2), (v2, v3), ...,

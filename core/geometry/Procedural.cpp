@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -40,7 +41,92 @@ void addTriangle(Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
 
 } // namespace
 
-Mesh makeCube(double size) {
+void addSphereTexcoords(Mesh& mesh) {
+    const size_t n = mesh.vertexCount();
+    if (mesh.normals.size() != n)
+        throw InputError("sphere texture coordinates: the mesh needs a normal per vertex");
+    std::vector<Vec4> positions(mesh.positions.begin(), mesh.positions.end());
+    std::vector<Vec3> normals(mesh.normals.begin(), mesh.normals.end());
+    std::vector<uint32_t> indices(mesh.indices.begin(), mesh.indices.end());
+    enum Kind : uint8_t { Regular, Seam, Pole };
+    std::vector<Vec2> uv(n);
+    std::vector<uint8_t> kind(n, Regular);
+    const double twoPi = 2.0 * std::numbers::pi;
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3 d = normals[i];
+        uv[i] = Vec2(0.5 + std::atan2(d.x, d.z) / twoPi,
+                     0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / std::numbers::pi);
+        if (d.x == 0.0 && d.z == 0.0)
+            kind[i] = Pole;
+        else if (d.x == 0.0 && d.z < 0.0)
+            kind[i] = Seam;
+    }
+    // (vertex, u) → the vertex with that u: the original when its u is that, else a copy.
+    std::map<std::pair<uint32_t, double>, uint32_t> copies;
+    const auto withU = [&](uint32_t v, double u) {
+        if (u == uv[v].x)
+            return v;
+        const auto [it, added] = copies.try_emplace({v, u}, uint32_t(positions.size()));
+        if (added) {
+            const Vec4 p = positions[v];
+            const Vec3 normal = normals[v];
+            const double height = uv[v].y;
+            positions.push_back(p);
+            normals.push_back(normal);
+            uv.emplace_back(u, height);
+        }
+        return it->second;
+    };
+    for (size_t t = 0; t < indices.size(); t += 3) {
+        // The vertices off the poles as longitudes in [0, 1) (the seam at 0), continued from
+        // the one that makes the shortest arc through all of them: u runs continuously over
+        // the triangle, past 1 where it crosses the seam.
+        double u[3] = {0, 0, 0};
+        bool pole[3];
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = indices[t + size_t(k)];
+            pole[k] = kind[v] == Pole;
+            u[k] = kind[v] == Seam ? 0.0 : uv[v].x;
+        }
+        const auto ahead = [](double from, double to) { // (to − from) mod 1, in [0, 1)
+            const double d = to - from;
+            return d < 0 ? d + 1.0 : d;
+        };
+        double start = 0, best = 2;
+        for (int s = 0; s < 3; ++s) {
+            if (pole[s])
+                continue;
+            double span = 0;
+            for (int k = 0; k < 3; ++k)
+                if (!pole[k])
+                    span = std::max(span, ahead(u[s], u[k]));
+            if (span < best) {
+                best = span;
+                start = u[s];
+            }
+        }
+        double sum = 0;
+        int off = 0;
+        for (int k = 0; k < 3; ++k)
+            if (!pole[k]) {
+                u[k] = u[k] >= start ? u[k] : u[k] + 1.0; // start + ahead(start, u), exact
+                sum += u[k];
+                ++off;
+            }
+        // A pole has no longitude: the triangle's own.
+        for (int k = 0; k < 3; ++k)
+            if (pole[k])
+                u[k] = off ? sum / off : 0.5;
+        for (int k = 0; k < 3; ++k)
+            indices[t + size_t(k)] = withU(indices[t + size_t(k)], u[k]);
+    }
+    mesh.positions = std::move(positions);
+    mesh.normals = std::move(normals);
+    mesh.indices = std::move(indices);
+    mesh.texcoords = std::move(uv);
+}
+
+Mesh makeCube(double size, bool texcoords) {
     requirePositive("cube", "size", size);
     const double h = 0.5 * size;
     Mesh mesh;
@@ -56,16 +142,35 @@ Mesh makeCube(double size) {
         {0, 4, 6, 2}, // x = −h
         {1, 3, 7, 5}, // x = +h
     };
-    for (const auto& q : quads) {
-        addTriangle(mesh, q[0], q[1], q[2]);
-        addTriangle(mesh, q[0], q[2], q[3]);
+    if (!texcoords) {
+        for (const auto& q : quads) {
+            addTriangle(mesh, q[0], q[1], q[2]);
+            addTriangle(mesh, q[0], q[2], q[3]);
+        }
+    } else {
+        // Four corners of its own per face, (0, 0), (1, 0), (1, 1), (0, 1) in quad order.
+        std::vector<Vec4> corners(mesh.positions.begin(), mesh.positions.end());
+        std::vector<Vec4> positions;
+        std::vector<Vec2> uv;
+        const Vec2 square[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (const auto& q : quads) {
+            const auto base = uint32_t(positions.size());
+            for (int k = 0; k < 4; ++k) {
+                positions.push_back(corners[q[k]]);
+                uv.push_back(square[k]);
+            }
+            addTriangle(mesh, base, base + 1, base + 2);
+            addTriangle(mesh, base, base + 2, base + 3);
+        }
+        mesh.positions = std::move(positions);
+        mesh.texcoords = std::move(uv);
     }
     numberFaces(mesh);
     mesh.markOrientedOutward();
     return mesh;
 }
 
-Mesh makeIcosphere(int level, double radius) {
+Mesh makeIcosphere(int level, double radius, bool texcoords) {
     requireRange("icosphere", "level", level, 0, kMaxIcosphereLevel);
     requirePositive("icosphere", "radius", radius);
     // Icosahedron: the cyclic permutations of (0, ±1, ±φ).
@@ -121,12 +226,14 @@ Mesh makeIcosphere(int level, double radius) {
     mesh.positions = std::move(positions);
     mesh.normals = std::move(dirs);
     mesh.indices = std::move(tris);
+    if (texcoords)
+        addSphereTexcoords(mesh);
     numberFaces(mesh);
     mesh.markOrientedOutward();
     return mesh;
 }
 
-Mesh makeGrid(int n, double size) {
+Mesh makeGrid(int n, double size, bool texcoords) {
     requireRange("grid", "n", n, 1, kMaxGridCells);
     requirePositive("grid", "size", size);
     Mesh mesh;
@@ -136,6 +243,14 @@ Mesh makeGrid(int n, double size) {
             mesh.positions.emplace_back(size * (double(i) / n - 0.5), size * (double(j) / n - 0.5),
                                         0.0, 1.0);
     mesh.normals.assign(mesh.positions.size(), Vec3(0, 0, 1));
+    if (texcoords) {
+        std::vector<Vec2> uv;
+        uv.reserve(mesh.positions.size());
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+                uv.emplace_back(double(i) / n, double(j) / n);
+        mesh.texcoords = std::move(uv);
+    }
     for (uint32_t j = 0; j < uint32_t(n); ++j)
         for (uint32_t i = 0; i < uint32_t(n); ++i) {
             uint32_t a = j * row + i; // (i, j); b = (i+1, j), c = (i+1, j+1), d = (i, j+1)
@@ -148,7 +263,7 @@ Mesh makeGrid(int n, double size) {
     return mesh;
 }
 
-Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
+Mesh makeTorus(double R, double r, int segmentsU, int segmentsV, bool texcoords) {
     requirePositive("torus", "R", R);
     requirePositive("torus", "r", r);
     if (!(r < R))
@@ -161,10 +276,17 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
     const double twoPi = 2.0 * std::numbers::pi;
     // p(θ, φ) = ((R + r cos φ) cos θ, (R + r cos φ) sin θ, r sin φ),
     // n(θ, φ) = (cos φ cos θ, cos φ sin θ, sin φ).
-    for (int i = 0; i < segmentsU; ++i) {
-        const double theta = twoPi * i / segmentsU;
-        for (int j = 0; j < segmentsV; ++j) {
-            const double phi = twoPi * j / segmentsV;
+    // With texture coordinates, the seams θ = 2π and φ = 2π get vertices of their own (u, v =
+    // 1), at the positions of θ = 0 and φ = 0 computed from the same angles, so they are the
+    // same doubles.
+    const int rowsU = texcoords ? segmentsU + 1 : segmentsU;
+    const int rowsV = texcoords ? segmentsV + 1 : segmentsV;
+    for (int i = 0; i < rowsU; ++i) {
+        const double theta = twoPi * (i % segmentsU) / segmentsU;
+        for (int j = 0; j < rowsV; ++j) {
+            const double phi = twoPi * (j % segmentsV) / segmentsV;
+            if (texcoords)
+                mesh.texcoords.emplace_back(double(i) / segmentsU, double(j) / segmentsV);
             Vec3 normal(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta),
                         std::sin(phi));
             Vec3 centre(R * std::cos(theta), R * std::sin(theta), 0.0);
@@ -172,7 +294,10 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV) {
             mesh.normals.push_back(normal);
         }
     }
-    auto at = [&](int i, int j) { return uint32_t((i % segmentsU) * segmentsV + (j % segmentsV)); };
+    auto at = [&](int i, int j) {
+        return texcoords ? uint32_t(i * rowsV + j)
+                         : uint32_t((i % segmentsU) * segmentsV + (j % segmentsV));
+    };
     // ∂p/∂θ × ∂p/∂φ points along +n, so (θ, φ) → (θ+1, φ) → (θ+1, φ+1) is counter-clockwise.
     for (int i = 0; i < segmentsU; ++i)
         for (int j = 0; j < segmentsV; ++j) {

@@ -20,21 +20,39 @@ constexpr uint64_t kMaxSoupTriangles = 4'000'000;
 
 /// Axis-aligned cube centred at the origin with edge `size`: 8 shared corners, 12 triangles,
 /// no normals (geometry.normals computes them: averaged corner normals, or face normals).
-Mesh makeCube(double size);
+/// With `texcoords`, each face has 4 corners of its own (24 vertices) with (u, v) (0, 0),
+/// (1, 0), (1, 1), (0, 1) counter-clockwise from its first corner.
+Mesh makeCube(double size, bool texcoords = false);
 
 /// Icosahedron subdivided `level` times (0..8; each level splits a triangle into 4 and pushes
 /// the new vertices onto the sphere), radius `radius`: 10·4^level + 2 vertices,
 /// 20·4^level triangles. Vertex normals are the exact sphere normals p/|p|.
-Mesh makeIcosphere(int level, double radius);
+/// With `texcoords`, (u, v) as addSphereTexcoords gives them.
+Mesh makeIcosphere(int level, double radius, bool texcoords = false);
+
+/// Equirectangular texture coordinates of a mesh around the origin from its vertex normals d
+/// (unit, the directions from the centre): u = 0.5 + atan2(d.x, d.z)/2π, v = 0.5 +
+/// asin(d.y)/π (v = 1 at the north pole +y). Per triangle, u runs continuously: its
+/// longitudes are continued from the one that makes the shortest arc through them, so a
+/// vertex on the seam (d.x = 0, d.z < 0) is u = 0 in triangles on one side and u = 1 on the
+/// other, and a triangle across the seam has u past 1 (repeat wrap takes it back); a pole
+/// vertex (d.x = d.z = 0) takes the mean u of the triangle's other vertices. A vertex that
+/// needs another u gets a copy at the same position, after the original vertices; triangles
+/// keep their order and winding. Throws InputError without vertex normals.
+void addSphereTexcoords(Mesh& mesh);
 
 /// n × n quads in the plane z = 0, centred at the origin, side `size`: (n+1)² vertices,
 /// 2n² triangles, normals +z. n in 1..2048.
-Mesh makeGrid(int n, double size);
+/// With `texcoords`, vertex (i, j) has (u, v) = (i/n, j/n).
+Mesh makeGrid(int n, double size, bool texcoords = false);
 
 /// Torus around the z axis: tube centre circle of radius R in the plane z = 0, tube radius r
 /// (0 < r < R), `segmentsU` steps around z, `segmentsV` steps around the tube (3..4096 each).
 /// Vertex normals are the exact torus normals.
-Mesh makeTorus(double R, double r, int segmentsU, int segmentsV);
+/// With `texcoords`, (u, v) = (i/segmentsU, j/segmentsV) and the seams u = 1 and v = 1 get
+/// vertices of their own at the same positions (bit for bit) as u = 0 and v = 0:
+/// (segmentsU + 1)(segmentsV + 1) vertices.
+Mesh makeTorus(double R, double r, int segmentsU, int segmentsV, bool texcoords = false);
 
 /// `count` independent triangles (1..4 000 000, 3 vertices each) whose corners are uniform in
 /// the cube [−extent, extent]³, drawn from splitmix64(seed) so the soup is bit-identical on

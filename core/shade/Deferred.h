@@ -12,6 +12,7 @@ namespace rf {
 struct DeferredCounters {
     uint64_t shaded = 0; ///< pixels with a triangle: one shader call each
     uint64_t empty = 0;  ///< pixels without one, left as they were
+    uint64_t textured = 0; ///< of the shaded, those a texture was looked up for (textureGBuffer)
 };
 
 /// Colours every pixel of `fb` whose G-buffer has a triangle with shade(face, b0, b1, b2,

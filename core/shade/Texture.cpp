@@ -134,14 +134,28 @@ Vec3 sampleTexture(const MipChain& chain, Vec2 uv, double lod, TextureFilter fil
 
 void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& chain,
                     const TextureOptions& options, int threads, DeferredCounters& counters) {
+    if (chain.levels.empty())
+        throw InputError("texture: no image");
+    std::vector<const MipChain*> chains(std::max<size_t>(1, screenMesh.materials.size()), &chain);
+    textureGBuffer(fb, screenMesh, chains, options, threads, counters);
+}
+
+void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
+                    std::span<const MipChain* const> chainOfMaterial, const TextureOptions& options,
+                    int threads, DeferredCounters& counters) {
     const Mesh& m = screenMesh;
     if (m.texcoords.size() != m.vertexCount())
         throw InputError("the mesh has no texture coordinates (" +
                          std::to_string(m.texcoords.size()) + " for " +
                          std::to_string(m.vertexCount()) +
                          " vertices): read them from a mesh file (OBJ vt, PLY u v)");
-    if (chain.levels.empty())
-        throw InputError("texture: no image");
+    for (const MipChain* c : chainOfMaterial)
+        if (c && c->levels.empty())
+            throw InputError("texture: no image");
+    const auto chainOf = [&](size_t face) -> const MipChain* {
+        const size_t material = m.faceMaterials.empty() ? 0 : m.faceMaterials[face];
+        return material < chainOfMaterial.size() ? chainOfMaterial[material] : nullptr;
+    };
     const int bits = fb.gbufferSubpixelBits;
     const auto uvAt = [&m, &options, bits](size_t face, int x, int y) {
         double b[3];
@@ -149,22 +163,28 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& cha
         const uint32_t* v = &m.indices[3 * face];
         return b[0] * m.texcoords[v[0]] + b[1] * m.texcoords[v[1]] + b[2] * m.texcoords[v[2]];
     };
-    const int w0 = chain.levels[0].width, h0 = chain.levels[0].height;
     const size_t width = size_t(std::max(0, fb.width));
     // Each pixel's call reads the colour and flag that fb holds for it before they are
-    // replaced with what it returns.
+    // replaced with what it returns; a material without a texture keeps them.
     shadeGBufferPixels(
         fb, m,
         [&](size_t face, int x, int y, const double*, bool* over) {
-            const Vec2 uv = uvAt(face, x, y);
-            const double lod =
-                levelOfDetail(uvAt(face, x + 1, y) - uv, uvAt(face, x, y + 1) - uv, w0, h0);
-            const Vec3 t = sampleTexture(chain, uv, lod, options.filter, options.wrap);
             const size_t i = size_t(y) * width + size_t(x);
             *over = fb.overflow[i] != 0;
+            const MipChain* chain = chainOf(face);
+            if (!chain)
+                return fb.color[i];
+            const Vec2 uv = uvAt(face, x, y);
+            const double lod = levelOfDetail(uvAt(face, x + 1, y) - uv, uvAt(face, x, y + 1) - uv,
+                                             chain->levels[0].width, chain->levels[0].height);
+            const Vec3 t = sampleTexture(*chain, uv, lod, options.filter, options.wrap);
             return options.modulate ? Vec3f(Vec3(fb.color[i]) * t) : Vec3f(t);
         },
         threads, counters);
+    uint64_t textured = 0;
+    for (int32_t face : fb.triangle)
+        textured += face >= 0 && chainOf(size_t(face)) ? 1 : 0;
+    counters.textured = textured;
 }
 
 } // namespace rf

@@ -6,6 +6,7 @@
 #include "core/shade/Deferred.h"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace rf {
@@ -77,5 +78,13 @@ struct TextureOptions {
 /// the colour fb holds. Throws InputError when the mesh has no texture coordinates per vertex.
 void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& chain,
                     const TextureOptions& options, int threads, DeferredCounters& counters);
+
+/// The same with a texture per material: the pixels of a triangle of material k (the mesh's
+/// faceMaterials, 0 without them) with chainOfMaterial[k], where that is not null; the pixels
+/// of a material without one (null, or past the span's end) keep their colour. Texture
+/// coordinates are needed all the same.
+void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
+                    std::span<const MipChain* const> chainOfMaterial, const TextureOptions& options,
+                    int threads, DeferredCounters& counters);
 
 } // namespace rf

@@ -1,9 +1,10 @@
 // framebuffer + screen → framebuffer: texture mapping after visibility, from the G-buffer.
 #include "nodes/shade/TextureNode.h"
 
-#include "core/io/Png.h"
+#include "core/io/ImageFile.h"
 #include "core/shade/Texture.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -23,7 +24,7 @@ public:
         auto it = chains_.find(file.string());
         if (!ec && it != chains_.end() && it->second.time == time && it->second.size == size)
             return it->second.chain;
-        auto chain = std::make_shared<const MipChain>(buildMipChain(readPng(file)));
+        auto chain = std::make_shared<const MipChain>(buildMipChain(readImage(file)));
         if (!ec)
             chains_[file.string()] = {time, size, chain};
         return chain;
@@ -44,15 +45,19 @@ private:
 void registerTexture(Registry& registry) {
     NodeDecl d;
     d.type = "shade.texture";
-    d.brief = "framebuffer + screen → framebuffer: a PNG texture looked up once per visible "
-              "pixel at the mesh's texture coordinates (perspective-correct), nearest, "
-              "bilinear or trilinear (mip-mapped), wrapped by repeat, clamp or mirror";
+    d.brief = "framebuffer + screen → framebuffer: a texture (PNG or JPEG: `file`, or each "
+              "material's map_Kd) looked up once per visible pixel at the mesh's texture "
+              "coordinates (perspective-correct), nearest, bilinear or trilinear (mip-mapped), "
+              "wrapped by repeat, clamp or mirror";
     d.inputs = {inPort("framebuffer", "framebuffer",
                        "drawn with a G-buffer (visibility.zbuffer with \"gbuffer\": true)"),
                 inPort("mesh", "mesh@screen", "the mesh the visibility drew, with texcoords")};
     d.outputs = {outPort("framebuffer", "framebuffer", "the textured image")};
     d.params = {
-        ParamDecl::string("file", "", "the texture, a PNG (relative to the graph file)")
+        ParamDecl::string("file", "",
+                          "the texture of every triangle, a PNG or JPEG (relative to the graph "
+                          "file); empty: each triangle's material's map_Kd (an OBJ's .mtl), "
+                          "triangles of a material without one keep their colour")
             .readsFile(),
         ParamDecl::choiceOf("filter", TextureFilter::Trilinear,
                             "nearest: one texel; bilinear: four; trilinear: bilinear in the two "
@@ -70,15 +75,33 @@ void registerTexture(Registry& registry) {
     d.execute = [cache](NodeContext& ctx) {
         auto in = ctx.input<Framebuffer>("framebuffer");
         auto mesh = ctx.input<Mesh>("mesh");
-        const std::filesystem::path file = ctx.resolvePath(ctx.string("file"));
-        std::shared_ptr<const MipChain> chain;
-        try {
-            chain = cache->get(file);
-        } catch (const InputError& e) { // name the file once
-            const std::string what = e.what();
-            throw InputError(what.rfind(file.string(), 0) == 0 ? what
-                                                               : file.string() + ": " + what);
+        const auto load = [&cache](const std::filesystem::path& file, const std::string& whose) {
+            try {
+                return cache->get(file);
+            } catch (const InputError& e) { // name the file once
+                const std::string what = e.what();
+                throw InputError(whose + (what.rfind(file.string(), 0) == 0
+                                              ? what
+                                              : file.string() + ": " + what));
+            }
+        };
+        // One chain per material: `file` for all, or each material's own map.
+        std::vector<std::shared_ptr<const MipChain>> chains;
+        if (!ctx.string("file").empty()) {
+            chains.assign(std::max<size_t>(1, mesh->materials.size()),
+                          load(ctx.resolvePath(ctx.string("file")), ""));
+        } else {
+            for (const Material& m : mesh->materials)
+                chains.push_back(m.diffuseMap.empty()
+                                     ? nullptr
+                                     : load(m.diffuseMap, "material '" + m.name + "': "));
+            if (std::none_of(chains.begin(), chains.end(), [](const auto& c) { return c; }))
+                throw InputError("no \"file\" given, and no material of the mesh names a "
+                                 "texture (map_Kd in an OBJ's .mtl): give \"file\"");
         }
+        std::vector<const MipChain*> chainOf;
+        for (const auto& c : chains)
+            chainOf.push_back(c.get());
         TextureOptions options;
         options.filter = ctx.choice<TextureFilter>("filter");
         options.wrap = ctx.choice<TextureWrap>("wrap");
@@ -86,9 +109,12 @@ void registerTexture(Registry& registry) {
         options.perspective = ctx.boolean("perspective_correct");
         auto out = std::make_shared<Framebuffer>(*in);
         DeferredCounters counters;
-        textureGBuffer(*out, *mesh, *chain, options, ctx.threads(), counters);
-        ctx.count("textured_pixels", double(counters.shaded));
-        ctx.count("texture_levels", double(chain->levels.size()));
+        textureGBuffer(*out, *mesh, chainOf, options, ctx.threads(), counters);
+        ctx.count("textured_pixels", double(counters.textured));
+        size_t levels = 0;
+        for (const auto& c : chains)
+            levels = std::max(levels, c ? c->levels.size() : 0);
+        ctx.count("texture_levels", double(levels));
         ctx.setOutput("framebuffer", out);
     };
     registry.add(std::move(d));

@@ -35,7 +35,8 @@ void registerMeshSource(Registry& registry) {
     d.brief = "→ mesh@S: a mesh file (OBJ/OFF/PLY/STL, read exactly, with the file's vertex "
               "colours, normals and texture coordinates) or a procedural shape, in the space "
               "`space` names (object unless told)";
-    PortDecl out = outPort("mesh", "mesh@any", "triangles, face ids 0..F−1, one material");
+    PortDecl out = outPort("mesh", "mesh@any",
+                           "triangles, face ids 0..F−1, the source's material or the file's");
     out.spaceParam = "space";
     d.outputs = {out};
     d.params = {
@@ -48,6 +49,11 @@ void registerMeshSource(Registry& registry) {
         ParamDecl::string("path", "", "mesh file (shape file), relative to the graph file")
             .readWhen("shape", {"file"})
             .readsFile(),
+        ParamDecl::choice("materials", "file", {"file", "params"},
+                          "file: an OBJ's materials (mtllib, usemtl: Ka, Kd, Ks, Ns, map_Kd) "
+                          "where its faces name one, ka/kd/ks/shininess elsewhere; params: "
+                          "ka/kd/ks/shininess for every face")
+            .readWhen("shape", {"file"}),
         ParamDecl::number("size", 2.0, "edge of the cube, side of the grid")
             .above(0)
             .readWhen("shape", {"cube", "grid"}),
@@ -76,6 +82,12 @@ void registerMeshSource(Registry& registry) {
         ParamDecl::number("extent", 1.0, "soup: triangles lie in [−extent, extent]³")
             .above(0)
             .readWhen("shape", {"soup"}),
+        ParamDecl::boolean("texcoords", false,
+                           "give the shape texture coordinates: cube 0..1 on each face (24 "
+                           "vertices), grid 0..1 across, icosphere longitude/latitude, torus "
+                           "around the ring/around the tube; seams get vertices of their own, "
+                           "and the shape's exact normals are kept by geometry.normals")
+            .readWhen("shape", {"cube", "icosphere", "grid", "torus"}),
         ParamDecl::json("ka", Json::array({0.1, 0.1, 0.1}), "[r, g, b]", "ambient coefficient",
                         [](const Json& v) { return checkVec3In(v, 0, 1); }),
         ParamDecl::json("kd", Json::array({0.7, 0.7, 0.7}), "[r, g, b]", "diffuse coefficient",
@@ -134,21 +146,29 @@ void registerMeshSource(Registry& registry) {
         const std::string shape = ctx.string("shape");
         Mesh mesh;
         if (shape == "file") {
-            mesh = readMeshFile(ctx.resolvePath(ctx.string("path")).string());
+            std::vector<std::string> notes;
+            mesh = readMeshFile(ctx.resolvePath(ctx.string("path")).string(), &notes);
+            for (auto& note : notes)
+                ctx.note(std::move(note));
         } else if (shape == "cube") {
-            mesh = makeCube(ctx.number("size"));
+            mesh = makeCube(ctx.number("size"), ctx.boolean("texcoords"));
         } else if (shape == "icosphere") {
-            mesh = makeIcosphere(int(ctx.integer("level")), ctx.number("radius"));
+            mesh = makeIcosphere(int(ctx.integer("level")), ctx.number("radius"),
+                                 ctx.boolean("texcoords"));
         } else if (shape == "grid") {
-            mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"));
+            mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"), ctx.boolean("texcoords"));
         } else if (shape == "torus") {
             auto radii = ctx.json("radii"), segments = ctx.json("segments");
             mesh = makeTorus(radii[0].get<double>(), radii[1].get<double>(), segments[0].get<int>(),
-                             segments[1].get<int>());
+                             segments[1].get<int>(), ctx.boolean("texcoords"));
         } else {
             mesh = makeTriangleSoup(uint64_t(ctx.integer("count")), uint64_t(ctx.integer("seed")),
                                     ctx.number("extent"));
         }
+        // The split seams would shade as creases if geometry.normals averaged the faces
+        // around each copy: the shapes' exact normals stay.
+        if (shape != "file" && shape != "soup" && ctx.boolean("texcoords") && !mesh.normals.empty())
+            mesh.normalsGiven = true;
         Material material;
         material.ka = toVec3(ctx.json("ka"));
         material.kd = toVec3(ctx.json("kd"));
@@ -157,8 +177,19 @@ void registerMeshSource(Registry& registry) {
         const Json offset = ctx.json("polygon_offset");
         material.offsetFactor = offset[0].get<double>();
         material.offsetUnits = offset[1].get<double>();
-        mesh.materials = {material};
-        mesh.faceMaterials.clear();
+        if (shape == "file" && ctx.string("materials") == "file" && mesh.materials.size() > 1) {
+            // The file's materials, with this source's polygon offset; material 0 (faces that
+            // name none) is this source's.
+            for (Material& m : mesh.materials) {
+                m.offsetFactor = material.offsetFactor;
+                m.offsetUnits = material.offsetUnits;
+            }
+            mesh.materials[0] = material;
+            ctx.count("materials", double(mesh.materials.size() - 1));
+        } else {
+            mesh.materials = {material};
+            mesh.faceMaterials.clear();
+        }
         ctx.count("vertices", double(mesh.vertexCount()));
         ctx.count("triangles", double(mesh.triangleCount()));
         mesh.space = *parseSpace(ctx.string("space"));

@@ -196,10 +196,60 @@ TEST_F(CliTest, ABrokenTextureIsABadInputNamingTheFileOnce) {
     auto r = rasterflow({"run", "graphs/tradeoff_texture_filter.json", "--set",
                          "texture.file=\"" + broken + "\"", "-o", tmp("out")});
     EXPECT_EQ(r.exitCode, 2) << describe(r);
-    EXPECT_NE(r.err.find("node \"texture\" (shade.texture): " + broken + ": not a PNG file"),
-              std::string::npos)
+    EXPECT_NE(
+        r.err.find("node \"texture\" (shade.texture): " + broken + ": not a PNG or JPEG file"),
+        std::string::npos)
         << r.err;
     EXPECT_EQ(r.err.find(broken + ": " + broken), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp("out")));
+}
+
+// An OBJ's materials reach shade.texture: the left half of the floor names a material whose
+// map_Kd is a one-colour PNG, the right half one without a texture, which keeps its lit colour
+// (ambient light 1: its Ka). With mode replace and nearest lookups the two are exact.
+TEST_F(CliTest, ObjMaterialsTextureTheirOwnTrianglesAndLeaveTheRest) {
+    rf::Image red;
+    red.width = red.height = 2;
+    red.rgba = {255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255};
+    fs::create_directories(tmp("maps"));
+    rf::writePng(tmp("maps/red.png"), red);
+    writeFile("halves.mtl", "newmtl textured\nKa 1 1 1\nmap_Kd maps\\red.png\n"
+                            "newmtl plain\nKa 0 0.5 0.25\n");
+    writeFile("halves.obj", "mtllib halves.mtl\n"
+                            "v -12 0 -1.5\nv 0 0 -1.5\nv 0 0 -60\nv -12 0 -60\n"
+                            "v 12 0 -1.5\nv 12 0 -60\n"
+                            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                            "usemtl textured\nf 1/1 2/2 3/3 4/4\n"
+                            "usemtl plain\nf 2/1 5/2 6/3 3/4\n");
+    auto r = rasterflow({"run", "graphs/tradeoff_texture_filter.json", "--set",
+                         "mesh.path=\"" + tmp("halves.obj") + "\"", "--set", "texture.file=\"\"",
+                         "--set", "texture.filter=nearest", "-o", tmp("out"), "-q"});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    const rf::Image image = rf::readPng(tmp("out/image.png"));
+    const auto at = [&](int x, int y) {
+        const uint8_t* p = &image.rgba[4 * (size_t(y) * size_t(image.width) + size_t(x))];
+        return std::array<int, 3>{p[0], p[1], p[2]};
+    };
+    // Near the bottom of the picture, left and right of the middle.
+    const int y = image.height - 5;
+    EXPECT_EQ(at(image.width / 4, y), (std::array<int, 3>{255, 0, 0}));
+    EXPECT_EQ(at(3 * image.width / 4, y), (std::array<int, 3>{0, 128, 64}));
+    const json stats = readJson(tmp("out/stats.json"));
+    const json& texture = stats["nodes"]["texture"]["counters"];
+    const json& mesh = stats["nodes"]["mesh"]["counters"];
+    EXPECT_EQ(mesh["materials"], 2);
+    // About half the floor's pixels are textured.
+    EXPECT_GT(texture["textured_pixels"].get<double>(), 0.0);
+    EXPECT_LT(texture["textured_pixels"].get<double>(),
+              stats["nodes"]["visibility"]["counters"]["shaded_pixels"].get<double>());
+}
+
+TEST_F(CliTest, ATextureNodeWithoutAFileNeedsMaterialsThatNameOne) {
+    auto r = rasterflow({"run", "graphs/tradeoff_texture_filter.json", "--set", "texture.file=\"\"",
+                         "-o", tmp("out")});
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_TRUE(contains(r.err, "no \"file\" given, and no material of the mesh names a texture"))
+        << r.err;
     EXPECT_FALSE(fs::exists(tmp("out")));
 }
 
