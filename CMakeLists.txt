@@ -38,7 +38,7 @@ if(RASTERFLOW_WITH_VTK)
   # VTK 9.1's config needs MPI's C component found first on Debian.
   find_package(MPI COMPONENTS C)
   find_package(VTK COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingCore
-               RenderingOpenGL2 RenderingAnnotation RenderingContextOpenGL2 ChartsCore
+               RenderingOpenGL2 RenderingAnnotation RenderingContextOpenGL2 ChartsCore CommonColor
                ViewsContext2D InteractionStyle RenderingFreeType InteractionWidgets)
   if(NOT VTK_FOUND)
     message(WARNING "VTK not found: building without sink.vtk, probes to VTK files and the viewer")

@@ -721,7 +721,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             points.push_back(
                 {prepared[i].variant.label + (sinks.size() > 1 ? " [" + sinks[s] + "]" : ""),
                  prepared[i].time.median, errorOf(prepared[i], s), bool(prepared[i].pareto[s]),
-                 int(i) == referenceIndex});
+                 int(i) == referenceIndex, prepared[i].time.lo, prepared[i].time.hi,
+                 prepared[i].changedTime.median, prepared[i].sharedMs});
     std::string why;
     bool plotted =
         !points.empty() &&
