@@ -78,9 +78,11 @@ bench-mesa: build
 	$(BUILD)/bin/rasterflow_bench_mesa --scenes bench/scenes --out $(BUILD)/bench-mesa \
 	  --seconds $(BENCH_MESA_SECONDS)
 
-# Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/).
+# Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/), and the size
+# sweeps of graphs/tradeoff_sizes.txt.
 tradeoffs: build
 	BUILD=$(BUILD) scripts/tradeoffs.sh
+	BUILD=$(BUILD) scripts/tradeoff-sizes.py
 
 clean:
 	rm -rf $(BUILD) out
