@@ -4,6 +4,9 @@
 # make fuzz: the libFuzzer targets (clang), each for FUZZ_SECONDS.
 # make soak: every graph in graphs/ rendered 300 times in one process: bytes identical, peak
 #            RSS flat after warm-up (within 5 %), the value cache within its bound.
+# make bench-raycast: README's ray-casting table (grid, BVH, Embree default and fastest, the
+#            ratios) from one interleaved run of the Raycast benchmarks.
+# make bench-scale: the painter's and BSP scale study (bench/ScaleBench.cpp).
 # make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -20,7 +23,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-mesa tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -64,6 +67,13 @@ fuzz: deps
 
 bench: build
 	$(BUILD)/bin/rasterflow_bench
+
+RAYCAST_REPETITIONS ?= 3
+bench-raycast: build
+	scripts/raycast-table.py $(BUILD)/bin/rasterflow_bench $(RAYCAST_REPETITIONS)
+
+bench-scale: build
+	$(BUILD)/bin/rasterflow_bench --benchmark_filter=Scale
 
 # The table RasterFlow is judged by: each scene of bench/scenes through RasterFlow (1 and 2
 # threads) and through OSMesa (llvmpipe with LP_NUM_THREADS=1 and 2, softpipe), interleaved;

@@ -281,6 +281,7 @@ void BM_RaycastBvh(benchmark::State& state) {
     state.counters["build_ms"] = buildMs / n;
     state.counters["trace_ms"] = traceMs / n;
     state.counters["rays/s"] = traceMs > 0 ? double(c.rays) * n / (traceMs * 1e-3) : 0.0;
+    state.counters["triangles"] = double(m.triangleCount());
     state.counters["nodes"] = double(c.nodes);
     state.counters["tests/ray"] = double(c.tests) / double(c.rays);
 }

@@ -3,7 +3,9 @@
 #include "core/Error.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace rf {
 
@@ -114,6 +116,7 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         else
             tree.nodes[size_t(w.parent)].back = id;
         tree.maxDepth = std::max(tree.maxDepth, w.depth);
+        tree.planeTests += w.list.size();
         const uint32_t splitterFace = tree.pieces[w.list[0]].face;
         const DepthPlane plane = facePlane[splitterFace];
         BspNode node;
@@ -257,8 +260,46 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
     return out;
 }
 
+BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
+    BspEstimate e;
+    const size_t n = faces.size(), m = 512;
+    if (n < kBspEstimateFrom)
+        return e;
+    // Every (n / k)-th face: a subset spread over the whole mesh, the same on every run.
+    const auto sample = [&](size_t k) {
+        std::vector<uint32_t> subset(k);
+        for (size_t i = 0; i < k; ++i)
+            subset[i] = faces[i * n / k];
+        return buildBsp(mesh, subset);
+    };
+    const BspTree small = sample(m), large = sample(4 * m);
+    const auto extrapolate = [&](double wSmall, double wLarge, double& exponent) {
+        // α = log₄(W(4m) / W(m)); W(n) = W(4m) · (n / 4m)^α.
+        exponent = std::clamp(std::log(wLarge / std::max(wSmall, 1.0)) / std::log(4.0), 1.0, 3.0);
+        return wLarge * std::pow(double(n) / double(4 * m), exponent);
+    };
+    double nodeExponent = 0;
+    e.sampled = true;
+    e.planeTests = extrapolate(double(small.planeTests), double(large.planeTests), e.exponent);
+    e.nodes = extrapolate(double(small.nodes.size()), double(large.nodes.size()), nodeExponent);
+    return e;
+}
+
+std::string bspEstimateText(size_t faces, const BspEstimate& e) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "a BSP tree over %zu triangles would take about %.2g plane tests (%.0f s at "
+                  "%.0f ns a test; plane tests grow as n^%.2f on this mesh%s) and %.2g nodes",
+                  faces, e.planeTests, e.planeTests * kBspSecondsPerPlaneTest,
+                  kBspSecondsPerPlaneTest * 1e9, e.exponent,
+                  e.exponent > 1.8 ? ", a chain as a convex mesh gives" : "", e.nodes);
+    return text;
+}
+
 void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
-               const FragmentShader& shade, BspCounters& counters) {
+               const FragmentShader& shade, BspCounters& counters, BspTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     const PixelRect rect = beginScreenDraw("bsp", mesh, fb, shade, settings.raster.scissor);
     const int threads = resolveThreads("bsp", settings.threads);
     BspCounters c;
@@ -292,9 +333,23 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         faces.push_back(uint32_t(f));
     }
     c.inTree = faces.size();
+    const bool warns = settings.warn && settings.warnPlaneTests > 0;
+    if (settings.maxPlaneTests > 0 || warns) {
+        const BspEstimate e = estimateBsp(mesh, faces);
+        c.estimatedPlaneTests = e.planeTests;
+        if (settings.maxPlaneTests > 0 && e.planeTests > double(settings.maxPlaneTests))
+            throw InputError(bspEstimateText(faces.size(), e) + ", more than max_plane_tests = " +
+                             std::to_string(settings.maxPlaneTests) +
+                             "; raise max_plane_tests (0: no limit) or use visibility.zbuffer "
+                             "or visibility.raycast for a scene this size");
+        if (warns && e.planeTests > double(settings.warnPlaneTests))
+            settings.warn(bspEstimateText(faces.size(), e) + "; building it");
+    }
     const BspTree tree = buildBsp(mesh, faces);
+    const auto built = Clock::now();
     c.nodes = tree.nodes.size();
     c.splits = tree.splits;
+    c.planeTests = tree.planeTests;
     c.pieces = tree.nodePieces.size();
     c.maxDepth = tree.maxDepth;
 
@@ -331,6 +386,13 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
     c.depthClipped = dc.depthClipped;
     c.overdraw = dc.overdraw;
     counters = c;
+    if (times) {
+        const auto ms = [](Clock::duration d) {
+            return std::chrono::duration<double, std::milli>(d).count();
+        };
+        times->buildMs = ms(built - start);
+        times->drawMs = ms(Clock::now() - built);
+    }
 }
 
 } // namespace rf

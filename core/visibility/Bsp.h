@@ -11,6 +11,8 @@
 #include "core/visibility/ScreenTriangles.h"
 
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace rf {
@@ -46,8 +48,9 @@ struct BspTree {
     std::vector<uint32_t> nodePieces;
     std::vector<HalfPlane> halfPlanes;
     int32_t root = -1;
-    uint64_t splits = 0;   ///< pieces cut in two by a plane
-    uint64_t maxDepth = 0; ///< nodes on the longest root-to-leaf path
+    uint64_t splits = 0;     ///< pieces cut in two by a plane
+    uint64_t maxDepth = 0;   ///< nodes on the longest root-to-leaf path
+    uint64_t planeTests = 0; ///< pieces classified against a node's plane: the build's work
     /// Piece indices far to near (back subtree, node, front subtree from the root).
     std::vector<uint32_t> backToFront() const;
 };
@@ -65,12 +68,46 @@ BspTree buildBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
 /// per-face arrays copied from the source face, faceIds = the source triangle's id.
 Mesh bspSplitMesh(const Mesh& screenMesh, const BspTree& tree);
 
-/// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, one thread.
+/// The work buildBsp would do over `faces`, known before building it.
+struct BspEstimate {
+    bool sampled = false;  ///< false: too few faces to be worth estimating (all counts 0)
+    double planeTests = 0; ///< BspTree::planeTests
+    double nodes = 0;
+    double exponent = 0; ///< α of planeTests ∝ n^α: 2 for a convex mesh (a chain), ≈ 1 to 1.3
+                         ///< for scattered triangles
+};
+
+/// Faces from which estimateBsp samples (fewer: not estimated; the build is under a second).
+constexpr size_t kBspEstimateFrom = 8192;
+
+/// Estimates buildBsp over `faces` from two builds over evenly spaced subsets of m = 512 and
+/// 4m faces: planeTests(n) ≈ W(4m) · (n / 4m)^α with α = log₄(W(4m) / W(m)) clamped to [1, 3],
+/// nodes alike. A subset of a convex mesh is convex, so its tree is a chain too and α = 2 is
+/// measured, not assumed. Costs about 2.7·10⁶ plane tests at most (a chain over 2048 faces).
+BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
+
+/// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, one thread; refuses a
+/// tree estimated at more than 5·10⁹ plane tests (about a minute) and warns above 10⁹.
 struct BspSettings {
     RasterSettings raster;
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
+    /// Refuse (InputError) when estimateBsp says more plane tests than this; 0: no limit.
+    uint64_t maxPlaneTests = 5000000000;
+    /// Call `warn` when the estimate says more than this (and the build goes ahead); 0: never.
+    uint64_t warnPlaneTests = 1000000000;
+    std::function<void(const std::string&)> warn;
+};
+
+/// Time per plane test of buildBsp measured on a chain (a level-6 icosphere, 2026-12-23, a
+/// 2-core AMD EPYC VM), to put an estimate in seconds.
+constexpr double kBspSecondsPerPlaneTest = 12e-9;
+
+/// How long the parts of renderBsp took.
+struct BspTimes {
+    double buildMs = 0.0; ///< triangle set-up, estimate and tree
+    double drawMs = 0.0;  ///< back-to-front walk and painting
 };
 
 /// What renderBsp did. Every triangle is in exactly one of culled, degenerate, offscreen,
@@ -86,6 +123,8 @@ struct BspCounters {
     uint64_t pieces = 0; ///< pieces in the tree (inTree + splits)
     uint64_t drawn = 0;  ///< pieces drawn (bounding box inside the framebuffer)
     uint64_t maxDepth = 0;
+    uint64_t planeTests = 0;
+    double estimatedPlaneTests = 0; ///< estimateBsp's, 0 when not estimated (few faces)
     uint64_t fragments = 0;
     uint64_t depthClipped = 0; ///< fragments with depth outside [0,1] (dropped)
     uint64_t overdraw = 0;
@@ -94,8 +133,14 @@ struct BspCounters {
 /// Builds the tree over the drawable triangles and paints its pieces back to front with the
 /// shared kernel and no depth test; each piece is drawn as its source triangle restricted to
 /// the piece's half-planes, so depth and weights are those of the source triangle. Output is
-/// the same bytes for every thread count. Throws InputError as renderZBuffer does.
+/// the same bytes for every thread count. Throws InputError as renderZBuffer does, and before
+/// building when estimateBsp exceeds settings.maxPlaneTests (the message gives the estimate
+/// and its seconds at kBspSecondsPerPlaneTest).
 void renderBsp(const Mesh& screenMesh, Framebuffer& fb, const BspSettings& settings,
-               const FragmentShader& shade, BspCounters& counters);
+               const FragmentShader& shade, BspCounters& counters, BspTimes* times = nullptr);
+
+/// The sentence renderBsp warns or refuses with: "a BSP tree over N triangles would take
+/// about W plane tests (S s at 12 ns a test; planeTests ∝ n^α, α = …)".
+std::string bspEstimateText(size_t faces, const BspEstimate& estimate);
 
 } // namespace rf

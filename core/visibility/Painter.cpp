@@ -6,6 +6,7 @@
 #include "core/visibility/ScreenTriangles.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -165,6 +166,9 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
                 ++start[size_t(cy) * size_t(gx) + size_t(cx) + 1];
         refs += uint64_t(cx1 - cx0 + 1) * uint64_t(cy1 - cy0 + 1);
     }
+    for (size_t ci = 1; ci < start.size(); ++ci)
+        if (start[ci] > 1)
+            c.candidatePairs += start[ci] * (start[ci] - 1) / 2;
     if (refs > 4 * settings.maxPairTests + 1000000) {
         c.capped = true;
         return;
@@ -276,7 +280,9 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
 } // namespace
 
 void renderPainter(const Mesh& mesh, Framebuffer& fb, const PainterSettings& settings,
-                   const FragmentShader& shade, PainterCounters& counters) {
+                   const FragmentShader& shade, PainterCounters& counters, PainterTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     const PixelRect rect = beginScreenDraw("painter", mesh, fb, shade, settings.raster.scissor);
     const int threads = resolveThreads("painter", settings.threads);
 
@@ -327,8 +333,10 @@ void renderPainter(const Mesh& mesh, Framebuffer& fb, const PainterSettings& set
         draws[k].bounds = items[k].bounds;
         pos[items[k].face] = uint32_t(k);
     }
+    const auto sorted = Clock::now();
     if (settings.analyze)
         analyze(mesh, items, rect, pos, settings, c);
+    const auto analyzed = Clock::now();
 
     OrderedDrawCounters dc;
     drawInOrder(mesh, fb, draws, {}, settings.raster, threads, shade, dc);
@@ -336,6 +344,14 @@ void renderPainter(const Mesh& mesh, Framebuffer& fb, const PainterSettings& set
     c.depthClipped = dc.depthClipped;
     c.overdraw = dc.overdraw;
     counters = c;
+    if (times) {
+        const auto ms = [](Clock::duration d) {
+            return std::chrono::duration<double, std::milli>(d).count();
+        };
+        times->sortMs = ms(sorted - start);
+        times->analysisMs = ms(analyzed - sorted);
+        times->drawMs = ms(Clock::now() - analyzed);
+    }
 }
 
 } // namespace rf

@@ -72,8 +72,18 @@ struct PainterCounters {
     uint64_t misorderedPairs = 0; ///< the sort drew the nearer one of a (non-cyclic) pair first
     uint64_t cyclicPairs = 0;     ///< interpenetrating pairs (a 2-cycle of must-draw-before)
     uint64_t cyclicTriples = 0;   ///< 3-cycles of must-draw-before among one-way pairs
-    bool capped = false;          ///< the analysis stopped at a work cap; its counts are partial
+    /// Σ over grid cells of k(k − 1)/2 for the k boxes in the cell: the candidate pairs the
+    /// analysis would examine at most, known before it examines any.
+    uint64_t candidatePairs = 0;
+    bool capped = false; ///< the analysis stopped at a work cap; its counts are partial
     uint64_t cyclicOverlaps() const { return cyclicPairs + cyclicTriples; }
+};
+
+/// How long the parts of renderPainter took.
+struct PainterTimes {
+    double sortMs = 0.0;     ///< triangle set-up and the depth sort
+    double analysisMs = 0.0; ///< the overlap analysis (0 when off)
+    double drawMs = 0.0;     ///< painting
 };
 
 /// Sorts the drawable triangles of `screenMesh` by `settings.key`, far to near (ties: higher
@@ -85,6 +95,7 @@ struct PainterCounters {
 /// intersection), so the cost is O(n log n + k) for k candidate pairs, capped by maxPairTests.
 /// Output is the same bytes for every thread count. Throws InputError as renderZBuffer does.
 void renderPainter(const Mesh& screenMesh, Framebuffer& fb, const PainterSettings& settings,
-                   const FragmentShader& shade, PainterCounters& counters);
+                   const FragmentShader& shade, PainterCounters& counters,
+                   PainterTimes* times = nullptr);
 
 } // namespace rf

@@ -5,6 +5,8 @@
 #include "core/visibility/Bsp.h"
 #include "nodes/visibility/VisibilityCommon.h"
 
+#include <iostream>
+
 namespace rf::nodes {
 
 void registerBsp(Registry& registry) {
@@ -21,6 +23,12 @@ void registerBsp(Registry& registry) {
         fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
+        ParamDecl::integer("max_plane_tests", 5000000000,
+                           "refuse, before building, a tree estimated at more plane tests than "
+                           "this (about 12 ns each: 5e9 is about a minute; a convex mesh of n "
+                           "triangles takes n²/2); warn on stderr above a fifth of it; 0: no "
+                           "limit")
+            .atLeast(0),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = withStandardDepth(ctx.input<Mesh>("mesh"));
@@ -28,6 +36,13 @@ void registerBsp(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
+        settings.maxPlaneTests = uint64_t(ctx.integer("max_plane_tests"));
+        settings.warnPlaneTests = settings.maxPlaneTests / 5;
+        settings.warn = [&ctx](const std::string& message) {
+            std::cerr << "warning: node \"" << ctx.nodeId() << "\" (" << ctx.decl().type
+                      << "): " << message << "\n";
+            ctx.note(message);
+        };
         auto fb = clearedFramebuffer(ctx);
         BspCounters c;
         renderBsp(*mesh, *fb, settings, surfaceShader(*mesh), c);
@@ -41,6 +56,9 @@ void registerBsp(Registry& registry) {
         ctx.count("pieces", double(c.pieces));
         ctx.count("triangles_drawn", double(c.drawn));
         ctx.count("max_depth", double(c.maxDepth));
+        ctx.count("plane_tests", double(c.planeTests));
+        if (c.estimatedPlaneTests > 0)
+            ctx.count("estimated_plane_tests", c.estimatedPlaneTests);
         ctx.count("fragments", double(c.fragments));
         ctx.count("depth_clipped", double(c.depthClipped));
         ctx.count("overdraw", double(c.overdraw));

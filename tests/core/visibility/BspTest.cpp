@@ -229,6 +229,104 @@ TEST(BspDegenerate, ZeroAreaAndSliversGiveNoNaN) {
     EXPECT_EQ(c.culled + c.degenerate + c.offscreen + c.inTree, c.trianglesIn);
 }
 
+std::vector<uint32_t> allFaces(const Mesh& m) {
+    std::vector<uint32_t> faces(m.triangleCount());
+    for (uint32_t f = 0; f < faces.size(); ++f)
+        faces[f] = f;
+    return faces;
+}
+
+TEST(BspEstimate, ChainsAndScatteredTrianglesAreEstimatedWithinAFactorOfTwo) {
+    // Two level-4 spheres side by side (10,240 triangles, each sphere a chain: about n²/4
+    // plane tests) and 12,000 small triangles at random constant depths (a balanced tree).
+    const Mesh spheres =
+        concat(perspectiveScreenMesh(makeIcosphere(4, 1.0), Vec3(-1.1, 0, 0), 4.0, 400, 300),
+               perspectiveScreenMesh(makeIcosphere(4, 1.0), Vec3(1.1, 0, 0), 4.0, 400, 300));
+    Mesh scattered = screenMesh();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (uint32_t k = 0; k < 12000; ++k) {
+        const double x = 390 * u(rng), y = 290 * u(rng), z = 0.1 + 0.8 * u(rng);
+        addTriangle(scattered, {x, y, z, 1}, {x + 9, y + 1, z, 1}, {x + 2, y + 8, z, 1}, k);
+    }
+    for (const Mesh* m : {&spheres, static_cast<const Mesh*>(&scattered)}) {
+        const std::vector<uint32_t> faces = allFaces(*m);
+        ASSERT_GE(faces.size(), kBspEstimateFrom);
+        const BspEstimate e = estimateBsp(*m, faces);
+        const BspTree tree = buildBsp(*m, faces);
+        ASSERT_TRUE(e.sampled);
+        EXPECT_GT(e.planeTests, 0.5 * double(tree.planeTests)) << m->triangleCount();
+        EXPECT_LT(e.planeTests, 2.0 * double(tree.planeTests)) << m->triangleCount();
+        EXPECT_GT(e.nodes, 0.5 * double(tree.nodes.size())) << m->triangleCount();
+        EXPECT_LT(e.nodes, 2.0 * double(tree.nodes.size())) << m->triangleCount();
+        // A chain grows as n², a balanced tree as about n log n.
+        EXPECT_NEAR(e.exponent, m == &spheres ? 2.0 : 1.1, 0.25) << m->triangleCount();
+    }
+    // Below kBspEstimateFrom faces nothing is estimated.
+    EXPECT_FALSE(estimateBsp(spheres, {0, 1, 2}).sampled);
+}
+
+TEST(BspEstimate, RefusesAboveMaxPlaneTestsAndWarnsAboveTheWarningLevel) {
+    // A level-6 sphere: a chain of 81,920 nodes, about 3.4·10⁹ plane tests.
+    const Mesh m = perspectiveScreenMesh(makeIcosphere(6, 1.0), Vec3(0), 3.0, 320, 240);
+    Framebuffer fb(320, 240);
+    BspSettings s;
+    s.maxPlaneTests = 100000000;
+    try {
+        bsp(m, fb, s);
+        ADD_FAILURE() << "not refused";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        // Of the 81,920, those with a pixel of their own at this size are in the tree.
+        EXPECT_EQ(what.rfind("a BSP tree over 76270 triangles would take about 2.9e+09 plane "
+                             "tests (",
+                             0),
+                  0u)
+            << what;
+        EXPECT_NE(what.find("plane tests grow as n^2.00 on this mesh, a chain as a convex mesh "
+                            "gives"),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find("more than max_plane_tests = 100000000; raise max_plane_tests"),
+                  std::string::npos)
+            << what;
+    }
+    EXPECT_TRUE(sameBytes(fb, Framebuffer(320, 240))); // refused before drawing anything
+
+    // A flat grid of 2·64² coplanar triangles: one node, n plane tests, estimated as such.
+    Mesh grid = screenMesh();
+    for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 64; ++i) {
+            const double x = 4.0 * i, y = 3.0 * j;
+            const uint32_t id = uint32_t(2 * (64 * j + i));
+            addTriangle(grid, {x, y, 0.5, 1}, {x, y + 3, 0.5, 1}, {x + 4, y + 3, 0.5, 1}, id);
+            addTriangle(grid, {x, y, 0.5, 1}, {x + 4, y + 3, 0.5, 1}, {x + 4, y, 0.5, 1}, id + 1);
+        }
+    std::vector<std::string> warnings;
+    s.maxPlaneTests = 100000;
+    s.warnPlaneTests = 1000;
+    s.warn = [&](const std::string& w) { warnings.push_back(w); };
+    Framebuffer gridFb(256, 192);
+    const BspCounters c = bsp(grid, gridFb, s);
+    EXPECT_EQ(c.nodes, 1u);
+    EXPECT_EQ(c.planeTests, 8192u);
+    EXPECT_NEAR(c.estimatedPlaneTests, 8192.0, 1.0);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0].rfind("a BSP tree over 8192 triangles would take about 8.2e+03 plane "
+                                "tests",
+                                0),
+              0u)
+        << warnings[0];
+    // Under the warning level, or with no limit at all, it says nothing.
+    warnings.clear();
+    s.warnPlaneTests = 10000;
+    bsp(grid, gridFb, s);
+    s.maxPlaneTests = 0;
+    s.warnPlaneTests = 0;
+    bsp(grid, gridFb, s);
+    EXPECT_TRUE(warnings.empty());
+}
+
 TEST(BspInput, BadValuesThrowInputError) {
     Mesh m = screenMesh();
     addTriangle(m, {0, 0, 0.5, 1}, {10, 0, NAN, 1}, {0, 10, 0.5, 1}, 0);

@@ -174,8 +174,13 @@ TEST(PainterCap, AnalysisStopsAtTheCapAndSaysSo) {
     EXPECT_TRUE(c.capped);
     EXPECT_EQ(c.pairTests, 10u);
     Framebuffer full(200, 150);
-    EXPECT_FALSE(paint(m, full).capped);
+    const PainterCounters all = paint(m, full);
+    EXPECT_FALSE(all.capped);
     EXPECT_TRUE(sameBytes(fb, full)); // the cap limits the analysis, never the picture
+    // The estimate made before the analysis bounds its pair tests (a pair sharing several
+    // cells is counted in each), and is the same whether the analysis is capped or not.
+    EXPECT_GE(all.candidatePairs, all.pairTests);
+    EXPECT_EQ(c.candidatePairs, all.candidatePairs);
 }
 
 TEST(PainterDegenerate, ZeroAreaAndSliversGiveNoNaN) {
