@@ -265,12 +265,22 @@ BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
     const size_t n = faces.size(), m = 512;
     if (n < kBspEstimateFrom)
         return e;
-    // Every (n / k)-th face: a subset spread over the whole mesh, the same on every run.
+    // Every (n / k)-th face: a subset spread over the whole mesh, the same on every run, as a
+    // mesh of its own (so the build's per-face arrays are k long, not the mesh's length).
     const auto sample = [&](size_t k) {
-        std::vector<uint32_t> subset(k);
-        for (size_t i = 0; i < k; ++i)
-            subset[i] = faces[i * n / k];
-        return buildBsp(mesh, subset);
+        Mesh subset;
+        subset.space = mesh.space;
+        std::vector<uint32_t> subsetFaces(k);
+        for (size_t i = 0; i < k; ++i) {
+            Vec4 v[3];
+            gatherTriangle(mesh, faces[i * n / k], v);
+            for (int j = 0; j < 3; ++j) {
+                subset.indices.push_back(uint32_t(subset.positions.size()));
+                subset.positions.push_back(v[j]);
+            }
+            subsetFaces[i] = uint32_t(i);
+        }
+        return buildBsp(subset, subsetFaces);
     };
     const BspTree small = sample(m), large = sample(4 * m);
     const auto extrapolate = [&](double wSmall, double wLarge, double& exponent) {
