@@ -46,6 +46,37 @@ HalfPlane splitLine(const DepthPlane& face, const DepthPlane& split, bool keepBa
     return h;
 }
 
+// The pixels a cut piece is drawn over: its own box, one pixel wider than its centres
+// (snapping moves edges).
+PixelRect pieceBox(const BspPiece& p) {
+    double x0 = p.v[0].x, x1 = x0, y0 = p.v[0].y, y1 = y0;
+    for (int k = 1; k < 3; ++k) {
+        x0 = std::min(x0, p.v[k].x);
+        x1 = std::max(x1, p.v[k].x);
+        y0 = std::min(y0, p.v[k].y);
+        y1 = std::max(y1, p.v[k].y);
+    }
+    const auto px = [](double m) { return int(std::floor(std::clamp(m, -1e9, 1e9))); };
+    return {px(x0) - 1, px(y0) - 1, px(x1) + 2, px(y1) + 2};
+}
+
+// Whether h keeps every pixel centre of `box`: L is affine, so its extremes over the box are at
+// the corner centres; a margin of 1e-9 of the terms keeps rounding at interior centres from
+// deciding otherwise.
+bool keepsAll(const HalfPlane& h, const PixelRect& box) {
+    const double xs[2] = {box.x0 + 0.5, box.x1 - 0.5}, ys[2] = {box.y0 + 0.5, box.y1 - 0.5};
+    for (double x : xs)
+        for (double y : ys) {
+            const double l = h.value(x, y);
+            const double margin = 1e-9 * (std::abs(h.c) + std::abs(h.a * (x - h.x0)) +
+                                          std::abs(h.b * (y - h.y0))) +
+                                  1e-300;
+            if (h.keepNonNegative ? !(l > margin) : !(l < -margin))
+                return false;
+        }
+    return true;
+}
+
 } // namespace
 
 std::vector<uint32_t> BspTree::backToFront() const {
@@ -95,6 +126,11 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         list.push_back(uint32_t(tree.pieces.size()));
         tree.pieces.push_back(p);
     }
+    // While building, a piece holds only the half-planes its own split added (in `own`) and
+    // the piece it was cut from (`parent`); the pieces that end in a node get their lineage's
+    // planes at the end, so a piece cut k times costs O(k) once, not at every cut.
+    std::vector<int32_t> parent(tree.pieces.size(), -1);
+    std::vector<HalfPlane> own;
 
     struct Work {
         int32_t parent; // −1: the root
@@ -188,19 +224,18 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
                             child.v[k] = poly[idx[k]].p;
                             child.bary[k] = poly[idx[k]].bary;
                         }
-                        child.clipBegin = uint32_t(tree.halfPlanes.size());
-                        for (uint32_t h = 0; h < piece.clipCount; ++h)
-                            tree.halfPlanes.push_back(tree.halfPlanes[piece.clipBegin + h]);
-                        tree.halfPlanes.push_back(splitLine(fp, plane, s == 0));
+                        child.clipBegin = uint32_t(own.size());
+                        own.push_back(splitLine(fp, plane, s == 0));
                         if (n == 4) {
                             HalfPlane hd = diag;
                             if (t == 1)
                                 hd.keepNonNegative = !diag.keepNonNegative;
-                            tree.halfPlanes.push_back(hd);
+                            own.push_back(hd);
                         }
-                        child.clipCount = uint32_t(tree.halfPlanes.size()) - child.clipBegin;
+                        child.clipCount = uint32_t(own.size()) - child.clipBegin;
                         dest.push_back(uint32_t(tree.pieces.size()));
                         tree.pieces.push_back(child);
+                        parent.push_back(int32_t(pi));
                     }
                 }
             }
@@ -213,6 +248,28 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         if (!frontList.empty())
             stack.push_back({id, true, w.depth + 1, std::move(frontList)});
     }
+    // Each piece of a node: the half-planes of its lineage, oldest cut first, leaving out those
+    // of earlier cuts that keep every pixel centre of the box it is drawn over (they decide
+    // nothing there); its own cut's are always kept, so a cut piece keeps its box.
+    std::vector<uint32_t> lineage;
+    for (uint32_t pi : tree.nodePieces) {
+        lineage.clear();
+        for (int32_t a = int32_t(pi); a >= 0; a = parent[size_t(a)])
+            lineage.push_back(uint32_t(a));
+        const PixelRect box = pieceBox(tree.pieces[pi]);
+        const uint32_t begin = uint32_t(tree.halfPlanes.size());
+        for (auto a = lineage.rbegin(); a != lineage.rend(); ++a) {
+            const BspPiece& piece = tree.pieces[*a];
+            for (uint32_t h = piece.clipBegin; h < piece.clipBegin + piece.clipCount; ++h)
+                if (*a == pi || !keepsAll(own[h], box))
+                    tree.halfPlanes.push_back(own[h]);
+        }
+        tree.pieces[pi].clipBegin = begin;
+        tree.pieces[pi].clipCount = uint32_t(tree.halfPlanes.size()) - begin;
+    }
+    for (int32_t a : parent)
+        if (a >= 0)
+            tree.pieces[size_t(a)].clipBegin = tree.pieces[size_t(a)].clipCount = 0;
     return tree;
 }
 
@@ -372,19 +429,8 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         item.clipBegin = p.clipBegin;
         item.clipCount = p.clipCount;
         item.bounds = faceBounds[p.face];
-        if (p.clipCount > 0) {
-            // The piece's own box, one pixel wider than its centres (snapping moves edges).
-            double x0 = p.v[0].x, x1 = x0, y0 = p.v[0].y, y1 = y0;
-            for (int k = 1; k < 3; ++k) {
-                x0 = std::min(x0, p.v[k].x);
-                x1 = std::max(x1, p.v[k].x);
-                y0 = std::min(y0, p.v[k].y);
-                y1 = std::max(y1, p.v[k].y);
-            }
-            const auto px = [](double m) { return int(std::floor(std::clamp(m, -1e9, 1e9))); };
-            const PixelRect box{px(x0) - 1, px(y0) - 1, px(x1) + 2, px(y1) + 2};
-            item.bounds = item.bounds.intersect(box);
-        }
+        if (p.clipCount > 0)
+            item.bounds = item.bounds.intersect(pieceBox(p));
         if (item.bounds.empty())
             continue;
         items.push_back(item);

@@ -22,7 +22,8 @@ namespace rf {
 /// the pixels of the source triangle's rasterization that its half-planes keep (the split
 /// lines and fan diagonals that cut it out), so pieces of one triangle partition its pixels
 /// exactly: splitting opens no cracks even though split vertices do not sit on the
-/// subpixel grid.
+/// subpixel grid. Those half-planes are BspTree::halfPlanes[clipBegin .. clipBegin + clipCount)
+/// for the pieces in a node (BspTree::nodePieces); a piece that was cut again has none (0, 0).
 struct BspPiece {
     uint32_t face = 0;
     Vec4 v[3];
