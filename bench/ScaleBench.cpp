@@ -44,8 +44,7 @@ const Mesh& soup(int n) {
             // Corners at angles a, a + 120°, a + 240° on a circle of radius s / √3.
             const double t = a + v * 2.0 * std::acos(-1.0) / 3.0, r = s / std::sqrt(3.0);
             const double d = z + tilt * (2 * u(rng) - 1);
-            m.positions.push_back(
-                Vec4(cx + r * std::cos(t), cy + r * std::sin(t), d, 1.0 + d));
+            m.positions.push_back(Vec4(cx + r * std::cos(t), cy + r * std::sin(t), d, 1.0 + d));
             m.colors.push_back(Vec3(u(rng), u(rng), u(rng)));
             m.indices.push_back(uint32_t(3 * k + v));
         }

@@ -68,9 +68,9 @@ bool keepsAll(const HalfPlane& h, const PixelRect& box) {
     for (double x : xs)
         for (double y : ys) {
             const double l = h.value(x, y);
-            const double margin = 1e-9 * (std::abs(h.c) + std::abs(h.a * (x - h.x0)) +
-                                          std::abs(h.b * (y - h.y0))) +
-                                  1e-300;
+            const double margin =
+                1e-9 * (std::abs(h.c) + std::abs(h.a * (x - h.x0)) + std::abs(h.b * (y - h.y0))) +
+                1e-300;
             if (h.keepNonNegative ? !(l > margin) : !(l < -margin))
                 return false;
         }
@@ -340,26 +340,31 @@ BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         return buildBsp(subset, subsetFaces);
     };
     const BspTree small = sample(m), large = sample(4 * m);
-    const auto extrapolate = [&](double wSmall, double wLarge, double& exponent) {
+    const auto extrapolate = [&](double wSmall, double wLarge, double lowest, double& exponent) {
         // α = log₄(W(4m) / W(m)); W(n) = W(4m) · (n / 4m)^α.
-        exponent = std::clamp(std::log(wLarge / std::max(wSmall, 1.0)) / std::log(4.0), 1.0, 3.0);
+        exponent =
+            std::clamp(std::log(wLarge / std::max(wSmall, 1.0)) / std::log(4.0), lowest, 3.0);
         return wLarge * std::pow(double(n) / double(4 * m), exponent);
     };
     double nodeExponent = 0;
     e.sampled = true;
-    e.planeTests = extrapolate(double(small.planeTests), double(large.planeTests), e.exponent);
-    e.nodes = extrapolate(double(small.nodes.size()), double(large.nodes.size()), nodeExponent);
+    // Every piece is tested at least once (α ≥ 1); coplanar faces share a node (α ≥ 0).
+    e.planeTests = extrapolate(double(small.planeTests), double(large.planeTests), 1.0, e.exponent);
+    e.nodes =
+        extrapolate(double(small.nodes.size()), double(large.nodes.size()), 0.0, nodeExponent);
+    e.seconds = kBspSecondsPerPlaneTest * e.planeTests + kBspSecondsPerNode * e.nodes;
     return e;
 }
 
 std::string bspEstimateText(size_t faces, const BspEstimate& e) {
-    char text[256];
+    char text[320];
     std::snprintf(text, sizeof text,
-                  "a BSP tree over %zu triangles would take about %.2g plane tests (%.0f s at "
-                  "%.0f ns a test; plane tests grow as n^%.2f on this mesh%s) and %.2g nodes",
-                  faces, e.planeTests, e.planeTests * kBspSecondsPerPlaneTest,
-                  kBspSecondsPerPlaneTest * 1e9, e.exponent,
-                  e.exponent > 1.8 ? ", a chain as a convex mesh gives" : "", e.nodes);
+                  "a BSP tree over %zu triangles would take about %.0f s (%.2g plane tests and "
+                  "%.2g nodes at %.0f ns and %.0f µs each; plane tests grow as n^%.2f on this "
+                  "mesh%s)",
+                  faces, e.seconds, e.planeTests, e.nodes, kBspSecondsPerPlaneTest * 1e9,
+                  kBspSecondsPerNode * 1e6, e.exponent,
+                  e.exponent > 1.8 ? ", a chain as a convex mesh gives" : "");
     return text;
 }
 
@@ -400,16 +405,21 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         faces.push_back(uint32_t(f));
     }
     c.inTree = faces.size();
-    const bool warns = settings.warn && settings.warnPlaneTests > 0;
-    if (settings.maxPlaneTests > 0 || warns) {
+    const bool warns = settings.warn && settings.warnSeconds > 0;
+    if (settings.maxSeconds > 0 || warns) {
         const BspEstimate e = estimateBsp(mesh, faces);
         c.estimatedPlaneTests = e.planeTests;
-        if (settings.maxPlaneTests > 0 && e.planeTests > double(settings.maxPlaneTests))
-            throw InputError(bspEstimateText(faces.size(), e) + ", more than max_plane_tests = " +
-                             std::to_string(settings.maxPlaneTests) +
-                             "; raise max_plane_tests (0: no limit) or use visibility.zbuffer "
-                             "or visibility.raycast for a scene this size");
-        if (warns && e.planeTests > double(settings.warnPlaneTests))
+        c.estimatedNodes = e.nodes;
+        c.estimatedSeconds = e.seconds;
+        char limit[160];
+        if (settings.maxSeconds > 0 && e.seconds > settings.maxSeconds) {
+            std::snprintf(limit, sizeof limit,
+                          ", more than max_estimated_seconds = %g; raise max_estimated_seconds "
+                          "(0: no limit) or use visibility.zbuffer or visibility.raycast",
+                          settings.maxSeconds);
+            throw InputError(bspEstimateText(faces.size(), e) + limit);
+        }
+        if (warns && e.seconds > settings.warnSeconds)
             settings.warn(bspEstimateText(faces.size(), e) + "; building it");
     }
     const BspTree tree = buildBsp(mesh, faces);

@@ -74,6 +74,7 @@ struct BspEstimate {
     bool sampled = false;  ///< false: too few faces to be worth estimating (all counts 0)
     double planeTests = 0; ///< BspTree::planeTests
     double nodes = 0;
+    double seconds = 0;  ///< kBspSecondsPerPlaneTest · planeTests + kBspSecondsPerNode · nodes
     double exponent = 0; ///< α of planeTests ∝ n^α: 2 for a convex mesh (a chain), ≈ 1 to 1.3
                          ///< for scattered triangles
 };
@@ -87,23 +88,25 @@ constexpr size_t kBspEstimateFrom = 8192;
 /// measured, not assumed. Costs about 2.7·10⁶ plane tests at most (a chain over 2048 faces).
 BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
 
+/// Time per plane test and per node of buildBsp, fitted to the chain of a level-6 icosphere and
+/// to random soups of 10k to 1M triangles (bench/ScaleBench.cpp, 2026-12-23, a 2-core AMD EPYC
+/// VM): the cost model estimateBsp's seconds come from.
+constexpr double kBspSecondsPerPlaneTest = 10e-9;
+constexpr double kBspSecondsPerNode = 6e-6;
+
 /// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, one thread; refuses a
-/// tree estimated at more than 5·10⁹ plane tests (about a minute) and warns above 10⁹.
+/// tree estimated at more than 60 s and warns above 10 s.
 struct BspSettings {
     RasterSettings raster;
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
-    /// Refuse (InputError) when estimateBsp says more plane tests than this; 0: no limit.
-    uint64_t maxPlaneTests = 5000000000;
-    /// Call `warn` when the estimate says more than this (and the build goes ahead); 0: never.
-    uint64_t warnPlaneTests = 1000000000;
+    /// Refuse (InputError) when estimateBsp's seconds exceed this; 0: no limit.
+    double maxSeconds = 60.0;
+    /// Call `warn` when they exceed this (and the build goes ahead); 0: never.
+    double warnSeconds = 10.0;
     std::function<void(const std::string&)> warn;
 };
-
-/// Time per plane test of buildBsp measured on a chain (a level-6 icosphere, 2026-12-23, a
-/// 2-core AMD EPYC VM), to put an estimate in seconds.
-constexpr double kBspSecondsPerPlaneTest = 12e-9;
 
 /// How long the parts of renderBsp took.
 struct BspTimes {
@@ -126,6 +129,8 @@ struct BspCounters {
     uint64_t maxDepth = 0;
     uint64_t planeTests = 0;
     double estimatedPlaneTests = 0; ///< estimateBsp's, 0 when not estimated (few faces)
+    double estimatedNodes = 0;
+    double estimatedSeconds = 0;
     uint64_t fragments = 0;
     uint64_t depthClipped = 0; ///< fragments with depth outside [0,1] (dropped)
     uint64_t overdraw = 0;
@@ -135,13 +140,13 @@ struct BspCounters {
 /// shared kernel and no depth test; each piece is drawn as its source triangle restricted to
 /// the piece's half-planes, so depth and weights are those of the source triangle. Output is
 /// the same bytes for every thread count. Throws InputError as renderZBuffer does, and before
-/// building when estimateBsp exceeds settings.maxPlaneTests (the message gives the estimate
-/// and its seconds at kBspSecondsPerPlaneTest).
+/// building when estimateBsp's seconds exceed settings.maxSeconds (the message gives the
+/// estimate and the param that overrides it).
 void renderBsp(const Mesh& screenMesh, Framebuffer& fb, const BspSettings& settings,
                const FragmentShader& shade, BspCounters& counters, BspTimes* times = nullptr);
 
-/// The sentence renderBsp warns or refuses with: "a BSP tree over N triangles would take
-/// about W plane tests (S s at 12 ns a test; planeTests ∝ n^α, α = …)".
+/// The sentence renderBsp warns or refuses with: "a BSP tree over N triangles would take about
+/// S s (W plane tests and M nodes at 10 ns and 6 µs each; plane tests grow as n^α here…)".
 std::string bspEstimateText(size_t faces, const BspEstimate& estimate);
 
 } // namespace rf

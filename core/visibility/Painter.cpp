@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace rf {
@@ -169,6 +170,19 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
     for (size_t ci = 1; ci < start.size(); ++ci)
         if (start[ci] > 1)
             c.candidatePairs += start[ci] * (start[ci] - 1) / 2;
+    if (settings.warn && c.candidatePairs > settings.maxPairTests) {
+        // About 0.5 µs a pair test (bench/ScaleBench.cpp): the time until the cap.
+        char text[400];
+        std::snprintf(text, sizeof text,
+                      "the overlap analysis of %zu triangles has %.2g candidate pairs (pixel "
+                      "boxes sharing a grid cell), more than max_pair_tests = %llu: it may stop "
+                      "at that cap, after about %.0f s, with partial counts; set analyze to false "
+                      "to skip it, or raise max_pair_tests for full counts",
+                      items.size(), double(c.candidatePairs),
+                      static_cast<unsigned long long>(settings.maxPairTests),
+                      0.5e-6 * double(settings.maxPairTests));
+        settings.warn(text);
+    }
     if (refs > 4 * settings.maxPairTests + 1000000) {
         c.capped = true;
         return;

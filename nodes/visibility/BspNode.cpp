@@ -23,11 +23,11 @@ void registerBsp(Registry& registry) {
         fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
-        ParamDecl::integer("max_plane_tests", 5000000000,
-                           "refuse, before building, a tree estimated at more plane tests than "
-                           "this (about 12 ns each: 5e9 is about a minute; a convex mesh of n "
-                           "triangles takes n²/2); warn on stderr above a fifth of it; 0: no "
-                           "limit")
+        ParamDecl::number("max_estimated_seconds", 60.0,
+                          "refuse, before building, a tree estimated to take longer than this "
+                          "(from the triangle count and two sample trees: 10 ns a plane test, "
+                          "6 µs a node; a convex mesh of n triangles is a chain, n²/2 tests); "
+                          "warn on stderr above a sixth of it; 0: no limit")
             .atLeast(0),
     };
     d.execute = [](NodeContext& ctx) {
@@ -36,8 +36,8 @@ void registerBsp(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
-        settings.maxPlaneTests = uint64_t(ctx.integer("max_plane_tests"));
-        settings.warnPlaneTests = settings.maxPlaneTests / 5;
+        settings.maxSeconds = ctx.number("max_estimated_seconds");
+        settings.warnSeconds = settings.maxSeconds / 6;
         settings.warn = [&ctx](const std::string& message) {
             std::cerr << "warning: node \"" << ctx.nodeId() << "\" (" << ctx.decl().type
                       << "): " << message << "\n";
@@ -57,8 +57,11 @@ void registerBsp(Registry& registry) {
         ctx.count("triangles_drawn", double(c.drawn));
         ctx.count("max_depth", double(c.maxDepth));
         ctx.count("plane_tests", double(c.planeTests));
-        if (c.estimatedPlaneTests > 0)
+        if (c.estimatedSeconds > 0) {
             ctx.count("estimated_plane_tests", c.estimatedPlaneTests);
+            ctx.count("estimated_nodes", c.estimatedNodes);
+            ctx.count("estimated_s", c.estimatedSeconds);
+        }
         ctx.count("fragments", double(c.fragments));
         ctx.count("depth_clipped", double(c.depthClipped));
         ctx.count("overdraw", double(c.overdraw));

@@ -5,6 +5,8 @@
 #include "core/visibility/Painter.h"
 #include "nodes/visibility/VisibilityCommon.h"
 
+#include <iostream>
+
 namespace rf::nodes {
 
 void registerPainter(Registry& registry) {
@@ -43,6 +45,11 @@ void registerPainter(Registry& registry) {
         settings.analyze = ctx.boolean("analyze");
         settings.maxPairTests = uint64_t(ctx.integer("max_pair_tests"));
         settings.threads = ctx.threads();
+        settings.warn = [&ctx](const std::string& message) {
+            std::cerr << "warning: node \"" << ctx.nodeId() << "\" (" << ctx.decl().type
+                      << "): " << message << "\n";
+            ctx.note(message);
+        };
         auto fb = clearedFramebuffer(ctx);
         PainterCounters c;
         renderPainter(*mesh, *fb, settings, surfaceShader(*mesh), c);
@@ -55,6 +62,7 @@ void registerPainter(Registry& registry) {
         ctx.count("depth_clipped", double(c.depthClipped));
         ctx.count("overdraw", double(c.overdraw));
         if (settings.analyze) {
+            ctx.count("candidate_pairs", double(c.candidatePairs));
             ctx.count("pair_tests", double(c.pairTests));
             ctx.count("overlapping_pairs", double(c.overlappingPairs));
             ctx.count("depth_overlap_pairs", double(c.depthOverlapPairs));

@@ -266,29 +266,25 @@ TEST(BspEstimate, ChainsAndScatteredTrianglesAreEstimatedWithinAFactorOfTwo) {
     EXPECT_FALSE(estimateBsp(spheres, {0, 1, 2}).sampled);
 }
 
-TEST(BspEstimate, RefusesAboveMaxPlaneTestsAndWarnsAboveTheWarningLevel) {
-    // A level-6 sphere: a chain of 81,920 nodes, about 3.4·10⁹ plane tests.
+TEST(BspEstimate, RefusesAboveMaxSecondsAndWarnsAboveTheWarningLevel) {
+    // A level-6 sphere: a chain of 81,920 nodes, about 3·10⁹ plane tests, half a minute.
     const Mesh m = perspectiveScreenMesh(makeIcosphere(6, 1.0), Vec3(0), 3.0, 320, 240);
     Framebuffer fb(320, 240);
     BspSettings s;
-    s.maxPlaneTests = 100000000;
+    s.maxSeconds = 5;
     try {
         bsp(m, fb, s);
         ADD_FAILURE() << "not refused";
     } catch (const InputError& e) {
         const std::string what = e.what();
-        // Of the 81,920, those with a pixel of their own at this size are in the tree.
-        EXPECT_EQ(what.rfind("a BSP tree over 76270 triangles would take about 2.9e+09 plane "
-                             "tests (",
+        // Of the 81,920, those with a pixel centre of their own at this size are in the tree.
+        EXPECT_EQ(what.rfind("a BSP tree over 76270 triangles would take about 29 s (2.9e+09 "
+                             "plane tests and 7.6e+04 nodes at 10 ns and 6 µs each; plane tests "
+                             "grow as n^2.00 on this mesh, a chain as a convex mesh gives), more "
+                             "than max_estimated_seconds = 5; raise max_estimated_seconds (0: no "
+                             "limit) or use visibility.zbuffer or visibility.raycast",
                              0),
                   0u)
-            << what;
-        EXPECT_NE(what.find("plane tests grow as n^2.00 on this mesh, a chain as a convex mesh "
-                            "gives"),
-                  std::string::npos)
-            << what;
-        EXPECT_NE(what.find("more than max_plane_tests = 100000000; raise max_plane_tests"),
-                  std::string::npos)
             << what;
     }
     EXPECT_TRUE(sameBytes(fb, Framebuffer(320, 240))); // refused before drawing anything
@@ -303,26 +299,31 @@ TEST(BspEstimate, RefusesAboveMaxPlaneTestsAndWarnsAboveTheWarningLevel) {
             addTriangle(grid, {x, y, 0.5, 1}, {x + 4, y + 3, 0.5, 1}, {x + 4, y, 0.5, 1}, id + 1);
         }
     std::vector<std::string> warnings;
-    s.maxPlaneTests = 100000;
-    s.warnPlaneTests = 1000;
+    s.maxSeconds = 1;
+    s.warnSeconds = 1e-5;
     s.warn = [&](const std::string& w) { warnings.push_back(w); };
     Framebuffer gridFb(256, 192);
     const BspCounters c = bsp(grid, gridFb, s);
     EXPECT_EQ(c.nodes, 1u);
     EXPECT_EQ(c.planeTests, 8192u);
     EXPECT_NEAR(c.estimatedPlaneTests, 8192.0, 1.0);
+    EXPECT_NEAR(c.estimatedNodes, 1.0, 1e-9);
+    EXPECT_NEAR(c.estimatedSeconds, 8192 * kBspSecondsPerPlaneTest + kBspSecondsPerNode, 1e-9);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_EQ(warnings[0].rfind("a BSP tree over 8192 triangles would take about 8.2e+03 plane "
-                                "tests",
-                                0),
-              0u)
+    EXPECT_EQ(
+        warnings[0].rfind(
+            "a BSP tree over 8192 triangles would take about 0 s (8.2e+03 "
+            "plane tests and 1 nodes at 10 ns and 6 µs each; plane tests grow as n^1.00 on this "
+            "mesh); building it",
+            0),
+        0u)
         << warnings[0];
     // Under the warning level, or with no limit at all, it says nothing.
     warnings.clear();
-    s.warnPlaneTests = 10000;
+    s.warnSeconds = 1e-3;
     bsp(grid, gridFb, s);
-    s.maxPlaneTests = 0;
-    s.warnPlaneTests = 0;
+    s.maxSeconds = 0;
+    s.warnSeconds = 0;
     bsp(grid, gridFb, s);
     EXPECT_TRUE(warnings.empty());
 }

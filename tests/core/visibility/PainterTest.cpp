@@ -170,12 +170,24 @@ TEST(PainterCap, AnalysisStopsAtTheCapAndSaysSo) {
     Framebuffer fb(200, 150);
     PainterSettings s;
     s.maxPairTests = 10;
+    std::vector<std::string> warnings;
+    s.warn = [&](const std::string& w) { warnings.push_back(w); };
     const PainterCounters c = paint(m, fb, s);
     EXPECT_TRUE(c.capped);
+    // Said before the analysis, with the estimate.
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(c.candidatePairs, 30286u);
+    EXPECT_EQ(warnings[0], "the overlap analysis of " + std::to_string(c.drawn) +
+                               " triangles has 3e+04 candidate pairs (pixel boxes "
+                               "sharing a grid cell), more than max_pair_tests = 10: it may stop "
+                               "at that cap, after about 0 s, with partial counts; set analyze to "
+                               "false to skip it, or raise max_pair_tests for full counts");
     EXPECT_EQ(c.pairTests, 10u);
     Framebuffer full(200, 150);
-    const PainterCounters all = paint(m, full);
+    s.maxPairTests = PainterSettings{}.maxPairTests;
+    const PainterCounters all = paint(m, full, s);
     EXPECT_FALSE(all.capped);
+    EXPECT_EQ(warnings.size(), 1u);   // none under the cap
     EXPECT_TRUE(sameBytes(fb, full)); // the cap limits the analysis, never the picture
     // The estimate made before the analysis bounds its pair tests (a pair sharing several
     // cells is counted in each), and is the same whether the analysis is capped or not.
