@@ -203,6 +203,47 @@ TEST_F(CliTest, ABrokenTextureIsABadInputNamingTheFileOnce) {
     EXPECT_FALSE(fs::exists(tmp("out")));
 }
 
+// visibility.bsp estimates its tree before building it: above max_estimated_seconds it refuses
+// as bad input naming the node, the estimate and the override; above a sixth of it, it warns on
+// stderr (and in the node's notes) and runs.
+TEST_F(CliTest, BspRefusesATreeEstimatedAboveItsLimitAndWarnsBelowIt) {
+    const std::vector<std::string> bsp = {"run", "graphs/tradeoff_visibility.json", "--swap",
+                                          "visibility=visibility.bsp"};
+    auto args = bsp;
+    args.insert(args.end(), {"--set", "sphere.level=6", "--set",
+                             "visibility.max_estimated_seconds=5", "-o", tmp("refused")});
+    auto r = rasterflow(args);
+    EXPECT_EQ(r.exitCode, 2) << describe(r);
+    EXPECT_EQ(r.err.rfind("graphs/tradeoff_visibility.json:146:5: error: node \"visibility\" "
+                          "(visibility.bsp): a BSP tree over 71634 triangles would take about ",
+                          0),
+              0u)
+        << r.err;
+    EXPECT_TRUE(contains(r.err, "a chain as a convex mesh gives), more than "
+                                "max_estimated_seconds = 5; raise max_estimated_seconds (0: no "
+                                "limit) or use visibility.zbuffer or visibility.raycast\n"))
+        << r.err;
+    EXPECT_FALSE(fs::exists(tmp("refused")));
+
+    // Level 5: about 2 s estimated, a sixth of 6 s is 1 s.
+    args = bsp;
+    args.insert(args.end(), {"--set", "sphere.level=5", "--set",
+                             "visibility.max_estimated_seconds=6", "-o", tmp("warned")});
+    r = rasterflow(args);
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err.rfind("warning: node \"visibility\" (visibility.bsp): a BSP tree over 19926 "
+                          "triangles would take about ",
+                          0),
+              0u)
+        << r.err;
+    EXPECT_TRUE(contains(r.err, "; building it\n")) << r.err;
+    auto stats = json::parse(rf::test::readText(tmp("warned") + "/stats.json"));
+    const json& node = stats["nodes"]["visibility"];
+    EXPECT_TRUE(contains(node["notes"][0].get<std::string>(), "; building it")) << node.dump();
+    EXPECT_GT(node["counters"]["estimated_s"].get<double>(), 1.0) << node.dump();
+    EXPECT_GT(node["counters"]["plane_tests"].get<double>(), 1e7) << node.dump();
+}
+
 TEST_F(CliTest, ValidateRefusesAParamTheNodeWillNotRead) {
     // graphs/default.json's mesh is a torus: the cube's and grid's edge is not read.
     auto r = rasterflow({"validate", "graphs/default.json", "--set", "mesh.size=5"});
