@@ -77,6 +77,42 @@ bool keepsAll(const HalfPlane& h, const PixelRect& box) {
     return true;
 }
 
+// Whether plane d cuts piece p (vertices strictly on both sides).
+bool cuts(const DepthPlane& d, const BspPiece& p) {
+    bool front = false, back = false;
+    for (int k = 0; k < 3; ++k) {
+        const double b = d.behind(p.v[k]), tol = d.tolerance(p.v[k]);
+        back = back || b > tol;
+        front = front || b < -tol;
+    }
+    return front && back;
+}
+
+// The face whose plane splits `list`: of up to kBspCandidates pieces spread over the list (the
+// first among them), the one whose plane cuts the fewest of up to kBspSample pieces spread over
+// it; ties go to the earlier candidate, so a list no candidate cuts (a convex mesh) keeps the
+// first piece's plane.
+uint32_t chooseSplitter(const std::vector<BspPiece>& pieces,
+                        const std::vector<DepthPlane>& facePlane,
+                        const std::vector<uint32_t>& list) {
+    const size_t n = list.size();
+    const size_t candidates = std::min(n, kBspCandidates), sample = std::min(n, kBspSample);
+    uint32_t best = pieces[list[0]].face;
+    size_t bestCuts = SIZE_MAX;
+    for (size_t c = 0; c < candidates && bestCuts > 0; ++c) {
+        const uint32_t face = pieces[list[c * n / candidates]].face;
+        const DepthPlane& plane = facePlane[face];
+        size_t cutCount = 0;
+        for (size_t k = 0; k < sample && cutCount < bestCuts; ++k)
+            cutCount += cuts(plane, pieces[list[k * n / sample]]);
+        if (cutCount < bestCuts) {
+            best = face;
+            bestCuts = cutCount;
+        }
+    }
+    return best;
+}
+
 } // namespace
 
 std::vector<uint32_t> BspTree::backToFront() const {
@@ -153,7 +189,7 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
             tree.nodes[size_t(w.parent)].back = id;
         tree.maxDepth = std::max(tree.maxDepth, w.depth);
         tree.planeTests += w.list.size();
-        const uint32_t splitterFace = tree.pieces[w.list[0]].face;
+        const uint32_t splitterFace = chooseSplitter(tree.pieces, facePlane, w.list);
         const DepthPlane plane = facePlane[splitterFace];
         BspNode node;
         node.plane = plane;

@@ -56,12 +56,18 @@ struct BspTree {
     std::vector<uint32_t> backToFront() const;
 };
 
+/// Pieces of a list whose planes buildBsp tries, and pieces it counts their cuts on.
+constexpr size_t kBspCandidates = 8;
+constexpr size_t kBspSample = 64;
+
 /// Builds the tree over `faces` of `screenMesh` (each with a non-zero screen area in double),
-/// splitting by the plane of the first piece of each list. A vertex within a relative 1e-10
-/// of a plane counts as on it. A split point at screen-space parameter t along edge v0→v1
-/// gets 1/w = (1 − t)/w0 + t/w1 and attribute weights interpolated at the camera-space
-/// parameter t' = (t/w1) / ((1 − t)/w0 + t/w1). Iterative: deep trees (a convex mesh gives a
-/// chain, O(n²) work) do not overflow the stack.
+/// splitting each list by the plane, of kBspCandidates pieces spread over it (the first among
+/// them), that cuts the fewest of kBspSample pieces spread over it (ties: the earlier; so a
+/// list none of them cuts, as a convex mesh's, is split by its first piece's plane). A vertex
+/// within a relative 1e-10 of a plane counts as on it. A split point at screen-space parameter t
+/// along edge v0→v1 gets 1/w = (1 − t)/w0 + t/w1 and attribute weights interpolated at the
+/// camera-space parameter t' = (t/w1) / ((1 − t)/w0 + t/w1). Iterative: deep trees (a convex mesh
+/// gives a chain, O(n²) work) do not overflow the stack.
 BspTree buildBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
 
 /// The pieces of `tree` as a screen-space mesh: three vertices per piece, per-vertex arrays
