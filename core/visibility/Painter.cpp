@@ -170,15 +170,18 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
     for (size_t ci = 1; ci < start.size(); ++ci)
         if (start[ci] > 1)
             c.candidatePairs += start[ci] * (start[ci] - 1) / 2;
-    if (settings.warn && c.candidatePairs > settings.maxPairTests) {
-        // About 0.5 µs a pair test (bench/ScaleBench.cpp): the time until the cap.
+    // About a quarter of the candidates have overlapping boxes and are tested (0.19 to 0.30 on
+    // spheres and soups of 20k to 1.3M triangles, bench/ScaleBench.cpp), at up to 0.5 µs each.
+    const double expectedTests = 0.25 * double(c.candidatePairs);
+    if (settings.warn && expectedTests > double(settings.maxPairTests)) {
         char text[400];
         std::snprintf(text, sizeof text,
-                      "the overlap analysis of %zu triangles has %.2g candidate pairs (pixel "
-                      "boxes sharing a grid cell), more than max_pair_tests = %llu: it may stop "
-                      "at that cap, after about %.0f s, with partial counts; set analyze to false "
-                      "to skip it, or raise max_pair_tests for full counts",
-                      items.size(), double(c.candidatePairs),
+                      "the overlap analysis of %zu triangles would test about %.2g pairs (a "
+                      "quarter of its %.2g candidates, pixel boxes sharing a grid cell), more than "
+                      "max_pair_tests = %llu: it will stop there, after about %.0f s, with partial "
+                      "counts; set analyze to false to skip it, or raise max_pair_tests for full "
+                      "counts",
+                      items.size(), expectedTests, double(c.candidatePairs),
                       static_cast<unsigned long long>(settings.maxPairTests),
                       0.5e-6 * double(settings.maxPairTests));
         settings.warn(text);

@@ -31,8 +31,9 @@ struct PainterSettings {
     bool analyze = true;                ///< find ambiguous pairs and cycles
     uint64_t maxPairTests = 20000000;   ///< candidate pairs examined before the analysis stops
     uint64_t maxCycleSteps = 100000000; ///< adjacency steps of the 3-cycle search
-    /// Called before the pair tests when the candidate pairs exceed maxPairTests (the analysis
-    /// may then stop at its cap), with a sentence giving the estimate.
+    /// Called before the pair tests when a quarter of the candidate pairs (the share whose
+    /// boxes overlap) exceeds maxPairTests, so the analysis will stop at its cap, with a
+    /// sentence giving the estimate.
     std::function<void(const std::string&)> warn;
 };
 

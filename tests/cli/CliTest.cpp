@@ -244,6 +244,30 @@ TEST_F(CliTest, BspRefusesATreeEstimatedAboveItsLimitAndWarnsBelowIt) {
     EXPECT_GT(node["counters"]["plane_tests"].get<double>(), 1e7) << node.dump();
 }
 
+// visibility.painter's work is bounded by its analysis cap; it says before the analysis when
+// the estimate of its pair tests is over the cap (its counts will be partial) and runs.
+TEST_F(CliTest, PainterWarnsWhenItsAnalysisWillStopAtTheCap) {
+    auto r = rasterflow({"run", "graphs/tradeoff_visibility.json", "--swap",
+                         "visibility=visibility.painter", "--set", "visibility.max_pair_tests=10",
+                         "-o", tmp("capped")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_EQ(r.err.rfind("warning: node \"visibility\" (visibility.painter): the overlap "
+                          "analysis of ",
+                          0),
+              0u)
+        << r.err;
+    EXPECT_TRUE(contains(r.err, "more than max_pair_tests = 10: it will stop there")) << r.err;
+    auto stats = json::parse(rf::test::readText(tmp("capped") + "/stats.json"));
+    const json& counters = stats["nodes"]["visibility"]["counters"];
+    EXPECT_EQ(counters["analysis_capped"], 1.0) << counters.dump();
+    EXPECT_GT(counters["candidate_pairs"].get<double>(), 40.0) << counters.dump();
+    // Under the cap: no warning.
+    r = rasterflow({"run", "graphs/tradeoff_visibility.json", "--swap",
+                    "visibility=visibility.painter", "-o", tmp("full")});
+    ASSERT_EQ(r.exitCode, 0) << describe(r);
+    EXPECT_FALSE(contains(r.err, "warning:")) << r.err;
+}
+
 TEST_F(CliTest, ValidateRefusesAParamTheNodeWillNotRead) {
     // graphs/default.json's mesh is a torus: the cube's and grid's edge is not read.
     auto r = rasterflow({"validate", "graphs/default.json", "--set", "mesh.size=5"});

@@ -178,10 +178,11 @@ TEST(PainterCap, AnalysisStopsAtTheCapAndSaysSo) {
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_EQ(c.candidatePairs, 30286u);
     EXPECT_EQ(warnings[0], "the overlap analysis of " + std::to_string(c.drawn) +
-                               " triangles has 3e+04 candidate pairs (pixel boxes "
-                               "sharing a grid cell), more than max_pair_tests = 10: it may stop "
-                               "at that cap, after about 0 s, with partial counts; set analyze to "
-                               "false to skip it, or raise max_pair_tests for full counts");
+                               " triangles would test about 7.6e+03 pairs (a quarter of its "
+                               "3e+04 candidates, pixel boxes sharing a grid cell), more than "
+                               "max_pair_tests = 10: it will stop there, after about 0 s, with "
+                               "partial counts; set analyze to false to skip it, or raise "
+                               "max_pair_tests for full counts");
     EXPECT_EQ(c.pairTests, 10u);
     Framebuffer full(200, 150);
     s.maxPairTests = PainterSettings{}.maxPairTests;
