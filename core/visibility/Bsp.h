@@ -91,14 +91,16 @@ constexpr size_t kBspEstimateFrom = 8192;
 /// Estimates buildBsp over `faces` from two builds over evenly spaced subsets of m = 512 and
 /// 4m faces: planeTests(n) ≈ W(4m) · (n / 4m)^α with α = log₄(W(4m) / W(m)) clamped to [1, 3],
 /// nodes alike. A subset of a convex mesh is convex, so its tree is a chain too and α = 2 is
-/// measured, not assumed. Costs about 2.7·10⁶ plane tests at most (a chain over 2048 faces).
+/// measured, not assumed. Costs about 2.2·10⁶ plane tests at most (chains over 512 and 2048
+/// faces: 35 ms).
 BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
 
-/// Time per plane test and per node of buildBsp, fitted to the chain of a level-6 icosphere and
-/// to random soups of 10k to 1M triangles (bench/ScaleBench.cpp, 2026-12-23, a 2-core AMD EPYC
-/// VM): the cost model estimateBsp's seconds come from.
-constexpr double kBspSecondsPerPlaneTest = 10e-9;
-constexpr double kBspSecondsPerNode = 6e-6;
+/// Wall-clock time per plane test and per node of buildBsp: the chain of a level-6 icosphere
+/// (15 ns a test) and random soups of 10k to 1M triangles (4 to 8 µs a node, cutting and
+/// sorting pieces), bench/ScaleBench.cpp, 2026-12-23, a 2-core AMD EPYC VM shared with other
+/// work (CPU time is about 2/3 of these). The cost model of estimateBsp's seconds.
+constexpr double kBspSecondsPerPlaneTest = 15e-9;
+constexpr double kBspSecondsPerNode = 8e-6;
 
 /// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, one thread; refuses a
 /// tree estimated at more than 60 s and warns above 10 s.
@@ -152,7 +154,7 @@ void renderBsp(const Mesh& screenMesh, Framebuffer& fb, const BspSettings& setti
                const FragmentShader& shade, BspCounters& counters, BspTimes* times = nullptr);
 
 /// The sentence renderBsp warns or refuses with: "a BSP tree over N triangles would take about
-/// S s (W plane tests and M nodes at 10 ns and 6 µs each; plane tests grow as n^α here…)".
+/// S s (W plane tests and M nodes at 15 ns and 8 µs each; plane tests grow as n^α here…)".
 std::string bspEstimateText(size_t faces, const BspEstimate& estimate);
 
 } // namespace rf

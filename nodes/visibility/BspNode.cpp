@@ -25,8 +25,8 @@ void registerBsp(Registry& registry) {
         backgroundParam(),
         ParamDecl::number("max_estimated_seconds", 60.0,
                           "refuse, before building, a tree estimated to take longer than this "
-                          "(from the triangle count and two sample trees: 10 ns a plane test, "
-                          "6 µs a node; a convex mesh of n triangles is a chain, n²/2 tests); "
+                          "(from the triangle count and two sample trees: 15 ns a plane test, "
+                          "8 µs a node; a convex mesh of n triangles is a chain, n²/2 tests); "
                           "warn on stderr above a sixth of it; 0: no limit")
             .atLeast(0),
     };

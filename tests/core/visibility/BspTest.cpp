@@ -267,7 +267,7 @@ TEST(BspEstimate, ChainsAndScatteredTrianglesAreEstimatedWithinAFactorOfTwo) {
 }
 
 TEST(BspEstimate, RefusesAboveMaxSecondsAndWarnsAboveTheWarningLevel) {
-    // A level-6 sphere: a chain of 81,920 nodes, about 3·10⁹ plane tests, half a minute.
+    // A level-6 sphere: a chain of 81,920 nodes, about 3·10⁹ plane tests, 45 s.
     const Mesh m = perspectiveScreenMesh(makeIcosphere(6, 1.0), Vec3(0), 3.0, 320, 240);
     Framebuffer fb(320, 240);
     BspSettings s;
@@ -278,8 +278,8 @@ TEST(BspEstimate, RefusesAboveMaxSecondsAndWarnsAboveTheWarningLevel) {
     } catch (const InputError& e) {
         const std::string what = e.what();
         // Of the 81,920, those with a pixel centre of their own at this size are in the tree.
-        EXPECT_EQ(what.rfind("a BSP tree over 76270 triangles would take about 29 s (2.9e+09 "
-                             "plane tests and 7.6e+04 nodes at 10 ns and 6 µs each; plane tests "
+        EXPECT_EQ(what.rfind("a BSP tree over 76270 triangles would take about 44 s (2.9e+09 "
+                             "plane tests and 7.6e+04 nodes at 15 ns and 8 µs each; plane tests "
                              "grow as n^2.00 on this mesh, a chain as a convex mesh gives), more "
                              "than max_estimated_seconds = 5; raise max_estimated_seconds (0: no "
                              "limit) or use visibility.zbuffer or visibility.raycast",
@@ -313,7 +313,7 @@ TEST(BspEstimate, RefusesAboveMaxSecondsAndWarnsAboveTheWarningLevel) {
     EXPECT_EQ(
         warnings[0].rfind(
             "a BSP tree over 8192 triangles would take about 0 s (8.2e+03 "
-            "plane tests and 1 nodes at 10 ns and 6 µs each; plane tests grow as n^1.00 on this "
+            "plane tests and 1 nodes at 15 ns and 8 µs each; plane tests grow as n^1.00 on this "
             "mesh); building it",
             0),
         0u)
