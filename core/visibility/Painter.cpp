@@ -170,7 +170,7 @@ void analyze(const Mesh& mesh, const std::vector<Drawable>& items, const PixelRe
     for (size_t ci = 1; ci < start.size(); ++ci)
         if (start[ci] > 1)
             c.candidatePairs += start[ci] * (start[ci] - 1) / 2;
-    // About a quarter of the candidates have overlapping boxes and are tested (0.19 to 0.30 on
+    // About a quarter of the candidates have overlapping boxes and are tested (0.18 to 0.30 on
     // spheres and soups of 20k to 1.3M triangles, bench/ScaleBench.cpp), at up to 0.5 µs each.
     const double expectedTests = 0.25 * double(c.candidatePairs);
     if (settings.warn && expectedTests > double(settings.maxPairTests)) {
