@@ -3,7 +3,9 @@
 #include "core/Error.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace rf {
 
@@ -42,6 +44,73 @@ HalfPlane splitLine(const DepthPlane& face, const DepthPlane& split, bool keepBa
     h.c = face.at(split.x0, split.y0) - split.z0;
     h.keepNonNegative = keepBack;
     return h;
+}
+
+// The pixels a cut piece is drawn over: its own box, one pixel wider than its centres
+// (snapping moves edges).
+PixelRect pieceBox(const BspPiece& p) {
+    double x0 = p.v[0].x, x1 = x0, y0 = p.v[0].y, y1 = y0;
+    for (int k = 1; k < 3; ++k) {
+        x0 = std::min(x0, p.v[k].x);
+        x1 = std::max(x1, p.v[k].x);
+        y0 = std::min(y0, p.v[k].y);
+        y1 = std::max(y1, p.v[k].y);
+    }
+    const auto px = [](double m) { return int(std::floor(std::clamp(m, -1e9, 1e9))); };
+    return {px(x0) - 1, px(y0) - 1, px(x1) + 2, px(y1) + 2};
+}
+
+// Whether h keeps every pixel centre of `box`: L is affine, so its extremes over the box are at
+// the corner centres; a margin of 1e-9 of the terms keeps rounding at interior centres from
+// deciding otherwise.
+bool keepsAll(const HalfPlane& h, const PixelRect& box) {
+    const double xs[2] = {box.x0 + 0.5, box.x1 - 0.5}, ys[2] = {box.y0 + 0.5, box.y1 - 0.5};
+    for (double x : xs)
+        for (double y : ys) {
+            const double l = h.value(x, y);
+            const double margin =
+                1e-9 * (std::abs(h.c) + std::abs(h.a * (x - h.x0)) + std::abs(h.b * (y - h.y0))) +
+                1e-300;
+            if (h.keepNonNegative ? !(l > margin) : !(l < -margin))
+                return false;
+        }
+    return true;
+}
+
+// Whether plane d cuts piece p (vertices strictly on both sides).
+bool cuts(const DepthPlane& d, const BspPiece& p) {
+    bool front = false, back = false;
+    for (int k = 0; k < 3; ++k) {
+        const double b = d.behind(p.v[k]), tol = d.tolerance(p.v[k]);
+        back = back || b > tol;
+        front = front || b < -tol;
+    }
+    return front && back;
+}
+
+// The face whose plane splits `list`: of up to kBspCandidates pieces spread over the list (the
+// first among them), the one whose plane cuts the fewest of up to kBspSample pieces spread over
+// it; ties go to the earlier candidate, so a list no candidate cuts (a convex mesh) keeps the
+// first piece's plane.
+uint32_t chooseSplitter(const std::vector<BspPiece>& pieces,
+                        const std::vector<DepthPlane>& facePlane,
+                        const std::vector<uint32_t>& list) {
+    const size_t n = list.size();
+    const size_t candidates = std::min(n, kBspCandidates), sample = std::min(n, kBspSample);
+    uint32_t best = pieces[list[0]].face;
+    size_t bestCuts = SIZE_MAX;
+    for (size_t c = 0; c < candidates && bestCuts > 0; ++c) {
+        const uint32_t face = pieces[list[c * n / candidates]].face;
+        const DepthPlane& plane = facePlane[face];
+        size_t cutCount = 0;
+        for (size_t k = 0; k < sample && cutCount < bestCuts; ++k)
+            cutCount += cuts(plane, pieces[list[k * n / sample]]);
+        if (cutCount < bestCuts) {
+            best = face;
+            bestCuts = cutCount;
+        }
+    }
+    return best;
 }
 
 } // namespace
@@ -93,6 +162,11 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         list.push_back(uint32_t(tree.pieces.size()));
         tree.pieces.push_back(p);
     }
+    // While building, a piece holds only the half-planes its own split added (in `own`) and
+    // the piece it was cut from (`parent`); the pieces that end in a node get their lineage's
+    // planes at the end, so a piece cut k times costs O(k) once, not at every cut.
+    std::vector<int32_t> parent(tree.pieces.size(), -1);
+    std::vector<HalfPlane> own;
 
     struct Work {
         int32_t parent; // −1: the root
@@ -114,7 +188,8 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         else
             tree.nodes[size_t(w.parent)].back = id;
         tree.maxDepth = std::max(tree.maxDepth, w.depth);
-        const uint32_t splitterFace = tree.pieces[w.list[0]].face;
+        tree.planeTests += w.list.size();
+        const uint32_t splitterFace = chooseSplitter(tree.pieces, facePlane, w.list);
         const DepthPlane plane = facePlane[splitterFace];
         BspNode node;
         node.plane = plane;
@@ -185,19 +260,18 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
                             child.v[k] = poly[idx[k]].p;
                             child.bary[k] = poly[idx[k]].bary;
                         }
-                        child.clipBegin = uint32_t(tree.halfPlanes.size());
-                        for (uint32_t h = 0; h < piece.clipCount; ++h)
-                            tree.halfPlanes.push_back(tree.halfPlanes[piece.clipBegin + h]);
-                        tree.halfPlanes.push_back(splitLine(fp, plane, s == 0));
+                        child.clipBegin = uint32_t(own.size());
+                        own.push_back(splitLine(fp, plane, s == 0));
                         if (n == 4) {
                             HalfPlane hd = diag;
                             if (t == 1)
                                 hd.keepNonNegative = !diag.keepNonNegative;
-                            tree.halfPlanes.push_back(hd);
+                            own.push_back(hd);
                         }
-                        child.clipCount = uint32_t(tree.halfPlanes.size()) - child.clipBegin;
+                        child.clipCount = uint32_t(own.size()) - child.clipBegin;
                         dest.push_back(uint32_t(tree.pieces.size()));
                         tree.pieces.push_back(child);
+                        parent.push_back(int32_t(pi));
                     }
                 }
             }
@@ -210,6 +284,28 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
         if (!frontList.empty())
             stack.push_back({id, true, w.depth + 1, std::move(frontList)});
     }
+    // Each piece of a node: the half-planes of its lineage, oldest cut first, leaving out those
+    // of earlier cuts that keep every pixel centre of the box it is drawn over (they decide
+    // nothing there); its own cut's are always kept, so a cut piece keeps its box.
+    std::vector<uint32_t> lineage;
+    for (uint32_t pi : tree.nodePieces) {
+        lineage.clear();
+        for (int32_t a = int32_t(pi); a >= 0; a = parent[size_t(a)])
+            lineage.push_back(uint32_t(a));
+        const PixelRect box = pieceBox(tree.pieces[pi]);
+        const uint32_t begin = uint32_t(tree.halfPlanes.size());
+        for (auto a = lineage.rbegin(); a != lineage.rend(); ++a) {
+            const BspPiece& piece = tree.pieces[*a];
+            for (uint32_t h = piece.clipBegin; h < piece.clipBegin + piece.clipCount; ++h)
+                if (*a == pi || !keepsAll(own[h], box))
+                    tree.halfPlanes.push_back(own[h]);
+        }
+        tree.pieces[pi].clipBegin = begin;
+        tree.pieces[pi].clipCount = uint32_t(tree.halfPlanes.size()) - begin;
+    }
+    for (int32_t a : parent)
+        if (a >= 0)
+            tree.pieces[size_t(a)].clipBegin = tree.pieces[size_t(a)].clipCount = 0;
     return tree;
 }
 
@@ -257,8 +353,61 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
     return out;
 }
 
+BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
+    BspEstimate e;
+    const size_t n = faces.size(), m = 512;
+    if (n < kBspEstimateFrom)
+        return e;
+    // Every (n / k)-th face: a subset spread over the whole mesh, the same on every run, as a
+    // mesh of its own (so the build's per-face arrays are k long, not the mesh's length).
+    const auto sample = [&](size_t k) {
+        Mesh subset;
+        subset.space = mesh.space;
+        std::vector<uint32_t> subsetFaces(k);
+        for (size_t i = 0; i < k; ++i) {
+            Vec4 v[3];
+            gatherTriangle(mesh, faces[i * n / k], v);
+            for (int j = 0; j < 3; ++j) {
+                subset.indices.push_back(uint32_t(subset.positions.size()));
+                subset.positions.push_back(v[j]);
+            }
+            subsetFaces[i] = uint32_t(i);
+        }
+        return buildBsp(subset, subsetFaces);
+    };
+    const BspTree small = sample(m), large = sample(4 * m);
+    const auto extrapolate = [&](double wSmall, double wLarge, double lowest, double& exponent) {
+        // α = log₄(W(4m) / W(m)); W(n) = W(4m) · (n / 4m)^α.
+        exponent =
+            std::clamp(std::log(wLarge / std::max(wSmall, 1.0)) / std::log(4.0), lowest, 3.0);
+        return wLarge * std::pow(double(n) / double(4 * m), exponent);
+    };
+    double nodeExponent = 0;
+    e.sampled = true;
+    // Every piece is tested at least once (α ≥ 1); coplanar faces share a node (α ≥ 0).
+    e.planeTests = extrapolate(double(small.planeTests), double(large.planeTests), 1.0, e.exponent);
+    e.nodes =
+        extrapolate(double(small.nodes.size()), double(large.nodes.size()), 0.0, nodeExponent);
+    e.seconds = kBspSecondsPerPlaneTest * e.planeTests + kBspSecondsPerNode * e.nodes;
+    return e;
+}
+
+std::string bspEstimateText(size_t faces, const BspEstimate& e) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "a BSP tree over %zu triangles would take about %.0f s (%.2g plane tests and "
+                  "%.2g nodes at %.0f ns and %.0f µs each; plane tests grow as n^%.2f on this "
+                  "mesh%s)",
+                  faces, e.seconds, e.planeTests, e.nodes, kBspSecondsPerPlaneTest * 1e9,
+                  kBspSecondsPerNode * 1e6, e.exponent,
+                  e.exponent > 1.8 ? ", a chain as a convex mesh gives" : "");
+    return text;
+}
+
 void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
-               const FragmentShader& shade, BspCounters& counters) {
+               const FragmentShader& shade, BspCounters& counters, BspTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     const PixelRect rect = beginScreenDraw("bsp", mesh, fb, shade, settings.raster.scissor);
     const int threads = resolveThreads("bsp", settings.threads);
     BspCounters c;
@@ -292,9 +441,28 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         faces.push_back(uint32_t(f));
     }
     c.inTree = faces.size();
+    const bool warns = settings.warn && settings.warnSeconds > 0;
+    if (settings.maxSeconds > 0 || warns) {
+        const BspEstimate e = estimateBsp(mesh, faces);
+        c.estimatedPlaneTests = e.planeTests;
+        c.estimatedNodes = e.nodes;
+        c.estimatedSeconds = e.seconds;
+        char limit[160];
+        if (settings.maxSeconds > 0 && e.seconds > settings.maxSeconds) {
+            std::snprintf(limit, sizeof limit,
+                          ", more than max_estimated_seconds = %g; raise max_estimated_seconds "
+                          "(0: no limit) or use visibility.zbuffer or visibility.raycast",
+                          settings.maxSeconds);
+            throw InputError(bspEstimateText(faces.size(), e) + limit);
+        }
+        if (warns && e.seconds > settings.warnSeconds)
+            settings.warn(bspEstimateText(faces.size(), e) + "; building it");
+    }
     const BspTree tree = buildBsp(mesh, faces);
+    const auto built = Clock::now();
     c.nodes = tree.nodes.size();
     c.splits = tree.splits;
+    c.planeTests = tree.planeTests;
     c.pieces = tree.nodePieces.size();
     c.maxDepth = tree.maxDepth;
 
@@ -307,19 +475,8 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         item.clipBegin = p.clipBegin;
         item.clipCount = p.clipCount;
         item.bounds = faceBounds[p.face];
-        if (p.clipCount > 0) {
-            // The piece's own box, one pixel wider than its centres (snapping moves edges).
-            double x0 = p.v[0].x, x1 = x0, y0 = p.v[0].y, y1 = y0;
-            for (int k = 1; k < 3; ++k) {
-                x0 = std::min(x0, p.v[k].x);
-                x1 = std::max(x1, p.v[k].x);
-                y0 = std::min(y0, p.v[k].y);
-                y1 = std::max(y1, p.v[k].y);
-            }
-            const auto px = [](double m) { return int(std::floor(std::clamp(m, -1e9, 1e9))); };
-            const PixelRect box{px(x0) - 1, px(y0) - 1, px(x1) + 2, px(y1) + 2};
-            item.bounds = item.bounds.intersect(box);
-        }
+        if (p.clipCount > 0)
+            item.bounds = item.bounds.intersect(pieceBox(p));
         if (item.bounds.empty())
             continue;
         items.push_back(item);
@@ -331,6 +488,13 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
     c.depthClipped = dc.depthClipped;
     c.overdraw = dc.overdraw;
     counters = c;
+    if (times) {
+        const auto ms = [](Clock::duration d) {
+            return std::chrono::duration<double, std::milli>(d).count();
+        };
+        times->buildMs = ms(built - start);
+        times->drawMs = ms(Clock::now() - built);
+    }
 }
 
 } // namespace rf

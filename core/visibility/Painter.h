@@ -7,7 +7,9 @@
 #include "core/raster/ZBuffer.h"
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace rf {
@@ -29,6 +31,10 @@ struct PainterSettings {
     bool analyze = true;                ///< find ambiguous pairs and cycles
     uint64_t maxPairTests = 20000000;   ///< candidate pairs examined before the analysis stops
     uint64_t maxCycleSteps = 100000000; ///< adjacency steps of the 3-cycle search
+    /// Called before the pair tests when a quarter of the candidate pairs (the share whose
+    /// boxes overlap) exceeds maxPairTests, so the analysis will stop at its cap, with a
+    /// sentence giving the estimate.
+    std::function<void(const std::string&)> warn;
 };
 
 /// How two screen triangles must be painted where their projections overlap.
@@ -72,8 +78,18 @@ struct PainterCounters {
     uint64_t misorderedPairs = 0; ///< the sort drew the nearer one of a (non-cyclic) pair first
     uint64_t cyclicPairs = 0;     ///< interpenetrating pairs (a 2-cycle of must-draw-before)
     uint64_t cyclicTriples = 0;   ///< 3-cycles of must-draw-before among one-way pairs
-    bool capped = false;          ///< the analysis stopped at a work cap; its counts are partial
+    /// Σ over grid cells of k(k − 1)/2 for the k boxes in the cell: the candidate pairs the
+    /// analysis would examine at most, known before it examines any.
+    uint64_t candidatePairs = 0;
+    bool capped = false; ///< the analysis stopped at a work cap; its counts are partial
     uint64_t cyclicOverlaps() const { return cyclicPairs + cyclicTriples; }
+};
+
+/// How long the parts of renderPainter took.
+struct PainterTimes {
+    double sortMs = 0.0;     ///< triangle set-up and the depth sort
+    double analysisMs = 0.0; ///< the overlap analysis (0 when off)
+    double drawMs = 0.0;     ///< painting
 };
 
 /// Sorts the drawable triangles of `screenMesh` by `settings.key`, far to near (ties: higher
@@ -85,6 +101,7 @@ struct PainterCounters {
 /// intersection), so the cost is O(n log n + k) for k candidate pairs, capped by maxPairTests.
 /// Output is the same bytes for every thread count. Throws InputError as renderZBuffer does.
 void renderPainter(const Mesh& screenMesh, Framebuffer& fb, const PainterSettings& settings,
-                   const FragmentShader& shade, PainterCounters& counters);
+                   const FragmentShader& shade, PainterCounters& counters,
+                   PainterTimes* times = nullptr);
 
 } // namespace rf

@@ -5,6 +5,8 @@
 #include "core/visibility/Bsp.h"
 #include "nodes/visibility/VisibilityCommon.h"
 
+#include <iostream>
+
 namespace rf::nodes {
 
 void registerBsp(Registry& registry) {
@@ -21,6 +23,12 @@ void registerBsp(Registry& registry) {
         fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
+        ParamDecl::number("max_estimated_seconds", 60.0,
+                          "refuse, before building, a tree estimated to take longer than this "
+                          "(from the triangle count and two sample trees: 15 ns a plane test, "
+                          "8 µs a node; a convex mesh of n triangles is a chain, n²/2 tests); "
+                          "warn on stderr above a sixth of it; 0: no limit")
+            .atLeast(0),
     };
     d.execute = [](NodeContext& ctx) {
         auto mesh = withStandardDepth(ctx.input<Mesh>("mesh"));
@@ -28,6 +36,13 @@ void registerBsp(Registry& registry) {
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.threads = ctx.threads();
+        settings.maxSeconds = ctx.number("max_estimated_seconds");
+        settings.warnSeconds = settings.maxSeconds / 6;
+        settings.warn = [&ctx](const std::string& message) {
+            std::cerr << "warning: node \"" << ctx.nodeId() << "\" (" << ctx.decl().type
+                      << "): " << message << "\n";
+            ctx.note(message);
+        };
         auto fb = clearedFramebuffer(ctx);
         BspCounters c;
         renderBsp(*mesh, *fb, settings, surfaceShader(*mesh), c);
@@ -41,6 +56,12 @@ void registerBsp(Registry& registry) {
         ctx.count("pieces", double(c.pieces));
         ctx.count("triangles_drawn", double(c.drawn));
         ctx.count("max_depth", double(c.maxDepth));
+        ctx.count("plane_tests", double(c.planeTests));
+        if (c.estimatedSeconds > 0) {
+            ctx.count("estimated_plane_tests", c.estimatedPlaneTests);
+            ctx.count("estimated_nodes", c.estimatedNodes);
+            ctx.count("estimated_s", c.estimatedSeconds);
+        }
         ctx.count("fragments", double(c.fragments));
         ctx.count("depth_clipped", double(c.depthClipped));
         ctx.count("overdraw", double(c.overdraw));
