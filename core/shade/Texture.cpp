@@ -118,6 +118,7 @@ Vec3 sampleTexture(const MipChain& chain, Vec2 uv, double lod, TextureFilter fil
     switch (filter) {
     case TextureFilter::Nearest: return nearest(chain.levels[0], uv, wrap);
     case TextureFilter::Bilinear: return bilinear(chain.levels[0], uv, wrap);
+    case TextureFilter::Anisotropic: // without a footprint: trilinear at lod
     case TextureFilter::Trilinear: {
         const double top = double(chain.levels.size() - 1);
         const double l = std::clamp(lod, 0.0, top);
@@ -130,6 +131,29 @@ Vec3 sampleTexture(const MipChain& chain, Vec2 uv, double lod, TextureFilter fil
     }
     }
     return Vec3(1.0);
+}
+
+Vec3 sampleAnisotropic(const MipChain& chain, Vec2 uv, Vec2 dUVdx, Vec2 dUVdy, int maxAnisotropy,
+                       TextureWrap wrap) {
+    if (chain.levels.empty())
+        return Vec3(1.0);
+    const double w = chain.levels[0].width, h = chain.levels[0].height;
+    const double ax = std::hypot(dUVdx.x * w, dUVdx.y * h);
+    const double ay = std::hypot(dUVdy.x * w, dUVdy.y * h);
+    const double major = std::max(ax, ay), minor = std::min(ax, ay);
+    if (!(major > 0.0)) // magnified without bound (or a degenerate footprint): one lookup
+        return sampleTexture(chain, uv, -1e9, TextureFilter::Trilinear, wrap);
+    const int cap = std::max(1, maxAnisotropy);
+    const int n = minor > 0.0 ? int(std::min<double>(cap, std::ceil(major / minor))) : cap;
+    const double lod = std::log2(n == 1 ? major : major / n);
+    if (n == 1)
+        return sampleTexture(chain, uv, lod, TextureFilter::Trilinear, wrap);
+    const Vec2 axis = ax >= ay ? dUVdx : dUVdy;
+    Vec3 sum(0.0);
+    for (int i = 0; i < n; ++i)
+        sum += sampleTexture(chain, uv + ((i + 0.5) / n - 0.5) * axis, lod,
+                             TextureFilter::Trilinear, wrap);
+    return sum / double(n);
 }
 
 void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& chain,
@@ -175,9 +199,14 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
             if (!chain)
                 return fb.color[i];
             const Vec2 uv = uvAt(face, x, y);
-            const double lod = levelOfDetail(uvAt(face, x + 1, y) - uv, uvAt(face, x, y + 1) - uv,
-                                             chain->levels[0].width, chain->levels[0].height);
-            const Vec3 t = sampleTexture(*chain, uv, lod, options.filter, options.wrap);
+            const Vec2 dx = uvAt(face, x + 1, y) - uv, dy = uvAt(face, x, y + 1) - uv;
+            const Vec3 t =
+                options.filter == TextureFilter::Anisotropic
+                    ? sampleAnisotropic(*chain, uv, dx, dy, options.maxAnisotropy, options.wrap)
+                    : sampleTexture(
+                          *chain, uv,
+                          levelOfDetail(dx, dy, chain->levels[0].width, chain->levels[0].height),
+                          options.filter, options.wrap);
             return options.modulate ? Vec3f(Vec3(fb.color[i]) * t) : Vec3f(t);
         },
         threads, counters);

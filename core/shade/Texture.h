@@ -12,15 +12,19 @@
 namespace rf {
 
 enum class TextureFilter {
-    Nearest,  ///< the texel under the point, at full resolution
-    Bilinear, ///< the four texels around it, weighted by distance, at full resolution
-    Trilinear ///< bilinear in the two mip levels around the level of detail, blended
+    Nearest,   ///< the texel under the point, at full resolution
+    Bilinear,  ///< the four texels around it, weighted by distance, at full resolution
+    Trilinear, ///< bilinear in the two mip levels around the level of detail, blended
+    /// trilinear lookups spread along the footprint's longer axis, at the level of its shorter
+    /// one (see sampleAnisotropic)
+    Anisotropic
 };
 template <> struct ChoiceNames<TextureFilter> {
-    static constexpr std::array<std::pair<TextureFilter, std::string_view>, 3> values{
+    static constexpr std::array<std::pair<TextureFilter, std::string_view>, 4> values{
         {{TextureFilter::Nearest, "nearest"},
          {TextureFilter::Bilinear, "bilinear"},
-         {TextureFilter::Trilinear, "trilinear"}}};
+         {TextureFilter::Trilinear, "trilinear"},
+         {TextureFilter::Anisotropic, "anisotropic"}}};
 };
 
 enum class TextureWrap {
@@ -63,8 +67,19 @@ double levelOfDetail(const Vec2& dUVdx, const Vec2& dUVdy, int width, int height
 Vec3 sampleTexture(const MipChain& chain, Vec2 uv, double lod, TextureFilter filter,
                    TextureWrap wrap);
 
+/// Anisotropic filtering of a pixel whose footprint in the texture is spanned by dUVdx and
+/// dUVdy (the (u, v) steps of one pixel right and one down): with a and b the longer and the
+/// shorter of the two in level-0 texels, N = min(⌈a / b⌉, maxAnisotropy) trilinear lookups at
+/// level of detail log2(a / N), at uv + ((i + ½)/N − ½)·d for i < N, d the longer step; their
+/// mean. A round footprint (a = b) takes one lookup at log2(a): trilinear's, bit for bit. The
+/// footprint of a pixel at a grazing angle is long and thin: trilinear reads the level of its
+/// long side and blurs across the short one, this reads the short side's level N times.
+Vec3 sampleAnisotropic(const MipChain& chain, Vec2 uv, Vec2 dUVdx, Vec2 dUVdy, int maxAnisotropy,
+                       TextureWrap wrap);
+
 struct TextureOptions {
     TextureFilter filter = TextureFilter::Trilinear;
+    int maxAnisotropy = 16; ///< the most lookups of the anisotropic filter
     TextureWrap wrap = TextureWrap::Repeat;
     bool modulate = true;    ///< the lit colour times the texel; false: the texel alone
     bool perspective = true; ///< (u, v) interpolated with 1/w; false: screen-linear (affine)

@@ -47,8 +47,8 @@ void registerTexture(Registry& registry) {
     d.type = "shade.texture";
     d.brief = "framebuffer + screen → framebuffer: a texture (PNG or JPEG: `file`, or each "
               "material's map_Kd) looked up once per visible pixel at the mesh's texture "
-              "coordinates (perspective-correct), nearest, bilinear or trilinear (mip-mapped), "
-              "wrapped by repeat, clamp or mirror";
+              "coordinates (perspective-correct), nearest, bilinear, trilinear (mip-mapped) or "
+              "anisotropic, wrapped by repeat, clamp or mirror";
     d.inputs = {inPort("framebuffer", "framebuffer",
                        "drawn with a G-buffer (visibility.zbuffer with \"gbuffer\": true)"),
                 inPort("mesh", "mesh@screen", "the mesh the visibility drew, with texcoords")};
@@ -61,7 +61,15 @@ void registerTexture(Registry& registry) {
             .readsFile(),
         ParamDecl::choiceOf("filter", TextureFilter::Trilinear,
                             "nearest: one texel; bilinear: four; trilinear: bilinear in the two "
-                            "mip levels around the pixel's level of detail, blended"),
+                            "mip levels around the pixel's level of detail, blended; "
+                            "anisotropic: up to max_anisotropy trilinear lookups along the "
+                            "footprint's longer axis, at the level of its shorter one"),
+        ParamDecl::integer("max_anisotropy", 16,
+                           "anisotropic: the most lookups per pixel (GL's "
+                           "MAX_TEXTURE_MAX_ANISOTROPY; 1 is trilinear)")
+            .atLeast(1)
+            .atMost(64)
+            .readWhen("filter", {"anisotropic"}),
         ParamDecl::choiceOf("wrap", TextureWrap::Repeat,
                             "outside [0, 1]: repeat, clamp to the edge, or mirror"),
         ParamDecl::choice("mode", "modulate", {"modulate", "replace"},
@@ -104,6 +112,8 @@ void registerTexture(Registry& registry) {
             chainOf.push_back(c.get());
         TextureOptions options;
         options.filter = ctx.choice<TextureFilter>("filter");
+        if (options.filter == TextureFilter::Anisotropic)
+            options.maxAnisotropy = int(ctx.integer("max_anisotropy"));
         options.wrap = ctx.choice<TextureWrap>("wrap");
         options.modulate = ctx.string("mode") == "modulate";
         options.perspective = ctx.boolean("perspective_correct");

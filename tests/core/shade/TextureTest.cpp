@@ -162,6 +162,13 @@ TEST(Texture, GrazingCheckerboardAliasesWithoutMipMapsAndConvergesWithThem) {
     const double farN = meanError(TextureFilter::Nearest, horizon + 2, horizon + 14);
     const double farB = meanError(TextureFilter::Bilinear, horizon + 2, horizon + 14);
     const double farT = meanError(TextureFilter::Trilinear, horizon + 2, horizon + 14);
+    const double farA = meanError(TextureFilter::Anisotropic, horizon + 2, horizon + 14);
+    // Between, where a pixel's footprint is long across the depth and short across the floor:
+    // trilinear takes the long side's level and blurs the squares that are still resolved
+    // across; anisotropic takes the short side's, several times along the long one.
+    const int midLo = horizon + 20, midHi = horizon + 60;
+    const double midT = meanError(TextureFilter::Trilinear, midLo, midHi);
+    const double midA = meanError(TextureFilter::Anisotropic, midLo, midHi);
     // Near, a pixel spans few texels: every filter is close. Far, nearest picks one texel of
     // the dozens a pixel covers (about half wrong: error near ½); bilinear averages four
     // neighbours and aliases as much; trilinear reads the level whose texels are the pixel's
@@ -172,6 +179,41 @@ TEST(Texture, GrazingCheckerboardAliasesWithoutMipMapsAndConvergesWithThem) {
     EXPECT_LT(farT, 0.5 * farB);
     EXPECT_LT(farT, 0.5 * farN);
     EXPECT_LT(farT, 0.15);
+    EXPECT_LT(farA, farT);
+    EXPECT_LT(midA, 0.75 * midT);
+    RecordProperty("errors", "near nearest " + std::to_string(nearN) + ", far nearest " +
+                                 std::to_string(farN) + " bilinear " + std::to_string(farB) +
+                                 " trilinear " + std::to_string(farT) + " anisotropic " +
+                                 std::to_string(farA) + "; middle trilinear " +
+                                 std::to_string(midT) + " anisotropic " + std::to_string(midA));
+}
+
+// A round footprint (the same length along x and y) is one trilinear lookup, bit for bit; a
+// footprint four times as long as wide is four lookups at the level of its width, their mean.
+TEST(Texture, AnisotropicIsTrilinearOnARoundFootprintAndAveragesAlongALongOne) {
+    std::vector<uint8_t> texels(64 * 64);
+    for (size_t i = 0; i < texels.size(); ++i)
+        texels[i] = uint8_t((i * 37) % 251);
+    const MipChain chain = buildMipChain(imageOf(64, 64, texels));
+    const Vec2 uv(0.3, 0.6);
+    for (double step : {1.0 / 64, 3.0 / 64, 0.3 / 64}) {
+        const Vec2 dx(step, 0.0), dy(0.0, step);
+        const double lod = levelOfDetail(dx, dy, 64, 64);
+        const Vec3 tri =
+            sampleTexture(chain, uv, lod, TextureFilter::Trilinear, TextureWrap::Repeat);
+        EXPECT_EQ(sampleAnisotropic(chain, uv, dx, dy, 16, TextureWrap::Repeat), tri) << step;
+    }
+    const Vec2 dx(8.0 / 64, 0.0), dy(0.0, 2.0 / 64); // 8 texels by 2: four lookups at level 1
+    Vec3 want(0.0);
+    for (int i = 0; i < 4; ++i)
+        want += sampleTexture(chain, uv + ((i + 0.5) / 4 - 0.5) * dx, 1.0, TextureFilter::Trilinear,
+                              TextureWrap::Repeat);
+    EXPECT_EQ(sampleAnisotropic(chain, uv, dx, dy, 16, TextureWrap::Repeat), want / 4.0);
+    // Capped at 2 lookups: level log2(8 / 2) = 2.
+    want =
+        sampleTexture(chain, uv - 0.25 * dx, 2.0, TextureFilter::Trilinear, TextureWrap::Repeat) +
+        sampleTexture(chain, uv + 0.25 * dx, 2.0, TextureFilter::Trilinear, TextureWrap::Repeat);
+    EXPECT_EQ(sampleAnisotropic(chain, uv, dx, dy, 2, TextureWrap::Repeat), want / 2.0);
 }
 
 TEST(Texture, NoTextureCoordinatesIsABadInput) {
