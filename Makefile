@@ -82,6 +82,14 @@ BENCH_MESA_SECONDS ?= 2
 soak: build
 	$(BUILD)/bin/rasterflow_soak --runs $(SOAK_RUNS)
 
+# The texture filters against llvmpipe's: graphs/tradeoff_texture_filter.json at 960×540, each
+# filter's error against 8 × 8 supersampled nearest lookups and its frame time, both sides.
+bench-mesa-textures: build
+	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \
+	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
+	$(BUILD)/bin/rasterflow_bench_mesa --textures graphs/tradeoff_texture_filter.json --size 960x540 \
+	  --out $(BUILD)/bench-mesa-textures --seconds $(BENCH_MESA_SECONDS)
+
 bench-mesa: build
 	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \
 	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }

@@ -110,6 +110,11 @@ PeerScene peerScene(const Registry& registry, const Graph& full) {
             scene.positions.push_back(float(mesh->positions[v][c]));
             scene.normals.push_back(float(mesh->normals[v][c]));
         }
+    if (mesh->texcoords.size() == mesh->vertexCount())
+        for (const Vec2& uv : mesh->texcoords) {
+            scene.texcoords.push_back(float(uv.x));
+            scene.texcoords.push_back(float(uv.y));
+        }
     scene.indices = mesh->indices;
     scene.faceIds = mesh->faceIds;
     scene.shading = lightingParams["shading"].get<std::string>();
@@ -218,14 +223,21 @@ GLsizei setUpGl(const PeerScene& scene) {
     GLuint buffers[2];
     glGenBuffers(2, buffers);
     const size_t bytes = scene.positions.size() * sizeof(float);
+    const size_t uvBytes = scene.texcoords.size() * sizeof(float);
     glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(2 * bytes), nullptr, GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(2 * bytes + uvBytes), nullptr, GL_STATIC_DRAW);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), scene.positions.data());
     glBufferSubData(GL_ARRAY_BUFFER, GLintptr(bytes), GLsizeiptr(bytes), scene.normals.data());
     glEnableClientState(GL_VERTEX_ARRAY);
     glVertexPointer(3, GL_FLOAT, 0, nullptr);
     glEnableClientState(GL_NORMAL_ARRAY);
     glNormalPointer(GL_FLOAT, 0, reinterpret_cast<const void*>(bytes));
+    if (uvBytes > 0) {
+        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(2 * bytes), GLsizeiptr(uvBytes),
+                        scene.texcoords.data());
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, reinterpret_cast<const void*>(2 * bytes));
+    }
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[1]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(scene.indices.size() * sizeof(uint32_t)),
                  scene.indices.data(), GL_STATIC_DRAW);

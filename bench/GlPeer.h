@@ -33,6 +33,7 @@ RunResult execute(const Registry& registry, const Graph& graph,
 struct PeerScene {
     std::vector<float> positions; ///< xyz per vertex, world space
     std::vector<float> normals;   ///< per vertex, world space
+    std::vector<float> texcoords; ///< u v per vertex, when the mesh has texture coordinates
     std::vector<uint32_t> indices;
     std::vector<uint32_t> faceIds; ///< per triangle: the id RasterFlow's framebuffer shows
     Camera camera;

@@ -11,6 +11,7 @@
 // it as a child process per driver configuration.
 #include "core/Memory.h"
 #include "core/engine/Engine.h"
+#include "core/io/ImageFile.h"
 #include "core/io/Png.h"
 #include "core/io/TextFile.h"
 
@@ -493,10 +494,245 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
               << " and per scene RasterFlow's image (SCENE/image.png) and GL's (SCENE-mesa.png)\n";
 }
 
+// ---------------------------------------------------------------------------------------------
+// Texture filters against llvmpipe's (--textures): the same textured scene, each filter on both
+// sides, the error of each against RasterFlow's 8 × 8 supersampled nearest lookups
+
+const std::vector<std::string> kFilters = {"nearest", "bilinear", "trilinear", "anisotropic"};
+
+/// The graph at width × height (0: as written), with texture.filter and, optionally, the
+/// camera's supersample set.
+rf::Graph textureScene(const fs::path& file, int width, int height, const std::string& filter,
+                       int supersample = 1) {
+    rf::Graph graph = loadScene(file);
+    for (rf::GraphNode& node : graph.nodes) {
+        if (node.type == "scene.camera") {
+            if (width > 0) {
+                node.params["width"] = width;
+                node.params["height"] = height;
+            }
+            node.params["supersample"] = supersample;
+        }
+        if (node.type == "shade.texture")
+            node.params["filter"] = filter;
+    }
+    return graph;
+}
+
+/// Mean |a − b| per channel of two RGBA8 images of one size, in [0, 1].
+double meanByteError(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    if (a.size() != b.size() || a.empty())
+        throw rf::RunError("images of different sizes");
+    double sum = 0;
+    for (size_t i = 0; i < a.size(); i += 4)
+        for (int c = 0; c < 3; ++c)
+            sum += std::abs(int(a[i + size_t(c)]) - int(b[i + size_t(c)]));
+    return sum / (255.0 * 3.0 * double(a.size() / 4));
+}
+
+/// --texture-peer: the textured scene drawn by GL with `filter` (GL_REPLACE, no lighting, the
+/// texture's mip chain built by GL_GENERATE_MIPMAP, repeat wrap); prints "peer MEDIAN MIN
+/// FRAMES", "error E" against the reference PNG, and "renderer ...". Anisotropic is GL's
+/// trilinear with GL_TEXTURE_MAX_ANISOTROPY_EXT at the graph's max_anisotropy; "unsupported"
+/// when the extension is missing.
+int runTexturePeer(const fs::path& graphFile, const std::string& filter, int width, int height,
+                   const fs::path& reference, const fs::path& save, double seconds) {
+    const rf::Graph graph = textureScene(graphFile, width, height, filter);
+    const PeerScene scene = peerScene(registry(), graph);
+    if (scene.texcoords.empty())
+        throw rf::InputError(graph.file + ": the mesh has no texture coordinates");
+    const rf::GraphNode& texture = nodeOfType(graph, "shade.texture");
+    const rf::Json params = rf::effectiveParams(texture, declOf(registry(), texture));
+    if (params["mode"] != "replace" || params["wrap"] != "repeat")
+        throw rf::InputError(graph.file + ": the texture peer draws mode replace, wrap repeat");
+    const fs::path imageFile = graph.dir / params["file"].get<std::string>();
+    const rf::Image image = rf::readImage(imageFile);
+    OsMesa gl(scene.camera.width, scene.camera.height);
+    const GLsizei indexCount = setUpGl(scene);
+    glDisable(GL_LIGHTING);
+    glEnable(GL_TEXTURE_2D);
+    GLuint name = 0;
+    glGenTextures(1, &name);
+    glBindTexture(GL_TEXTURE_2D, name);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_GENERATE_MIPMAP, GL_TRUE);
+    // RasterFlow's row 0 is v = 1 (the top), GL's first row t = 0: rows bottom up.
+    std::vector<uint8_t> rows(image.rgba.size());
+    const size_t pitch = size_t(image.width) * 4;
+    for (int y = 0; y < image.height; ++y)
+        std::copy_n(image.rgba.data() + size_t(image.height - 1 - y) * pitch, pitch,
+                    rows.data() + size_t(y) * pitch);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, rows.data());
+    const bool mip = filter == "trilinear" || filter == "anisotropic";
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    filter == "nearest" ? GL_NEAREST
+                    : mip               ? GL_LINEAR_MIPMAP_LINEAR
+                                        : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                    filter == "nearest" ? GL_NEAREST : GL_LINEAR);
+    if (filter == "anisotropic") {
+        const std::string extensions = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
+        if (extensions.find("GL_EXT_texture_filter_anisotropic") == std::string::npos) {
+            std::cout << "unsupported\n";
+            return 0;
+        }
+        glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT,
+                        GLfloat(params["max_anisotropy"].get<int64_t>()));
+    }
+    glCheck("setting up the texture");
+    double estimate = 0;
+    for (int i = 0; i < 2; ++i)
+        estimate = glFrame(indexCount);
+    const rf::Image ref = rf::readPng(reference);
+    const std::vector<uint8_t> drawn = topDown(gl);
+    std::vector<uint8_t> opaque = drawn;
+    for (size_t i = 3; i < opaque.size(); i += 4)
+        opaque[i] = 255;
+    if (!save.empty()) {
+        rf::Image out;
+        out.width = gl.width();
+        out.height = gl.height();
+        out.rgba = opaque;
+        rf::writePng(save, out);
+    }
+    const int frames = countFor(seconds, estimate, 5);
+    std::vector<double> ms;
+    for (int i = 0; i < frames; ++i)
+        ms.push_back(glFrame(indexCount));
+    glCheck("drawing");
+    std::cout << "renderer " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << "\n";
+    std::cout << "error " << meanByteError(opaque, ref.rgba) << "\n";
+    std::cout << "peer " << rf::median(ms) << " " << *std::min_element(ms.begin(), ms.end()) << " "
+              << frames << std::endl;
+    return 0;
+}
+
+struct TexturePeerResult {
+    bool supported = true;
+    double ms = 0, error = 0;
+};
+
+TexturePeerResult timeTexturePeer(const fs::path& graphFile, const std::string& filter, int threads,
+                                  int width, int height, const fs::path& reference,
+                                  const fs::path& save, double seconds) {
+    const std::string cmd =
+        "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) + " " +
+        shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --texture-peer " +
+        shellQuote(graphFile.string()) + " --filter " + filter + " --size " +
+        std::to_string(width) + "x" + std::to_string(height) + " --reference " +
+        shellQuote(reference.string()) + " --seconds " + std::to_string(seconds) +
+        (save.empty() ? "" : " --save " + shellQuote(save.string()));
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe)
+        throw rf::RunError("cannot start the GL peer: " + cmd);
+    std::string out;
+    char buffer[4096];
+    while (size_t n = fread(buffer, 1, sizeof buffer, pipe))
+        out.append(buffer, n);
+    const int status = pclose(pipe);
+    TexturePeerResult r;
+    bool found = false;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::string key;
+        words >> key;
+        if (key == "unsupported") {
+            r.supported = false;
+            found = true;
+        } else if (key == "error") {
+            words >> r.error;
+        } else if (key == "peer") {
+            double minMs = 0;
+            int frames = 0;
+            words >> r.ms >> minMs >> frames;
+            found = bool(words);
+        } else if (key == "renderer" && line.find("llvmpipe") == std::string::npos) {
+            throw rf::RunError("asked Mesa for llvmpipe, got " + line);
+        }
+    }
+    if (status != 0 || !found)
+        throw rf::RunError("the GL texture peer failed: " + cmd);
+    return r;
+}
+
+/// --textures: every filter through RasterFlow (1 and 2 threads) and llvmpipe (LP_NUM_THREADS
+/// 1 and 2), interleaved; the error of each against RasterFlow's 8 × 8 samples per pixel of
+/// nearest lookups (the pixel's box-filtered texture); a Markdown table on stdout.
+int benchTextures(const fs::path& file, const fs::path& outDir, int width, int height,
+                  double seconds) {
+    fs::create_directories(outDir);
+    // The reference, once.
+    const rf::Graph refGraph = textureScene(file, width, height, "nearest", 8);
+    std::vector<std::string> probes;
+    const rf::Graph refTimed = withoutSinks(registry(), refGraph, probes);
+    rf::ExecOptions once;
+    once.outputDir = outDir;
+    const rf::RunResult refRun = execute(registry(), refTimed, probes, once);
+    auto refFb = std::dynamic_pointer_cast<const rf::Framebuffer>(refRun.values.at(probes.at(0)));
+    const rf::Image refImage = rf::imageFromFramebuffer(*refFb, rf::FramebufferPlane::Color);
+    const fs::path reference = outDir / "reference.png";
+    rf::writePng(reference, refImage);
+    std::ostringstream table;
+    table << "| filter | RasterFlow error | llvmpipe error | RasterFlow 1T ms | llvmpipe 1T ms | "
+             "ratio 1T | RasterFlow 2T ms | llvmpipe 2T ms | ratio 2T |\n"
+          << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const std::string& filter : kFilters) {
+        std::cerr << "== " << filter << "\n";
+        const rf::Graph graph = textureScene(file, width, height, filter);
+        std::vector<std::string> p;
+        const rf::Graph timed = withoutSinks(registry(), graph, p);
+        rf::ValueCache cache;
+        rf::ExecOptions first;
+        first.outputDir = outDir;
+        first.cache = &cache;
+        first.cacheable = isSceneBuilding;
+        const rf::RunResult run = execute(registry(), timed, p, first);
+        auto fb = std::dynamic_pointer_cast<const rf::Framebuffer>(run.values.at(p.at(0)));
+        const rf::Image image = rf::imageFromFramebuffer(*fb, rf::FramebufferPlane::Color);
+        rf::writePng(outDir / ("rasterflow-" + filter + ".png"), image);
+        const double rfError = meanByteError(image.rgba, refImage.rgba);
+        double firstMs = 0;
+        for (const rf::NodeRun& n : run.nodes)
+            if (n.ran && !isSceneBuilding(timed.nodes[size_t(timed.findNode(n.id))]))
+                firstMs += rf::median(n.ms);
+        const int repeat = countFor(seconds, firstMs, 5);
+        const TexturePeerResult gl1 =
+            timeTexturePeer(file, filter, 1, width, height, reference,
+                            outDir / ("llvmpipe-" + filter + ".png"), seconds);
+        const RfTiming rf1 = timeRasterFlow(timed, p, cache, 1, repeat);
+        const TexturePeerResult gl2 =
+            timeTexturePeer(file, filter, 2, width, height, reference, {}, seconds);
+        const RfTiming rf2 = timeRasterFlow(timed, p, cache, 2, repeat);
+        const auto glCell = [](const TexturePeerResult& r, double v) {
+            return r.supported ? fixed(v, 2) : std::string("n/a");
+        };
+        table << "| " << filter << " | " << fixed(rfError, 5) << " | "
+              << (gl1.supported ? fixed(gl1.error, 5) : "not offered") << " | "
+              << fixed(rf1.stagesMs) << " | " << glCell(gl1, gl1.ms) << " | "
+              << (gl1.supported ? fixed(ratio(rf1.stagesMs, gl1.ms)) : "") << " | "
+              << fixed(rf2.stagesMs) << " | " << glCell(gl2, gl2.ms) << " | "
+              << (gl2.supported ? fixed(ratio(rf2.stagesMs, gl2.ms)) : "") << " |\n";
+    }
+    std::cout << "\n"
+              << file.filename().string() << " at " << width << "×" << height << ", " << utcNow()
+              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
+              << table.str();
+    rf::writeFileChecked(outDir / "textures.md", table.str());
+    std::cout << "\nwritten: " << (outDir / "textures.md").string()
+              << ", reference.png and each side's image per filter\n";
+    return 0;
+}
+
 int usage() {
     std::cerr << "usage: rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] "
                  "[--seconds S]\n"
-                 "       rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]\n";
+                 "       rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]\n"
+                 "       rasterflow_bench_mesa --textures GRAPH [--size WxH] [--out DIR] "
+                 "[--seconds S]\n";
     return 2;
 }
 
@@ -505,6 +741,9 @@ int usage() {
 int main(int argc, char** argv) {
     rf::keepFreedMemory();
     fs::path scenesDir = RF_SOURCE_DIR "/bench/scenes", outDir = "bench-mesa", peer, save;
+    fs::path textures, texturePeer, reference;
+    std::string filter = "trilinear";
+    int width = 0, height = 0;
     std::set<std::string> only;
     double seconds = 2.0;
     for (int i = 1; i < argc; ++i) {
@@ -522,7 +761,19 @@ int main(int argc, char** argv) {
             save = value;
         else if (arg == "--seconds")
             seconds = std::atof(value.c_str());
-        else if (arg == "--only") {
+        else if (arg == "--textures")
+            textures = value;
+        else if (arg == "--texture-peer")
+            texturePeer = value;
+        else if (arg == "--filter")
+            filter = value;
+        else if (arg == "--reference")
+            reference = value;
+        else if (arg == "--size") {
+            if (std::sscanf(value.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
+                height < 1 || width > 8192 || height > 8192)
+                return usage();
+        } else if (arg == "--only") {
             std::istringstream names(value);
             for (std::string n; std::getline(names, n, ',');)
                 only.insert(n);
@@ -534,6 +785,10 @@ int main(int argc, char** argv) {
     try {
         if (!peer.empty())
             return runPeer(peer, save, seconds);
+        if (!texturePeer.empty())
+            return runTexturePeer(texturePeer, filter, width, height, reference, save, seconds);
+        if (!textures.empty())
+            return benchTextures(textures, outDir, width, height, seconds);
         // The order of the table: by size within each kind.
         const std::vector<std::string> order = {"sphere5k", "sphere82k", "sphere1m", "grid131k",
                                                 "soup100k"};

@@ -5,6 +5,7 @@
 #include "core/raster/ZBuffer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace rf {
@@ -53,7 +54,9 @@ double wrapTexel(double t, int size, TextureWrap wrap) {
     const double n = double(size);
     switch (wrap) {
     case TextureWrap::Repeat: {
-        const double r = t - n * std::floor(t / n);
+        // t / n, as a product where 1/n is exact (n a power of two: the same double).
+        const double q = (size & (size - 1)) == 0 ? t * (1.0 / n) : t / n;
+        const double r = t - n * std::floor(q);
         return r >= n ? 0.0 : r; // t just below a multiple of n rounds up to n
     }
     case TextureWrap::Clamp: return std::clamp(t, 0.0, std::nextafter(n, 0.0));
@@ -100,13 +103,13 @@ Vec3 bilinear(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
     const Vec2 t = texelCoords(level, uv) - 0.5; // between the centres
     const double fx = std::floor(t.x), fy = std::floor(t.y);
     const double ax = t.x - fx, ay = t.y - fy;
-    const auto at = [&](double x, double y) {
-        const int ix = std::min(level.width - 1, int(wrapTexel(x + 0.5, level.width, wrap)));
-        const int iy = std::min(level.height - 1, int(wrapTexel(y + 0.5, level.height, wrap)));
-        return texel(level, ix, iy);
-    };
-    return (1 - ay) * ((1 - ax) * at(fx, fy) + ax * at(fx + 1, fy)) +
-           ay * ((1 - ax) * at(fx, fy + 1) + ax * at(fx + 1, fy + 1));
+    // The two columns and two rows of the four texels, each wrapped once.
+    const int x0 = std::min(level.width - 1, int(wrapTexel(fx + 0.5, level.width, wrap)));
+    const int x1 = std::min(level.width - 1, int(wrapTexel(fx + 1 + 0.5, level.width, wrap)));
+    const int y0 = std::min(level.height - 1, int(wrapTexel(fy + 0.5, level.height, wrap)));
+    const int y1 = std::min(level.height - 1, int(wrapTexel(fy + 1 + 0.5, level.height, wrap)));
+    return (1 - ay) * ((1 - ax) * texel(level, x0, y0) + ax * texel(level, x1, y0)) +
+           ay * ((1 - ax) * texel(level, x0, y1) + ax * texel(level, x1, y1));
 }
 
 } // namespace
@@ -164,6 +167,62 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& cha
     textureGBuffer(fb, screenMesh, chains, options, threads, counters);
 }
 
+namespace {
+
+/// Which textureGBuffer call a thread's FaceWeights belong to.
+std::atomic<uint64_t> weightsGeneration{0};
+
+/// pixelWeights at many pixels of one triangle, what depends only on the triangle (1/w, the
+/// unsnapped edges) kept from call to call: the same operations in the same order as
+/// pixelWeights, so the same weights. One per thread, valid for one textureGBuffer call.
+struct FaceWeights {
+    uint64_t generation = ~uint64_t(0);
+    size_t face = ~size_t(0);
+    bool usable = false;
+    double invW[3] = {1, 1, 1};
+    UnsnappedWeights unsnapped;
+
+    void at(uint64_t call, const Mesh& m, size_t f, int px, int py, int bits, bool perspective,
+            double b[3]) {
+        if (call != generation || f != face) {
+            pixelWeights(m, f, px, py, bits, perspective, b); // checks the face, and is exact
+            generation = call;
+            face = f;
+            const uint32_t* v = &m.indices[3 * f];
+            const Vec4 &p0 = m.positions[v[0]], &p1 = m.positions[v[1]], &p2 = m.positions[v[2]];
+            invW[0] = invW[1] = invW[2] = 1.0;
+            if (perspective) {
+                invW[0] = 1.0 / p0.w;
+                invW[1] = 1.0 / p1.w;
+                invW[2] = 1.0 / p2.w;
+            }
+            unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+            usable = unsnapped.usable();
+            return;
+        }
+        if (!usable) { // the snapped triangle's weights: pixelWeights' own path
+            pixelWeights(m, f, px, py, bits, perspective, b);
+            return;
+        }
+        double l[3];
+        unsnapped.at(px, py, l);
+        if (perspective) {
+            const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
+            const double inv = 1.0 / (q0 + q1 + q2);
+            l[0] = q0 * inv;
+            l[1] = q1 * inv;
+            l[2] = q2 * inv;
+        }
+        b[0] = l[0];
+        b[1] = l[1];
+        b[2] = l[2];
+    }
+};
+
+thread_local FaceWeights faceWeights;
+
+} // namespace
+
 void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
                     std::span<const MipChain* const> chainOfMaterial, const TextureOptions& options,
                     int threads, DeferredCounters& counters) {
@@ -181,9 +240,10 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
         return material < chainOfMaterial.size() ? chainOfMaterial[material] : nullptr;
     };
     const int bits = fb.gbufferSubpixelBits;
-    const auto uvAt = [&m, &options, bits](size_t face, int x, int y) {
+    const uint64_t call = ++weightsGeneration;
+    const auto uvAt = [&m, &options, bits, call](size_t face, int x, int y) {
         double b[3];
-        pixelWeights(m, face, x, y, bits, options.perspective, b);
+        faceWeights.at(call, m, face, x, y, bits, options.perspective, b);
         const uint32_t* v = &m.indices[3 * face];
         return b[0] * m.texcoords[v[0]] + b[1] * m.texcoords[v[1]] + b[2] * m.texcoords[v[2]];
     };
@@ -192,21 +252,32 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
     // replaced with what it returns; a material without a texture keeps them.
     shadeGBufferPixels(
         fb, m,
-        [&](size_t face, int x, int y, const double*, bool* over) {
+        [&](size_t face, int x, int y, const double* weights, bool* over) {
             const size_t i = size_t(y) * width + size_t(x);
             *over = fb.overflow[i] != 0;
             const MipChain* chain = chainOf(face);
             if (!chain)
                 return fb.color[i];
-            const Vec2 uv = uvAt(face, x, y);
-            const Vec2 dx = uvAt(face, x + 1, y) - uv, dy = uvAt(face, x, y + 1) - uv;
-            const Vec3 t =
-                options.filter == TextureFilter::Anisotropic
-                    ? sampleAnisotropic(*chain, uv, dx, dy, options.maxAnisotropy, options.wrap)
-                    : sampleTexture(
-                          *chain, uv,
-                          levelOfDetail(dx, dy, chain->levels[0].width, chain->levels[0].height),
-                          options.filter, options.wrap);
+            // The pixel's own weights are the G-buffer's (pixelWeights with the visibility's
+            // settings) when the texture interpolates as the visibility did.
+            const uint32_t* v = &m.indices[3 * face];
+            const Vec2 uv = options.perspective == fb.gbufferPerspective
+                                ? weights[0] * m.texcoords[v[0]] + weights[1] * m.texcoords[v[1]] +
+                                      weights[2] * m.texcoords[v[2]]
+                                : uvAt(face, x, y);
+            Vec3 t;
+            if (options.filter == TextureFilter::Nearest ||
+                options.filter == TextureFilter::Bilinear) {
+                t = sampleTexture(*chain, uv, 0.0, options.filter, options.wrap); // level 0 only
+            } else {
+                const Vec2 dx = uvAt(face, x + 1, y) - uv, dy = uvAt(face, x, y + 1) - uv;
+                t = options.filter == TextureFilter::Anisotropic
+                        ? sampleAnisotropic(*chain, uv, dx, dy, options.maxAnisotropy, options.wrap)
+                        : sampleTexture(*chain, uv,
+                                        levelOfDetail(dx, dy, chain->levels[0].width,
+                                                      chain->levels[0].height),
+                                        options.filter, options.wrap);
+            }
             return options.modulate ? Vec3f(Vec3(fb.color[i]) * t) : Vec3f(t);
         },
         threads, counters);
