@@ -167,6 +167,19 @@ std::string shellQuote(const std::string& s) {
     return q + "'";
 }
 
+/// A child process's standard output, and its exit status in `status`.
+std::string runChild(const std::string& cmd, int& status) {
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe)
+        throw rf::RunError("cannot start the GL peer: " + cmd);
+    std::string out;
+    char buffer[4096];
+    while (size_t n = fread(buffer, 1, sizeof buffer, pipe))
+        out.append(buffer, n);
+    status = pclose(pipe);
+    return out;
+}
+
 /// Runs `--peer` in a child process with GALLIUM_DRIVER=driver (and LP_NUM_THREADS=threads).
 PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int threads,
                     const fs::path& saveDir, double seconds) {
@@ -175,14 +188,8 @@ PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int th
                       shellQuote(graphFile.string()) + " --seconds " + std::to_string(seconds);
     if (!saveDir.empty())
         cmd += " --save " + shellQuote(saveDir.string());
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe)
-        throw rf::RunError("cannot start the GL peer: " + cmd);
-    std::string out;
-    char buffer[4096];
-    while (size_t n = fread(buffer, 1, sizeof buffer, pipe))
-        out.append(buffer, n);
-    const int status = pclose(pipe);
+    int status = 0;
+    const std::string out = runChild(cmd, status);
     PeerTiming t;
     std::istringstream lines(out);
     std::string line;
@@ -625,14 +632,8 @@ TexturePeerResult timeTexturePeer(const fs::path& graphFile, const std::string& 
         std::to_string(width) + "x" + std::to_string(height) + " --reference " +
         shellQuote(reference.string()) + " --seconds " + std::to_string(seconds) +
         (save.empty() ? "" : " --save " + shellQuote(save.string()));
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe)
-        throw rf::RunError("cannot start the GL peer: " + cmd);
-    std::string out;
-    char buffer[4096];
-    while (size_t n = fread(buffer, 1, sizeof buffer, pipe))
-        out.append(buffer, n);
-    const int status = pclose(pipe);
+    int status = 0;
+    const std::string out = runChild(cmd, status);
     TexturePeerResult r;
     bool found = false;
     std::istringstream lines(out);

@@ -1312,6 +1312,35 @@ void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpi
     runWeightsScalar(t, invW, px, 1, py, subpixelBits, perspective, &b[0], &b[1], &b[2]);
 }
 
+void PixelWeightsCache::at(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits,
+                           bool perspective, double b[3]) {
+    if (mesh_ != &screenMesh || face != face_ || subpixelBits != bits_ ||
+        perspective != perspective_) {
+        pixelWeights(screenMesh, face, px, py, subpixelBits, perspective, b); // checks the face
+        mesh_ = &screenMesh;
+        face_ = face;
+        bits_ = subpixelBits;
+        perspective_ = perspective;
+        const uint32_t* v = &screenMesh.indices[3 * face];
+        const Vec4 &p0 = screenMesh.positions[v[0]], &p1 = screenMesh.positions[v[1]],
+                   &p2 = screenMesh.positions[v[2]];
+        invW_[0] = invW_[1] = invW_[2] = 1.0;
+        if (perspective) {
+            invW_[0] = 1.0 / p0.w;
+            invW_[1] = 1.0 / p1.w;
+            invW_[2] = 1.0 / p2.w;
+        }
+        unsnapped_.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+        usable_ = unsnapped_.usable();
+        return;
+    }
+    if (!usable_) { // the snapped triangle's weights
+        pixelWeights(screenMesh, face, px, py, subpixelBits, perspective, b);
+        return;
+    }
+    runUnsnappedScalar(unsnapped_, invW_, px, 1, py, perspective, &b[0], &b[1], &b[2]);
+}
+
 void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSettings& settings,
                    const SurfaceShading& shading, ZBufferCounters& counters) {
     ZBufferWorkspace workspace;

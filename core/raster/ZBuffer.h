@@ -118,6 +118,25 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
 void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits,
                   bool perspective, double b[3]);
 
+/// pixelWeights at many pixels: what depends only on the triangle (1/w, the unsnapped edges)
+/// is kept while the same triangle of the same mesh and settings comes again, and the weights
+/// are pixelWeights' own (the same arithmetic). reset() before the mesh may have changed.
+class PixelWeightsCache {
+public:
+    void at(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits, bool perspective,
+            double b[3]);
+    void reset() { mesh_ = nullptr; }
+
+private:
+    const Mesh* mesh_ = nullptr;
+    size_t face_ = 0;
+    int bits_ = 0;
+    bool perspective_ = false;
+    bool usable_ = false;
+    double invW_[3] = {1, 1, 1};
+    UnsnappedWeights unsnapped_;
+};
+
 /// Memory renderZBuffer keeps from one frame to the next (triangle setups, tile bins), so a
 /// frame does not pay for fresh pages. One frame at a time: not shared by concurrent calls.
 class ZBufferWorkspace {

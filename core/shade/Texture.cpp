@@ -169,57 +169,15 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh, const MipChain& cha
 
 namespace {
 
-/// Which textureGBuffer call a thread's FaceWeights belong to.
+/// Which textureGBuffer call a thread's cache belongs to (a mesh freed and another allocated
+/// at its address must not find the old triangle's set-up).
 std::atomic<uint64_t> weightsGeneration{0};
 
-/// pixelWeights at many pixels of one triangle, what depends only on the triangle (1/w, the
-/// unsnapped edges) kept from call to call: the same operations in the same order as
-/// pixelWeights, so the same weights. One per thread, valid for one textureGBuffer call.
-struct FaceWeights {
+struct ThreadWeights {
     uint64_t generation = ~uint64_t(0);
-    size_t face = ~size_t(0);
-    bool usable = false;
-    double invW[3] = {1, 1, 1};
-    UnsnappedWeights unsnapped;
-
-    void at(uint64_t call, const Mesh& m, size_t f, int px, int py, int bits, bool perspective,
-            double b[3]) {
-        if (call != generation || f != face) {
-            pixelWeights(m, f, px, py, bits, perspective, b); // checks the face, and is exact
-            generation = call;
-            face = f;
-            const uint32_t* v = &m.indices[3 * f];
-            const Vec4 &p0 = m.positions[v[0]], &p1 = m.positions[v[1]], &p2 = m.positions[v[2]];
-            invW[0] = invW[1] = invW[2] = 1.0;
-            if (perspective) {
-                invW[0] = 1.0 / p0.w;
-                invW[1] = 1.0 / p1.w;
-                invW[2] = 1.0 / p2.w;
-            }
-            unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
-            usable = unsnapped.usable();
-            return;
-        }
-        if (!usable) { // the snapped triangle's weights: pixelWeights' own path
-            pixelWeights(m, f, px, py, bits, perspective, b);
-            return;
-        }
-        double l[3];
-        unsnapped.at(px, py, l);
-        if (perspective) {
-            const double q0 = l[0] * invW[0], q1 = l[1] * invW[1], q2 = l[2] * invW[2];
-            const double inv = 1.0 / (q0 + q1 + q2);
-            l[0] = q0 * inv;
-            l[1] = q1 * inv;
-            l[2] = q2 * inv;
-        }
-        b[0] = l[0];
-        b[1] = l[1];
-        b[2] = l[2];
-    }
+    PixelWeightsCache cache;
 };
-
-thread_local FaceWeights faceWeights;
+thread_local ThreadWeights threadWeights;
 
 } // namespace
 
@@ -243,7 +201,11 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
     const uint64_t call = ++weightsGeneration;
     const auto uvAt = [&m, &options, bits, call](size_t face, int x, int y) {
         double b[3];
-        faceWeights.at(call, m, face, x, y, bits, options.perspective, b);
+        if (threadWeights.generation != call) {
+            threadWeights.cache.reset();
+            threadWeights.generation = call;
+        }
+        threadWeights.cache.at(m, face, x, y, bits, options.perspective, b);
         const uint32_t* v = &m.indices[3 * face];
         return b[0] * m.texcoords[v[0]] + b[1] * m.texcoords[v[1]] + b[2] * m.texcoords[v[2]];
     };
