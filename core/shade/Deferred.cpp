@@ -45,6 +45,7 @@ void shadeGBufferPixels(Framebuffer& fb, const Mesh& screenMesh, const PixelShad
     parallelFor(
         rows, threads,
         [&](size_t begin, size_t end) {
+            PixelWeightsCache weights; // one triangle's set-up across its pixels
             for (size_t y = begin; y < end; ++y) {
                 DeferredCounters& c = perRow[y];
                 for (size_t x = 0; x < width; ++x) {
@@ -55,8 +56,8 @@ void shadeGBufferPixels(Framebuffer& fb, const Mesh& screenMesh, const PixelShad
                         continue;
                     }
                     double b[3];
-                    pixelWeights(screenMesh, size_t(face), int(x), int(y), fb.gbufferSubpixelBits,
-                                 fb.gbufferPerspective, b);
+                    weights.at(screenMesh, size_t(face), int(x), int(y), fb.gbufferSubpixelBits,
+                               fb.gbufferPerspective, b);
                     bool over = false;
                     fb.color[i] = shade(size_t(face), int(x), int(y), b, &over);
                     fb.overflow[i] = over ? 1 : 0;
