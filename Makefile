@@ -5,6 +5,8 @@
 # make soak: every graph in graphs/ rendered 300 times in one process: bytes identical, peak
 #            RSS flat after warm-up (within 5 %), the value cache within its bound.
 # make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
+# make bench-composite: the sort-last composite over MPI for 1 … COMPOSITE_RANKS ranks, time and
+#            bytes per rank against the cost model (README, "Rendering on several machines").
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -20,7 +22,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-mesa tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-mesa bench-composite tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -77,6 +79,17 @@ bench-mesa: build
 	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
 	$(BUILD)/bin/rasterflow_bench_mesa --scenes bench/scenes --out $(BUILD)/bench-mesa \
 	  --seconds $(BENCH_MESA_SECONDS)
+
+COMPOSITE_RANKS ?= 4
+COMPOSITE_SIZES ?= 640x480,1280x720,1920x1080
+bench-composite: build
+	@test -x $(BUILD)/bin/rasterflow_bench_composite || { \
+	  echo "error: $(BUILD)/bin/rasterflow_bench_composite was not built (needs libopenmpi-dev)" >&2; exit 2; }
+	@for n in $$(seq 1 $(COMPOSITE_RANKS)); do \
+	  mpirun --oversubscribe $$( [ "$$(id -u)" = 0 ] && echo --allow-run-as-root ) -np $$n \
+	    $(BUILD)/bin/rasterflow_bench_composite --sizes $(COMPOSITE_SIZES) | \
+	    { [ $$n = 1 ] && cat || tail -n +3; } || exit 1; \
+	done
 
 # Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/).
 tradeoffs: build

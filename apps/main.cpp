@@ -1,5 +1,6 @@
 // rasterflow: run, check, explain and list RasterFlow graphs.
 #include "apps/Commands.h"
+#include "apps/Distributed.h"
 #include "apps/VtkCommands.h"
 #include "apps/Compare.h"
 #include "apps/Report.h"
@@ -13,6 +14,7 @@
 #include <csignal>
 
 #include <iostream>
+#include <optional>
 
 namespace {
 
@@ -229,7 +231,17 @@ int main(int argc, char** argv) {
 
     const std::string commandLine = rf::cli::commandLineText(argc, argv);
     run.commandLine = compare.commandLine = report.commandLine = commandLine;
+    // Started by mpirun: `run` renders sort-last over the ranks (MPI from here to the end of
+    // main, so the error handlers below still run inside it).
+    std::optional<rf::cli::MpiSession> mpi;
     try {
+        if (*runCmd && rf::cli::launcherWorldSize() > 0 &&
+            (rf::cli::builtWithMpi() || rf::cli::launcherWorldSize() > 1)) {
+            mpi.emplace();
+            if (rf::cli::builtWithMpi() && !mpi->active())
+                throw rf::RunError("error: started by mpirun, but MPI_Init failed");
+            return rf::cli::distributedRunCommand(run, std::cout, *mpi);
+        }
         if (*reportCmd)
             return rf::cli::reportCommand(report, std::cout);
         if (*runCmd)

@@ -5,7 +5,7 @@ rasterflow_add_plugin(rfplugin_bench SOURCES BenchPlugin.cpp ShrinkTriangles.cpp
 # rasterflow_bench: the Google Benchmark cases (every other .cpp here).
 find_package(benchmark)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER bench_sources EXCLUDE REGEX "/(BenchPlugin|ShrinkTriangles|MesaPeer|GlPeer)\\.cpp$")
+list(FILTER bench_sources EXCLUDE REGEX "/(BenchPlugin|ShrinkTriangles|MesaPeer|GlPeer|CompositeBench)\\.cpp$")
 if(bench_sources AND benchmark_FOUND)
   add_executable(rasterflow_bench ${bench_sources})
   target_link_libraries(rasterflow_bench PRIVATE RasterFlow::core RasterFlow::warnings
@@ -19,6 +19,17 @@ if(bench_sources AND benchmark_FOUND)
     target_link_libraries(rasterflow_bench PRIVATE embree)
     target_compile_definitions(rasterflow_bench PRIVATE RF_WITH_EMBREE=1)
   endif()
+endif()
+
+# rasterflow_bench_composite (make bench-composite, under mpirun): the sort-last composite's time
+# and bytes per rank against the cost model.
+if(RASTERFLOW_WITH_MPI)
+  add_executable(rasterflow_bench_composite CompositeBench.cpp
+                 ${PROJECT_SOURCE_DIR}/apps/MpiComposite.cpp)
+  target_link_libraries(rasterflow_bench_composite PRIVATE RasterFlow::core RasterFlow::warnings
+                        MPI::MPI_C)
+  # The C API only: mpi.h would otherwise pull in OpenMPI's deprecated C++ bindings.
+  target_compile_definitions(rasterflow_bench_composite PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
 # rasterflow_bench_mesa (make bench-mesa): the scenes through RasterFlow and through Mesa's

@@ -94,7 +94,7 @@ size_t Camera::bytes() const { return sizeof(*this); }
 
 size_t Framebuffer::bytes() const {
     return sizeof(*this) + arrayBytes(color) + arrayBytes(depth) + arrayBytes(primId) +
-           arrayBytes(overflow) + arrayBytes(triangle);
+           arrayBytes(overflow) + arrayBytes(triangle) + arrayBytes(hitInvW);
 }
 
 size_t Image::bytes() const { return sizeof(*this) + arrayBytes(rgba); }

@@ -223,6 +223,10 @@ struct Framebuffer : Value {
     /// (core/raster/ZBuffer.h) gives every pixel's interpolation weights exactly as the
     /// visibility computed them, so a shade.* node can shade after visibility.
     std::vector<int32_t> triangle;
+    /// visibility.raycast's first ordering key per pixel: the hit's interpolated 1/w (0 where
+    /// no ray hit); empty for the other stages. A sort-last composite of ray-cast pieces orders
+    /// by it before depth, as the ray caster does (core/raster/Composite.h).
+    std::vector<double> hitInvW;
     int gbufferSubpixelBits = 8;    ///< the visibility's subpixel_bits
     bool gbufferPerspective = true; ///< the visibility's perspective_correct
     Framebuffer() = default;

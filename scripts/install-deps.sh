@@ -10,6 +10,7 @@ packages=(
   libvtk9-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev            # make bench-mesa: Mesa's GL (llvmpipe, softpipe) as the peer
   libembree-dev             # visibility.embree: Intel Embree 3 beside the textbook ray caster
+  libopenmpi-dev openmpi-bin  # mpirun -np N rasterflow run: sort-last rendering over MPI
   assimp-testmodels
   graphviz                  # rasterflow explain --svg (dot -Tsvg)
   chromium                  # tests of report.html in a real browser (headless)

@@ -39,7 +39,8 @@ set_target_properties(rfplugin_testfiles PROPERTIES LIBRARY_OUTPUT_DIRECTORY
 add_dependencies(rasterflow_tests rasterflow rfplugin_nodes rfplugin_example rfplugin_testfiles)
 target_compile_definitions(rasterflow_tests PRIVATE RF_BUILD_DIR="${PROJECT_BINARY_DIR}"
   RF_PROJECT_VERSION="${PROJECT_VERSION}"
-  RF_WITH_VTK=$<BOOL:${RASTERFLOW_WITH_VTK}>)
+  RF_WITH_VTK=$<BOOL:${RASTERFLOW_WITH_VTK}>
+  RF_WITH_MPI=$<BOOL:${RASTERFLOW_WITH_MPI}> RF_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 
 if(RASTERFLOW_WITH_VTK)
   add_subdirectory(vtk)

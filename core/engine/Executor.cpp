@@ -143,8 +143,12 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             return std::vector<Diagnostic>{{node.loc, who + message}};
         };
         std::map<std::string, std::vector<ValuePtr>> inputs;
-        for (auto& in : links.incoming[size_t(i)])
-            inputs[in.link->to.port].push_back(values.at(in.link->from.str()));
+        for (auto& in : links.incoming[size_t(i)]) {
+            ValuePtr value = values.at(in.link->from.str());
+            if (options.adaptInput)
+                value = options.adaptInput(i, in.link->to.port, std::move(value));
+            inputs[in.link->to.port].push_back(std::move(value));
+        }
         const Json params = effectiveParams(node, *decl);
         // The planner decides before the cache is asked: its decision is part of the key.
         std::optional<Shortcut> shortcut;
@@ -220,6 +224,15 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 run.notes.insert(run.notes.end(), ctx.notes().begin(), ctx.notes().end());
             }
             outputs = ctx.outputs();
+        }
+        if (options.adaptOutputs) {
+            try {
+                options.adaptOutputs(i, outputs);
+            } catch (const InputError& e) {
+                throw InputError(fail(e.what()));
+            } catch (const std::exception& e) {
+                throw RunError(fail(e.what()).front().str());
+            }
         }
         publish(outputs);
         if (cached)

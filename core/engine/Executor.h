@@ -69,6 +69,13 @@ struct ExecOptions {
     bool noPrune = false; ///< never take a planner shortcut
     /// Called before each node that runs: how many of the `total` running nodes are done.
     std::function<void(size_t done, size_t total, const GraphNode& node)> progress;
+    /// When set, the value a link brings to input `port` of node `node` (its index) is
+    /// replaced by what this returns, before the node runs (a sort-last run cuts each rank's
+    /// share of the faces here).
+    std::function<ValuePtr(int node, const std::string& port, ValuePtr value)> adaptInput;
+    /// When set, called with a node's outputs after it ran, before anything reads them (a
+    /// sort-last run composites framebuffers here); it may replace them.
+    std::function<void(int node, std::map<std::string, ValuePtr>& outputs)> adaptOutputs;
 };
 
 struct NodeRun {

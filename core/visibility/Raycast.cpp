@@ -599,6 +599,7 @@ void traceTile(const Bvh& bvh, const PixelRect& tile, const Mesh& mesh, Framebuf
             fb.depth[i] = h.depth;
             fb.primId[i] = primIdOf(mesh, h.face);
             fb.overflow[i] = overflow ? 1 : 0;
+            fb.hitInvW[i] = h.invW;
         }
 }
 
@@ -657,6 +658,9 @@ void renderRaycast(const Mesh& mesh, Framebuffer& fb, const RaycastSettings& set
         throw InputError("raycast: leaf size must be in [1, " +
                          std::to_string(kMaxRaycastLeafSize) + "], got " +
                          std::to_string(settings.leafSize));
+    // 1/w of each hit beside its depth (0: none), for a sort-last composite of pieces.
+    if (fb.hitInvW.size() != fb.depth.size())
+        fb.hitInvW.assign(fb.depth.size(), 0.0);
     RaycastCounters c;
     const size_t faces = mesh.triangleCount();
     c.trianglesIn = faces;

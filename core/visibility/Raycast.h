@@ -78,8 +78,9 @@ RayHit castRayBruteForce(const Mesh& screenMesh, int x, int y);
 /// For every pixel, the nearest triangle whose closed area holds the pixel centre (see
 /// pointInScreenTriangle) and whose depth there is in [0,1]: nearest = largest perspective-correct
 /// 1/w (Σ λ_i / w_i), then smallest depth (orthographic cameras have w = 1), then lowest face
-/// index. Writes colour = shade(face, b), depth (screen-linear, unquantized), primId and
-/// overflow; other pixels keep fb's contents.
+/// index. Writes colour = shade(face, b), depth (screen-linear, unquantized), primId,
+/// overflow and hitInvW (the hit's 1/w; the plane is made, zero, when fb has none); other
+/// pixels keep fb's contents.
 /// Candidates come from a bounding volume hierarchy over the triangles' pixel boxes and 1/w
 /// ranges (binned SAH on centroids, the cost of a box its pixel count: the share of rays that
 /// enter it). Rays go in 8×8 tiles that share one front-to-back traversal (the child with the

@@ -1,0 +1,43 @@
+// `mpirun -np N rasterflow run GRAPH`: sort-last rendering over MPI. Each rank keeps its share
+// of the triangles, the visibility framebuffers are depth-composited by binary swap and
+// gathered to rank 0, which runs the rest of the graph and writes the output.
+#pragma once
+
+#include "apps/Commands.h"
+
+#include <iosfwd>
+
+namespace rf::cli {
+
+/// The number of processes of the MPI job this process was started in (OpenMPI's mpirun or
+/// a PMIx launcher), or 0 when it was not started by one.
+int launcherWorldSize();
+
+/// MPI for the life of main: initialised (threads funneled: only the main thread calls MPI)
+/// when the process was started by mpirun and the build has MPI, finalised at the end.
+class MpiSession {
+public:
+    MpiSession();
+    ~MpiSession();
+    MpiSession(const MpiSession&) = delete;
+    MpiSession& operator=(const MpiSession&) = delete;
+    bool active() const { return active_; }
+    int rank() const { return rank_; }
+    int size() const { return size_; }
+
+private:
+    bool active_ = false;
+    int rank_ = 0;
+    int size_ = 1;
+};
+
+/// Whether this build can render over MPI (RASTERFLOW_WITH_MPI).
+bool builtWithMpi();
+
+/// `run` over the ranks of `mpi` (active). Errors found before running (graph, params, output
+/// folder) are printed once, by the lowest rank that found one, and every rank returns its exit
+/// code; an error while running is printed by the rank that met it, which then stops every
+/// rank (MPI_Abort with the exit code), the unfinished output removed.
+int distributedRunCommand(const RunOptions& options, std::ostream& out, const MpiSession& mpi);
+
+} // namespace rf::cli

@@ -1,0 +1,29 @@
+// The build without MPI: a run started by mpirun with several ranks is refused.
+#include "apps/Distributed.h"
+
+#include "core/Error.h"
+
+#include <cstdlib>
+#include <string>
+
+namespace rf::cli {
+
+int launcherWorldSize() {
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
+        if (const char* v = std::getenv(name))
+            return std::atoi(v);
+    return 0;
+}
+
+MpiSession::MpiSession() = default;
+MpiSession::~MpiSession() = default;
+
+bool builtWithMpi() { return false; }
+
+int distributedRunCommand(const RunOptions&, std::ostream&, const MpiSession&) {
+    throw InputError("error: this rasterflow was built without MPI (RASTERFLOW_WITH_MPI=OFF or "
+                     "no libopenmpi-dev when it was configured): it cannot render over several "
+                     "ranks; run it without mpirun");
+}
+
+} // namespace rf::cli

@@ -1,0 +1,34 @@
+// framebuffer on every rank → framebuffer on rank 0: the binary-swap composite of
+// core/raster/Composite.h carried out over MPI, then the gather.
+#pragma once
+
+#include "core/raster/Composite.h"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <memory>
+
+namespace rf::cli {
+
+/// What one rank did in compositeOverRanks.
+struct CompositeTraffic {
+    double compositeMs = 0; ///< fold and swap rounds: sends, receives and merges
+    double gatherMs = 0;    ///< the final gather to rank 0
+    uint64_t bytesSent = 0;
+    uint64_t bytesReceived = 0;
+    int swapRounds = 0;
+    int foldTo = -1, foldFrom = -1; ///< as CompositePlan
+    CompositeTraffic& operator+=(const CompositeTraffic& o);
+};
+
+/// Composites the framebuffers `fb` of every rank of `comm` (rank r's drawn from the r-th run of
+/// consecutive triangles) as compositePlan says and gathers the result: rank 0 gets the
+/// framebuffer one pass over all triangles would draw, the other ranks nullptr. Collective:
+/// every rank calls it with framebuffers of one size. Throws RunError for framebuffers of
+/// different sizes or a message beyond MPI's int count.
+std::shared_ptr<Framebuffer> compositeOverRanks(MPI_Comm comm, const Framebuffer& fb,
+                                                const CompositeRule& rule,
+                                                CompositeTraffic& traffic);
+
+} // namespace rf::cli

@@ -1,0 +1,230 @@
+// `mpirun -np K rasterflow run`: for K = 1 … 4 every file a run writes (images, the exact depth
+// and id planes of sink.image's raw output, probes) is byte-identical to the single-process
+// run's, for graphs with odd face counts, ties, clipping, ray casting and stages that run on
+// rank 0 alone; stats.json's per-rank traffic matches the binary-swap cost model; a failing
+// rank stops every rank and leaves no output; an error before running is printed once.
+#include "tests/Requires.h"
+#include "tests/TempDirTest.h"
+#include "tests/cli/RunProcess.h"
+
+#include "core/engine/Json.h"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace rf {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool mpiBuilt() { return RF_WITH_MPI != 0 && fs::exists(RF_MPIEXEC); }
+
+// mpirun -np K with the options a test machine needs: more ranks than cores, root in CI
+// containers, and the leak suppressions of OpenMPI's own allocations under LeakSanitizer.
+test::ProcessResult mpirun(int ranks, const std::vector<std::string>& args) {
+    std::vector<std::string> all{"--oversubscribe", "-np", std::to_string(ranks)};
+    if (::geteuid() == 0)
+        all.push_back("--allow-run-as-root");
+    all.insert(all.end(), {"-x", "LSAN_OPTIONS=suppressions=" + std::string(RF_SOURCE_DIR) +
+                                     "/tests/cli/mpi-lsan.supp:print_suppressions=0"});
+    all.push_back(test::rasterflowExe());
+    all.insert(all.end(), args.begin(), args.end());
+    return test::runProcess(RF_MPIEXEC, all, RF_SOURCE_DIR, 300);
+}
+
+// Every file under `dir` but stats.json and report.html, by relative path, with its bytes.
+std::map<std::string, std::string> outputFiles(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (!entry.is_regular_file())
+            continue;
+        const std::string rel = fs::relative(entry.path(), dir).string();
+        if (rel == "stats.json" || rel == "report.html")
+            continue;
+        files[rel] = test::readText(entry.path());
+    }
+    return files;
+}
+
+struct MpiCase {
+    std::string name;
+    std::string graph;
+    std::vector<std::string> args;
+};
+
+// --set SINK.raw=true for each sink.image that shows a framebuffer, --probe for each
+// visibility node: the exact depth and id planes and the probes' images join the comparison.
+std::vector<std::string> planeArgs(const std::string& graphFile) {
+    std::vector<std::string> args;
+    const Json graph = Json::parse(test::readText(fs::path(RF_SOURCE_DIR) / graphFile));
+    std::map<std::string, std::string> typeOf;
+    for (auto& [id, node] : graph["nodes"].items())
+        typeOf[id] = node["type"].get<std::string>();
+    for (auto& link : graph["links"]) {
+        const std::string from = link[0].get<std::string>(), to = link[1].get<std::string>();
+        const std::string src = from.substr(0, from.find('.')), dst = to.substr(0, to.find('.'));
+        if (typeOf[dst] == "sink.image" && typeOf[src].rfind("visibility.", 0) == 0)
+            args.insert(args.end(), {"--set", dst + ".raw=true"});
+    }
+    for (auto& [id, type] : typeOf)
+        if (type.rfind("visibility.", 0) == 0)
+            args.insert(args.end(), {"--probe", id + ".framebuffer"});
+    return args;
+}
+
+class MpiRunTest : public test::TempDirTest, public ::testing::WithParamInterface<MpiCase> {};
+
+TEST_P(MpiRunTest, EveryRankCountWritesTheBytesOfOneProcess) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun: install libopenmpi-dev and "
+                           "openmpi-bin (scripts/install-deps.sh) and reconfigure");
+    const MpiCase& c = GetParam();
+    std::vector<std::string> args{"run", c.graph, "-q"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const std::vector<std::string> planes = planeArgs(c.graph);
+    args.insert(args.end(), planes.begin(), planes.end());
+    std::vector<std::string> single = args;
+    single.insert(single.end(), {"-o", tmp("single")});
+    const test::ProcessResult one = test::runProcess(test::rasterflowExe(), single, RF_SOURCE_DIR,
+                                                     300);
+    ASSERT_EQ(one.exitCode, 0) << test::describe(one);
+    const auto reference = outputFiles(tmp("single"));
+    ASSERT_FALSE(reference.empty());
+    for (int ranks = 1; ranks <= 4; ++ranks) {
+        std::vector<std::string> distributed = args;
+        const std::string dir = tmp("np" + std::to_string(ranks));
+        distributed.insert(distributed.end(), {"-o", dir});
+        const test::ProcessResult r = mpirun(ranks, distributed);
+        ASSERT_EQ(r.exitCode, 0) << ranks << " ranks: " << test::describe(r);
+        const auto files = outputFiles(dir);
+        std::vector<std::string> names, expected;
+        for (auto& [name, bytes] : files)
+            names.push_back(name);
+        for (auto& [name, bytes] : reference)
+            expected.push_back(name);
+        EXPECT_EQ(names, expected) << ranks << " ranks";
+        for (auto& [name, bytes] : reference)
+            if (files.count(name)) {
+                EXPECT_TRUE(files.at(name) == bytes)
+                    << ranks << " ranks: " << name << " differs from the single-process run";
+            }
+        const Json stats = Json::parse(test::readText(fs::path(dir) / "stats.json"));
+        ASSERT_TRUE(stats.contains("mpi"));
+        EXPECT_EQ(stats["mpi"]["ranks"], ranks);
+        EXPECT_EQ(stats["mpi"]["per_rank"].size(), size_t(ranks));
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Graphs, MpiRunTest,
+    ::testing::Values(
+        // 97 × 47 × 2 = 9118 triangles: not a multiple of 3 or 4.
+        MpiCase{"TorusOddFaceCount", "graphs/default.json", {"--set", "mesh.segments=[97,47]"}},
+        MpiCase{"TorusRaycast",
+                "graphs/default.json",
+                {"--set", "mesh.segments=[97,47]", "--swap", "visibility=visibility.raycast"}},
+        MpiCase{"TorusLequalUnorm16",
+                "graphs/default.json",
+                {"--set", "visibility.compare=lequal", "--set", "visibility.depth_format=unorm16",
+                 "--threads", "2"}},
+        MpiCase{"LectureDecimalDepthTies", "graphs/depth_decimal.json", {}},
+        MpiCase{"ZFightUnorm16", "tests/cli/graphs/zfight.json", {}},
+        MpiCase{"FourVisibilityMethods", "graphs/visibility_ab.json", {}},
+        MpiCase{"NearPlaneClipping", "graphs/clip_near_plane.json", {}},
+        MpiCase{"Instancing", "graphs/instancing.json", {}},
+        MpiCase{"PolygonOffset", "graphs/polygon_offset.json", {}},
+        MpiCase{"ResolveAfterComposite", "graphs/tradeoff_antialiasing.json", {}},
+        MpiCase{"GBufferOnRankZero", "graphs/tradeoff_texture_filter.json", {}}),
+    [](const auto& test) { return test.param.name; });
+
+class MpiStatsTest : public test::TempDirTest {};
+
+// Per rank of a binary swap over P = 2^k ranks: (1 − 1/P) of the image sent in the rounds; the
+// gather adds each rank's 1/P; all ranks together send what they receive.
+TEST_F(MpiStatsTest, TrafficFollowsTheCostModel) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    for (int ranks : {2, 3, 4}) {
+        const std::string dir = tmp("np" + std::to_string(ranks));
+        const test::ProcessResult r =
+            mpirun(ranks, {"run", "graphs/default.json", "-q", "-o", dir});
+        ASSERT_EQ(r.exitCode, 0) << test::describe(r);
+        const Json mpi = Json::parse(test::readText(fs::path(dir) / "stats.json"))["mpi"];
+        ASSERT_EQ(mpi["composites"].size(), 1u);
+        const double pixels = mpi["composites"][0]["pixels"].get<double>();
+        const double bpp = mpi["composites"][0]["bytes_per_pixel"].get<double>();
+        EXPECT_EQ(bpp, 25.0);
+        EXPECT_EQ(mpi["composites"][0]["cut_at"], "lighting.mesh");
+        const int p = ranks == 3 ? 2 : ranks;
+        double sent = 0, received = 0, triangles = 0;
+        for (auto& rank : mpi["per_rank"]) {
+            sent += rank["bytes_sent"].get<double>();
+            received += rank["bytes_received"].get<double>();
+            triangles += rank["triangles"].get<double>();
+            const int id = rank["rank"].get<int>();
+            const bool folded = ranks == 3 && id == 1;
+            const double swap = folded ? pixels * bpp : pixels * bpp * (1.0 - 1.0 / p);
+            const double gather = folded || id == 0 ? 0.0 : pixels * bpp / p;
+            EXPECT_NEAR(rank["bytes_sent"].get<double>(), swap + gather, 2 * bpp)
+                << ranks << " ranks, rank " << id;
+            EXPECT_EQ(rank["swap_rounds"].get<int>(), folded ? 0 : (p == 4 ? 2 : 1));
+        }
+        EXPECT_EQ(sent, received);
+        EXPECT_EQ(triangles, 96.0 * 48.0 * 2.0);
+    }
+}
+
+class MpiFailureTest : public test::TempDirTest {};
+
+// A sink fails while the other ranks wait: every rank stops with that rank's message, exit 1,
+// and neither the output folder nor its staging folder is left.
+TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    // Two sinks: "x/a.png" makes folder x, then writing the file "x" fails (on rank 0).
+    const std::string graph = writeFile("two_sinks.json", [] {
+        Json g = Json::parse(test::readText(fs::path(RF_SOURCE_DIR) / "graphs/default.json"));
+        g["nodes"]["mesh"]["params"]["segments"] = {24, 12};
+        g["nodes"]["image"]["params"]["file"] = "x/a.png";
+        g["nodes"]["image2"] = {{"type", "sink.image"}, {"params", {{"file", "x"}}}};
+        g["links"].push_back({"visibility.framebuffer", "image2.image"});
+        return g.dump(2);
+    }());
+    const std::string failing = tmp("failing");
+    const test::ProcessResult f = mpirun(3, {"run", graph, "-q", "-o", failing});
+    EXPECT_EQ(f.exitCode, 1) << test::describe(f);
+    EXPECT_NE(f.err.find("rank 0 of 3"), std::string::npos) << test::describe(f);
+    EXPECT_NE(f.err.find("image2"), std::string::npos) << test::describe(f);
+    EXPECT_FALSE(fs::exists(failing));
+    for (auto& entry : fs::directory_iterator(tmp("")))
+        EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
+            << entry.path();
+}
+
+// An error found before running is printed once, not once per rank, with exit 2.
+TEST_F(MpiFailureTest, ABadGraphIsReportedOnceWithExitTwo) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const test::ProcessResult r = mpirun(3, {"run", "graphs/default.json", "-q", "-o",
+                                             tmp("out"), "--set", "visibility.compare=closest"});
+    EXPECT_EQ(r.exitCode, 2) << test::describe(r);
+    const std::string what = "param \"compare\"";
+    const size_t first = r.err.find(what);
+    ASSERT_NE(first, std::string::npos) << test::describe(r);
+    EXPECT_EQ(r.err.find(what, first + 1), std::string::npos) << test::describe(r);
+    EXPECT_FALSE(fs::exists(tmp("out")));
+}
+
+// A sweep is one process's work: refused over several ranks.
+TEST_F(MpiFailureTest, SweepIsRefused) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const test::ProcessResult r = mpirun(2, {"run", "graphs/default.json", "-q", "-o", tmp("out"),
+                                             "--sweep", "model.rotate_deg=[0,0,0],[0,10,0]"});
+    EXPECT_EQ(r.exitCode, 2) << test::describe(r);
+    EXPECT_NE(r.err.find("not rendered over MPI"), std::string::npos) << test::describe(r);
+}
+
+} // namespace
+} // namespace rf
