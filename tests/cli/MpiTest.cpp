@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace rf {
 namespace {
@@ -184,12 +185,13 @@ class MpiFailureTest : public test::TempDirTest {};
 // and neither the output folder nor its staging folder is left.
 TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
-    // Two sinks: "x/a.png" makes folder x, then writing the file "x" fails (on rank 0).
+    // Two sinks: "x.png/a.png" makes folder x.png, then writing the file "x.png" fails (on
+    // rank 0, while the other ranks wait for it).
     const std::string graph = writeFile("two_sinks.json", [] {
         Json g = Json::parse(test::readText(fs::path(RF_SOURCE_DIR) / "graphs/default.json"));
         g["nodes"]["mesh"]["params"]["segments"] = {24, 12};
-        g["nodes"]["image"]["params"]["file"] = "x/a.png";
-        g["nodes"]["image2"] = {{"type", "sink.image"}, {"params", {{"file", "x"}}}};
+        g["nodes"]["image"]["params"]["file"] = "x.png/a.png";
+        g["nodes"]["image2"] = {{"type", "sink.image"}, {"params", {{"file", "x.png"}}}};
         g["links"].push_back({"visibility.framebuffer", "image2.image"});
         return g.dump(2);
     }());
@@ -201,6 +203,34 @@ TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     EXPECT_FALSE(fs::exists(failing));
     for (auto& entry : fs::directory_iterator(tmp("")))
         EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
+            << entry.path();
+}
+
+// Rank 2 of 3 meets a broken mesh file while running (mpirun's second app context gives it
+// another path): it reports, every rank stops with its exit code, rank 0's unfinished output is
+// removed.
+TEST_F(MpiFailureTest, ANonRootRankFailingStopsRankZero) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const std::string dir = tmp("out");
+    std::vector<std::string> args{"--oversubscribe"};
+    if (::geteuid() == 0)
+        args.push_back("--allow-run-as-root");
+    const std::string bad = std::string(RF_SOURCE_DIR) + "/tests/data/meshes/bad_index.obj";
+    for (const std::string& part :
+         {std::string("-np 2 RF run graphs/model.json -q -o ") + dir,
+          std::string(": -np 1 RF run graphs/model.json -q -o ") + dir + " --set mesh.path=\"" +
+              bad + "\""}) {
+        std::istringstream words(part);
+        for (std::string w; words >> w;)
+            args.push_back(w == "RF" ? test::rasterflowExe() : w);
+    }
+    const test::ProcessResult r = test::runProcess(RF_MPIEXEC, args, RF_SOURCE_DIR, 300);
+    EXPECT_EQ(r.exitCode, 2) << test::describe(r);
+    EXPECT_NE(r.err.find("rank 2 of 3"), std::string::npos) << test::describe(r);
+    EXPECT_NE(r.err.find("face index 7 is out of range"), std::string::npos) << test::describe(r);
+    EXPECT_FALSE(fs::exists(dir));
+    for (auto& entry : fs::directory_iterator(tmp("")))
+        EXPECT_EQ(entry.path().filename().string().find(".out.partial-"), std::string::npos)
             << entry.path();
 }
 
