@@ -166,7 +166,7 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
         if (!fb)
             throw RunError("no framebuffer to composite");
         CompositeTraffic one;
-        auto whole = compositeOverRanks(comm, *fb, chain.rule, one);
+        auto whole = compositeOverRanks(comm, fb, chain.rule, one);
         traffic += one;
         report.composites += 1;
         composites.push_back({{"visibility", graph.nodes[size_t(node)].id},

@@ -43,12 +43,16 @@ void check(int status, const char* what) {
 
 } // namespace
 
-std::shared_ptr<Framebuffer> compositeOverRanks(MPI_Comm comm, const Framebuffer& fb,
-                                                const CompositeRule& rule,
-                                                CompositeTraffic& traffic) {
+std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
+                                                      std::shared_ptr<const Framebuffer> piece,
+                                                      const CompositeRule& rule,
+                                                      CompositeTraffic& traffic) {
     int rank = 0, size = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
+    if (size == 1)
+        return piece; // the whole mesh was drawn here
+    const Framebuffer& fb = *piece;
     const double t0 = MPI_Wtime();
     // Every rank must hold a framebuffer of the same size.
     long long dims[2] = {fb.width, -fb.width}, heights[2] = {fb.height, -fb.height};

@@ -24,11 +24,13 @@ struct CompositeTraffic {
 
 /// Composites the framebuffers `fb` of every rank of `comm` (rank r's drawn from the r-th run of
 /// consecutive triangles) as compositePlan says and gathers the result: rank 0 gets the
-/// framebuffer one pass over all triangles would draw, the other ranks nullptr. Collective:
+/// framebuffer one pass over all triangles would draw (with one rank: `fb` itself), the other
+/// ranks nullptr. Collective:
 /// every rank calls it with framebuffers of one size. Throws RunError for framebuffers of
 /// different sizes or a message beyond MPI's int count.
-std::shared_ptr<Framebuffer> compositeOverRanks(MPI_Comm comm, const Framebuffer& fb,
-                                                const CompositeRule& rule,
-                                                CompositeTraffic& traffic);
+std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
+                                                      std::shared_ptr<const Framebuffer> fb,
+                                                      const CompositeRule& rule,
+                                                      CompositeTraffic& traffic);
 
 } // namespace rf::cli

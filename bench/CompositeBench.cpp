@@ -13,6 +13,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -94,7 +95,8 @@ int main(int argc, char** argv) {
                     "received | model sent | model received | measured / model |\n"
                     "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const Size& size : sizes) {
-        rf::Framebuffer fb(size.width, size.height);
+        auto piece = std::make_shared<rf::Framebuffer>(size.width, size.height);
+        rf::Framebuffer& fb = *piece;
         std::mt19937 rng(uint32_t(1234 + rank));
         std::uniform_real_distribution<double> depth(0.0, 1.0);
         for (size_t i = 0; i < fb.depth.size(); ++i)
@@ -108,7 +110,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < repeat; ++k) {
             MPI_Barrier(MPI_COMM_WORLD);
             rf::cli::CompositeTraffic t;
-            rf::cli::compositeOverRanks(MPI_COMM_WORLD, fb, rule, t);
+            rf::cli::compositeOverRanks(MPI_COMM_WORLD, piece, rule, t);
             compositeMs.push_back(t.compositeMs);
             gatherMs.push_back(t.gatherMs);
             last = t;

@@ -58,6 +58,7 @@ struct MpiCase {
     std::string graph;
     std::vector<std::string> args;
 };
+void PrintTo(const MpiCase& c, std::ostream* os) { *os << c.name; }
 
 // --set SINK.raw=true for each sink.image that shows a framebuffer, --probe for each
 // visibility node: the exact depth and id planes and the probes' images join the comparison.
