@@ -83,7 +83,7 @@ DistributedPlan planDistribution(const Graph& graph, const Registry& registry, c
             bool drawsMesh = false;
             for (const PortDecl& p : decl->outputs)
                 drawsMesh = drawsMesh || p.type.kind == PayloadKind::Framebuffer;
-            if (drawsMesh && meshInput(i))
+            if (drawsMesh && meshInput(i) && node.type.rfind("visibility.", 0) == 0)
                 out.notes.push_back(label(i) + ": draws in an order of its own that no depth "
                                                "composite reproduces: runs whole on rank 0");
             continue;

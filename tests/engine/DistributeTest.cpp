@@ -1,0 +1,107 @@
+// The plan of a sort-last run, without MPI: where each visibility node's mesh is cut, which
+// visibility methods are composited and with which rule, what runs on rank 0 alone.
+#include "core/engine/Distribute.h"
+#include "core/engine/Engine.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace rf {
+namespace {
+
+class DistributeTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { loadPlugin(registry_, RF_BIN_DIR "/rfplugin_nodes.so"); }
+
+    DistributedPlan plan(const std::string& file, const std::vector<std::string>& sets = {},
+                         const std::vector<std::string>& probes = {}) {
+        std::vector<Diagnostic> diagnostics;
+        graph_ = loadGraph(std::string(RF_SOURCE_DIR) + "/" + file, diagnostics);
+        for (auto& s : sets)
+            applySet(graph_, s, diagnostics);
+        validateGraph(graph_, registry_, diagnostics);
+        const Plan p = planGraph(graph_, registry_, probes, false, diagnostics);
+        for (const auto& d : diagnostics)
+            ADD_FAILURE() << d.str();
+        return planDistribution(graph_, registry_, p, 4);
+    }
+    std::vector<std::string> cutIds(const DistributedPlan::Chain& chain) const {
+        std::vector<std::string> ids;
+        for (auto& cut : chain.cuts)
+            ids.push_back(graph_.nodes[size_t(cut.node)].id);
+        return ids;
+    }
+    bool everyRank(const DistributedPlan& d, const std::string& id) const {
+        return d.everyRank[size_t(graph_.findNode(id))];
+    }
+    static inline Registry registry_;
+    Graph graph_;
+};
+
+TEST_F(DistributeTest, TheDefaultGraphIsCutAtLightingAndTheSinkRunsOnRankZero) {
+    const DistributedPlan d = plan("graphs/default.json");
+    ASSERT_EQ(d.chains.size(), 1u);
+    // Lighting first (when its mesh has normals), else below it.
+    EXPECT_EQ(cutIds(d.chains[0]),
+              (std::vector<std::string>{"lighting", "view", "projection", "viewport",
+                                        "visibility"}));
+    EXPECT_TRUE(d.chains[0].cuts[0].conditional);
+    EXPECT_EQ(d.chains[0].rule.kind, CompositeRule::Kind::DepthTest);
+    EXPECT_EQ(d.chains[0].rule.compare, DepthCompare::Less);
+    for (auto id : {"mesh", "model", "normals", "lighting", "visibility", "camera"})
+        EXPECT_TRUE(everyRank(d, id)) << id;
+    EXPECT_FALSE(everyRank(d, "image"));
+    EXPECT_TRUE(d.notes.empty());
+}
+
+TEST_F(DistributeTest, AProbeBetweenTheCutAndTheVisibilityMovesTheCutBelowIt) {
+    const DistributedPlan d = plan("graphs/default.json", {}, {"view.mesh"});
+    ASSERT_EQ(d.chains.size(), 1u);
+    EXPECT_EQ(cutIds(d.chains[0]), (std::vector<std::string>{"projection", "viewport", "visibility"}));
+}
+
+TEST_F(DistributeTest, CompareAndDepthWritesMakeTheRule) {
+    const DistributedPlan d = plan("graphs/default.json", {"visibility.compare=gequal",
+                                                           "visibility.depth_write=false"});
+    ASSERT_EQ(d.chains.size(), 1u);
+    EXPECT_EQ(d.chains[0].rule.compare, DepthCompare::GreaterEqual);
+    EXPECT_FALSE(d.chains[0].rule.depthWrite);
+}
+
+TEST_F(DistributeTest, WhatCannotBeCompositedRunsWholeOnRankZero) {
+    const DistributedPlan notEqual = plan("graphs/default.json", {"visibility.compare=notequal"});
+    EXPECT_TRUE(notEqual.chains.empty());
+    ASSERT_FALSE(notEqual.notes.empty());
+    EXPECT_NE(notEqual.notes[0].find("notequal"), std::string::npos);
+    EXPECT_FALSE(everyRank(notEqual, "visibility"));
+
+    const DistributedPlan gbuffer = plan("graphs/default.json", {"visibility.gbuffer=true"});
+    EXPECT_TRUE(gbuffer.chains.empty());
+    EXPECT_NE(gbuffer.notes[0].find("G-buffer"), std::string::npos);
+
+    // Four methods on one screen mesh: z-buffer and ray casting composited, each cut at its own
+    // input (the viewport feeds all four), painter's and BSP on rank 0.
+    const DistributedPlan ab = plan("graphs/visibility_ab.json");
+    ASSERT_EQ(ab.chains.size(), 2u);
+    EXPECT_EQ(cutIds(ab.chains[0]), (std::vector<std::string>{"zbuffer"}));
+    EXPECT_EQ(ab.chains[1].rule.kind, CompositeRule::Kind::RayNearest);
+    EXPECT_EQ(ab.notes.size(), 2u);
+    EXPECT_FALSE(everyRank(ab, "painter"));
+    EXPECT_FALSE(everyRank(ab, "bsp"));
+}
+
+TEST_F(DistributeTest, LightingAcceptsACutOnlyWithNormalsAndOneMaterialPerVertex) {
+    Mesh m;
+    m.positions = std::vector<Vec4>(3, Vec4(0.0, 0.0, 0.0, 1.0));
+    m.indices = std::vector<uint32_t>{0, 1, 2};
+    EXPECT_FALSE(acceptsCut("shade.lighting", m));
+    m.normals = std::vector<Vec3>(3, Vec3(0.0, 0.0, 1.0));
+    EXPECT_TRUE(acceptsCut("shade.lighting", m));
+    m.faceMaterials = std::vector<uint32_t>{0};
+    EXPECT_FALSE(acceptsCut("shade.lighting", m));
+    EXPECT_TRUE(acceptsCut("transform.view", m));
+}
+
+} // namespace
+} // namespace rf
