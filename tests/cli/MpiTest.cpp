@@ -26,14 +26,24 @@ namespace fs = std::filesystem;
 
 bool mpiBuilt() { return RF_WITH_MPI != 0 && fs::exists(RF_MPIEXEC); }
 
+// The leak suppressions of OpenMPI's own allocations under LeakSanitizer, passed to every rank:
+// OpenMPI's components stay loaded to the end (no dlclose at MPI_Finalize) and malloc stacks
+// are unwound in full, so LeakSanitizer can tell their allocations by library.
+std::vector<std::string> mpiOptions() {
+    return {"-x",
+            "LSAN_OPTIONS=suppressions=" + std::string(RF_SOURCE_DIR) +
+                "/tests/cli/mpi-lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0",
+            "-x", "OMPI_MCA_mca_base_component_disable_dlclose=1"};
+}
+
 // mpirun -np K with the options a test machine needs: more ranks than cores, root in CI
 // containers, and the leak suppressions of OpenMPI's own allocations under LeakSanitizer.
 test::ProcessResult mpirun(int ranks, const std::vector<std::string>& args) {
     std::vector<std::string> all{"--oversubscribe", "-np", std::to_string(ranks)};
     if (::geteuid() == 0)
         all.push_back("--allow-run-as-root");
-    all.insert(all.end(), {"-x", "LSAN_OPTIONS=suppressions=" + std::string(RF_SOURCE_DIR) +
-                                     "/tests/cli/mpi-lsan.supp:print_suppressions=0"});
+    for (const auto& option : mpiOptions())
+        all.push_back(option);
     all.push_back(test::rasterflowExe());
     all.insert(all.end(), args.begin(), args.end());
     return test::runProcess(RF_MPIEXEC, all, RF_SOURCE_DIR, 300);
@@ -216,6 +226,8 @@ TEST_F(MpiFailureTest, ANonRootRankFailingStopsRankZero) {
     std::vector<std::string> args{"--oversubscribe"};
     if (::geteuid() == 0)
         args.push_back("--allow-run-as-root");
+    for (const auto& option : mpiOptions())
+        args.push_back(option);
     const std::string bad = std::string(RF_SOURCE_DIR) + "/tests/data/meshes/bad_index.obj";
     for (const std::string& part :
          {std::string("-np 2 RF run graphs/model.json -q -o ") + dir,
