@@ -150,7 +150,7 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
             if (node != distribution.chains[it->second].visibility)
                 return value;
             if (!mesh)
-                throw RunError("node \"" + gn.id + "\": expected a mesh on \"" + port + "\"");
+                throw RunError("expected a mesh to cut on input \"" + port + "\"");
         }
         const auto [begin, end] = faceShare(mesh->triangleCount(), size, rank);
         cutAt[it->second] = gn.id + "." + port;

@@ -145,8 +145,15 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         std::map<std::string, std::vector<ValuePtr>> inputs;
         for (auto& in : links.incoming[size_t(i)]) {
             ValuePtr value = values.at(in.link->from.str());
-            if (options.adaptInput)
-                value = options.adaptInput(i, in.link->to.port, std::move(value));
+            if (options.adaptInput) {
+                try {
+                    value = options.adaptInput(i, in.link->to.port, std::move(value));
+                } catch (const InputError& e) {
+                    throw InputError(fail(e.what()));
+                } catch (const std::exception& e) {
+                    throw RunError(fail(e.what()).front().str());
+                }
+            }
             inputs[in.link->to.port].push_back(std::move(value));
         }
         const Json params = effectiveParams(node, *decl);
