@@ -8,6 +8,8 @@
 #            ratios) from one interleaved run of the Raycast benchmarks.
 # make bench-scale: the painter's and BSP scale study (bench/ScaleBench.cpp).
 # make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
+# make bench-composite: the sort-last composite over MPI for 1 … COMPOSITE_RANKS ranks, time and
+#            bytes per rank against the cost model (README, "Rendering on several machines").
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -23,7 +25,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-composite tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -95,6 +97,17 @@ bench-mesa: build
 	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
 	$(BUILD)/bin/rasterflow_bench_mesa --scenes bench/scenes --out $(BUILD)/bench-mesa \
 	  --seconds $(BENCH_MESA_SECONDS)
+
+COMPOSITE_RANKS ?= 4
+COMPOSITE_SIZES ?= 640x480,1280x720,1920x1080
+bench-composite: build
+	@test -x $(BUILD)/bin/rasterflow_bench_composite || { \
+	  echo "error: $(BUILD)/bin/rasterflow_bench_composite was not built (needs libopenmpi-dev)" >&2; exit 2; }
+	@for n in $$(seq 1 $(COMPOSITE_RANKS)); do \
+	  mpirun --oversubscribe $$( [ "$$(id -u)" = 0 ] && echo --allow-run-as-root ) -np $$n \
+	    $(BUILD)/bin/rasterflow_bench_composite --sizes $(COMPOSITE_SIZES) | \
+	    { [ $$n = 1 ] && cat || tail -n +3; } || exit 1; \
+	done
 
 # Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/), and the size
 # sweeps of graphs/tradeoff_sizes.txt.
