@@ -37,25 +37,6 @@ ConstPixelPlanes planesOf(const Framebuffer& fb, size_t begin, size_t end) {
     return p;
 }
 
-namespace {
-
-// depth a `compare` depth b, in depth terms (less: a is nearer).
-bool depthCompare(DepthCompare compare, double a, double b) {
-    switch (compare) {
-    case DepthCompare::Never: return false;
-    case DepthCompare::Less: return a < b;
-    case DepthCompare::Equal: return a == b;
-    case DepthCompare::LessEqual: return a <= b;
-    case DepthCompare::Greater: return a > b;
-    case DepthCompare::NotEqual: return a != b;
-    case DepthCompare::GreaterEqual: return a >= b;
-    case DepthCompare::Always: return true;
-    }
-    return false;
-}
-
-} // namespace
-
 void compositePixels(const CompositeRule& rule, PixelPlanes mine, ConstPixelPlanes other,
                      bool otherIsLater) {
     const size_t n = mine.depth.size();
@@ -85,7 +66,7 @@ void compositePixels(const CompositeRule& rule, PixelPlanes mine, ConstPixelPlan
                 const double wE = otherIsLater ? mine.hitInvW[i] : other.hitInvW[i];
                 laterWins = wL > wE || (wL == wE && dL < dE);
             } else {
-                laterWins = !rule.depthWrite || depthCompare(rule.compare, dL, dE);
+                laterWins = !rule.depthWrite || compareInOrder(rule.compare, dL, dE);
             }
         }
         // Mine stays unless the other piece wins.

@@ -42,8 +42,8 @@ uint32_t encodeDepth(DepthFormat format, double depth, int digits = kDefaultDeci
 /// float(v) ≥ 2^-30 (1 − f is exact in double there).
 double decodeDepth(DepthFormat format, uint32_t stored, int digits = kDefaultDecimalDigits);
 
-/// a `compare` b on stored values, in their own (unsigned) order.
-constexpr bool compareStored(DepthCompare compare, uint32_t a, uint32_t b) {
+/// a `compare` b in the order of T (stored values: unsigned; decoded depths: 0 near).
+template <class T> constexpr bool compareInOrder(DepthCompare compare, T a, T b) {
     switch (compare) {
     case DepthCompare::Never: return false;
     case DepthCompare::Less: return a < b;
@@ -55,6 +55,11 @@ constexpr bool compareStored(DepthCompare compare, uint32_t a, uint32_t b) {
     case DepthCompare::Always: return true;
     }
     return false;
+}
+
+/// a `compare` b on stored values, in their own (unsigned) order.
+constexpr bool compareStored(DepthCompare compare, uint32_t a, uint32_t b) {
+    return compareInOrder(compare, a, b);
 }
 
 /// Whether a fragment with stored value `incoming` passes against `stored`. Stored order
