@@ -88,17 +88,20 @@ void BM_PainterScale(benchmark::State& state) {
     state.counters["capped"] = c.capped ? 1 : 0;
 }
 
+// range(1): the splitter, 0 first, 1 fewest_cuts.
 void BM_BspScale(benchmark::State& state) {
     const int id = int(state.range(0));
     const Mesh& m = scene(id);
     const FragmentShader shade = defaultFragmentShader(m);
-    state.SetLabel(label(id));
+    BspSettings settings;
+    settings.splitter = state.range(1) ? BspSplitter::FewestCuts : BspSplitter::First;
+    state.SetLabel(label(id) + (state.range(1) ? " fewest_cuts" : " first"));
     BspCounters c;
     BspTimes t, sum;
     Framebuffer fb(kWidth, kHeight);
     for (auto _ : state) {
         try {
-            renderBsp(m, fb, {}, shade, c, &t);
+            renderBsp(m, fb, settings, shade, c, &t);
         } catch (const InputError& e) {
             state.SkipWithError(e.what());
             break;
@@ -147,15 +150,19 @@ BENCHMARK(BM_PainterScale)
     ->Arg(100)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
-// Level 6 is a chain of 81,920 nodes (about 40 s); levels 7 and 8 are refused by the estimate.
+// Level 6 is a chain of 81,920 nodes (about 40 s) whatever the splitter; levels 7 and 8 are
+// refused by the estimate. The soups with both splitters.
 BENCHMARK(BM_BspScale)
-    ->ArgName("scene")
-    ->Arg(5)
-    ->Arg(6)
-    ->Arg(7)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
+    ->ArgNames({"scene", "fewest_cuts"})
+    ->Args({5, 0})
+    ->Args({6, 0})
+    ->Args({7, 0})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BspScaleEstimate)
     ->ArgName("scene")

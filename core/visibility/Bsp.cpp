@@ -88,16 +88,15 @@ bool cuts(const DepthPlane& d, const BspPiece& p) {
     return front && back;
 }
 
-// The face whose plane splits `list`: of up to kBspCandidates pieces spread over the list (the
-// first among them), the one whose plane cuts the fewest of up to kBspSample pieces spread over
-// it; ties go to the earlier candidate, so a list no candidate cuts (a convex mesh) keeps the
-// first piece's plane.
+// The face whose plane splits `list` (BspSplitter says how it is picked).
 uint32_t chooseSplitter(const std::vector<BspPiece>& pieces,
-                        const std::vector<DepthPlane>& facePlane,
-                        const std::vector<uint32_t>& list) {
+                        const std::vector<DepthPlane>& facePlane, const std::vector<uint32_t>& list,
+                        BspSplitter splitter) {
     const size_t n = list.size();
     const size_t candidates = std::min(n, kBspCandidates), sample = std::min(n, kBspSample);
     uint32_t best = pieces[list[0]].face;
+    if (splitter == BspSplitter::First)
+        return best;
     size_t bestCuts = SIZE_MAX;
     for (size_t c = 0; c < candidates && bestCuts > 0; ++c) {
         const uint32_t face = pieces[list[c * n / candidates]].face;
@@ -142,7 +141,7 @@ std::vector<uint32_t> BspTree::backToFront() const {
     return order;
 }
 
-BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
+BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces, BspSplitter splitter) {
     BspTree tree;
     std::vector<DepthPlane> facePlane(mesh.triangleCount());
     std::vector<uint32_t> list;
@@ -189,7 +188,7 @@ BspTree buildBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
             tree.nodes[size_t(w.parent)].back = id;
         tree.maxDepth = std::max(tree.maxDepth, w.depth);
         tree.planeTests += w.list.size();
-        const uint32_t splitterFace = chooseSplitter(tree.pieces, facePlane, w.list);
+        const uint32_t splitterFace = chooseSplitter(tree.pieces, facePlane, w.list, splitter);
         const DepthPlane plane = facePlane[splitterFace];
         BspNode node;
         node.plane = plane;
@@ -353,7 +352,8 @@ Mesh bspSplitMesh(const Mesh& mesh, const BspTree& tree) {
     return out;
 }
 
-BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
+BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces,
+                        BspSplitter splitter) {
     BspEstimate e;
     const size_t n = faces.size(), m = 512;
     if (n < kBspEstimateFrom)
@@ -373,7 +373,7 @@ BspEstimate estimateBsp(const Mesh& mesh, const std::vector<uint32_t>& faces) {
             }
             subsetFaces[i] = uint32_t(i);
         }
-        return buildBsp(subset, subsetFaces);
+        return buildBsp(subset, subsetFaces, splitter);
     };
     const BspTree small = sample(m), large = sample(4 * m);
     const auto extrapolate = [&](double wSmall, double wLarge, double lowest, double& exponent) {
@@ -443,7 +443,7 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
     c.inTree = faces.size();
     const bool warns = settings.warn && settings.warnSeconds > 0;
     if (settings.maxSeconds > 0 || warns) {
-        const BspEstimate e = estimateBsp(mesh, faces);
+        const BspEstimate e = estimateBsp(mesh, faces, settings.splitter);
         c.estimatedPlaneTests = e.planeTests;
         c.estimatedNodes = e.nodes;
         c.estimatedSeconds = e.seconds;
@@ -458,7 +458,7 @@ void renderBsp(const Mesh& mesh, Framebuffer& fb, const BspSettings& settings,
         if (warns && e.seconds > settings.warnSeconds)
             settings.warn(bspEstimateText(faces.size(), e) + "; building it");
     }
-    const BspTree tree = buildBsp(mesh, faces);
+    const BspTree tree = buildBsp(mesh, faces, settings.splitter);
     const auto built = Clock::now();
     c.nodes = tree.nodes.size();
     c.splits = tree.splits;

@@ -56,19 +56,32 @@ struct BspTree {
     std::vector<uint32_t> backToFront() const;
 };
 
-/// Pieces of a list whose planes buildBsp tries, and pieces it counts their cuts on.
+/// How buildBsp picks the plane that splits a list.
+enum class BspSplitter {
+    First,     ///< the plane of the list's first piece (mesh order): the textbook choice
+    FewestCuts ///< of kBspCandidates pieces spread over the list (the first among them), the
+               ///< plane that cuts the fewest of kBspSample pieces spread over it (ties: the
+               ///< earlier; so a list none of them cuts, as a convex mesh's, gets its first
+               ///< piece's plane)
+};
+template <> struct ChoiceNames<BspSplitter> {
+    static constexpr std::array<std::pair<BspSplitter, std::string_view>, 2> values{
+        {{BspSplitter::First, "first"}, {BspSplitter::FewestCuts, "fewest_cuts"}}};
+};
+
+/// Pieces of a list whose planes BspSplitter::FewestCuts tries, and pieces it counts their
+/// cuts on.
 constexpr size_t kBspCandidates = 8;
 constexpr size_t kBspSample = 64;
 
 /// Builds the tree over `faces` of `screenMesh` (each with a non-zero screen area in double),
-/// splitting each list by the plane, of kBspCandidates pieces spread over it (the first among
-/// them), that cuts the fewest of kBspSample pieces spread over it (ties: the earlier; so a
-/// list none of them cuts, as a convex mesh's, is split by its first piece's plane). A vertex
+/// splitting each list by the plane `splitter` picks. A vertex
 /// within a relative 1e-10 of a plane counts as on it. A split point at screen-space parameter t
 /// along edge v0→v1 gets 1/w = (1 − t)/w0 + t/w1 and attribute weights interpolated at the
 /// camera-space parameter t' = (t/w1) / ((1 − t)/w0 + t/w1). Iterative: deep trees (a convex mesh
 /// gives a chain, O(n²) work) do not overflow the stack.
-BspTree buildBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
+BspTree buildBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces,
+                 BspSplitter splitter = BspSplitter::First);
 
 /// The pieces of `tree` as a screen-space mesh: three vertices per piece, per-vertex arrays
 /// (normals, colours, shade positions and normals) interpolated with the pieces' weights,
@@ -93,7 +106,8 @@ constexpr size_t kBspEstimateFrom = 8192;
 /// nodes alike. A subset of a convex mesh is convex, so its tree is a chain too and α = 2 is
 /// measured, not assumed. Costs about 2.2·10⁶ plane tests at most (chains over 512 and 2048
 /// faces: 35 ms).
-BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces);
+BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& faces,
+                        BspSplitter splitter = BspSplitter::First);
 
 /// Wall-clock time per plane test and per node of buildBsp: the chain of a level-6 icosphere
 /// (15 ns a test) and random soups of 10k to 1M triangles (4 to 8 µs a node, cutting and
@@ -102,12 +116,14 @@ BspEstimate estimateBsp(const Mesh& screenMesh, const std::vector<uint32_t>& fac
 constexpr double kBspSecondsPerPlaneTest = 15e-9;
 constexpr double kBspSecondsPerNode = 8e-6;
 
-/// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, one thread; refuses a
+/// @brief Defaults: 8 subpixel bits, perspective-correct, no culling, the first piece's plane,
+/// one thread; refuses a
 /// tree estimated at more than 60 s and warns above 10 s.
 struct BspSettings {
     RasterSettings raster;
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
+    BspSplitter splitter = BspSplitter::First;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
     /// Refuse (InputError) when estimateBsp's seconds exceed this; 0: no limit.
     double maxSeconds = 60.0;

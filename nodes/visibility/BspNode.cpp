@@ -23,6 +23,11 @@ void registerBsp(Registry& registry) {
         fillRuleParam(),
         cullBackfacesParam(),
         backgroundParam(),
+        ParamDecl::choiceOf("splitter", BspSplitter::First,
+                            "the plane each list is split by: first (its first piece's, in mesh "
+                            "order) or fewest_cuts (of 8 pieces spread over the list, the one "
+                            "whose plane cuts the fewest of 64 pieces spread over it: fewer "
+                            "splits on scattered triangles, more searching)"),
         ParamDecl::number("max_estimated_seconds", 60.0,
                           "refuse, before building, a tree estimated to take longer than this "
                           "(from the triangle count and two sample trees: 15 ns a plane test, "
@@ -35,6 +40,7 @@ void registerBsp(Registry& registry) {
         BspSettings settings;
         settings.raster = rasterSettings(ctx);
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
+        settings.splitter = ctx.choice<BspSplitter>("splitter");
         settings.threads = ctx.threads();
         settings.maxSeconds = ctx.number("max_estimated_seconds");
         settings.warnSeconds = settings.maxSeconds / 6;

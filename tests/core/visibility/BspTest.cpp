@@ -73,6 +73,36 @@ TEST(BspCycles, ThreeSticksMatchRayCasting) {
     }
 }
 
+TEST(BspSplitter, BothChoicesMatchRayCastingOnInterpenetratingTriangles) {
+    // 400 triangles at random slopes through each other: either splitter gives an exact order;
+    // the trees, and so the cuts, differ.
+    Mesh m = screenMesh();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (uint32_t k = 0; k < 400; ++k) {
+        const double x = 100 * u(rng), y = 100 * u(rng);
+        addTriangle(m, {x, y, 0.1 + 0.8 * u(rng), 1},
+                    {x + 30 * u(rng), y + 5, 0.1 + 0.8 * u(rng), 1},
+                    {x + 3, y + 30 * u(rng), 0.1 + 0.8 * u(rng), 1}, k);
+    }
+    for (Vec4& p : m.positions)
+        p.w = wOfDepth(p.z);
+    snapToGrid(m, 8);
+    const Framebuffer exact = raycastOf(m, 128, 128);
+    std::map<BspSplitter, BspCounters> counters;
+    for (BspSplitter splitter : {BspSplitter::First, BspSplitter::FewestCuts}) {
+        Framebuffer fb(128, 128);
+        BspSettings s;
+        s.splitter = splitter;
+        counters[splitter] = bsp(m, fb, s);
+        EXPECT_GE(counters[splitter].splits, 1u);
+        int mismatches = 0;
+        EXPECT_EQ(unexplainedMismatches(m, fb, exact, 1e-6, &mismatches), 0)
+            << int(splitter) << ", " << mismatches << " pixels differ";
+    }
+    EXPECT_NE(counters[BspSplitter::First].splits, counters[BspSplitter::FewestCuts].splits);
+}
+
 TEST(BspCycles, PiercingTrianglesMatchRayCastingAwayFromTheIntersection) {
     // Two triangles crossing each other along a line, and a third over both.
     Mesh m = screenMesh();
