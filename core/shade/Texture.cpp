@@ -92,11 +92,20 @@ Vec2 texelCoords(const MipChain::Level& level, Vec2 uv) {
     return Vec2(uv.x * level.width, (1.0 - uv.y) * level.height);
 }
 
+// The texel column (or row) of coordinate t in a level `size` texels long: the floor of
+// wrapTexel(t). Repeating a power-of-two size with 0 ≤ t < 2⁵² it is floor(t) mod size, taken
+// on the integer: there t − size·floor(t / size) is exact in double (t / size is, and the
+// difference by Sterbenz's lemma), so both give the same texel. A negative t goes through
+// wrapTexel, whose t + k·size rounds (to size itself, read as 0, for t just below 0).
+int wrapIndex(double t, int size, TextureWrap wrap) {
+    if (wrap == TextureWrap::Repeat && (size & (size - 1)) == 0 && t >= 0.0 && t < 0x1p52)
+        return int(int64_t(std::floor(t)) & int64_t(size - 1));
+    return std::min(size - 1, int(wrapTexel(t, size, wrap)));
+}
+
 Vec3 nearest(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
     const Vec2 t = texelCoords(level, uv);
-    const int x = std::min(level.width - 1, int(wrapTexel(t.x, level.width, wrap)));
-    const int y = std::min(level.height - 1, int(wrapTexel(t.y, level.height, wrap)));
-    return texel(level, x, y);
+    return texel(level, wrapIndex(t.x, level.width, wrap), wrapIndex(t.y, level.height, wrap));
 }
 
 Vec3 bilinear(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
@@ -104,10 +113,10 @@ Vec3 bilinear(const MipChain::Level& level, Vec2 uv, TextureWrap wrap) {
     const double fx = std::floor(t.x), fy = std::floor(t.y);
     const double ax = t.x - fx, ay = t.y - fy;
     // The two columns and two rows of the four texels, each wrapped once.
-    const int x0 = std::min(level.width - 1, int(wrapTexel(fx + 0.5, level.width, wrap)));
-    const int x1 = std::min(level.width - 1, int(wrapTexel(fx + 1 + 0.5, level.width, wrap)));
-    const int y0 = std::min(level.height - 1, int(wrapTexel(fy + 0.5, level.height, wrap)));
-    const int y1 = std::min(level.height - 1, int(wrapTexel(fy + 1 + 0.5, level.height, wrap)));
+    const int x0 = wrapIndex(fx + 0.5, level.width, wrap);
+    const int x1 = wrapIndex(fx + 1 + 0.5, level.width, wrap);
+    const int y0 = wrapIndex(fy + 0.5, level.height, wrap);
+    const int y1 = wrapIndex(fy + 1 + 0.5, level.height, wrap);
     return (1 - ay) * ((1 - ax) * texel(level, x0, y0) + ax * texel(level, x1, y0)) +
            ay * ((1 - ax) * texel(level, x0, y1) + ax * texel(level, x1, y1));
 }
@@ -212,7 +221,7 @@ void textureGBuffer(Framebuffer& fb, const Mesh& screenMesh,
     const size_t width = size_t(std::max(0, fb.width));
     // Each pixel's call reads the colour and flag that fb holds for it before they are
     // replaced with what it returns; a material without a texture keeps them.
-    shadeGBufferPixels(
+    shadeGBufferPixelsWith(
         fb, m,
         [&](size_t face, int x, int y, const double* weights, bool* over) {
             const size_t i = size_t(y) * width + size_t(x);

@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace rf {
@@ -45,6 +47,38 @@ TEST(Texture, WrapModes) {
     EXPECT_DOUBLE_EQ(wrapTexel(8.5, 4, TextureWrap::Mirror), 0.5); // then upright again
     EXPECT_DOUBLE_EQ(wrapTexel(-0.5, 4, TextureWrap::Mirror), 0.5);
     EXPECT_LT(wrapTexel(4.0, 4, TextureWrap::Mirror), 4.0);
+}
+
+TEST(Texture, NearestReadsTheTexelOfWrapTexel) {
+    // Each texel of an 8 × 4 image (power-of-two sides: the repeat's integer path) and of a
+    // 6 × 3 one holds its own index; a nearest lookup at texel coordinate t must read column
+    // min(w − 1, ⌊wrapTexel(t)⌋) and row likewise, at integers, just beside them, far out and
+    // below zero, for every wrap mode.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (auto [w, h] : {std::pair{8, 4}, std::pair{6, 3}}) {
+        Image im;
+        im.width = w;
+        im.height = h;
+        for (int i = 0; i < w * h; ++i)
+            im.rgba.insert(im.rgba.end(), {uint8_t(i), 0, 0, 255});
+        const MipChain chain = buildMipChain(im);
+        std::vector<double> ts;
+        for (double k = -2 * w; k <= 3 * w; ++k)
+            for (double d : {-1e-12, 0.0, 1e-12, 0.5})
+                ts.push_back(std::nextafter(k + d, k - 1));
+        for (int i = 0; i < 2000; ++i)
+            ts.push_back(u(rng) * (i % 2 ? 1e6 : double(w)));
+        for (TextureWrap wrap : {TextureWrap::Repeat, TextureWrap::Clamp, TextureWrap::Mirror})
+            for (double t : ts) {
+                const Vec2 uv(t / w, 0.5);  // row ⌊h / 2⌋
+                const double tx = uv.x * w; // the coordinate the lookup computes
+                const int x = std::min(w - 1, int(wrapTexel(tx, w, wrap)));
+                const int y = std::min(h - 1, int(wrapTexel(0.5 * h, h, wrap)));
+                const Vec3 got = sampleTexture(chain, uv, 0.0, TextureFilter::Nearest, wrap);
+                ASSERT_EQ(got.x, double(float(y * w + x) / 255.0f)) << w << " " << tx;
+            }
+    }
 }
 
 TEST(Texture, LevelOfDetailIsExactAtKnownScales) {
