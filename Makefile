@@ -8,6 +8,8 @@
 #            ratios) from one interleaved run of the Raycast benchmarks.
 # make bench-scale: the painter's and BSP scale study (bench/ScaleBench.cpp).
 # make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
+# make bench-mesa-textures, bench-mesa-antialiasing: texture filters and anti-aliasing against
+#            llvmpipe's, error and time side by side.
 # make bench-composite: the sort-last composite over MPI for 1 … COMPOSITE_RANKS ranks, time and
 #            bytes per rank against the cost model (README, "Rendering on several machines").
 BUILD ?= build
@@ -25,7 +27,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-composite tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-mesa-antialiasing bench-composite tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -91,6 +93,13 @@ bench-mesa-textures: build
 	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
 	$(BUILD)/bin/rasterflow_bench_mesa --textures graphs/tradeoff_texture_filter.json --size 960x540 \
 	  --out $(BUILD)/bench-mesa-textures --seconds $(BENCH_MESA_SECONDS)
+
+# Supersampling and multisampling against llvmpipe's multisampling on the anti-aliasing scene.
+bench-mesa-antialiasing: build
+	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \
+	  echo "error: $(BUILD)/bin/rasterflow_bench_mesa was not built (needs libosmesa6-dev)" >&2; exit 2; }
+	$(BUILD)/bin/rasterflow_bench_mesa --antialiasing graphs/tradeoff_antialiasing.json --size 960x720 \
+	  --out $(BUILD)/bench-mesa-antialiasing --seconds $(BENCH_MESA_SECONDS)
 
 bench-mesa: build
 	@test -x $(BUILD)/bin/rasterflow_bench_mesa || { \

@@ -5,6 +5,8 @@
 //
 //   rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] [--seconds S]
 //   rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]
+//   rasterflow_bench_mesa --textures GRAPH [--size WxH] [--out DIR] [--seconds S]
+//   rasterflow_bench_mesa --antialiasing GRAPH [--size WxH] [--out DIR] [--seconds S]
 //
 // The second form renders one scene with the GL driver its environment selects (Mesa reads
 // GALLIUM_DRIVER and LP_NUM_THREADS when the first context is created), so the first form runs
@@ -16,6 +18,8 @@
 #include "core/io/TextFile.h"
 
 #include "GlPeer.h"
+
+#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -728,11 +732,328 @@ int benchTextures(const fs::path& file, const fs::path& outDir, int width, int h
     return 0;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Anti-aliasing against llvmpipe's multisampling (--antialiasing): the same lit triangles, each
+// sample count on both sides, the error of each against RasterFlow's 8 × 8 supersampled box
+
+/// A RasterFlow variant of the anti-aliasing scene: params set on the nodes of a type.
+struct AaVariant {
+    std::string name;
+    int samplesPerAxis;
+    bool multisample; ///< filter.resolve shading per_pixel (coverage per sample, one shading)
+};
+
+/// The anti-aliasing graph with the camera's supersample n, box resolve, and for multisampling
+/// the G-buffer kept, the z-buffer's colour work off and the resolve shading per pixel. Throws
+/// InputError when the graph cannot multisample (no resolve.mesh link or no such params).
+rf::Graph aaScene(const fs::path& file, int width, int height, const AaVariant& v) {
+    rf::Graph graph = loadScene(file);
+    for (rf::GraphNode& node : graph.nodes) {
+        if (node.type == "scene.camera") {
+            if (width > 0) {
+                node.params["width"] = width;
+                node.params["height"] = height;
+            }
+            node.params["supersample"] = v.samplesPerAxis;
+        }
+        if (node.type == "filter.resolve") {
+            node.params["filter"] = "box";
+            if (v.multisample)
+                node.params["shading"] = "per_pixel";
+        }
+        if (node.type == "visibility.zbuffer" && v.multisample) {
+            node.params["gbuffer"] = true;
+            node.params["shade"] = false;
+        }
+    }
+    std::vector<rf::Diagnostic> diagnostics;
+    rf::validateGraph(graph, registry(), diagnostics);
+    rf::throwIfAny(diagnostics);
+    return graph;
+}
+
+/// --aa-peer: the lit triangles of the anti-aliasing graph (shade.lighting's output, world
+/// space: each triangle in its face colour, or its vertices' colours) drawn by GL without
+/// lighting, with `samples` samples per pixel (a multisample framebuffer object resolved into
+/// OSMesa's buffer by glBlitFramebuffer; 0: straight into it, no multisampling). A frame is
+/// clear + draw + blit + glFinish. Prints "samples S" (what GL gave), "error E" against the
+/// reference PNG, "peer MEDIAN MIN FRAMES", or "unsupported" above GL_MAX_SAMPLES.
+int runAaPeer(const fs::path& graphFile, int samples, int width, int height,
+              const fs::path& reference, const fs::path& save, double seconds) {
+    const rf::Graph full = aaScene(graphFile, width, height, {"", 1, false});
+    std::vector<std::string> unused;
+    const rf::Graph graph = withoutSinks(registry(), full, unused);
+    const rf::GraphNode& lighting = nodeOfType(graph, "shade.lighting");
+    const rf::GraphNode& visibility = nodeOfType(graph, "visibility.zbuffer");
+    const std::string meshOut = lighting.id + ".mesh";
+    const std::string cameraOut = linkedOutput(graph, lighting.id, "camera");
+    rf::ExecOptions options;
+    options.outputDir = fs::temp_directory_path();
+    const rf::RunResult run = execute(registry(), graph, {meshOut, cameraOut}, options);
+    auto mesh = std::dynamic_pointer_cast<const rf::Mesh>(run.values.at(meshOut));
+    auto camera = std::dynamic_pointer_cast<const rf::Camera>(run.values.at(cameraOut));
+    if (!mesh || !camera)
+        throw rf::RunError(graph.file + ": no lit mesh and camera at \"" + lighting.id + "\"");
+    const bool faceColors = mesh->faceColors.size() == mesh->triangleCount();
+    if (!faceColors && mesh->colors.size() != mesh->vertexCount())
+        throw rf::InputError(graph.file + ": the lit mesh has no colours");
+    std::vector<float> positions, colors;
+    for (size_t f = 0; f < mesh->triangleCount(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = mesh->indices[3 * f + size_t(k)];
+            const rf::Vec3 c = faceColors ? mesh->faceColors[f] : mesh->colors[v];
+            for (int i = 0; i < 3; ++i) {
+                positions.push_back(float(mesh->positions[v][i]));
+                colors.push_back(float(std::clamp(c[i], 0.0, 1.0)));
+            }
+        }
+    const rf::Json vis = rf::effectiveParams(visibility, declOf(registry(), visibility));
+    const rf::Json& bg = vis["background"];
+    const rf::Vec3 background(bg[0].get<double>(), bg[1].get<double>(), bg[2].get<double>());
+
+    OsMesa gl(camera->width, camera->height);
+    GLint maxSamples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+    if (samples > maxSamples) {
+        std::cout << "unsupported\n";
+        return 0;
+    }
+    glViewport(0, 0, camera->width, camera->height);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(glm::value_ptr(camera->clipFromCamera));
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(glm::value_ptr(camera->cameraFromWorld));
+    glDisable(GL_LIGHTING);
+    glShadeModel(GL_SMOOTH);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glClearDepth(1.0);
+    glClearColor(GLfloat(background.x), GLfloat(background.y), GLfloat(background.z), 0.0f);
+    if (vis["cull_backfaces"].get<bool>()) {
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        glFrontFace(GL_CCW);
+    }
+    GLuint buffer = 0;
+    glGenBuffers(1, &buffer);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    const size_t bytes = positions.size() * sizeof(float);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(2 * bytes), nullptr, GL_STATIC_DRAW);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), positions.data());
+    glBufferSubData(GL_ARRAY_BUFFER, GLintptr(bytes), GLsizeiptr(bytes), colors.data());
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, nullptr);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(3, GL_FLOAT, 0, reinterpret_cast<const void*>(bytes));
+    const GLsizei count = GLsizei(positions.size() / 3);
+    GLuint fbo = 0, renderbuffers[2] = {0, 0};
+    GLint gotSamples = 0;
+    if (samples > 0) {
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glGenRenderbuffers(2, renderbuffers);
+        glBindRenderbuffer(GL_RENDERBUFFER, renderbuffers[0]);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, camera->width,
+                                         camera->height);
+        glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &gotSamples);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                  renderbuffers[0]);
+        glBindRenderbuffer(GL_RENDERBUFFER, renderbuffers[1]);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24,
+                                         camera->width, camera->height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                  renderbuffers[1]);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw rf::RunError("the multisample framebuffer of " + std::to_string(samples) +
+                               " samples is not complete");
+        glEnable(GL_MULTISAMPLE);
+    }
+    glCheck("setting up the anti-aliasing peer");
+    const int w = camera->width, h = camera->height;
+    const auto frame = [&] {
+        const auto start = Clock::now();
+        if (fbo)
+            glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glDrawArrays(GL_TRIANGLES, 0, count);
+        if (fbo) {
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+            glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        }
+        glFinish();
+        return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    };
+    double estimate = 0;
+    for (int i = 0; i < 2; ++i)
+        estimate = frame();
+    glCheck("drawing");
+    std::vector<uint8_t> drawn = topDown(gl);
+    for (size_t i = 3; i < drawn.size(); i += 4)
+        drawn[i] = 255;
+    if (!save.empty()) {
+        rf::Image out;
+        out.width = w;
+        out.height = h;
+        out.rgba = drawn;
+        rf::writePng(save, out);
+    }
+    const int frames = countFor(seconds, estimate, 5);
+    std::vector<double> ms;
+    for (int i = 0; i < frames; ++i)
+        ms.push_back(frame());
+    glCheck("drawing");
+    const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    std::cout << "renderer " << renderer << "\n";
+    std::cout << "samples " << gotSamples << "\n";
+    std::cout << "error " << meanByteError(drawn, rf::readPng(reference).rgba) << "\n";
+    std::cout << "peer " << rf::median(ms) << " " << *std::min_element(ms.begin(), ms.end()) << " "
+              << frames << std::endl;
+    return 0;
+}
+
+struct AaPeerResult {
+    bool supported = true;
+    int samples = 0;
+    double ms = 0, error = 0;
+};
+
+AaPeerResult timeAaPeer(const fs::path& graphFile, int samples, int threads, int width, int height,
+                        const fs::path& reference, const fs::path& save, double seconds) {
+    const std::string cmd =
+        "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) + " " +
+        shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --aa-peer " +
+        shellQuote(graphFile.string()) + " --samples " + std::to_string(samples) + " --size " +
+        std::to_string(width) + "x" + std::to_string(height) + " --reference " +
+        shellQuote(reference.string()) + " --seconds " + std::to_string(seconds) +
+        (save.empty() ? "" : " --save " + shellQuote(save.string()));
+    int status = 0;
+    const std::string out = runChild(cmd, status);
+    AaPeerResult r;
+    bool found = false;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::string key;
+        words >> key;
+        if (key == "unsupported") {
+            r.supported = false;
+            found = true;
+        } else if (key == "samples") {
+            words >> r.samples;
+        } else if (key == "error") {
+            words >> r.error;
+        } else if (key == "peer") {
+            double minMs = 0;
+            int frames = 0;
+            words >> r.ms >> minMs >> frames;
+            found = bool(words);
+        } else if (key == "renderer" && line.find("llvmpipe") == std::string::npos) {
+            throw rf::RunError("asked Mesa for llvmpipe, got " + line);
+        }
+    }
+    if (status != 0 || !found)
+        throw rf::RunError("the GL anti-aliasing peer failed: " + cmd);
+    return r;
+}
+
+/// --antialiasing: per sample count (1, 4 and 16 per pixel), RasterFlow's supersampling and
+/// multisampling of that count (1 and 2 threads) and llvmpipe's multisampling (LP_NUM_THREADS 1
+/// and 2), interleaved; the error of each against RasterFlow's 8 × 8 supersampled box; a
+/// Markdown table on stdout and in antialiasing.md.
+int benchAntialiasing(const fs::path& file, const fs::path& outDir, int width, int height,
+                      double seconds) {
+    fs::create_directories(outDir);
+    const auto render = [&](const rf::Graph& graph, rf::ValueCache* cache,
+                            std::vector<std::string>& probes, rf::Graph& timed) {
+        timed = withoutSinks(registry(), graph, probes);
+        rf::ExecOptions once;
+        once.outputDir = outDir;
+        once.cache = cache;
+        once.cacheable = isSceneBuilding;
+        const rf::RunResult run = execute(registry(), timed, probes, once);
+        auto fb = std::dynamic_pointer_cast<const rf::Framebuffer>(run.values.at(probes.at(0)));
+        double firstMs = 0;
+        for (const rf::NodeRun& n : run.nodes)
+            if (n.ran && !isSceneBuilding(timed.nodes[size_t(timed.findNode(n.id))]))
+                firstMs += rf::median(n.ms);
+        return std::pair{rf::imageFromFramebuffer(*fb, rf::FramebufferPlane::Color), firstMs};
+    };
+    std::vector<std::string> refProbes;
+    rf::Graph refTimed;
+    const rf::Image refImage =
+        render(aaScene(file, width, height, {"", 8, false}), nullptr, refProbes, refTimed).first;
+    const fs::path reference = outDir / "reference.png";
+    rf::writePng(reference, refImage);
+    std::ostringstream table;
+    table << "| samples per pixel | RasterFlow | RasterFlow error | RasterFlow 1T ms | "
+             "RasterFlow 2T ms | llvmpipe | llvmpipe error | llvmpipe 1T ms | llvmpipe 2T ms | "
+             "ratio 1T | ratio 2T |\n"
+          << "|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|\n";
+    for (int n : {1, 2, 4}) {
+        const int glSamples = n == 1 ? 0 : n * n;
+        std::cerr << "== " << n * n << " samples per pixel\n";
+        const std::string glName = glSamples ? "MSAA " + std::to_string(glSamples) : "no MSAA";
+        const AaPeerResult gl1 =
+            timeAaPeer(file, glSamples, 1, width, height, reference,
+                       outDir / ("llvmpipe-" + std::to_string(n * n) + ".png"), seconds);
+        const AaPeerResult gl2 =
+            timeAaPeer(file, glSamples, 2, width, height, reference, {}, seconds);
+        std::vector<AaVariant> variants = {
+            {n == 1 ? "one sample" : "SSAA " + std::to_string(n) + "×" + std::to_string(n), n,
+             false}};
+        if (n > 1)
+            variants.push_back({"MSAA " + std::to_string(n) + "×" + std::to_string(n), n, true});
+        for (const AaVariant& v : variants) {
+            rf::Graph graph;
+            try {
+                graph = aaScene(file, width, height, v);
+            } catch (const rf::InputError& e) {
+                std::cerr << "note: " << v.name << " left out: " << e.what() << "\n";
+                continue;
+            }
+            std::vector<std::string> probes;
+            rf::Graph timed;
+            rf::ValueCache cache;
+            const auto [image, firstMs] = render(graph, &cache, probes, timed);
+            rf::writePng(outDir / ("rasterflow-" + std::to_string(n * n) +
+                                   (v.multisample ? "-msaa" : "-ssaa") + ".png"),
+                         image);
+            const double rfError = meanByteError(image.rgba, refImage.rgba);
+            const int repeat = countFor(seconds, firstMs, 5);
+            const RfTiming rf1 = timeRasterFlow(timed, probes, cache, 1, repeat);
+            const RfTiming rf2 = timeRasterFlow(timed, probes, cache, 2, repeat);
+            const std::string glSampleName =
+                gl1.supported && glSamples && gl1.samples != glSamples
+                    ? glName + " (GL gave " + std::to_string(gl1.samples) + ")"
+                    : glName;
+            table << "| " << n * n << " | " << v.name << " | " << fixed(rfError, 5) << " | "
+                  << fixed(rf1.stagesMs) << " | " << fixed(rf2.stagesMs) << " | "
+                  << (gl1.supported ? glSampleName : glName + ": not offered") << " | "
+                  << (gl1.supported ? fixed(gl1.error, 5) : "") << " | "
+                  << (gl1.supported ? fixed(gl1.ms) : "") << " | "
+                  << (gl2.supported ? fixed(gl2.ms) : "") << " | "
+                  << (gl1.supported ? fixed(ratio(rf1.stagesMs, gl1.ms)) : "") << " | "
+                  << (gl2.supported ? fixed(ratio(rf2.stagesMs, gl2.ms)) : "") << " |\n";
+        }
+    }
+    std::cout << "\n"
+              << file.filename().string() << " at " << width << "×" << height << ", " << utcNow()
+              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
+              << table.str();
+    rf::writeFileChecked(outDir / "antialiasing.md", table.str());
+    std::cout << "\nwritten: " << (outDir / "antialiasing.md").string()
+              << ", reference.png and each side's image per sample count\n";
+    return 0;
+}
+
 int usage() {
     std::cerr << "usage: rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] "
                  "[--seconds S]\n"
                  "       rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]\n"
                  "       rasterflow_bench_mesa --textures GRAPH [--size WxH] [--out DIR] "
+                 "[--seconds S]\n"
+                 "       rasterflow_bench_mesa --antialiasing GRAPH [--size WxH] [--out DIR] "
                  "[--seconds S]\n";
     return 2;
 }
@@ -742,9 +1063,9 @@ int usage() {
 int main(int argc, char** argv) {
     rf::keepFreedMemory();
     fs::path scenesDir = RF_SOURCE_DIR "/bench/scenes", outDir = "bench-mesa", peer, save;
-    fs::path textures, texturePeer, reference;
+    fs::path textures, texturePeer, reference, antialiasing, aaPeer;
     std::string filter = "trilinear";
-    int width = 0, height = 0;
+    int width = 0, height = 0, samples = 0;
     std::set<std::string> only;
     double seconds = 2.0;
     for (int i = 1; i < argc; ++i) {
@@ -768,7 +1089,15 @@ int main(int argc, char** argv) {
             texturePeer = value;
         else if (arg == "--filter")
             filter = value;
-        else if (arg == "--reference")
+        else if (arg == "--antialiasing")
+            antialiasing = value;
+        else if (arg == "--aa-peer")
+            aaPeer = value;
+        else if (arg == "--samples") {
+            samples = std::atoi(value.c_str());
+            if (samples < 0 || samples > 64)
+                return usage();
+        } else if (arg == "--reference")
             reference = value;
         else if (arg == "--size") {
             if (std::sscanf(value.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
@@ -790,6 +1119,10 @@ int main(int argc, char** argv) {
             return runTexturePeer(texturePeer, filter, width, height, reference, save, seconds);
         if (!textures.empty())
             return benchTextures(textures, outDir, width, height, seconds);
+        if (!aaPeer.empty())
+            return runAaPeer(aaPeer, samples, width, height, reference, save, seconds);
+        if (!antialiasing.empty())
+            return benchAntialiasing(antialiasing, outDir, width, height, seconds);
         // The order of the table: by size within each kind.
         const std::vector<std::string> order = {"sphere5k", "sphere82k", "sphere1m", "grid131k",
                                                 "soup100k"};
