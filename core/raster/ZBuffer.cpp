@@ -5,6 +5,7 @@
 #include "core/raster/Tiles.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -661,7 +662,36 @@ struct FrameContext {
     bool clear;          ///< pixels no fragment reached get the background: the frame clears
     Vec3f background;    ///< when clear
     bool gbuffer;        ///< fb.triangle gets each shaded pixel's triangle
+    uint64_t frame;      ///< this call's number, which the resolve's cache entries carry
 };
+
+// What the resolve looks up for a winning triangle (its id, colours, 1/w and unsnapped
+// weights), kept per worker thread so that the runs of the triangle on the next rows of its
+// band find it instead of gathering its vertices again: small triangles give a run or two per
+// row, and the gather's cache misses were most of their resolve. The same values, so the
+// same bytes; entries of an earlier call (whose setups may sit at the same addresses) are
+// told apart by the call's number.
+struct ResolveEntry {
+    const Setup* key = nullptr;
+    uint64_t frame = 0;
+    int32_t id = -1;
+    Vec3f faceColor{1.0f};
+    double invW[3] = {1, 1, 1};  // the setup's vertex order
+    double invWu[3] = {1, 1, 1}; // the caller's vertex order
+    UnsnappedWeights unsnapped;
+    Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
+};
+constexpr size_t kResolveEntries = 1024; // direct-mapped, by the setup's index in its array
+std::atomic<uint64_t> resolveFrames{0};
+
+ResolveEntry* resolveCache() {
+    thread_local std::vector<ResolveEntry> cache(kResolveEntries);
+    return cache.data();
+}
+
+inline size_t resolveSlot(const Setup* t) {
+    return (reinterpret_cast<uintptr_t>(t) / sizeof(Setup)) & (kResolveEntries - 1);
+}
 
 // Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow
 // (and no triangle in the G-buffer, when there is one).
@@ -886,12 +916,8 @@ template <SurfaceShading::Kind K, bool kLanes>
     const uint32_t* indices = mesh.indices.data();
     uint64_t shaded = 0;
     const Setup* last = nullptr;
-    double invW[3] = {1, 1, 1};  // the setup's vertex order (1 and 2 exchanged if swapped)
-    double invWu[3] = {1, 1, 1}; // the caller's vertex order
-    UnsnappedWeights unsnapped;
-    Vec3 vc[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
-    Vec3f faceColor(1.0f);
-    int32_t id = -1;
+    ResolveEntry* const cache = resolveCache();
+    const ResolveEntry* e = nullptr; // last's
     alignas(64) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
     {
         const int row = (py - st.rect.y0) * kTile - st.rect.x0;
@@ -903,15 +929,20 @@ template <SurfaceShading::Kind K, bool kLanes>
             // its indices, then its vertices: a chain of cache misses. Walking the row once
             // per link first lets the misses of different winners overlap (where the setups
             // fit in the cache, the walks cost more than they save).
+            const auto cached = [&](const Setup* t) {
+                const ResolveEntry& c = cache[resolveSlot(t)];
+                return c.key == t && c.frame == f.frame;
+            };
             const Setup* seen = nullptr;
             for (int px = st.rect.x0; px < st.rect.x1; ++px)
                 if (const Setup* t = winner[px]; t && t != seen) {
-                    __builtin_prefetch(&indices[3 * size_t(t->face)]);
+                    if (!cached(t))
+                        __builtin_prefetch(&indices[3 * size_t(t->face)]);
                     seen = t;
                 }
             seen = nullptr;
             for (int px = st.rect.x0; px < st.rect.x1; ++px)
-                if (const Setup* t = winner[px]; t && t != seen) {
+                if (const Setup* t = winner[px]; t && t != seen && !cached(t)) {
                     const uint32_t* v = &indices[3 * size_t(t->face)];
                     for (int k = 0; k < 3; ++k) {
                         __builtin_prefetch(&mesh.colors[v[k]]);
@@ -936,26 +967,44 @@ template <SurfaceShading::Kind K, bool kLanes>
             const size_t face = t->face;
             if (t != last) {
                 last = t;
-                const uint32_t* v = &indices[3 * face];
-                id = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
-                if constexpr (K == SurfaceShading::Kind::FaceColors)
-                    faceColor = Vec3f(mesh.faceColors[face]);
-                if constexpr (K == SurfaceShading::Kind::VertexColors)
-                    for (int k = 0; k < 3; ++k)
-                        vc[k] = mesh.colors[v[k]];
-                if constexpr (kWeights) {
-                    const Vec4 &p0 = pos[v[0]], &p1 = pos[v[1]], &p2 = pos[v[2]];
-                    unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
-                    if (f.perspective) {
-                        invWu[0] = 1.0 / p0.w;
-                        invWu[1] = 1.0 / p1.w;
-                        invWu[2] = 1.0 / p2.w;
-                        invW[0] = invWu[0];
-                        invW[1] = t->swapped ? invWu[2] : invWu[1];
-                        invW[2] = t->swapped ? invWu[1] : invWu[2];
+                ResolveEntry& c = cache[resolveSlot(t)];
+                if (c.key != t || c.frame != f.frame) {
+                    c.key = t;
+                    c.frame = f.frame;
+                    const uint32_t* v = &indices[3 * face];
+                    c.id = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
+                    // Every field this kind reads is set: the entry may hold another
+                    // call's triangle of another kind.
+                    c.faceColor = K == SurfaceShading::Kind::FaceColors
+                                      ? Vec3f(mesh.faceColors[face])
+                                      : Vec3f(1.0f);
+                    if constexpr (K == SurfaceShading::Kind::VertexColors)
+                        for (int k = 0; k < 3; ++k)
+                            c.vc[k] = mesh.colors[v[k]];
+                    if constexpr (kWeights) {
+                        const Vec4 &p0 = pos[v[0]], &p1 = pos[v[1]], &p2 = pos[v[2]];
+                        c.unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+                        if (f.perspective) {
+                            c.invWu[0] = 1.0 / p0.w;
+                            c.invWu[1] = 1.0 / p1.w;
+                            c.invWu[2] = 1.0 / p2.w;
+                            c.invW[0] = c.invWu[0];
+                            c.invW[1] = t->swapped ? c.invWu[2] : c.invWu[1];
+                            c.invW[2] = t->swapped ? c.invWu[1] : c.invWu[2];
+                        } else {
+                            for (int k = 0; k < 3; ++k)
+                                c.invW[k] = c.invWu[k] = 1.0;
+                        }
                     }
                 }
+                e = &c;
             }
+            const int32_t id = e->id;
+            const Vec3f faceColor = e->faceColor;
+            const UnsnappedWeights& unsnapped = e->unsnapped;
+            const double* invW = e->invW;
+            const double* invWu = e->invWu;
+            const Vec3* vc = e->vc;
             if constexpr (kWeights) {
                 // The attributes follow the unsnapped triangle; the snapped one's weights
                 // only when the unsnapped triangle has no area.
@@ -1549,7 +1598,8 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         decimalScale,
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f)),
-                        settings.gbuffer};
+                        settings.gbuffer,
+                        ++resolveFrames};
         const bool lanes = settings.vectorScan && lanesAvailable();
         ResolveFn resolve = nullptr;
         switch (shading.kind) {
