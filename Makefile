@@ -10,6 +10,8 @@
 # make bench-mesa: frame time of bench/scenes against Mesa's llvmpipe and softpipe (OSMesa).
 # make bench-composite: the sort-last composite over MPI for 1 … COMPOSITE_RANKS ranks, time and
 #            bytes per rank against the cost model (README, "Rendering on several machines").
+# make bench-paraview: RasterFlow's sort-last frame and composite against ParaView's pvbatch with
+#            IceT on the same mesh and ranks, N = PARAVIEW_RANKS (needs paraview; not in deps).
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -25,7 +27,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-composite tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-composite bench-paraview tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -108,6 +110,17 @@ bench-composite: build
 	    $(BUILD)/bin/rasterflow_bench_composite --sizes $(COMPOSITE_SIZES) | \
 	    { [ $$n = 1 ] && cat || tail -n +3; } || exit 1; \
 	done
+
+# ParaView is the benchmark's alone: neither install-deps.sh nor CI installs it. Table, both
+# pictures per N and results.json go to $(BUILD)/bench-paraview/.
+PARAVIEW_RANKS ?= 1,2,4
+PARAVIEW_REPEAT ?= 5
+PARAVIEW_RUNS ?= 3
+bench-paraview: build
+	@command -v pvbatch > /dev/null || { \
+	  echo "error: pvbatch not found: apt-get install paraview python3-paraview" >&2; exit 2; }
+	scripts/bench-paraview.py --rasterflow $(BUILD)/bin/rasterflow --ranks $(PARAVIEW_RANKS) \
+	  --repeat $(PARAVIEW_REPEAT) --runs $(PARAVIEW_RUNS) --out $(BUILD)/bench-paraview
 
 # Regenerates README's "What accuracy costs" tables and plots (docs/tradeoffs/), and the size
 # sweeps of graphs/tradeoff_sizes.txt.
