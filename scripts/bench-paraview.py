@@ -135,6 +135,22 @@ def icet_times(log, name):
     return per_rank
 
 
+def gl_draw_times(log):
+    """Rank 0, per Still Render, its longest "OpenGL Dev Render" entry (the draw with one rank,
+    where IceT does not run), in ms."""
+    frames, rank = [], None
+    for line in log:
+        m = re.match(r"# rank (\d+)", line)
+        if m:
+            rank = int(m.group(1))
+        elif rank == 0 and line.startswith("Still Render"):
+            frames.append(0.0)
+        m = re.match(r"\s*OpenGL Dev Render,\s+([0-9.eE+-]+) seconds", line)
+        if m and rank == 0 and frames:
+            frames[-1] = max(frames[-1], 1e3 * float(m.group(1)))
+    return frames
+
+
 def cpu_model():
     try:
         for line in open("/proc/cpuinfo"):
@@ -222,7 +238,7 @@ def main():
         pv = json.loads((pv_out / "paraview.json").read_text())
         shutil.copy(pv_out / "paraview.png", out / ("paraview-np%d.png" % n))
         composite = icet_times(pv["log"], "ICET_COMPOSITE_TIME").get(0)
-        render = icet_times(pv["log"], "ICET_RENDER_TIME").get(0)
+        render = icet_times(pv["log"], "ICET_RENDER_TIME").get(0) or gl_draw_times(pv["log"])
         row = {
             "ranks": n,
             "rf_frame_ms": statistics.median(r["frame_ms"] for r in rf_runs),
@@ -250,6 +266,8 @@ def main():
         "",
         "| N | RasterFlow frame ms | RasterFlow composite ms | ParaView frame ms | "
         "ParaView composite ms | ParaView / RasterFlow frame | RasterFlow draw ms | ParaView draw ms |",
+        # draw: RasterFlow's stages from the cut to the framebuffer (slowest rank); ParaView's
+        # ICET_RENDER_TIME on rank 0, with one rank its "OpenGL Dev Render".
         "|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
