@@ -225,16 +225,30 @@ def main():
         shutil.copy(rf_out / "image.png", out / ("rasterflow-np%d.png" % n))
 
         pv_out = out / ("paraview-np%d" % n)
-        w, h = scene["size"].split("x")
-        run(["xvfb-run", "-a", "-s", "-screen 0 %sx%sx24" % (w, h)] + mpirun(n) +
-            ["-x", "LP_NUM_THREADS", "pvbatch", str(RENDER), "--mesh", str(mesh),
-             "--out", str(pv_out), "--repeat", str(args.repeat), "--size", scene["size"],
-             "--eye", csv(scene["eye"]), "--target", csv(scene["target"]), "--up", csv(scene["up"]),
-             "--fovy", repr(float(scene["fovy"])), "--kd", csv(scene["kd"]),
-             "--ks", repr(float(scene["ks"])), "--shininess", repr(float(scene["shininess"])),
-             "--ambient", repr(float(scene["ambient"])), "--light", csv(scene["light"]),
-             "--light-color", csv(scene["light_color"]), "--background", csv(scene["background"])],
-            log=out / ("paraview-np%d.log" % n), env=env)
+        pv_cmd = mpirun(n) + [
+            "-x", "LP_NUM_THREADS", "pvbatch", str(RENDER), "--mesh", str(mesh),
+            "--out", str(pv_out), "--repeat", str(args.repeat), "--size", scene["size"],
+            "--eye", csv(scene["eye"]), "--target", csv(scene["target"]), "--up", csv(scene["up"]),
+            "--fovy", repr(float(scene["fovy"])), "--kd", csv(scene["kd"]),
+            "--ks", repr(float(scene["ks"])), "--shininess", repr(float(scene["shininess"])),
+            "--ambient", repr(float(scene["ambient"])), "--light", csv(scene["light"]),
+            "--light-color", csv(scene["light_color"]), "--background", csv(scene["background"])]
+        # One X server for all ranks. pvbatch now and then finds no X server at the number
+        # xvfb-run picked ("bad X server connection"): a few tries, each at another number.
+        for attempt in range(4):
+            xvfb = ["xvfb-run", "-a", "-n", str(100 + (os.getpid() + 37 * attempt) % 800),
+                    "-s", "-screen 0 %sx24" % scene["size"]]
+            result = subprocess.run(xvfb + pv_cmd, stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True, env=env)
+            (out / ("paraview-np%d.log" % n)).write_text(result.stdout)
+            if result.returncode == 0 or "bad X server connection" not in result.stdout:
+                break
+            print("N = %d: pvbatch found no X server, again" % n, file=sys.stderr)
+        if result.returncode != 0:
+            said = [l for l in result.stdout.splitlines() if not re.match(r"\s*\d+\s+0x[0-9a-f]+", l)]
+            sys.stderr.write("\n".join(said[:60]) + "\n")
+            sys.exit("error: pvbatch exited with %d (log: %s)"
+                     % (result.returncode, out / ("paraview-np%d.log" % n)))
         pv = json.loads((pv_out / "paraview.json").read_text())
         shutil.copy(pv_out / "paraview.png", out / ("paraview-np%d.png" % n))
         composite = icet_times(pv["log"], "ICET_COMPOSITE_TIME").get(0)
