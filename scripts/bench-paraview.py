@@ -43,10 +43,8 @@ def mpirun(n):
     return cmd + ["-np", str(n)]
 
 
-def run(cmd, log=None, **kw):
+def run(cmd, **kw):
     result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
-    if log:
-        Path(log).write_text(result.stdout)
     if result.returncode != 0:
         # The first lines say what went wrong; stack-trace frames ("12  0x7f…") are left out.
         said = [l for l in result.stdout.splitlines() if not re.match(r"\s*\d+\s+0x[0-9a-f]+", l)]
