@@ -511,19 +511,25 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
 
 const std::vector<std::string> kFilters = {"nearest", "bilinear", "trilinear", "anisotropic"};
 
+/// A scene.camera node at width × height (0: as written) and `supersample`; other nodes as they
+/// are.
+void setCamera(rf::GraphNode& node, int width, int height, int supersample) {
+    if (node.type != "scene.camera")
+        return;
+    if (width > 0) {
+        node.params["width"] = width;
+        node.params["height"] = height;
+    }
+    node.params["supersample"] = supersample;
+}
+
 /// The graph at width × height (0: as written), with texture.filter and, optionally, the
 /// camera's supersample set.
 rf::Graph textureScene(const fs::path& file, int width, int height, const std::string& filter,
                        int supersample = 1) {
     rf::Graph graph = loadScene(file);
     for (rf::GraphNode& node : graph.nodes) {
-        if (node.type == "scene.camera") {
-            if (width > 0) {
-                node.params["width"] = width;
-                node.params["height"] = height;
-            }
-            node.params["supersample"] = supersample;
-        }
+        setCamera(node, width, height, supersample);
         if (node.type == "shade.texture")
             node.params["filter"] = filter;
     }
@@ -621,24 +627,21 @@ int runTexturePeer(const fs::path& graphFile, const std::string& filter, int wid
     return 0;
 }
 
-struct TexturePeerResult {
+/// What a GL peer child printed: "unsupported", or its "samples", "error" and "peer" lines.
+struct GlPeerResult {
     bool supported = true;
+    int samples = 0;
     double ms = 0, error = 0;
 };
 
-TexturePeerResult timeTexturePeer(const fs::path& graphFile, const std::string& filter, int threads,
-                                  int width, int height, const fs::path& reference,
-                                  const fs::path& save, double seconds) {
-    const std::string cmd =
-        "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) + " " +
-        shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --texture-peer " +
-        shellQuote(graphFile.string()) + " --filter " + filter + " --size " +
-        std::to_string(width) + "x" + std::to_string(height) + " --reference " +
-        shellQuote(reference.string()) + " --seconds " + std::to_string(seconds) +
-        (save.empty() ? "" : " --save " + shellQuote(save.string()));
+/// Runs `args` (after the executable) under llvmpipe with `threads` threads and reads its lines.
+GlPeerResult runGlPeerChild(const std::string& args, int threads, const char* what) {
+    const std::string cmd = "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) +
+                            " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) + " " +
+                            args;
     int status = 0;
     const std::string out = runChild(cmd, status);
-    TexturePeerResult r;
+    GlPeerResult r;
     bool found = false;
     std::istringstream lines(out);
     for (std::string line; std::getline(lines, line);) {
@@ -648,6 +651,8 @@ TexturePeerResult timeTexturePeer(const fs::path& graphFile, const std::string& 
         if (key == "unsupported") {
             r.supported = false;
             found = true;
+        } else if (key == "samples") {
+            words >> r.samples;
         } else if (key == "error") {
             words >> r.error;
         } else if (key == "peer") {
@@ -660,8 +665,35 @@ TexturePeerResult timeTexturePeer(const fs::path& graphFile, const std::string& 
         }
     }
     if (status != 0 || !found)
-        throw rf::RunError("the GL texture peer failed: " + cmd);
+        throw rf::RunError(std::string("the GL ") + what + " peer failed: " + cmd);
     return r;
+}
+
+/// A peer child `mode` (--texture-peer, --aa-peer) on graphFile with `option` (its filter or
+/// sample count), the size, the reference and the seconds to measure.
+GlPeerResult timeGlPeer(const std::string& mode, const fs::path& graphFile,
+                        const std::string& option, int threads, int width, int height,
+                        const fs::path& reference, const fs::path& save, double seconds) {
+    return runGlPeerChild(mode + " " + shellQuote(graphFile.string()) + " " + option + " --size " +
+                              std::to_string(width) + "x" + std::to_string(height) +
+                              " --reference " + shellQuote(reference.string()) + " --seconds " +
+                              std::to_string(seconds) +
+                              (save.empty() ? "" : " --save " + shellQuote(save.string())),
+                          threads, mode.c_str() + 2);
+}
+
+/// Prints a side-by-side table under a line naming the scene, size, time, machine and load,
+/// and writes it to `file`.
+int printSideBySide(const fs::path& scene, int width, int height, const std::string& table,
+                    const fs::path& file, const char* per) {
+    std::cout << "\n"
+              << scene.filename().string() << " at " << width << "×" << height << ", " << utcNow()
+              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
+              << table;
+    rf::writeFileChecked(file, table);
+    std::cout << "\nwritten: " << file.string() << ", reference.png and each side's image per "
+              << per << "\n";
+    return 0;
 }
 
 /// --textures: every filter through RasterFlow (1 and 2 threads) and llvmpipe (LP_NUM_THREADS
@@ -705,14 +737,14 @@ int benchTextures(const fs::path& file, const fs::path& outDir, int width, int h
             if (n.ran && !isSceneBuilding(timed.nodes[size_t(timed.findNode(n.id))]))
                 firstMs += rf::median(n.ms);
         const int repeat = countFor(seconds, firstMs, 5);
-        const TexturePeerResult gl1 =
-            timeTexturePeer(file, filter, 1, width, height, reference,
-                            outDir / ("llvmpipe-" + filter + ".png"), seconds);
+        const GlPeerResult gl1 =
+            timeGlPeer("--texture-peer", file, "--filter " + filter, 1, width, height, reference,
+                       outDir / ("llvmpipe-" + filter + ".png"), seconds);
         const RfTiming rf1 = timeRasterFlow(timed, p, cache, 1, repeat);
-        const TexturePeerResult gl2 =
-            timeTexturePeer(file, filter, 2, width, height, reference, {}, seconds);
+        const GlPeerResult gl2 = timeGlPeer("--texture-peer", file, "--filter " + filter, 2, width,
+                                            height, reference, {}, seconds);
         const RfTiming rf2 = timeRasterFlow(timed, p, cache, 2, repeat);
-        const auto glCell = [](const TexturePeerResult& r, double v) {
+        const auto glCell = [](const GlPeerResult& r, double v) {
             return r.supported ? fixed(v, 2) : std::string("n/a");
         };
         table << "| " << filter << " | " << fixed(rfError, 5) << " | "
@@ -722,14 +754,7 @@ int benchTextures(const fs::path& file, const fs::path& outDir, int width, int h
               << fixed(rf2.stagesMs) << " | " << glCell(gl2, gl2.ms) << " | "
               << (gl2.supported ? fixed(ratio(rf2.stagesMs, gl2.ms)) : "") << " |\n";
     }
-    std::cout << "\n"
-              << file.filename().string() << " at " << width << "×" << height << ", " << utcNow()
-              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
-              << table.str();
-    rf::writeFileChecked(outDir / "textures.md", table.str());
-    std::cout << "\nwritten: " << (outDir / "textures.md").string()
-              << ", reference.png and each side's image per filter\n";
-    return 0;
+    return printSideBySide(file, width, height, table.str(), outDir / "textures.md", "filter");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -749,13 +774,7 @@ struct AaVariant {
 rf::Graph aaScene(const fs::path& file, int width, int height, const AaVariant& v) {
     rf::Graph graph = loadScene(file);
     for (rf::GraphNode& node : graph.nodes) {
-        if (node.type == "scene.camera") {
-            if (width > 0) {
-                node.params["width"] = width;
-                node.params["height"] = height;
-            }
-            node.params["supersample"] = v.samplesPerAxis;
-        }
+        setCamera(node, width, height, v.samplesPerAxis);
         if (node.type == "filter.resolve") {
             node.params["filter"] = "box";
             if (v.multisample)
@@ -912,51 +931,6 @@ int runAaPeer(const fs::path& graphFile, int samples, int width, int height,
     return 0;
 }
 
-struct AaPeerResult {
-    bool supported = true;
-    int samples = 0;
-    double ms = 0, error = 0;
-};
-
-AaPeerResult timeAaPeer(const fs::path& graphFile, int samples, int threads, int width, int height,
-                        const fs::path& reference, const fs::path& save, double seconds) {
-    const std::string cmd =
-        "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) + " " +
-        shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --aa-peer " +
-        shellQuote(graphFile.string()) + " --samples " + std::to_string(samples) + " --size " +
-        std::to_string(width) + "x" + std::to_string(height) + " --reference " +
-        shellQuote(reference.string()) + " --seconds " + std::to_string(seconds) +
-        (save.empty() ? "" : " --save " + shellQuote(save.string()));
-    int status = 0;
-    const std::string out = runChild(cmd, status);
-    AaPeerResult r;
-    bool found = false;
-    std::istringstream lines(out);
-    for (std::string line; std::getline(lines, line);) {
-        std::istringstream words(line);
-        std::string key;
-        words >> key;
-        if (key == "unsupported") {
-            r.supported = false;
-            found = true;
-        } else if (key == "samples") {
-            words >> r.samples;
-        } else if (key == "error") {
-            words >> r.error;
-        } else if (key == "peer") {
-            double minMs = 0;
-            int frames = 0;
-            words >> r.ms >> minMs >> frames;
-            found = bool(words);
-        } else if (key == "renderer" && line.find("llvmpipe") == std::string::npos) {
-            throw rf::RunError("asked Mesa for llvmpipe, got " + line);
-        }
-    }
-    if (status != 0 || !found)
-        throw rf::RunError("the GL anti-aliasing peer failed: " + cmd);
-    return r;
-}
-
 /// --antialiasing: per sample count (1, 4 and 16 per pixel), RasterFlow's supersampling and
 /// multisampling of that count (1 and 2 threads) and llvmpipe's multisampling (LP_NUM_THREADS 1
 /// and 2), interleaved; the error of each against RasterFlow's 8 × 8 supersampled box; a
@@ -994,11 +968,12 @@ int benchAntialiasing(const fs::path& file, const fs::path& outDir, int width, i
         const int glSamples = n == 1 ? 0 : n * n;
         std::cerr << "== " << n * n << " samples per pixel\n";
         const std::string glName = glSamples ? "MSAA " + std::to_string(glSamples) : "no MSAA";
-        const AaPeerResult gl1 =
-            timeAaPeer(file, glSamples, 1, width, height, reference,
-                       outDir / ("llvmpipe-" + std::to_string(n * n) + ".png"), seconds);
-        const AaPeerResult gl2 =
-            timeAaPeer(file, glSamples, 2, width, height, reference, {}, seconds);
+        const GlPeerResult gl1 = timeGlPeer(
+            "--aa-peer", file, "--samples " + std::to_string(glSamples), 1, width, height,
+            reference, outDir / ("llvmpipe-" + std::to_string(n * n) + ".png"), seconds);
+        const GlPeerResult gl2 =
+            timeGlPeer("--aa-peer", file, "--samples " + std::to_string(glSamples), 2, width,
+                       height, reference, {}, seconds);
         std::vector<AaVariant> variants = {
             {n == 1 ? "one sample" : "SSAA " + std::to_string(n) + "×" + std::to_string(n), n,
              false}};
@@ -1037,14 +1012,8 @@ int benchAntialiasing(const fs::path& file, const fs::path& outDir, int width, i
                   << (gl2.supported ? fixed(ratio(rf2.stagesMs, gl2.ms)) : "") << " |\n";
         }
     }
-    std::cout << "\n"
-              << file.filename().string() << " at " << width << "×" << height << ", " << utcNow()
-              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
-              << table.str();
-    rf::writeFileChecked(outDir / "antialiasing.md", table.str());
-    std::cout << "\nwritten: " << (outDir / "antialiasing.md").string()
-              << ", reference.png and each side's image per sample count\n";
-    return 0;
+    return printSideBySide(file, width, height, table.str(), outDir / "antialiasing.md",
+                           "sample count");
 }
 
 int usage() {
