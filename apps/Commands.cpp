@@ -464,6 +464,9 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     exec.repeat = options.repeat;
     exec.outputDir = staging.path();
     exec.noPrune = options.noPrune;
+    exec.keepOnly.emplace(); // a value lives until its last reader ran: probes are kept
+    for (auto& probe : prepared.plan.probes)
+        exec.keepOnly->insert(probe.str());
     Progress progress(!options.quiet);
     exec.progress = [&](size_t done, size_t total, const GraphNode& node) {
         progress.update(node.id + " (" + node.type + ")", total ? double(done) / double(total) : 0);

@@ -140,6 +140,9 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
     if (staging)
         exec.outputDir = staging->path();
     exec.noPrune = options.noPrune;
+    exec.keepOnly.emplace(); // a value lives until its last reader ran: probes are kept
+    for (auto& probe : plan.probes)
+        exec.keepOnly->insert(probe.str());
     exec.adaptInput = [&](int node, const std::string& port, ValuePtr value) -> ValuePtr {
         const auto it = cutOf.find({node, port});
         if (it == cutOf.end() || !cutAt[it->second].empty())

@@ -118,6 +118,34 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
     std::map<std::string, ValuePtr>& values = result.values;
     const size_t running = size_t(std::count(plan.runs.begin(), plan.runs.end(), true));
     size_t done = 0;
+    // With keepOnly: per output, the links of running nodes that have yet to read it.
+    std::map<std::string, size_t> unread;
+    if (options.keepOnly)
+        for (int i : plan.order)
+            if (plan.runs[size_t(i)])
+                for (auto& in : links.incoming[size_t(i)])
+                    ++unread[in.link->from.str()];
+    const auto letGo = [&](const std::string& output) {
+        if (options.keepOnly && unread[output] == 0 && !options.keepOnly->count(output))
+            values.erase(output);
+    };
+    // After node i ran: what it read and no one else still reads, and what it made that no
+    // one reads.
+    const auto released = [&](int i) {
+        if (!options.keepOnly)
+            return;
+        for (auto& in : links.incoming[size_t(i)]) {
+            const std::string from = in.link->from.str();
+            --unread[from];
+            letGo(from);
+        }
+        const std::string prefix = graph.nodes[size_t(i)].id + ".";
+        for (auto it = values.lower_bound(prefix);
+             it != values.end() && it->first.compare(0, prefix.size(), prefix) == 0;) {
+            const std::string key = (it++)->first;
+            letGo(key);
+        }
+    };
     for (int i : plan.order) {
         if (!plan.runs[size_t(i)])
             continue;
@@ -193,6 +221,7 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 run.shortcut = hit->shortcut;
                 run.notes.insert(run.notes.end(), hit->notes.begin(), hit->notes.end());
                 publish(hit->outputs);
+                released(i);
                 continue;
             }
         }
@@ -245,6 +274,7 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         if (cached)
             options.cache->store(keys[size_t(i)],
                                  {outputs, run.counters, run.notes, run.ms, run.shortcut});
+        released(i);
     }
     result.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - runStart).count();
     for (auto& run : result.nodes)

@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +78,10 @@ struct ExecOptions {
     /// When set, called with a node's outputs after it ran, before anything reads them (a
     /// sort-last run composites framebuffers here); it may replace them.
     std::function<void(int node, std::map<std::string, ValuePtr>& outputs)> adaptOutputs;
+    /// When set, a node's output is let go as soon as every node that reads it has run,
+    /// unless it is one of these ("node.port"), so a run holds only the values still to be
+    /// read: RunResult::values then keeps just these. Unset: every output is kept.
+    std::optional<std::set<std::string>> keepOnly;
 };
 
 struct NodeRun {
