@@ -1,0 +1,205 @@
+// Multisampling's resolve: coverage from N×N samples per pixel, colour shaded once per pixel
+// per triangle.
+#include "core/raster/Multisample.h"
+
+#include "core/Error.h"
+#include "core/Parallel.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+namespace rf {
+namespace {
+
+// One distinct triangle among the samples a pixel's filter weighs.
+struct Group {
+    int32_t triangle = -1;
+    double weight = 0;          ///< Σ filter weights of its samples
+    bool inOwnBlock = false;    ///< some of its samples are in the pixel's own n×n block
+    double sumX = 0, sumY = 0;  ///< Σ sample centres, in samples: the centroid's numerator
+    int count = 0;              ///< its samples among those weighed
+    int firstX = 0, firstY = 0; ///< its first sample in scan order
+};
+
+// The perspective-correct weights of triangle `face` for the pixel whose centre is at
+// (cx, cy) samples, as resolveMultisamples documents.
+void groupWeights(const Mesh& mesh, const Group& g, double cx, double cy, int subpixelBits,
+                  bool perspective, double b[3]) {
+    const uint32_t* v = &mesh.indices[3 * size_t(g.triangle)];
+    const Vec4 &p0 = mesh.positions[v[0]], &p1 = mesh.positions[v[1]], &p2 = mesh.positions[v[2]];
+    UnsnappedWeights u;
+    u.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+    if (!u.usable()) { // no unsnapped area: the snapped triangle's weights at a sample it won
+        pixelWeights(mesh, size_t(g.triangle), g.firstX, g.firstY, subpixelBits, perspective, b);
+        return;
+    }
+    // λ_j at a point, as UnsnappedWeights::at does at a pixel centre.
+    const auto at = [&u](double x, double y, double l[3]) {
+        for (int j = 0; j < 3; ++j)
+            l[j] = (u.ex[j] * (y - u.ya[j]) - u.ey[j] * (x - u.xa[j])) * u.invArea2;
+    };
+    double l[3];
+    at(cx, cy, l);
+    if (l[0] < 0 || l[1] < 0 || l[2] < 0) {
+        // The centre is outside: the centroid of the triangle's samples, inside the snapped
+        // triangle; clamping takes up the snapping's last fraction of a subpixel.
+        at(g.sumX / g.count, g.sumY / g.count, l);
+        l[0] = std::max(0.0, l[0]);
+        l[1] = std::max(0.0, l[1]);
+        l[2] = std::max(0.0, l[2]);
+        const double sum = l[0] + l[1] + l[2]; // ≥ 1: the clamped λ summed to 1 before
+        l[0] /= sum;
+        l[1] /= sum;
+        l[2] /= sum;
+    }
+    if (perspective) { // λ_i/w_i renormalized, as pixelWeights
+        const double q0 = l[0] / p0.w, q1 = l[1] / p1.w, q2 = l[2] / p2.w;
+        const double inv = 1.0 / (q0 + q1 + q2);
+        l[0] = q0 * inv;
+        l[1] = q1 * inv;
+        l[2] = q2 * inv;
+    }
+    b[0] = l[0];
+    b[1] = l[1];
+    b[2] = l[2];
+}
+
+} // namespace
+
+Framebuffer resolveMultisamples(const Framebuffer& samples, const Mesh& screenMesh, int n,
+                                ResolveFilter filter, const FragmentShader& shade, int threads,
+                                MultisampleCounters& counters) {
+    if (n < 1)
+        throw InputError("multisample resolve: samples per axis must be ≥ 1, got " +
+                         std::to_string(n));
+    if (samples.width % n != 0 || samples.height % n != 0)
+        throw InputError("multisample resolve: a framebuffer of " + std::to_string(samples.width) +
+                         "x" + std::to_string(samples.height) + " samples is not " +
+                         std::to_string(n) + "x" + std::to_string(n) + " samples per pixel");
+    const size_t count = size_t(samples.width) * size_t(samples.height);
+    if (samples.triangle.empty())
+        throw InputError("multisampling needs the G-buffer: set \"gbuffer\": true on the "
+                         "visibility.zbuffer node that draws the samples");
+    if (samples.color.size() != count || samples.depth.size() != count ||
+        samples.primId.size() != count || samples.overflow.size() != count ||
+        samples.triangle.size() != count)
+        throw InputError("multisample resolve: the framebuffer's planes do not match its size");
+    if (!shade)
+        throw InputError("multisample resolve: no fragment shader given");
+    const size_t faces = screenMesh.triangleCount();
+    for (size_t i = 0; i < count; ++i)
+        if (samples.triangle[i] >= 0 && size_t(samples.triangle[i]) >= faces)
+            throw InputError("the G-buffer names triangle " + std::to_string(samples.triangle[i]) +
+                             " at sample (" + std::to_string(i % size_t(samples.width)) + ", " +
+                             std::to_string(i / size_t(samples.width)) + "), the mesh has " +
+                             std::to_string(faces) + " (is it the mesh the visibility drew?)");
+    const int w = samples.width / n, h = samples.height / n;
+    Framebuffer out;
+    out.width = w;
+    out.height = h;
+    const size_t pixels = size_t(w) * size_t(h);
+    out.color.resize(pixels);
+    out.depth.resize(pixels);
+    out.primId.resize(pixels);
+    out.overflow.resize(pixels);
+
+    // Tent weights along one axis, as resolveSamples: sample k (0 … 3n − 1) of the three
+    // pixels around a pixel, at (k + ½)/n − 1.5 pixels from its centre.
+    std::vector<double> tent(size_t(3 * n));
+    for (int k = 0; k < 3 * n; ++k)
+        tent[size_t(k)] = std::max(0.0, 1.0 - std::abs((k + 0.5) / n - 1.5));
+    const size_t sw = size_t(samples.width);
+    const int bits = samples.gbufferSubpixelBits;
+    const bool perspective = samples.gbufferPerspective;
+    std::vector<MultisampleCounters> perRow(static_cast<size_t>(h));
+    parallelFor(
+        size_t(h), threads,
+        [&](size_t begin, size_t end) {
+            std::vector<Group> groups;
+            for (size_t y = begin; y < end; ++y) {
+                MultisampleCounters& c = perRow[y];
+                for (size_t x = 0; x < size_t(w); ++x) {
+                    const size_t i = y * size_t(w) + x;
+                    const long sx0 = long(x) * n, sy0 = long(y) * n;
+                    groups.clear();
+                    Vec3 sum(0.0);
+                    double weights = 0;
+                    // One weighed sample: background colour, or its triangle's group.
+                    const auto add = [&](long sx, long sy, double wgt) {
+                        const size_t s = size_t(sy) * sw + size_t(sx);
+                        const bool own = sx >= sx0 && sx < sx0 + n && sy >= sy0 && sy < sy0 + n;
+                        const int32_t t = samples.triangle[s];
+                        if (own) {
+                            ++c.samples;
+                            c.covered += t >= 0 ? 1 : 0;
+                        }
+                        weights += wgt;
+                        if (t < 0) {
+                            sum += wgt * Vec3(samples.color[s]);
+                            return;
+                        }
+                        auto g = std::find_if(groups.begin(), groups.end(),
+                                              [t](const Group& e) { return e.triangle == t; });
+                        if (g == groups.end()) {
+                            groups.push_back(Group{});
+                            g = groups.end() - 1;
+                            g->triangle = t;
+                            g->firstX = int(sx);
+                            g->firstY = int(sy);
+                        }
+                        g->weight += wgt;
+                        g->inOwnBlock = g->inOwnBlock || own;
+                        g->sumX += double(sx) + 0.5;
+                        g->sumY += double(sy) + 0.5;
+                        ++g->count;
+                    };
+                    if (filter == ResolveFilter::Box) {
+                        // Weight 1 each; the box's Σ 1 · colour in the same order as
+                        // resolveSamples' per-sample sum, below.
+                        for (long sy = sy0; sy < sy0 + n; ++sy)
+                            for (long sx = sx0; sx < sx0 + n; ++sx)
+                                add(sx, sy, 1.0);
+                    } else {
+                        for (int ky = 0; ky < 3 * n; ++ky) {
+                            const long sy = sy0 - n + ky;
+                            if (sy < 0 || sy >= samples.height || tent[size_t(ky)] == 0.0)
+                                continue;
+                            for (int kx = 0; kx < 3 * n; ++kx) {
+                                const long sx = sx0 - n + kx;
+                                if (sx < 0 || sx >= samples.width || tent[size_t(kx)] == 0.0)
+                                    continue;
+                                add(sx, sy, tent[size_t(ky)] * tent[size_t(kx)]);
+                            }
+                        }
+                    }
+                    const double cx = (double(x) + 0.5) * n, cy = (double(y) + 0.5) * n;
+                    bool over = false;
+                    for (const Group& g : groups) {
+                        double b[3];
+                        groupWeights(screenMesh, g, cx, cy, bits, perspective, b);
+                        bool gover = false;
+                        const Vec3f colour = shade(size_t(g.triangle), b[0], b[1], b[2], &gover);
+                        sum += g.weight * Vec3(colour);
+                        over = over || (gover && g.inOwnBlock);
+                        ++c.evaluations;
+                    }
+                    out.color[i] = Vec3f(sum / weights);
+                    out.overflow[i] = over ? 1 : 0;
+                    const size_t pick = size_t(sy0 + n / 2) * sw + size_t(sx0 + n / 2);
+                    out.depth[i] = samples.depth[pick];
+                    out.primId[i] = samples.primId[pick];
+                }
+            }
+        },
+        8); // rows per chunk
+    counters = MultisampleCounters{};
+    for (const MultisampleCounters& c : perRow) {
+        counters.samples += c.samples;
+        counters.covered += c.covered;
+        counters.evaluations += c.evaluations;
+    }
+    return out;
+}
+
+} // namespace rf
