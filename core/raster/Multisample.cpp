@@ -17,15 +17,16 @@ struct Group {
     int32_t triangle = -1;
     double weight = 0;          ///< Σ filter weights of its samples
     bool inOwnBlock = false;    ///< some of its samples are in the pixel's own n×n block
-    double sumX = 0, sumY = 0;  ///< Σ sample centres, in samples: the centroid's numerator
     int count = 0;              ///< its samples among those weighed
     int firstX = 0, firstY = 0; ///< its first sample in scan order
 };
 
 // The perspective-correct weights of triangle `face` for the pixel whose centre is at
-// (cx, cy) samples, as resolveMultisamples documents.
+// (cx, cy) samples, as resolveMultisamples documents; centroid(g, x, y) gives the centroid of
+// its samples, asked for only at edge pixels.
+template <class Centroid>
 void groupWeights(const Mesh& mesh, const Group& g, double cx, double cy, int subpixelBits,
-                  bool perspective, double b[3]) {
+                  bool perspective, const Centroid& centroid, double b[3]) {
     const uint32_t* v = &mesh.indices[3 * size_t(g.triangle)];
     const Vec4 &p0 = mesh.positions[v[0]], &p1 = mesh.positions[v[1]], &p2 = mesh.positions[v[2]];
     UnsnappedWeights u;
@@ -44,7 +45,9 @@ void groupWeights(const Mesh& mesh, const Group& g, double cx, double cy, int su
     if (l[0] < 0 || l[1] < 0 || l[2] < 0) {
         // The centre is outside: the centroid of the triangle's samples, inside the snapped
         // triangle; clamping takes up the snapping's last fraction of a subpixel.
-        at(g.sumX / g.count, g.sumY / g.count, l);
+        double mx = 0, my = 0;
+        centroid(g, mx, my);
+        at(mx, my, l);
         l[0] = std::max(0.0, l[0]);
         l[1] = std::max(0.0, l[1]);
         l[2] = std::max(0.0, l[2]);
@@ -125,42 +128,31 @@ Framebuffer resolveMultisamples(const Framebuffer& samples, const Mesh& screenMe
                     groups.clear();
                     Vec3 sum(0.0);
                     double weights = 0;
-                    // One weighed sample: background colour, or its triangle's group.
-                    const auto add = [&](long sx, long sy, double wgt) {
-                        const size_t s = size_t(sy) * sw + size_t(sx);
-                        const bool own = sx >= sx0 && sx < sx0 + n && sy >= sy0 && sy < sy0 + n;
-                        const int32_t t = samples.triangle[s];
-                        if (own) {
-                            ++c.samples;
-                            c.covered += t >= 0 ? 1 : 0;
+                    // The group of triangle t, added when new; `last` is the previous
+                    // sample's, most often this one's.
+                    size_t last = 0;
+                    const auto groupOf = [&](int32_t t, long sx, long sy) -> Group& {
+                        if (last < groups.size() && groups[last].triangle == t)
+                            return groups[last];
+                        last = 0;
+                        while (last < groups.size() && groups[last].triangle != t)
+                            ++last;
+                        if (last == groups.size()) {
+                            groups.push_back(Group{});
+                            groups.back().triangle = t;
+                            groups.back().firstX = int(sx);
+                            groups.back().firstY = int(sy);
                         }
-                        weights += wgt;
-                        if (t < 0) {
-                            sum += wgt * Vec3(samples.color[s]);
+                        return groups[last];
+                    };
+                    // The samples weighed, the sample's filter weight on each.
+                    const auto forWeighed = [&](const auto& visit) {
+                        if (filter == ResolveFilter::Box) {
+                            for (long sy = sy0; sy < sy0 + n; ++sy)
+                                for (long sx = sx0; sx < sx0 + n; ++sx)
+                                    visit(sx, sy, 1.0, true);
                             return;
                         }
-                        auto g = std::find_if(groups.begin(), groups.end(),
-                                              [t](const Group& e) { return e.triangle == t; });
-                        if (g == groups.end()) {
-                            groups.push_back(Group{});
-                            g = groups.end() - 1;
-                            g->triangle = t;
-                            g->firstX = int(sx);
-                            g->firstY = int(sy);
-                        }
-                        g->weight += wgt;
-                        g->inOwnBlock = g->inOwnBlock || own;
-                        g->sumX += double(sx) + 0.5;
-                        g->sumY += double(sy) + 0.5;
-                        ++g->count;
-                    };
-                    if (filter == ResolveFilter::Box) {
-                        // Weight 1 each; the box's Σ 1 · colour in the same order as
-                        // resolveSamples' per-sample sum, below.
-                        for (long sy = sy0; sy < sy0 + n; ++sy)
-                            for (long sx = sx0; sx < sx0 + n; ++sx)
-                                add(sx, sy, 1.0);
-                    } else {
                         for (int ky = 0; ky < 3 * n; ++ky) {
                             const long sy = sy0 - n + ky;
                             if (sy < 0 || sy >= samples.height || tent[size_t(ky)] == 0.0)
@@ -169,15 +161,68 @@ Framebuffer resolveMultisamples(const Framebuffer& samples, const Mesh& screenMe
                                 const long sx = sx0 - n + kx;
                                 if (sx < 0 || sx >= samples.width || tent[size_t(kx)] == 0.0)
                                     continue;
-                                add(sx, sy, tent[size_t(ky)] * tent[size_t(kx)]);
+                                visit(sx, sy, tent[size_t(ky)] * tent[size_t(kx)],
+                                      kx >= n && kx < 2 * n && ky >= n && ky < 2 * n);
                             }
                         }
-                    }
+                    };
+                    // Box: weight 1 each, counted; the background's Σ 1 · colour, and with
+                    // the groups' count · colour the same exact sum as resolveSamples'.
+                    if (filter == ResolveFilter::Box) { // the same, in a tight loop
+                        uint64_t covered = 0;
+                        for (long sy = sy0; sy < sy0 + n; ++sy) {
+                            const size_t row = size_t(sy) * sw;
+                            for (long sx = sx0; sx < sx0 + n; ++sx) {
+                                const int32_t t = samples.triangle[row + size_t(sx)];
+                                if (t < 0) {
+                                    sum += Vec3(samples.color[row + size_t(sx)]);
+                                    continue;
+                                }
+                                ++covered;
+                                ++groupOf(t, sx, sy).count;
+                            }
+                        }
+                        for (Group& g : groups) {
+                            g.weight = double(g.count);
+                            g.inOwnBlock = true;
+                        }
+                        weights = double(n) * double(n);
+                        c.samples += uint64_t(n) * uint64_t(n);
+                        c.covered += covered;
+                    } else
+                        forWeighed([&](long sx, long sy, double wgt, bool own) {
+                            const size_t s = size_t(sy) * sw + size_t(sx);
+                            const int32_t t = samples.triangle[s];
+                            weights += wgt;
+                            if (own) {
+                                ++c.samples;
+                                c.covered += t >= 0 ? 1 : 0;
+                            }
+                            if (t < 0) {
+                                sum += wgt * Vec3(samples.color[s]);
+                                return;
+                            }
+                            Group& g = groupOf(t, sx, sy);
+                            g.weight += wgt;
+                            g.inOwnBlock = g.inOwnBlock || own;
+                            ++g.count;
+                        });
+                    const auto centroid = [&](const Group& g, double& mx, double& my) {
+                        double sumX = 0, sumY = 0;
+                        forWeighed([&](long sx, long sy, double, bool) {
+                            if (samples.triangle[size_t(sy) * sw + size_t(sx)] == g.triangle) {
+                                sumX += double(sx) + 0.5;
+                                sumY += double(sy) + 0.5;
+                            }
+                        });
+                        mx = sumX / g.count;
+                        my = sumY / g.count;
+                    };
                     const double cx = (double(x) + 0.5) * n, cy = (double(y) + 0.5) * n;
                     bool over = false;
                     for (const Group& g : groups) {
                         double b[3];
-                        groupWeights(screenMesh, g, cx, cy, bits, perspective, b);
+                        groupWeights(screenMesh, g, cx, cy, bits, perspective, centroid, b);
                         bool gover = false;
                         const Vec3f colour = shade(size_t(g.triangle), b[0], b[1], b[2], &gover);
                         sum += g.weight * Vec3(colour);

@@ -19,9 +19,10 @@ void registerResolve(Registry& registry) {
                 inPort("camera", "camera", "its supersample: samples per pixel along each axis"),
                 optionalIn("mesh", "mesh@screen",
                            "the mesh the visibility drew (same link), for shading per_pixel")};
-    d.outputs = {outPort("framebuffer", "framebuffer",
-                         "width × height pixels: colour filtered; depth and id of the sample at "
-                         "(N/2, N/2) of each pixel")};
+    d.outputs = {
+        outPort("framebuffer", "framebuffer",
+                "width × height pixels: colour filtered (or multisampled); depth and id of the "
+                "sample at (N/2, N/2) of each pixel")};
     d.params = {ParamDecl::choiceOf("filter", ResolveFilter::Box,
                                     "box: the mean of the pixel's samples; tent: weights "
                                     "(1 − |dx|)(1 − |dy|) over one pixel around its centre"),

@@ -45,6 +45,17 @@ void registerZBuffer(Registry& registry) {
                            "also keep the G-buffer: per pixel the triangle that won it, so a "
                            "shade.* node after visibility (shade.deferred, a plugin's) can "
                            "shade from it"),
+        ParamDecl::boolean("shade", true,
+                           "colour the pixels it draws; off: depth, id and the G-buffer only, "
+                           "the colour plane white where a triangle won (background elsewhere), "
+                           "for a node after it that colours every such pixel itself "
+                           "(filter.resolve's per_pixel shading, shade.deferred)")
+            .readIf("gbuffer is true",
+                    [](const Json& p) {
+                        return p["gbuffer"].get<bool>() ? ""
+                                                        : "only read when gbuffer is true (no "
+                                                          "node after it could colour the pixels)";
+                    }),
         ParamDecl::json("scissor", Json(), "[x, y, width, height]",
                         "only pixels inside this rectangle are drawn (as glScissor, y from the "
                         "top); null = the whole framebuffer",
@@ -75,7 +86,10 @@ void registerZBuffer(Registry& registry) {
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
         const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
-        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters,
+        // Unshaded: the kernel's white kind, no colour work per pixel.
+        const bool shade = !settings.gbuffer || ctx.boolean("shade");
+        renderZBuffer(*mesh, *fb, settings,
+                      shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{}, counters,
                       *workspace);
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
