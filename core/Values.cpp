@@ -47,7 +47,8 @@ std::string Camera::describe() const {
     s << ", " << width << "x" << height;
     if (supersample > 1)
         s << " (" << supersample << "x" << supersample << " samples per pixel of "
-          << width / supersample << "x" << height / supersample << ")";
+          << width / supersample << "x" << height / supersample
+          << (samplePattern == SamplePattern::Rotated ? ", rotated grid" : "") << ")";
     return s.str();
 }
 

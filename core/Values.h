@@ -101,6 +101,17 @@ template <> struct ChoiceNames<DepthRange> {
         {{DepthRange::Standard, "standard"}, {DepthRange::Reversed, "reversed"}}};
 };
 
+/// Where a supersampled pixel's N×N samples lie. Either way sample (i, j) of pixel (x, y) is
+/// stored at (x·N + i, y·N + j) of the framebuffer; see sampleOffset (core/raster/SamplePattern.h).
+enum class SamplePattern {
+    Ordered, ///< at ((i + ½)/N, (j + ½)/N) of the pixel
+    Rotated  ///< a grid turned by atan(1/N): ((i·N + j + ½)/N², (j·N + N − 1 − i + ½)/N²)
+};
+template <> struct ChoiceNames<SamplePattern> {
+    static constexpr std::array<std::pair<SamplePattern, std::string_view>, 2> values{
+        {{SamplePattern::Ordered, "ordered"}, {SamplePattern::Rotated, "rotated"}}};
+};
+
 /// A triangle mesh as structure-of-arrays. Per-vertex arrays are empty or have one entry per
 /// position; per-face arrays are empty or have one entry per triangle. Every array is shared:
 /// copying a Mesh copies no element, and a stage replaces only the arrays it changes (a write
@@ -205,6 +216,7 @@ struct Camera : Value {
     /// samples per pixel of the picture, which filter.resolve brings back to
     /// width / supersample × height / supersample.
     int supersample = 1;
+    SamplePattern samplePattern = SamplePattern::Ordered; ///< of the supersample² samples
     Vec3 u{1, 0, 0}, v{0, 1, 0}, n{0, 0, 1};
     Mat4 cameraFromWorld{1.0};
     Mat4 clipFromCamera{1.0};

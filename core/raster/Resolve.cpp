@@ -3,6 +3,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/raster/SamplePattern.h"
 
 #include <algorithm>
 #include <string>
@@ -10,7 +11,8 @@
 
 namespace rf {
 
-Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads) {
+Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads,
+                           SamplePattern pattern) {
     if (n < 1)
         throw InputError("resolve: samples per axis must be ≥ 1, got " + std::to_string(n));
     if (samples.width % n != 0 || samples.height % n != 0)
@@ -39,6 +41,18 @@ Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filt
     std::vector<double> tent(size_t(3 * n));
     for (int k = 0; k < 3 * n; ++k)
         tent[size_t(k)] = std::max(0.0, 1.0 - std::abs((k + 0.5) / n - 1.5));
+    // Rotated: sample (kx, ky) of the 3n × 3n around the pixel lies at pixel (kx/n − 1, ky/n
+    // − 1) + its offset, so the weight is no product of one weight per index.
+    const bool rotated = pattern == SamplePattern::Rotated && n > 1;
+    std::vector<double> weight2(rotated ? size_t(9 * n * n) : 0);
+    if (rotated)
+        for (int ky = 0; ky < 3 * n; ++ky)
+            for (int kx = 0; kx < 3 * n; ++kx) {
+                const Vec2 o = sampleOffset(pattern, n, kx % n, ky % n);
+                const double dx = (kx / n - 1) + o.x - 0.5, dy = (ky / n - 1) + o.y - 0.5;
+                weight2[size_t(ky * 3 * n + kx)] =
+                    std::max(0.0, 1.0 - std::abs(dx)) * std::max(0.0, 1.0 - std::abs(dy));
+            }
     const size_t sw = size_t(samples.width);
     parallelFor(
         size_t(h), threads,
@@ -58,6 +72,20 @@ Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filt
                             for (size_t sx = sx0; sx < sx0 + size_t(n); ++sx)
                                 sum += Vec3(samples.color[sy * sw + sx]);
                         weights = double(n) * double(n);
+                    } else if (rotated) {
+                        for (int ky = 0; ky < 3 * n; ++ky) {
+                            const long sy = long(sy0) - n + ky;
+                            if (sy < 0 || sy >= samples.height)
+                                continue;
+                            for (int kx = 0; kx < 3 * n; ++kx) {
+                                const long sx = long(sx0) - n + kx;
+                                const double wgt = weight2[size_t(ky * 3 * n + kx)];
+                                if (sx < 0 || sx >= samples.width || wgt == 0.0)
+                                    continue;
+                                sum += wgt * Vec3(samples.color[size_t(sy) * sw + size_t(sx)]);
+                                weights += wgt;
+                            }
+                        }
                     } else {
                         for (int ky = 0; ky < 3 * n; ++ky) {
                             const long sy = long(sy0) - n + ky;

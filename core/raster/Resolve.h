@@ -23,9 +23,11 @@ template <> struct ChoiceNames<ResolveFilter> {
 /// the pixel's block (n odd: the centre sample; n even: the one right of and below the
 /// centre), so the id plane stays one id per pixel. The G-buffer, which indexes samples, is
 /// not carried over (shade before resolving). n = 1 copies. Rows run on
-/// `threads` workers, the same bytes for any count. Throws InputError when n < 1 or the size is
-/// not a multiple of n.
-Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter,
-                           int threads = 1);
+/// `threads` workers, the same bytes for any count. With SamplePattern::Rotated the tent's
+/// distances are those of the rotated sample positions (sampleOffset); the box and the sample
+/// kept for depth and id are the same for both patterns. Throws InputError when n < 1 or the
+/// size is not a multiple of n.
+Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads = 1,
+                           SamplePattern pattern = SamplePattern::Ordered);
 
 } // namespace rf

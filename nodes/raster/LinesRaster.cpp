@@ -54,6 +54,9 @@ void registerLinesRaster(Registry& registry) {
         int width = int(ctx.integer("width")), height = int(ctx.integer("height"));
         if (ctx.hasInput("camera")) {
             auto camera = ctx.input<Camera>("camera");
+            if (camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated)
+                throw InputError("the camera's rotated sample grid is drawn by visibility.zbuffer "
+                                 "only; lines draw on the ordered grid (sample_pattern ordered)");
             width = camera->width;
             height = camera->height;
         }

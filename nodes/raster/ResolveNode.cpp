@@ -60,9 +60,10 @@ void registerResolve(Registry& registry) {
             ctx.setOutput("framebuffer", fb);
             return;
         }
-        ctx.setOutput("framebuffer", std::make_shared<Framebuffer>(resolveSamples(
-                                         *fb, camera->supersample,
-                                         ctx.choice<ResolveFilter>("filter"), ctx.threads())));
+        ctx.setOutput("framebuffer",
+                      std::make_shared<Framebuffer>(resolveSamples(
+                          *fb, camera->supersample, ctx.choice<ResolveFilter>("filter"),
+                          ctx.threads(), camera->samplePattern)));
     };
     registry.add(std::move(d));
 }

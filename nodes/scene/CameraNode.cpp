@@ -55,6 +55,7 @@ Camera cameraFromParams(const Json& p) {
     camera.infiniteFar = p["infinite_far"].get<bool>();
     camera.depth = *choiceFromName<DepthRange>(p["depth_range"].get<std::string>());
     camera.supersample = p["supersample"].get<int>();
+    camera.samplePattern = *choiceFromName<SamplePattern>(p["sample_pattern"].get<std::string>());
     camera.width = p["width"].get<int>() * camera.supersample;
     camera.height = p["height"].get<int>() * camera.supersample;
     double aspect = double(camera.width) / double(camera.height);
@@ -144,6 +145,11 @@ void registerCamera(Registry& registry) {
                            "them back to width × height")
             .atLeast(1)
             .atMost(16),
+        ParamDecl::choiceOf("sample_pattern", SamplePattern::Ordered,
+                            "where the supersample × supersample samples lie in a pixel: "
+                            "ordered, the N × N grid of sample centres; rotated, that grid "
+                            "turned by atan(1/N), every sample in a row and a column of its "
+                            "own (N a power of two; drawn by visibility.zbuffer)"),
         ParamDecl::number("azimuth_deg", 30.0,
                           "fit: direction of the eye from the target, about +y from +z "
                           "towards +x (0 = on +z, looking down −z)")
@@ -166,6 +172,11 @@ void registerCamera(Registry& registry) {
     d.checkParams = [](const Json& p) {
         std::vector<std::string> problems;
         const double n = p["supersample"].get<double>();
+        const int ni = p["supersample"].get<int>();
+        if (p["sample_pattern"].get<std::string>() == "rotated" && (ni & (ni - 1)) != 0)
+            problems.push_back("param \"sample_pattern\": the rotated grid needs supersample a "
+                               "power of two (1, 2, 4, 8 or 16), got " +
+                               p["supersample"].dump());
         double pixels = p["width"].get<double>() * p["height"].get<double>() * n * n;
         if (pixels > kMaxPixels) {
             problems.push_back("viewport " + p["width"].dump() + "x" + p["height"].dump() +

@@ -62,8 +62,12 @@ inline RasterSettings rasterSettings(const NodeContext& ctx) {
 }
 
 /// A framebuffer of the camera's size, cleared to the background param.
+/// Throws InputError for the camera's rotated sample grid, which only visibility.zbuffer draws.
 inline std::shared_ptr<Framebuffer> clearedFramebuffer(const NodeContext& ctx) {
     auto camera = ctx.input<Camera>("camera");
+    if (camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated)
+        throw InputError("the camera's rotated sample grid is drawn by visibility.zbuffer only "
+                         "(sample_pattern ordered for this stage)");
     return std::make_shared<Framebuffer>(camera->width, camera->height,
                                          Vec3f(toVec3(ctx.json("background"))));
 }

@@ -1,6 +1,7 @@
 // screen → framebuffer: Catmull's z-buffer with a choice of depth format and compare.
 #include "nodes/visibility/ZBufferNode.h"
 
+#include "core/raster/SamplePattern.h"
 #include "core/raster/SurfaceShader.h"
 #include "core/raster/ZBuffer.h"
 #include "nodes/visibility/VisibilityCommon.h"
@@ -88,9 +89,21 @@ void registerZBuffer(Registry& registry) {
         const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
         // Unshaded: the kernel's white kind, no colour work per pixel.
         const bool shade = !settings.gbuffer || ctx.boolean("shade");
-        renderZBuffer(*mesh, *fb, settings,
-                      shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{}, counters,
-                      *workspace);
+        const SurfaceShading shading =
+            shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{};
+        auto camera = ctx.input<Camera>("camera");
+        if (camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated) {
+            // The G-buffer's weights (pixelWeights) are those of the ordered sample positions.
+            if (settings.gbuffer)
+                throw InputError("the G-buffer is kept on the ordered sample grid only: "
+                                 "gbuffer needs the camera's sample_pattern ordered");
+            SamplePassCounters passes;
+            renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
+                                 shading, counters, &passes);
+            ctx.count("sample_passes", double(passes.passes));
+        } else {
+            renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
+        }
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
             ctx.note("back-face culling: " + std::to_string(counters.culled) +

@@ -4,6 +4,7 @@
 
 #include "core/Error.h"
 #include "core/raster/ZBuffer.h"
+#include "tests/core/raster/CoveredArea.h"
 
 #include <gtest/gtest.h>
 
@@ -194,41 +195,6 @@ TEST(Multisample, AgreesWithBoxSupersamplingOnFlatTriangles) {
     }
 }
 
-// The area of the triangle `tri` inside the unit pixel square at (px, py): the triangle
-// clipped against the square's four sides (Sutherland–Hodgman) in long double, then the
-// shoelace formula.
-long double coveredArea(const std::array<std::array<long double, 2>, 3>& tri, int px, int py) {
-    std::vector<std::array<long double, 2>> poly(tri.begin(), tri.end());
-    const auto clip = [&](int axis, long double bound, bool keepBelow) {
-        std::vector<std::array<long double, 2>> out;
-        for (size_t i = 0; i < poly.size(); ++i) {
-            const auto& p = poly[i];
-            const auto& q = poly[(i + 1) % poly.size()];
-            const bool pin = keepBelow ? p[size_t(axis)] <= bound : p[size_t(axis)] >= bound;
-            const bool qin = keepBelow ? q[size_t(axis)] <= bound : q[size_t(axis)] >= bound;
-            if (pin)
-                out.push_back(p);
-            if (pin != qin) {
-                const long double t =
-                    (bound - p[size_t(axis)]) / (q[size_t(axis)] - p[size_t(axis)]);
-                out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
-            }
-        }
-        poly = out;
-    };
-    clip(0, px, false);
-    clip(0, px + 1, true);
-    clip(1, py, false);
-    clip(1, py + 1, true);
-    long double twice = 0;
-    for (size_t i = 0; i < poly.size(); ++i) {
-        const auto& p = poly[i];
-        const auto& q = poly[(i + 1) % poly.size()];
-        twice += p[0] * q[1] - q[0] * p[1];
-    }
-    return std::fabs(twice) / 2;
-}
-
 struct EdgeError {
     double mean = 0, max = 0;
     int pixels = 0;
@@ -253,7 +219,7 @@ EdgeError halfPlaneError(double angleRad, int n) {
     EdgeError e;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const long double area = coveredArea(tri, x, y);
+            const long double area = test::coveredArea(tri, x, y);
             if (area <= 0 || area >= 1)
                 continue; // wholly inside or outside: every sample agrees
             const double err = std::abs(double(out.color[out.index(x, y)].x) - double(area));
