@@ -1,6 +1,7 @@
 // screen → framebuffer: Catmull's z-buffer with a choice of depth format and compare.
 #include "nodes/visibility/ZBufferNode.h"
 
+#include "core/raster/SamplePattern.h"
 #include "core/raster/SurfaceShader.h"
 #include "core/raster/ZBuffer.h"
 #include "nodes/visibility/VisibilityCommon.h"
@@ -45,6 +46,17 @@ void registerZBuffer(Registry& registry) {
                            "also keep the G-buffer: per pixel the triangle that won it, so a "
                            "shade.* node after visibility (shade.deferred, a plugin's) can "
                            "shade from it"),
+        ParamDecl::boolean("shade", true,
+                           "colour the pixels it draws; off: depth, id and the G-buffer only, "
+                           "the colour plane white where a triangle won (background elsewhere), "
+                           "for a node after it that colours every such pixel itself "
+                           "(filter.resolve's per_pixel shading, shade.deferred)")
+            .readIf("gbuffer is true",
+                    [](const Json& p) {
+                        return p["gbuffer"].get<bool>() ? ""
+                                                        : "only read when gbuffer is true (no "
+                                                          "node after it could colour the pixels)";
+                    }),
         ParamDecl::json("scissor", Json(), "[x, y, width, height]",
                         "only pixels inside this rectangle are drawn (as glScissor, y from the "
                         "top); null = the whole framebuffer",
@@ -75,8 +87,23 @@ void registerZBuffer(Registry& registry) {
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
         const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
-        renderZBuffer(*mesh, *fb, settings, surfaceShading(*mesh, &pixelLighting), counters,
-                      *workspace);
+        // Unshaded: the kernel's white kind, no colour work per pixel.
+        const bool shade = !settings.gbuffer || ctx.boolean("shade");
+        const SurfaceShading shading =
+            shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{};
+        auto camera = ctx.input<Camera>("camera");
+        if (camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated) {
+            // The G-buffer's weights (pixelWeights) are those of the ordered sample positions.
+            if (settings.gbuffer)
+                throw InputError("the G-buffer is kept on the ordered sample grid only: "
+                                 "gbuffer needs the camera's sample_pattern ordered");
+            SamplePassCounters passes;
+            renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
+                                 shading, counters, &passes);
+            ctx.count("sample_passes", double(passes.passes));
+        } else {
+            renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
+        }
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
         if (settings.cullBackFaces)
             ctx.note("back-face culling: " + std::to_string(counters.culled) +
