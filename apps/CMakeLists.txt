@@ -19,9 +19,10 @@ else()
 endif()
 
 # Sort-last rendering over MPI (`mpirun -np N rasterflow run`): the binary-swap composite and the
-# distributed run; without MPI a run started by mpirun with several ranks is refused.
+# distributed run, and compare's variants spread over the ranks; without MPI a run or compare
+# started by mpirun with several ranks is refused.
 if(RASTERFLOW_WITH_MPI)
-  target_sources(rasterflow PRIVATE Distributed.cpp MpiComposite.cpp)
+  target_sources(rasterflow PRIVATE Distributed.cpp DistributedCompare.cpp MpiComposite.cpp)
   target_link_libraries(rasterflow PRIVATE MPI::MPI_C)
   # The C API only: mpi.h would otherwise pull in OpenMPI's deprecated C++ bindings.
   target_compile_definitions(rasterflow PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)

@@ -12,11 +12,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -166,6 +169,9 @@ struct PreparedVariant {
     RunResult result;
     std::string error; ///< why the variant failed to run ("" when it ran)
     int exitCode = 0;  ///< what `run` would have returned for it
+    /// Per sink node: the framebuffer its first linked input carries (null: none), kept from
+    /// the first run (or received from the rank that ran it).
+    std::map<std::string, std::shared_ptr<const Framebuffer>> sinkFramebuffers;
     std::vector<const Framebuffer*> framebuffers; ///< per reference sink (null: none)
     std::vector<FramebufferDiff> diffs;           ///< per reference sink, against the reference
     std::vector<bool> pareto;                     ///< per reference sink
@@ -307,14 +313,29 @@ std::set<std::string> changedNodes(const Graph& base, const Graph& g, const Regi
     return changed;
 }
 
+/// Fills p.sinkFramebuffers from the first run's values: per sink, the value of the first link
+/// into it that has one, when that is a framebuffer.
+void keepSinkFramebuffers(PreparedVariant& p, const Registry& registry) {
+    for (auto& node : p.graph.nodes) {
+        const NodeDecl* decl = registry.find(node.type);
+        if (!decl || !decl->sink)
+            continue;
+        std::shared_ptr<const Framebuffer> fb;
+        for (auto& link : p.graph.links)
+            if (link.to.node == node.id) {
+                auto it = p.result.values.find(link.from.str());
+                if (it != p.result.values.end()) {
+                    fb = std::dynamic_pointer_cast<const Framebuffer>(it->second);
+                    break;
+                }
+            }
+        p.sinkFramebuffers[node.id] = std::move(fb);
+    }
+}
+
 const Framebuffer* sinkFramebuffer(const PreparedVariant& p, const std::string& sink) {
-    for (auto& link : p.graph.links)
-        if (link.to.node == sink) {
-            auto it = p.result.values.find(link.from.str());
-            if (it != p.result.values.end())
-                return dynamic_cast<const Framebuffer*>(it->second.get());
-        }
-    return nullptr;
+    auto it = p.sinkFramebuffers.find(sink);
+    return it == p.sinkFramebuffers.end() ? nullptr : it->second.get();
 }
 
 std::string fileSafe(const std::string& label) {
@@ -434,13 +455,31 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
 
 } // namespace
 
-int compareCommand(const CompareOptions& options, std::ostream& out) {
+struct CompareJob::State {
+    CompareOptions options;
     std::optional<Budget> budget;
-    if (!options.pick.empty())
-        budget = parseBudget(options.pick); // a bad budget is a bad command line: before work
     Registry registry;
+    Graph base;
+    std::vector<PreparedVariant> prepared;
+    int referenceIndex = -1;
+    std::filesystem::path outDir;
+    std::vector<int> measuredOn; ///< per variant, the rank that ran it (-1: this process)
+    int ranks = 0;               ///< of a distributed compare (0: one process)
+    std::string assignment;
+};
+
+CompareJob::~CompareJob() = default;
+
+CompareJob::CompareJob(const CompareOptions& opts) : state_(std::make_unique<State>()) {
+    state_->options = opts;
+    State& st = *state_;
+    const CompareOptions& options = st.options;
+    if (!options.pick.empty())
+        st.budget = parseBudget(options.pick); // a bad budget is a bad command line: before work
+    Registry& registry = st.registry;
     std::vector<Diagnostic> diagnostics;
-    Graph base = loadGraphAndPlugins(registry, options.graph, options, diagnostics);
+    Graph& base = st.base;
+    base = loadGraphAndPlugins(registry, options.graph, options, diagnostics);
     validateGraph(base, registry, diagnostics);
     throwIfAny(diagnostics);
 
@@ -454,7 +493,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     // Variants are numbered 1..N as listed, whatever the reference; the derived exact
     // reference, when it is the reference, is variant 0. Every variant is validated before
     // anything runs: a bad override is a bad command line.
-    std::vector<PreparedVariant> prepared;
+    std::vector<PreparedVariant>& prepared = st.prepared;
     if (options.reference == "exact")
         prepared.push_back(
             prepareVariant(base, registry, exactVariant(base, registry), 0, diagnostics));
@@ -464,7 +503,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
     // Variants run one after another: each must fit the budget on its own.
     for (auto& p : prepared)
         checkMemory(p.graph, registry, p.plan, options.maxMemory);
-    int referenceIndex = options.reference == "exact" ? 0 : -1;
+    int& referenceIndex = st.referenceIndex;
+    referenceIndex = options.reference == "exact" ? 0 : -1;
     if (referenceIndex < 0) {
         for (size_t i = 0; i < prepared.size(); ++i)
             if (prepared[i].variant.label == options.reference ||
@@ -479,10 +519,215 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         }
     }
 
-    std::filesystem::path outDir = options.outDir.empty()
-                                       ? std::filesystem::path("out") / (base.name + "-compare")
+    st.outDir = options.outDir.empty() ? std::filesystem::path("out") / (base.name + "-compare")
                                        : std::filesystem::path(options.outDir);
-    StagingDir staging(outDir);
+    st.measuredOn.assign(prepared.size(), -1);
+}
+
+size_t CompareJob::variantCount() const { return state_->prepared.size(); }
+
+const std::filesystem::path& CompareJob::outDir() const { return state_->outDir; }
+
+void CompareJob::setDistribution(int ranks, const std::string& assignment) {
+    state_->ranks = ranks;
+    state_->assignment = assignment;
+}
+
+namespace {
+
+// An outcome is one MessagePack document: numbers keep every bit (MessagePack's float64, or
+// float32 where that is exact), arrays of pixels and files travel as binary.
+template <class T> Json blob(const std::vector<T>& values) {
+    std::vector<uint8_t> bytes(values.size() * sizeof(T));
+    if (!bytes.empty())
+        std::memcpy(bytes.data(), values.data(), bytes.size());
+    return Json::binary(std::move(bytes));
+}
+
+template <class T> std::vector<T> unblob(const Json& j) {
+    const auto& bytes = j.get_binary();
+    if (bytes.size() % sizeof(T) != 0)
+        throw RunError("compare: a variant's outcome holds a broken pixel array");
+    std::vector<T> values(bytes.size() / sizeof(T));
+    if (!values.empty())
+        std::memcpy(values.data(), bytes.data(), bytes.size());
+    return values;
+}
+
+Json framebufferJson(const Framebuffer& fb) {
+    return {{"width", fb.width},
+            {"height", fb.height},
+            {"color", blob(fb.color)},
+            {"depth", blob(fb.depth)},
+            {"prim_id", blob(fb.primId)},
+            {"overflow", blob(fb.overflow)},
+            {"triangle", blob(fb.triangle)},
+            {"hit_inv_w", blob(fb.hitInvW)},
+            {"gbuffer_subpixel_bits", fb.gbufferSubpixelBits},
+            {"gbuffer_perspective", fb.gbufferPerspective}};
+}
+
+std::shared_ptr<const Framebuffer> framebufferFrom(const Json& j) {
+    auto fb = std::make_shared<Framebuffer>();
+    fb->width = j.at("width").get<int>();
+    fb->height = j.at("height").get<int>();
+    fb->color = unblob<Vec3f>(j.at("color"));
+    fb->depth = unblob<double>(j.at("depth"));
+    fb->primId = unblob<int32_t>(j.at("prim_id"));
+    fb->overflow = unblob<uint8_t>(j.at("overflow"));
+    fb->triangle = unblob<int32_t>(j.at("triangle"));
+    fb->hitInvW = unblob<double>(j.at("hit_inv_w"));
+    fb->gbufferSubpixelBits = j.at("gbuffer_subpixel_bits").get<int>();
+    fb->gbufferPerspective = j.at("gbuffer_perspective").get<bool>();
+    return fb;
+}
+
+Json intervalJson(const TimeInterval& t) {
+    return {{"median", t.median}, {"lo", t.lo},     {"hi", t.hi},
+            {"min", t.min},       {"runs", t.runs}, {"confidence", t.confidence}};
+}
+
+TimeInterval intervalFrom(const Json& j) {
+    TimeInterval t;
+    t.median = j.at("median").get<double>();
+    t.lo = j.at("lo").get<double>();
+    t.hi = j.at("hi").get<double>();
+    t.min = j.at("min").get<double>();
+    t.runs = j.at("runs").get<int>();
+    t.confidence = j.at("confidence").get<double>();
+    return t;
+}
+
+std::string readBytes(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in.good() && !in.eof())
+        throw WriteError(file.string() + ": error: cannot read back what the variant wrote");
+    return bytes.str();
+}
+
+} // namespace
+
+std::string CompareJob::runVariant(size_t index, ValueCache& cache,
+                                   const std::filesystem::path& scratch) {
+    State& st = *state_;
+    PreparedVariant p = st.prepared.at(index);
+    const std::filesystem::path dir = scratch / "variants" / p.name();
+    ExecOptions exec;
+    exec.threads = st.options.threads;
+    exec.repeat = 1; // the timed rounds below repeat
+    exec.cache = &cache;
+    exec.outputDir = dir;
+    std::filesystem::create_directories(dir);
+    // As compareCommand: a variant that fails is reported in its row.
+    try {
+        p.result = executeGraph(p.graph, st.registry, p.plan, exec);
+        keepSinkFramebuffers(p, st.registry);
+    } catch (const InputError& e) {
+        p.error = e.what();
+        p.exitCode = 2;
+    } catch (const WriteError&) {
+        throw;
+    } catch (const std::exception& e) {
+        p.error = e.what();
+        p.exitCode = 1;
+    }
+    if (p.ok()) {
+        std::vector<PreparedVariant> one;
+        one.push_back(std::move(p));
+        Progress silent(false);
+        timeInRounds(one, st.base, st.registry, st.options, silent);
+        p = std::move(one.front());
+    }
+
+    Json o = {{"variant", index},
+              {"error", p.error},
+              {"exit_code", p.exitCode},
+              {"time", intervalJson(p.time)},
+              {"changed_time", intervalJson(p.changedTime)},
+              {"shared_ms", p.sharedMs},
+              {"changed", p.changed}};
+    Json nodes = Json::array();
+    for (const NodeRun& run : p.result.nodes)
+        nodes.push_back({{"id", run.id},
+                         {"type", run.type},
+                         {"ran", run.ran},
+                         {"reason", run.reason},
+                         {"ms", run.ms},
+                         {"cached", run.cached},
+                         {"shortcut", run.shortcut},
+                         {"counters", run.counters},
+                         {"notes", run.notes}});
+    o["nodes"] = nodes;
+    Json framebuffers = Json::object();
+    for (auto& [sink, fb] : p.sinkFramebuffers)
+        framebuffers[sink] = fb ? framebufferJson(*fb) : Json();
+    o["framebuffers"] = framebuffers;
+    Json files = Json::object();
+    if (std::filesystem::exists(dir))
+        for (auto& entry : std::filesystem::recursive_directory_iterator(dir))
+            if (entry.is_regular_file()) {
+                const std::string bytes = readBytes(entry.path());
+                files[std::filesystem::relative(entry.path(), scratch).generic_string()] =
+                    Json::binary(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+            }
+    o["files"] = files;
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+    const std::vector<uint8_t> packed = Json::to_msgpack(o);
+    return std::string(packed.begin(), packed.end());
+}
+
+void CompareJob::takeOutcome(const std::string& bytes, int rank,
+                             const std::filesystem::path& staging) {
+    State& st = *state_;
+    const Json o = Json::from_msgpack(bytes);
+    const size_t index = o.at("variant").get<size_t>();
+    if (index >= st.prepared.size())
+        throw RunError("compare: an outcome for variant index " + std::to_string(index) +
+                       ", beyond the " + std::to_string(st.prepared.size()) + " variants");
+    PreparedVariant& p = st.prepared[index];
+    p.error = o.at("error").get<std::string>();
+    p.exitCode = o.at("exit_code").get<int>();
+    p.time = intervalFrom(o.at("time"));
+    p.changedTime = intervalFrom(o.at("changed_time"));
+    p.sharedMs = o.at("shared_ms").get<double>();
+    p.changed = o.at("changed").get<std::set<std::string>>();
+    p.result.nodes.clear();
+    for (const Json& n : o.at("nodes")) {
+        NodeRun run;
+        run.id = n.at("id").get<std::string>();
+        run.type = n.at("type").get<std::string>();
+        run.ran = n.at("ran").get<bool>();
+        run.reason = n.at("reason").get<std::string>();
+        run.ms = n.at("ms").get<std::vector<double>>();
+        run.cached = n.at("cached").get<bool>();
+        run.shortcut = n.at("shortcut").get<std::string>();
+        run.counters = n.at("counters").get<std::map<std::string, double>>();
+        run.notes = n.at("notes").get<std::vector<std::string>>();
+        p.result.nodes.push_back(std::move(run));
+    }
+    p.sinkFramebuffers.clear();
+    for (auto& [sink, fb] : o.at("framebuffers").items())
+        p.sinkFramebuffers[sink] = fb.is_null() ? nullptr : framebufferFrom(fb);
+    std::filesystem::create_directories(staging / "variants" / p.name());
+    for (auto& [rel, content] : o.at("files").items()) {
+        const std::filesystem::path file = staging / rel;
+        std::filesystem::create_directories(file.parent_path());
+        const auto& data = content.get_binary();
+        writeFileChecked(file,
+                         std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
+    }
+    st.measuredOn[index] = rank;
+}
+
+int compareCommand(const CompareOptions& options, std::ostream& out) {
+    CompareJob job(options);
+    CompareJob::State& st = *job.state_;
+    const Registry& registry = st.registry;
+    std::vector<PreparedVariant>& prepared = st.prepared;
+    StagingDir staging(st.outDir);
     Progress progress(!options.quiet);
     const int minRounds = std::max(1, options.repeat);
     ValueCache cache; // stages upstream of what a variant changes run once for all
@@ -513,12 +758,25 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
             p.exitCode = 1;
             continue;
         }
+        keepSinkFramebuffers(p, registry);
     }
-    timeInRounds(prepared, base, registry, options, progress);
+    timeInRounds(prepared, st.base, registry, options, progress);
+    progress.clear();
+    return job.finish(staging, out);
+}
+
+int CompareJob::finish(StagingDir& staging, std::ostream& out) {
+    State& st = *state_;
+    const CompareOptions& options = st.options;
+    const Registry& registry = st.registry;
+    const Graph& base = st.base;
+    std::vector<PreparedVariant>& prepared = st.prepared;
+    const int referenceIndex = st.referenceIndex;
+    const std::optional<Budget>& budget = st.budget;
+    const std::filesystem::path& outDir = st.outDir;
     for (auto& p : prepared)
         if (p.ok() && prepared[size_t(referenceIndex)].ok())
             p.vsReference = compareTimes(p.time, prepared[size_t(referenceIndex)].time);
-    progress.clear();
 
     // The reference's sinks that receive a framebuffer, in file order: one row each.
     PreparedVariant& reference = prepared[size_t(referenceIndex)];
@@ -624,6 +882,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
                            "channel, whose depth (covered in both) differs by more than depth, "
                            "or whose primitive id differs"}};
     json["sinks"] = sinks;
+    if (st.ranks > 0)
+        json["mpi"] = {{"ranks", st.ranks}, {"assignment", st.assignment}};
     Json list = Json::array();
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];
@@ -657,6 +917,8 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         Json entry = {{"variant", p.number},      {"label", p.variant.label},
                       {"swaps", p.variant.swaps}, {"sets", p.variant.sets},
                       {"reference", isRef},       {"status", status}};
+        if (st.ranks > 0)
+            entry["rank"] = st.measuredOn[i]; // the rank that ran and timed it
         if (!p.ok()) {
             entry["error"] = p.error;
             list.push_back(entry);

@@ -4,7 +4,9 @@
 
 #include "apps/Commands.h"
 
+#include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,5 +61,48 @@ std::optional<Variant> parseExplicitVariant(const std::string& text,
 Variant exactVariant(const Graph& graph, const Registry& registry);
 
 int compareCommand(const CompareOptions& options, std::ostream& out);
+
+/// @brief A compare split into the steps a distributed compare spreads over processes: set up
+/// (the graph loaded, every variant checked, the reference chosen; the same on every rank),
+/// each variant run and timed on its own into a self-contained outcome (bytes that cross a
+/// process boundary), and the outcomes taken back by one process, which measures every variant
+/// against the reference and writes the files a single-process compare writes.
+class CompareJob {
+public:
+    /// Everything compare checks before it runs anything; throws InputError for a bad command
+    /// line, graph or override.
+    explicit CompareJob(const CompareOptions& options);
+    ~CompareJob();
+    CompareJob(const CompareJob&) = delete;
+    CompareJob& operator=(const CompareJob&) = delete;
+
+    size_t variantCount() const;
+    const std::filesystem::path& outDir() const;
+
+    /// Runs variant `index` (0-based, in the order of compare.csv's rows) once through `cache`,
+    /// its sinks writing under `scratch`, then times it in rounds of its own (at least
+    /// --repeat, until its interval is within --target or --max-runs); returns what it drew,
+    /// wrote, measured and counted, as bytes. A variant that fails is an outcome (its row says
+    /// why); a WriteError is not the variant's fault and is thrown.
+    std::string runVariant(size_t index, ValueCache& cache, const std::filesystem::path& scratch);
+
+    /// Takes the outcome of runVariant (from any process), measured on rank `rank`: its files go
+    /// into `staging`'s variants/ folder.
+    void takeOutcome(const std::string& bytes, int rank, const std::filesystem::path& staging);
+
+    /// The distributed compare's note in compare.json ("mpi"): how many ranks and how the
+    /// variants were handed out.
+    void setDistribution(int ranks, const std::string& assignment);
+
+    /// Once every variant's outcome was taken: the diffs against the reference, compare.csv,
+    /// compare.json, tradeoff.png, report.html, the table on `out`; commits `staging`. Returns
+    /// the exit code.
+    int finish(StagingDir& staging, std::ostream& out);
+
+private:
+    friend int compareCommand(const CompareOptions& options, std::ostream& out);
+    struct State;
+    std::unique_ptr<State> state_;
+};
 
 } // namespace rf::cli

@@ -69,6 +69,20 @@ std::string ruleText(const CompositeRule& rule) {
 
 } // namespace
 
+int problemOfAnyRank(int code, const std::string& message, const MpiSession& mpi) {
+    const int rank = mpi.rank(), size = mpi.size();
+    int failing = code ? rank : size;
+    MPI_Allreduce(MPI_IN_PLACE, &failing, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (failing == size)
+        return 0;
+    MPI_Bcast(&code, 1, MPI_INT, failing, MPI_COMM_WORLD);
+    if (rank == failing)
+        std::cerr << (rank ? "rank " + std::to_string(rank) + " of " + std::to_string(size) + ": "
+                           : std::string())
+                  << tagged(withTargetPaths(message)) << std::endl;
+    return code;
+}
+
 int distributedRunCommand(const RunOptions& options, std::ostream& out, const MpiSession& mpi) {
     const int rank = mpi.rank(), size = mpi.size();
     const MPI_Comm comm = MPI_COMM_WORLD;
@@ -100,17 +114,8 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
     } catch (const std::exception& e) {
         code = 1, message = e.what();
     }
-    int failing = code ? rank : size;
-    MPI_Allreduce(MPI_IN_PLACE, &failing, 1, MPI_INT, MPI_MIN, comm);
-    if (failing < size) {
-        MPI_Bcast(&code, 1, MPI_INT, failing, comm);
-        if (rank == failing)
-            std::cerr << (rank ? "rank " + std::to_string(rank) + " of " + std::to_string(size) +
-                                     ": "
-                               : std::string())
-                      << tagged(withTargetPaths(message)) << std::endl;
-        return code;
-    }
+    if (const int first = problemOfAnyRank(code, message, mpi))
+        return first;
     const Graph& graph = prepared->graph;
 
     // What this rank runs: rank 0 everything, the others what the composites read.

@@ -6,8 +6,11 @@
 #include "apps/Commands.h"
 
 #include <iosfwd>
+#include <string>
 
 namespace rf::cli {
+
+struct CompareOptions;
 
 /// The number of processes of the MPI job this process was started in (OpenMPI's mpirun or
 /// a PMIx launcher), or 0 when it was not started by one.
@@ -39,5 +42,21 @@ bool builtWithMpi();
 /// code; an error while running is printed by the rank that met it, which then stops every
 /// rank (MPI_Abort with the exit code), the unfinished output removed.
 int distributedRunCommand(const RunOptions& options, std::ostream& out, const MpiSession& mpi);
+
+/// `compare` over the ranks of `mpi` (active), the variants handed out one at a time: rank 0
+/// coordinates (with one rank it runs every variant itself), each other rank asks it for the
+/// next variant in row order whenever it has none, runs and times it (the stages upstream of
+/// what the variant changes computed once per rank, through the rank's own value cache) and
+/// sends back what it drew, wrote and measured. Rank 0 measures every variant against the
+/// reference and writes what a single-process compare writes, byte for byte but the times.
+/// Errors before running are printed once, as for distributedRunCommand; a rank that fails
+/// while variants run prints its message and stops every rank (MPI_Abort), the output removed.
+int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
+                              const MpiSession& mpi);
+
+/// Collective, before any work: each rank passes its exit code (0: no problem) and message;
+/// the lowest rank with a problem prints it (naming its rank unless it is 0), and every rank
+/// gets that rank's exit code (0 when no rank had a problem).
+int problemOfAnyRank(int code, const std::string& message, const MpiSession& mpi);
 
 } // namespace rf::cli

@@ -1,4 +1,4 @@
-// The build without MPI: a run started by mpirun with several ranks is refused.
+// The build without MPI: a run or compare started by mpirun with several ranks is refused.
 #include "apps/Distributed.h"
 
 #include "core/Error.h"
@@ -25,5 +25,13 @@ int distributedRunCommand(const RunOptions&, std::ostream&, const MpiSession&) {
                      "no libopenmpi-dev when it was configured): it cannot render over several "
                      "ranks; run it without mpirun");
 }
+
+int distributedCompareCommand(const CompareOptions&, std::ostream&, const MpiSession&) {
+    throw InputError("error: this rasterflow was built without MPI (RASTERFLOW_WITH_MPI=OFF or "
+                     "no libopenmpi-dev when it was configured): it cannot spread a compare over "
+                     "several ranks; run it without mpirun");
+}
+
+int problemOfAnyRank(int code, const std::string&, const MpiSession&) { return code; }
 
 } // namespace rf::cli

@@ -231,16 +231,18 @@ int main(int argc, char** argv) {
 
     const std::string commandLine = rf::cli::commandLineText(argc, argv);
     run.commandLine = compare.commandLine = report.commandLine = commandLine;
-    // Started by mpirun: `run` renders sort-last over the ranks (MPI from here to the end of
+    // Started by mpirun: `run` renders sort-last over the ranks, `compare` spreads its variants
+    // over them (MPI from here to the end of
     // main, so the error handlers below still run inside it).
     std::optional<rf::cli::MpiSession> mpi;
     try {
-        if (*runCmd && rf::cli::launcherWorldSize() > 0 &&
+        if ((*runCmd || *compareCmd) && rf::cli::launcherWorldSize() > 0 &&
             (rf::cli::builtWithMpi() || rf::cli::launcherWorldSize() > 1)) {
             mpi.emplace();
             if (rf::cli::builtWithMpi() && !mpi->active())
                 throw rf::RunError("error: started by mpirun, but MPI_Init failed");
-            return rf::cli::distributedRunCommand(run, std::cout, *mpi);
+            return *runCmd ? rf::cli::distributedRunCommand(run, std::cout, *mpi)
+                           : rf::cli::distributedCompareCommand(compare, std::cout, *mpi);
         }
         if (*reportCmd)
             return rf::cli::reportCommand(report, std::cout);

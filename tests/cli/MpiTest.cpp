@@ -3,6 +3,8 @@
 // run's, for graphs with odd face counts, ties, clipping, ray casting and stages that run on
 // rank 0 alone; stats.json's per-rank traffic matches the binary-swap cost model; a failing
 // rank stops every rank and leaves no output; an error before running is printed once.
+// `mpirun -np K rasterflow compare`: for K = 1 … 4 compare.csv and compare.json hold what the
+// single-process compare's hold but the times, and every image is byte-identical.
 #include "tests/Requires.h"
 #include "tests/TempDirTest.h"
 #include "tests/cli/RunProcess.h"
@@ -17,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace rf {
@@ -258,6 +261,222 @@ TEST_F(MpiFailureTest, ABadGraphIsReportedOnceWithExitTwo) {
     ASSERT_NE(first, std::string::npos) << test::describe(r);
     EXPECT_EQ(r.err.find(what, first + 1), std::string::npos) << test::describe(r);
     EXPECT_FALSE(fs::exists(tmp("out")));
+}
+
+// compare.csv as rows of fields (RFC 4180: quoted fields with doubled quotes).
+std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> row;
+    std::string field;
+    bool quoted = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"')
+                field += text[++i];
+            else if (c == '"')
+                quoted = false;
+            else
+                field += c;
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            row.push_back(field);
+            field.clear();
+        } else if (c == '\n') {
+            row.push_back(field);
+            field.clear();
+            rows.push_back(row);
+            row.clear();
+        } else {
+            field += c;
+        }
+    }
+    if (!field.empty() || !row.empty()) {
+        row.push_back(field);
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// compare.csv without the columns that come from the times: the intervals, the number of rounds,
+// the verdict against the reference's time and the Pareto front (time against error).
+std::vector<std::vector<std::string>> csvWithoutTimes(const std::string& text) {
+    static const std::vector<std::string> timing = {"total_ms_median",
+                                                    "total_ms_min",
+                                                    "total_ms_ci_low",
+                                                    "total_ms_ci_high",
+                                                    "runs",
+                                                    "changed_ms_median",
+                                                    "changed_ms_ci_low",
+                                                    "changed_ms_ci_high",
+                                                    "shared_ms",
+                                                    "vs_reference",
+                                                    "pareto"};
+    const auto rows = parseCsv(text);
+    std::vector<std::vector<std::string>> kept;
+    if (rows.empty())
+        return kept;
+    for (const auto& row : rows) {
+        std::vector<std::string> fields;
+        for (size_t c = 0; c < row.size(); ++c)
+            if (c >= rows[0].size() ||
+                std::find(timing.begin(), timing.end(), rows[0][c]) == timing.end())
+                fields.push_back(row[c]);
+        kept.push_back(fields);
+    }
+    return kept;
+}
+
+// compare.json without the times and what depends on them or on the process that ran a variant:
+// the timing block, per node its times, its counters that are times or rates (build_ms,
+// rays_per_s, ...) and whether its rank's cache held it, the Pareto flags, the rank and the
+// "mpi" note.
+Json jsonWithoutTimes(Json json) {
+    json.erase("mpi");
+    for (auto& v : json["variants"]) {
+        for (const char* key : {"timing", "total_ms_median", "total_ms_min", "rank"})
+            v.erase(key);
+        if (v.contains("nodes"))
+            for (auto& [id, node] : v["nodes"].items()) {
+                for (const char* key : {"ms_median", "ms_min", "shared"})
+                    node.erase(key);
+                Json counters = Json::object();
+                for (auto& [name, value] : node["counters"].items())
+                    if (!name.ends_with("_ms") && !name.ends_with("_per_s"))
+                        counters[name] = value;
+                node["counters"] = counters;
+            }
+        if (v.contains("sinks"))
+            for (auto& [id, sink] : v["sinks"].items())
+                sink.erase("pareto");
+    }
+    return json;
+}
+
+class MpiCompareTest : public test::TempDirTest {};
+
+// Seven variants (the exact reference and six), so 1 … 3 working ranks get uneven shares: the
+// files of K ranks are those of one process but the times, whatever rank ran which variant.
+TEST_F(MpiCompareTest, EveryRankCountWritesTheFilesOfOneProcess) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun: install libopenmpi-dev and "
+                           "openmpi-bin (scripts/install-deps.sh) and reconfigure");
+    // At 96 × 80 (the exact reference is derived from the graph as written: the size goes in
+    // the file, not on the command line).
+    const std::string graph = writeFile("shading.json", [] {
+        Json g =
+            Json::parse(test::readText(fs::path(RF_SOURCE_DIR) / "graphs/tradeoff_shading.json"));
+        g["nodes"]["camera"]["params"]["width"] = 96;
+        g["nodes"]["camera"]["params"]["height"] = 80;
+        return g.dump(2);
+    }());
+    const std::vector<std::string> args{"compare",
+                                        graph,
+                                        "-q",
+                                        "--set",
+                                        "lighting.shading=flat,gouraud,phong",
+                                        "--set",
+                                        "lighting.model=phong,blinn",
+                                        "--repeat",
+                                        "2",
+                                        "--max-runs",
+                                        "2",
+                                        "--report"};
+    std::vector<std::string> single = args;
+    single.insert(single.end(), {"-o", tmp("single")});
+    const test::ProcessResult one =
+        test::runProcess(test::rasterflowExe(), single, RF_SOURCE_DIR, 300);
+    ASSERT_EQ(one.exitCode, 0) << test::describe(one);
+    auto images = [](const fs::path& dir) {
+        std::map<std::string, std::string> files;
+        for (auto& [name, bytes] : outputFiles(dir))
+            if (name != "compare.csv" && name != "compare.json" && name != "tradeoff.png")
+                files[name] = bytes; // tradeoff.png plots the times
+        return files;
+    };
+    const auto reference = images(tmp("single"));
+    ASSERT_GE(reference.size(), 7u * 2u);
+    const auto csv = csvWithoutTimes(test::readText(fs::path(tmp("single")) / "compare.csv"));
+    ASSERT_EQ(csv.size(), 1u + 7u);
+    const Json json =
+        jsonWithoutTimes(Json::parse(test::readText(fs::path(tmp("single")) / "compare.json")));
+    for (int ranks = 1; ranks <= 4; ++ranks) {
+        std::vector<std::string> distributed = args;
+        const std::string dir = tmp("np" + std::to_string(ranks));
+        distributed.insert(distributed.end(), {"-o", dir});
+        const test::ProcessResult r = mpirun(ranks, distributed);
+        ASSERT_EQ(r.exitCode, 0) << ranks << " ranks: " << test::describe(r);
+        EXPECT_EQ(csvWithoutTimes(test::readText(fs::path(dir) / "compare.csv")), csv)
+            << ranks << " ranks";
+        const Json got = Json::parse(test::readText(fs::path(dir) / "compare.json"));
+        EXPECT_TRUE(jsonWithoutTimes(got) == json)
+            << ranks << " ranks: compare.json differs: " << Json::diff(json, jsonWithoutTimes(got));
+        EXPECT_TRUE(fs::exists(fs::path(dir) / "report.html"));
+        const auto files = images(dir);
+        std::vector<std::string> names, expected;
+        for (auto& [name, bytes] : files)
+            names.push_back(name);
+        for (auto& [name, bytes] : reference)
+            expected.push_back(name);
+        EXPECT_EQ(names, expected) << ranks << " ranks";
+        for (auto& [name, bytes] : reference)
+            if (files.count(name)) {
+                EXPECT_TRUE(files.at(name) == bytes)
+                    << ranks << " ranks: " << name << " differs from the single-process compare";
+            }
+        // Which rank ran each variant: rank 0 alone with one rank, else any rank but 0.
+        ASSERT_TRUE(got.contains("mpi"));
+        EXPECT_EQ(got["mpi"]["ranks"], ranks);
+        std::set<int> used;
+        for (auto& v : got["variants"]) {
+            const int rank = v["rank"].get<int>();
+            EXPECT_TRUE(ranks == 1 ? rank == 0 : rank >= 1 && rank < ranks) << rank;
+            used.insert(rank);
+        }
+        EXPECT_FALSE(used.empty());
+    }
+}
+
+// An error found before running (a variant's bad value) is printed once, exit 2, no output.
+TEST_F(MpiCompareTest, ABadVariantIsReportedOnceWithExitTwo) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const test::ProcessResult r =
+        mpirun(3, {"compare", "graphs/tradeoff_shading.json", "-q", "-o", tmp("out"), "--set",
+                   "lighting.shading=flat,sideways"});
+    EXPECT_EQ(r.exitCode, 2) << test::describe(r);
+    const std::string what = "param \"shading\"";
+    const size_t first = r.err.find(what);
+    ASSERT_NE(first, std::string::npos) << test::describe(r);
+    EXPECT_EQ(r.err.find(what, first + 1), std::string::npos) << test::describe(r);
+    EXPECT_FALSE(fs::exists(tmp("out")));
+}
+
+// A sink that cannot write its file (a folder where it writes, on the rank that runs the
+// variant) stops every rank: that rank's message, exit 1, neither the output folder nor a
+// staging folder left.
+TEST_F(MpiCompareTest, AFailingRankStopsEveryRankAndLeavesNothing) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const std::string graph = writeFile("two_sinks.json", [] {
+        Json g =
+            Json::parse(test::readText(fs::path(RF_SOURCE_DIR) / "graphs/tradeoff_shading.json"));
+        g["nodes"]["camera"]["params"]["width"] = 64;
+        g["nodes"]["camera"]["params"]["height"] = 48;
+        g["nodes"]["image"]["params"]["file"] = "x.png/a.png";
+        g["nodes"]["image2"] = {{"type", "sink.image"}, {"params", {{"file", "x.png"}}}};
+        g["links"].push_back({"visibility.framebuffer", "image2.image"});
+        return g.dump(2);
+    }());
+    const std::string failing = tmp("failing");
+    const test::ProcessResult f =
+        mpirun(3, {"compare", graph, "-q", "-o", failing, "--set", "lighting.shading=flat,phong"});
+    EXPECT_EQ(f.exitCode, 1) << test::describe(f);
+    EXPECT_NE(f.err.find(" of 3: "), std::string::npos) << test::describe(f);
+    EXPECT_NE(f.err.find("image2"), std::string::npos) << test::describe(f);
+    EXPECT_NE(f.err.find("stopping every rank"), std::string::npos) << test::describe(f);
+    EXPECT_FALSE(fs::exists(failing));
+    for (auto& entry : fs::directory_iterator(tmp("")))
+        EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
+            << entry.path();
 }
 
 // A sweep is one process's work: refused over several ranks.
