@@ -8,11 +8,14 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
+
 #include <unistd.h>
 
 namespace rf::cli {
@@ -21,8 +24,9 @@ namespace {
 
 // worker → rank 0: "ready", with the index of the variant it just finished (−1: none yet),
 // then that variant's outcome as a length and its bytes; rank 0 → worker: the next index
-// (−1: no more, stop).
-constexpr int kReadyTag = 7201, kLengthTag = 7202, kBytesTag = 7203, kAssignTag = 7204;
+// (−1: no more, stop); at the end, rank 0 → each worker: the exit code.
+constexpr int kReadyTag = 7201, kLengthTag = 7202, kBytesTag = 7203, kAssignTag = 7204,
+              kExitTag = 7205;
 constexpr size_t kChunk = size_t(1) << 30; // MPI counts are ints: long outcomes go in parts
 
 const char* const kAssignment =
@@ -37,6 +41,20 @@ void check(int status, const char* what) {
         MPI_Error_string(status, text, &length);
         throw RunError(std::string("compare over MPI: ") + what + ": " +
                        std::string(text, size_t(length)));
+    }
+}
+
+/// Waits until a message from `source` with `tag` has arrived, without keeping a core busy
+/// (OpenMPI's blocking receive polls at full speed, which would take a core from the ranks that
+/// run variants): probe, else sleep a millisecond.
+MPI_Status waitFor(int source, int tag) {
+    for (;;) {
+        int arrived = 0;
+        MPI_Status status;
+        check(MPI_Iprobe(source, tag, MPI_COMM_WORLD, &arrived, &status), "probe");
+        if (arrived)
+            return status;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
 }
 
@@ -70,11 +88,10 @@ void coordinate(CompareJob& job, int size, const std::filesystem::path& staging,
     const int count = int(job.variantCount());
     int next = 0, done = 0, stopped = 0;
     while (stopped < size - 1) {
+        const int from = waitFor(MPI_ANY_SOURCE, kReadyTag).MPI_SOURCE;
         int finished = -1;
-        MPI_Status status;
-        check(MPI_Recv(&finished, 1, MPI_INT, MPI_ANY_SOURCE, kReadyTag, MPI_COMM_WORLD, &status),
+        check(MPI_Recv(&finished, 1, MPI_INT, from, kReadyTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
               "receive");
-        const int from = status.MPI_SOURCE;
         if (finished >= 0) {
             job.takeOutcome(receiveBytes(from), from, staging);
             ++done;
@@ -100,6 +117,7 @@ void work(CompareJob& job, const std::filesystem::path& scratch) {
         if (finished >= 0)
             sendBytes(outcome, 0);
         int assign = -1;
+        waitFor(0, kAssignTag);
         check(MPI_Recv(&assign, 1, MPI_INT, 0, kAssignTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
               "receive");
         if (assign < 0)
@@ -174,8 +192,12 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
             std::cerr << tagged(withTargetPaths(e.what())) << std::endl;
             staging.reset();
         }
+        for (int r = 1; r < size; ++r)
+            MPI_Send(&exitCode, 1, MPI_INT, r, kExitTag, MPI_COMM_WORLD);
+    } else {
+        waitFor(0, kExitTag);
+        MPI_Recv(&exitCode, 1, MPI_INT, 0, kExitTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     }
-    MPI_Bcast(&exitCode, 1, MPI_INT, 0, MPI_COMM_WORLD);
     return exitCode;
 }
 
