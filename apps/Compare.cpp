@@ -12,8 +12,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -23,6 +23,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 namespace rf::cli {
 
@@ -535,48 +536,113 @@ void CompareJob::setDistribution(int ranks, const std::string& assignment) {
 
 namespace {
 
-// An outcome is one MessagePack document: numbers keep every bit (MessagePack's float64, or
-// float32 where that is exact), arrays of pixels and files travel as binary.
-template <class T> Json blob(const std::vector<T>& values) {
-    std::vector<uint8_t> bytes(values.size() * sizeof(T));
-    if (!bytes.empty())
-        std::memcpy(bytes.data(), values.data(), bytes.size());
-    return Json::binary(std::move(bytes));
-}
+// An outcome is a header and the arrays it names: the length of the header, the header as
+// MessagePack (numbers keep every bit: MessagePack's float64, or float32 where that is exact),
+// then the arrays of pixels and the files' bytes one after another, each named in the header by
+// its number ({"blob": k}) and sized in its "blobs" list.
+class OutcomeWriter {
+public:
+    template <class T> Json add(const std::vector<T>& values) {
+        return add(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+    }
+    Json add(std::string bytes) {
+        owned_.push_back(std::make_unique<std::string>(std::move(bytes)));
+        return add(owned_.back()->data(), owned_.back()->size());
+    }
+    std::string finish(Json header) const {
+        Json sizes = Json::array();
+        size_t total = 0;
+        for (auto& [data, size] : blobs_) {
+            sizes.push_back(size);
+            total += size;
+        }
+        header["blobs"] = sizes;
+        const std::vector<uint8_t> packed = Json::to_msgpack(header);
+        const uint64_t length = packed.size();
+        std::string out;
+        out.reserve(sizeof length + packed.size() + total);
+        out.append(reinterpret_cast<const char*>(&length), sizeof length);
+        out.append(packed.begin(), packed.end());
+        for (auto& [data, size] : blobs_)
+            out.append(data, size);
+        return out;
+    }
 
-template <class T> std::vector<T> unblob(const Json& j) {
-    const auto& bytes = j.get_binary();
-    if (bytes.size() % sizeof(T) != 0)
-        throw RunError("compare: a variant's outcome holds a broken pixel array");
-    std::vector<T> values(bytes.size() / sizeof(T));
-    if (!values.empty())
-        std::memcpy(values.data(), bytes.data(), bytes.size());
-    return values;
-}
+private:
+    Json add(const char* data, size_t size) {
+        blobs_.emplace_back(data, size);
+        return {{"blob", blobs_.size() - 1}};
+    }
+    std::vector<std::pair<const char*, size_t>> blobs_;
+    std::vector<std::unique_ptr<std::string>> owned_;
+};
 
-Json framebufferJson(const Framebuffer& fb) {
+class OutcomeReader {
+public:
+    explicit OutcomeReader(const std::string& bytes) : bytes_(bytes) {
+        uint64_t length = 0;
+        if (bytes.size() < sizeof length)
+            throw RunError("compare: a variant's outcome is cut short");
+        std::memcpy(&length, bytes.data(), sizeof length);
+        if (length > bytes.size() - sizeof length)
+            throw RunError("compare: a variant's outcome is cut short");
+        header_ = Json::from_msgpack(bytes.begin() + std::ptrdiff_t(sizeof length),
+                                     bytes.begin() + std::ptrdiff_t(sizeof length + length));
+        size_t at = sizeof length + size_t(length);
+        for (const Json& size : header_.at("blobs")) {
+            offsets_.push_back(at);
+            at += size.get<size_t>();
+        }
+        offsets_.push_back(at);
+        if (at != bytes.size())
+            throw RunError("compare: a variant's outcome does not hold the arrays it names");
+    }
+    const Json& header() const { return header_; }
+    std::string_view blob(const Json& ref) const {
+        const size_t k = ref.at("blob").get<size_t>();
+        if (k + 1 >= offsets_.size())
+            throw RunError("compare: a variant's outcome names an array it does not hold");
+        return std::string_view(bytes_).substr(offsets_[k], offsets_[k + 1] - offsets_[k]);
+    }
+    template <class T> std::vector<T> array(const Json& ref) const {
+        const std::string_view bytes = blob(ref);
+        if (bytes.size() % sizeof(T) != 0)
+            throw RunError("compare: a variant's outcome holds a broken pixel array");
+        std::vector<T> values(bytes.size() / sizeof(T));
+        if (!values.empty())
+            std::memcpy(values.data(), bytes.data(), bytes.size());
+        return values;
+    }
+
+private:
+    const std::string& bytes_;
+    Json header_;
+    std::vector<size_t> offsets_;
+};
+
+Json framebufferJson(const Framebuffer& fb, OutcomeWriter& writer) {
     return {{"width", fb.width},
             {"height", fb.height},
-            {"color", blob(fb.color)},
-            {"depth", blob(fb.depth)},
-            {"prim_id", blob(fb.primId)},
-            {"overflow", blob(fb.overflow)},
-            {"triangle", blob(fb.triangle)},
-            {"hit_inv_w", blob(fb.hitInvW)},
+            {"color", writer.add(fb.color)},
+            {"depth", writer.add(fb.depth)},
+            {"prim_id", writer.add(fb.primId)},
+            {"overflow", writer.add(fb.overflow)},
+            {"triangle", writer.add(fb.triangle)},
+            {"hit_inv_w", writer.add(fb.hitInvW)},
             {"gbuffer_subpixel_bits", fb.gbufferSubpixelBits},
             {"gbuffer_perspective", fb.gbufferPerspective}};
 }
 
-std::shared_ptr<const Framebuffer> framebufferFrom(const Json& j) {
+std::shared_ptr<const Framebuffer> framebufferFrom(const Json& j, const OutcomeReader& reader) {
     auto fb = std::make_shared<Framebuffer>();
     fb->width = j.at("width").get<int>();
     fb->height = j.at("height").get<int>();
-    fb->color = unblob<Vec3f>(j.at("color"));
-    fb->depth = unblob<double>(j.at("depth"));
-    fb->primId = unblob<int32_t>(j.at("prim_id"));
-    fb->overflow = unblob<uint8_t>(j.at("overflow"));
-    fb->triangle = unblob<int32_t>(j.at("triangle"));
-    fb->hitInvW = unblob<double>(j.at("hit_inv_w"));
+    fb->color = reader.array<Vec3f>(j.at("color"));
+    fb->depth = reader.array<double>(j.at("depth"));
+    fb->primId = reader.array<int32_t>(j.at("prim_id"));
+    fb->overflow = reader.array<uint8_t>(j.at("overflow"));
+    fb->triangle = reader.array<int32_t>(j.at("triangle"));
+    fb->hitInvW = reader.array<double>(j.at("hit_inv_w"));
     fb->gbufferSubpixelBits = j.at("gbuffer_subpixel_bits").get<int>();
     fb->gbufferPerspective = j.at("gbuffer_perspective").get<bool>();
     return fb;
@@ -660,29 +726,29 @@ std::string CompareJob::runVariant(size_t index, ValueCache& cache,
                          {"counters", run.counters},
                          {"notes", run.notes}});
     o["nodes"] = nodes;
+    OutcomeWriter writer;
     Json framebuffers = Json::object();
     for (auto& [sink, fb] : p.sinkFramebuffers)
-        framebuffers[sink] = fb ? framebufferJson(*fb) : Json();
+        framebuffers[sink] = fb ? framebufferJson(*fb, writer) : Json();
     o["framebuffers"] = framebuffers;
     Json files = Json::object();
     if (std::filesystem::exists(dir))
         for (auto& entry : std::filesystem::recursive_directory_iterator(dir))
             if (entry.is_regular_file()) {
-                const std::string bytes = readBytes(entry.path());
                 files[std::filesystem::relative(entry.path(), scratch).generic_string()] =
-                    Json::binary(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+                    writer.add(readBytes(entry.path()));
             }
     o["files"] = files;
     std::error_code ignored;
     std::filesystem::remove_all(dir, ignored);
-    const std::vector<uint8_t> packed = Json::to_msgpack(o);
-    return std::string(packed.begin(), packed.end());
+    return writer.finish(std::move(o));
 }
 
 void CompareJob::takeOutcome(const std::string& bytes, int rank,
                              const std::filesystem::path& staging) {
     State& st = *state_;
-    const Json o = Json::from_msgpack(bytes);
+    const OutcomeReader reader(bytes);
+    const Json& o = reader.header();
     const size_t index = o.at("variant").get<size_t>();
     if (index >= st.prepared.size())
         throw RunError("compare: an outcome for variant index " + std::to_string(index) +
@@ -710,14 +776,12 @@ void CompareJob::takeOutcome(const std::string& bytes, int rank,
     }
     p.sinkFramebuffers.clear();
     for (auto& [sink, fb] : o.at("framebuffers").items())
-        p.sinkFramebuffers[sink] = fb.is_null() ? nullptr : framebufferFrom(fb);
+        p.sinkFramebuffers[sink] = fb.is_null() ? nullptr : framebufferFrom(fb, reader);
     std::filesystem::create_directories(staging / "variants" / p.name());
     for (auto& [rel, content] : o.at("files").items()) {
         const std::filesystem::path file = staging / rel;
         std::filesystem::create_directories(file.parent_path());
-        const auto& data = content.get_binary();
-        writeFileChecked(file,
-                         std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
+        writeFileChecked(file, reader.blob(content));
     }
     st.measuredOn[index] = rank;
 }
