@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
     rf::cli::CompareOptions compare;
     auto* compareCmd = app.add_subcommand(
         "compare", "run every variant of a graph on the same inputs; time each and measure it "
-                   "against a reference (compare.csv, compare.json, diff/, tradeoff.png)");
+                   "against a reference (compare.csv, compare.json, diff/, tradeoff.png); under "
+                   "mpirun the variants are spread over the ranks");
     compareCmd->add_option("GRAPH", compare.graph, "graph file")->required();
     compareCmd->add_option("--swap", compare.swaps,
                            "NODE=TYPE_A,TYPE_B,...: one variant per type (repeatable: the "
