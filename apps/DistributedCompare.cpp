@@ -172,8 +172,18 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
         }
     } catch (const std::exception& e) {
         const int exitCode = exitCodeOf(e);
-        std::cerr << "rasterflow: rank " << rank << " of " << size << ": "
-                  << tagged(withTargetPaths(e.what())) << "; stopping every rank" << std::endl;
+        // A file of the rank's scratch folder is named as the output folder's, where it goes.
+        std::string what = withTargetPaths(e.what());
+        if (scratch) {
+            const std::string from = scratch->target().string();
+            const std::string to =
+                std::filesystem::absolute(job->outDir()).lexically_normal().string();
+            for (size_t at = what.find(from); at != std::string::npos;
+                 at = what.find(from, at + to.size()))
+                what.replace(at, from.size(), to);
+        }
+        std::cerr << "rasterflow: rank " << rank << " of " << size << ": " << tagged(what)
+                  << "; stopping every rank" << std::endl;
         staging.reset(); // nothing half-written stays
         scratch.reset();
         MPI_Abort(MPI_COMM_WORLD, exitCode);

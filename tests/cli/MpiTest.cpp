@@ -473,6 +473,8 @@ TEST_F(MpiCompareTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     EXPECT_NE(f.err.find(" of 3: "), std::string::npos) << test::describe(f);
     EXPECT_NE(f.err.find("image2"), std::string::npos) << test::describe(f);
     EXPECT_NE(f.err.find("stopping every rank"), std::string::npos) << test::describe(f);
+    // The file is named where it would have been written, not in the rank's scratch folder.
+    EXPECT_NE(f.err.find(failing + "/variants/"), std::string::npos) << test::describe(f);
     EXPECT_FALSE(fs::exists(failing));
     for (auto& entry : fs::directory_iterator(tmp("")))
         EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
