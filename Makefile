@@ -120,14 +120,20 @@ bench-composite: build
 	    { [ $$n = 1 ] && cat || tail -n +3; } || exit 1; \
 	done
 
-# ParaView is the benchmark's alone: neither install-deps.sh nor CI installs it. Table, both
+# ParaView is the benchmark's alone: neither install-deps.sh nor CI installs it. On Debian 12
+# python3-paraview conflicts with python3-vtk9, so installing it removes libvtk9-dev: build
+# first (this target does not run `build`, whose deps step would put VTK back and ParaView
+# out), then install ParaView, run this, and `make deps` to restore VTK. Table, both
 # pictures per N and results.json go to $(BUILD)/bench-paraview/.
 PARAVIEW_RANKS ?= 1,2,4
 PARAVIEW_REPEAT ?= 5
 PARAVIEW_RUNS ?= 3
-bench-paraview: build
+bench-paraview:
+	@test -x $(BUILD)/bin/rasterflow || { \
+	  echo "error: $(BUILD)/bin/rasterflow is not built: make build first" >&2; exit 2; }
 	@command -v pvbatch > /dev/null || { \
-	  echo "error: pvbatch not found: apt-get install paraview python3-paraview" >&2; exit 2; }
+	  echo "error: pvbatch not found: apt-get install paraview python3-paraview (it removes" \
+	       "libvtk9-dev; make deps restores it)" >&2; exit 2; }
 	scripts/bench-paraview.py --rasterflow $(BUILD)/bin/rasterflow --ranks $(PARAVIEW_RANKS) \
 	  --repeat $(PARAVIEW_REPEAT) --runs $(PARAVIEW_RUNS) --out $(BUILD)/bench-paraview
 

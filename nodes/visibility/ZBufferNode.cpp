@@ -101,6 +101,15 @@ void registerZBuffer(Registry& registry) {
             renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
                                  shading, counters, &passes);
             ctx.count("sample_passes", double(passes.passes));
+            // Every pass takes every triangle: triangles_in counts them once; what becomes of
+            // each (culled, degenerate, offscreen, rasterized: each pass snaps it anew) and
+            // the fragment counters are summed over the passes.
+            if (passes.passes > 1) {
+                counters.trianglesIn /= uint64_t(passes.passes);
+                ctx.note("rotated grid: culled, degenerate, offscreen, rasterized and the "
+                         "fragment counters are summed over the " +
+                         std::to_string(passes.passes) + " sample passes");
+            }
         } else {
             renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
         }

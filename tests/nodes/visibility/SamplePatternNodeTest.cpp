@@ -67,9 +67,16 @@ TEST_F(SamplePatternNode, TheZBufferDrawsTheRotatedGridInPasses) {
     EXPECT_EQ(picture(one).color, picture(two).color);
     EXPECT_EQ(picture(one).primId, picture(two).primId);
     EXPECT_NE(picture(one).color, picture(ordered).color); // the samples moved
+    // The same triangles come in either way: counted once, not once per pass.
+    double orderedIn = -1;
+    for (const NodeRun& n : ordered.nodes)
+        if (n.id == "visibility")
+            orderedIn = n.counters.at("triangles_in");
     for (const NodeRun& n : one.nodes)
         if (n.id == "visibility") {
             EXPECT_EQ(n.counters.at("sample_passes"), 16.0);
+            EXPECT_GT(orderedIn, 0.0);
+            EXPECT_EQ(n.counters.at("triangles_in"), orderedIn);
         }
 }
 
