@@ -73,21 +73,12 @@ void groupWeights(const Mesh& mesh, const Group& g, double cx, double cy, int su
 Framebuffer resolveMultisamples(const Framebuffer& samples, const Mesh& screenMesh, int n,
                                 ResolveFilter filter, const FragmentShader& shade, int threads,
                                 MultisampleCounters& counters) {
-    if (n < 1)
-        throw InputError("multisample resolve: samples per axis must be ≥ 1, got " +
-                         std::to_string(n));
-    if (samples.width % n != 0 || samples.height % n != 0)
-        throw InputError("multisample resolve: a framebuffer of " + std::to_string(samples.width) +
-                         "x" + std::to_string(samples.height) + " samples is not " +
-                         std::to_string(n) + "x" + std::to_string(n) + " samples per pixel");
+    checkSampleGrid(samples, n, "multisample resolve");
     const size_t count = size_t(samples.width) * size_t(samples.height);
     if (samples.triangle.empty())
         throw InputError("multisampling needs the G-buffer: set \"gbuffer\": true on the "
                          "visibility.zbuffer node that draws the samples");
-    if (samples.color.size() != count || samples.depth.size() != count ||
-        samples.primId.size() != count || samples.overflow.size() != count ||
-        samples.triangle.size() != count)
-        throw InputError("multisample resolve: the framebuffer's planes do not match its size");
+    checkSamplePlanes(samples, "multisample resolve");
     if (!shade)
         throw InputError("multisample resolve: no fragment shader given");
     const size_t faces = screenMesh.triangleCount();
@@ -98,20 +89,8 @@ Framebuffer resolveMultisamples(const Framebuffer& samples, const Mesh& screenMe
                              std::to_string(i / size_t(samples.width)) + "), the mesh has " +
                              std::to_string(faces) + " (is it the mesh the visibility drew?)");
     const int w = samples.width / n, h = samples.height / n;
-    Framebuffer out;
-    out.width = w;
-    out.height = h;
-    const size_t pixels = size_t(w) * size_t(h);
-    out.color.resize(pixels);
-    out.depth.resize(pixels);
-    out.primId.resize(pixels);
-    out.overflow.resize(pixels);
-
-    // Tent weights along one axis, as resolveSamples: sample k (0 … 3n − 1) of the three
-    // pixels around a pixel, at (k + ½)/n − 1.5 pixels from its centre.
-    std::vector<double> tent(size_t(3 * n));
-    for (int k = 0; k < 3 * n; ++k)
-        tent[size_t(k)] = std::max(0.0, 1.0 - std::abs((k + 0.5) / n - 1.5));
+    Framebuffer out = resolvedFramebuffer(samples, n);
+    const std::vector<double> tent = tentWeights(n); // as resolveSamples
     const size_t sw = size_t(samples.width);
     const int bits = samples.gbufferSubpixelBits;
     const bool perspective = samples.gbufferPerspective;

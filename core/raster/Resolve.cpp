@@ -11,36 +11,51 @@
 
 namespace rf {
 
-Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads,
-                           SamplePattern pattern) {
+void checkSampleGrid(const Framebuffer& samples, int n, const std::string& what) {
     if (n < 1)
-        throw InputError("resolve: samples per axis must be ≥ 1, got " + std::to_string(n));
+        throw InputError(what + ": samples per axis must be ≥ 1, got " + std::to_string(n));
     if (samples.width % n != 0 || samples.height % n != 0)
-        throw InputError("resolve: a framebuffer of " + std::to_string(samples.width) + "x" +
+        throw InputError(what + ": a framebuffer of " + std::to_string(samples.width) + "x" +
                          std::to_string(samples.height) + " samples is not " + std::to_string(n) +
                          "x" + std::to_string(n) + " samples per pixel");
+}
+
+void checkSamplePlanes(const Framebuffer& samples, const std::string& what) {
     const size_t count = size_t(samples.width) * size_t(samples.height);
     if (samples.color.size() != count || samples.depth.size() != count ||
         samples.primId.size() != count || samples.overflow.size() != count ||
         (!samples.triangle.empty() && samples.triangle.size() != count))
-        throw InputError("resolve: the framebuffer's planes do not match its size");
-    if (n == 1)
-        return samples;
-    const int w = samples.width / n, h = samples.height / n;
+        throw InputError(what + ": the framebuffer's planes do not match its size");
+}
+
+Framebuffer resolvedFramebuffer(const Framebuffer& samples, int n) {
     Framebuffer out;
-    out.width = w;
-    out.height = h;
-    const size_t pixels = size_t(w) * size_t(h);
+    out.width = samples.width / n;
+    out.height = samples.height / n;
+    const size_t pixels = size_t(out.width) * size_t(out.height);
     out.color.resize(pixels);
     out.depth.resize(pixels);
     out.primId.resize(pixels);
     out.overflow.resize(pixels);
+    return out;
+}
 
-    // Tent weights along one axis: sample k (0 … 3n − 1) of the three pixels around a pixel,
-    // at (k + ½)/n − 1.5 pixels from its centre.
+std::vector<double> tentWeights(int n) {
     std::vector<double> tent(size_t(3 * n));
     for (int k = 0; k < 3 * n; ++k)
         tent[size_t(k)] = std::max(0.0, 1.0 - std::abs((k + 0.5) / n - 1.5));
+    return tent;
+}
+
+Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads,
+                           SamplePattern pattern) {
+    checkSampleGrid(samples, n, "resolve");
+    checkSamplePlanes(samples, "resolve");
+    if (n == 1)
+        return samples;
+    const int w = samples.width / n, h = samples.height / n;
+    Framebuffer out = resolvedFramebuffer(samples, n);
+    const std::vector<double> tent = tentWeights(n);
     // Rotated: sample (kx, ky) of the 3n × 3n around the pixel lies at pixel (kx/n − 1, ky/n
     // − 1) + its offset, so the weight is no product of one weight per index.
     const bool rotated = pattern == SamplePattern::Rotated && n > 1;

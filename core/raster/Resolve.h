@@ -3,6 +3,9 @@
 
 #include "core/Values.h"
 
+#include <string>
+#include <vector>
+
 namespace rf {
 
 enum class ResolveFilter {
@@ -29,5 +32,19 @@ template <> struct ChoiceNames<ResolveFilter> {
 /// size is not a multiple of n.
 Framebuffer resolveSamples(const Framebuffer& samples, int n, ResolveFilter filter, int threads = 1,
                            SamplePattern pattern = SamplePattern::Ordered);
+
+/// What every resolve checks first, its messages starting with `what`: InputError when n < 1 or
+/// the size is not a multiple of n (checkSampleGrid), or when a plane's length is not the
+/// framebuffer's (checkSamplePlanes; the G-buffer only when there is one).
+void checkSampleGrid(const Framebuffer& samples, int n, const std::string& what);
+void checkSamplePlanes(const Framebuffer& samples, const std::string& what);
+
+/// The width/n × height/n framebuffer a resolve fills, its colour, depth, id and overflow
+/// planes sized.
+Framebuffer resolvedFramebuffer(const Framebuffer& samples, int n);
+
+/// The tent's weight along one axis of sample k (0 … 3n − 1) of the three pixels around a
+/// pixel, at (k + ½)/n − 1.5 pixels from its centre: max(0, 1 − |d|).
+std::vector<double> tentWeights(int n);
 
 } // namespace rf

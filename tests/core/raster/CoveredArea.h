@@ -1,6 +1,9 @@
 // The exact area of a triangle inside a pixel square, for the anti-aliasing tests.
 #pragma once
 
+#include "core/Values.h"
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -41,6 +44,55 @@ inline long double coveredArea(const std::array<std::array<long double, 2>, 3>& 
         twice += p[0] * q[1] - q[0] * p[1];
     }
     return std::fabs(twice) / 2;
+}
+
+using Triangle2 = std::array<std::array<long double, 2>, 3>;
+
+/// The 48 × 40 frame of the edge tests.
+constexpr int kEdgeWidth = 48, kEdgeHeight = 40;
+
+/// A half-plane as a triangle: one edge through (23.3, 19.1) at `angleRad` from the
+/// horizontal, its other two vertices far outside the edge tests' frame.
+inline Triangle2 halfPlane(double angleRad) {
+    const long double c = std::cos((long double)angleRad), s = std::sin((long double)angleRad);
+    const long double ox = 23.3L, oy = 19.1L, far = 150.0L;
+    return {{{ox - far * c, oy - far * s}, {ox + far * c, oy + far * s},
+             {ox - far * s, oy + far * c}}};
+}
+
+/// A white triangle with face colour 1 in screen space at depth ½, its vertices scaled by
+/// `scale` (the samples per pixel of a framebuffer drawn at sample resolution).
+inline Mesh whiteTriangle(const Triangle2& tri, double scale) {
+    Mesh m;
+    m.space = Space::Screen;
+    for (const auto& p : tri)
+        m.positions.push_back(Vec4(double(p[0]) * scale, double(p[1]) * scale, 0.5, 1.0));
+    m.indices = {0, 1, 2};
+    m.faceColors = {Vec3(1.0)};
+    return m;
+}
+
+struct EdgeError {
+    double mean = 0, max = 0;
+    int pixels = 0;
+};
+
+/// Each pixel of `out` that the triangle's edge crosses (covered in part): its grey against
+/// the exact area the triangle covers in it, the mean and the largest.
+inline EdgeError edgeError(const Framebuffer& out, const Triangle2& tri) {
+    EdgeError e;
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            const long double area = coveredArea(tri, x, y);
+            if (area <= 0 || area >= 1)
+                continue; // wholly inside or outside: every sample agrees
+            const double err = std::abs(double(out.color[out.index(x, y)].x) - double(area));
+            e.mean += err;
+            e.max = std::max(e.max, err);
+            ++e.pixels;
+        }
+    e.mean /= std::max(1, e.pixels);
+    return e;
 }
 
 } // namespace rf::test

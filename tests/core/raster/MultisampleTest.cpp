@@ -195,40 +195,14 @@ TEST(Multisample, AgreesWithBoxSupersamplingOnFlatTriangles) {
     }
 }
 
-struct EdgeError {
-    double mean = 0, max = 0;
-    int pixels = 0;
-};
-
-// A half-plane, white on black: a triangle with one edge through (23.3, 19.1) at `angleRad`
-// from the horizontal and its other two vertices far outside the 48 × 40 frame, drawn n × n
-// per pixel and multisampled (box): each edge pixel's grey against the exact area it covers.
-EdgeError halfPlaneError(double angleRad, int n) {
-    const int w = 48, h = 40;
-    const long double c = std::cos((long double)angleRad), s = std::sin((long double)angleRad);
-    const long double ox = 23.3L, oy = 19.1L, far = 150.0L;
-    const std::array<std::array<long double, 2>, 3> tri = {
-        {{ox - far * c, oy - far * s}, {ox + far * c, oy + far * s}, {ox - far * s, oy + far * c}}};
-    Mesh m;
-    m.space = Space::Screen;
-    for (const auto& p : tri)
-        m.positions.push_back(Vec4(double(p[0]), double(p[1]), 0.5, 1.0));
-    m.indices = {0, 1, 2};
-    m.faceColors = {Vec3(1.0)};
-    const Framebuffer out = msaa(drawSamples(m, w, h, n), m, n, ResolveFilter::Box);
-    EdgeError e;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const long double area = test::coveredArea(tri, x, y);
-            if (area <= 0 || area >= 1)
-                continue; // wholly inside or outside: every sample agrees
-            const double err = std::abs(double(out.color[out.index(x, y)].x) - double(area));
-            e.mean += err;
-            e.max = std::max(e.max, err);
-            ++e.pixels;
-        }
-    e.mean /= std::max(1, e.pixels);
-    return e;
+// A half-plane, white on black (test::halfPlane), drawn n × n per pixel and multisampled
+// (box): each edge pixel's grey against the exact area it covers.
+test::EdgeError halfPlaneError(double angleRad, int n) {
+    const test::Triangle2 tri = test::halfPlane(angleRad);
+    const Mesh m = test::whiteTriangle(tri, 1.0); // drawSamples scales it
+    return test::edgeError(
+        msaa(drawSamples(m, test::kEdgeWidth, test::kEdgeHeight, n), m, n, ResolveFilter::Box),
+        tri);
 }
 
 class MultisampleEdge : public testing::TestWithParam<double> {};
@@ -247,7 +221,7 @@ TEST_P(MultisampleEdge, CoverageApproachesTheExactAreaAsSamplesGrow) {
     double previous = 1.0;
     for (int n : {1, 2, 4, 8}) {
         SCOPED_TRACE("n = " + std::to_string(n));
-        const EdgeError e = halfPlaneError(angle, n);
+        const test::EdgeError e = halfPlaneError(angle, n);
         EXPECT_GT(e.pixels, 40);
         EXPECT_LE(e.max, 1.0 / (2 * n) + 1.0 / (4 * n * n) + 1.0 / (256 * n));
         EXPECT_LT(e.mean, 1.0 / (2 * n));

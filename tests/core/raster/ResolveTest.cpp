@@ -4,6 +4,7 @@
 
 #include "core/Error.h"
 #include "core/raster/ZBuffer.h"
+#include "tests/core/raster/CoveredArea.h"
 
 #include <gtest/gtest.h>
 
@@ -69,39 +70,10 @@ TEST(Resolve, RefusesASizeThatIsNoMultiple) {
     EXPECT_THROW(resolveSamples(Framebuffer(4, 4), 0, ResolveFilter::Box), InputError);
 }
 
-// The area of the triangle a, b, c (counter-clockwise or not) inside the unit pixel square
-// at (px, py): the triangle clipped against the square's four sides (Sutherland–Hodgman), in
-// long double, then the shoelace formula.
+// The area of the triangle inside the unit pixel square at (px, py) (CoveredArea.h).
 long double coveredArea(const long double (*tri)[2], int px, int py) {
-    std::vector<std::array<long double, 2>> poly = {
-        {tri[0][0], tri[0][1]}, {tri[1][0], tri[1][1]}, {tri[2][0], tri[2][1]}};
-    const auto clip = [&](int axis, long double bound, bool keepBelow) {
-        std::vector<std::array<long double, 2>> out;
-        for (size_t i = 0; i < poly.size(); ++i) {
-            const auto& p = poly[i];
-            const auto& q = poly[(i + 1) % poly.size()];
-            const bool pin = keepBelow ? p[axis] <= bound : p[axis] >= bound;
-            const bool qin = keepBelow ? q[axis] <= bound : q[axis] >= bound;
-            if (pin)
-                out.push_back(p);
-            if (pin != qin) {
-                const long double t = (bound - p[axis]) / (q[axis] - p[axis]);
-                out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
-            }
-        }
-        poly = out;
-    };
-    clip(0, px, false);
-    clip(0, px + 1, true);
-    clip(1, py, false);
-    clip(1, py + 1, true);
-    long double twice = 0;
-    for (size_t i = 0; i < poly.size(); ++i) {
-        const auto& p = poly[i];
-        const auto& q = poly[(i + 1) % poly.size()];
-        twice += p[0] * q[1] - q[0] * p[1];
-    }
-    return std::fabs(twice) / 2;
+    return test::coveredArea({{{tri[0][0], tri[0][1]}, {tri[1][0], tri[1][1]}, {tri[2][0], tri[2][1]}}},
+                             px, py);
 }
 
 // A white triangle with edges at 17°, 63° and 131° on black, drawn with n × n samples per pixel

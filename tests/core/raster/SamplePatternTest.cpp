@@ -136,43 +136,17 @@ TEST(SamplePattern, RotatedGridCoversEverySampleOnce) {
     }
 }
 
-struct EdgeError {
-    double mean = 0;
-    int pixels = 0;
-};
-
-// A half-plane, white on black, through (23.3, 19.1) at `angleRad` from the horizontal
-// (its other two vertices far outside the 48 × 40 frame), drawn n × n per pixel on `pattern`
-// and box-resolved: the mean error of the edge pixels' grey against the exact area.
-EdgeError halfPlaneError(double angleRad, int n, SamplePattern pattern) {
-    const int w = 48, h = 40;
-    const long double c = std::cos((long double)angleRad), s = std::sin((long double)angleRad);
-    const long double ox = 23.3L, oy = 19.1L, far = 150.0L;
-    const std::array<std::array<long double, 2>, 3> tri = {
-        {{ox - far * c, oy - far * s}, {ox + far * c, oy + far * s}, {ox - far * s, oy + far * c}}};
-    Mesh m;
-    m.space = Space::Screen;
-    for (const auto& p : tri)
-        m.positions.push_back(Vec4(double(p[0]) * n, double(p[1]) * n, 0.5, 1.0));
-    m.indices = {0, 1, 2};
-    m.faceColors = {Vec3(1.0)};
-    Framebuffer fb(w * n, h * n);
+// A half-plane, white on black (test::halfPlane), drawn n × n per pixel on `pattern` and
+// box-resolved: the edge pixels' grey against the exact area.
+test::EdgeError halfPlaneError(double angleRad, int n, SamplePattern pattern) {
+    const test::Triangle2 tri = test::halfPlane(angleRad);
+    const Mesh m = test::whiteTriangle(tri, n);
+    Framebuffer fb(test::kEdgeWidth * n, test::kEdgeHeight * n);
     ZBufferSettings settings;
     settings.clearTo = Vec3f(0.0f);
     ZBufferCounters counters;
     renderZBufferSamples(m, fb, n, pattern, settings, defaultSurfaceShading(m), counters);
-    const Framebuffer out = resolveSamples(fb, n, ResolveFilter::Box, 1, pattern);
-    EdgeError e;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const long double area = test::coveredArea(tri, x, y);
-            if (area <= 0 || area >= 1)
-                continue; // wholly inside or outside: every sample agrees
-            e.mean += std::abs(double(out.color[out.index(x, y)].x) - double(area));
-            ++e.pixels;
-        }
-    e.mean /= std::max(1, e.pixels);
-    return e;
+    return test::edgeError(resolveSamples(fb, n, ResolveFilter::Box, 1, pattern), tri);
 }
 
 class RotatedEdge : public testing::TestWithParam<double> {};
@@ -189,8 +163,8 @@ TEST_P(RotatedEdge, CoverageApproachesTheExactAreaAndBeatsTheOrderedGridNearTheA
     double previous = 1.0;
     for (int n : {1, 2, 4, 8}) {
         SCOPED_TRACE("n = " + std::to_string(n));
-        const EdgeError rotated = halfPlaneError(angle, n, SamplePattern::Rotated);
-        const EdgeError ordered = halfPlaneError(angle, n, SamplePattern::Ordered);
+        const test::EdgeError rotated = halfPlaneError(angle, n, SamplePattern::Rotated);
+        const test::EdgeError ordered = halfPlaneError(angle, n, SamplePattern::Ordered);
         EXPECT_GT(rotated.pixels, 40);
         EXPECT_LT(rotated.mean, 1.0 / (2 * n));
         EXPECT_LT(rotated.mean, previous);
