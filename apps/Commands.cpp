@@ -448,6 +448,18 @@ int sweepCommand(const RunOptions& options, std::ostream& out) {
 
 } // namespace
 
+void printWrote(std::ostream& out, const std::filesystem::path& outDir, double ms,
+                const std::string& tail) {
+    std::vector<std::string> names;
+    for (auto& entry : std::filesystem::directory_iterator(outDir))
+        names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    out << "wrote " << outDir.string() << "/ (";
+    for (size_t i = 0; i < names.size(); ++i)
+        out << (i ? ", " : "") << names[i];
+    out << ") in " << std::fixed << std::setprecision(1) << ms << " ms" << tail << "\n";
+}
+
 int runCommand(const RunOptions& options, std::ostream& out) {
     if (!options.sweep.empty())
         return sweepCommand(options, out);
@@ -483,16 +495,8 @@ int runCommand(const RunOptions& options, std::ostream& out) {
     if (options.report)
         writeRunReport(staging.path(), stats, &graph, &registry, &result, options.commandLine);
     staging.commit();
-    if (!options.quiet) {
-        std::vector<std::string> names;
-        for (auto& entry : std::filesystem::directory_iterator(outDir))
-            names.push_back(entry.path().filename().string());
-        std::sort(names.begin(), names.end());
-        out << "wrote " << outDir.string() << "/ (";
-        for (size_t i = 0; i < names.size(); ++i)
-            out << (i ? ", " : "") << names[i];
-        out << ") in " << std::fixed << std::setprecision(1) << result.wallMs << " ms\n";
-    }
+    if (!options.quiet)
+        printWrote(out, outDir, result.wallMs);
     return 0;
 }
 

@@ -90,6 +90,11 @@ private:
 /// file as the user will look for it ("out/stats.json", not "out/.out.partial-123/...").
 std::string withTargetPaths(std::string message);
 
+/// "wrote DIR/ (every file in it, sorted) in MS ms" plus `tail` (e.g. " on 4 ranks"), the line
+/// a successful run prints once its output folder is in place.
+void printWrote(std::ostream& out, const std::filesystem::path& outDir, double ms,
+                const std::string& tail = "");
+
 /// @brief Progress on stderr once a command has taken about a second: the stage, the share of
 /// the stages done and an estimate of the time left, as one line redrawn when stderr is a
 /// terminal, else as plain lines at most every two seconds. Disabled: prints nothing.

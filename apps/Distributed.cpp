@@ -271,17 +271,9 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
     if (options.report)
         writeRunReport(staging->path(), stats, &graph, &registry, &result, options.commandLine);
     staging->commit();
-    if (!options.quiet) {
-        std::vector<std::string> names;
-        for (auto& entry : std::filesystem::directory_iterator(outDir))
-            names.push_back(entry.path().filename().string());
-        std::sort(names.begin(), names.end());
-        out << "wrote " << outDir.string() << "/ (";
-        for (size_t i = 0; i < names.size(); ++i)
-            out << (i ? ", " : "") << names[i];
-        out << ") in " << std::fixed << std::setprecision(1) << result.wallMs << " ms on "
-            << size << (size == 1 ? " rank" : " ranks") << "\n";
-    }
+    if (!options.quiet)
+        printWrote(out, outDir, result.wallMs,
+                   " on " + std::to_string(size) + (size == 1 ? " rank" : " ranks"));
     return 0;
 }
 
