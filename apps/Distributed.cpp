@@ -19,13 +19,6 @@
 
 namespace rf::cli {
 
-int launcherWorldSize() {
-    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
-        if (const char* v = std::getenv(name))
-            return std::atoi(v);
-    return 0;
-}
-
 MpiSession::MpiSession() {
     if (launcherWorldSize() <= 0)
         return;

@@ -5,6 +5,7 @@
 
 #include "apps/Commands.h"
 
+#include <cstdlib>
 #include <iosfwd>
 #include <string>
 
@@ -13,8 +14,14 @@ namespace rf::cli {
 struct CompareOptions;
 
 /// The number of processes of the MPI job this process was started in (OpenMPI's mpirun or
-/// a PMIx launcher), or 0 when it was not started by one.
-int launcherWorldSize();
+/// a PMIx launcher), or 0 when it was not started by one: read from the launcher's
+/// environment, so it is known before (and without) MPI.
+inline int launcherWorldSize() {
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
+        if (const char* v = std::getenv(name))
+            return std::atoi(v);
+    return 0;
+}
 
 /// MPI for the life of main: initialised (threads funneled: only the main thread calls MPI)
 /// when the process was started by mpirun and the build has MPI, finalised at the end.

@@ -193,6 +193,15 @@ TEST_F(MpiStatsTest, TrafficFollowsTheCostModel) {
     }
 }
 
+// No staging folder of output folder `name` is left in the test's folder: nothing
+// half-written stays behind a failed run.
+void expectNoStagingLeft(const fs::path& folder, const std::string& name) {
+    for (auto& entry : fs::directory_iterator(folder))
+        EXPECT_EQ(entry.path().filename().string().find("." + name + ".partial-"),
+                  std::string::npos)
+            << entry.path();
+}
+
 class MpiFailureTest : public test::TempDirTest {};
 
 // A sink fails while the other ranks wait: every rank stops with that rank's message, exit 1,
@@ -215,9 +224,7 @@ TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     EXPECT_NE(f.err.find("rank 0 of 3"), std::string::npos) << test::describe(f);
     EXPECT_NE(f.err.find("image2"), std::string::npos) << test::describe(f);
     EXPECT_FALSE(fs::exists(failing));
-    for (auto& entry : fs::directory_iterator(tmp("")))
-        EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
-            << entry.path();
+    expectNoStagingLeft(tmp(""), "failing");
 }
 
 // Rank 2 of 3 meets a broken mesh file while running (mpirun's second app context gives it
@@ -245,9 +252,7 @@ TEST_F(MpiFailureTest, ANonRootRankFailingStopsRankZero) {
     EXPECT_NE(r.err.find("rank 2 of 3"), std::string::npos) << test::describe(r);
     EXPECT_NE(r.err.find("face index 7 is out of range"), std::string::npos) << test::describe(r);
     EXPECT_FALSE(fs::exists(dir));
-    for (auto& entry : fs::directory_iterator(tmp("")))
-        EXPECT_EQ(entry.path().filename().string().find(".out.partial-"), std::string::npos)
-            << entry.path();
+    expectNoStagingLeft(tmp(""), "out");
 }
 
 // An error found before running is printed once, not once per rank, with exit 2.
@@ -476,9 +481,7 @@ TEST_F(MpiCompareTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     // The file is named where it would have been written, not in the rank's scratch folder.
     EXPECT_NE(f.err.find(failing + "/variants/"), std::string::npos) << test::describe(f);
     EXPECT_FALSE(fs::exists(failing));
-    for (auto& entry : fs::directory_iterator(tmp("")))
-        EXPECT_EQ(entry.path().filename().string().find(".failing.partial-"), std::string::npos)
-            << entry.path();
+    expectNoStagingLeft(tmp(""), "failing");
 }
 
 // A sweep is one process's work: refused over several ranks.

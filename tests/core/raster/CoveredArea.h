@@ -1,4 +1,5 @@
-// The exact area of a triangle inside a pixel square, for the anti-aliasing tests.
+// The exact area of a triangle inside a pixel square, and the scenes of the anti-aliasing
+// tests.
 #pragma once
 
 #include "core/Values.h"
@@ -93,6 +94,27 @@ inline EdgeError edgeError(const Framebuffer& out, const Triangle2& tri) {
         }
     e.mean /= std::max(1, e.pixels);
     return e;
+}
+
+/// The watertight tests' frame and mesh: a 5 × 4 grid of white quads, two triangles each,
+/// over the whole 20 × 16 frame (screen space, depth ½), its inner vertices moved off the
+/// sample grid.
+constexpr int kGridWidth = 20, kGridHeight = 16;
+inline Mesh watertightGrid() {
+    const int w = kGridWidth, h = kGridHeight, gx = 5, gy = 4;
+    Mesh m;
+    m.space = Space::Screen;
+    for (int j = 0; j <= gy; ++j)
+        for (int i = 0; i <= gx; ++i)
+            m.positions.push_back(Vec4(double(i * w) / gx + (i % gx ? 0.37 : 0.0),
+                                       double(j * h) / gy + (j % gy ? 0.21 : 0.0), 0.5, 1.0));
+    for (int j = 0; j < gy; ++j)
+        for (int i = 0; i < gx; ++i) {
+            const uint32_t a = uint32_t(j * (gx + 1) + i), b = a + 1, c = a + gx + 1, d = c + 1;
+            m.indices.insert(m.indices.end(), {a, c, d, a, d, b});
+        }
+    m.faceColors.assign(m.triangleCount(), Vec3(1.0));
+    return m;
 }
 
 } // namespace rf::test

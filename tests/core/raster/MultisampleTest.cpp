@@ -125,19 +125,8 @@ TEST(Multisample, AQuadSharingADiagonalClaimsEverySampleOnce) {
 TEST(Multisample, AWatertightGridCoversEverySampleOnce) {
     // A 5 × 4 grid of quads, two triangles each, over the whole 20 × 16 frame with its inner
     // vertices moved off the sample grid: every sample won once, and the resolve is white.
-    const int w = 20, h = 16, gx = 5, gy = 4;
-    Mesh m;
-    m.space = Space::Screen;
-    for (int j = 0; j <= gy; ++j)
-        for (int i = 0; i <= gx; ++i)
-            m.positions.push_back(Vec4(double(i * w) / gx + (i % gx ? 0.37 : 0.0),
-                                       double(j * h) / gy + (j % gy ? 0.21 : 0.0), 0.5, 1.0));
-    for (int j = 0; j < gy; ++j)
-        for (int i = 0; i < gx; ++i) {
-            const uint32_t a = uint32_t(j * (gx + 1) + i), b = a + 1, c = a + gx + 1, d = c + 1;
-            m.indices.insert(m.indices.end(), {a, c, d, a, d, b});
-        }
-    m.faceColors.assign(m.triangleCount(), Vec3(1.0));
+    const int w = test::kGridWidth, h = test::kGridHeight;
+    const Mesh m = test::watertightGrid();
     for (int n : {2, 3, 4}) {
         ZBufferCounters zc;
         const Framebuffer fb = drawSamples(m, w, h, n, 1, &zc);
