@@ -47,7 +47,7 @@ std::string tagged(const std::string& message) {
 struct RankReport {
     double triangles = 0, wallMs = 0, nodesMs = 0, compositeMs = 0, gatherMs = 0;
     double bytesSent = 0, bytesReceived = 0, swapRounds = 0, foldTo = -1, foldFrom = -1;
-    double composites = 0;
+    double composites = 0, haloTriangles = 0;
 };
 constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
 static_assert(sizeof(RankReport) == kReportDoubles * sizeof(double));
@@ -141,6 +141,10 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
     exec.keepOnly.emplace(); // a value lives until its last reader ran: probes are kept
     for (auto& probe : plan.probes)
         exec.keepOnly->insert(probe.str());
+    if (size > 1)
+        for (const auto& chain : distribution.chains)
+            if (chain.shareSource >= 0)
+                exec.faceShares[chain.shareSource] = {size, rank};
     exec.adaptInput = [&](int node, const std::string& port, ValuePtr value) -> ValuePtr {
         const auto it = cutOf.find({node, port});
         if (it == cutOf.end() || !cutAt[it->second].empty())
@@ -153,8 +157,13 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
             if (!mesh)
                 throw RunError("expected a mesh to cut on input \"" + port + "\"");
         }
-        const auto [begin, end] = faceShare(mesh->triangleCount(), size, rank);
         cutAt[it->second] = gn.id + "." + port;
+        if (mesh->isShare()) { // made at the source: its halo goes here
+            report.triangles += double(mesh->share.end - mesh->share.begin);
+            report.haloTriangles += double(mesh->share.haloBefore + mesh->share.haloAfter);
+            return std::make_shared<Mesh>(dropHalo(*mesh));
+        }
+        const auto [begin, end] = faceShare(mesh->triangleCount(), size, rank);
         report.triangles += double(end - begin);
         return std::make_shared<Mesh>(sliceFaces(*mesh, begin, end));
     };
@@ -233,6 +242,7 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
         Json entry = {{"rank", r},
                       {"host", std::string(&hosts[size_t(r) * MPI_MAX_PROCESSOR_NAME])},
                       {"triangles", rr.triangles},
+                      {"halo_triangles", rr.haloTriangles},
                       {"wall_ms", rr.wallMs},
                       {"total_ms", rr.nodesMs},
                       {"node_ms", nodes},

@@ -139,6 +139,21 @@ struct Mesh : Value {
     /// In clip and screen space: how z holds depth (set by transform.projection).
     DepthRange depthRange = DepthRange::Standard;
 
+    /// A rank's share of a mesh, generated at its source in a sort-last run: the faces with ids
+    /// [begin, end) of a whole mesh of `wholeFaces` triangles, and around them its halo, the
+    /// faces outside the range that share a vertex with it: `haloBefore` of them first and
+    /// `haloAfter` last, everything in the whole mesh's face order. The halo is there only so
+    /// that what sums over a vertex's faces (vertex normals) comes out as in the whole mesh;
+    /// dropHalo (core/geometry/MeshSlice.h) takes it away before anything is drawn. Unset
+    /// (wholeFaces 0): the mesh is what it says.
+    struct Share {
+        uint64_t wholeFaces = 0;
+        uint64_t begin = 0, end = 0;
+        uint64_t haloBefore = 0, haloAfter = 0;
+    };
+    Share share;
+    bool isShare() const { return share.wholeFaces > 0; }
+
     /// Records that the triangles wind counter-clockwise seen from outside (orientOutward would
     /// flip none) for exactly the current positions and indices buffers. The procedural shapes,
     /// orientOutward and the affine transforms set it. Any later write to positions or indices

@@ -18,6 +18,16 @@ const std::set<std::string>& faceLocalTypes() {
     return types;
 }
 
+// Stages that may lie between a source making shares and the first cut: each maps the vertices
+// and faces one to one and keeps their order (the halo's place stays where the mark says), and
+// what it computes for a share's own vertices needs at most the faces around them.
+const std::set<std::string>& haloSafeTypes() {
+    static const std::set<std::string> types{"transform.model", "transform.view",
+                                             "transform.projection", "transform.viewport",
+                                             "geometry.normals"};
+    return types;
+}
+
 // Conditionally face-local: lighting computes vertex normals (over every face that has the
 // vertex) when the mesh has none.
 bool conditionalType(const std::string& type) { return type == "shade.lighting"; }
@@ -106,6 +116,49 @@ DistributedPlan planDistribution(const Graph& graph, const Registry& registry, c
                 break; // what is above a conditional cut must stay whole when it declines
             u = upIn->from;
         }
+        // Above the first cut: up through per-vertex stages to a source that makes shares.
+        if (ranks > 1)
+            for (int u = meshInput(chain.cuts.front().node)->from;;) {
+                const GraphNode& up = graph.nodes[size_t(u)];
+                const NodeDecl* upDecl = registry.find(up.type);
+                if (!upDecl || !plan.runs[size_t(u)] || links.outgoing[size_t(u)].size() != 1 ||
+                    probed.count(up.id))
+                    break;
+                const Json params = effectiveParams(up, *upDecl);
+                if (upDecl->faceShares) {
+                    const FaceShareSupport support = upDecl->faceShares(params);
+                    bool fits = support.shares && links.incoming[size_t(u)].empty();
+                    for (int h : chain.haloPath) // an orientation walk needs the whole mesh
+                        if (graph.nodes[size_t(h)].type == "geometry.normals" && !support.outward &&
+                            effectiveParams(graph.nodes[size_t(h)],
+                                            *registry.find(graph.nodes[size_t(h)].type))
+                                .at("orient")
+                                .get<bool>())
+                            fits = false;
+                    if (fits) {
+                        chain.shareSource = u;
+                        out.notes.push_back(
+                            label(u) + ": makes each rank's share of the faces alone, with the "
+                                       "faces around it that the vertex normals need (dropped "
+                                       "at the cut); its counters are the whole mesh's");
+                    } else {
+                        chain.haloPath.clear();
+                    }
+                    break;
+                }
+                const IndexedLink* upIn = meshInput(u);
+                if (!haloSafeTypes().count(up.type) || !upIn ||
+                    (up.type == "geometry.normals" &&
+                     params.at("crease_angle").get<double>() < 180 &&
+                     params.at("compute").get<std::string>() != "face")) {
+                    chain.haloPath.clear();
+                    break;
+                }
+                chain.haloPath.insert(chain.haloPath.begin(), u);
+                u = upIn->from;
+            }
+        if (chain.shareSource < 0)
+            chain.haloPath.clear();
         out.chains.push_back(std::move(chain));
     }
     // Every rank runs what the composited nodes read, and those nodes.

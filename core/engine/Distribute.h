@@ -28,6 +28,13 @@ struct DistributedPlan {
         int visibility = -1;
         CompositeRule rule;
         std::vector<Cut> cuts; ///< top to bottom; the last is the visibility's "mesh"
+        /// The source that makes each rank's share of the faces alone (with the halo its
+        /// vertex normals need; Mesh::Share), or −1: then the stages above the first cut run
+        /// whole on every rank. Between it and the first cut run only per-vertex transforms
+        /// and geometry.normals without creases or orientation walk (haloPath, top to bottom),
+        /// each feeding only the next.
+        int shareSource = -1;
+        std::vector<int> haloPath;
     };
     std::vector<Chain> chains;
     /// By node index: runs on every rank (what the composited visibility nodes read); the

@@ -185,11 +185,15 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             inputs[in.link->to.port].push_back(std::move(value));
         }
         const Json params = effectiveParams(node, *decl);
+        std::optional<FaceSharePart> faceShare;
+        if (const auto it = options.faceShares.find(i); it != options.faceShares.end())
+            faceShare = it->second;
         // The planner decides before the cache is asked: its decision is part of the key.
         std::optional<Shortcut> shortcut;
         {
             NodeContext probe(node.id, *decl, params, inputs, options.threads, graph.dir,
                               options.outputDir);
+            probe.setFaceShare(faceShare);
             try {
                 std::vector<Consumer> consumers;
                 if (decl->shortcut && !options.noPrune)
@@ -203,8 +207,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
                 throw RunError(fail(e.what()).front().str());
             }
         }
-        const bool cached =
-            options.cache && !decl->sink && (!options.cacheable || options.cacheable(node));
+        const bool cached = options.cache && !decl->sink && !faceShare &&
+                            (!options.cacheable || options.cacheable(node));
         if (cached) {
             // Paths resolve against the graph's folder: the same params elsewhere are another
             // input. Repeatable inputs keep their file order.
@@ -232,6 +236,7 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             outputs.clear();
             NodeContext ctx(node.id, *decl, params, inputs, options.threads, graph.dir,
                             options.outputDir);
+            ctx.setFaceShare(faceShare);
             auto start = Clock::now();
             try {
                 if (shortcut) {

@@ -82,6 +82,9 @@ struct ExecOptions {
     /// unless it is one of these ("node.port"), so a run holds only the values still to be
     /// read: RunResult::values then keeps just these. Unset: every output is kept.
     std::optional<std::set<std::string>> keepOnly;
+    /// By node index: the share of its faces a source makes instead of its whole mesh (a
+    /// sort-last run's; NodeDecl::faceShares). Such a node does not use the cache.
+    std::map<int, FaceSharePart> faceShares;
 };
 
 struct NodeRun {

@@ -165,6 +165,20 @@ struct SizeEstimate {
     double pixels = 0;
 };
 
+/// What a source can make of its mesh in a sort-last run: a share of the faces alone, with
+/// its halo (Mesh::Share), and whether the triangles are wound outward by construction, so
+/// geometry.normals need not walk them (it cannot walk a share).
+struct FaceShareSupport {
+    bool shares = false;
+    bool outward = false;
+};
+
+/// Share `part` of `parts` of a source's faces (see NodeDecl::faceShares).
+struct FaceSharePart {
+    int parts = 1;
+    int part = 0;
+};
+
 /// Everything the engine knows about a node type.
 struct NodeDecl {
     std::string type;
@@ -186,6 +200,9 @@ struct NodeDecl {
     std::function<SizeEstimate(const Json& params, const SizeEstimate& inputs,
                                const std::filesystem::path& graphDir)>
         estimateSize;
+    /// Optional, for sources: whether with these params (defaults filled in) `execute` can make
+    /// just a share of its faces when NodeContext::faceShare asks for one.
+    std::function<FaceShareSupport(const Json& params)> faceShares;
 
     const PortDecl* findInput(const std::string& name) const;
     const PortDecl* findOutput(const std::string& name) const;
@@ -250,6 +267,11 @@ public:
     void note(std::string decision) { notes_.push_back(std::move(decision)); }
     const std::vector<std::string>& notes() const { return notes_; }
 
+    /// For a source whose NodeDecl::faceShares said it can: the share of its faces to make
+    /// instead of the whole mesh, or nothing.
+    const std::optional<FaceSharePart>& faceShare() const { return faceShare_; }
+    void setFaceShare(std::optional<FaceSharePart> share) { faceShare_ = share; }
+
     /// Resolves a path written in the graph against the graph file's folder.
     std::filesystem::path resolvePath(const std::string& path) const;
     /// The run's output folder (sinks write here).
@@ -275,6 +297,7 @@ private:
     int threads_;
     std::filesystem::path graphDir_;
     std::filesystem::path outputDir_;
+    std::optional<FaceSharePart> faceShare_;
 };
 
 } // namespace rf

@@ -13,7 +13,7 @@
 namespace rf {
 
 /// Bumped whenever NodeDecl, NodeContext or the value types change layout.
-constexpr int kPluginAbiVersion = 5;
+constexpr int kPluginAbiVersion = 6;
 
 class Registry {
 public:

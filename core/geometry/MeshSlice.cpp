@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -105,6 +106,103 @@ Mesh sliceFaces(const Mesh& in, size_t begin, size_t end) {
     // Each kept triangle keeps its winding: still wound outward if the whole mesh was.
     if (in.orientedOutward())
         out.markOrientedOutward();
+    return out;
+}
+
+ShareLayout
+shareLayout(uint64_t faces, int parts, int part,
+            const std::function<void(uint64_t, uint32_t*)>& corners,
+            const std::function<std::vector<std::pair<uint64_t, uint64_t>>(uint64_t, uint64_t)>&
+                candidates) {
+    if (faces > std::numeric_limits<uint32_t>::max())
+        throw InputError("share: a mesh of " + std::to_string(faces) +
+                         " triangles has more than 2^32 faces");
+    ShareLayout out;
+    const auto [begin, end] = faceShare(size_t(faces), parts, part);
+    out.begin = begin, out.end = end;
+    std::vector<std::pair<uint64_t, uint64_t>> ranges;
+    if (parts > 1)
+        ranges = candidates(begin, end);
+    for (size_t k = 0; k < ranges.size(); ++k) {
+        const auto [b, e] = ranges[k];
+        if (b > e || e > faces || (b < end && e > begin) || (k > 0 && b < ranges[k - 1].second))
+            throw InputError("share: halo candidates [" + std::to_string(b) + ", " +
+                             std::to_string(e) + ") for faces [" + std::to_string(begin) + ", " +
+                             std::to_string(end) + ") of " + std::to_string(faces));
+    }
+    // The vertex ids seen, as a window [lo, hi] over the share's and the candidates' corners.
+    uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0, v[3];
+    auto widen = [&](uint64_t b, uint64_t e) {
+        for (uint64_t f = b; f < e; ++f) {
+            corners(f, v);
+            lo = std::min({lo, v[0], v[1], v[2]});
+            hi = std::max({hi, v[0], v[1], v[2]});
+        }
+    };
+    widen(begin, end);
+    for (const auto& [b, e] : ranges)
+        widen(b, e);
+    if (lo > hi) // no faces at all
+        return out;
+    // 1. The halo: candidates with a corner among the share's vertices.
+    std::vector<uint32_t> mark(size_t(hi - lo) + 1, 0);
+    for (uint64_t f = begin; f < end; ++f) {
+        corners(f, v);
+        mark[v[0] - lo] = mark[v[1] - lo] = mark[v[2] - lo] = 1;
+    }
+    std::vector<uint32_t> before, after;
+    for (const auto& [b, e] : ranges)
+        for (uint64_t f = b; f < e; ++f) {
+            corners(f, v);
+            if (mark[v[0] - lo] || mark[v[1] - lo] || mark[v[2] - lo])
+                (f < begin ? before : after).push_back(uint32_t(f));
+        }
+    out.haloBefore = before.size(), out.haloAfter = after.size();
+    out.faces = std::move(before);
+    out.faces.reserve(out.faces.size() + size_t(end - begin) + after.size());
+    for (uint64_t f = begin; f < end; ++f)
+        out.faces.push_back(uint32_t(f));
+    out.faces.insert(out.faces.end(), after.begin(), after.end());
+    // 2. The vertices the faces use, ascending: mark[v − lo] = new index + 1 (0: unused).
+    std::fill(mark.begin(), mark.end(), 0);
+    for (uint32_t f : out.faces) {
+        corners(f, v);
+        mark[v[0] - lo] = mark[v[1] - lo] = mark[v[2] - lo] = 1;
+    }
+    for (size_t k = 0; k < mark.size(); ++k)
+        if (mark[k]) {
+            out.vertices.push_back(uint32_t(lo + k));
+            mark[k] = uint32_t(out.vertices.size());
+        }
+    out.indices.reserve(3 * out.faces.size());
+    for (uint32_t f : out.faces) {
+        corners(f, v);
+        for (uint32_t c : v)
+            out.indices.push_back(mark[c - lo] - 1);
+    }
+    return out;
+}
+
+Mesh dropHalo(const Mesh& in) {
+    if (!in.isShare())
+        return in;
+    const Mesh::Share& s = in.share;
+    const size_t faces = in.triangleCount();
+    const uint64_t own = s.end - s.begin;
+    auto where = [&] {
+        return "a share of faces [" + std::to_string(s.begin) + ", " + std::to_string(s.end) +
+               ") of " + std::to_string(s.wholeFaces) + " with " + std::to_string(s.haloBefore) +
+               " + " + std::to_string(s.haloAfter) + " halo faces";
+    };
+    if (s.begin > s.end || s.haloBefore + own + s.haloAfter != faces ||
+        in.faceIds.size() != faces ||
+        (own > 0 && (in.faceIds[size_t(s.haloBefore)] != s.begin ||
+                     in.faceIds[size_t(s.haloBefore + own - 1)] != s.end - 1)))
+        throw RunError(where() + " arrives with " + std::to_string(faces) +
+                       " triangles that are not those faces: a stage between the source and the "
+                       "cut changed the faces");
+    Mesh out = sliceFaces(in, size_t(s.haloBefore), size_t(s.haloBefore + own));
+    out.share = {};
     return out;
 }
 

@@ -5,7 +5,10 @@
 #include "core/Values.h"
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <utility>
+#include <vector>
 
 namespace rf {
 
@@ -21,5 +24,34 @@ std::pair<size_t, size_t> faceShare(size_t faces, int parts, int part);
 /// The whole range returns `in` unchanged, with explicit face ids. Throws InputError for a range
 /// outside the mesh or an index out of range.
 Mesh sliceFaces(const Mesh& in, size_t begin, size_t end);
+
+/// Which faces and vertices a source that generates its mesh face by face puts in share `part`
+/// of `parts` (faceShare of `faces`), with the share's halo (see Mesh::Share).
+struct ShareLayout {
+    uint64_t begin = 0, end = 0;            ///< the share's faces
+    uint64_t haloBefore = 0, haloAfter = 0; ///< faces of the halo before and after them
+    /// The faces, by their id in the whole mesh, in its order: the halo before, the share, the
+    /// halo after.
+    std::vector<uint32_t> faces;
+    std::vector<uint32_t> vertices; ///< the vertices they use, by id in the whole mesh, ascending
+    std::vector<uint32_t> indices;  ///< three per face of `faces`, into `vertices`
+};
+/// `corners(f, v)` writes the three vertex ids of face f of the whole mesh into v[0..2];
+/// `candidates(begin, end)` gives ranges of face ids outside [begin, end), ascending and not
+/// overlapping, that hold every face sharing a vertex with the range (the halo is found among
+/// them). With one part, the whole mesh in order: every face, every vertex a face uses. Throws
+/// InputError for a bad part, a candidate range inside the share or past the mesh, or more than
+/// 2^32 faces.
+ShareLayout
+shareLayout(uint64_t faces, int parts, int part,
+            const std::function<void(uint64_t, uint32_t*)>& corners,
+            const std::function<std::vector<std::pair<uint64_t, uint64_t>>(uint64_t, uint64_t)>&
+                candidates);
+
+/// A share's own faces without its halo (Mesh::Share): sliceFaces of the faces between the halos,
+/// no longer marked a share. A mesh that is not a share comes back as it is. Throws RunError
+/// when the share's faces are no longer where the mark says (a stage between the source and here
+/// added, dropped or reordered faces).
+Mesh dropHalo(const Mesh& in);
 
 } // namespace rf

@@ -1,6 +1,8 @@
 // → mesh@object: procedural shapes, counter-clockwise seen from outside.
 #include "core/geometry/Procedural.h"
 
+#include "core/geometry/MeshSlice.h"
+
 #include "core/Error.h"
 
 #include <algorithm>
@@ -233,22 +235,58 @@ Mesh makeIcosphere(int level, double radius, bool texcoords) {
     return mesh;
 }
 
-Mesh makeGrid(int n, double size, bool texcoords) {
+Mesh makeGrid(int n, double size, bool texcoords, int parts, int part) {
     requireRange("grid", "n", n, 1, kMaxGridCells);
     requirePositive("grid", "size", size);
     Mesh mesh;
     const uint32_t row = uint32_t(n) + 1;
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i)
-            mesh.positions.emplace_back(size * (double(i) / n - 0.5), size * (double(j) / n - 0.5),
-                                        0.0, 1.0);
+    // Vertex (i, j) is number j·row + i; quad (i, j) is faces 2(j·n + i) and 2(j·n + i) + 1.
+    auto position = [&](uint32_t i, uint32_t j) {
+        return Vec4(size * (double(i) / n - 0.5), size * (double(j) / n - 0.5), 0.0, 1.0);
+    };
+    auto texcoord = [&](uint32_t i, uint32_t j) { return Vec2(double(i) / n, double(j) / n); };
+    if (parts > 1) {
+        auto corners = [&](uint64_t f, uint32_t* v) {
+            const uint32_t q = uint32_t(f / 2), a = q / uint32_t(n) * row + q % uint32_t(n);
+            v[0] = a; // (i, j); then (i+1, j), (i+1, j+1) or (i+1, j+1), (i, j+1)
+            v[1] = f % 2 ? a + row + 1 : a + 1;
+            v[2] = f % 2 ? a + row : a + row + 1;
+        };
+        // A face shares a vertex only with the faces of its quad's 3 × 3 neighbourhood, at most
+        // 2(n + 1) + 1 ids away.
+        const uint64_t faces = 2 * uint64_t(n) * uint64_t(n), reach = 2 * uint64_t(n) + 3;
+        auto candidates = [&](uint64_t begin, uint64_t end) {
+            return std::vector<std::pair<uint64_t, uint64_t>>{
+                {begin - std::min(begin, reach), begin}, {end, std::min(faces, end + reach)}};
+        };
+        const ShareLayout layout = shareLayout(faces, parts, part, corners, candidates);
+        auto& positions = mesh.positions.mut();
+        positions.reserve(layout.vertices.size());
+        for (uint32_t v : layout.vertices)
+            positions.push_back(position(v % row, v / row));
+        if (texcoords) {
+            auto& uv = mesh.texcoords.mut();
+            uv.reserve(layout.vertices.size());
+            for (uint32_t v : layout.vertices)
+                uv.push_back(texcoord(v % row, v / row));
+        }
+        mesh.normals.assign(positions.size(), Vec3(0, 0, 1));
+        mesh.indices = layout.indices;
+        mesh.faceIds = layout.faces;
+        mesh.share = {faces, layout.begin, layout.end, layout.haloBefore, layout.haloAfter};
+        mesh.markOrientedOutward();
+        return mesh;
+    }
+    for (uint32_t j = 0; j <= uint32_t(n); ++j)
+        for (uint32_t i = 0; i <= uint32_t(n); ++i)
+            mesh.positions.push_back(position(i, j));
     mesh.normals.assign(mesh.positions.size(), Vec3(0, 0, 1));
     if (texcoords) {
         std::vector<Vec2> uv;
         uv.reserve(mesh.positions.size());
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i)
-                uv.emplace_back(double(i) / n, double(j) / n);
+        for (uint32_t j = 0; j <= uint32_t(n); ++j)
+            for (uint32_t i = 0; i <= uint32_t(n); ++i)
+                uv.push_back(texcoord(i, j));
         mesh.texcoords = std::move(uv);
     }
     for (uint32_t j = 0; j < uint32_t(n); ++j)
@@ -309,16 +347,19 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV, bool texcoords)
     return mesh;
 }
 
-Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent) {
+Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent, int parts, int part) {
     if (count < 1 || count > kMaxSoupTriangles)
         throw InputError("triangle soup: count must be in [1, " +
                          std::to_string(kMaxSoupTriangles) + "], got " + std::to_string(count));
     requirePositive("triangle soup", "extent", extent);
-    SplitMix64 rng(seed);
+    const auto [begin, end] = faceShare(size_t(count), parts, part);
+    // Triangle t takes draws 9t … 9t + 8, and splitmix64's state advances by a constant per
+    // draw: a share starts its generator where the whole soup's is at its first triangle.
+    SplitMix64 rng(seed + 9 * uint64_t(begin) * kSplitMix64Step);
     Mesh mesh;
-    mesh.positions.reserve(3 * count);
-    mesh.indices.reserve(3 * count);
-    for (uint64_t v = 0; v < 3 * count; ++v) {
+    mesh.positions.reserve(3 * (end - begin));
+    mesh.indices.reserve(3 * (end - begin));
+    for (uint64_t v = 0; v < 3 * (end - begin); ++v) {
         // x = extent·(2u − 1), u uniform in [0, 1); drawn in the order x, y, z.
         double x = extent * (2.0 * rng.uniform() - 1.0);
         double y = extent * (2.0 * rng.uniform() - 1.0);
@@ -327,6 +368,11 @@ Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent) {
         mesh.indices.push_back(uint32_t(v));
     }
     numberFaces(mesh);
+    if (parts > 1) { // no two triangles share a vertex: no halo
+        for (auto& id : mesh.faceIds.mut())
+            id += uint32_t(begin);
+        mesh.share = {count, begin, end, 0, 0};
+    }
     return mesh;
 }
 

@@ -17,6 +17,9 @@ constexpr uint64_t kMaxSoupTriangles = 4'000'000;
 /// counter-clockwise seen from outside (from +z for the grid), and marked so
 /// (Mesh::markOrientedOutward, not the soup), so geometry.normals does not walk them again.
 /// Sizes must be finite and > 0; anything out of range throws InputError naming the parameter.
+/// The grid and the soup can also make share `part` of `parts` of themselves alone (a rank's in
+/// a sort-last run): the faces faceShare gives, with the halo Mesh::Share describes, the same
+/// doubles as the whole mesh's, and marked a share; `parts` 1 is the whole mesh.
 
 /// Axis-aligned cube centred at the origin with edge `size`: 8 shared corners, 12 triangles,
 /// no normals (geometry.normals computes them: averaged corner normals, or face normals).
@@ -44,7 +47,7 @@ void addSphereTexcoords(Mesh& mesh);
 /// n × n quads in the plane z = 0, centred at the origin, side `size`: (n+1)² vertices,
 /// 2n² triangles, normals +z. n in 1..2048.
 /// With `texcoords`, vertex (i, j) has (u, v) = (i/n, j/n).
-Mesh makeGrid(int n, double size, bool texcoords = false);
+Mesh makeGrid(int n, double size, bool texcoords = false, int parts = 1, int part = 0);
 
 /// Torus around the z axis: tube centre circle of radius R in the plane z = 0, tube radius r
 /// (0 < r < R), `segmentsU` steps around z, `segmentsV` steps around the tube (3..4096 each).
@@ -57,14 +60,17 @@ Mesh makeTorus(double R, double r, int segmentsU, int segmentsV, bool texcoords 
 /// `count` independent triangles (1..4 000 000, 3 vertices each) whose corners are uniform in
 /// the cube [−extent, extent]³, drawn from splitmix64(seed) so the soup is bit-identical on
 /// every platform. No normals; the winding is whatever the draw gives (a soup has no outside).
-Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent);
+Mesh makeTriangleSoup(uint64_t count, uint64_t seed, double extent, int parts = 1, int part = 0);
+
+/// What splitmix64's state advances by per draw.
+constexpr uint64_t kSplitMix64Step = 0x9E3779B97F4A7C15ULL;
 
 /// splitmix64 (Steele, Lea, Flood 2014): the generator of makeTriangleSoup, exposed for tests.
 struct SplitMix64 {
     uint64_t state;
     explicit SplitMix64(uint64_t seed) : state(seed) {}
     uint64_t next() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+        uint64_t z = (state += kSplitMix64Step);
         z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
         z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
         return z ^ (z >> 31);

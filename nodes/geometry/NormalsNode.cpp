@@ -13,6 +13,9 @@ size_t orientMesh(NodeContext& ctx, Mesh& mesh) {
         ctx.note("orientation: outward by construction (procedural shape), not walked");
         return 0;
     }
+    if (mesh.isShare())
+        throw RunError("cannot orient a share of the faces: the walk needs the whole mesh (the "
+                       "sort-last run should have made the whole mesh at its source)");
     return orientOutward(mesh);
 }
 } // namespace

@@ -142,8 +142,16 @@ void registerMeshSource(Registry& registry) {
         }
         return size;
     };
+    // The grid's rows and the soup's independent triangles can be made a share at a time; the
+    // grid is wound outward by construction.
+    d.faceShares = [](const Json& p) {
+        const std::string shape = p["shape"].get<std::string>();
+        return FaceShareSupport{shape == "grid" || shape == "soup", shape == "grid"};
+    };
     d.execute = [](NodeContext& ctx) {
         const std::string shape = ctx.string("shape");
+        const std::optional<FaceSharePart> share = ctx.faceShare();
+        const int parts = share ? share->parts : 1, part = share ? share->part : 0;
         Mesh mesh;
         if (shape == "file") {
             std::vector<std::string> notes;
@@ -156,14 +164,15 @@ void registerMeshSource(Registry& registry) {
             mesh = makeIcosphere(int(ctx.integer("level")), ctx.number("radius"),
                                  ctx.boolean("texcoords"));
         } else if (shape == "grid") {
-            mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"), ctx.boolean("texcoords"));
+            mesh = makeGrid(int(ctx.integer("n")), ctx.number("size"), ctx.boolean("texcoords"),
+                            parts, part);
         } else if (shape == "torus") {
             auto radii = ctx.json("radii"), segments = ctx.json("segments");
             mesh = makeTorus(radii[0].get<double>(), radii[1].get<double>(), segments[0].get<int>(),
                              segments[1].get<int>(), ctx.boolean("texcoords"));
         } else {
             mesh = makeTriangleSoup(uint64_t(ctx.integer("count")), uint64_t(ctx.integer("seed")),
-                                    ctx.number("extent"));
+                                    ctx.number("extent"), parts, part);
         }
         // The split seams would shade as creases if geometry.normals averaged the faces
         // around each copy: the shapes' exact normals stay.
@@ -190,8 +199,23 @@ void registerMeshSource(Registry& registry) {
             mesh.materials = {material};
             mesh.faceMaterials.clear();
         }
-        ctx.count("vertices", double(mesh.vertexCount()));
-        ctx.count("triangles", double(mesh.triangleCount()));
+        if (mesh.isShare()) {
+            // The whole mesh's counts, as one process reports them, and the share's.
+            const Mesh::Share& s = mesh.share;
+            const double n = double(ctx.integer("n"));
+            ctx.count("vertices", shape == "grid" ? (n + 1) * (n + 1) : 3.0 * double(s.wholeFaces));
+            ctx.count("triangles", double(s.wholeFaces));
+            ctx.count("share_triangles", double(s.end - s.begin));
+            ctx.count("halo_triangles", double(s.haloBefore + s.haloAfter));
+            ctx.note("made share " + std::to_string(part) + " of " + std::to_string(parts) +
+                     " alone: faces [" + std::to_string(s.begin) + ", " + std::to_string(s.end) +
+                     ") and " + std::to_string(s.haloBefore + s.haloAfter) +
+                     " halo faces around them (" + std::to_string(mesh.vertexCount()) +
+                     " vertices)");
+        } else {
+            ctx.count("vertices", double(mesh.vertexCount()));
+            ctx.count("triangles", double(mesh.triangleCount()));
+        }
         mesh.space = *parseSpace(ctx.string("space"));
         ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(mesh)));
     };

@@ -70,6 +70,7 @@ struct MpiCase {
     std::string name;
     std::string graph;
     std::vector<std::string> args;
+    bool sharesAtSource = false; ///< the source makes each rank's share alone
 };
 void PrintTo(const MpiCase& c, std::ostream* os) { *os << c.name; }
 
@@ -132,6 +133,18 @@ TEST_P(MpiRunTest, EveryRankCountWritesTheBytesOfOneProcess) {
         ASSERT_TRUE(stats.contains("mpi"));
         EXPECT_EQ(stats["mpi"]["ranks"], ranks);
         EXPECT_EQ(stats["mpi"]["per_rank"].size(), size_t(ranks));
+        if (c.sharesAtSource && ranks > 1) {
+            // Rank 0's source made its share alone and reports the whole mesh's counters.
+            const Json& mesh = stats["nodes"]["mesh"]["counters"];
+            const Json whole = Json::parse(test::readText(fs::path(tmp("single")) / "stats.json"));
+            EXPECT_TRUE(mesh.contains("share_triangles")) << ranks << " ranks";
+            EXPECT_EQ(mesh["triangles"], whole["nodes"]["mesh"]["counters"]["triangles"]);
+            EXPECT_EQ(mesh["vertices"], whole["nodes"]["mesh"]["counters"]["vertices"]);
+            double triangles = 0;
+            for (const Json& rank : stats["mpi"]["per_rank"])
+                triangles += rank["triangles"].get<double>();
+            EXPECT_EQ(triangles, mesh["triangles"].get<double>()) << ranks << " ranks";
+        }
     }
 }
 
@@ -154,7 +167,14 @@ INSTANTIATE_TEST_SUITE_P(
         MpiCase{"Instancing", "graphs/instancing.json", {}},
         MpiCase{"PolygonOffset", "graphs/polygon_offset.json", {}},
         MpiCase{"ResolveAfterComposite", "graphs/tradeoff_antialiasing.json", {}},
-        MpiCase{"GBufferOnRankZero", "graphs/tradeoff_texture_filter.json", {}}),
+        MpiCase{"GBufferOnRankZero", "graphs/tradeoff_texture_filter.json", {}},
+        // Shares made at the source: 2 × 37² = 2738 faces, not a multiple of 3 or 4.
+        MpiCase{"GridSharesAtTheSource",
+                "bench/scenes/grid131k.json",
+                {"--set", "mesh.n=37", "--set", "camera.width=320", "--set", "camera.height=180",
+                 "--set", "normals.weighting=angle"},
+                true},
+        MpiCase{"SoupSharesAtTheSource", "tests/cli/graphs/share_soup.json", {}, true}),
     [](const auto& test) { return test.param.name; });
 
 class MpiStatsTest : public test::TempDirTest {};

@@ -103,5 +103,41 @@ TEST_F(DistributeTest, LightingAcceptsACutOnlyWithNormalsAndOneMaterialPerVertex
     EXPECT_TRUE(acceptsCut("transform.view", m));
 }
 
+TEST_F(DistributeTest, AGridOrSoupSourceMakesEachRanksShareAloneThroughPerVertexStages) {
+    // source → model → normals → lighting (the first cut): the grid makes its shares.
+    const DistributedPlan grid = plan("bench/scenes/grid131k.json");
+    ASSERT_EQ(grid.chains.size(), 1u);
+    EXPECT_EQ(cutIds(grid.chains[0]).front(), "lighting");
+    ASSERT_GE(grid.chains[0].shareSource, 0);
+    EXPECT_EQ(graph_.nodes[size_t(grid.chains[0].shareSource)].id, "mesh");
+    std::vector<std::string> halo;
+    for (int h : grid.chains[0].haloPath)
+        halo.push_back(graph_.nodes[size_t(h)].id);
+    EXPECT_EQ(halo, (std::vector<std::string>{"model", "normals"}));
+    ASSERT_EQ(grid.notes.size(), 1u);
+    EXPECT_NE(grid.notes[0].find("share"), std::string::npos);
+    // The grid is wound outward by construction: an orientation walk is skipped, so it may ask.
+    EXPECT_GE(plan("bench/scenes/grid131k.json", {"normals.orient=true"}).chains[0].shareSource, 0);
+
+    EXPECT_GE(plan("tests/cli/graphs/share_soup.json").chains[0].shareSource, 0);
+    // A soup is not outward by construction: walking it needs the whole mesh.
+    EXPECT_LT(
+        plan("tests/cli/graphs/share_soup.json", {"normals.orient=true"}).chains[0].shareSource, 0);
+}
+
+TEST_F(DistributeTest, TheSourceStaysWholeWhenAShareCouldNotBeTheWholeMeshsSlice) {
+    auto share = [&](const std::vector<std::string>& sets,
+                     const std::vector<std::string>& probes = {}) {
+        const DistributedPlan d = plan("bench/scenes/grid131k.json", sets, probes);
+        EXPECT_EQ(d.chains.size(), 1u);
+        return d.chains.empty() ? -2 : d.chains[0].shareSource;
+    };
+    EXPECT_LT(share({"normals.crease_angle=60"}), 0); // creases append vertices of their own
+    EXPECT_LT(share({}, {"model.mesh"}), 0);          // the probe shows the whole mesh
+    EXPECT_LT(share({"mesh.shape=icosphere"}), 0);    // makes no shares
+    EXPECT_LT(share({"mesh.shape=torus"}), 0);
+    EXPECT_TRUE(plan("graphs/default.json").notes.empty()); // the torus: no share, no note
+}
+
 } // namespace
 } // namespace rf

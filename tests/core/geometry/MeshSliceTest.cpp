@@ -1,11 +1,20 @@
 // Slicing a mesh into consecutive face shares: shares tile the faces, ids stay global,
-// vertices are compacted in order, the whole range is the mesh itself.
+// vertices are compacted in order, the whole range is the mesh itself. Shares made at the
+// source (grid, soup): without their halo they are the slices of the whole mesh, the halo is
+// exactly the faces that share a vertex with the share, and the vertex normals of a share's own
+// vertices are the whole mesh's, bit for bit.
 #include "core/geometry/MeshSlice.h"
 
 #include "core/Error.h"
+#include "core/geometry/Normals.h"
 #include "core/geometry/Procedural.h"
+#include "core/geometry/Transform.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
 
 namespace rf {
 namespace {
@@ -94,6 +103,156 @@ TEST(SliceFaces, SharesOfAnIcosphereKeepEveryTriangle) {
         EXPECT_TRUE(s.orientedOutward() || !m.orientedOutward());
     }
     EXPECT_EQ(total, m.triangleCount());
+}
+
+template <class A> std::vector<typename A::value_type> all(const A& a) {
+    return std::vector<typename A::value_type>(a.begin(), a.end());
+}
+
+// Every array of `got` equals `want`'s, bit for bit.
+void expectSameMesh(const Mesh& got, const Mesh& want, const std::string& what) {
+    EXPECT_EQ(all(got.positions), all(want.positions)) << what;
+    EXPECT_EQ(all(got.normals), all(want.normals)) << what;
+    EXPECT_EQ(all(got.texcoords), all(want.texcoords)) << what;
+    EXPECT_EQ(all(got.indices), all(want.indices)) << what;
+    EXPECT_EQ(all(got.faceIds), all(want.faceIds)) << what;
+    EXPECT_EQ(all(got.faceNormals), all(want.faceNormals)) << what;
+    EXPECT_EQ(got.orientedOutward(), want.orientedOutward()) << what;
+    EXPECT_FALSE(got.isShare()) << what;
+}
+
+// The faces of `whole` outside [b, e) that share a vertex with a face in it, by brute force.
+std::vector<uint32_t> bruteHalo(const Mesh& whole, size_t b, size_t e) {
+    std::set<uint32_t> used;
+    for (size_t i = 3 * b; i < 3 * e; ++i)
+        used.insert(whole.indices[i]);
+    std::vector<uint32_t> halo;
+    for (size_t f = 0; f < whole.triangleCount(); ++f)
+        if ((f < b || f >= e) &&
+            (used.count(whole.indices[3 * f]) || used.count(whole.indices[3 * f + 1]) ||
+             used.count(whole.indices[3 * f + 2])))
+            halo.push_back(uint32_t(f));
+    return halo;
+}
+
+TEST(ShareAtSource, GridSharesAreTheWholeGridsSlicesWithExactlyTheirHalo) {
+    for (int n : {1, 2, 5, 8})
+        for (bool texcoords : {false, true})
+            for (int parts : {2, 3, 4, 7}) {
+                const Mesh whole = makeGrid(n, 3.0, texcoords);
+                for (int part = 0; part < parts; ++part) {
+                    const std::string what = "n " + std::to_string(n) + ", share " +
+                                             std::to_string(part) + " of " + std::to_string(parts);
+                    const Mesh share = makeGrid(n, 3.0, texcoords, parts, part);
+                    const auto [b, e] = faceShare(whole.triangleCount(), parts, part);
+                    ASSERT_TRUE(share.isShare()) << what;
+                    EXPECT_EQ(share.share.wholeFaces, whole.triangleCount()) << what;
+                    EXPECT_EQ(share.share.begin, b) << what;
+                    EXPECT_EQ(share.share.end, e) << what;
+                    // The halo is exactly the faces around the share, in face order.
+                    std::vector<uint32_t> halo = all(share.faceIds);
+                    halo.erase(halo.begin() + ptrdiff_t(share.share.haloBefore),
+                               halo.begin() + ptrdiff_t(share.share.haloBefore + (e - b)));
+                    EXPECT_EQ(halo, bruteHalo(whole, b, e)) << what;
+                    // Every face is the whole grid's face of its id.
+                    for (size_t f = 0; f < share.triangleCount(); ++f)
+                        for (int k = 0; k < 3; ++k)
+                            ASSERT_EQ(
+                                share.positions[share.indices[3 * f + size_t(k)]],
+                                whole.positions[whole.indices[3 * share.faceIds[f] + size_t(k)]])
+                                << what;
+                    expectSameMesh(dropHalo(share), sliceFaces(whole, b, e), what);
+                }
+            }
+}
+
+TEST(ShareAtSource, VertexNormalsOfAShareAreTheWholeMeshsBitForBit) {
+    // A bumpy, rotated grid: every vertex's normal depends on which faces it sums, and in
+    // which order. The bump is a function of the vertex alone, the same in share and whole.
+    const Mat4 m = modelMatrix(Vec3(0.1, 0.0, 0.0), Vec3(-60.0, 17.0, 5.0), Vec3(1.0, 2.0, 0.5));
+    auto bumpy = [&](Mesh grid) {
+        for (Vec4& p : grid.positions.mut())
+            p.z = 0.3 * std::sin(3.0 * p.x) * std::cos(2.0 * p.y);
+        return transformMesh(grid, m, Space::World, Precision::Float64);
+    };
+    for (auto weighting : {NormalWeighting::Area, NormalWeighting::Plain, NormalWeighting::Angle})
+        for (int parts : {2, 3, 5}) {
+            Mesh whole = bumpy(makeGrid(9, 2.0));
+            computeVertexNormals(whole, weighting);
+            computeFaceNormals(whole);
+            for (int part = 0; part < parts; ++part) {
+                Mesh share = bumpy(makeGrid(9, 2.0, false, parts, part));
+                ASSERT_TRUE(share.isShare()); // the transform keeps the mark
+                computeVertexNormals(share, weighting, 2);
+                computeFaceNormals(share, 2);
+                const auto [b, e] = faceShare(whole.triangleCount(), parts, part);
+                expectSameMesh(dropHalo(share), sliceFaces(whole, b, e),
+                               "share " + std::to_string(part) + " of " + std::to_string(parts));
+            }
+            // Without the halo the border vertices' normals would differ: the halo is needed.
+            Mesh bare = dropHalo(bumpy(makeGrid(9, 2.0, false, parts, 1)));
+            computeVertexNormals(bare, weighting);
+            const auto [b, e] = faceShare(whole.triangleCount(), parts, 1);
+            EXPECT_NE(all(bare.normals), all(sliceFaces(whole, b, e).normals));
+        }
+}
+
+TEST(ShareAtSource, SoupSharesAreTheWholeSoupsSlices) {
+    const Mesh whole = makeTriangleSoup(1001, 7, 2.0);
+    for (int parts : {2, 3, 4, 10})
+        for (int part = 0; part < parts; ++part) {
+            const Mesh share = makeTriangleSoup(1001, 7, 2.0, parts, part);
+            ASSERT_TRUE(share.isShare());
+            EXPECT_EQ(share.share.haloBefore + share.share.haloAfter, 0u);
+            const auto [b, e] = faceShare(1001, parts, part);
+            expectSameMesh(dropHalo(share), sliceFaces(whole, b, e),
+                           "share " + std::to_string(part) + " of " + std::to_string(parts));
+        }
+}
+
+TEST(ShareAtSource, OnePartIsTheWholeMeshAndNotAShare) {
+    EXPECT_FALSE(makeGrid(4, 1.0, false, 1, 0).isShare());
+    EXPECT_FALSE(makeTriangleSoup(10, 1, 1.0, 1, 0).isShare());
+    EXPECT_THROW(makeGrid(4, 1.0, false, 2, 2), InputError);
+}
+
+TEST(ShareAtSource, DropHaloRefusesAShareWhoseFacesChanged) {
+    Mesh share = makeGrid(6, 1.0, false, 3, 1);
+    Mesh fewer = share;
+    fewer.indices.mut().resize(fewer.indices.size() - 3);
+    fewer.faceIds.mut().pop_back();
+    EXPECT_THROW(dropHalo(fewer), RunError);
+    Mesh renumbered = share;
+    renumbered.faceIds.mut()[size_t(share.share.haloBefore)] += 1;
+    EXPECT_THROW(dropHalo(renumbered), RunError);
+    const Mesh plain = makeGrid(6, 1.0);
+    const Mesh same = dropHalo(plain);
+    EXPECT_EQ(same.positions.data(), plain.positions.data());
+}
+
+TEST(ShareAtSource, ShareLayoutRefusesCandidatesInsideTheShare) {
+    auto corners = [](uint64_t f, uint32_t* v) {
+        v[0] = uint32_t(f), v[1] = uint32_t(f + 1), v[2] = uint32_t(f + 2);
+    };
+    auto inside = [](uint64_t b, uint64_t e) {
+        return std::vector<std::pair<uint64_t, uint64_t>>{{b, e}};
+    };
+    EXPECT_THROW(shareLayout(10, 2, 0, corners, inside), InputError);
+    auto past = [](uint64_t, uint64_t e) {
+        return std::vector<std::pair<uint64_t, uint64_t>>{{e, e + 100}};
+    };
+    EXPECT_THROW(shareLayout(10, 2, 0, corners, past), InputError);
+    // A strip: faces f and f ± 1, f ± 2 share vertices.
+    auto near = [](uint64_t b, uint64_t e) {
+        return std::vector<std::pair<uint64_t, uint64_t>>{{b - std::min<uint64_t>(b, 3), b},
+                                                          {e, std::min<uint64_t>(10, e + 3)}};
+    };
+    const ShareLayout l = shareLayout(10, 2, 1, corners, near);
+    EXPECT_EQ(l.faces, (std::vector<uint32_t>{3, 4, 5, 6, 7, 8, 9}));
+    EXPECT_EQ(l.haloBefore, 2u);
+    EXPECT_EQ(l.haloAfter, 0u);
+    EXPECT_EQ(l.vertices.front(), 3u);
+    EXPECT_EQ(l.vertices.back(), 11u);
 }
 
 } // namespace
