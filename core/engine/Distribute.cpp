@@ -18,14 +18,20 @@ const std::set<std::string>& faceLocalTypes() {
     return types;
 }
 
-// Stages that may lie between a source making shares and the first cut: each maps the vertices
-// and faces one to one and keeps their order (the halo's place stays where the mark says), and
-// what it computes for a share's own vertices needs at most the faces around them.
-const std::set<std::string>& haloSafeTypes() {
-    static const std::set<std::string> types{"transform.model", "transform.view",
-                                             "transform.projection", "transform.viewport",
-                                             "geometry.normals"};
-    return types;
+// Whether a stage may lie between a source making shares and the first cut: it maps the
+// vertices and faces one to one and keeps their order (the halo's place stays where the mark
+// says), and what it computes for a share's own vertices needs at most the faces around them.
+// Not transform.model's centring, fitting (the whole mesh's bounds) or instances (copies), nor
+// geometry.normals' creases (copies of vertices numbered across the mesh).
+bool haloSafe(const std::string& type, const Json& params) {
+    if (type == "transform.model")
+        return !params.at("center").get<bool>() && params.at("fit").get<double>() == 0.0 &&
+               params.at("instances").empty();
+    if (type == "geometry.normals")
+        return params.at("crease_angle").get<double>() >= 180.0 ||
+               params.at("compute").get<std::string>() == "face";
+    return type == "transform.view" || type == "transform.projection" ||
+           type == "transform.viewport";
 }
 
 // Conditionally face-local: lighting computes vertex normals (over every face that has the
@@ -147,10 +153,7 @@ DistributedPlan planDistribution(const Graph& graph, const Registry& registry, c
                     break;
                 }
                 const IndexedLink* upIn = meshInput(u);
-                if (!haloSafeTypes().count(up.type) || !upIn ||
-                    (up.type == "geometry.normals" &&
-                     params.at("crease_angle").get<double>() < 180 &&
-                     params.at("compute").get<std::string>() != "face")) {
+                if (!upIn || !haloSafe(up.type, params)) {
                     chain.haloPath.clear();
                     break;
                 }

@@ -183,6 +183,62 @@ shareLayout(uint64_t faces, int parts, int part,
     return out;
 }
 
+Mesh shareOfMesh(const Mesh& in, int parts, int part) {
+    const size_t faces = in.triangleCount(), vertices = in.vertexCount();
+    for (size_t f = 0; f < in.faceIds.size(); ++f)
+        if (in.faceIds[f] != f)
+            return in;
+    if (parts == 1 || in.isShare())
+        return in;
+    for (size_t i = 0; i < in.indices.size(); ++i)
+        if (in.indices[i] >= vertices)
+            throw InputError("share: triangle " + std::to_string(i / 3) + " uses vertex " +
+                             std::to_string(in.indices[i]) + " of " + std::to_string(vertices));
+    const uint32_t* idx = in.indices.data();
+    const ShareLayout layout = shareLayout(
+        faces, parts, part,
+        [&](uint64_t f, uint32_t* v) {
+            v[0] = idx[3 * f], v[1] = idx[3 * f + 1], v[2] = idx[3 * f + 2];
+        },
+        [&](uint64_t begin, uint64_t end) {
+            return std::vector<std::pair<uint64_t, uint64_t>>{{0, begin}, {end, faces}};
+        });
+    Mesh out;
+    out.space = in.space;
+    out.materials = in.materials;
+    out.shading = in.shading;
+    out.pixelLighting = in.pixelLighting;
+    out.normalsGiven = in.normalsGiven;
+    out.depthRange = in.depthRange;
+    auto gather = [](auto& dst, const auto& src, const std::vector<uint32_t>& at, size_t count,
+                     const char* what) {
+        if (src.empty())
+            return;
+        if (src.size() != count)
+            throw InputError(std::string("share: mesh has ") + std::to_string(src.size()) + " " +
+                             what + " for " + std::to_string(count));
+        auto& v = dst.mut();
+        v.reserve(at.size());
+        for (uint32_t k : at)
+            v.push_back(src[k]);
+    };
+    gather(out.positions, in.positions, layout.vertices, vertices, "positions");
+    gather(out.normals, in.normals, layout.vertices, vertices, "normals");
+    gather(out.colors, in.colors, layout.vertices, vertices, "colours");
+    gather(out.texcoords, in.texcoords, layout.vertices, vertices, "texture coordinates");
+    gather(out.shadePositions, in.shadePositions, layout.vertices, vertices, "shade positions");
+    gather(out.shadeNormals, in.shadeNormals, layout.vertices, vertices, "shade normals");
+    gather(out.faceNormals, in.faceNormals, layout.faces, faces, "face normals");
+    gather(out.faceColors, in.faceColors, layout.faces, faces, "face colours");
+    gather(out.faceMaterials, in.faceMaterials, layout.faces, faces, "face materials");
+    out.indices = layout.indices;
+    out.faceIds = layout.faces;
+    out.share = {faces, layout.begin, layout.end, layout.haloBefore, layout.haloAfter};
+    if (in.orientedOutward()) // every face keeps its winding
+        out.markOrientedOutward();
+    return out;
+}
+
 Mesh dropHalo(const Mesh& in) {
     if (!in.isShare())
         return in;

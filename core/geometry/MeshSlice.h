@@ -48,6 +48,13 @@ shareLayout(uint64_t faces, int parts, int part,
             const std::function<std::vector<std::pair<uint64_t, uint64_t>>(uint64_t, uint64_t)>&
                 candidates);
 
+/// Share `part` of `parts` of a whole mesh with its halo (Mesh::Share), for a source that
+/// cannot make its share alone: the layout shareLayout finds among every other face, each
+/// per-vertex and per-face array gathered from `in`, orientation mark kept. `in` must have no
+/// face ids or face ids 0 … F − 1 (a source's); otherwise, or with one part, `in` comes back
+/// whole. Throws InputError for an index out of range.
+Mesh shareOfMesh(const Mesh& in, int parts, int part);
+
 /// A share's own faces without its halo (Mesh::Share): sliceFaces of the faces between the halos,
 /// no longer marked a share. A mesh that is not a share comes back as it is. Throws RunError
 /// when the share's faces are no longer where the mark says (a stage between the source and here

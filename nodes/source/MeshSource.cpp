@@ -2,6 +2,7 @@
 #include "nodes/source/MeshSource.h"
 
 #include "core/geometry/MeshIO.h"
+#include "core/geometry/MeshSlice.h"
 #include "core/geometry/Procedural.h"
 #include "nodes/Common.h"
 
@@ -142,11 +143,11 @@ void registerMeshSource(Registry& registry) {
         }
         return size;
     };
-    // The grid's rows and the soup's independent triangles can be made a share at a time; the
-    // grid is wound outward by construction.
+    // The grid and the soup make a share alone; the other shapes and files are made whole and
+    // keep their share. The shapes but the soup are wound outward by construction.
     d.faceShares = [](const Json& p) {
         const std::string shape = p["shape"].get<std::string>();
-        return FaceShareSupport{shape == "grid" || shape == "soup", shape == "grid"};
+        return FaceShareSupport{true, shape != "file" && shape != "soup"};
     };
     d.execute = [](NodeContext& ctx) {
         const std::string shape = ctx.string("shape");
@@ -199,19 +200,25 @@ void registerMeshSource(Registry& registry) {
             mesh.materials = {material};
             mesh.faceMaterials.clear();
         }
+        double wholeVertices = double(mesh.vertexCount());
+        const bool alone = mesh.isShare();
+        if (alone)
+            wholeVertices = shape == "grid" ? std::pow(double(ctx.integer("n")) + 1, 2)
+                                            : 3.0 * double(mesh.share.wholeFaces);
+        else if (share)
+            mesh = shareOfMesh(mesh, parts, part);
         if (mesh.isShare()) {
             // The whole mesh's counts, as one process reports them, and the share's.
             const Mesh::Share& s = mesh.share;
-            const double n = double(ctx.integer("n"));
-            ctx.count("vertices", shape == "grid" ? (n + 1) * (n + 1) : 3.0 * double(s.wholeFaces));
+            ctx.count("vertices", wholeVertices);
             ctx.count("triangles", double(s.wholeFaces));
             ctx.count("share_triangles", double(s.end - s.begin));
             ctx.count("halo_triangles", double(s.haloBefore + s.haloAfter));
-            ctx.note("made share " + std::to_string(part) + " of " + std::to_string(parts) +
-                     " alone: faces [" + std::to_string(s.begin) + ", " + std::to_string(s.end) +
-                     ") and " + std::to_string(s.haloBefore + s.haloAfter) +
-                     " halo faces around them (" + std::to_string(mesh.vertexCount()) +
-                     " vertices)");
+            ctx.note(std::string(alone ? "made share " : "made the whole mesh and kept share ") +
+                     std::to_string(part) + " of " + std::to_string(parts) + ": faces [" +
+                     std::to_string(s.begin) + ", " + std::to_string(s.end) + ") and " +
+                     std::to_string(s.haloBefore + s.haloAfter) + " halo faces around them (" +
+                     std::to_string(mesh.vertexCount()) + " vertices)");
         } else {
             ctx.count("vertices", double(mesh.vertexCount()));
             ctx.count("triangles", double(mesh.triangleCount()));

@@ -52,7 +52,10 @@ TEST_F(DistributeTest, TheDefaultGraphIsCutAtLightingAndTheSinkRunsOnRankZero) {
     for (auto id : {"mesh", "model", "normals", "lighting", "visibility", "camera"})
         EXPECT_TRUE(everyRank(d, id)) << id;
     EXPECT_FALSE(everyRank(d, "image"));
-    EXPECT_TRUE(d.notes.empty());
+    // The torus is made whole and each rank keeps its share (and halo) at the source.
+    ASSERT_EQ(d.notes.size(), 1u);
+    EXPECT_NE(d.notes[0].find("share"), std::string::npos);
+    EXPECT_EQ(graph_.nodes[size_t(d.chains[0].shareSource)].id, "mesh");
 }
 
 TEST_F(DistributeTest, AProbeBetweenTheCutAndTheVisibilityMovesTheCutBelowIt) {
@@ -103,7 +106,7 @@ TEST_F(DistributeTest, LightingAcceptsACutOnlyWithNormalsAndOneMaterialPerVertex
     EXPECT_TRUE(acceptsCut("transform.view", m));
 }
 
-TEST_F(DistributeTest, AGridOrSoupSourceMakesEachRanksShareAloneThroughPerVertexStages) {
+TEST_F(DistributeTest, TheSourceMakesEachRanksShareThroughPerVertexStages) {
     // source → model → normals → lighting (the first cut): the grid makes its shares.
     const DistributedPlan grid = plan("bench/scenes/grid131k.json");
     ASSERT_EQ(grid.chains.size(), 1u);
@@ -132,11 +135,16 @@ TEST_F(DistributeTest, TheSourceStaysWholeWhenAShareCouldNotBeTheWholeMeshsSlice
         EXPECT_EQ(d.chains.size(), 1u);
         return d.chains.empty() ? -2 : d.chains[0].shareSource;
     };
+    EXPECT_GE(share({"mesh.shape=icosphere"}), 0);    // made whole, its share kept
     EXPECT_LT(share({"normals.crease_angle=60"}), 0); // creases append vertices of their own
     EXPECT_LT(share({}, {"model.mesh"}), 0);          // the probe shows the whole mesh
-    EXPECT_LT(share({"mesh.shape=icosphere"}), 0);    // makes no shares
-    EXPECT_LT(share({"mesh.shape=torus"}), 0);
-    EXPECT_TRUE(plan("graphs/default.json").notes.empty()); // the torus: no share, no note
+    EXPECT_LT(share({"model.center=true"}), 0);       // the whole mesh's bounds
+    EXPECT_LT(share({"model.fit=2"}), 0);
+    EXPECT_LT(share({"model.instances=[{\"translate\": [1, 0, 0]}]"}), 0); // copies
+    // scene.merge joins meshes (ids offset, several inputs): the sources stay whole.
+    const DistributedPlan merged = plan("graphs/instancing.json");
+    for (const auto& chain : merged.chains)
+        EXPECT_LT(chain.shareSource, 0);
 }
 
 } // namespace

@@ -255,5 +255,39 @@ TEST(ShareAtSource, ShareLayoutRefusesCandidatesInsideTheShare) {
     EXPECT_EQ(l.vertices.back(), 11u);
 }
 
+TEST(ShareAtSource, AWholeMeshsShareIsItsSliceWithExactlyItsHalo) {
+    // The icosphere's faces around a range are scattered over the subdivision; texture
+    // coordinates add seam copies; per-face colours and materials travel with their faces.
+    Mesh whole = makeIcosphere(2, 1.5, true);
+    whole.faceColors = std::vector<Vec3>(whole.triangleCount(), Vec3(0.25));
+    for (size_t f = 0; f < whole.triangleCount(); f += 7)
+        whole.faceColors.mut()[f] = Vec3(double(f));
+    for (int parts : {2, 3, 5})
+        for (int part = 0; part < parts; ++part) {
+            const std::string what =
+                "share " + std::to_string(part) + " of " + std::to_string(parts);
+            const Mesh share = shareOfMesh(whole, parts, part);
+            ASSERT_TRUE(share.isShare()) << what;
+            EXPECT_TRUE(share.orientedOutward()) << what;
+            const auto [b, e] = faceShare(whole.triangleCount(), parts, part);
+            std::vector<uint32_t> halo = all(share.faceIds);
+            halo.erase(halo.begin() + ptrdiff_t(share.share.haloBefore),
+                       halo.begin() + ptrdiff_t(share.share.haloBefore + (e - b)));
+            EXPECT_EQ(halo, bruteHalo(whole, b, e)) << what;
+            for (size_t f = 0; f < share.triangleCount(); ++f)
+                EXPECT_EQ(share.faceColors[f], whole.faceColors[share.faceIds[f]]) << what;
+            Mesh withNormals = share, wholeNormals = whole;
+            computeVertexNormals(withNormals, NormalWeighting::Angle);
+            computeVertexNormals(wholeNormals, NormalWeighting::Angle);
+            const Mesh got = dropHalo(withNormals), want = sliceFaces(wholeNormals, b, e);
+            expectSameMesh(got, want, what);
+            EXPECT_EQ(all(got.faceColors), all(want.faceColors)) << what;
+        }
+    EXPECT_FALSE(shareOfMesh(whole, 1, 0).isShare());
+    Mesh renumbered = whole;
+    renumbered.faceIds.mut()[0] = 5; // not a source's ids: kept whole
+    EXPECT_FALSE(shareOfMesh(renumbered, 2, 0).isShare());
+}
+
 } // namespace
 } // namespace rf
