@@ -12,6 +12,8 @@
 #            llvmpipe's, error and time side by side.
 # make bench-composite: the sort-last composite over MPI for 1 … COMPOSITE_RANKS ranks, time and
 #            bytes per rank against the cost model (README, "Rendering on several machines").
+# make bench-mpi-memory: peak memory per rank of `mpirun -np MEMORY_RANKS rasterflow run` against
+#            one process on an 8.4M-triangle grid (scripts/bench-mpi-memory.py).
 # make bench-paraview: RasterFlow's sort-last frame and composite against ParaView's pvbatch with
 #            IceT on the same mesh and ranks, N = PARAVIEW_RANKS (needs paraview; not in deps).
 BUILD ?= build
@@ -29,7 +31,7 @@ FUZZ_SECONDS ?= 60
 SOAK_RUNS ?= 200
 FUZZ_TARGETS = graph mesh
 
-.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-mesa-antialiasing bench-composite bench-paraview tradeoffs clean
+.PHONY: deps configure build demo test test-normal test-sanitize fuzz soak bench bench-raycast bench-scale bench-mesa bench-mesa-textures bench-mesa-antialiasing bench-composite bench-mpi-memory bench-paraview tradeoffs clean
 
 deps:
 	@scripts/install-deps.sh
@@ -110,7 +112,12 @@ bench-mesa: build
 	  --seconds $(BENCH_MESA_SECONDS)
 
 COMPOSITE_RANKS ?= 4
+MEMORY_RANKS ?= 4
 COMPOSITE_SIZES ?= 640x480,1280x720,1920x1080
+bench-mpi-memory: build
+	@scripts/bench-mpi-memory.py --rasterflow $(BUILD)/bin/rasterflow --ranks $(MEMORY_RANKS) \
+	  --out $(BUILD)/bench-mpi-memory
+
 bench-composite: build
 	@test -x $(BUILD)/bin/rasterflow_bench_composite || { \
 	  echo "error: $(BUILD)/bin/rasterflow_bench_composite was not built (needs libopenmpi-dev)" >&2; exit 2; }

@@ -3,6 +3,7 @@
 #include "apps/MpiComposite.h"
 #include "apps/Probes.h"
 #include "apps/Report.h"
+#include "core/Memory.h"
 #include "core/engine/Distribute.h"
 #include "core/geometry/MeshSlice.h"
 #include "core/io/TextFile.h"
@@ -47,7 +48,7 @@ std::string tagged(const std::string& message) {
 struct RankReport {
     double triangles = 0, wallMs = 0, nodesMs = 0, compositeMs = 0, gatherMs = 0;
     double bytesSent = 0, bytesReceived = 0, swapRounds = 0, foldTo = -1, foldFrom = -1;
-    double composites = 0, haloTriangles = 0;
+    double composites = 0, haloTriangles = 0, peakRssBytes = 0;
 };
 constexpr int kReportDoubles = int(sizeof(RankReport) / sizeof(double));
 static_assert(sizeof(RankReport) == kReportDoubles * sizeof(double));
@@ -209,6 +210,7 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
     report.swapRounds = traffic.swapRounds;
     report.foldTo = traffic.foldTo;
     report.foldFrom = traffic.foldFrom;
+    report.peakRssBytes = peakResidentBytes();
     // Per rank: its report, its node times (−1 where it did not run) and its host.
     std::vector<double> nodeMs(graph.nodes.size(), -1.0);
     for (size_t i = 0; i < result.nodes.size(); ++i)
@@ -250,7 +252,8 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
                       {"gather_ms", rr.gatherMs},
                       {"bytes_sent", rr.bytesSent},
                       {"bytes_received", rr.bytesReceived},
-                      {"swap_rounds", rr.swapRounds}};
+                      {"swap_rounds", rr.swapRounds},
+                      {"peak_rss_bytes", rr.peakRssBytes}};
         if (rr.foldTo >= 0)
             entry["fold"] = "sent its whole piece to rank " + std::to_string(int(rr.foldTo));
         else if (rr.foldFrom >= 0)

@@ -12,4 +12,8 @@ namespace rf {
 /// start of main, before threads start; elsewhere than glibc it does nothing.
 void keepFreedMemory();
 
+/// The process's peak resident set size so far, in bytes (getrusage's ru_maxrss; 0 where it is
+/// not available). With keepFreedMemory that is also what it holds at the end.
+double peakResidentBytes();
+
 } // namespace rf

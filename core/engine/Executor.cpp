@@ -1,5 +1,7 @@
 #include "core/engine/Executor.h"
 
+#include "core/Memory.h"
+
 #include "core/geometry/Bounds.h"
 
 #include "core/engine/Validate.h"
@@ -293,6 +295,7 @@ Json statsJson(const Graph& graph, const Plan& plan, const RunResult& result) {
     stats["threads"] = result.threads;
     stats["total_ms"] = result.totalMs;
     stats["wall_ms"] = result.wallMs;
+    stats["peak_rss_bytes"] = peakResidentBytes();
     Json order = Json::array();
     for (int i : plan.order)
         if (plan.runs[size_t(i)])
