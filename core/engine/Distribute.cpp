@@ -143,10 +143,11 @@ DistributedPlan planDistribution(const Graph& graph, const Registry& registry, c
                             fits = false;
                     if (fits) {
                         chain.shareSource = u;
-                        out.notes.push_back(
-                            label(u) + ": makes each rank's share of the faces alone, with the "
-                                       "faces around it that the vertex normals need (dropped "
-                                       "at the cut); its counters are the whole mesh's");
+                        out.notes.push_back(label(u) +
+                                            ": gives each rank its share of the faces, with the "
+                                            "faces around it that the vertex normals need (dropped "
+                                            "at the cut), before anything else runs; its counters "
+                                            "are the whole mesh's");
                     } else {
                         chain.haloPath.clear();
                     }

@@ -174,7 +174,14 @@ INSTANTIATE_TEST_SUITE_P(
                 {"--set", "mesh.n=37", "--set", "camera.width=320", "--set", "camera.height=180",
                  "--set", "normals.weighting=angle"},
                 true},
-        MpiCase{"SoupSharesAtTheSource", "tests/cli/graphs/share_soup.json", {}, true}),
+        MpiCase{"SoupSharesAtTheSource", "tests/cli/graphs/share_soup.json", {}, true},
+        // A mesh file read whole, each rank keeping its share and halo: 7680 faces.
+        MpiCase{"FileSharesAtTheSource",
+                "graphs/default.json",
+                {"--set", "mesh.shape=file", "--set", "mesh.path=meshes/knot.obj", "--set",
+                 "normals.orient=false", "--set", "model.pivot=[140,-35,60]", "--set",
+                 "model.scale=[0.03,0.03,0.03]", "--set", "model.translate=[-140,35,-60]"},
+                true}),
     [](const auto& test) { return test.param.name; });
 
 class MpiStatsTest : public test::TempDirTest {};
