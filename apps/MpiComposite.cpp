@@ -2,9 +2,10 @@
 
 #include "core/Error.h"
 
+#include <bit>
 #include <climits>
 #include <string>
-#include <vector>
+#include <utility>
 
 namespace rf::cli {
 
@@ -23,7 +24,7 @@ CompositeTraffic& CompositeTraffic::operator+=(const CompositeTraffic& o) {
 
 namespace {
 
-constexpr int kFoldTag = 7101, kSwapTag = 7102;
+constexpr int kFoldTag = 7101, kSwapTag = 7102, kGatherTag = 7103;
 
 int countOf(size_t bytes) {
     if (bytes > size_t(INT_MAX))
@@ -41,6 +42,106 @@ void check(int status, const char* what) {
     }
 }
 
+// The next message with `tag` from `source` (or any rank), however long, into `into`; returns
+// the rank it came from.
+int receive(MPI_Comm comm, int source, int tag, CompositeBuffer& into, CompositeTraffic& traffic,
+            const char* what) {
+    MPI_Message message;
+    MPI_Status status;
+    check(MPI_Mprobe(source, tag, comm, &message, &status), what);
+    int count = 0;
+    check(MPI_Get_count(&status, MPI_BYTE, &count), what);
+    into.resize(size_t(count));
+    check(MPI_Mrecv(into.data(), count, MPI_BYTE, &message, MPI_STATUS_IGNORE), what);
+    traffic.bytesReceived += size_t(count);
+    return status.MPI_SOURCE;
+}
+
+std::shared_ptr<const Framebuffer> compositeInto(MPI_Comm comm, int rank, int size,
+                                                 std::shared_ptr<Framebuffer> piece,
+                                                 const CompositeRule& rule,
+                                                 CompositeTraffic& traffic, double t0) {
+    Framebuffer& fb = *piece;
+    // Every rank must hold a framebuffer of the same size: max of (w, −w, h, −h).
+    long long dims[4] = {fb.width, -fb.width, fb.height, -fb.height};
+    check(MPI_Allreduce(MPI_IN_PLACE, dims, 4, MPI_LONG_LONG, MPI_MAX, comm), "sizes");
+    if (dims[0] != -dims[1] || dims[2] != -dims[3])
+        throw RunError("composite: the ranks drew framebuffers of different sizes");
+    const size_t pixels = fb.depth.size();
+    if (rule.kind == CompositeRule::Kind::RayNearest && fb.hitInvW.size() != pixels)
+        fb.hitInvW.assign(pixels, 0.0);
+    const CompositePlan plan = compositePlan(size, rank, pixels);
+    traffic.foldTo = plan.foldTo;
+    traffic.foldFrom = plan.foldFrom;
+    traffic.swapRounds = int(plan.rounds.size());
+    // Reused from round to round, with room for the largest message each may carry: pages
+    // never written cost nothing.
+    CompositeBuffer sendBuffer, receiveBuffer;
+    const size_t largest = plan.foldTo >= 0 || plan.foldFrom >= 0 ? pixels : pixels - pixels / 2;
+    sendBuffer.reserve(coveredBytes(rule, largest, largest));
+    receiveBuffer.reserve(coveredBytes(rule, largest, largest));
+    if (plan.foldTo >= 0) {
+        packCovered(rule, planesOf(std::as_const(fb), 0, pixels), sendBuffer);
+        check(MPI_Send(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE, plan.foldTo,
+                       kFoldTag, comm),
+              "fold");
+        traffic.bytesSent += sendBuffer.size();
+    }
+    if (plan.foldFrom >= 0) {
+        receive(comm, plan.foldFrom, kFoldTag, receiveBuffer, traffic, "fold");
+        compositeCovered(rule, planesOf(fb, 0, pixels),
+                         coveredPlanes(rule, receiveBuffer.bytes(), pixels), true);
+    }
+    for (const CompositeStep& step : plan.rounds) {
+        packCovered(rule, planesOf(std::as_const(fb), step.sendBegin, step.sendEnd), sendBuffer);
+        MPI_Request request;
+        check(MPI_Isend(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE, step.partner,
+                        kSwapTag, comm, &request),
+              "swap");
+        traffic.bytesSent += sendBuffer.size();
+        receive(comm, step.partner, kSwapTag, receiveBuffer, traffic, "swap");
+        // The pixels sent and the ones composited are disjoint: merge while the send drains.
+        compositeCovered(rule, planesOf(fb, step.keepBegin, step.keepEnd),
+                         coveredPlanes(rule, receiveBuffer.bytes(), step.keepEnd - step.keepBegin),
+                         step.partnerIsLater);
+        check(MPI_Wait(&request, MPI_STATUS_IGNORE), "swap");
+    }
+    const double t1 = MPI_Wtime();
+    traffic.compositeMs += 1e3 * (t1 - t0);
+
+    // The gather: the covered pixels of every swapping rank's final range to rank 0, whose own
+    // range is in place. A pixel no rank covers holds the cleared values on every rank, rank
+    // 0's among them, so only covered pixels need to travel.
+    if (rank != 0) {
+        if (plan.foldTo < 0) {
+            packCovered(rule, planesOf(std::as_const(fb), plan.finalBegin, plan.finalEnd),
+                        sendBuffer);
+            check(MPI_Send(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE, 0, kGatherTag,
+                           comm),
+                  "gather");
+            traffic.bytesSent += sendBuffer.size();
+        }
+        traffic.gatherMs += 1e3 * (MPI_Wtime() - t1);
+        return nullptr;
+    }
+    // In the order they arrive (the ranges are disjoint). A later composite's gather cannot be
+    // taken for this one's: every rank passes the next composite's size check, which needs
+    // rank 0, before it sends again.
+    const int p = int(std::bit_floor(unsigned(size)));
+    for (int k = 1; k < p; ++k) {
+        const int from =
+            receive(comm, MPI_ANY_SOURCE, kGatherTag, receiveBuffer, traffic, "gather");
+        const CompositePlan theirs = compositePlan(size, from, pixels);
+        if (theirs.foldTo >= 0)
+            throw RunError("composite: a gathered piece from folded rank " + std::to_string(from));
+        unpackCovered(
+            rule, coveredPlanes(rule, receiveBuffer.bytes(), theirs.finalEnd - theirs.finalBegin),
+            planesOf(fb, theirs.finalBegin, theirs.finalEnd));
+    }
+    traffic.gatherMs += 1e3 * (MPI_Wtime() - t1); // unpacking included
+    return piece;
+}
+
 } // namespace
 
 std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
@@ -52,92 +153,22 @@ std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
     MPI_Comm_size(comm, &size);
     if (size == 1)
         return piece; // the whole mesh was drawn here
-    const Framebuffer& fb = *piece;
     const double t0 = MPI_Wtime();
-    // Every rank must hold a framebuffer of the same size.
-    long long dims[2] = {fb.width, -fb.width}, heights[2] = {fb.height, -fb.height};
-    check(MPI_Allreduce(MPI_IN_PLACE, dims, 2, MPI_LONG_LONG, MPI_MAX, comm), "sizes");
-    check(MPI_Allreduce(MPI_IN_PLACE, heights, 2, MPI_LONG_LONG, MPI_MAX, comm), "sizes");
-    if (dims[0] != -dims[1] || heights[0] != -heights[1])
-        throw RunError("composite: the ranks drew framebuffers of different sizes");
-    const size_t pixels = fb.depth.size();
-    const size_t bpp = compositeBytesPerPixel(rule);
-    auto mine = std::make_shared<Framebuffer>(fb);
-    if (rule.kind == CompositeRule::Kind::RayNearest && mine->hitInvW.size() != pixels)
-        mine->hitInvW.assign(pixels, 0.0);
-    const CompositePlan plan = compositePlan(size, rank, pixels);
-    traffic.foldTo = plan.foldTo;
-    traffic.foldFrom = plan.foldFrom;
-    traffic.swapRounds = int(plan.rounds.size());
-    std::vector<std::byte> sendBuffer, receiveBuffer;
-    if (plan.foldTo >= 0) {
-        packPixels(rule, *mine, 0, pixels, sendBuffer);
-        check(MPI_Send(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE, plan.foldTo,
-                       kFoldTag, comm),
-              "fold");
-        traffic.bytesSent += sendBuffer.size();
-    }
-    if (plan.foldFrom >= 0) {
-        receiveBuffer.resize(pixels * bpp);
-        check(MPI_Recv(receiveBuffer.data(), countOf(receiveBuffer.size()), MPI_BYTE,
-                       plan.foldFrom, kFoldTag, comm, MPI_STATUS_IGNORE),
-              "fold");
-        traffic.bytesReceived += receiveBuffer.size();
-        compositePixels(rule, planesOf(*mine, 0, pixels),
-                        packedPlanes(rule, receiveBuffer, pixels), true);
-    }
-    for (const CompositeStep& step : plan.rounds) {
-        packPixels(rule, *mine, step.sendBegin, step.sendEnd, sendBuffer);
-        const size_t keep = step.keepEnd - step.keepBegin;
-        receiveBuffer.resize(keep * bpp);
-        check(MPI_Sendrecv(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE, step.partner,
-                           kSwapTag, receiveBuffer.data(), countOf(receiveBuffer.size()),
-                           MPI_BYTE, step.partner, kSwapTag, comm, MPI_STATUS_IGNORE),
-              "swap");
-        traffic.bytesSent += sendBuffer.size();
-        traffic.bytesReceived += receiveBuffer.size();
-        compositePixels(rule, planesOf(*mine, step.keepBegin, step.keepEnd),
-                        packedPlanes(rule, receiveBuffer, keep), step.partnerIsLater);
-    }
-    const double t1 = MPI_Wtime();
-    traffic.compositeMs += 1e3 * (t1 - t0);
+    return compositeInto(comm, rank, size, std::make_shared<Framebuffer>(copyOnHugePages(*piece)),
+                         rule, traffic, t0);
+}
 
-    // The gather: every rank's final range to rank 0 (rank 0's own is already in place).
-    std::vector<int> counts, offsets;
-    std::vector<CompositePlan> plans;
-    if (rank == 0) {
-        int total = 0;
-        for (int r = 0; r < size; ++r) {
-            plans.push_back(r == 0 ? plan : compositePlan(size, r, pixels));
-            const size_t n = r == 0 ? 0 : plans.back().finalEnd - plans.back().finalBegin;
-            counts.push_back(countOf(n * bpp));
-            offsets.push_back(total);
-            total = countOf(size_t(total) + n * bpp);
-        }
-        receiveBuffer.resize(size_t(total));
-    }
-    if (rank == 0)
-        sendBuffer.clear();
-    else
-        packPixels(rule, *mine, plan.finalBegin, plan.finalEnd, sendBuffer);
-    check(MPI_Gatherv(sendBuffer.data(), countOf(sendBuffer.size()), MPI_BYTE,
-                      receiveBuffer.data(), counts.data(), offsets.data(), MPI_BYTE, 0, comm),
-          "gather");
-    traffic.bytesSent += sendBuffer.size();
-    if (rank != 0) {
-        traffic.gatherMs += 1e3 * (MPI_Wtime() - t1);
-        return nullptr;
-    }
-    for (int r = 1; r < size; ++r) {
-        const size_t n = plans[size_t(r)].finalEnd - plans[size_t(r)].finalBegin;
-        traffic.bytesReceived += n * bpp;
-        unpackPixels(rule,
-                     std::span<const std::byte>(receiveBuffer).subspan(size_t(offsets[size_t(r)]),
-                                                                        n * bpp),
-                     n, *mine, plans[size_t(r)].finalBegin);
-    }
-    traffic.gatherMs += 1e3 * (MPI_Wtime() - t1); // unpacking included
-    return mine;
+std::shared_ptr<const Framebuffer> compositeOverRanksInPlace(MPI_Comm comm,
+                                                             std::shared_ptr<Framebuffer> piece,
+                                                             const CompositeRule& rule,
+                                                             CompositeTraffic& traffic) {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    if (size == 1)
+        return piece;
+    const double t0 = MPI_Wtime();
+    return compositeInto(comm, rank, size, std::move(piece), rule, traffic, t0);
 }
 
 } // namespace rf::cli

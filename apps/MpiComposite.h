@@ -25,12 +25,22 @@ struct CompositeTraffic {
 /// Composites the framebuffers `fb` of every rank of `comm` (rank r's drawn from the r-th run of
 /// consecutive triangles) as compositePlan says and gathers the result: rank 0 gets the
 /// framebuffer one pass over all triangles would draw (with one rank: `fb` itself), the other
-/// ranks nullptr. Collective:
-/// every rank calls it with framebuffers of one size. Throws RunError for framebuffers of
-/// different sizes or a message beyond MPI's int count.
+/// ranks nullptr. Each message carries only the pixels its piece covers (packCovered: a
+/// coverage mask, then the covered pixels' planes). Collective: every rank calls it with
+/// framebuffers of one size. Throws RunError for framebuffers of different sizes or a message
+/// beyond MPI's int count.
+///
+/// This one leaves `fb` as it is and composites a copy of it (counted in compositeMs).
 std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
                                                       std::shared_ptr<const Framebuffer> fb,
                                                       const CompositeRule& rule,
                                                       CompositeTraffic& traffic);
+/// The same, compositing into `fb` itself, for a caller that gives it up (nothing else reads
+/// it): rank 0 gets `fb` back holding the composite; on the other ranks `fb` is left holding
+/// part of the composite and some of their own pixels, and is not to be read.
+std::shared_ptr<const Framebuffer> compositeOverRanksInPlace(MPI_Comm comm,
+                                                             std::shared_ptr<Framebuffer> fb,
+                                                             const CompositeRule& rule,
+                                                             CompositeTraffic& traffic);
 
 } // namespace rf::cli

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -90,6 +91,71 @@ ConstPixelPlanes packedPlanes(const CompositeRule& rule, std::span<const std::by
 /// aligned).
 void unpackPixels(const CompositeRule& rule, std::span<const std::byte> bytes, size_t pixels,
                   Framebuffer& fb, size_t begin);
+
+/// Bytes that grow without being zeroed and keep their storage for reuse: what a composite
+/// packs into or receives into is written before it is read, so neither the fill nor the
+/// reallocation of a std::vector is paid for, and a buffer reused round after round touches
+/// its pages once. Storage of 2 MB or more is asked for on 2 MB pages (adviseHugePages).
+/// @brief Defaults: empty, no storage.
+class CompositeBuffer {
+public:
+    /// Storage for `n` bytes without changing the size (kept contents up to the size).
+    void reserve(size_t n);
+    /// Sets the size to `n` bytes, aligned for double; the contents are unspecified (kept up to
+    /// the old size while the storage suffices, otherwise lost).
+    std::span<std::byte> resize(size_t n);
+    std::byte* data() { return data_.get(); }
+    const std::byte* data() const { return data_.get(); }
+    size_t size() const { return size_; }
+    std::span<const std::byte> bytes() const { return {data_.get(), size_}; }
+
+private:
+    struct Free {
+        void operator()(std::byte* p) const;
+    };
+    std::unique_ptr<std::byte[], Free> data_;
+    size_t size_ = 0, capacity_ = 0;
+};
+
+/// Asks the system to back the whole 2 MB pages inside [p, p + bytes) with 2 MB pages (Linux:
+/// madvise MADV_HUGEPAGE; elsewhere, or where refused, nothing changes). Call it before the
+/// memory is first written: each first write to a 4 KB page faults, and a fault per 2 MB costs
+/// a small fraction of 512 of them.
+void adviseHugePages(void* p, size_t bytes);
+
+/// A copy of `fb` whose planes were advised onto 2 MB pages before being written: the copy a
+/// composite makes of a piece it must not change.
+Framebuffer copyOnHugePages(const Framebuffer& fb);
+
+/// The pixels a piece covers (primId ≥ 0), packed to travel without the ones it does not: a
+/// coverage mask of ⌈n/64⌉ 64-bit words for the n pixels of a run (bit i % 64 of word i / 64 set
+/// when pixel i is covered), then the c covered pixels' planes in pixel order, as packPixels
+/// lays them out: 8·⌈n/64⌉ + c·compositeBytesPerPixel bytes. A pixel a piece does not cover
+/// never changes what it is composited with, so the receiver composites the covered ones only.
+size_t coveredBytes(const CompositeRule& rule, size_t pixels, size_t covered);
+/// How many of `primId` are covered (≥ 0).
+size_t countCovered(std::span<const int32_t> primId);
+/// The covered pixels of `planes` into `out` (resized to coveredBytes); returns their count.
+/// Throws InputError when the planes differ in length or hitInvW is missing for RayNearest.
+size_t packCovered(const CompositeRule& rule, ConstPixelPlanes planes, CompositeBuffer& out);
+/// A view of what packCovered packed for a run of `pixels` pixels: the mask and the covered
+/// pixels' planes (each `covered` long).
+struct CoveredPixels {
+    size_t pixels = 0, covered = 0;
+    std::span<const uint64_t> mask;
+    ConstPixelPlanes planes;
+};
+/// Checks `bytes` (aligned for double, alive while the view is used) against the layout: the
+/// size matches the mask's count of covered pixels and no bit is set past `pixels`; throws
+/// InputError otherwise.
+CoveredPixels coveredPlanes(const CompositeRule& rule, std::span<const std::byte> bytes,
+                            size_t pixels);
+/// compositePixels(rule, mine, other, otherIsLater) for a packed `other`: the same bytes, at
+/// the cost of the pixels it covers. Throws InputError when the lengths differ.
+void compositeCovered(const CompositeRule& rule, PixelPlanes mine, const CoveredPixels& other,
+                      bool otherIsLater);
+/// Copies the covered pixels of `from` into `into` (the same length), leaving the others.
+void unpackCovered(const CompositeRule& rule, const CoveredPixels& from, PixelPlanes into);
 
 /// One rank's part in a binary-swap composite of `ranks` pieces of `pixels` pixels, piece r
 /// drawn from the r-th run of consecutive triangles. With P the largest power of two ≤ ranks

@@ -10,6 +10,7 @@
 #include "tests/cli/RunProcess.h"
 
 #include "core/engine/Json.h"
+#include "core/raster/Composite.h"
 
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -154,15 +156,108 @@ INSTANTIATE_TEST_SUITE_P(
         MpiCase{"Instancing", "graphs/instancing.json", {}},
         MpiCase{"PolygonOffset", "graphs/polygon_offset.json", {}},
         MpiCase{"ResolveAfterComposite", "graphs/tradeoff_antialiasing.json", {}},
-        MpiCase{"GBufferOnRankZero", "graphs/tradeoff_texture_filter.json", {}}),
+        MpiCase{"GBufferOnRankZero", "graphs/tradeoff_texture_filter.json", {}},
+        // Every piece covers every pixel; none covers any; the last piece covers none (4 ranks)
+        // or one triangle (3 ranks) beside pieces that cover all: what travels is the covered
+        // pixels only.
+        MpiCase{"EveryPieceCoversAll", "tests/cli/graphs/layers.json", {}},
+        MpiCase{"NoPieceCoversAny",
+                "tests/cli/graphs/layers.json",
+                {"--set", "camera.target=[0,0,20]"}},
+        MpiCase{"LastPieceCoversNone",
+                "tests/cli/graphs/layers.json",
+                {"--set", "layer3_model.translate=[0,0,20]"}}),
     [](const auto& test) { return test.param.name; });
 
 class MpiStatsTest : public test::TempDirTest {};
 
-// Per rank of a binary swap over P = 2^k ranks: (1 − 1/P) of the image sent in the rounds; the
-// gather adds each rank's 1/P; all ranks together send what they receive.
+// Bytes sent and received per rank when each piece covers every pixel (`covers[r]`) or none,
+// from the schedule alone: a message over n pixels is the coverage mask, 8·⌈n/64⌉ bytes, and
+// bpp bytes for each pixel its sender covers (its own piece or any merged into it).
+void uniformCoverageBytes(const std::vector<bool>& covers, size_t pixels, double bpp,
+                          std::vector<double>& sent, std::vector<double>& received) {
+    const int ranks = int(covers.size());
+    sent.assign(covers.size(), 0.0);
+    received.assign(covers.size(), 0.0);
+    std::vector<bool> now = covers;
+    auto message = [&](int from, int to, size_t n) {
+        const double bytes = double((n + 63) / 64 * 8) + (now[size_t(from)] ? double(n) * bpp : 0);
+        sent[size_t(from)] += bytes;
+        received[size_t(to)] += bytes;
+    };
+    std::vector<CompositePlan> plans;
+    for (int r = 0; r < ranks; ++r)
+        plans.push_back(compositePlan(ranks, r, pixels));
+    for (int r = 0; r < ranks; ++r)
+        if (const int from = plans[size_t(r)].foldFrom; from >= 0) {
+            message(from, r, pixels);
+            now[size_t(r)] = now[size_t(r)] || now[size_t(from)];
+        }
+    for (size_t k = 0; k < plans[0].rounds.size(); ++k) {
+        std::vector<bool> next = now;
+        for (int r = 0; r < ranks; ++r)
+            if (k < plans[size_t(r)].rounds.size()) {
+                const CompositeStep& s = plans[size_t(r)].rounds[k];
+                message(r, s.partner, s.sendEnd - s.sendBegin);
+                next[size_t(r)] = now[size_t(r)] || now[size_t(s.partner)];
+            }
+        now = next;
+    }
+    for (int r = 1; r < ranks; ++r)
+        if (plans[size_t(r)].foldTo < 0)
+            message(r, 0, plans[size_t(r)].finalEnd - plans[size_t(r)].finalBegin);
+}
+
+// Only covered pixels travel. Where the pieces cover every pixel or none the bytes of each rank
+// are known exactly: with every pixel covered, the dense model of a binary swap over P = 2^k
+// ranks ((1 − 1/P) of the image in the rounds, each rank's 1/P in the gather, the folded pieces
+// whole) plus the masks; with none, the masks alone. On the torus, which covers part of the
+// screen, each rank sends less than the dense model, and all ranks together send what they
+// receive.
 TEST_F(MpiStatsTest, TrafficFollowsTheCostModel) {
     RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    struct Case {
+        std::string name;
+        std::vector<std::string> args;
+        std::function<bool(int ranks, int rank)> covers;
+    };
+    const std::vector<Case> cases{
+        {"every piece covers all", {}, [](int, int) { return true; }},
+        {"no piece covers any",
+         {"--set", "camera.target=[0,0,20]"},
+         [](int, int) { return false; }},
+        // Layer 3 (faces 6 and 7) behind the eye: with 4 ranks the last piece covers nothing.
+        {"the last piece covers none",
+         {"--set", "layer3_model.translate=[0,0,20]"},
+         [](int ranks, int rank) { return !(ranks == 4 && rank == 3); }}};
+    for (const Case& c : cases)
+        for (int ranks : {2, 3, 4}) {
+            if (c.name == "the last piece covers none" && ranks != 4)
+                continue;
+            const std::string dir = tmp("layers" + std::to_string(ranks));
+            std::vector<std::string> args{"run", "tests/cli/graphs/layers.json", "-q", "-o", dir};
+            args.insert(args.end(), c.args.begin(), c.args.end());
+            const test::ProcessResult r = mpirun(ranks, args);
+            ASSERT_EQ(r.exitCode, 0) << test::describe(r);
+            const Json mpi = Json::parse(test::readText(fs::path(dir) / "stats.json"))["mpi"];
+            ASSERT_EQ(mpi["composites"].size(), 1u);
+            const size_t pixels = mpi["composites"][0]["pixels"].get<size_t>();
+            const double bpp = mpi["composites"][0]["bytes_per_pixel"].get<double>();
+            EXPECT_EQ(pixels, 81u * 61u);
+            EXPECT_EQ(bpp, 25.0);
+            std::vector<bool> covers;
+            for (int rank = 0; rank < ranks; ++rank)
+                covers.push_back(c.covers(ranks, rank));
+            std::vector<double> sent, received;
+            uniformCoverageBytes(covers, pixels, bpp, sent, received);
+            for (auto& rank : mpi["per_rank"]) {
+                const int id = rank["rank"].get<int>();
+                EXPECT_EQ(rank["bytes_sent"].get<double>(), sent[size_t(id)])
+                    << c.name << ", " << ranks << " ranks, rank " << id;
+                EXPECT_EQ(rank["bytes_received"].get<double>(), received[size_t(id)])
+                    << c.name << ", " << ranks << " ranks, rank " << id;
+            }
+        }
     for (int ranks : {2, 3, 4}) {
         const std::string dir = tmp("np" + std::to_string(ranks));
         const test::ProcessResult r =
@@ -184,7 +279,9 @@ TEST_F(MpiStatsTest, TrafficFollowsTheCostModel) {
             const bool folded = ranks == 3 && id == 1;
             const double swap = folded ? pixels * bpp : pixels * bpp * (1.0 - 1.0 / p);
             const double gather = folded || id == 0 ? 0.0 : pixels * bpp / p;
-            EXPECT_NEAR(rank["bytes_sent"].get<double>(), swap + gather, 2 * bpp)
+            // The torus leaves most of the screen uncovered: well under the dense model.
+            EXPECT_GT(rank["bytes_sent"].get<double>(), 0.0) << ranks << " ranks, rank " << id;
+            EXPECT_LT(rank["bytes_sent"].get<double>(), 0.75 * (swap + gather))
                 << ranks << " ranks, rank " << id;
             EXPECT_EQ(rank["swap_rounds"].get<int>(), folded ? 0 : (p == 4 ? 2 : 1));
         }
