@@ -122,9 +122,10 @@ bench-composite: build
 	@test -x $(BUILD)/bin/rasterflow_bench_composite || { \
 	  echo "error: $(BUILD)/bin/rasterflow_bench_composite was not built (needs libopenmpi-dev)" >&2; exit 2; }
 	@for n in $$(seq 1 $(COMPOSITE_RANKS)); do \
-	  mpirun --oversubscribe $$( [ "$$(id -u)" = 0 ] && echo --allow-run-as-root ) -np $$n \
-	    $(BUILD)/bin/rasterflow_bench_composite --sizes $(COMPOSITE_SIZES) | \
-	    { [ $$n = 1 ] && cat || tail -n +3; } || exit 1; \
+	  out=$$(mpirun --oversubscribe $$( [ "$$(id -u)" = 0 ] && echo --allow-run-as-root ) -np $$n \
+	    $(BUILD)/bin/rasterflow_bench_composite --sizes $(COMPOSITE_SIZES)); status=$$?; \
+	  if [ $$n = 1 ]; then echo "$$out"; else echo "$$out" | tail -n +3; fi; \
+	  [ $$status = 0 ] || exit 1; \
 	done
 
 # ParaView is the benchmark's alone: neither install-deps.sh nor CI installs it. On Debian 12

@@ -177,7 +177,9 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
         if (!fb)
             throw RunError("no framebuffer to composite");
         CompositeTraffic one;
-        auto whole = compositeOverRanks(comm, fb, chain.rule, one);
+        // The visibility node's own framebuffer, read by nothing yet: composited in place.
+        auto whole = compositeOverRanksInPlace(comm, std::const_pointer_cast<Framebuffer>(fb),
+                                               chain.rule, one);
         traffic += one;
         report.composites += 1;
         composites.push_back({{"visibility", graph.nodes[size_t(node)].id},
