@@ -133,7 +133,8 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
     };
     // After node i ran: what it read and no one else still reads, and what it made that no
     // one reads.
-    const auto released = [&](int i) {
+    // Node i has read its inputs: each goes once its last reader has.
+    const auto releaseInputs = [&](int i) {
         if (!options.keepOnly)
             return;
         for (auto& in : links.incoming[size_t(i)]) {
@@ -141,12 +142,21 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             --unread[from];
             letGo(from);
         }
+    };
+    // Node i's outputs that nothing reads go at once.
+    const auto releaseOutputs = [&](int i) {
+        if (!options.keepOnly)
+            return;
         const std::string prefix = graph.nodes[size_t(i)].id + ".";
         for (auto it = values.lower_bound(prefix);
              it != values.end() && it->first.compare(0, prefix.size(), prefix) == 0;) {
             const std::string key = (it++)->first;
             letGo(key);
         }
+    };
+    const auto released = [&](int i) {
+        releaseInputs(i);
+        releaseOutputs(i);
     };
     for (int i : plan.order) {
         if (!plan.runs[size_t(i)])
@@ -269,6 +279,11 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             outputs = ctx.outputs();
         }
         if (options.adaptOutputs) {
+            // The inputs go first: what adapts the outputs (a sort-last composite) does not
+            // hold the screen mesh meanwhile.
+            inputs.clear();
+            shortcut.reset();
+            releaseInputs(i);
             try {
                 options.adaptOutputs(i, outputs);
             } catch (const InputError& e) {
@@ -281,7 +296,10 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
         if (cached)
             options.cache->store(keys[size_t(i)],
                                  {outputs, run.counters, run.notes, run.ms, run.shortcut});
-        released(i);
+        if (options.adaptOutputs)
+            releaseOutputs(i);
+        else
+            released(i);
     }
     result.wallMs = std::chrono::duration<double, std::milli>(Clock::now() - runStart).count();
     for (auto& run : result.nodes)
