@@ -467,6 +467,7 @@ struct CompareJob::State {
     std::vector<int> measuredOn; ///< per variant, the rank that ran it (-1: this process)
     int ranks = 0;               ///< of a distributed compare (0: one process)
     std::string assignment;
+    std::vector<size_t> handOut; ///< the order the variants were handed out in
 };
 
 CompareJob::~CompareJob() = default;
@@ -529,9 +530,51 @@ size_t CompareJob::variantCount() const { return state_->prepared.size(); }
 
 const std::filesystem::path& CompareJob::outDir() const { return state_->outDir; }
 
-void CompareJob::setDistribution(int ranks, const std::string& assignment) {
+std::vector<size_t> CompareJob::handOutOrder(std::string& how) const {
+    const State& st = *state_;
+    std::vector<size_t> order(st.prepared.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    how = "in row order";
+    const std::filesystem::path previous = st.outDir / "compare.json";
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(previous, ec))
+        return order;
+    // The earlier compare's time per variant, by its swaps and sets.
+    std::map<std::string, double> measured;
+    try {
+        const Json json = Json::parse(readFileBytes(previous));
+        if (json.at("graph") != st.options.graph || json.at("threads") != st.options.threads)
+            return order;
+        for (const Json& v : json.at("variants"))
+            if (v.contains("total_ms_median") && v["total_ms_median"].is_number())
+                measured[Json{v.at("swaps"), v.at("sets")}.dump()] =
+                    v["total_ms_median"].get<double>();
+    } catch (const std::exception&) {
+        return order; // not a compare.json this can read: row order
+    }
+    if (measured.empty())
+        return order;
+    std::vector<double> cost(order.size(), std::numeric_limits<double>::infinity());
+    size_t known = 0;
+    for (size_t i = 0; i < order.size(); ++i) {
+        const Variant& v = st.prepared[i].variant;
+        if (const auto it = measured.find(Json{v.swaps, v.sets}.dump()); it != measured.end())
+            cost[i] = it->second, ++known;
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+    how = "slowest first, by the times the compare.json in the output folder measured (" +
+          std::to_string(known) + " of " + std::to_string(order.size()) +
+          " variants; the others first)";
+    return order;
+}
+
+void CompareJob::setDistribution(int ranks, const std::string& assignment,
+                                 std::vector<size_t> order) {
     state_->ranks = ranks;
     state_->assignment = assignment;
+    state_->handOut = std::move(order);
 }
 
 namespace {
@@ -665,12 +708,11 @@ TimeInterval intervalFrom(const Json& j) {
 }
 
 std::string readBytes(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (!in.good() && !in.eof())
+    try {
+        return readFileBytes(file);
+    } catch (const RunError&) {
         throw WriteError(file.string() + ": error: cannot read back what the variant wrote");
-    return bytes.str();
+    }
 }
 
 } // namespace
@@ -948,6 +990,12 @@ int CompareJob::finish(StagingDir& staging, std::ostream& out) {
     json["sinks"] = sinks;
     if (st.ranks > 0)
         json["mpi"] = {{"ranks", st.ranks}, {"assignment", st.assignment}};
+    if (st.ranks > 0) {
+        Json order = Json::array(); // by variant number, as the rows give it
+        for (size_t i : st.handOut)
+            order.push_back(prepared[i].number);
+        json["mpi"]["order"] = order;
+    }
     Json list = Json::array();
     for (size_t i = 0; i < prepared.size(); ++i) {
         auto& p = prepared[i];

@@ -90,9 +90,17 @@ public:
     /// into `staging`'s variants/ folder.
     void takeOutcome(const std::string& bytes, int rank, const std::filesystem::path& staging);
 
-    /// The distributed compare's note in compare.json ("mpi"): how many ranks and how the
-    /// variants were handed out.
-    void setDistribution(int ranks, const std::string& assignment);
+    /// The order a distributed compare hands the variants out in: slowest first, by the total
+    /// time the compare.json already in the output folder (an earlier compare of the same graph
+    /// and thread count) measured for the same variant (the same swaps and sets); a variant it
+    /// did not measure counts as the slowest; ties in row order. Without such a file, or when
+    /// it cannot be read, row order. `how` says which. Only the hand-out changes: the rows, the
+    /// files and their bytes (but for the times) are the same.
+    std::vector<size_t> handOutOrder(std::string& how) const;
+
+    /// The distributed compare's note in compare.json ("mpi"): how many ranks, how the
+    /// variants were handed out and in which order (indices as for runVariant).
+    void setDistribution(int ranks, const std::string& assignment, std::vector<size_t> order);
 
     /// Once every variant's outcome was taken: the diffs against the reference, compare.csv,
     /// compare.json, tradeoff.png, report.html, the table on `out`; commits `staging`. Returns

@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <unistd.h>
 
@@ -25,14 +26,23 @@ namespace {
 // worker → rank 0: "ready", with the index of the variant it just finished (−1: none yet),
 // then that variant's outcome as a length and its bytes; rank 0 → worker: the next index
 // (−1: no more, stop); at the end, rank 0 → each worker: the exit code.
+// A worker that fails tells rank 0 (kFailTag, its exit code), so that rank 0 removes its
+// staging folder itself before it stops every rank: mpirun's kill may not wait for that.
 constexpr int kReadyTag = 7201, kLengthTag = 7202, kBytesTag = 7203, kAssignTag = 7204,
-              kExitTag = 7205;
+              kExitTag = 7205, kFailTag = 7206;
+
+// Thrown on rank 0 when a worker reported that it failed (it printed why).
+struct WorkerFailed {
+    int exitCode = 1;
+};
 constexpr size_t kChunk = size_t(1) << 30; // MPI counts are ints: long outcomes go in parts
 
-const char* const kAssignment =
-    "dynamic: rank 0 hands the next variant in row order to whichever rank asks first; a rank "
-    "asks when it starts and when it has sent back the variant it finished. Rank 0 runs no "
-    "variant itself when there are other ranks.";
+// How the variants are handed out, with the order (CompareJob::handOutOrder) in `how`.
+std::string assignmentNote(const std::string& how) {
+    return "dynamic: rank 0 hands the next variant, " + how +
+           ", to whichever rank asks first; a rank asks when it starts and when it has sent back "
+           "the variant it finished. Rank 0 runs no variant itself when there are other ranks.";
+}
 
 void check(int status, const char* what) {
     if (status != MPI_SUCCESS) {
@@ -83,12 +93,32 @@ std::string receiveBytes(int from) {
 
 /// Rank 0 with other ranks: answers each rank's request with the next variant until none is
 /// left and every rank was told to stop; takes each outcome as it arrives.
-void coordinate(CompareJob& job, int size, const std::filesystem::path& staging, bool quiet) {
+void coordinate(CompareJob& job, const std::vector<size_t>& order, int size,
+                const std::filesystem::path& staging, bool quiet) {
     Progress progress(!quiet);
     const int count = int(job.variantCount());
     int next = 0, done = 0, stopped = 0;
     while (stopped < size - 1) {
-        const int from = waitFor(MPI_ANY_SOURCE, kReadyTag).MPI_SOURCE;
+        int failed = 0;
+        MPI_Status status;
+        for (;;) { // a request, or a failure report
+            check(MPI_Iprobe(MPI_ANY_SOURCE, kFailTag, MPI_COMM_WORLD, &failed, &status), "probe");
+            if (failed) {
+                int exitCode = 1;
+                check(MPI_Recv(&exitCode, 1, MPI_INT, status.MPI_SOURCE, kFailTag, MPI_COMM_WORLD,
+                               MPI_STATUS_IGNORE),
+                      "receive");
+                progress.clear();
+                throw WorkerFailed{exitCode};
+            }
+            int arrived = 0;
+            check(MPI_Iprobe(MPI_ANY_SOURCE, kReadyTag, MPI_COMM_WORLD, &arrived, &status),
+                  "probe");
+            if (arrived)
+                break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        const int from = status.MPI_SOURCE;
         int finished = -1;
         check(MPI_Recv(&finished, 1, MPI_INT, from, kReadyTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
               "receive");
@@ -99,7 +129,7 @@ void coordinate(CompareJob& job, int size, const std::filesystem::path& staging,
                                 std::to_string(count) + " done on rank " + std::to_string(from),
                             double(done) / double(std::max(1, count)));
         }
-        int assign = next < count ? next++ : -1;
+        int assign = next < count ? int(order[size_t(next++)]) : -1;
         check(MPI_Send(&assign, 1, MPI_INT, from, kAssignTag, MPI_COMM_WORLD), "send");
         if (assign < 0)
             ++stopped;
@@ -158,7 +188,15 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
     }
     if (const int first = problemOfAnyRank(code, message, mpi))
         return first;
-    job->setDistribution(size, kAssignment);
+    // Read before anything runs: the output folder's compare.json is the previous compare's.
+    std::string how;
+    std::vector<size_t> order = job->handOutOrder(how);
+    if (size == 1) {
+        how = "in row order";
+        for (size_t i = 0; i < order.size(); ++i)
+            order[i] = i;
+    }
+    job->setDistribution(size, assignmentNote(how), order);
 
     try {
         if (size == 1) {
@@ -166,10 +204,14 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
             for (size_t i = 0; i < job->variantCount(); ++i)
                 job->takeOutcome(job->runVariant(i, cache, scratch->path()), 0, staging->path());
         } else if (rank == 0) {
-            coordinate(*job, size, staging->path(), options.quiet);
+            coordinate(*job, order, size, staging->path(), options.quiet);
         } else {
             work(*job, scratch->path());
         }
+    } catch (const WorkerFailed& failed) {
+        staging.reset(); // nothing half-written stays
+        MPI_Abort(MPI_COMM_WORLD, failed.exitCode);
+        return failed.exitCode;
     } catch (const std::exception& e) {
         const int exitCode = exitCodeOf(e);
         // A file of the rank's scratch folder is named as the output folder's, where it goes.
@@ -186,6 +228,12 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
                   << "; stopping every rank" << std::endl;
         staging.reset(); // nothing half-written stays
         scratch.reset();
+        if (rank != 0) {
+            // Rank 0 removes its staging folder and stops every rank; should it not within
+            // 10 s, this rank does.
+            MPI_Send(&exitCode, 1, MPI_INT, 0, kFailTag, MPI_COMM_WORLD);
+            std::this_thread::sleep_for(std::chrono::seconds(10));
+        }
         MPI_Abort(MPI_COMM_WORLD, exitCode);
         return exitCode;
     }

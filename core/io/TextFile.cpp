@@ -4,6 +4,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace rf {
 
@@ -53,6 +55,15 @@ void writeFileChecked(const std::filesystem::path& file, std::string_view conten
     CheckedFile out(file);
     out.write(content);
     out.close();
+}
+
+std::string readFileBytes(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in.is_open() || (!in.good() && !in.eof()))
+        throw RunError(file.string() + ": error: cannot be read");
+    return bytes.str();
 }
 
 } // namespace rf

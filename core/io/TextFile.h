@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace rf {
@@ -37,5 +38,9 @@ private:
 
 /// Writes `content` to `file` (replacing it) through a CheckedFile.
 void writeFileChecked(const std::filesystem::path& file, std::string_view content);
+
+/// The bytes of `file`, read back whole; throws RunError naming it when it cannot be opened or
+/// read.
+std::string readFileBytes(const std::filesystem::path& file);
 
 } // namespace rf

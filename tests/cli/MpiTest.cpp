@@ -567,6 +567,72 @@ TEST_F(MpiCompareTest, EveryRankCountWritesTheFilesOfOneProcess) {
 }
 
 // An error found before running (a variant's bad value) is printed once, exit 2, no output.
+// A compare into a folder that holds an earlier compare of the same graph hands the variants
+// out slowest first by that compare's times (a variant it did not measure first of all), and
+// writes the same rows and images: only the order of the hand-out changes.
+TEST_F(MpiCompareTest, AnEarlierCompareInTheFolderHandsTheSlowestOutFirst) {
+    RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
+    const std::string dir = tmp("out");
+    std::vector<std::string> args{"compare",
+                                  "graphs/tradeoff_shading.json",
+                                  "-q",
+                                  "-o",
+                                  dir,
+                                  "--set",
+                                  "lighting.shading=flat,gouraud",
+                                  "--set",
+                                  "lighting.model=phong,blinn",
+                                  "--repeat",
+                                  "1",
+                                  "--max-runs",
+                                  "1"};
+    const test::ProcessResult first = mpirun(3, args);
+    ASSERT_EQ(first.exitCode, 0) << test::describe(first);
+    const Json before = Json::parse(test::readText(fs::path(dir) / "compare.json"));
+    EXPECT_NE(before["mpi"]["assignment"].get<std::string>().find("in row order"),
+              std::string::npos);
+    EXPECT_EQ(before["mpi"]["order"], Json({0, 1, 2, 3, 4}));
+    const auto csv = csvWithoutTimes(test::readText(fs::path(dir) / "compare.csv"));
+    std::map<std::string, std::string> images; // what the variants' sinks wrote
+    for (auto& [name, bytes] : outputFiles(dir))
+        if (name.rfind("variants/", 0) == 0)
+            images[name] = bytes;
+    ASSERT_EQ(images.size(), 5u);
+
+    // The order the first compare's times give: slowest first, ties in row order; with one
+    // more variant that compare did not run, which goes first.
+    args[6] = "lighting.shading=flat,gouraud,phong";
+    std::vector<std::pair<double, int>> times;
+    for (const Json& v : before["variants"])
+        times.push_back({v["total_ms_median"].get<double>(), v["variant"].get<int>()});
+    std::stable_sort(times.begin(), times.end(),
+                     [](auto& a, auto& b) { return a.first > b.first; });
+    const test::ProcessResult second = mpirun(3, args);
+    ASSERT_EQ(second.exitCode, 0) << test::describe(second);
+    const Json after = Json::parse(test::readText(fs::path(dir) / "compare.json"));
+    EXPECT_NE(after["mpi"]["assignment"].get<std::string>().find(
+                  "slowest first, by the times the compare.json in the output folder measured "
+                  "(5 of 7 variants"),
+              std::string::npos)
+        << after["mpi"]["assignment"];
+    // Rows 1 … 4 (flat and gouraud, each with the Phong and the Blinn model) keep their
+    // numbers; phong shading's rows 5 and 6 were not measured.
+    std::vector<int> expected{5, 6};
+    for (auto& [ms, v] : times)
+        expected.push_back(v);
+    EXPECT_EQ(after["mpi"]["order"], Json(expected));
+    // The rows the two compares share hold the same (untimed) fields.
+    const auto again = csvWithoutTimes(test::readText(fs::path(dir) / "compare.csv"));
+    ASSERT_EQ(again.size(), csv.size() + 2);
+    for (size_t row = 0; row < csv.size(); ++row)
+        EXPECT_EQ(again[row], csv[row]) << "row " << row;
+    const auto files = outputFiles(dir);
+    for (auto& [name, bytes] : images) {
+        ASSERT_TRUE(files.count(name)) << name;
+        EXPECT_TRUE(files.at(name) == bytes) << name << " differs";
+    }
+}
+
 TEST_F(MpiCompareTest, ABadVariantIsReportedOnceWithExitTwo) {
     RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
     const test::ProcessResult r =
