@@ -100,4 +100,15 @@ size_t Framebuffer::bytes() const {
 
 size_t Image::bytes() const { return sizeof(*this) + arrayBytes(rgba); }
 
+Mesh meshSettingsOf(const Mesh& in) {
+    Mesh out;
+    out.space = in.space;
+    out.materials = in.materials;
+    out.shading = in.shading;
+    out.pixelLighting = in.pixelLighting;
+    out.normalsGiven = in.normalsGiven;
+    out.depthRange = in.depthRange;
+    return out;
+}
+
 } // namespace rf

@@ -181,6 +181,10 @@ struct Mesh : Value {
     size_t bytes() const override;
 };
 
+/// A mesh without arrays that has `in`'s space, materials, shading, pixel lighting,
+/// normalsGiven and depth range: what a stage that builds new arrays from `in` starts from.
+Mesh meshSettingsOf(const Mesh& in);
+
 /// Line segments: two points per segment, with a colour and a label per segment.
 struct Lines : Value {
     Space space = Space::Screen;

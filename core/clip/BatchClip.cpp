@@ -64,12 +64,7 @@ struct MeshBuilder {
 
     MeshBuilder(const Mesh& input, Mesh& output)
         : in(input), out(output), remap(input.vertexCount(), kUnassigned) {
-        out.space = in.space;
-        out.materials = in.materials;
-        out.shading = in.shading;
-        out.pixelLighting = in.pixelLighting;
-        out.normalsGiven = in.normalsGiven;
-        out.depthRange = in.depthRange;
+        out = meshSettingsOf(in);
         // Room for the common case, most triangles kept whole: no regrowth and copying.
         const size_t nv = in.vertexCount(), nf = in.triangleCount();
         positions.reserve(nv);

@@ -8,22 +8,6 @@
 
 namespace rf {
 
-namespace {
-
-// A mesh with no arrays and `in`'s space, materials, shading and depth range.
-Mesh settingsOf(const Mesh& in) {
-    Mesh out;
-    out.space = in.space;
-    out.materials = in.materials;
-    out.shading = in.shading;
-    out.pixelLighting = in.pixelLighting;
-    out.normalsGiven = in.normalsGiven;
-    out.depthRange = in.depthRange;
-    return out;
-}
-
-} // namespace
-
 std::pair<size_t, size_t> faceShare(size_t faces, int parts, int part) {
     if (parts < 1 || part < 0 || part >= parts)
         throw InputError("share " + std::to_string(part) + " of " + std::to_string(parts));
@@ -62,7 +46,7 @@ Mesh sliceFaces(const Mesh& in, size_t begin, size_t end) {
             out.faceIds = globalIds;
         return out;
     }
-    Mesh out = settingsOf(in);
+    Mesh out = meshSettingsOf(in);
     // The vertices the range uses, in their order: remap[v] = new index + 1 (0: unused).
     const size_t vertices = in.vertexCount();
     std::vector<uint32_t> remap(vertices, 0);
@@ -213,7 +197,7 @@ Mesh shareOfMesh(const Mesh& in, int parts, int part) {
         [&](uint64_t begin, uint64_t end) {
             return std::vector<std::pair<uint64_t, uint64_t>>{{0, begin}, {end, faces}};
         });
-    Mesh out = settingsOf(in);
+    Mesh out = meshSettingsOf(in);
     auto gather = [](auto& dst, const auto& src, const std::vector<uint32_t>& at, size_t count,
                      const char* what) {
         if (src.empty())
