@@ -57,10 +57,19 @@ int receive(MPI_Comm comm, int source, int tag, CompositeBuffer& into, Composite
     return status.MPI_SOURCE;
 }
 
-std::shared_ptr<const Framebuffer> compositeInto(MPI_Comm comm, int rank, int size,
-                                                 std::shared_ptr<Framebuffer> piece,
+int sizeOf(MPI_Comm comm) {
+    int size = 1;
+    MPI_Comm_size(comm, &size);
+    return size;
+}
+
+// The composite over the ranks of `comm` (more than one) into `piece`; t0 is when it began.
+std::shared_ptr<const Framebuffer> compositeInto(MPI_Comm comm, std::shared_ptr<Framebuffer> piece,
                                                  const CompositeRule& rule,
                                                  CompositeTraffic& traffic, double t0) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    const int size = sizeOf(comm);
     Framebuffer& fb = *piece;
     // Every rank must hold a framebuffer of the same size: max of (w, −w, h, −h).
     long long dims[4] = {fb.width, -fb.width, fb.height, -fb.height};
@@ -148,27 +157,20 @@ std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,
                                                       std::shared_ptr<const Framebuffer> piece,
                                                       const CompositeRule& rule,
                                                       CompositeTraffic& traffic) {
-    int rank = 0, size = 1;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &size);
-    if (size == 1)
+    if (sizeOf(comm) == 1)
         return piece; // the whole mesh was drawn here
-    const double t0 = MPI_Wtime();
-    return compositeInto(comm, rank, size, std::make_shared<Framebuffer>(copyOnHugePages(*piece)),
-                         rule, traffic, t0);
+    const double t0 = MPI_Wtime(); // the copy counts in the composite's time
+    return compositeInto(comm, std::make_shared<Framebuffer>(copyOnHugePages(*piece)), rule,
+                         traffic, t0);
 }
 
 std::shared_ptr<const Framebuffer> compositeOverRanksInPlace(MPI_Comm comm,
                                                              std::shared_ptr<Framebuffer> piece,
                                                              const CompositeRule& rule,
                                                              CompositeTraffic& traffic) {
-    int rank = 0, size = 1;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &size);
-    if (size == 1)
+    if (sizeOf(comm) == 1)
         return piece;
-    const double t0 = MPI_Wtime();
-    return compositeInto(comm, rank, size, std::move(piece), rule, traffic, t0);
+    return compositeInto(comm, std::move(piece), rule, traffic, MPI_Wtime());
 }
 
 } // namespace rf::cli
