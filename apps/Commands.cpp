@@ -177,17 +177,19 @@ StagingDir::StagingDir(const std::filesystem::path& target) {
     removeStaleStaging(target_);
     staging_ = target_.parent_path() /
                ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
+    // Known to the stop handler before it exists: a stop while it is being made removes it.
+    std::lock_guard<std::mutex> guard(stagingLock());
+    stagingNames().emplace_back(staging_.string(), target_.string());
+    liveStaging().insert(staging_.string());
     fs::remove_all(staging_, ec);
     fs::create_directories(staging_, ec);
     if (ec) {
         std::error_code ignored;
         fs::remove_all(staging_, ignored);
+        liveStaging().erase(staging_.string());
         staging_.clear();
         throw cannot("write into the folder", target_.parent_path(), ec);
     }
-    stagingNames().emplace_back(staging_.string(), target_.string());
-    std::lock_guard<std::mutex> guard(stagingLock());
-    liveStaging().insert(staging_.string());
 }
 
 StagingDir::~StagingDir() {

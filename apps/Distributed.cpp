@@ -11,12 +11,15 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
+#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <thread>
 
 namespace rf::cli {
 
@@ -71,10 +74,18 @@ int problemOfAnyRank(int code, const std::string& message, const MpiSession& mpi
         return 0;
     MPI_Bcast(&code, 1, MPI_INT, failing, MPI_COMM_WORLD);
     if (rank == failing)
-        std::cerr << (rank ? "rank " + std::to_string(rank) + " of " + std::to_string(size) + ": "
-                           : std::string())
-                  << tagged(withTargetPaths(message)) << std::endl;
+        printWholeLine((rank ? "rank " + std::to_string(rank) + " of " + std::to_string(size) + ": "
+                             : std::string()) +
+                       tagged(withTargetPaths(message)));
     return code;
+}
+
+void printWholeLine(const std::string& line) {
+    std::cerr.flush();
+    const std::string whole = line + "\n";
+    // stderr is unbuffered: one fwrite is one write(2) of the whole line.
+    std::fwrite(whole.data(), 1, whole.size(), stderr);
+    std::fflush(stderr);
 }
 
 int distributedRunCommand(const RunOptions& options, std::ostream& out, const MpiSession& mpi) {
@@ -192,16 +203,40 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
         if (whole)
             outputs["framebuffer"] = std::move(whole);
     };
+    // Composites this run holds on every rank.
+    size_t compositesDue = 0;
+    for (const auto& chain : distribution.chains)
+        compositesDue += plan.runs[size_t(chain.visibility)] ? 1 : 0;
     RunResult result;
+    int failedCode = 0;
     try {
         result = executeGraph(graph, registry, plan, exec);
+    } catch (const AnotherRankFailed& failed) { // it has said why
+        staging.reset();                        // nothing half-written stays
+        MPI_Abort(comm, failed.exitCode);
+        return failed.exitCode;
     } catch (const std::exception& e) {
         const int exitCode = dynamic_cast<const InputError*>(&e) ? 2 : 1;
-        std::cerr << "rasterflow: rank " << rank << " of " << size << ": "
-                  << tagged(withTargetPaths(e.what())) << "; stopping every rank" << std::endl;
+        // Rank 0 failing after its last composite (a sink, a probe): every other rank is done
+        // and waits for the reports below, so the ranks end together, without MPI_Abort.
+        const bool together = rank == 0 && size_t(report.composites) == compositesDue;
+        printWholeLine("rasterflow: rank " + std::to_string(rank) + " of " + std::to_string(size) +
+                       ": " + tagged(withTargetPaths(e.what())) +
+                       (together ? "" : "; stopping every rank"));
         staging.reset(); // nothing half-written stays
-        MPI_Abort(comm, exitCode);
-        return exitCode;
+        if (together) {
+            failedCode = exitCode;
+        } else {
+            if (rank != 0) {
+                // Rank 0 learns of it in the composite it waits in, removes its unfinished output
+                // and stops every rank; should it not within 10 s (still drawing, or past its last
+                // composite), this rank does, and rank 0's stop handler removes the output.
+                MPI_Send(&exitCode, 1, MPI_INT, 0, kRankFailedTag, comm);
+                std::this_thread::sleep_for(std::chrono::seconds(10));
+            }
+            MPI_Abort(comm, exitCode);
+            return exitCode;
+        }
     }
     report.wallMs = result.wallMs;
     report.nodesMs = result.totalMs;
@@ -232,6 +267,8 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
                MPI_CHAR, 0, comm);
     if (rank != 0)
         return 0;
+    if (failedCode)
+        return failedCode;
 
     for (auto& probe : plan.probes)
         writeProbe(*result.values.at(probe.str()), probe.str(), staging->path() / "probes");

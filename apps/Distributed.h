@@ -66,4 +66,8 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
 /// gets that rank's exit code (0 when no rank had a problem).
 int problemOfAnyRank(int code, const std::string& message, const MpiSession& mpi);
 
+/// `line` and a newline to stderr in one write: under mpirun, the launcher's own messages and
+/// other ranks' lines land between writes, never inside this one.
+void printWholeLine(const std::string& line);
+
 } // namespace rf::cli

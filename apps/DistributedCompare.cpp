@@ -224,8 +224,8 @@ int distributedCompareCommand(const CompareOptions& options, std::ostream& out,
                  at = what.find(from, at + to.size()))
                 what.replace(at, from.size(), to);
         }
-        std::cerr << "rasterflow: rank " << rank << " of " << size << ": " << tagged(what)
-                  << "; stopping every rank" << std::endl;
+        printWholeLine("rasterflow: rank " + std::to_string(rank) + " of " + std::to_string(size) +
+                       ": " + tagged(what) + "; stopping every rank");
         staging.reset(); // nothing half-written stays
         scratch.reset();
         if (rank != 0) {

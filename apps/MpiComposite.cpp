@@ -42,13 +42,42 @@ void check(int status, const char* what) {
     }
 }
 
+// Throws AnotherRankFailed when a rank has said it failed.
+void stopIfARankFailed(MPI_Comm comm) {
+    int failed = 0;
+    MPI_Status status;
+    check(MPI_Iprobe(MPI_ANY_SOURCE, kRankFailedTag, comm, &failed, &status), "stop");
+    if (!failed)
+        return;
+    int exitCode = 1;
+    check(
+        MPI_Recv(&exitCode, 1, MPI_INT, status.MPI_SOURCE, kRankFailedTag, comm, MPI_STATUS_IGNORE),
+        "stop");
+    throw AnotherRankFailed{status.MPI_SOURCE, exitCode};
+}
+
+// MPI_Wait that gives up when a rank fails meanwhile (MPI's own waits poll the same way).
+void waitFor(MPI_Comm comm, MPI_Request& request, const char* what) {
+    for (int done = 0;;) {
+        check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), what);
+        if (done)
+            return;
+        stopIfARankFailed(comm);
+    }
+}
+
 // The next message with `tag` from `source` (or any rank), however long, into `into`; returns
-// the rank it came from.
+// the rank it came from. Gives up when a rank fails meanwhile.
 int receive(MPI_Comm comm, int source, int tag, CompositeBuffer& into, CompositeTraffic& traffic,
             const char* what) {
     MPI_Message message;
     MPI_Status status;
-    check(MPI_Mprobe(source, tag, comm, &message, &status), what);
+    for (int arrived = 0;;) {
+        check(MPI_Improbe(source, tag, comm, &arrived, &message, &status), what);
+        if (arrived)
+            break;
+        stopIfARankFailed(comm);
+    }
     int count = 0;
     check(MPI_Get_count(&status, MPI_BYTE, &count), what);
     into.resize(size_t(count));
@@ -73,7 +102,9 @@ std::shared_ptr<const Framebuffer> compositeInto(MPI_Comm comm, std::shared_ptr<
     Framebuffer& fb = *piece;
     // Every rank must hold a framebuffer of the same size: max of (w, −w, h, −h).
     long long dims[4] = {fb.width, -fb.width, fb.height, -fb.height};
-    check(MPI_Allreduce(MPI_IN_PLACE, dims, 4, MPI_LONG_LONG, MPI_MAX, comm), "sizes");
+    MPI_Request sizes;
+    check(MPI_Iallreduce(MPI_IN_PLACE, dims, 4, MPI_LONG_LONG, MPI_MAX, comm, &sizes), "sizes");
+    waitFor(comm, sizes, "sizes");
     if (dims[0] != -dims[1] || dims[2] != -dims[3])
         throw RunError("composite: the ranks drew framebuffers of different sizes");
     const size_t pixels = fb.depth.size();
@@ -113,7 +144,7 @@ std::shared_ptr<const Framebuffer> compositeInto(MPI_Comm comm, std::shared_ptr<
         compositeCovered(rule, planesOf(fb, step.keepBegin, step.keepEnd),
                          coveredPlanes(rule, receiveBuffer.bytes(), step.keepEnd - step.keepBegin),
                          step.partnerIsLater);
-        check(MPI_Wait(&request, MPI_STATUS_IGNORE), "swap");
+        waitFor(comm, request, "swap");
     }
     const double t1 = MPI_Wtime();
     traffic.compositeMs += 1e3 * (t1 - t0);

@@ -11,6 +11,20 @@
 
 namespace rf::cli {
 
+/// The tag of the message a rank that failed sends rank 0 (its exit code, one int) before it
+/// stops every rank: rank 0, waiting in a composite, learns of it there and removes what it
+/// wrote before anything is killed.
+inline constexpr int kRankFailedTag = 7104;
+
+/// Thrown by the composite on a rank that was told another rank failed (kRankFailedTag). Not
+/// a std::exception, so nothing on the way rewords it as this rank's error: that rank has
+/// printed its message; this one removes its unfinished output and stops every rank with
+/// `exitCode`.
+struct AnotherRankFailed {
+    int rank = 0;
+    int exitCode = 1;
+};
+
 /// What one rank did in compositeOverRanks.
 struct CompositeTraffic {
     double compositeMs = 0; ///< fold and swap rounds: sends, receives and merges
@@ -28,7 +42,7 @@ struct CompositeTraffic {
 /// ranks nullptr. Each message carries only the pixels its piece covers (packCovered: a
 /// coverage mask, then the covered pixels' planes). Collective: every rank calls it with
 /// framebuffers of one size. Throws RunError for framebuffers of different sizes or a message
-/// beyond MPI's int count.
+/// beyond MPI's int count, AnotherRankFailed when a kRankFailedTag message comes while it waits.
 ///
 /// This one leaves `fb` as it is and composites a copy of it (counted in compositeMs).
 std::shared_ptr<const Framebuffer> compositeOverRanks(MPI_Comm comm,

@@ -328,8 +328,8 @@ void expectNoStagingLeft(const fs::path& folder, const std::string& name) {
 
 class MpiFailureTest : public test::TempDirTest {};
 
-// A sink fails while the other ranks wait: every rank stops with that rank's message, exit 1,
-// and neither the output folder nor its staging folder is left.
+// A sink fails on rank 0 while the other ranks wait for it: every rank stops with that rank's
+// message, exit 1, and neither the output folder nor its staging folder is left.
 TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
     // Two sinks: "x.png/a.png" makes folder x.png, then writing the file "x.png" fails (on
@@ -347,13 +347,15 @@ TEST_F(MpiFailureTest, AFailingRankStopsEveryRankAndLeavesNothing) {
     EXPECT_EQ(f.exitCode, 1) << test::describe(f);
     EXPECT_NE(f.err.find("rank 0 of 3"), std::string::npos) << test::describe(f);
     EXPECT_NE(f.err.find("image2"), std::string::npos) << test::describe(f);
+    // Past its composites, rank 0 ends with the others, without MPI_Abort.
+    EXPECT_EQ(f.err.find("MPI_ABORT"), std::string::npos) << test::describe(f);
     EXPECT_FALSE(fs::exists(failing));
     expectNoStagingLeft(tmp(""), "failing");
 }
 
 // Rank 2 of 3 meets a broken mesh file while running (mpirun's second app context gives it
-// another path): it reports, every rank stops with its exit code, rank 0's unfinished output is
-// removed.
+// another path): it reports and tells rank 0, which learns of it in the composite, removes its
+// unfinished output and stops every rank with that exit code.
 TEST_F(MpiFailureTest, ANonRootRankFailingStopsRankZero) {
     RF_REQUIRE(mpiBuilt(), "built without MPI or no mpirun (scripts/install-deps.sh)");
     const std::string dir = tmp("out");
@@ -373,8 +375,14 @@ TEST_F(MpiFailureTest, ANonRootRankFailingStopsRankZero) {
     }
     const test::ProcessResult r = test::runProcess(RF_MPIEXEC, args, RF_SOURCE_DIR, 300);
     EXPECT_EQ(r.exitCode, 2) << test::describe(r);
-    EXPECT_NE(r.err.find("rank 2 of 3"), std::string::npos) << test::describe(r);
-    EXPECT_NE(r.err.find("face index 7 is out of range"), std::string::npos) << test::describe(r);
+    // One line, whole: mpirun's own message about the abort comes before or after it.
+    const size_t line = r.err.find("rasterflow: rank 2 of 3: graphs/model.json:");
+    ASSERT_NE(line, std::string::npos) << test::describe(r);
+    EXPECT_NE(r.err.substr(line, r.err.find('\n', line) - line)
+                  .find("bad_index.obj:5: face index 7 is out of range (the file has 3 "
+                        "vertices); stopping every rank"),
+              std::string::npos)
+        << test::describe(r);
     EXPECT_FALSE(fs::exists(dir));
     expectNoStagingLeft(tmp(""), "out");
 }
