@@ -5,12 +5,19 @@
 #include "core/io/TextFile.h"
 
 #include <png.h>
+#include <zlib.h>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace rf {
 
@@ -40,9 +47,147 @@ void flushNothing(png_structp) {}
 
 } // namespace
 
-std::string encodePng(const Image& image, int compression) {
+namespace {
+
+void appendBigEndian(std::string& out, uint32_t v) {
+    const char bytes[4] = {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    out.append(bytes, 4);
+}
+
+// A PNG chunk: length, type, data, CRC-32 of type and data.
+void appendChunk(std::string& out, const char type[4], const void* data, size_t size) {
+    appendBigEndian(out, uint32_t(size));
+    const size_t typeAt = out.size();
+    out.append(type, 4);
+    out.append(static_cast<const char*>(data), size);
+    appendBigEndian(out, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(out.data() + typeAt),
+                                        uInt(size + 4))));
+}
+
+// The first `C` channels of each RGBA pixel of `row` minus those of `above` (none: zeros).
+template <size_t C>
+void upFilteredRow(const uint8_t* row, const uint8_t* above, size_t width, uint8_t* out) {
+    if (!above) {
+        for (size_t x = 0; x < width; ++x)
+            for (size_t c = 0; c < C; ++c)
+                out[C * x + c] = row[4 * x + c];
+        return;
+    }
+    for (size_t x = 0; x < width; ++x)
+        for (size_t c = 0; c < C; ++c)
+            out[C * x + c] = uint8_t(row[4 * x + c] - above[4 * x + c]);
+}
+
+// Up to level 3. Every row is Up-filtered (each byte minus the one above it; the first row as
+// it is), as RGB when every pixel is opaque (a quarter less to compress). The filtered rows go
+// in strips of about 1 MiB, each deflated on its own (raw deflate, ended by a sync flush but
+// the last) so that strips compress in parallel, and joined into one zlib stream whose
+// Adler-32 is combined from the strips'. The strips are fixed by the image's size, so the
+// bytes do not depend on `threads`.
+std::string encodeUpFiltered(const Image& image, int compression, int threads) {
+    const size_t width = size_t(image.width), rows = size_t(image.height);
+    const uint8_t* px = image.rgba.data();
+    bool opaque = true;
+    for (size_t i = 3; i < image.rgba.size() && opaque; i += 4)
+        opaque = px[i] == 255;
+    const size_t channels = opaque ? 3 : 4;
+    const size_t rowBytes = width * channels + 1; // the filter byte first
+    const size_t rowsPerStrip = std::max<size_t>(1, (size_t(1) << 20) / rowBytes);
+    const size_t strips = (rows + rowsPerStrip - 1) / rowsPerStrip;
+
+    struct Strip {
+        std::string deflated;
+        uLong adler = 1;
+        size_t inputBytes = 0;
+        std::string error;
+    };
+    std::vector<Strip> out(strips);
+    parallelFor(
+        strips, threads,
+        [&](size_t first, size_t last) {
+            std::string filtered;
+            for (size_t k = first; k < last; ++k) {
+                const size_t y0 = k * rowsPerStrip, y1 = std::min(rows, y0 + rowsPerStrip);
+                filtered.resize((y1 - y0) * rowBytes);
+                for (size_t y = y0; y < y1; ++y) {
+                    uint8_t* o = reinterpret_cast<uint8_t*>(filtered.data()) + (y - y0) * rowBytes;
+                    *o = 2; // Up
+                    const uint8_t* row = px + y * width * 4;
+                    const uint8_t* above = y == 0 ? nullptr : row - width * 4;
+                    if (opaque)
+                        upFilteredRow<3>(row, above, width, o + 1);
+                    else
+                        upFilteredRow<4>(row, above, width, o + 1);
+                }
+                Strip& strip = out[k];
+                strip.inputBytes = filtered.size();
+                strip.adler = adler32(1, reinterpret_cast<const Bytef*>(filtered.data()),
+                                      uInt(filtered.size()));
+                z_stream z{};
+                if (deflateInit2(&z, compression, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+                    strip.error = "out of memory encoding a PNG";
+                    continue;
+                }
+                // Room for the worst case, left unwritten: pages never touched cost nothing.
+                const size_t room = deflateBound(&z, uLong(filtered.size())) + 16;
+                const std::unique_ptr<Bytef[]> deflated(new Bytef[room]);
+                z.next_in = reinterpret_cast<Bytef*>(filtered.data());
+                z.avail_in = uInt(filtered.size());
+                z.next_out = deflated.get();
+                z.avail_out = uInt(room);
+                const int done = deflate(&z, k + 1 == strips ? Z_FINISH : Z_SYNC_FLUSH);
+                if (done != (k + 1 == strips ? Z_STREAM_END : Z_OK) || z.avail_in != 0)
+                    strip.error = "cannot encode PNG: deflate failed";
+                strip.deflated.assign(reinterpret_cast<const char*>(deflated.get()),
+                                      size_t(z.total_out));
+                deflateEnd(&z);
+            }
+        },
+        1);
+
+    std::string zlib("\x78\x01", 2); // deflate, 32 KiB window (FLEVEL, a hint, 0)
+    size_t total = 6;
+    for (const Strip& strip : out)
+        total += strip.deflated.size();
+    zlib.reserve(total);
+    uLong adler = 1;
+    for (const Strip& strip : out) {
+        if (!strip.error.empty())
+            throw RunError(strip.error);
+        zlib += strip.deflated;
+        adler = adler32_combine(adler, strip.adler, z_off_t(strip.inputBytes));
+    }
+    appendBigEndian(zlib, uint32_t(adler));
+    out.clear();
+
+    std::string png("\x89PNG\r\n\x1a\n", 8);
+    png.reserve(zlib.size() + zlib.size() / (1 << 20) * 12 + 64);
+    std::string header;
+    appendBigEndian(header, uint32_t(image.width));
+    appendBigEndian(header, uint32_t(image.height));
+    // 8 bits per channel, RGB (2) or RGBA (6), deflate, adaptive filters, no interlace.
+    header +=
+        std::string(1, '\x08') + std::string(1, opaque ? '\x02' : '\x06') + std::string(3, '\0');
+    appendChunk(png, "IHDR", header.data(), header.size());
+    constexpr size_t kIdatBytes = size_t(1) << 20;
+    for (size_t at = 0; at < zlib.size(); at += kIdatBytes)
+        appendChunk(png, "IDAT", zlib.data() + at, std::min(kIdatBytes, zlib.size() - at));
+    appendChunk(png, "IEND", nullptr, 0);
+    return png;
+}
+
+} // namespace
+
+std::string encodePng(const Image& image, int compression, int threads) {
     if (compression < 0 || compression > 9)
         throw RunError("PNG compression must be in 0..9, got " + std::to_string(compression));
+    if (image.width <= 0 || image.height <= 0 || image.width > 0x7fffffff ||
+        image.height > 0x7fffffff || size_t(image.width) * 4 + 1 > size_t(0x7fffffff) ||
+        image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)
+        throw RunError("cannot encode a PNG of " + std::to_string(image.width) + "x" +
+                       std::to_string(image.height) + " pixels");
+    if (compression <= 3)
+        return encodeUpFiltered(image, compression, threads);
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
@@ -56,9 +201,8 @@ std::string encodePng(const Image& image, int compression) {
     }
     png_set_write_fn(png, &buffer, appendToBuffer, flushNothing);
     png_set_compression_level(png, compression);
-    // Up (subtract the row above) is one pass and suits rendered images; trying every filter
-    // on every row costs more than the fast zlib levels themselves.
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, compression <= 3 ? PNG_FILTER_UP : PNG_ALL_FILTERS);
+    // libpng tries every filter on every row and keeps the one that looks smallest.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
@@ -70,10 +214,10 @@ std::string encodePng(const Image& image, int compression) {
     return std::move(buffer.bytes);
 }
 
-void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+void writePng(const std::filesystem::path& file, const Image& image, int compression, int threads) {
     std::string bytes;
     try {
-        bytes = encodePng(image, compression);
+        bytes = encodePng(image, compression, threads);
     } catch (const RunError& e) {
         throw RunError(file.string() + ": " + e.what());
     }
@@ -135,6 +279,21 @@ Vec3f idColor(int32_t id) {
     }
 }
 
+#if defined(__SSE2__)
+// colorByte of the four floats at c, as int32 lanes: 255·c is exact in double; maxpd gives its
+// second operand, 0, for NaN; where x + 0.5 is not exact it is far from an integer, so
+// truncating it rounds half up as colorByte does.
+inline __m128i colorBytes4(const float* c) {
+    const __m128 f = _mm_loadu_ps(c);
+    const __m128d scale = _mm_set1_pd(255.0), zero = _mm_setzero_pd(), half = _mm_set1_pd(0.5);
+    const __m128d lo = _mm_min_pd(_mm_max_pd(_mm_mul_pd(_mm_cvtps_pd(f), scale), zero), scale);
+    const __m128d hi =
+        _mm_min_pd(_mm_max_pd(_mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(f, f)), scale), zero), scale);
+    return _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_add_pd(lo, half)),
+                              _mm_cvttpd_epi32(_mm_add_pd(hi, half)));
+}
+#endif
+
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads,
                            ColorEncoding encoding) {
     Image image;
@@ -149,6 +308,36 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int th
                 farthest = std::max(farthest, fb.depth[i]);
             }
     uint8_t* rgba = image.rgba.data();
+    if (plane == FramebufferPlane::Color && encoding == ColorEncoding::Linear) {
+        // The common case, without the per-pixel choices of the loop below.
+        static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+        const float* color = reinterpret_cast<const float*>(fb.color.data());
+        parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
+            size_t i = begin;
+#if defined(__SSE2__)
+            for (; i + 4 <= end; i += 4) { // four pixels: twelve channels
+                alignas(16) uint8_t bytes[16];
+                const __m128i rg =
+                    _mm_packs_epi32(colorBytes4(color + 3 * i), colorBytes4(color + 3 * i + 4));
+                const __m128i b =
+                    _mm_packs_epi32(colorBytes4(color + 3 * i + 8), _mm_setzero_si128());
+                _mm_store_si128(reinterpret_cast<__m128i*>(bytes), _mm_packus_epi16(rg, b));
+                for (size_t k = 0; k < 4; ++k) {
+                    const uint32_t pixel = uint32_t(bytes[3 * k]) |
+                                           uint32_t(bytes[3 * k + 1]) << 8 |
+                                           uint32_t(bytes[3 * k + 2]) << 16 | 0xff000000u;
+                    std::memcpy(rgba + 4 * (i + k), &pixel, 4); // the bytes R, G, B, A in order
+                }
+            }
+#endif
+            for (; i < end; ++i) {
+                rgba[4 * i] = colorByte(double(color[3 * i]));
+                rgba[4 * i + 1] = colorByte(double(color[3 * i + 1]));
+                rgba[4 * i + 2] = colorByte(double(color[3 * i + 2]));
+            }
+        });
+        return image;
+    }
     parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             Vec3 c(fb.color[i]);

@@ -12,15 +12,17 @@ namespace rf {
 /// zlib level of writePng by default: fast, files about a third larger than at level 9.
 constexpr int kPngFastCompression = 1;
 
-/// Writes an RGBA8 PNG. `compression` is zlib's level, 0 (stored) .. 9 (smallest, slowest);
-/// up to 3 every row gets the cheap Up filter, above it libpng picks a filter per row.
+/// Writes an RGBA8 PNG (RGB when every pixel is opaque). `compression` is zlib's level,
+/// 0 (stored) .. 9 (smallest, slowest). Up to 3 every row gets the cheap Up filter, and the
+/// rows are deflated in strips of about 1 MiB on `threads` workers (0 = every core; the same
+/// bytes for any count); above it libpng picks a filter per row, on one thread.
 /// The pixels are the same at every level. Failure (folder missing, disk full, a level out
 /// of range) throws RunError naming the file and the system's reason; the file is written
 /// through CheckedFile after the whole PNG is encoded in memory.
 void writePng(const std::filesystem::path& file, const Image& image,
-              int compression = kPngFastCompression);
+              int compression = kPngFastCompression, int threads = 1);
 /// The bytes of the PNG writePng writes (for files written otherwise, e.g. a data URI).
-std::string encodePng(const Image& image, int compression = kPngFastCompression);
+std::string encodePng(const Image& image, int compression = kPngFastCompression, int threads = 1);
 /// Reads a PNG as RGBA8; a missing or broken file throws InputError naming it.
 Image readPng(const std::filesystem::path& file);
 

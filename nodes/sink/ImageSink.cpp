@@ -65,7 +65,7 @@ void registerImageSink(Registry& registry) {
             writePng(file,
                      imageFromFramebuffer(*fb, ctx.choice<FramebufferPlane>("buffer"),
                                           ctx.threads(), encoding),
-                     compression);
+                     compression, ctx.threads());
             if (ctx.boolean("raw"))
                 writeRaw(file.string() + ".raw", *fb);
             ctx.count("pixels", double(fb->width) * fb->height);
@@ -73,7 +73,7 @@ void registerImageSink(Registry& registry) {
             if (ctx.boolean("srgb"))
                 throw InputError("param \"srgb\" encodes a framebuffer's linear colour; the "
                                  "image on \"image\" is already 8-bit");
-            writePng(file, *image, compression);
+            writePng(file, *image, compression, ctx.threads());
             ctx.count("pixels", double(image->width) * image->height);
         } else {
             throw InputError("expected a framebuffer or an image on \"image\", got " +

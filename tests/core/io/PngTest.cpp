@@ -7,6 +7,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace rf {
 namespace {
@@ -74,6 +78,86 @@ TEST(Png, ColourBytesAreRoundedToNearestOnEveryThreadCount) {
         }
     for (int threads : {2, 4})
         EXPECT_EQ(imageFromFramebuffer(fb, FramebufferPlane::Color, threads).rgba, one.rgba);
+}
+
+TEST(Png, ColourBytesOutsideTheUnitRangeAreClampedAsColorByteDoes) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> values{std::nanf(""),
+                                    -inf,
+                                    -1.0f,
+                                    -0.0f,
+                                    0.0f,
+                                    std::numeric_limits<float>::denorm_min(),
+                                    std::nextafter(0.5f / 255.0f, 0.0f),
+                                    0.5f / 255.0f,
+                                    std::nextafter(1.0f, 0.0f),
+                                    1.0f,
+                                    1.5f,
+                                    inf};
+    Framebuffer fb(int(values.size()), 1);
+    for (size_t i = 0; i < values.size(); ++i)
+        fb.color[i] = Vec3f(values[i], values[values.size() - 1 - i], 0.25f);
+    const Image image = imageFromFramebuffer(fb, FramebufferPlane::Color, 1);
+    for (size_t i = 0; i < values.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_EQ(image.rgba[4 * i + size_t(c)], colorByte(double(fb.color[i][c])))
+                << "pixel " << i << " channel " << c << " value " << fb.color[i][c];
+    EXPECT_EQ(image.rgba[0], 0);       // NaN
+    EXPECT_EQ(image.rgba[4 * 6], 0);   // just below half a step
+    EXPECT_EQ(image.rgba[4 * 7], 1);   // half a step rounds up
+    EXPECT_EQ(image.rgba[4 * 8], 255); // just below 1
+    EXPECT_EQ(image.rgba[4 * 11], 255);
+}
+
+// An image of `width` × `height` whose alpha is 255 unless `translucent`.
+Image patternImage(int width, int height, bool translucent) {
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.rgba.resize(size_t(width) * size_t(height) * 4);
+    for (size_t i = 0; i < image.rgba.size(); ++i)
+        image.rgba[i] = uint8_t((i * 2654435761u) >> 24 & ((i / 4) % 97 < 60 ? 0x0f : 0xff));
+    for (size_t p = 0; p < size_t(width) * size_t(height); ++p)
+        image.rgba[4 * p + 3] = translucent ? uint8_t(p % 251) : 255;
+    return image;
+}
+
+// PNG bytes 25: IHDR's colour type.
+int colourType(const std::string& png) { return png.size() > 25 ? uint8_t(png[25]) : -1; }
+
+TEST(Png, FastLevelsSplitIntoStripsGiveTheSameBytesOnEveryThreadCount) {
+    // 1000 × 1200: 3001 bytes per RGB row, 349 rows per 1 MiB strip, so four strips.
+    for (const bool translucent : {false, true}) {
+        SCOPED_TRACE(translucent ? "RGBA" : "RGB");
+        const Image image = patternImage(1000, 1200, translucent);
+        for (int level = 0; level <= 3; ++level) {
+            const std::string one = encodePng(image, level, 1);
+            EXPECT_EQ(colourType(one), translucent ? 6 : 2) << "level " << level;
+            for (int threads : {2, 4, 0})
+                EXPECT_EQ(encodePng(image, level, threads), one)
+                    << "level " << level << ", " << threads << " threads";
+            const fs::path file =
+                fs::temp_directory_path() / ("rasterflow-png-strips-" + std::to_string(level) +
+                                             (translucent ? "a" : "") + ".png");
+            writePng(file, image, level, 2);
+            const Image back = readPng(file); // libpng reads what the strips made
+            fs::remove(file);
+            EXPECT_EQ(back.width, image.width);
+            EXPECT_EQ(back.height, image.height);
+            EXPECT_EQ(back.rgba, image.rgba) << "level " << level;
+        }
+    }
+}
+
+TEST(Png, AnImageOfOnePixelAndOneOfOneRowRoundTrip) {
+    for (const auto& [w, h] : {std::pair{1, 1}, std::pair{5000, 1}, std::pair{1, 3000}}) {
+        const Image image = patternImage(w, h, w == 1 && h == 1);
+        const fs::path file = fs::temp_directory_path() / "rasterflow-png-small.png";
+        writePng(file, image);
+        const Image back = readPng(file);
+        fs::remove(file);
+        EXPECT_EQ(back.rgba, image.rgba) << w << "x" << h;
+    }
 }
 
 TEST(Png, SrgbTransferFunctionAtKnownValues) {
