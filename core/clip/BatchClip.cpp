@@ -126,7 +126,9 @@ struct MeshBuilder {
     }
 
     void addTriangle(size_t face, uint32_t a, uint32_t b, uint32_t c) {
-        indices.insert(indices.end(), {a, b, c});
+        indices.push_back(a); // push_back inlines; a range insert is a call per triangle
+        indices.push_back(b);
+        indices.push_back(c);
         faceIds.push_back(in.faceIds.empty() ? uint32_t(face) : in.faceIds[face]);
         if (!in.faceNormals.empty())
             faceNormals.push_back(in.faceNormals[face]);

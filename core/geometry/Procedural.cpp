@@ -277,6 +277,8 @@ Mesh makeGrid(int n, double size, bool texcoords, int parts, int part) {
         mesh.markOrientedOutward();
         return mesh;
     }
+    mesh.positions.mut().reserve(size_t(row) * row); // no regrowth and copying
+    mesh.indices.mut().reserve(6 * size_t(n) * size_t(n));
     for (uint32_t j = 0; j <= uint32_t(n); ++j)
         for (uint32_t i = 0; i <= uint32_t(n); ++i)
             mesh.positions.push_back(position(i, j));
