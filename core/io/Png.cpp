@@ -181,8 +181,8 @@ std::string encodeUpFiltered(const Image& image, int compression, int threads) {
 std::string encodePng(const Image& image, int compression, int threads) {
     if (compression < 0 || compression > 9)
         throw RunError("PNG compression must be in 0..9, got " + std::to_string(compression));
-    if (image.width <= 0 || image.height <= 0 || image.width > 0x7fffffff ||
-        image.height > 0x7fffffff || size_t(image.width) * 4 + 1 > size_t(0x7fffffff) ||
+    if (image.width <= 0 || image.height <= 0 ||
+        size_t(image.width) * 4 + 1 > size_t(0x7fffffff) || // a row is one deflate input
         image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)
         throw RunError("cannot encode a PNG of " + std::to_string(image.width) + "x" +
                        std::to_string(image.height) + " pixels");
