@@ -53,7 +53,7 @@ void stopIfARankFailed(MPI_Comm comm) {
     check(
         MPI_Recv(&exitCode, 1, MPI_INT, status.MPI_SOURCE, kRankFailedTag, comm, MPI_STATUS_IGNORE),
         "stop");
-    throw AnotherRankFailed{status.MPI_SOURCE, exitCode};
+    throw AnotherRankFailed{exitCode};
 }
 
 // MPI_Wait that gives up when a rank fails meanwhile (MPI's own waits poll the same way).

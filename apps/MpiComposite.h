@@ -21,7 +21,6 @@ inline constexpr int kRankFailedTag = 7104;
 /// printed its message; this one removes its unfinished output and stops every rank with
 /// `exitCode`.
 struct AnotherRankFailed {
-    int rank = 0;
     int exitCode = 1;
 };
 
