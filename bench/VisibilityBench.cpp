@@ -211,7 +211,7 @@ BENCHMARK(BM_ZBuffer)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_ZBufferCulled)
-    ->ArgsProduct({{4}, {1, 2}})
+    ->ArgsProduct({{4, 6, 8}, {1, 2}})
     ->ArgNames({"level", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

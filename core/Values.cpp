@@ -1,5 +1,6 @@
 #include "core/Values.h"
 
+#include <cstring>
 #include <sstream>
 
 namespace rf {
@@ -53,9 +54,30 @@ std::string Camera::describe() const {
 }
 
 Framebuffer::Framebuffer(int w, int h, Vec3f background)
-    : width(w), height(h), color(size_t(w) * size_t(h), background),
-      depth(size_t(w) * size_t(h), 1.0), primId(size_t(w) * size_t(h), -1),
-      overflow(size_t(w) * size_t(h), 0) {}
+    : width(w), height(h), color(size_t(w) * size_t(h)), depth(size_t(w) * size_t(h)),
+      primId(size_t(w) * size_t(h)), overflow(size_t(w) * size_t(h)) {
+    clearPixels(0, color.size(), background);
+}
+
+void Framebuffer::clearPixels(size_t i0, size_t i1, Vec3f background) {
+    // Colours four at a time as one 48-byte copy (the element-wise fill stores 12-byte
+    // Vec3fs one float at a time); the other planes are plain fills.
+    static_assert(sizeof(Vec3f) == 12);
+    if (i1 <= i0)
+        return;
+    const Vec3f four[4] = {background, background, background, background};
+    Vec3f* c = color.data();
+    size_t i = i0;
+    for (; i + 4 <= i1; i += 4)
+        std::memcpy(c + i, four, sizeof four);
+    for (; i < i1; ++i)
+        c[i] = background;
+    std::fill(depth.begin() + ptrdiff_t(i0), depth.begin() + ptrdiff_t(i1), 1.0);
+    std::memset(primId.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t)); // −1
+    std::memset(overflow.data() + i0, 0, i1 - i0);
+    if (!triangle.empty())
+        std::memset(triangle.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t));
+}
 
 std::string Framebuffer::describe() const {
     return "framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +

@@ -266,6 +266,10 @@ struct Framebuffer : Value {
     bool gbufferPerspective = true; ///< the visibility's perspective_correct
     Framebuffer() = default;
     Framebuffer(int w, int h, Vec3f background = Vec3f(0.0f));
+    /// Pixels [i0, i1) (row-major indices) as a new framebuffer has them: `background`, depth
+    /// 1 (far), id −1, no overflow, and no triangle where there is a G-buffer. The arrays
+    /// must hold i1 entries.
+    void clearPixels(size_t i0, size_t i1, Vec3f background);
     size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
     PortType type() const override { return {PayloadKind::Framebuffer, Space::None}; }
     std::string describe() const override;

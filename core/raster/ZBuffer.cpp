@@ -249,17 +249,23 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     t.wide = wide;
     t.face = face;
     t.swapped = sign < 0;
-    double rx[3], ry[3];
+    // The depths are worked on in a local array and stored once, in their final order: a
+    // swap in place reloaded two 8-byte stores as one 16-byte load, which the store buffer
+    // cannot forward (a stall per triangle).
+    double rx[3], ry[3], z[3];
     for (int i = 0; i < 3; ++i) {
-        t.z[i] = v[i]->z;
+        z[i] = v[i]->z;
         rx[i] = v[i]->rx;
         ry[i] = v[i]->ry;
     }
-    depthsOfUnsnappedPlane(t.x, t.y, rx, ry, 0.5 * c.unit, t.z);
+    depthsOfUnsnappedPlane(t.x, t.y, rx, ry, 0.5 * c.unit, z);
+    const int second = t.swapped ? 2 : 1, third = t.swapped ? 1 : 2;
+    t.z[0] = z[0];
+    t.z[1] = z[second];
+    t.z[2] = z[third];
     if (t.swapped) {
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
-        std::swap(t.z[1], t.z[2]);
     }
     t.invArea = 1.0 / double(sign > 0 ? area2 : -area2);
     if (!wide && t.bounds.width() * t.bounds.height() <= kTinyPixels &&
@@ -476,8 +482,11 @@ template <int W, DepthFormat F, DepthCompare C>
     const int64_t cx0 = int64_t(r.x0) * step + half;
     const int64_t cy0 = int64_t(r.y0) * step + half;
     int64_t e[3], dEy[3], dEx[3];
-    D lane[3], bias[3];
-    double dExd[3];
+    D lane[3], bias[3], stepW[3];
+    // 1 / dEx: each row's span ends are estimated with a product (a division per edge and
+    // row was a fifth of the scan of large triangles), then stepped to the exact ends on the
+    // integers, as before.
+    double dExd[3], invDx[3];
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
         const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
@@ -486,8 +495,10 @@ template <int W, DepthFormat F, DepthCompare C>
         dEy[i] = dx * step;
         dEx[i] = -dy * step;
         dExd[i] = double(dEx[i]);
+        invDx[i] = dEx[i] != 0 ? 1.0 / dExd[i] : 0.0;
         lane[i] = Lanes<W>::index * dExd[i]; // exact: integers below 2^51
         bias[i] = D{} + double(bi);
+        stepW[i] = D{} + double(W) * dExd[i];
     }
     const double invArea = t.invArea;
     const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
@@ -522,7 +533,7 @@ template <int W, DepthFormat F, DepthCompare C>
                     kHi = 0;
             } else if (d > 0) { // rising: the first k with w + k·d ≥ 0
                 if (w < 0) {
-                    int64_t k = int64_t(std::ceil(double(-w) / double(d)));
+                    int64_t k = int64_t(std::ceil(double(-w) * invDx[i]));
                     k = std::clamp<int64_t>(k, 0, width + 1);
                     while (k > 0 && w + (k - 1) * d >= 0)
                         --k;
@@ -534,7 +545,7 @@ template <int W, DepthFormat F, DepthCompare C>
                 if (w < 0) {
                     kHi = 0;
                 } else {
-                    int64_t k = int64_t(std::floor(double(w) / double(-d)));
+                    int64_t k = int64_t(std::floor(double(w) * -invDx[i]));
                     k = std::clamp<int64_t>(k, -1, width);
                     while (k < width && w + (k + 1) * d >= 0)
                         ++k;
@@ -560,15 +571,22 @@ template <int W, DepthFormat F, DepthCompare C>
                     sx = segEnd;
                     continue;
                 }
+                // E + bias at sx: the row's start plus (sx − x0)·dEx, then W·dEx a step. All
+                // are integers below 2^51 (lanesExact), so every sum is exact: the same
+                // values as computing each from the row's start.
+                const double off = double(sx - r.x0);
+                D wb0 = row0 + off * dExd[0] + bias[0], wb1 = row1 + off * dExd[1] + bias[1],
+                  wb2 = row2 + off * dExd[2] + bias[2];
+                L lanePx = (L{} + int64_t(sx)) + Lanes<W>::indexL;
                 for (int px = sx; px < segEnd; px += W) {
-                    // E at px: the row's start plus (px − x0)·dEx, exact (below 2^52).
-                    const double off = double(px - r.x0);
-                    const D w0 = row0 + off * dExd[0], w1 = row1 + off * dExd[1],
-                            w2 = row2 + off * dExd[2];
-                    const L valid = (L{} + int64_t(px)) + Lanes<W>::indexL < int64_t(segEnd);
-                    const D l0 = (w0 + bias[0]) * invArea;
-                    const D l1 = (w1 + bias[1]) * invArea;
-                    const D l2 = (w2 + bias[2]) * invArea;
+                    const L valid = lanePx < int64_t(segEnd);
+                    const D l0 = wb0 * invArea;
+                    const D l1 = wb1 * invArea;
+                    const D l2 = wb2 * invArea;
+                    wb0 += stepW[0];
+                    wb1 += stepW[1];
+                    wb2 += stepW[2];
+                    lanePx += int64_t(W);
                     const D depth = l0 * z0 + l1 * z1 + l2 * z2;
                     const L inRange = valid & (depth >= 0.0) & (depth <= 1.0);
                     clipped -= valid & ~inRange;
@@ -696,13 +714,7 @@ inline size_t resolveSlot(const Setup* t) {
 // Pixels [x0, x1) of row y as a new framebuffer has them: background, far, no id, no overflow
 // (and no triangle in the G-buffer, when there is one).
 void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
-    const size_t i0 = fb.index(x0, y), i1 = fb.index(x1, y);
-    std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
-    std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
-    std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
-    std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
-    if (!fb.triangle.empty())
-        std::fill(fb.triangle.begin() + i0, fb.triangle.begin() + i1, -1);
+    fb.clearPixels(fb.index(x0, y), fb.index(x1, y), background);
 }
 
 // Above this many bytes of setups binned into a band, its tiles are resolved one at a time.
@@ -898,192 +910,200 @@ template <int W>
 
 #endif
 
+// What the resolve needs of winning triangle t (its id, colours, 1/w and unsnapped weights),
+// from the worker's cache, filled from the mesh on t's first run in this call.
+template <SurfaceShading::Kind K>
+[[gnu::always_inline]] inline const ResolveEntry&
+resolveEntry(const FrameContext& f, ResolveEntry* cache, const Setup* t) {
+    constexpr bool kWeights =
+        K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
+    ResolveEntry& c = cache[resolveSlot(t)];
+    if (c.key == t && c.frame == f.frame)
+        return c;
+    const Mesh& mesh = *f.mesh;
+    const size_t face = t->face;
+    const uint32_t* v = &mesh.indices[3 * face];
+    c.key = t;
+    c.frame = f.frame;
+    c.id = mesh.faceIds.empty() ? int32_t(face) : int32_t(mesh.faceIds[face]);
+    // Every field this kind reads is set: the entry may hold another call's triangle of
+    // another kind.
+    c.faceColor =
+        K == SurfaceShading::Kind::FaceColors ? Vec3f(mesh.faceColors[face]) : Vec3f(1.0f);
+    if constexpr (K == SurfaceShading::Kind::VertexColors)
+        for (int k = 0; k < 3; ++k)
+            c.vc[k] = mesh.colors[v[k]];
+    if constexpr (kWeights) {
+        const Vec4* pos = mesh.positions.data();
+        const Vec4 &p0 = pos[v[0]], &p1 = pos[v[1]], &p2 = pos[v[2]];
+        c.unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
+        if (f.perspective) {
+            c.invWu[0] = 1.0 / p0.w;
+            c.invWu[1] = 1.0 / p1.w;
+            c.invWu[2] = 1.0 / p2.w;
+            c.invW[0] = c.invWu[0];
+            c.invW[1] = t->swapped ? c.invWu[2] : c.invWu[1];
+            c.invW[2] = t->swapped ? c.invWu[1] : c.invWu[2];
+        } else {
+            for (int k = 0; k < 3; ++k)
+                c.invW[k] = c.invWu[k] = 1.0;
+        }
+    }
+    return c;
+}
+
+// Shades pixels [px, px + n) of row py (n ≤ kTile), all won by t (whose entry is e): colour
+// with t's weights there, depth from the tile's stored value, id, overflow and the G-buffer.
+// kLanes: the lane loops (AVX2) are inlined here; the callers are compiled once per entry
+// point below, whose target attribute decides the code.
+template <SurfaceShading::Kind K, bool kLanes>
+[[gnu::always_inline]] inline void shadeRun(const FrameContext& f, const TileState& st,
+                                            const Setup& t, const ResolveEntry& e, int py, int px,
+                                            int n) {
+    constexpr bool kWeights =
+        K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
+    Framebuffer& fb = *f.fb;
+    alignas(64) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
+    const size_t at = fb.index(px, py);
+    const size_t face = t.face;
+    if constexpr (kWeights) {
+        // The attributes follow the unsnapped triangle; the snapped one's weights only when
+        // the unsnapped triangle has no area.
+        if (e.unsnapped.usable()) {
+            if constexpr (kLanes)
+                unsnappedLanes<kMaxLanes>(e.unsnapped, e.invWu, px, n, py, f.perspective, b0, b1,
+                                          b2);
+            else
+                runUnsnappedScalar(e.unsnapped, e.invWu, px, n, py, f.perspective, b0, b1, b2);
+        } else {
+            bool done = false;
+            if constexpr (kLanes)
+                done = weightsLanes<kMaxLanes>(t, e.invW, px, n, py, f.subpixelBits, f.perspective,
+                                               b0, b1, b2);
+            if (!done)
+                runWeightsScalar(t, e.invW, px, n, py, f.subpixelBits, f.perspective, b0, b1, b2);
+        }
+    }
+    Vec3f* color = &fb.color[at];
+    uint8_t* overflow = &fb.overflow[at];
+    if constexpr (K == SurfaceShading::Kind::VertexColors) {
+        const Vec3* vc = e.vc;
+        if constexpr (kLanes)
+            vertexColorLanes<kMaxLanes>(b0, b1, b2, vc, n, color);
+        else
+            for (int k = 0; k < n; ++k)
+                color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
+        std::fill(overflow, overflow + n, uint8_t(0));
+    } else if constexpr (K == SurfaceShading::Kind::Custom) {
+        for (int k = 0; k < n; ++k) {
+            bool over = false;
+            color[k] = f.shading->custom(face, b0[k], b1[k], b2[k], &over);
+            overflow[k] = over ? 1 : 0;
+        }
+    } else {
+        std::fill(color, color + n, e.faceColor);
+        std::fill(overflow, overflow + n, uint8_t(0));
+    }
+    double* depth = &fb.depth[at];
+    const uint32_t* from = st.stored + (py - st.rect.y0) * kTile + (px - st.rect.x0);
+    if (!f.depthWrite) {
+        if (f.clear)
+            std::fill(depth, depth + n, 1.0);
+    } else if constexpr (kLanes) {
+        decodeDepthLanes<kMaxLanes>(f.format, from, n, f.reversedRange, f.decimalScale, depth);
+    } else {
+        switch (f.format) {
+        case DepthFormat::Unorm16:
+            for (int k = 0; k < n; ++k)
+                depth[k] = double(from[k]) / 65535.0;
+            break;
+        case DepthFormat::Unorm24:
+            for (int k = 0; k < n; ++k)
+                depth[k] = double(from[k]) / 16777215.0;
+            break;
+        case DepthFormat::Float32:
+            for (int k = 0; k < n; ++k)
+                depth[k] = double(std::bit_cast<float>(from[k]));
+            break;
+        case DepthFormat::Float32Reversed:
+            for (int k = 0; k < n; ++k)
+                depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
+            break;
+        case DepthFormat::Decimal:
+            for (int k = 0; k < n; ++k)
+                depth[k] = double(from[k]) / f.decimalScale;
+            break;
+        }
+        if (f.reversedRange)
+            for (int k = 0; k < n; ++k)
+                depth[k] = 1.0 - depth[k];
+    }
+    std::fill(&fb.primId[at], &fb.primId[at] + n, e.id);
+    if (f.gbuffer)
+        std::fill(&fb.triangle[at], &fb.triangle[at] + n, int32_t(face));
+}
+
 // Shades every pixel of row py of the tile that a fragment passed, once, with the winner's
 // weights, a run of pixels with the same winner at a time: what depends only on the winning
 // triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
 // run are computed together. With f.clear the pixels no fragment reached are cleared.
-// kLanes: the lane loops (AVX2) are inlined here; the body is compiled once per entry point
-// below, whose target attribute decides the code.
 template <SurfaceShading::Kind K, bool kLanes>
 [[gnu::always_inline]] inline uint64_t resolveRowBody(const FrameContext& f, const TileState& st,
                                                       int py, bool prefetch) {
-    constexpr bool kWeights =
-        K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     Framebuffer& fb = *f.fb;
     const Mesh& mesh = *f.mesh;
-    const bool ids = !mesh.faceIds.empty();
     const Vec4* pos = mesh.positions.data();
     const uint32_t* indices = mesh.indices.data();
     uint64_t shaded = 0;
     const Setup* last = nullptr;
     ResolveEntry* const cache = resolveCache();
     const ResolveEntry* e = nullptr; // last's
-    alignas(64) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
-    {
-        const int row = (py - st.rect.y0) * kTile - st.rect.x0;
-        const size_t rowIndex = fb.index(0, py);
-        const Setup* const* winner = st.winner + row;
-        const uint32_t* stored = st.stored + row;
-        if (K == SurfaceShading::Kind::VertexColors && prefetch) {
-            // Small triangles give a new winner every pixel or two, and each needs its setup,
-            // its indices, then its vertices: a chain of cache misses. Walking the row once
-            // per link first lets the misses of different winners overlap (where the setups
-            // fit in the cache, the walks cost more than they save).
-            const auto cached = [&](const Setup* t) {
-                const ResolveEntry& c = cache[resolveSlot(t)];
-                return c.key == t && c.frame == f.frame;
-            };
-            const Setup* seen = nullptr;
-            for (int px = st.rect.x0; px < st.rect.x1; ++px)
-                if (const Setup* t = winner[px]; t && t != seen) {
-                    if (!cached(t))
-                        __builtin_prefetch(&indices[3 * size_t(t->face)]);
-                    seen = t;
-                }
-            seen = nullptr;
-            for (int px = st.rect.x0; px < st.rect.x1; ++px)
-                if (const Setup* t = winner[px]; t && t != seen && !cached(t)) {
-                    const uint32_t* v = &indices[3 * size_t(t->face)];
-                    for (int k = 0; k < 3; ++k) {
-                        __builtin_prefetch(&mesh.colors[v[k]]);
-                        __builtin_prefetch(&pos[v[k]]);
-                    }
-                    seen = t;
-                }
-        }
-        for (int px = st.rect.x0; px < st.rect.x1;) {
-            const Setup* t = winner[px];
-            int end = px + 1;
-            while (end < st.rect.x1 && winner[end] == t)
-                ++end;
-            const int n = end - px;
-            if (!t) {
-                if (f.clear)
-                    clearRow(fb, py, px, end, f.background);
-                px = end;
-                continue;
+    const Setup* const* winner = st.winner + (py - st.rect.y0) * kTile - st.rect.x0;
+    if (K == SurfaceShading::Kind::VertexColors && prefetch) {
+        // Small triangles give a new winner every pixel or two, and each needs its setup, its
+        // indices, then its vertices: a chain of cache misses. Walking the row once per link
+        // first lets the misses of different winners overlap (where the setups fit in the
+        // cache, the walks cost more than they save).
+        const auto cached = [&](const Setup* t) {
+            const ResolveEntry& c = cache[resolveSlot(t)];
+            return c.key == t && c.frame == f.frame;
+        };
+        const Setup* seen = nullptr;
+        for (int px = st.rect.x0; px < st.rect.x1; ++px)
+            if (const Setup* t = winner[px]; t && t != seen) {
+                if (!cached(t))
+                    __builtin_prefetch(&indices[3 * size_t(t->face)]);
+                seen = t;
             }
-            shaded += uint64_t(n);
-            const size_t face = t->face;
-            if (t != last) {
-                last = t;
-                ResolveEntry& c = cache[resolveSlot(t)];
-                if (c.key != t || c.frame != f.frame) {
-                    c.key = t;
-                    c.frame = f.frame;
-                    const uint32_t* v = &indices[3 * face];
-                    c.id = ids ? int32_t(mesh.faceIds[face]) : int32_t(face);
-                    // Every field this kind reads is set: the entry may hold another
-                    // call's triangle of another kind.
-                    c.faceColor = K == SurfaceShading::Kind::FaceColors
-                                      ? Vec3f(mesh.faceColors[face])
-                                      : Vec3f(1.0f);
-                    if constexpr (K == SurfaceShading::Kind::VertexColors)
-                        for (int k = 0; k < 3; ++k)
-                            c.vc[k] = mesh.colors[v[k]];
-                    if constexpr (kWeights) {
-                        const Vec4 &p0 = pos[v[0]], &p1 = pos[v[1]], &p2 = pos[v[2]];
-                        c.unsnapped.set(p0.x, p0.y, p1.x, p1.y, p2.x, p2.y);
-                        if (f.perspective) {
-                            c.invWu[0] = 1.0 / p0.w;
-                            c.invWu[1] = 1.0 / p1.w;
-                            c.invWu[2] = 1.0 / p2.w;
-                            c.invW[0] = c.invWu[0];
-                            c.invW[1] = t->swapped ? c.invWu[2] : c.invWu[1];
-                            c.invW[2] = t->swapped ? c.invWu[1] : c.invWu[2];
-                        } else {
-                            for (int k = 0; k < 3; ++k)
-                                c.invW[k] = c.invWu[k] = 1.0;
-                        }
-                    }
+        seen = nullptr;
+        for (int px = st.rect.x0; px < st.rect.x1; ++px)
+            if (const Setup* t = winner[px]; t && t != seen && !cached(t)) {
+                const uint32_t* v = &indices[3 * size_t(t->face)];
+                for (int k = 0; k < 3; ++k) {
+                    __builtin_prefetch(&mesh.colors[v[k]]);
+                    __builtin_prefetch(&pos[v[k]]);
                 }
-                e = &c;
+                seen = t;
             }
-            const int32_t id = e->id;
-            const Vec3f faceColor = e->faceColor;
-            const UnsnappedWeights& unsnapped = e->unsnapped;
-            const double* invW = e->invW;
-            const double* invWu = e->invWu;
-            const Vec3* vc = e->vc;
-            if constexpr (kWeights) {
-                // The attributes follow the unsnapped triangle; the snapped one's weights
-                // only when the unsnapped triangle has no area.
-                if (unsnapped.usable()) {
-                    if constexpr (kLanes)
-                        unsnappedLanes<kMaxLanes>(unsnapped, invWu, px, n, py, f.perspective, b0,
-                                                  b1, b2);
-                    else
-                        runUnsnappedScalar(unsnapped, invWu, px, n, py, f.perspective, b0, b1, b2);
-                } else {
-                    bool done = false;
-                    if constexpr (kLanes)
-                        done = weightsLanes<kMaxLanes>(*t, invW, px, n, py, f.subpixelBits,
-                                                       f.perspective, b0, b1, b2);
-                    if (!done)
-                        runWeightsScalar(*t, invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
-                                         b2);
-                }
-            }
-            Vec3f* color = &fb.color[rowIndex + size_t(px)];
-            uint8_t* overflow = &fb.overflow[rowIndex + size_t(px)];
-            if constexpr (K == SurfaceShading::Kind::VertexColors) {
-                if constexpr (kLanes)
-                    vertexColorLanes<kMaxLanes>(b0, b1, b2, vc, n, color);
-                else
-                    for (int k = 0; k < n; ++k)
-                        color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
-                std::fill(overflow, overflow + n, uint8_t(0));
-            } else if constexpr (K == SurfaceShading::Kind::Custom) {
-                for (int k = 0; k < n; ++k) {
-                    bool over = false;
-                    color[k] = f.shading->custom(face, b0[k], b1[k], b2[k], &over);
-                    overflow[k] = over ? 1 : 0;
-                }
-            } else {
-                std::fill(color, color + n, faceColor);
-                std::fill(overflow, overflow + n, uint8_t(0));
-            }
-            double* depth = &fb.depth[rowIndex + size_t(px)];
-            const uint32_t* from = stored + px;
-            if (!f.depthWrite) {
-                if (f.clear)
-                    std::fill(depth, depth + n, 1.0);
-            } else if constexpr (kLanes) {
-                decodeDepthLanes<kMaxLanes>(f.format, from, n, f.reversedRange, f.decimalScale,
-                                            depth);
-            } else {
-                switch (f.format) {
-                case DepthFormat::Unorm16:
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = double(from[k]) / 65535.0;
-                    break;
-                case DepthFormat::Unorm24:
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = double(from[k]) / 16777215.0;
-                    break;
-                case DepthFormat::Float32:
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = double(std::bit_cast<float>(from[k]));
-                    break;
-                case DepthFormat::Float32Reversed:
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = 1.0 - double(std::bit_cast<float>(from[k]));
-                    break;
-                case DepthFormat::Decimal:
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = double(from[k]) / f.decimalScale;
-                    break;
-                }
-                if (f.reversedRange)
-                    for (int k = 0; k < n; ++k)
-                        depth[k] = 1.0 - depth[k];
-            }
-            std::fill(&fb.primId[rowIndex + size_t(px)], &fb.primId[rowIndex + size_t(px)] + n, id);
-            if (f.gbuffer)
-                std::fill(&fb.triangle[rowIndex + size_t(px)],
-                          &fb.triangle[rowIndex + size_t(px)] + n, int32_t(face));
+    }
+    for (int px = st.rect.x0; px < st.rect.x1;) {
+        const Setup* t = winner[px];
+        int end = px + 1;
+        while (end < st.rect.x1 && winner[end] == t)
+            ++end;
+        if (!t) {
+            if (f.clear)
+                clearRow(fb, py, px, end, f.background);
             px = end;
+            continue;
         }
+        shaded += uint64_t(end - px);
+        if (t != last) {
+            last = t;
+            e = &resolveEntry<K>(f, cache, t);
+        }
+        shadeRun<K, kLanes>(f, st, *t, *e, py, px, end - px);
+        px = end;
     }
     return shaded;
 }
@@ -1305,13 +1325,8 @@ void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
     constexpr size_t kRows = 64;
     const size_t rows = size_t(std::max(0, fb.height)), width = size_t(std::max(0, fb.width));
     runBands((rows + kRows - 1) / kRows, threads, [&](size_t band) {
-        const size_t i0 = band * kRows * width, i1 = std::min(rows, (band + 1) * kRows) * width;
-        std::fill(fb.color.begin() + i0, fb.color.begin() + i1, background);
-        std::fill(fb.depth.begin() + i0, fb.depth.begin() + i1, 1.0);
-        std::fill(fb.primId.begin() + i0, fb.primId.begin() + i1, -1);
-        std::fill(fb.overflow.begin() + i0, fb.overflow.begin() + i1, uint8_t(0));
-        if (!fb.triangle.empty())
-            std::fill(fb.triangle.begin() + i0, fb.triangle.begin() + i1, -1);
+        fb.clearPixels(band * kRows * width, std::min(rows, (band + 1) * kRows) * width,
+                       background);
     });
 }
 
