@@ -959,7 +959,7 @@ resolveEntry(const FrameContext& f, ResolveEntry* cache, const Setup* t) {
 template <SurfaceShading::Kind K, bool kLanes>
 [[gnu::always_inline]] inline void shadeRun(const FrameContext& f, const TileState& st,
                                             const Setup& t, const ResolveEntry& e, int py, int px,
-                                            int n) {
+                                            int n, bool overflowCleared) {
     constexpr bool kWeights =
         K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     Framebuffer& fb = *f.fb;
@@ -993,7 +993,8 @@ template <SurfaceShading::Kind K, bool kLanes>
         else
             for (int k = 0; k < n; ++k)
                 color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
-        std::fill(overflow, overflow + n, uint8_t(0));
+        if (!overflowCleared)
+            std::fill(overflow, overflow + n, uint8_t(0));
     } else if constexpr (K == SurfaceShading::Kind::Custom) {
         for (int k = 0; k < n; ++k) {
             bool over = false;
@@ -1002,7 +1003,8 @@ template <SurfaceShading::Kind K, bool kLanes>
         }
     } else {
         std::fill(color, color + n, e.faceColor);
-        std::fill(overflow, overflow + n, uint8_t(0));
+        if (!overflowCleared)
+            std::fill(overflow, overflow + n, uint8_t(0));
     }
     double* depth = &fb.depth[at];
     const uint32_t* from = st.stored + (py - st.rect.y0) * kTile + (px - st.rect.x0);
@@ -1086,6 +1088,11 @@ template <SurfaceShading::Kind K, bool kLanes>
                 seen = t;
             }
     }
+    // When the frame clears, every pixel of the row is written below; the kinds that never
+    // overflow then clear the row's flags in one call rather than one per run.
+    const bool overflowCleared = K != SurfaceShading::Kind::Custom && f.clear;
+    if (overflowCleared)
+        std::memset(&fb.overflow[fb.index(st.rect.x0, py)], 0, size_t(st.rect.width()));
     for (int px = st.rect.x0; px < st.rect.x1;) {
         const Setup* t = winner[px];
         int end = px + 1;
@@ -1102,7 +1109,7 @@ template <SurfaceShading::Kind K, bool kLanes>
             last = t;
             e = &resolveEntry<K>(f, cache, t);
         }
-        shadeRun<K, kLanes>(f, st, *t, *e, py, px, end - px);
+        shadeRun<K, kLanes>(f, st, *t, *e, py, px, end - px, overflowCleared);
         px = end;
     }
     return shaded;
