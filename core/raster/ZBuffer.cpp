@@ -1648,7 +1648,11 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             // Pixels outside the rect (partial tiles, padding) hold the nearest value, which is
             // never a block's farthest.
             const bool reversed = format == DepthFormat::Float32Reversed;
-            std::fill(std::begin(st.stored), std::end(st.stored), reversed ? ~0u : 0u);
+            const uint32_t nearest = reversed ? ~0u : 0u;
+            if (st.rect.width() == kTile && st.rect.height() == kTile)
+                std::fill(st.stored + kTile * kTile, std::end(st.stored), nearest); // padding
+            else
+                std::fill(std::begin(st.stored), std::end(st.stored), nearest);
             for (int py = st.rect.y0; py < st.rect.y1; ++py) {
                 const int row = (py - st.rect.y0) * kTile - st.rect.x0;
                 std::fill(st.winner + row + st.rect.x0, st.winner + row + st.rect.x1, nullptr);
@@ -1663,8 +1667,14 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                                               ? encodeDepth(format, 1.0 - depth[px], digits)
                                               : encodeDepth(format, depth[px], digits);
             }
+            // A frame that starts at the far plane has far as every block's farthest value
+            // (and, for a partial tile, the nearest value outside the rect, never the
+            // farthest: far when any of the block's pixels is inside).
+            const int blocksX = (st.rect.width() + 7) / 8, blocksY = (st.rect.height() + 7) / 8;
             for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b)
-                st.bound[b] = blockFarthest(blockOrigin(st, b), reversed);
+                st.bound[b] = startFar && b % (kTile / 8) < blocksX && b / (kTile / 8) < blocksY
+                                  ? far
+                                  : blockFarthest(blockOrigin(st, b), reversed);
             TileCounters c;
             for (size_t ci = 0; ci < chunkCount; ++ci) {
                 const Chunk& ch = chunks[ci];
