@@ -61,9 +61,27 @@ struct MeshBuilder {
     std::vector<uint32_t> indices, faceIds;
     std::vector<Vec3> faceNormals, faceColors;
     std::vector<uint32_t> faceMaterials;
+    // The input's arrays, null where empty: read through a SharedArray, each access would
+    // load its buffer's address again.
+    const Vec4* inPositions;
+    const Vec3 *inNormals, *inColors, *inShadePositions, *inShadeNormals;
+    const Vec2* inTexcoords;
+    const uint32_t* inFaceIds;
+    const Vec3 *inFaceNormals, *inFaceColors;
+    const uint32_t* inFaceMaterials;
+
+    template <class A> static const typename A::value_type* dataOrNull(const A& a) {
+        return a.empty() ? nullptr : a.data();
+    }
 
     MeshBuilder(const Mesh& input, Mesh& output)
-        : in(input), out(output), remap(input.vertexCount(), kUnassigned) {
+        : in(input), out(output), remap(input.vertexCount(), kUnassigned),
+          inPositions(input.positions.data()), inNormals(dataOrNull(input.normals)),
+          inColors(dataOrNull(input.colors)), inShadePositions(dataOrNull(input.shadePositions)),
+          inShadeNormals(dataOrNull(input.shadeNormals)), inTexcoords(dataOrNull(input.texcoords)),
+          inFaceIds(dataOrNull(input.faceIds)), inFaceNormals(dataOrNull(input.faceNormals)),
+          inFaceColors(dataOrNull(input.faceColors)),
+          inFaceMaterials(dataOrNull(input.faceMaterials)) {
         out = meshSettingsOf(in);
         // Room for the common case, most triangles kept whole: no regrowth and copying.
         const size_t nv = in.vertexCount(), nf = in.triangleCount();
@@ -90,17 +108,17 @@ struct MeshBuilder {
         if (remap[i] != kUnassigned)
             return remap[i];
         const auto index = uint32_t(positions.size());
-        positions.push_back(in.positions[i]);
-        if (!in.normals.empty())
-            normals.push_back(in.normals[i]);
-        if (!in.colors.empty())
-            colors.push_back(in.colors[i]);
-        if (!in.texcoords.empty())
-            texcoords.push_back(in.texcoords[i]);
-        if (!in.shadePositions.empty())
-            shadePositions.push_back(in.shadePositions[i]);
-        if (!in.shadeNormals.empty())
-            shadeNormals.push_back(in.shadeNormals[i]);
+        positions.push_back(inPositions[i]);
+        if (inNormals)
+            normals.push_back(inNormals[i]);
+        if (inColors)
+            colors.push_back(inColors[i]);
+        if (inTexcoords)
+            texcoords.push_back(inTexcoords[i]);
+        if (inShadePositions)
+            shadePositions.push_back(inShadePositions[i]);
+        if (inShadeNormals)
+            shadeNormals.push_back(inShadeNormals[i]);
         remap[i] = index;
         return index;
     }
@@ -129,13 +147,13 @@ struct MeshBuilder {
         indices.push_back(a); // push_back inlines; a range insert is a call per triangle
         indices.push_back(b);
         indices.push_back(c);
-        faceIds.push_back(in.faceIds.empty() ? uint32_t(face) : in.faceIds[face]);
-        if (!in.faceNormals.empty())
-            faceNormals.push_back(in.faceNormals[face]);
-        if (!in.faceColors.empty())
-            faceColors.push_back(in.faceColors[face]);
-        if (!in.faceMaterials.empty())
-            faceMaterials.push_back(in.faceMaterials[face]);
+        faceIds.push_back(inFaceIds ? inFaceIds[face] : uint32_t(face));
+        if (inFaceNormals)
+            faceNormals.push_back(inFaceNormals[face]);
+        if (inFaceColors)
+            faceColors.push_back(inFaceColors[face]);
+        if (inFaceMaterials)
+            faceMaterials.push_back(inFaceMaterials[face]);
     }
 
     void addPolygon(size_t face, const uint32_t tri[3], const ClippedPolygon& poly) {
@@ -208,9 +226,11 @@ Mesh clipMesh(const Mesh& in, const std::vector<unsigned>& codes, ClipCounters& 
     }
     // Otherwise vertices are renumbered in order of first use; unused ones are dropped.
     MeshBuilder builder(in, out);
+    const uint32_t* indices = in.indices.data();
+    const unsigned* code = codes.data();
     for (size_t f = 0; f < in.triangleCount(); ++f) {
-        const uint32_t tri[3] = {in.indices[3 * f], in.indices[3 * f + 1], in.indices[3 * f + 2]};
-        const unsigned c0 = codes[tri[0]], c1 = codes[tri[1]], c2 = codes[tri[2]];
+        const uint32_t tri[3] = {indices[3 * f], indices[3 * f + 1], indices[3 * f + 2]};
+        const unsigned c0 = code[tri[0]], c1 = code[tri[1]], c2 = code[tri[2]];
         if ((c0 | c1 | c2) == 0) {
             ++counters.triviallyAccepted;
             builder.addTriangle(f, builder.shareVertex(tri[0]), builder.shareVertex(tri[1]),
