@@ -311,15 +311,35 @@ struct TileState {
     uint32_t bound[(kTile / 8) * (kTile / 8)];
 };
 
-// The farthest stored value of the 8×8 block at `origin` (row pitch kTile).
-inline uint32_t blockFarthest(const uint32_t* origin, bool reversed) {
-    uint32_t far = origin[0];
-    for (int y = 0; y < 8; ++y)
-        for (int x = 0; x < 8; ++x) {
-            const uint32_t v = origin[y * kTile + x];
-            far = reversed ? std::min(far, v) : std::max(far, v);
-        }
-    return far;
+// The farthest stored value of the 8×8 block at `origin` (row pitch kTile): the block's eight
+// rows are combined as 8-lane vectors, then the lanes are folded in three steps (with AVX2,
+// where the scan inlines it, a row is one register; a chain of 64 scalar steps was a tenth
+// of the scan of small triangles).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi" // internal and inlined: no vector crosses an ABI
+template <bool kReversed>
+[[gnu::always_inline]] inline uint32_t farthestOf8x8(const uint32_t* origin) {
+    typedef uint32_t U __attribute__((vector_size(32)));
+    const auto farther = [](U a, U b) {
+        const U aWins = kReversed ? U(a < b) : U(a > b);
+        return (a & aWins) | (b & ~aWins);
+    };
+    U m;
+    std::memcpy(&m, origin, sizeof m);
+    for (int y = 1; y < 8; ++y) {
+        U row;
+        std::memcpy(&row, origin + y * kTile, sizeof row);
+        m = farther(m, row);
+    }
+    m = farther(m, __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3));
+    m = farther(m, __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5));
+    m = farther(m, __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6));
+    return m[0];
+}
+#pragma GCC diagnostic pop
+
+[[gnu::always_inline]] inline uint32_t blockFarthest(const uint32_t* origin, bool reversed) {
+    return reversed ? farthestOf8x8<true>(origin) : farthestOf8x8<false>(origin);
 }
 
 inline uint32_t* blockOrigin(TileState& st, int b) {
