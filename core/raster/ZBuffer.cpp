@@ -320,9 +320,11 @@ struct TileState {
 template <bool kReversed>
 [[gnu::always_inline]] inline uint32_t farthestOf8x8(const uint32_t* origin) {
     typedef uint32_t U __attribute__((vector_size(32)));
-    const auto farther = [](U a, U b) {
-        const U aWins = kReversed ? U(a < b) : U(a > b);
-        return (a & aWins) | (b & ~aWins);
+    const auto farther = [](U a, U b) { // vpminud / vpmaxud
+        if constexpr (kReversed)
+            return a < b ? a : b;
+        else
+            return a > b ? a : b;
     };
     U m;
     std::memcpy(&m, origin, sizeof m);
