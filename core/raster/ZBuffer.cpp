@@ -444,26 +444,52 @@ template <class L> [[gnu::always_inline]] inline uint64_t sumLanes(L v) {
     return uint64_t(sum);
 }
 
+// The scan's depth test in doubles, so that its masks stay 64-bit lanes like the edge
+// functions' (converting masks between 64- and 32-bit lanes was a fifth of the lane loop).
+// Every stored value is exact in a double: the unorm formats' integers (below 2^24) and the
+// float formats' floats, whose order for the non-negative values stored is that of their
+// bits. So the comparisons give what the integer test gives. storedLanes: the values of raw
+// stored lanes; encodedLanes: encodeInRange's value, as a double; packLanes: back to stored
+// bits.
 template <int W, DepthFormat F>
-[[gnu::always_inline]] inline typename Lanes<W>::I encodeLanes(typename Lanes<W>::D d) {
+[[gnu::always_inline]] inline typename Lanes<W>::D storedLanes(typename Lanes<W>::I raw) {
+    using X = Lanes<W>;
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
+        return __builtin_convertvector(raw, typename X::D);
+    else
+        return __builtin_convertvector((typename X::F)raw, typename X::D);
+}
+
+template <int W, DepthFormat F>
+[[gnu::always_inline]] inline typename Lanes<W>::D encodedLanes(typename Lanes<W>::D d) {
     using X = Lanes<W>; // d ∈ [0,1] in every lane
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
         const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
         const typename X::D v = d * k;
-        const typename X::I t = __builtin_convertvector(v, typename X::I); // truncation: v ≥ 0
-        const typename X::D frac = v - __builtin_convertvector(t, typename X::D);
-        // round half away from zero
-        return t - __builtin_convertvector(frac >= 0.5, typename X::I);
+        // Truncation (v ≥ 0), then half away from zero: encodeInRange's roundHalfAway.
+        const typename X::D t =
+            __builtin_convertvector(__builtin_convertvector(v, typename X::I), typename X::D);
+        return t + selectOrZero(v - t >= 0.5, typename X::D{} + 1.0);
     } else if constexpr (F == DepthFormat::Float32) {
-        return (typename X::I) __builtin_convertvector(d + 0.0, typename X::F);
+        return __builtin_convertvector(__builtin_convertvector(d + 0.0, typename X::F),
+                                       typename X::D);
     } else {
-        return (typename X::I) __builtin_convertvector(1.0 - d, typename X::F);
+        return __builtin_convertvector(__builtin_convertvector(1.0 - d, typename X::F),
+                                       typename X::D);
     }
 }
 
-template <DepthFormat F, DepthCompare C, class I>
-[[gnu::always_inline]] inline I passesLanes(I incoming, I stored) {
-    // stored values are below 2^31: signed is fine
+template <int W, DepthFormat F>
+[[gnu::always_inline]] inline typename Lanes<W>::I packLanes(typename Lanes<W>::D v) {
+    using X = Lanes<W>; // exact: v is one of the values above
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
+        return __builtin_convertvector(v, typename X::I);
+    else
+        return (typename X::I) __builtin_convertvector(v, typename X::F);
+}
+
+template <DepthFormat F, DepthCompare C, class D>
+[[gnu::always_inline]] inline auto passesLanes(D incoming, D stored) {
     if constexpr (F == DepthFormat::Float32Reversed)
         return C == DepthCompare::Less ? incoming > stored : incoming >= stored;
     else
@@ -614,13 +640,13 @@ template <int W, DepthFormat F, DepthCompare C>
                     clipped -= valid & ~inRange;
                     I old;
                     std::memcpy(&old, stored + px, sizeof old);
-                    const I incoming = encodeLanes<W, F>(selectOrZero(inRange, depth));
-                    const L pass =
-                        inRange & __builtin_convertvector(passesLanes<F, C>(incoming, old), L);
+                    const D oldValue = storedLanes<W, F>(old);
+                    const D incoming = encodedLanes<W, F>(selectOrZero(inRange, depth));
+                    const L pass = inRange & passesLanes<F, C>(incoming, oldValue);
                     if (anyLane(pass)) {
                         if (st.depthWrite) {
-                            const I pass32 = __builtin_convertvector(pass, I);
-                            const I next = (incoming & pass32) | (old & ~pass32);
+                            const I next =
+                                packLanes<W, F>((D)(((L)incoming & pass) | ((L)oldValue & ~pass)));
                             std::memcpy(stored + px, &next, sizeof next);
                         }
                         L who;
