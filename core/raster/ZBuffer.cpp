@@ -531,8 +531,8 @@ template <int W, DepthFormat F, DepthCompare C>
     const int64_t cy0 = int64_t(r.y0) * step + half;
     int64_t e[3], dEy[3], dEx[3];
     D lane[3], bias[3], stepW[3];
-    // 1 / dEx: each row's span ends are estimated with a product (a division per edge and
-    // row was a fifth of the scan of large triangles), then stepped to the exact ends on the
+    // 1 / dEx: each row's span ends are estimated with a product (with a division per edge
+    // and row the soup's kernel took a tenth longer), then stepped to the exact ends on the
     // integers, as before.
     double dExd[3], invDx[3];
     for (int i = 0; i < 3; ++i) {
