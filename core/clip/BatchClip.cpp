@@ -130,16 +130,16 @@ struct MeshBuilder {
         };
         const auto index = uint32_t(positions.size());
         positions.push_back(position);
-        if (!in.normals.empty())
-            normals.push_back(mix(in.normals));
-        if (!in.colors.empty())
-            colors.push_back(mix(in.colors));
-        if (!in.texcoords.empty())
-            texcoords.push_back(mix(in.texcoords));
-        if (!in.shadePositions.empty())
-            shadePositions.push_back(mix(in.shadePositions));
-        if (!in.shadeNormals.empty())
-            shadeNormals.push_back(mix(in.shadeNormals));
+        if (inNormals)
+            normals.push_back(mix(inNormals));
+        if (inColors)
+            colors.push_back(mix(inColors));
+        if (inTexcoords)
+            texcoords.push_back(mix(inTexcoords));
+        if (inShadePositions)
+            shadePositions.push_back(mix(inShadePositions));
+        if (inShadeNormals)
+            shadeNormals.push_back(mix(inShadeNormals));
         return index;
     }
 
