@@ -111,6 +111,16 @@ struct Setup {
     bool swapped;
 };
 
+// How many triangles ahead a tile's loop fetches setups, and the fetch of every cache line
+// of one (a Setup spans two or three).
+constexpr size_t kSetupsAhead = 8;
+inline void prefetchSetup(const Setup* t) {
+    const char* p = reinterpret_cast<const char*>(t);
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + sizeof(Setup) - 1);
+}
+
 // llround for |v| < 2^63 without a libm call: truncate, then step away from zero when the
 // dropped fraction (exact: v − trunc(v) has no rounding error) is at least ½.
 inline int64_t roundHalfAway(double v) {
@@ -1727,8 +1737,13 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             for (size_t ci = 0; ci < chunkCount; ++ci) {
                 const Chunk& ch = chunks[ci];
                 const Setup* setups = ch.setups.data();
-                for (uint32_t k : ch.bins[ti]) {
-                    const Setup& t = setups[k];
+                const std::vector<uint32_t>& bin = ch.bins[ti];
+                for (size_t j = 0; j < bin.size(); ++j) {
+                    // A tile's setups lie apart in the chunk's array, a cache miss each (a
+                    // tenth of the soup's frame, waiting): fetched a few triangles ahead.
+                    if (j + kSetupsAhead < bin.size())
+                        prefetchSetup(&setups[bin[j + kSetupsAhead]]);
+                    const Setup& t = setups[bin[j]];
                     const PixelRect r = t.bounds.intersect(st.rect);
                     // Offset triangles take the per-pixel loop (the span loop's block reject
                     // bounds the depth by the vertices').
