@@ -523,67 +523,67 @@ inline bool lanesExact(const Setup& t, const PixelRect& r, int64_t step, int64_t
     return true;
 }
 
-// Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
-// (a division estimate, then exact integer steps to the first and last covered centre), so
-// only covered pixels are visited and counted. With the block reject below, a span's part in
-// an 8×8 block where no fragment of the triangle can pass is only counted.
-template <int W, DepthFormat F, DepthCompare C>
-[[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r,
-                                                            int s, TileState& st, TileCounters& c) {
-    using D = typename Lanes<W>::D;
-    using L = typename Lanes<W>::L;
-    using I = typename Lanes<W>::I;
-    const int64_t step = int64_t(1) << (s + 1);
-    const int64_t half = int64_t(1) << s;
-    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half, W))
-        return scanInTile<int64_t, F, C>(t, r, s, st, c);
-    const int64_t cx0 = int64_t(r.x0) * step + half;
-    const int64_t cy0 = int64_t(r.y0) * step + half;
-    int64_t e[3], dEy[3], dEx[3];
-    D lane[3], bias[3], stepW[3];
-    // 1 / dEx: each row's span ends are estimated with a product (with a division per edge
-    // and row the soup's kernel took a tenth longer), then stepped to the exact ends on the
-    // integers, as before.
-    double dExd[3], invDx[3];
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        const int64_t bi = detail::ownsEdge(st.fillRule, dx, dy) ? 0 : 1;
-        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi; // inside ⇔ ≥ 0
-        dEy[i] = dx * step;
-        dEx[i] = -dy * step;
-        dExd[i] = double(dEx[i]);
-        invDx[i] = dEx[i] != 0 ? 1.0 / dExd[i] : 0.0;
-        lane[i] = Lanes<W>::index * dExd[i]; // exact: integers below 2^51
-        bias[i] = D{} + double(bi);
-        stepW[i] = D{} + double(W) * dExd[i];
+// A row's covered pixels k = px − x0, [kLo, kHi), from its three edge functions w (with the
+// bias, inside ⇔ w ≥ 0) and their steps dEx along the row. Two ways, giving the same ends:
+// - edges: edge by edge, the quotient estimated by a product with 1 / dEx (with a division
+//   per edge and row the soup's kernel took a tenth longer), then stepped to the exact end on
+//   the integers;
+// - lanes: the three edges at once, one lane each (the fourth bounds nothing), without a
+//   branch. With f = ⌊w / |dEx|⌋, a rising edge's (dEx > 0) first covered k is −f and a
+//   falling edge's last is f. The estimate w·(1/|dEx|) is within one of the quotient wherever
+//   the clamp to the lane's range does not decide, and one exact step each way gives f:
+//   w + k·dEx is an integer below 2^51 here (lanesExact), which double holds.
+// The soup's triangles, mostly rejected by blocks after their ends are known, took 10 % less
+// time with the lanes; the grid's, a few rows each, 3 % more: the lanes' chain of dependent
+// operations comes before each row's pixels, where the branches are predicted past.
+constexpr int kLaneEndsMinRows = 8;
+struct RowEnds {
+    using V = typename Lanes<4>::D;
+    using M = typename Lanes<4>::L;
+    V first, step;                  ///< the edge functions at the first row, and a row's step
+    V q, invAbs, fMin, fMax;        ///< −|dEx|, 1 / |dEx| (0 where dEx = 0), f's range
+    M rising, falling, flat;        ///< per lane: dEx > 0, < 0, = 0
+    V widthV;
+    int64_t dEx[3], dEy[3], width;
+    double invDx[3];
+
+    RF_TARGET_AVX2 RowEnds(const int64_t e[3], const int64_t dx[3], const int64_t dy[3],
+                           int64_t w)
+        : width(w) {
+        for (int i = 0; i < 3; ++i) {
+            dEx[i] = dx[i];
+            dEy[i] = dy[i];
+            invDx[i] = dx[i] != 0 ? 1.0 / double(dx[i]) : 0.0;
+        }
+        // Each vector is built from its scalars at once: lanes written one by one cost a
+        // store-forwarding stall each, per triangle.
+        first = V{double(e[0]), double(e[1]), double(e[2]), 0.0};
+        step = V{double(dy[0]), double(dy[1]), double(dy[2]), 0.0};
+        const V dv = {double(dx[0]), double(dx[1]), double(dx[2]), 0.0};
+        rising = dv > 0.0;
+        falling = dv < 0.0;
+        flat = ~(rising | falling);
+        q = (V)((M)dv | (M)V{-0.0, -0.0, -0.0, -0.0}); // the sign bit set
+        invAbs = selectOrZero(~flat, -1.0 / q);
+        widthV = V{} + double(w);
+        // k in [0, width + 1] for a rising edge, [−1, width] for a falling one.
+        fMin = (V)(((M)(V{} - (widthV + 1.0)) & rising) | ((M)(V{} - 1.0) & ~rising));
+        fMax = selectOrZero(~rising, widthV);
     }
-    const double invArea = t.invArea;
-    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
-    const int tx = st.rect.x0, ty = st.rect.y0;
-    const int64_t width = r.width();
-    const L self = L{} + int64_t(reinterpret_cast<intptr_t>(&t));
-    // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
-    // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
-    // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
-    // even zLo fails against a block's bound, every fragment there fails.
-    const double zMin = std::min({z0, z1, z2}), zMax = std::max({z0, z1, z2});
-    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
-    const double zLo = zMin - tol, zHi = zMax + tol;
-    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
-    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
-    const auto rejects = [lo](uint32_t far) {
-        if constexpr (F == DepthFormat::Float32Reversed)
-            return C == DepthCompare::Less ? lo <= far : lo < far;
-        else
-            return C == DepthCompare::Less ? lo >= far : lo > far;
-    };
-    uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
-    uint64_t fragments = 0;
-    L clipped = {}, passed = {}, over = {};
-    for (int py = r.y0; py < r.y1; ++py) {
-        // Covered k = px − x0 of this row: [kLo, kHi).
-        int64_t kLo = 0, kHi = width;
+
+    [[gnu::always_inline]] RF_TARGET_AVX2 void lanes(V ew, int64_t& kLo, int64_t& kHi) const {
+        const V one = V{} + 1.0;
+        V f = _mm256_min_pd(_mm256_max_pd(_mm256_floor_pd(ew * invAbs), fMin), fMax);
+        f = f + selectOrZero((f < fMax) & (ew + (f + 1.0) * q >= 0.0), one) -
+            selectOrZero((f > fMin) & (ew + f * q < 0.0), one);
+        const M flatOut = flat & (ew < 0.0);
+        const V los = selectOrZero(rising, -f);
+        const V his = (V)(((M)(f + 1.0) & falling) | ((M)widthV & ~falling & ~flatOut));
+        kLo = int64_t(std::max({los[0], los[1], los[2]}));
+        kHi = int64_t(std::min({his[0], his[1], his[2]}));
+    }
+
+    [[gnu::always_inline]] void edges(const int64_t e[3], int64_t& kLo, int64_t& kHi) const {
         for (int i = 0; i < 3 && kLo < kHi; ++i) {
             const int64_t w = e[i], d = dEx[i];
             if (d == 0) {
@@ -613,10 +613,80 @@ template <int W, DepthFormat F, DepthCompare C>
                 }
             }
         }
+    }
+};
+
+// Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
+// (RowEnds), so only covered pixels are visited and counted. With the block reject below, a span's part in
+// an 8×8 block where no fragment of the triangle can pass is only counted.
+template <int W, DepthFormat F, DepthCompare C>
+[[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r,
+                                                            int s, TileState& st, TileCounters& c) {
+    using D = typename Lanes<W>::D;
+    using L = typename Lanes<W>::L;
+    using I = typename Lanes<W>::I;
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    if (r.width() < kVecMinWidth || !lanesExact(t, r, step, half, W))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int64_t cx0 = int64_t(r.x0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    int64_t e[3], dEy[3], dEx[3];
+    D lane[3], bias[3], stepW[3];
+    double dExd[3];
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        const int64_t bi = detail::ownsEdge(st.fillRule, dx, dy) ? 0 : 1;
+        e[i] = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]) - bi; // inside ⇔ ≥ 0
+        dEy[i] = dx * step;
+        dEx[i] = -dy * step;
+        dExd[i] = double(dEx[i]);
+        lane[i] = Lanes<W>::index * dExd[i]; // exact: integers below 2^51
+        bias[i] = D{} + double(bi);
+        stepW[i] = D{} + double(W) * dExd[i];
+    }
+    const double invArea = t.invArea;
+    const double z0 = t.z[0], z1 = t.z[1], z2 = t.z[2];
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    const int64_t width = r.width();
+    const L self = L{} + int64_t(reinterpret_cast<intptr_t>(&t));
+    // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
+    // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
+    // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
+    // even zLo fails against a block's bound, every fragment there fails.
+    const double zMin = std::min({z0, z1, z2}), zMax = std::max({z0, z1, z2});
+    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
+    const double zLo = zMin - tol, zHi = zMax + tol;
+    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
+    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
+    const auto rejects = [lo](uint32_t far) {
+        if constexpr (F == DepthFormat::Float32Reversed)
+            return C == DepthCompare::Less ? lo <= far : lo < far;
+        else
+            return C == DepthCompare::Less ? lo >= far : lo > far;
+    };
+    uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
+    uint64_t fragments = 0;
+    L clipped = {}, passed = {}, over = {};
+    // Short triangles find their rows' ends edge by edge, taller ones with the three edges in
+    // lanes (see RowEnds).
+    const bool laneEnds = r.height() >= kLaneEndsMinRows;
+    const RowEnds ends(e, dEx, dEy, width);
+    typename Lanes<4>::D ew = ends.first;
+    for (int py = r.y0; py < r.y1; ++py, ew += ends.step) {
+        // Covered k = px − x0 of this row: [kLo, kHi).
+        int64_t kLo = 0, kHi = width;
+        if (laneEnds)
+            ends.lanes(ew, kLo, kHi);
+        else
+            ends.edges(e, kLo, kHi);
+        e[0] += dEy[0];
+        e[1] += dEy[1];
+        e[2] += dEy[2];
         if (kLo < kHi) {
             fragments += uint64_t(kHi - kLo);
-            const D row0 = double(e[0]) + lane[0], row1 = double(e[1]) + lane[1],
-                    row2 = double(e[2]) + lane[2];
+            const D row0 = ew[0] + lane[0], row1 = ew[1] + lane[1], row2 = ew[2] + lane[2];
             uint32_t* stored = st.stored + (py - ty) * kTile - tx;
             const Setup** winner = st.winner + (py - ty) * kTile - tx;
             const int blockRow = ((py - ty) >> 3) * (kTile / 8);
@@ -674,9 +744,6 @@ template <int W, DepthFormat F, DepthCompare C>
                 sx = segEnd;
             }
         }
-        e[0] += dEy[0];
-        e[1] += dEy[1];
-        e[2] += dEy[2];
     }
     // Bounds of blocks where fragments passed (all of them after an unblocked span).
     for (; dirty; dirty &= dirty - 1) {
