@@ -540,15 +540,14 @@ constexpr int kLaneEndsMinRows = 8;
 struct RowEnds {
     using V = typename Lanes<4>::D;
     using M = typename Lanes<4>::L;
-    V first, step;                  ///< the edge functions at the first row, and a row's step
-    V q, invAbs, fMin, fMax;        ///< −|dEx|, 1 / |dEx| (0 where dEx = 0), f's range
-    M rising, falling, flat;        ///< per lane: dEx > 0, < 0, = 0
+    V first, step;           ///< the edge functions at the first row, and a row's step
+    V q, invAbs, fMin, fMax; ///< −|dEx|, 1 / |dEx| (0 where dEx = 0), f's range
+    M rising, falling, flat; ///< per lane: dEx > 0, < 0, = 0
     V widthV;
     int64_t dEx[3], dEy[3], width;
     double invDx[3];
 
-    RF_TARGET_AVX2 RowEnds(const int64_t e[3], const int64_t dx[3], const int64_t dy[3],
-                           int64_t w)
+    RF_TARGET_AVX2 RowEnds(const int64_t e[3], const int64_t dx[3], const int64_t dy[3], int64_t w)
         : width(w) {
         for (int i = 0; i < 3; ++i) {
             dEx[i] = dx[i];
@@ -617,8 +616,8 @@ struct RowEnds {
 };
 
 // Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
-// (RowEnds), so only covered pixels are visited and counted. With the block reject below, a span's part in
-// an 8×8 block where no fragment of the triangle can pass is only counted.
+// (RowEnds), so only covered pixels are visited and counted. With the block reject below, a span's
+// part in an 8×8 block where no fragment of the triangle can pass is only counted.
 template <int W, DepthFormat F, DepthCompare C>
 [[gnu::always_inline]] RF_TARGET_AVX2 inline void scanSpans(const Setup& t, const PixelRect& r,
                                                             int s, TileState& st, TileCounters& c) {
