@@ -690,13 +690,22 @@ template <int W, DepthFormat F, DepthCompare C>
             const Setup** winner = st.winner + (py - ty) * kTile - tx;
             const int blockRow = ((py - ty) >> 3) * (kTile / 8);
             const int spanEnd = r.x0 + int(kHi);
+            // The span is drawn in segments of consecutive blocks that the block reject lets
+            // through (the whole span without it); the lanes run on across the blocks of a
+            // segment (a segment per block cost a fifth more on large triangles).
+            const auto blockEnd = [tx, spanEnd](int x) {
+                return std::min(spanEnd, tx + (((x - tx) >> 3) + 1) * 8);
+            };
             for (int sx = r.x0 + int(kLo); sx < spanEnd;) {
-                const int bx = (sx - tx) >> 3;
-                const int segEnd = blockReject ? std::min(spanEnd, tx + (bx + 1) * 8) : spanEnd;
-                const int b = blockRow + bx;
-                if (blockReject && rejects(st.bound[b])) {
-                    sx = segEnd;
-                    continue;
+                int segEnd = spanEnd;
+                if (blockReject) {
+                    if (rejects(st.bound[blockRow + ((sx - tx) >> 3)])) {
+                        sx = blockEnd(sx);
+                        continue;
+                    }
+                    segEnd = blockEnd(sx);
+                    while (segEnd < spanEnd && !rejects(st.bound[blockRow + ((segEnd - tx) >> 3)]))
+                        segEnd = blockEnd(segEnd);
                 }
                 // E + bias at sx: the row's start plus (sx − x0)·dEx, then W·dEx a step. All
                 // are integers below 2^51 (lanesExact), so every sum is exact: the same
@@ -734,13 +743,17 @@ template <int W, DepthFormat F, DepthCompare C>
                         over -= pass & (who != 0);
                         const L nextWho = (self & pass) | (who & ~pass);
                         std::memcpy(winner + px, &nextWho, sizeof nextWho);
+                        // The blocks of the group's first and last pixel (one or two).
+                        const int last = std::min(px + W, segEnd) - 1;
                         if (blockReject)
-                            dirty |= uint64_t(1) << b;
+                            dirty |= (uint64_t(1) << (blockRow + ((px - tx) >> 3))) |
+                                     (uint64_t(1) << (blockRow + ((last - tx) >> 3)));
                         else
                             dirty = ~uint64_t(0);
                     }
                 }
-                sx = segEnd;
+                // A segment ends at the span's end or at a block the reject skips.
+                sx = segEnd < spanEnd ? blockEnd(segEnd) : segEnd;
             }
         }
     }
