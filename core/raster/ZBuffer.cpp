@@ -692,7 +692,7 @@ template <int W, DepthFormat F, DepthCompare C>
             const int spanEnd = r.x0 + int(kHi);
             // The span is drawn in segments of consecutive blocks that the block reject lets
             // through (the whole span without it); the lanes run on across the blocks of a
-            // segment (a segment per block cost a fifth more on large triangles).
+            // segment (a segment per block: the level-4 sphere took 2 % longer).
             const auto blockEnd = [tx, spanEnd](int x) {
                 return std::min(spanEnd, tx + (((x - tx) >> 3) + 1) * 8);
             };
