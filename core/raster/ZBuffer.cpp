@@ -1207,11 +1207,15 @@ template <SurfaceShading::Kind K, bool kLanes>
             const ResolveEntry& c = cache[resolveSlot(t)];
             return c.key == t && c.frame == f.frame;
         };
+        const uint32_t* faceIds = mesh.faceIds.empty() ? nullptr : mesh.faceIds.data();
         const Setup* seen = nullptr;
         for (int px = st.rect.x0; px < st.rect.x1; ++px)
             if (const Setup* t = winner[px]; t && t != seen) {
-                if (!cached(t))
+                if (!cached(t)) {
                     __builtin_prefetch(&indices[3 * size_t(t->face)]);
+                    if (faceIds)
+                        __builtin_prefetch(&faceIds[t->face]);
+                }
                 seen = t;
             }
         seen = nullptr;
