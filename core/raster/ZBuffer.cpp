@@ -461,41 +461,45 @@ template <class L> [[gnu::always_inline]] inline uint64_t sumLanes(L v) {
 // bits. So the comparisons give what the integer test gives. storedLanes: the values of raw
 // stored lanes; encodedLanes: encodeInRange's value, as a double; packLanes: back to stored
 // bits.
+// The conversions are single AVX instructions (vcvtdq2pd, vcvtps2pd, vroundpd, vcvtpd2ps):
+// GCC 12 splits __builtin_convertvector between 32-bit and 64-bit lanes into two halves and
+// a shuffle, a tenth of the lane loop's instructions.
 template <int W, DepthFormat F>
-[[gnu::always_inline]] inline typename Lanes<W>::D storedLanes(typename Lanes<W>::I raw) {
-    using X = Lanes<W>;
+[[gnu::always_inline]] RF_TARGET_AVX2 inline typename Lanes<W>::D
+storedLanes(typename Lanes<W>::I raw) {
+    static_assert(W == 4);
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
-        return __builtin_convertvector(raw, typename X::D);
+        return typename Lanes<W>::D(_mm256_cvtepi32_pd(__m128i(raw)));
     else
-        return __builtin_convertvector((typename X::F)raw, typename X::D);
+        return typename Lanes<W>::D(_mm256_cvtps_pd(__m128(raw)));
 }
 
 template <int W, DepthFormat F>
-[[gnu::always_inline]] inline typename Lanes<W>::D encodedLanes(typename Lanes<W>::D d) {
+[[gnu::always_inline]] RF_TARGET_AVX2 inline typename Lanes<W>::D
+encodedLanes(typename Lanes<W>::D d) {
     using X = Lanes<W>; // d ∈ [0,1] in every lane
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
         const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
         const typename X::D v = d * k;
         // Truncation (v ≥ 0), then half away from zero: encodeInRange's roundHalfAway.
         const typename X::D t =
-            __builtin_convertvector(__builtin_convertvector(v, typename X::I), typename X::D);
+            typename X::D(_mm256_round_pd(__m256d(v), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
         return t + selectOrZero(v - t >= 0.5, typename X::D{} + 1.0);
     } else if constexpr (F == DepthFormat::Float32) {
-        return __builtin_convertvector(__builtin_convertvector(d + 0.0, typename X::F),
-                                       typename X::D);
+        return typename X::D(_mm256_cvtps_pd(_mm256_cvtpd_ps(__m256d(d + 0.0))));
     } else {
-        return __builtin_convertvector(__builtin_convertvector(1.0 - d, typename X::F),
-                                       typename X::D);
+        return typename X::D(_mm256_cvtps_pd(_mm256_cvtpd_ps(__m256d(1.0 - d))));
     }
 }
 
 template <int W, DepthFormat F>
-[[gnu::always_inline]] inline typename Lanes<W>::I packLanes(typename Lanes<W>::D v) {
+[[gnu::always_inline]] RF_TARGET_AVX2 inline typename Lanes<W>::I
+packLanes(typename Lanes<W>::D v) {
     using X = Lanes<W>; // exact: v is one of the values above
     if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
-        return __builtin_convertvector(v, typename X::I);
+        return typename X::I(_mm256_cvttpd_epi32(__m256d(v)));
     else
-        return (typename X::I) __builtin_convertvector(v, typename X::F);
+        return typename X::I(_mm_castps_si128(_mm256_cvtpd_ps(__m256d(v))));
 }
 
 template <DepthFormat F, DepthCompare C, class D>
