@@ -141,6 +141,12 @@ struct V8x3 {
     v.z /= len;
 }
 
+// clampColor's channel clamp, per lane.
+[[gnu::always_inline]] RF_LANES_TARGET inline V8f clamp01(V8f x) {
+    const V8f one = V8f{} + 1.0f;
+    return (x > one) ? one : ((x >= 0.0f) ? x : V8f{});
+}
+
 // Lights vertices [v0, v0 + 8) of `in` (every one with material 0, kd per vertex when
 // vertexKd), into dst as finish() leaves them.
 RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, const Vec3* vertexKd,
@@ -226,22 +232,30 @@ RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, cons
         color.y = lit ? color.y + sy * s : color.y;
         color.z = lit ? color.z + sz * s : color.z;
     }
+    // finish() in lanes: a float channel converts to double exactly, so its tests against 1
+    // and 0 and its clamp are finish's on the double (NaN fails both tests and gives 0).
+    const V8f oneF = V8f{} + 1.0f;
+    const V8i over = (color.x > oneF) | (color.y > oneF) | (color.z > oneF);
+    const V8x3 shown =
+        clamp ? V8x3{clamp01(color.x), clamp01(color.y), clamp01(color.z)} : color;
     for (int j = 0; j < kLightLanes; ++j) {
         const size_t v = v0 + size_t(j);
-        Vec3 lit;
         if (slow[j]) {
             Material m = material;
             if (vertexKd)
                 m.kd = vertexKd[v];
-            lit = evaluate<float>(m, lights, xyz(in.positions[v]), in.normals[v], eye, model,
-                                  &counters);
-        } else {
-            lit = Vec3(V3<float>(color.x[j], color.y[j], color.z[j]));
-            ++counters.evaluations;
-            counters.diffuseTerms += diffuseTerms[j] ? uint64_t(diffuseTerms[j]) : 0;
-            counters.specularTerms += specularTerms[j] ? uint64_t(specularTerms[j]) : 0;
+            const Vec3 lit = evaluate<float>(m, lights, xyz(in.positions[v]), in.normals[v], eye,
+                                             model, &counters);
+            dst[v] = finish(lit, clamp, markOverflow, &counters, nullptr);
+            continue;
         }
-        dst[v] = finish(lit, clamp, markOverflow, &counters, nullptr);
+        ++counters.evaluations;
+        counters.diffuseTerms += diffuseTerms[j] ? uint64_t(diffuseTerms[j]) : 0;
+        counters.specularTerms += specularTerms[j] ? uint64_t(specularTerms[j]) : 0;
+        counters.overflows += over[j] ? 1 : 0;
+        dst[v] = over[j] && markOverflow
+                     ? kOverflowColor
+                     : Vec3(double(shown.x[j]), double(shown.y[j]), double(shown.z[j]));
     }
 }
 

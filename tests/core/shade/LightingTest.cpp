@@ -399,7 +399,7 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     lights.ambient = Vec3(0.1, 0.15, 0.2);
     Light point;
     point.position = Vec3(1.0, 2.0, 3.0);
-    point.intensity = Vec3(0.9, 0.8, 0.7);
+    point.intensity = Vec3(1.9, 0.8, 1.6); // bright enough that some colours exceed 1
     Light sun;
     sun.type = LightType::Directional;
     sun.direction = glm::normalize(eye - p50); // shines along V: L = −V at vertex 50
@@ -408,7 +408,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     for (const double q : {32.0, 0.0, 7.5})
         for (const ReflectionModel model : {ReflectionModel::Blinn, ReflectionModel::Phong})
             for (const bool vertexKd : {true, false})
-                for (const bool clamp : {true, false}) {
+                for (const auto& [clamp, mark] : {std::pair{true, false}, std::pair{false, false},
+                                                 std::pair{true, true}}) {
                     Mesh in = m;
                     in.materials = {
                         Material{Vec3(0.2, 0.3, 0.1), Vec3(0.7, 0.0, 0.4), Vec3(0.5, 0.4, 0.3), q}};
@@ -416,7 +417,7 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
                         in.colors.clear();
                     LightingCounters c, expected;
                     const Mesh out = shadeMesh(in, lights, eye, ShadingMode::Gouraud, model, clamp,
-                                               false, Precision::Float32, c, 2);
+                                               mark, Precision::Float32, c, 2);
                     ASSERT_EQ(out.colors.size(), n);
                     for (size_t v = 0; v < n; ++v) {
                         Material material = in.materials[0];
@@ -428,17 +429,20 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
                         bool over = false;
                         const Vec3 clamped = clampColor(lit, &over);
                         expected.overflows += over ? 1 : 0;
-                        const Vec3 want = clamp ? clamped : lit;
+                        const Vec3 want = over && mark ? kOverflowColor : clamp ? clamped : lit;
                         for (int k = 0; k < 3; ++k)
                             EXPECT_EQ(std::memcmp(&out.colors[v][k], &want[k], sizeof(double)), 0)
                                 << "vertex " << v << " channel " << k << ": " << out.colors[v][k]
                                 << " vs " << want[k] << " (q " << q << ", model " << int(model)
-                                << ", vertex kd " << vertexKd << ")";
+                                << ", vertex kd " << vertexKd << ", clamp " << clamp << ", mark "
+                                << mark << ")";
                     }
                     EXPECT_EQ(c.evaluations, expected.evaluations);
                     EXPECT_EQ(c.diffuseTerms, expected.diffuseTerms);
                     EXPECT_EQ(c.specularTerms, expected.specularTerms);
                     EXPECT_EQ(c.overflows, expected.overflows);
+                    EXPECT_GT(expected.overflows, 0u) << "no lit colour exceeds 1: the clamp and "
+                                                         "the overflow mark go untested";
                 }
 }
 
