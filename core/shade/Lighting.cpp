@@ -236,8 +236,7 @@ RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, cons
     // and 0 and its clamp are finish's on the double (NaN fails both tests and gives 0).
     const V8f oneF = V8f{} + 1.0f;
     const V8i over = (color.x > oneF) | (color.y > oneF) | (color.z > oneF);
-    const V8x3 shown =
-        clamp ? V8x3{clamp01(color.x), clamp01(color.y), clamp01(color.z)} : color;
+    const V8x3 shown = clamp ? V8x3{clamp01(color.x), clamp01(color.y), clamp01(color.z)} : color;
     for (int j = 0; j < kLightLanes; ++j) {
         const size_t v = v0 + size_t(j);
         if (slow[j]) {

@@ -408,8 +408,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     for (const double q : {32.0, 0.0, 7.5})
         for (const ReflectionModel model : {ReflectionModel::Blinn, ReflectionModel::Phong})
             for (const bool vertexKd : {true, false})
-                for (const auto& [clamp, mark] : {std::pair{true, false}, std::pair{false, false},
-                                                 std::pair{true, true}}) {
+                for (const auto& [clamp, mark] :
+                     {std::pair{true, false}, std::pair{false, false}, std::pair{true, true}}) {
                     Mesh in = m;
                     in.materials = {
                         Material{Vec3(0.2, 0.3, 0.1), Vec3(0.7, 0.0, 0.4), Vec3(0.5, 0.4, 0.3), q}};
