@@ -3,6 +3,7 @@
 
 #include "core/Error.h"
 #include "core/Parallel.h"
+#include "core/geometry/UnitVectors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,13 +30,6 @@ Vec3 scaledCross(const Vec3& p1, const Vec3& p2, const Vec3& p3) {
     if (!(s1 > 0.0) || !(s2 > 0.0) || !std::isfinite(s1) || !std::isfinite(s2))
         return Vec3(0.0);
     return glm::cross(e1 / s1, e2 / s2);
-}
-
-Vec3 normalizeOrZero(const Vec3& v) {
-    const double len = glm::length(v);
-    if (!(len > 0.0) || !std::isfinite(len))
-        return Vec3(0.0);
-    return v / len;
 }
 
 /// v / |v| after dividing v by its largest component: the same direction, exactly
@@ -159,8 +153,11 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads) {
                         if (owned(t[k]))
                             sum[t[k]] += c;
                 }
-                for (uint64_t v = lo; v < hi; ++v)
-                    sum[v] = normalizeSum(weighting, sum[v]);
+                if (weighting == NormalWeighting::Angle)
+                    for (uint64_t v = lo; v < hi; ++v)
+                        sum[v] = normalizeSum(weighting, sum[v]);
+                else // normalizeOrZero, four at a time
+                    normalizeAll(nullptr, sum + lo, sum + lo, size_t(hi - lo));
             }
         },
         1);

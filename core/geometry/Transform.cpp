@@ -5,6 +5,7 @@
 #include "core/Error.h"
 #include "core/Parallel.h"
 #include "core/geometry/Normals.h"
+#include "core/geometry/UnitVectors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -42,22 +43,6 @@ bool finiteMatrix(const Mat4& m) {
         if (!isFinite(m[c]))
             return false;
     return true;
-}
-
-/// transformNormal in float32, the normal matrix already rounded to float.
-Vec3 transformNormalFloat(const glm::mat3& nm, const Vec3& n) {
-    glm::vec3 r = nm * glm::vec3(n);
-    float len = glm::length(r);
-    return len > 0.0f && std::isfinite(len) ? Vec3(r / len) : Vec3(0.0);
-}
-
-Vec3 transformNormal(const Mat3& nm, const Vec3& n, Precision precision) {
-    if (precision == Precision::Float64) {
-        Vec3 r = nm * n;
-        double len = glm::length(r);
-        return len > 0.0 && std::isfinite(len) ? r / len : Vec3(0.0);
-    }
-    return transformNormalFloat(glm::mat3(nm), n);
 }
 
 } // namespace
@@ -153,14 +138,12 @@ SharedArray<Vec3> transformNormals(std::span<const Vec3> in, const Mat3& normalF
     Vec3* dst = out.data();
     if (precision == Precision::Float64) {
         parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i)
-                dst[i] = transformNormal(normalFromIn, src[i], Precision::Float64);
+            normalizeAll(&normalFromIn, src + begin, dst + begin, end - begin);
         });
     } else {
-        const glm::mat3 nm(normalFromIn);
+        const glm::mat3 nm(normalFromIn); // rounded to float once
         parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i)
-                dst[i] = transformNormalFloat(nm, src[i]);
+            normalizeAllFloat(nm, src + begin, dst + begin, end - begin);
         });
     }
     return out;
