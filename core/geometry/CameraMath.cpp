@@ -174,11 +174,16 @@ SharedArray<Vec4> projectToClip(std::span<const Vec4> pCamera, const Camera& cam
     } else {
         // transformPoints' float32 path (the matrix rounded to float once), z by clipDepth.
         const Mat4f m(camera.clipFromCamera);
+        // clipDepth's float32 case, decided once for the frame and inlined.
+        const float n = float(map.near), f = float(map.far);
+        const bool inFloat = map.infiniteFar || (f > n && std::isfinite(2.0f * f));
         parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) {
                 const Vec4f q(src[i]);
                 Vec4f p = m * q;
-                p.z = clipDepth(map, q.z, q.w);
+                p.z = inFloat ? clipDepthIn(map, n, f, q.z, q.w)
+                              : float(clipDepthIn(map, map.near, map.far, double(q.z),
+                                                  double(q.w)));
                 dst[i] = Vec4(p);
             }
         });
