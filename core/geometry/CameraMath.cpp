@@ -181,9 +181,9 @@ SharedArray<Vec4> projectToClip(std::span<const Vec4> pCamera, const Camera& cam
             for (size_t i = begin; i < end; ++i) {
                 const Vec4f q(src[i]);
                 Vec4f p = m * q;
-                p.z = inFloat ? clipDepthIn(map, n, f, q.z, q.w)
-                              : float(clipDepthIn(map, map.near, map.far, double(q.z),
-                                                  double(q.w)));
+                p.z = inFloat
+                          ? clipDepthIn(map, n, f, q.z, q.w)
+                          : float(clipDepthIn(map, map.near, map.far, double(q.z), double(q.w)));
                 dst[i] = Vec4(p);
             }
         });
