@@ -104,7 +104,7 @@ struct MeshBuilder {
             faceMaterials.reserve(nf);
     }
 
-    uint32_t shareVertex(uint32_t i) {
+    [[gnu::flatten]] uint32_t shareVertex(uint32_t i) {
         if (remap[i] != kUnassigned)
             return remap[i];
         const auto index = uint32_t(positions.size());
