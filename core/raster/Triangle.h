@@ -197,9 +197,11 @@ inline bool ownsEdge(FillRule rule, int64_t dx, int64_t dy) {
     return dy < 0 || (dy == 0 && (rule == FillRule::TopLeft ? dx > 0 : dx < 0));
 }
 
+// Inlined: the per-pixel scan of a triangle of a pixel or two called it per triangle.
 template <class T>
-void edgeFunctions(const int64_t x[3], const int64_t y[3], int s, int px0, int py0, T e[3],
-                   T dEx[3], T dEy[3], T bias[3], FillRule rule = FillRule::TopLeft) {
+[[gnu::always_inline]] inline void edgeFunctions(const int64_t x[3], const int64_t y[3], int s,
+                                                 int px0, int py0, T e[3], T dEx[3], T dEy[3],
+                                                 T bias[3], FillRule rule = FillRule::TopLeft) {
     const int64_t step = int64_t(1) << (s + 1);     // one pixel in units
     const int64_t half = int64_t(1) << s;           // half a pixel in units
     const int64_t cx0 = int64_t(px0) * step + half; // centre of the first pixel, in units
