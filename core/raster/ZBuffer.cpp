@@ -548,14 +548,13 @@ struct RowEnds {
     V q, invAbs, fMin, fMax; ///< −|dEx|, 1 / |dEx| (0 where dEx = 0), f's range
     M rising, falling, flat; ///< per lane: dEx > 0, < 0, = 0
     V widthV;
-    int64_t dEx[3], dEy[3], width;
+    int64_t dEx[3], width;
     double invDx[3];
 
     RF_TARGET_AVX2 RowEnds(const int64_t e[3], const int64_t dx[3], const int64_t dy[3], int64_t w)
         : width(w) {
         for (int i = 0; i < 3; ++i) {
             dEx[i] = dx[i];
-            dEy[i] = dy[i];
             invDx[i] = dx[i] != 0 ? 1.0 / double(dx[i]) : 0.0;
         }
         // Each vector is built from its scalars at once: lanes written one by one cost a
