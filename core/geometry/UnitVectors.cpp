@@ -1,8 +1,9 @@
 #include "core/geometry/UnitVectors.h"
 
-#include <cfloat>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <type_traits>
 
 #if (defined(__x86_64__) || defined(__i386__)) && !defined(RF_NO_AVX2_PATH)
 #include <immintrin.h>
@@ -21,9 +22,7 @@ inline Vec3 unitOf(const Mat3* m, const Vec3& v) { return normalizeOrZero(m ? *m
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi" // internal and inlined: no vector crosses an ABI
 typedef double D4 __attribute__((vector_size(32)));
-typedef int64_t L4 __attribute__((vector_size(32)));
 typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
 #define RF_UNIT_TARGET __attribute__((target("avx2")))
 
 // Four vectors (12 doubles, x y z x y z ...) as their x, y and z lanes, and back.
@@ -47,34 +46,11 @@ typedef int32_t I4 __attribute__((vector_size(16)));
     std::memcpy(reinterpret_cast<double*>(p) + 8, &c, sizeof c);
 }
 
-// normalizeAll four at a time: per lane glm's m · v ((m0·x + m1·y) + m2·z per row), its
-// length sqrt((x·x + y·y) + z·z), the test len > 0 and finite (len ≤ DBL_MAX: a NaN fails)
-// and the three divisions, as in normalizeOrZero.
-RF_UNIT_TARGET void normalizeLanes(const Mat3* m, const Vec3* src, Vec3* dst, size_t n) {
-    const D4 zero{};
-    const D4 big = zero + DBL_MAX;
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-        D4 x, y, z;
-        loadFour(src + i, x, y, z);
-        if (m) {
-            const Mat3& a = *m;
-            const D4 rx = (a[0][0] * x + a[1][0] * y) + a[2][0] * z;
-            const D4 ry = (a[0][1] * x + a[1][1] * y) + a[2][1] * z;
-            const D4 rz = (a[0][2] * x + a[1][2] * y) + a[2][2] * z;
-            x = rx;
-            y = ry;
-            z = rz;
-        }
-        const D4 len = D4(_mm256_sqrt_pd(__m256d((x * x + y * y) + z * z)));
-        const L4 ok = (len > zero) & (len <= big);
-        x = (D4)((L4)(x / len) & ok);
-        y = (D4)((L4)(y / len) & ok);
-        z = (D4)((L4)(z / len) & ok);
-        storeFour(dst + i, x, y, z);
-    }
-    for (; i < n; ++i)
-        dst[i] = unitOf(m, src[i]);
+[[gnu::always_inline]] RF_UNIT_TARGET inline D4 sqrtLanes(D4 v) {
+    return D4(_mm256_sqrt_pd(__m256d(v)));
+}
+[[gnu::always_inline]] RF_UNIT_TARGET inline F4 sqrtLanes(F4 v) {
+    return F4(_mm_sqrt_ps(__m128(v)));
 }
 [[gnu::always_inline]] RF_UNIT_TARGET inline F4 toFloat(D4 v) {
     return F4(_mm256_cvtpd_ps(__m256d(v)));
@@ -83,23 +59,52 @@ RF_UNIT_TARGET void normalizeLanes(const Mat3* m, const Vec3* src, Vec3* dst, si
     return D4(_mm256_cvtps_pd(__m128(v)));
 }
 
+// normalizeOrZero(m · v) in lanes of double or float (V), m's elements of the same type (or
+// no m): per lane glm's m · v ((m0·x + m1·y) + m2·z per row), the length
+// sqrt((x·x + y·y) + z·z), the test len > 0 and finite (len ≤ the type's max: a NaN fails)
+// and the three divisions.
+template <class V, class Mat>
+[[gnu::always_inline]] RF_UNIT_TARGET inline void unitLanes(const Mat* m, V& x, V& y, V& z) {
+    using T = std::remove_reference_t<decltype(x[0])>;
+    if (m) {
+        const Mat& a = *m;
+        const V rx = (a[0][0] * x + a[1][0] * y) + a[2][0] * z;
+        const V ry = (a[0][1] * x + a[1][1] * y) + a[2][1] * z;
+        const V rz = (a[0][2] * x + a[1][2] * y) + a[2][2] * z;
+        x = rx;
+        y = ry;
+        z = rz;
+    }
+    const V len = sqrtLanes((x * x + y * y) + z * z);
+    const auto ok = (len > V{}) & (len <= V{} + std::numeric_limits<T>::max());
+    using M = decltype(ok);
+    x = (V)((M)(x / len) & ok);
+    y = (V)((M)(y / len) & ok);
+    z = (V)((M)(z / len) & ok);
+}
+
+RF_UNIT_TARGET void normalizeLanes(const Mat3* m, const Vec3* src, Vec3* dst, size_t n) {
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        D4 x, y, z;
+        loadFour(src + i, x, y, z);
+        unitLanes(m, x, y, z);
+        storeFour(dst + i, x, y, z);
+    }
+    for (; i < n; ++i)
+        dst[i] = unitOf(m, src[i]);
+}
+
 // normalizeAllFloat four at a time: the lanes rounded to float (vcvtpd2ps, as glm::vec3(v)),
-// then normalizeLanes' operations in float, widened back (vcvtps2pd).
+// made unit in float, widened back (vcvtps2pd).
 RF_UNIT_TARGET void normalizeLanesFloat(const glm::mat3& a, const Vec3* src, Vec3* dst, size_t n) {
-    const F4 zero{};
-    const F4 big = zero + FLT_MAX;
     size_t i = 0;
     for (; i + 4 <= n; i += 4) {
         D4 dx, dy, dz;
         loadFour(src + i, dx, dy, dz);
-        const F4 x = toFloat(dx), y = toFloat(dy), z = toFloat(dz);
-        const F4 rx = (a[0][0] * x + a[1][0] * y) + a[2][0] * z;
-        const F4 ry = (a[0][1] * x + a[1][1] * y) + a[2][1] * z;
-        const F4 rz = (a[0][2] * x + a[1][2] * y) + a[2][2] * z;
-        const F4 len = F4(_mm_sqrt_ps(__m128((rx * rx + ry * ry) + rz * rz)));
-        const I4 ok = (len > zero) & (len <= big);
-        storeFour(dst + i, toDouble((F4)((I4)(rx / len) & ok)), toDouble((F4)((I4)(ry / len) & ok)),
-                  toDouble((F4)((I4)(rz / len) & ok)));
+        F4 x = toFloat(dx), y = toFloat(dy), z = toFloat(dz);
+        unitLanes(&a, x, y, z);
+        storeFour(dst + i, toDouble(x), toDouble(y), toDouble(z));
     }
     for (; i < n; ++i)
         dst[i] = normalizeOrZeroFloat(a, src[i]);
