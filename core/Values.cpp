@@ -1,6 +1,8 @@
 #include "core/Values.h"
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace rf {
@@ -77,6 +79,24 @@ void Framebuffer::clearPixels(size_t i0, size_t i1, Vec3f background) {
     std::memset(overflow.data() + i0, 0, i1 - i0);
     if (!triangle.empty())
         std::memset(triangle.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t));
+}
+
+size_t firstIndexAtLeast(const uint32_t* idx, size_t n, size_t limit) {
+    if (limit > std::numeric_limits<uint32_t>::max())
+        return n; // every index is below
+    const auto l = uint32_t(limit);
+    constexpr size_t kBlock = 4096;
+    for (size_t b = 0; b < n; b += kBlock) {
+        const size_t e = std::min(n, b + kBlock);
+        uint32_t bad = 0;
+        for (size_t i = b; i < e; ++i)
+            bad |= uint32_t(idx[i] >= l);
+        if (bad)
+            for (size_t i = b; i < e; ++i)
+                if (idx[i] >= l)
+                    return i;
+    }
+    return n;
 }
 
 std::string Framebuffer::describe() const {

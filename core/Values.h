@@ -276,6 +276,11 @@ struct Framebuffer : Value {
     size_t bytes() const override;
 };
 
+/// The position of the first of idx[0, n) that is at least `limit`, or n when there is none:
+/// the check that a mesh's indices name its vertices. Blocks of indices are tested without a
+/// branch per index (a vector compare), and only a block with a bad index is searched.
+size_t firstIndexAtLeast(const uint32_t* idx, size_t n, size_t limit);
+
 /// An 8-bit RGBA image, row 0 at the top.
 struct Image : Value {
     int width = 0;

@@ -41,11 +41,10 @@ void checkMesh(const char* fn, const Mesh& in) {
     checkPerFace(fn, "faceNormals", in.faceNormals, nt);
     checkPerFace(fn, "faceColors", in.faceColors, nt);
     checkPerFace(fn, "faceMaterials", in.faceMaterials, nt);
-    for (size_t i = 0; i < in.indices.size(); ++i)
-        if (in.indices[i] >= nv)
-            throw InputError(std::string(fn) + ": triangle " + std::to_string(i / 3) +
-                             " uses vertex " + std::to_string(in.indices[i]) + " of " +
-                             std::to_string(nv));
+    if (const size_t i = firstIndexAtLeast(in.indices.data(), in.indices.size(), nv);
+        i < in.indices.size())
+        throw InputError(std::string(fn) + ": triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(in.indices[i]) + " of " + std::to_string(nv));
 }
 
 /// Builds the output mesh: shared copies of input vertices, interpolated cut vertices, and

@@ -174,10 +174,9 @@ size_t computeCreaseNormals(Mesh& mesh, double creaseAngleDeg, NormalWeighting w
     const size_t faces = in.triangleCount(), vertices = in.vertexCount();
     const Vec4* p = in.positions.data();
     const uint32_t* idx = in.indices.data();
-    for (size_t i = 0; i < in.indices.size(); ++i)
-        if (idx[i] >= vertices)
-            throw InputError("triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(idx[i]) + " of " + std::to_string(vertices));
+    if (const size_t i = firstIndexAtLeast(idx, in.indices.size(), vertices); i < in.indices.size())
+        throw InputError("triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(idx[i]) + " of " + std::to_string(vertices));
     if (creaseAngleDeg == 180.0) { // no two triangles bend by more: nothing is split
         computeVertexNormals(mesh, weighting, threads);
         return 0;

@@ -1357,11 +1357,10 @@ void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
                          " indices, not a multiple of 3");
     const size_t nv = mesh.vertexCount();
     const uint32_t* idx = mesh.indices.data();
-    for (size_t i = 0; i < mesh.indices.size(); ++i)
-        if (idx[i] >= nv)
-            throw InputError("z-buffer: triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(idx[i]) + " but the mesh has " + std::to_string(nv) +
-                             " vertices");
+    if (const size_t i = firstIndexAtLeast(idx, mesh.indices.size(), nv); i < mesh.indices.size())
+        throw InputError("z-buffer: triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(idx[i]) + " but the mesh has " + std::to_string(nv) +
+                         " vertices");
     if (!mesh.faceIds.empty()) {
         if (mesh.faceIds.size() != mesh.triangleCount())
             throw InputError("z-buffer: mesh has " + std::to_string(mesh.faceIds.size()) +
