@@ -184,10 +184,10 @@ Mesh shareOfMesh(const Mesh& in, int parts, int part) {
             return in;
     if (parts == 1 || in.isShare())
         return in;
-    for (size_t i = 0; i < in.indices.size(); ++i)
-        if (in.indices[i] >= vertices)
-            throw InputError("share: triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(in.indices[i]) + " of " + std::to_string(vertices));
+    if (const size_t i = firstIndexAtLeast(in.indices.data(), in.indices.size(), vertices);
+        i < in.indices.size())
+        throw InputError("share: triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(in.indices[i]) + " of " + std::to_string(vertices));
     const uint32_t* idx = in.indices.data();
     const ShareLayout layout = shareLayout(
         faces, parts, part,

@@ -23,11 +23,11 @@ void checkScreenMesh(const char* who, const Mesh& mesh, Framebuffer& fb) {
         throw InputError(w + ": mesh has " + std::to_string(mesh.indices.size()) +
                          " indices, not a multiple of 3");
     const size_t nv = mesh.vertexCount();
-    for (size_t i = 0; i < mesh.indices.size(); ++i)
-        if (mesh.indices[i] >= nv)
-            throw InputError(w + ": triangle " + std::to_string(i / 3) + " uses vertex " +
-                             std::to_string(mesh.indices[i]) + " but the mesh has " +
-                             std::to_string(nv) + " vertices");
+    if (const size_t i = firstIndexAtLeast(mesh.indices.data(), mesh.indices.size(), nv);
+        i < mesh.indices.size())
+        throw InputError(w + ": triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(mesh.indices[i]) + " but the mesh has " +
+                         std::to_string(nv) + " vertices");
     if (!mesh.faceIds.empty()) {
         if (mesh.faceIds.size() != mesh.triangleCount())
             throw InputError(w + ": mesh has " + std::to_string(mesh.faceIds.size()) +
