@@ -28,6 +28,9 @@ target_link_libraries(rasterflow_kernels
   PRIVATE OpenMeshCore PNG::PNG JPEG::JPEG TBB::tbb RasterFlow::warnings)
 target_compile_definitions(rasterflow_kernels PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_features(rasterflow_kernels PUBLIC cxx_std_20)
+# The z-buffer's AVX-512 resolve (whose target implies FMA) must round each product and sum
+# as its scalar and AVX2 paths do: no fused multiply-add.
+set_source_files_properties(raster/ZBuffer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_library(rasterflow_engine SHARED ${engine_sources})
 add_library(RasterFlow::engine ALIAS rasterflow_engine)

@@ -97,6 +97,8 @@ using detail::Int128;
 constexpr int kTile = 64;
 // The pixels a lane loop handles at once (AVX2).
 constexpr int kMaxLanes = 4;
+// The pixels the resolve's lane loops handle at once (AVX-512; four with AVX2).
+constexpr int kResolveLanes = 8;
 
 // A triangle set up for scanning, kept once per frame in mesh order. Vertices are in the
 // units of TriangleSetup (2^-(s+1) pixel, oriented so the doubled area is positive).
@@ -313,7 +315,7 @@ struct TileState {
     FillRule fillRule = FillRule::TopLeft;
     // kMaxLanes − 1 entries of padding: a group of lanes starting in the last column reads
     // (and writes back unchanged) the entries after it.
-    uint32_t stored[kTile * kTile + kMaxLanes];
+    uint32_t stored[kTile * kTile + kResolveLanes];
     const Setup* winner[kTile * kTile + kMaxLanes];
     /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
     /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
@@ -420,11 +422,12 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
 // W = 4 pixels of a row at a time (AVX2), exact: the edge functions are integers below 2^51
 // here (checked per triangle and tile), so double holds them and their sums without rounding,
 // and double(E + bias) · invArea, the depth Σ λ_i z_i, the encode and the compare are the same
-// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: neither the build
-// nor the target attribute enables FMA). GCC vector extensions; the loops are written for a
-// lane count W and inlined into entry points whose target attribute decides the code. Eight
-// lanes with AVX-512 were measured too: slower on this code (the span bookkeeping per row,
-// not the lane arithmetic, is what a pixel costs), so they are not built.
+// IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: the build does not
+// enable FMA, and ZBuffer.cpp is compiled with -ffp-contract=off for the AVX-512 target, which
+// implies it). GCC vector extensions; the loops are written for a lane count W and inlined
+// into entry points whose target attribute decides the code. Eight lanes with AVX-512 were
+// measured for the scan too: slower there (the span bookkeeping per row, not the lane
+// arithmetic, is what a pixel costs), so only the resolve has them.
 // The helpers below are internal and inlined: the vector ABI note does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 template <int W> struct Lanes;
@@ -436,9 +439,20 @@ template <> struct Lanes<4> {
     static constexpr D index = {0.0, 1.0, 2.0, 3.0};
     static constexpr L indexL = {0, 1, 2, 3};
 };
+template <> struct Lanes<8> {
+    typedef double D __attribute__((vector_size(64)));
+    typedef int64_t L __attribute__((vector_size(64)));
+    typedef float F __attribute__((vector_size(32)));
+    typedef int32_t I __attribute__((vector_size(32)));
+    static constexpr D index = {0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0};
+    static constexpr L indexL = {0, 1, 2, 3, 4, 5, 6, 7};
+};
+// (They pay in the resolve, whose work per pixel is the lane arithmetic: 4 % on the level-4
+// sphere, 2 % on the level-6 one, with runs of up to four pixels kept on four lanes.)
 constexpr int kVecMinWidth = 6; // narrower spans stay on the per-pixel loop
 
 #define RF_TARGET_AVX2 __attribute__((target("avx2")))
+#define RF_TARGET_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl")))
 
 // (A loop over the lanes here cost a seventh of the scan: one test instruction instead.)
 [[gnu::always_inline]] RF_TARGET_AVX2 inline bool anyLane(Lanes<4>::L m) {
@@ -863,7 +877,7 @@ constexpr size_t kBandResolveBytes = 256 * 1024;
 constexpr size_t kBandPrefetchBytes = 2 * 1024 * 1024;
 
 // Longest run of pixels resolveRow handles at once (a tile row), plus lane padding.
-constexpr int kRunBuffer = kTile + kMaxLanes;
+constexpr int kRunBuffer = kTile + kResolveLanes;
 
 // The weights weightsAt gives at pixels px0 … px0 + n − 1 of row py, into b0, b1, b2.
 void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int py, int s,
@@ -1094,14 +1108,15 @@ resolveEntry(const FrameContext& f, ResolveEntry* cache, const Setup* t) {
 
 // Shades pixels [px, px + n) of row py (n ≤ kTile), all won by t (whose entry is e): colour
 // with t's weights there, depth from the tile's stored value, id, overflow and the G-buffer.
-// kLanes: the lane loops (AVX2) are inlined here; the callers are compiled once per entry
-// point below, whose target attribute decides the code.
-template <SurfaceShading::Kind K, bool kLanes>
+// W: the lane loops' width (0: none, 4: AVX2, 8: AVX-512), inlined here; the callers are
+// compiled once per entry point below, whose target attribute decides the code.
+template <SurfaceShading::Kind K, int W>
 [[gnu::always_inline]] inline void shadeRun(const FrameContext& f, const TileState& st,
                                             const Setup& t, const ResolveEntry& e, int py, int px,
                                             int n, bool overflowCleared) {
     constexpr bool kWeights =
         K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
+    constexpr bool kLanes = W > 0;
     Framebuffer& fb = *f.fb;
     alignas(64) double b0[kRunBuffer], b1[kRunBuffer], b2[kRunBuffer];
     const size_t at = fb.index(px, py);
@@ -1111,15 +1126,14 @@ template <SurfaceShading::Kind K, bool kLanes>
         // the unsnapped triangle has no area.
         if (e.unsnapped.usable()) {
             if constexpr (kLanes)
-                unsnappedLanes<kMaxLanes>(e.unsnapped, e.invWu, px, n, py, f.perspective, b0, b1,
-                                          b2);
+                unsnappedLanes<W>(e.unsnapped, e.invWu, px, n, py, f.perspective, b0, b1, b2);
             else
                 runUnsnappedScalar(e.unsnapped, e.invWu, px, n, py, f.perspective, b0, b1, b2);
         } else {
             bool done = false;
             if constexpr (kLanes)
-                done = weightsLanes<kMaxLanes>(t, e.invW, px, n, py, f.subpixelBits, f.perspective,
-                                               b0, b1, b2);
+                done = weightsLanes<W>(t, e.invW, px, n, py, f.subpixelBits, f.perspective, b0, b1,
+                                       b2);
             if (!done)
                 runWeightsScalar(t, e.invW, px, n, py, f.subpixelBits, f.perspective, b0, b1, b2);
         }
@@ -1129,7 +1143,7 @@ template <SurfaceShading::Kind K, bool kLanes>
     if constexpr (K == SurfaceShading::Kind::VertexColors) {
         const Vec3* vc = e.vc;
         if constexpr (kLanes)
-            vertexColorLanes<kMaxLanes>(b0, b1, b2, vc, n, color);
+            vertexColorLanes<W>(b0, b1, b2, vc, n, color);
         else
             for (int k = 0; k < n; ++k)
                 color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
@@ -1152,7 +1166,7 @@ template <SurfaceShading::Kind K, bool kLanes>
         if (f.clear)
             std::fill(depth, depth + n, 1.0);
     } else if constexpr (kLanes) {
-        decodeDepthLanes<kMaxLanes>(f.format, from, n, f.reversedRange, f.decimalScale, depth);
+        decodeDepthLanes<W>(f.format, from, n, f.reversedRange, f.decimalScale, depth);
     } else {
         switch (f.format) {
         case DepthFormat::Unorm16:
@@ -1189,7 +1203,7 @@ template <SurfaceShading::Kind K, bool kLanes>
 // weights, a run of pixels with the same winner at a time: what depends only on the winning
 // triangle (its 1/w, vertex colours, id) is looked up once per run, and the weights along the
 // run are computed together. With f.clear the pixels no fragment reached are cleared.
-template <SurfaceShading::Kind K, bool kLanes>
+template <SurfaceShading::Kind K, int W>
 [[gnu::always_inline]] inline uint64_t resolveRowBody(const FrameContext& f, const TileState& st,
                                                       int py, bool prefetch) {
     Framebuffer& fb = *f.fb;
@@ -1253,7 +1267,10 @@ template <SurfaceShading::Kind K, bool kLanes>
             last = t;
             e = &resolveEntry<K>(f, cache, t);
         }
-        shadeRun<K, kLanes>(f, st, *t, *e, py, px, end - px, overflowCleared);
+        if (W == 8 && end - px <= 4) // eight lanes would compute mostly padding
+            shadeRun<K, W == 8 ? 4 : W>(f, st, *t, *e, py, px, end - px, overflowCleared);
+        else
+            shadeRun<K, W>(f, st, *t, *e, py, px, end - px, overflowCleared);
         px = end;
     }
     return shaded;
@@ -1261,14 +1278,19 @@ template <SurfaceShading::Kind K, bool kLanes>
 
 template <SurfaceShading::Kind K>
 uint64_t resolveRow(const FrameContext& f, const TileState& st, int py, bool prefetch) {
-    return resolveRowBody<K, false>(f, st, py, prefetch);
+    return resolveRowBody<K, 0>(f, st, py, prefetch);
 }
 
 #if RF_ZBUFFER_AVX2
 template <SurfaceShading::Kind K>
 RF_TARGET_AVX2 uint64_t resolveRowLanes(const FrameContext& f, const TileState& st, int py,
                                         bool prefetch) {
-    return resolveRowBody<K, true>(f, st, py, prefetch);
+    return resolveRowBody<K, 4>(f, st, py, prefetch);
+}
+template <SurfaceShading::Kind K>
+RF_TARGET_AVX512 uint64_t resolveRowLanes8(const FrameContext& f, const TileState& st, int py,
+                                           bool prefetch) {
+    return resolveRowBody<K, 8>(f, st, py, prefetch);
 }
 #endif
 
@@ -1287,9 +1309,23 @@ bool lanesAvailable() {
 
 using ResolveFn = uint64_t (*)(const FrameContext&, const TileState&, int, bool);
 
-template <SurfaceShading::Kind K> ResolveFn pickResolve(bool lanes) {
+bool lanes8Available() {
 #if RF_ZBUFFER_AVX2
-    if (lanes)
+    static const bool lanes = __builtin_cpu_supports("avx512f") &&
+                              __builtin_cpu_supports("avx512dq") &&
+                              __builtin_cpu_supports("avx512vl");
+    return lanes;
+#else
+    return false;
+#endif
+}
+
+// The resolve with `lanes` lanes (0: one pixel at a time).
+template <SurfaceShading::Kind K> ResolveFn pickResolve(int lanes) {
+#if RF_ZBUFFER_AVX2
+    if (lanes == 8)
+        return &resolveRowLanes8<K>;
+    if (lanes == 4)
         return &resolveRowLanes<K>;
 #else
     (void)lanes;
@@ -1765,7 +1801,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         settings.clearTo.value_or(Vec3f(0.0f)),
                         settings.gbuffer,
                         ++resolveFrames};
-        const bool lanes = settings.vectorScan && lanesAvailable();
+        const int lanes = !settings.vectorScan || !lanesAvailable()         ? 0
+                          : settings.resolveLanes >= 8 && lanes8Available() ? 8
+                                                                            : 4;
         ResolveFn resolve = nullptr;
         switch (shading.kind) {
         case SurfaceShading::Kind::White:

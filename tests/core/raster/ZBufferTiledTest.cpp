@@ -286,13 +286,18 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             testing::renderZBufferReference(m, ref, s, refShade, refC);
             totalPassed += refC.depthPassed;
             totalFailed += refC.depthTests - refC.depthPassed;
-            for (int run = 0; run < 4; ++run) {
-                // 1, 2, 4 threads with the four-pixel span loop, then 2 with the per-pixel one.
+            for (int run = 0; run < 5; ++run) {
+                // 1, 2, 4 threads with the span loop and the widest resolve lanes, 2 with four
+                // resolve lanes (AVX2), then 2 with the per-pixel loops.
                 const int threads = run < 3 ? 1 << run : 2;
-                s.vectorScan = run < 3;
+                s.vectorScan = run < 4;
+                s.resolveLanes = run == 3 ? 4 : 8;
                 const std::string what = std::string(sceneName(kind)) + " option " +
                                          std::to_string(option) + ", " + std::to_string(threads) +
-                                         " threads" + (s.vectorScan ? "" : ", per-pixel scan");
+                                         " threads" +
+                                         (!s.vectorScan         ? ", per-pixel scan"
+                                          : s.resolveLanes == 4 ? ", four resolve lanes"
+                                                                : "");
                 s.threads = threads;
                 Framebuffer fb = startFramebuffer(w, h, seed, field);
                 ZBufferCounters c;
