@@ -31,6 +31,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate) # the PNG writer's Adler-32
 find_package(JPEG REQUIRED) # textures: libjpeg-turbo
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED) # the thread pool of the geometry stages

@@ -25,7 +25,7 @@ target_include_directories(rasterflow_kernels PRIVATE ${kernel_include}
                                      $<INSTALL_INTERFACE:${RASTERFLOW_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rasterflow_kernels
   PUBLIC glm::glm Threads::Threads
-  PRIVATE OpenMeshCore PNG::PNG JPEG::JPEG TBB::tbb RasterFlow::warnings)
+  PRIVATE OpenMeshCore PNG::PNG PkgConfig::LIBDEFLATE JPEG::JPEG TBB::tbb RasterFlow::warnings)
 target_compile_definitions(rasterflow_kernels PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_features(rasterflow_kernels PUBLIC cxx_std_20)
 # The z-buffer's AVX-512 resolve (whose target implies FMA) must round each product and sum

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libglm-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libpng-dev
+  libdeflate-dev            # the PNG writer's Adler-32 (SIMD)
   libjpeg62-turbo-dev       # JPEG textures (OBJ materials' map_Kd)
   libtbb-dev  # thread pool of the geometry stages
   libgtest-dev libgmock-dev libbenchmark-dev

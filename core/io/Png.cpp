@@ -4,11 +4,19 @@
 #include "core/Parallel.h"
 #include "core/io/TextFile.h"
 
+#include <libdeflate.h>
 #include <png.h>
 #include <zlib.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define RF_PNG_SSSE3 1 // byte shuffles, chosen at run time when the CPU has SSSE3
+#define RF_TARGET_SSSE3 __attribute__((target("ssse3")))
+#else
+#define RF_PNG_SSSE3 0
 #endif
 
 #include <algorithm>
@@ -78,6 +86,47 @@ void upFilteredRow(const uint8_t* row, const uint8_t* above, size_t width, uint8
             out[C * x + c] = uint8_t(row[4 * x + c] - above[4 * x + c]);
 }
 
+#if RF_PNG_SSSE3
+bool ssse3Available() {
+    static const bool available = __builtin_cpu_supports("ssse3");
+    return available;
+}
+
+// upFilteredRow<3> four pixels at a time: 16 bytes of RGBA (minus those above), their 12 RGB
+// bytes picked by one shuffle. Each store writes four bytes past the group's twelve, which
+// the next group (or the scalar tail) overwrites: the loop stops while they are still inside
+// the row.
+RF_TARGET_SSSE3 void upFilteredRgb(const uint8_t* row, const uint8_t* above, size_t width,
+                                   uint8_t* out) {
+    const __m128i pick = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    size_t x = 0;
+    for (; x + 6 <= width; x += 4) {
+        __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 4 * x));
+        if (above)
+            v = _mm_sub_epi8(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(above + 4 * x)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 3 * x), _mm_shuffle_epi8(v, pick));
+    }
+    for (; x < width; ++x)
+        for (size_t c = 0; c < 3; ++c)
+            out[3 * x + c] = uint8_t(row[4 * x + c] - (above ? above[4 * x + c] : 0));
+}
+#endif
+
+// Whether every alpha byte of `rgba` (n pixels) is 255: the bytes ANDed a block at a time
+// (a test per pixel, through a flag in memory, was a twentieth of the encoding).
+bool allOpaque(const uint8_t* rgba, size_t n) {
+    constexpr size_t kBlock = 4096;
+    for (size_t b = 0; b < n; b += kBlock) {
+        const size_t e = std::min(n, b + kBlock);
+        uint8_t all = 255;
+        for (size_t i = b; i < e; ++i)
+            all &= rgba[4 * i + 3];
+        if (all != 255)
+            return false;
+    }
+    return true;
+}
+
 // Up to level 3. Every row is Up-filtered (each byte minus the one above it; the first row as
 // it is), as RGB when every pixel is opaque (a quarter less to compress). The filtered rows go
 // in strips of about 1 MiB, each deflated on its own (raw deflate, ended by a sync flush but
@@ -87,9 +136,7 @@ void upFilteredRow(const uint8_t* row, const uint8_t* above, size_t width, uint8
 std::string encodeUpFiltered(const Image& image, int compression, int threads) {
     const size_t width = size_t(image.width), rows = size_t(image.height);
     const uint8_t* px = image.rgba.data();
-    bool opaque = true;
-    for (size_t i = 3; i < image.rgba.size() && opaque; i += 4)
-        opaque = px[i] == 255;
+    const bool opaque = allOpaque(px, width * rows);
     const size_t channels = opaque ? 3 : 4;
     const size_t rowBytes = width * channels + 1; // the filter byte first
     const size_t rowsPerStrip = std::max<size_t>(1, (size_t(1) << 20) / rowBytes);
@@ -114,15 +161,21 @@ std::string encodeUpFiltered(const Image& image, int compression, int threads) {
                     *o = 2; // Up
                     const uint8_t* row = px + y * width * 4;
                     const uint8_t* above = y == 0 ? nullptr : row - width * 4;
-                    if (opaque)
-                        upFilteredRow<3>(row, above, width, o + 1);
-                    else
+                    if (opaque) {
+#if RF_PNG_SSSE3
+                        if (ssse3Available())
+                            upFilteredRgb(row, above, width, o + 1);
+                        else
+#endif
+                            upFilteredRow<3>(row, above, width, o + 1);
+                    } else
                         upFilteredRow<4>(row, above, width, o + 1);
                 }
                 Strip& strip = out[k];
                 strip.inputBytes = filtered.size();
-                strip.adler = adler32(1, reinterpret_cast<const Bytef*>(filtered.data()),
-                                      uInt(filtered.size()));
+                // (libdeflate's Adler-32, in vector registers: zlib's took a tenth of the
+                // encoding.)
+                strip.adler = libdeflate_adler32(1, filtered.data(), filtered.size());
                 z_stream z{};
                 if (deflateInit2(&z, compression, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
                     strip.error = "out of memory encoding a PNG";
@@ -292,6 +345,25 @@ inline __m128i colorBytes4(const float* c) {
     return _mm_unpacklo_epi64(_mm_cvttpd_epi32(_mm_add_pd(lo, half)),
                               _mm_cvttpd_epi32(_mm_add_pd(hi, half)));
 }
+#if RF_PNG_SSSE3
+// Pixels [begin, end) of the linear colour plane as RGBA, four at a time (the caller does
+// the rest): the twelve channel bytes of colorBytes4, spread to four pixels by one shuffle,
+// with alpha 255. Returns where it stopped.
+RF_TARGET_SSSE3 size_t linearColorBytes(const float* color, size_t begin, size_t end,
+                                        uint8_t* rgba) {
+    const __m128i spread = _mm_setr_epi8(0, 1, 2, -1, 3, 4, 5, -1, 6, 7, 8, -1, 9, 10, 11, -1);
+    const __m128i alpha = _mm_set1_epi32(int(0xff000000u));
+    size_t i = begin;
+    for (; i + 4 <= end; i += 4) {
+        const __m128i rg =
+            _mm_packs_epi32(colorBytes4(color + 3 * i), colorBytes4(color + 3 * i + 4));
+        const __m128i b = _mm_packs_epi32(colorBytes4(color + 3 * i + 8), _mm_setzero_si128());
+        const __m128i bytes = _mm_shuffle_epi8(_mm_packus_epi16(rg, b), spread);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgba + 4 * i), _mm_or_si128(bytes, alpha));
+    }
+    return i;
+}
+#endif
 #endif
 
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads,
@@ -314,6 +386,10 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int th
         const float* color = reinterpret_cast<const float*>(fb.color.data());
         parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
             size_t i = begin;
+#if RF_PNG_SSSE3 && defined(__SSE2__)
+            if (ssse3Available())
+                i = linearColorBytes(color, begin, end, rgba);
+#endif
 #if defined(__SSE2__)
             for (; i + 4 <= end; i += 4) { // four pixels: twelve channels
                 alignas(16) uint8_t bytes[16];

@@ -149,6 +149,38 @@ TEST(Png, FastLevelsSplitIntoStripsGiveTheSameBytesOnEveryThreadCount) {
     }
 }
 
+TEST(Png, RowsOfEveryWidthUpToThirteenRoundTrip) {
+    // The RGB rows are filtered four pixels at a time with a tail of one to five pixels.
+    for (int w = 1; w <= 13; ++w) {
+        const Image image = patternImage(w, 7, false);
+        const std::string png = encodePng(image, kPngFastCompression, 1);
+        EXPECT_EQ(colourType(png), 2) << w;
+        const fs::path file = fs::temp_directory_path() / "rasterflow-png-widths.png";
+        writePng(file, image);
+        const Image back = readPng(file);
+        fs::remove(file);
+        EXPECT_EQ(back.rgba, image.rgba) << "width " << w;
+    }
+}
+
+TEST(Png, OneTranslucentPixelAnywhereKeepsTheAlphaChannel) {
+    // The alpha test goes 4096 pixels at a time: the pixels at and around a block's edge,
+    // the first and the last.
+    const int w = 100, h = 50;
+    for (const size_t at :
+         {size_t(0), size_t(4095), size_t(4096), size_t(4097), size_t(w * h - 1)}) {
+        Image image = patternImage(w, h, false);
+        image.rgba[4 * at + 3] = 254;
+        const std::string png = encodePng(image, kPngFastCompression, 1);
+        EXPECT_EQ(colourType(png), 6) << "pixel " << at;
+        const fs::path file = fs::temp_directory_path() / "rasterflow-png-alpha.png";
+        writePng(file, image);
+        const Image back = readPng(file);
+        fs::remove(file);
+        EXPECT_EQ(back.rgba, image.rgba) << "pixel " << at;
+    }
+}
+
 TEST(Png, AnImageOfOnePixelAndOneOfOneRowRoundTrip) {
     for (const auto& [w, h] : {std::pair{1, 1}, std::pair{5000, 1}, std::pair{1, 3000}}) {
         const Image image = patternImage(w, h, w == 1 && h == 1);
