@@ -20,6 +20,7 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -332,6 +333,66 @@ Vec3f idColor(int32_t id) {
     }
 }
 
+namespace {
+
+// colorByte(srgbFromLinear(c)) for a float c, from a table. The function is non-decreasing
+// in c (glibc's pow is within a unit in the last place, while one float step of c moves
+// c^(1/2.4) by millions of them), so over c ∈ (0, 1) it is a staircase of 255 steps. The
+// table holds, per run of the floats that share their top 16 bits (a "bucket", 2^16 of
+// them), the value at the bucket's first float and the first float of the bucket where it
+// goes one up (2, none, when it does not): the steepest the curve gets, 255·12.92 per unit,
+// climbs less than one step within a bucket. A bucket where it climbs more (none, by that
+// bound) is computed per value.
+class SrgbBytes {
+public:
+    SrgbBytes() {
+        for (uint32_t b = 0; b < kBuckets; ++b) {
+            const uint32_t first = b << 16, last = first | 0xffff;
+            const uint8_t lo = exact(first), hi = exact(last);
+            base_[b] = lo;
+            up_[b] = 2.0f;
+            if (hi == lo)
+                continue;
+            if (hi != lo + 1) {
+                up_[b] = -1.0f; // per value
+                continue;
+            }
+            uint32_t below = first, at = last; // exact(below) = lo, exact(at) = lo + 1
+            while (at - below > 1) {
+                const uint32_t mid = below + (at - below) / 2;
+                (exact(mid) == lo ? below : at) = mid;
+            }
+            up_[b] = std::bit_cast<float>(at);
+        }
+    }
+    uint8_t operator()(float c) const {
+        if (!(c > 0.0f))
+            return 0;
+        if (c >= 1.0f)
+            return 255;
+        const uint32_t b = std::bit_cast<uint32_t>(c) >> 16; // < kBuckets
+        const float up = up_[b];
+        if (up < 0.0f) [[unlikely]]
+            return colorByte(srgbFromLinear(double(c)));
+        return uint8_t(base_[b] + (c >= up ? 1 : 0));
+    }
+
+private:
+    static constexpr uint32_t kBuckets = 0x3f80; // the floats below 1.0f
+    static uint8_t exact(uint32_t bits) {
+        return colorByte(srgbFromLinear(double(std::bit_cast<float>(bits))));
+    }
+    uint8_t base_[kBuckets];
+    float up_[kBuckets];
+};
+
+const SrgbBytes& srgbBytes() {
+    static const SrgbBytes table;
+    return table;
+}
+
+} // namespace
+
 #if defined(__SSE2__)
 // colorByte of the four floats at c, as int32 lanes: 255·c is exact in double; maxpd gives its
 // second operand, 0, for NaN; where x + 0.5 is not exact it is far from an integer, so
@@ -414,12 +475,26 @@ Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int th
         });
         return image;
     }
+    if (encoding == ColorEncoding::Srgb &&
+        (plane == FramebufferPlane::Color || plane == FramebufferPlane::Overflow)) {
+        // colorByte(srgbFromLinear(c)) per channel from the table; magenta (255, 0, 255,
+        // which the transfer function keeps) where the overflow plane marks a pixel.
+        const SrgbBytes& srgb = srgbBytes();
+        const bool marks = plane == FramebufferPlane::Overflow && !fb.overflow.empty();
+        parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                const Vec3f c = fb.color[i];
+                const bool over = marks && fb.overflow[i];
+                rgba[i * 4 + 0] = over ? 255 : srgb(c.x);
+                rgba[i * 4 + 1] = over ? 0 : srgb(c.y);
+                rgba[i * 4 + 2] = over ? 255 : srgb(c.z);
+            }
+        });
+        return image;
+    }
     parallelFor(fb.color.size(), threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             Vec3 c(fb.color[i]);
-            if (encoding == ColorEncoding::Srgb &&
-                (plane == FramebufferPlane::Color || plane == FramebufferPlane::Overflow))
-                c = Vec3(srgbFromLinear(c.x), srgbFromLinear(c.y), srgbFromLinear(c.z));
             switch (plane) {
             case FramebufferPlane::Color: break;
             case FramebufferPlane::Depth: {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -189,6 +190,53 @@ TEST(Png, AnImageOfOnePixelAndOneOfOneRowRoundTrip) {
         const Image back = readPng(file);
         fs::remove(file);
         EXPECT_EQ(back.rgba, image.rgba) << w << "x" << h;
+    }
+}
+
+TEST(Png, SrgbColourBytesAreTheTransferFunctionRounded) {
+    // Every float where the byte goes up (found here by bisection of the direct formula), a
+    // hundred floats either side of it, every 997th float of [0, 1], and the special values:
+    // the sRGB conversion gives colorByte(srgbFromLinear(c)) for each.
+    const auto exact = [](float c) { return colorByte(srgbFromLinear(double(c))); };
+    std::vector<float> values;
+    for (int k = 1; k <= 255; ++k) {
+        uint32_t below = 0, at = std::bit_cast<uint32_t>(1.0f);
+        while (at - below > 1) {
+            const uint32_t mid = below + (at - below) / 2;
+            (exact(std::bit_cast<float>(mid)) < k ? below : at) = mid;
+        }
+        for (uint32_t b = at - 100; b <= at + 100; ++b)
+            values.push_back(std::bit_cast<float>(b));
+    }
+    for (uint32_t b = 0; b <= std::bit_cast<uint32_t>(1.0f); b += 997)
+        values.push_back(std::bit_cast<float>(b));
+    const float inf = std::numeric_limits<float>::infinity();
+    for (const float v : {std::nanf(""), -std::nanf(""), -inf, -1.0f, -0.0f, 0.0f,
+                          std::numeric_limits<float>::denorm_min(), 0.0031308f,
+                          std::nextafter(1.0f, 0.0f), 1.0f, 1.5f, inf})
+        values.push_back(v);
+    while (values.size() % 3 != 0)
+        values.push_back(0.5f);
+    Framebuffer fb(int(values.size() / 3), 1);
+    for (size_t i = 0; i < fb.color.size(); ++i)
+        fb.color[i] = Vec3f(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
+    fb.overflow.assign(fb.color.size(), 0);
+    for (size_t i = 0; i < fb.overflow.size(); i += 7)
+        fb.overflow[i] = 1;
+    for (const FramebufferPlane plane : {FramebufferPlane::Color, FramebufferPlane::Overflow}) {
+        const Image image = imageFromFramebuffer(fb, plane, 2, ColorEncoding::Srgb);
+        size_t wrong = 0;
+        for (size_t i = 0; i < fb.color.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const bool over = plane == FramebufferPlane::Overflow && fb.overflow[i];
+                const uint8_t expected = over ? (c == 1 ? 0 : 255) : exact(fb.color[i][c]);
+                if (image.rgba[4 * i + size_t(c)] != expected && ++wrong <= 5)
+                    ADD_FAILURE() << "value " << fb.color[i][c] << " (bits 0x" << std::hex
+                                  << std::bit_cast<uint32_t>(fb.color[i][c]) << std::dec
+                                  << "): " << int(image.rgba[4 * i + size_t(c)]) << ", expected "
+                                  << int(expected);
+            }
+        EXPECT_EQ(wrong, 0u);
     }
 }
 
