@@ -7,10 +7,70 @@
 #include <initializer_list>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
 namespace rf {
+
+namespace detail {
+
+/// The vectors that SharedArray::recycled handed out and whose last owner let them go, kept for
+/// the next recycled call of the same size: a stage run frame after frame (or after an upstream
+/// stage whose output of that size is no longer read) writes into that vector instead of
+/// zero-filling a new one on one thread. At most kKept per element type and kBytes in all; the
+/// oldest goes first (so a large mesh keeps at most 256 MiB of them, in its Vec4 and Vec3
+/// arrays). Never destroyed, so a buffer released at exit still finds it.
+template <class T> class VectorPool {
+public:
+    static constexpr size_t kKept = 2;
+    static constexpr size_t kBytes = size_t(128) << 20;
+    static VectorPool& instance() {
+        static VectorPool* pool = new VectorPool; // lives to the end of the process
+        return *pool;
+    }
+    /// A kept vector of exactly n elements (taken out of the pool), or null.
+    std::vector<T>* take(size_t n) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        for (size_t i = 0; i < kept_.size(); ++i)
+            if (kept_[i]->size() == n) {
+                std::vector<T>* v = kept_[i];
+                kept_.erase(kept_.begin() + std::ptrdiff_t(i));
+                bytes_ -= v->capacity() * sizeof(T);
+                return v;
+            }
+        return nullptr;
+    }
+    /// Keeps v (deleting the oldest kept ones to make room), or deletes it when it alone is
+    /// above the byte limit.
+    void give(std::vector<T>* v) {
+        const size_t bytes = v->capacity() * sizeof(T);
+        std::vector<std::vector<T>*> drop;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            if (bytes > kBytes) {
+                drop.push_back(v);
+            } else {
+                while (!kept_.empty() && (kept_.size() >= kKept || bytes_ + bytes > kBytes)) {
+                    bytes_ -= kept_.front()->capacity() * sizeof(T);
+                    drop.push_back(kept_.front());
+                    kept_.erase(kept_.begin());
+                }
+                kept_.push_back(v);
+                bytes_ += bytes;
+            }
+        }
+        for (std::vector<T>* d : drop) // freed outside the lock
+            delete d;
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::vector<T>*> kept_; // oldest first
+    size_t bytes_ = 0;
+};
+
+} // namespace detail
 
 /// @brief A contiguous array with implicit sharing (copy-on-write), like Qt's containers.
 /// Copying a SharedArray shares its buffer (a reference count, no element copied). Const access
@@ -49,6 +109,23 @@ public:
     template <class It, class = typename std::iterator_traits<It>::iterator_category>
     SharedArray(It first, It last) {
         adopt(Vector(first, last));
+    }
+
+    /// n elements whose values are unspecified (a recycled vector's old ones, or zeros): for a
+    /// producer that then writes every element, through mutableData(). When the last array
+    /// sharing the buffer lets it go, it returns to the pool (detail::VectorPool) instead of
+    /// being freed.
+    static SharedArray recycled(size_type n) {
+        SharedArray a;
+        if (n == 0)
+            return a;
+        Vector* v = detail::VectorPool<T>::instance().take(n);
+        if (!v)
+            v = new Vector(n);
+        a.buffer_ = std::shared_ptr<const Vector>(v, [](const Vector* p) {
+            detail::VectorPool<T>::instance().give(const_cast<Vector*>(p));
+        });
+        return a;
     }
 
     // --- reading ---

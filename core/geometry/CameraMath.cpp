@@ -159,9 +159,9 @@ float clipDepth(const DepthMap& map, float zCamera, float wCamera) {
 SharedArray<Vec4> projectToClip(std::span<const Vec4> pCamera, const Camera& camera,
                                 Precision precision, int threads) {
     const DepthMap map = depthMapOf(camera);
-    std::vector<Vec4> out(pCamera.size());
+    SharedArray<Vec4> out = SharedArray<Vec4>::recycled(pCamera.size()); // every element written
     const Vec4* src = pCamera.data();
-    Vec4* dst = out.data();
+    Vec4* dst = pCamera.empty() ? nullptr : out.mutableData();
     if (precision == Precision::Float64) {
         const Mat4& m = camera.clipFromCamera;
         parallelFor(pCamera.size(), threads, [&](size_t begin, size_t end) {

@@ -112,9 +112,9 @@ Mat3 normalMatrix(const Mat4& m) {
 
 SharedArray<Vec4> transformPoints(std::span<const Vec4> in, const Mat4& outFromIn,
                                   Precision precision, int threads) {
-    std::vector<Vec4> out(in.size());
+    SharedArray<Vec4> out = SharedArray<Vec4>::recycled(in.size()); // every element written
     const Vec4* src = in.data();
-    Vec4* dst = out.data();
+    Vec4* dst = in.empty() ? nullptr : out.mutableData();
     if (precision == Precision::Float64) {
         parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i)
@@ -133,9 +133,9 @@ SharedArray<Vec4> transformPoints(std::span<const Vec4> in, const Mat4& outFromI
 
 SharedArray<Vec3> transformNormals(std::span<const Vec3> in, const Mat3& normalFromIn,
                                    Precision precision, int threads) {
-    std::vector<Vec3> out(in.size());
+    SharedArray<Vec3> out = SharedArray<Vec3>::recycled(in.size()); // every element written
     const Vec3* src = in.data();
-    Vec3* dst = out.data();
+    Vec3* dst = in.empty() ? nullptr : out.mutableData();
     if (precision == Precision::Float64) {
         parallelFor(in.size(), threads, [&](size_t begin, size_t end) {
             normalizeAll(&normalFromIn, src + begin, dst + begin, end - begin);

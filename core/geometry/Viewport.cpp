@@ -106,9 +106,10 @@ Mesh viewportMesh(const Mesh& clip, const ViewportRect& rect, Precision precisio
     Mesh screen = clip; // shares every array but the positions
     screen.space = Space::Screen;
     const size_t n = clip.positions.size();
-    std::vector<Vec4> out(n);
+    // Every element is written (or the call throws, naming the first bad vertex).
+    SharedArray<Vec4> out = SharedArray<Vec4>::recycled(n);
     const Vec4* src = clip.positions.data();
-    Vec4* dst = out.data();
+    Vec4* dst = n == 0 ? nullptr : out.mutableData();
     // The first vertex that cannot be divided, so the error names the same vertex whatever
     // the thread count.
     std::atomic<size_t> firstBad{n};

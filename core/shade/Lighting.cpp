@@ -370,8 +370,8 @@ Mesh shadeMesh(const Mesh& world, const LightSet& lights, const Vec3& eye, Shadi
         const std::vector<uint32_t> materialFace =
             perFaceMaterials ? vertexMaterialFaces(in) : std::vector<uint32_t>();
         const size_t vertices = in.vertexCount();
-        std::vector<Vec3> colors(vertices);
-        Vec3* dst = colors.data();
+        SharedArray<Vec3> colors = SharedArray<Vec3>::recycled(vertices); // every one written
+        Vec3* dst = vertices == 0 ? nullptr : colors.mutableData();
         chunkCounters.resize((vertices + kParallelGrain - 1) / kParallelGrain);
 #if RF_LIGHTING_LANES
         const bool lanes = precision == Precision::Float32 && !perFaceMaterials && needNormals &&

@@ -5,7 +5,9 @@
 
 #include <numeric>
 #include <span>
+#include <thread>
 #include <utility>
+#include <vector>
 
 namespace rf {
 namespace {
@@ -110,6 +112,66 @@ TEST(SharedArray, InsertAppendAndResize) {
     d.resize(5, 9);
     EXPECT_EQ(d, std::vector<int>({1, 2, 3, 9, 9}));
     EXPECT_EQ(a.size(), 3u);
+}
+
+// Each test uses its own element type, so that the pools (one per type) start empty.
+struct Cell {
+    int64_t a, b;
+};
+struct Tile {
+    int32_t v;
+};
+
+TEST(SharedArrayRecycled, ABufferLetGoIsReusedForTheSameSizeOnly) {
+    const Cell* first = nullptr;
+    {
+        SharedArray<Cell> a = SharedArray<Cell>::recycled(1000);
+        ASSERT_EQ(a.size(), 1000u);
+        Cell* w = a.mutableData();
+        for (size_t i = 0; i < a.size(); ++i)
+            w[i] = Cell{int64_t(i), -int64_t(i)};
+        first = std::as_const(a).data();
+        SharedArray<Cell> b = a; // shared: nothing returns to the pool yet
+        a.clear();
+        const SharedArray<Cell> c = SharedArray<Cell>::recycled(1000);
+        EXPECT_NE(c.data(), first) << "a buffer still read by b was handed out";
+        EXPECT_EQ(b[999].a, 999);
+    } // b and c let go: both kept
+    const SharedArray<Cell> other = SharedArray<Cell>::recycled(999);
+    EXPECT_EQ(other.size(), 999u);
+    EXPECT_NE(other.data(), first);
+    SharedArray<Cell> again = SharedArray<Cell>::recycled(1000);
+    EXPECT_EQ(again.size(), 1000u);
+    // One of the two kept buffers of 1000, the one written above or c's.
+    const SharedArray<Cell> again2 = SharedArray<Cell>::recycled(1000);
+    EXPECT_TRUE(again.data() == first || again2.data() == first);
+    // A recycled buffer written through mutableData is the array's own: no copy.
+    const Cell* before = std::as_const(again).data();
+    again.mutableData()[0] = Cell{7, 7};
+    EXPECT_EQ(std::as_const(again).data(), before);
+    EXPECT_EQ(SharedArray<Cell>::recycled(0).size(), 0u);
+}
+
+TEST(SharedArrayRecycled, ThreadsTakeAndReleaseWithoutSharingABuffer) {
+    // Every thread writes its id into a recycled array and checks it is still there: a buffer
+    // handed to two owners at once would show the other thread's id.
+    std::vector<std::thread> threads;
+    std::vector<int> wrong(4, 0);
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([t, &wrong] {
+            for (int round = 0; round < 200; ++round) {
+                SharedArray<Tile> a = SharedArray<Tile>::recycled(size_t(64 + round % 3));
+                Tile* w = a.mutableData();
+                for (size_t i = 0; i < a.size(); ++i)
+                    w[i] = Tile{t};
+                std::this_thread::yield();
+                for (size_t i = 0; i < a.size(); ++i)
+                    wrong[size_t(t)] += std::as_const(a)[i].v != t ? 1 : 0;
+            }
+        });
+    for (std::thread& th : threads)
+        th.join();
+    EXPECT_EQ(wrong, std::vector<int>(4, 0));
 }
 
 } // namespace
