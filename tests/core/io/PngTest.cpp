@@ -150,17 +150,21 @@ TEST(Png, FastLevelsSplitIntoStripsGiveTheSameBytesOnEveryThreadCount) {
     }
 }
 
+// `image` written with writePng's defaults and read back by libpng.
+Image writtenAndRead(const Image& image) {
+    const fs::path file = fs::temp_directory_path() / "rasterflow-png-round-trip.png";
+    writePng(file, image);
+    Image back = readPng(file);
+    fs::remove(file);
+    return back;
+}
+
 TEST(Png, RowsOfEveryWidthUpToThirteenRoundTrip) {
     // The RGB rows are filtered four pixels at a time with a tail of one to five pixels.
     for (int w = 1; w <= 13; ++w) {
         const Image image = patternImage(w, 7, false);
-        const std::string png = encodePng(image, kPngFastCompression, 1);
-        EXPECT_EQ(colourType(png), 2) << w;
-        const fs::path file = fs::temp_directory_path() / "rasterflow-png-widths.png";
-        writePng(file, image);
-        const Image back = readPng(file);
-        fs::remove(file);
-        EXPECT_EQ(back.rgba, image.rgba) << "width " << w;
+        EXPECT_EQ(colourType(encodePng(image, kPngFastCompression, 1)), 2) << w;
+        EXPECT_EQ(writtenAndRead(image).rgba, image.rgba) << "width " << w;
     }
 }
 
@@ -172,24 +176,15 @@ TEST(Png, OneTranslucentPixelAnywhereKeepsTheAlphaChannel) {
          {size_t(0), size_t(4095), size_t(4096), size_t(4097), size_t(w * h - 1)}) {
         Image image = patternImage(w, h, false);
         image.rgba[4 * at + 3] = 254;
-        const std::string png = encodePng(image, kPngFastCompression, 1);
-        EXPECT_EQ(colourType(png), 6) << "pixel " << at;
-        const fs::path file = fs::temp_directory_path() / "rasterflow-png-alpha.png";
-        writePng(file, image);
-        const Image back = readPng(file);
-        fs::remove(file);
-        EXPECT_EQ(back.rgba, image.rgba) << "pixel " << at;
+        EXPECT_EQ(colourType(encodePng(image, kPngFastCompression, 1)), 6) << "pixel " << at;
+        EXPECT_EQ(writtenAndRead(image).rgba, image.rgba) << "pixel " << at;
     }
 }
 
 TEST(Png, AnImageOfOnePixelAndOneOfOneRowRoundTrip) {
     for (const auto& [w, h] : {std::pair{1, 1}, std::pair{5000, 1}, std::pair{1, 3000}}) {
         const Image image = patternImage(w, h, w == 1 && h == 1);
-        const fs::path file = fs::temp_directory_path() / "rasterflow-png-small.png";
-        writePng(file, image);
-        const Image back = readPng(file);
-        fs::remove(file);
-        EXPECT_EQ(back.rgba, image.rgba) << w << "x" << h;
+        EXPECT_EQ(writtenAndRead(image).rgba, image.rgba) << w << "x" << h;
     }
 }
 
