@@ -313,8 +313,9 @@ struct TileState {
     bool depthWrite = true;    ///< a passing fragment stores its depth (glDepthMask)
     double decimalScale = 0.0; ///< 10^digits for the decimal depth format
     FillRule fillRule = FillRule::TopLeft;
-    // kMaxLanes − 1 entries of padding: a group of lanes starting in the last column reads
-    // (and writes back unchanged) the entries after it.
+    // Padding: a group of lanes starting in the last column reads (and the scan's writes back
+    // unchanged) the entries after it, up to kMaxLanes − 1 of winner and, as the resolve
+    // decodes the depths, kResolveLanes − 1 of stored.
     uint32_t stored[kTile * kTile + kResolveLanes];
     const Setup* winner[kTile * kTile + kMaxLanes];
     /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
