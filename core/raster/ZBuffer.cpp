@@ -426,9 +426,9 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
 // IEEE operations per lane as scanInTile's per pixel (no fused multiply-add: the build does not
 // enable FMA, and ZBuffer.cpp is compiled with -ffp-contract=off for the AVX-512 target, which
 // implies it). GCC vector extensions; the loops are written for a lane count W and inlined
-// into entry points whose target attribute decides the code. Eight lanes with AVX-512 were
-// measured for the scan too: slower there (the span bookkeeping per row, not the lane
-// arithmetic, is what a pixel costs), so only the resolve has them.
+// into entry points whose target attribute decides the code. The span loop stays on four
+// lanes: with eight, GCC 12 scalarized the vector extensions' 64-bit masks (the level-4 sphere
+// took 70 % longer); the eight-lane scan below is written with AVX-512 intrinsics and masks.
 // The helpers below are internal and inlined: the vector ABI note does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 template <int W> struct Lanes;
@@ -791,6 +791,182 @@ template <DepthFormat F, DepthCompare C>
 RF_TARGET_AVX2 void scanInTileSpans(const Setup& t, const PixelRect& r, int s, TileState& st,
                                     TileCounters& c) {
     scanSpans<4, F, C>(t, r, s, st, c);
+}
+
+// The same visibility eight pixels at a time with AVX-512, by 8×8 blocks instead of spans: per
+// row of a block the three edge functions of its eight pixels are compared with their biases
+// (a covered centre: every E_i ≥ bias_i), so no row's ends are searched for. Exact as the
+// span loop: the edge functions are integers below 2^51 over the blocks' pixels (lanesExact
+// on the block-aligned rect), so every lane holds E_i exactly and λ_i = E_i · invArea, the
+// depth, the encode and the compare are the same IEEE operations as scanInTile's. The order
+// of a triangle's pixels does not show: each is tested once, against a value no other pixel
+// of the triangle changes, and the block bounds are refreshed after the triangle.
+constexpr int kBlockScanMinWidth = 4; // narrower triangles take the per-pixel loop
+
+template <DepthFormat F>
+[[gnu::always_inline]] RF_TARGET_AVX512 inline __m512d storedLanes8(__m256i raw) {
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
+        return _mm512_cvtepi32_pd(raw); // below 2^24: the signed conversion is exact
+    else
+        return _mm512_cvtps_pd(_mm256_castsi256_ps(raw));
+}
+
+// encodeInRange of eight depths in [0,1] (a lane outside that range gives some value, masked
+// off by the caller).
+template <DepthFormat F>
+[[gnu::always_inline]] RF_TARGET_AVX512 inline __m512d encodedLanes8(__m512d d) {
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24) {
+        const double k = F == DepthFormat::Unorm16 ? 65535.0 : 16777215.0;
+        const __m512d v = _mm512_mul_pd(d, _mm512_set1_pd(k));
+        // Truncation (v ≥ 0), then half away from zero: roundHalfAway.
+        const __m512d t = _mm512_roundscale_pd(v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+        const __mmask8 up =
+            _mm512_cmp_pd_mask(_mm512_sub_pd(v, t), _mm512_set1_pd(0.5), _CMP_GE_OQ);
+        return _mm512_mask_add_pd(t, up, t, _mm512_set1_pd(1.0));
+    } else if constexpr (F == DepthFormat::Float32) {
+        return _mm512_cvtps_pd(_mm512_cvtpd_ps(_mm512_add_pd(d, _mm512_setzero_pd())));
+    } else {
+        return _mm512_cvtps_pd(_mm512_cvtpd_ps(_mm512_sub_pd(_mm512_set1_pd(1.0), d)));
+    }
+}
+
+template <DepthFormat F>
+[[gnu::always_inline]] RF_TARGET_AVX512 inline __m256i packLanes8(__m512d v) {
+    if constexpr (F == DepthFormat::Unorm16 || F == DepthFormat::Unorm24)
+        return _mm512_cvttpd_epi32(v);
+    else
+        return _mm256_castps_si256(_mm512_cvtpd_ps(v));
+}
+
+template <DepthFormat F, DepthCompare C>
+RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int s, TileState& st,
+                                        TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    // The blocks' columns over r: [bx0, bx1), in whole blocks of the tile.
+    const int bx0 = tx + ((r.x0 - tx) & ~7), bx1 = tx + ((r.x1 - tx + 7) & ~7);
+    if (r.width() < kBlockScanMinWidth || !lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int64_t cx0 = int64_t(bx0) * step + half;
+    const int64_t cy0 = int64_t(r.y0) * step + half;
+    __m512d rowE[3], dRow[3], dBlock[3], biasV[3];
+    const __m512d index = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        const int64_t bi = detail::ownsEdge(st.fillRule, dx, dy) ? 0 : 1;
+        const int64_t e = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]); // unbiased, at (bx0, y0)
+        const double dEx = double(-dy * step);
+        // Lane k: E + k·dEx, all integers below 2^51 (exact).
+        rowE[i] =
+            _mm512_add_pd(_mm512_set1_pd(double(e)), _mm512_mul_pd(index, _mm512_set1_pd(dEx)));
+        dRow[i] = _mm512_set1_pd(double(dx * step));
+        dBlock[i] = _mm512_set1_pd(8.0 * dEx);
+        biasV[i] = _mm512_set1_pd(double(bi));
+    }
+    const __m512d invArea = _mm512_set1_pd(t.invArea);
+    const __m512d z0 = _mm512_set1_pd(t.z[0]), z1 = _mm512_set1_pd(t.z[1]),
+                  z2 = _mm512_set1_pd(t.z[2]);
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512i self = _mm512_set1_epi64(int64_t(reinterpret_cast<intptr_t>(&t)));
+    // Block reject, as in the span loop.
+    const double zMin = std::min({t.z[0], t.z[1], t.z[2]}),
+                 zMax = std::max({t.z[0], t.z[1], t.z[2]});
+    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
+    const double zLo = zMin - tol, zHi = zMax + tol;
+    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
+    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
+    const auto rejects = [lo](uint32_t far) {
+        if constexpr (F == DepthFormat::Float32Reversed)
+            return C == DepthCompare::Less ? lo <= far : lo < far;
+        else
+            return C == DepthCompare::Less ? lo >= far : lo > far;
+    };
+    const int cols = (bx1 - bx0) >> 3;
+    const int col0 = (bx0 - tx) >> 3;
+    // The lanes of the first and last block column inside r.
+    const __mmask8 firstMask = __mmask8(0xffu << (r.x0 - bx0));
+    const __mmask8 lastMask = __mmask8(0xffu >> (bx1 - r.x1));
+    uint64_t rejected = 0; // per block of the tile (the bounds do not change until the end)
+    if (blockReject)
+        for (int by = (r.y0 - ty) >> 3; by <= (r.y1 - 1 - ty) >> 3; ++by)
+            for (int j = 0; j < cols; ++j) {
+                const int b = by * (kTile / 8) + col0 + j;
+                if (rejects(st.bound[b]))
+                    rejected |= uint64_t(1) << b;
+            }
+    uint64_t dirty = 0;
+    uint64_t fragments = 0, clipped = 0, passed = 0, over = 0;
+    for (int py = r.y0; py < r.y1; ++py) {
+        uint32_t* stored = st.stored + (py - ty) * kTile + (bx0 - tx);
+        const Setup** winner = st.winner + (py - ty) * kTile + (bx0 - tx);
+        const int blockRow = ((py - ty) >> 3) * (kTile / 8) + col0;
+        __m512d e0 = rowE[0], e1 = rowE[1], e2 = rowE[2];
+        for (int j = 0; j < cols; ++j) {
+            __mmask8 cov = _mm512_cmp_pd_mask(e0, biasV[0], _CMP_GE_OQ) &
+                           _mm512_cmp_pd_mask(e1, biasV[1], _CMP_GE_OQ) &
+                           _mm512_cmp_pd_mask(e2, biasV[2], _CMP_GE_OQ);
+            if (j == 0)
+                cov &= firstMask;
+            if (j == cols - 1)
+                cov &= lastMask;
+            if (cov) {
+                fragments += uint64_t(std::popcount(unsigned(cov)));
+                const int b = blockRow + j;
+                if (!((rejected >> b) & 1)) {
+                    const __m512d l0 = _mm512_mul_pd(e0, invArea);
+                    const __m512d l1 = _mm512_mul_pd(e1, invArea);
+                    const __m512d l2 = _mm512_mul_pd(e2, invArea);
+                    const __m512d depth =
+                        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(l0, z0), _mm512_mul_pd(l1, z1)),
+                                      _mm512_mul_pd(l2, z2));
+                    const __mmask8 inRange = _mm512_mask_cmp_pd_mask(
+                        _mm512_mask_cmp_pd_mask(cov, depth, zero, _CMP_GE_OQ), depth, one,
+                        _CMP_LE_OQ);
+                    clipped += uint64_t(std::popcount(unsigned(cov & ~inRange)));
+                    const __m256i old =
+                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(stored + 8 * j));
+                    const __m512d oldValue = storedLanes8<F>(old);
+                    const __m512d incoming = encodedLanes8<F>(_mm512_maskz_mov_pd(inRange, depth));
+                    __mmask8 pass;
+                    if constexpr (F == DepthFormat::Float32Reversed)
+                        pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
+                                                       C == DepthCompare::Less ? _CMP_GT_OQ
+                                                                               : _CMP_GE_OQ);
+                    else
+                        pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
+                                                       C == DepthCompare::Less ? _CMP_LT_OQ
+                                                                               : _CMP_LE_OQ);
+                    if (pass) {
+                        if (st.depthWrite)
+                            _mm256_mask_storeu_epi32(stored + 8 * j, pass, packLanes8<F>(incoming));
+                        const __m512i who = _mm512_loadu_si512(winner + 8 * j);
+                        passed += uint64_t(std::popcount(unsigned(pass)));
+                        over += uint64_t(
+                            std::popcount(unsigned(_mm512_mask_test_epi64_mask(pass, who, who))));
+                        _mm512_mask_storeu_epi64(winner + 8 * j, pass, self);
+                        dirty |= uint64_t(1) << b;
+                    }
+                }
+            }
+            e0 = _mm512_add_pd(e0, dBlock[0]);
+            e1 = _mm512_add_pd(e1, dBlock[1]);
+            e2 = _mm512_add_pd(e2, dBlock[2]);
+        }
+        rowE[0] = _mm512_add_pd(rowE[0], dRow[0]);
+        rowE[1] = _mm512_add_pd(rowE[1], dRow[1]);
+        rowE[2] = _mm512_add_pd(rowE[2], dRow[2]);
+    }
+    for (; dirty; dirty &= dirty - 1) {
+        const int b = std::countr_zero(dirty);
+        st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
+    }
+    c.fragments += fragments;
+    c.depthClipped += clipped;
+    c.depthTests += fragments - clipped;
+    c.depthPassed += passed;
+    c.overdraw += over;
 }
 
 #endif // RF_ZBUFFER_AVX2
@@ -1340,7 +1516,8 @@ struct ScanFns {
     ScanFn fast, wide, pixels;
 };
 
-template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFns& fns) {
+// lanes: 0 (one pixel at a time), 4 (AVX2 spans) or 8 (AVX-512 blocks).
+template <DepthFormat F, DepthCompare C> void pickScan(int lanes, ScanFns& fns) {
     fns.pixels = &scanInTile<int64_t, F, C>;
     fns.fast = fns.pixels;
     fns.wide = &scanInTile<Int128, F, C>;
@@ -1349,35 +1526,37 @@ template <DepthFormat F, DepthCompare C> void pickScan(bool vector, ScanFns& fns
     // brings the stored depth nearer (the blocks' farthest bound stays true).
     if constexpr ((C == DepthCompare::Less || C == DepthCompare::LessEqual) &&
                   F != DepthFormat::Decimal) {
-        if (vector && lanesAvailable())
+        if (lanes == 8)
+            fns.fast = &scanInTileBlocks8<F, C>;
+        else if (lanes == 4)
             fns.fast = &scanInTileSpans<F, C>;
     }
 #else
-    (void)vector;
+    (void)lanes;
 #endif
 }
 
-template <DepthFormat F> void pickScanFor(DepthCompare compare, bool vector, ScanFns& fns) {
+template <DepthFormat F> void pickScanFor(DepthCompare compare, int lanes, ScanFns& fns) {
     switch (compare) {
-    case DepthCompare::Never: return pickScan<F, DepthCompare::Never>(vector, fns);
-    case DepthCompare::Less: return pickScan<F, DepthCompare::Less>(vector, fns);
-    case DepthCompare::Equal: return pickScan<F, DepthCompare::Equal>(vector, fns);
-    case DepthCompare::LessEqual: return pickScan<F, DepthCompare::LessEqual>(vector, fns);
-    case DepthCompare::Greater: return pickScan<F, DepthCompare::Greater>(vector, fns);
-    case DepthCompare::NotEqual: return pickScan<F, DepthCompare::NotEqual>(vector, fns);
-    case DepthCompare::GreaterEqual: return pickScan<F, DepthCompare::GreaterEqual>(vector, fns);
-    case DepthCompare::Always: return pickScan<F, DepthCompare::Always>(vector, fns);
+    case DepthCompare::Never: return pickScan<F, DepthCompare::Never>(lanes, fns);
+    case DepthCompare::Less: return pickScan<F, DepthCompare::Less>(lanes, fns);
+    case DepthCompare::Equal: return pickScan<F, DepthCompare::Equal>(lanes, fns);
+    case DepthCompare::LessEqual: return pickScan<F, DepthCompare::LessEqual>(lanes, fns);
+    case DepthCompare::Greater: return pickScan<F, DepthCompare::Greater>(lanes, fns);
+    case DepthCompare::NotEqual: return pickScan<F, DepthCompare::NotEqual>(lanes, fns);
+    case DepthCompare::GreaterEqual: return pickScan<F, DepthCompare::GreaterEqual>(lanes, fns);
+    case DepthCompare::Always: return pickScan<F, DepthCompare::Always>(lanes, fns);
     }
 }
 
-void scanFunctions(DepthFormat format, DepthCompare compare, bool vector, ScanFns& fns) {
+void scanFunctions(DepthFormat format, DepthCompare compare, int lanes, ScanFns& fns) {
     switch (format) {
-    case DepthFormat::Unorm16: return pickScanFor<DepthFormat::Unorm16>(compare, vector, fns);
-    case DepthFormat::Unorm24: return pickScanFor<DepthFormat::Unorm24>(compare, vector, fns);
-    case DepthFormat::Float32: return pickScanFor<DepthFormat::Float32>(compare, vector, fns);
+    case DepthFormat::Unorm16: return pickScanFor<DepthFormat::Unorm16>(compare, lanes, fns);
+    case DepthFormat::Unorm24: return pickScanFor<DepthFormat::Unorm24>(compare, lanes, fns);
+    case DepthFormat::Float32: return pickScanFor<DepthFormat::Float32>(compare, lanes, fns);
     case DepthFormat::Float32Reversed:
-        return pickScanFor<DepthFormat::Float32Reversed>(compare, vector, fns);
-    case DepthFormat::Decimal: return pickScanFor<DepthFormat::Decimal>(compare, vector, fns);
+        return pickScanFor<DepthFormat::Float32Reversed>(compare, lanes, fns);
+    case DepthFormat::Decimal: return pickScanFor<DepthFormat::Decimal>(compare, lanes, fns);
     }
 }
 
@@ -1783,12 +1962,14 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         total += chunks[ci].counters;
 
     if (total.rasterized > 0) {
+        const int lanes = !settings.vectorScan || !lanesAvailable()  ? 0
+                          : settings.lanes >= 8 && lanes8Available() ? 8
+                                                                     : 4;
         ScanFns scan;
         // Reversed depth stores larger values nearer: the test in depth terms is the mirrored
         // one on stored values (less → greater), and the buffer starts at 0.
         scanFunctions(settings.format,
-                      reversedRange ? mirrored(settings.compare) : settings.compare,
-                      settings.vectorScan, scan);
+                      reversedRange ? mirrored(settings.compare) : settings.compare, lanes, scan);
         FrameContext fc{&mesh,
                         &fb,
                         &shading,
@@ -1802,9 +1983,6 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         settings.clearTo.value_or(Vec3f(0.0f)),
                         settings.gbuffer,
                         ++resolveFrames};
-        const int lanes = !settings.vectorScan || !lanesAvailable()         ? 0
-                          : settings.resolveLanes >= 8 && lanes8Available() ? 8
-                                                                            : 4;
         ResolveFn resolve = nullptr;
         switch (shading.kind) {
         case SurfaceShading::Kind::White:

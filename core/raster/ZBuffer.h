@@ -29,13 +29,14 @@ struct ZBufferSettings {
     bool cullBackFaces = false;
     Winding frontFace = Winding::CounterClockwise;
     int threads = 1; ///< ≥ 1; 0 = one per hardware thread
-    /// Scan spans and resolve runs four pixels at a time (AVX2, when the CPU has it); off = one
-    /// pixel at a time. The bytes are the same either way; the switch is there to test and
-    /// measure that.
+    /// Scan and resolve several pixels at a time (AVX2, when the CPU has it); off = one pixel
+    /// at a time. The bytes are the same either way; the switch is there to test and measure
+    /// that.
     bool vectorScan = true;
-    /// With vectorScan, the widest lanes the resolve may use: 8 (AVX-512, when the CPU has
-    /// it; runs of up to four pixels still take four lanes) or 4 (AVX2). The same bytes.
-    int resolveLanes = 8;
+    /// With vectorScan, the widest lanes the scan and the resolve may use: 8 (AVX-512, when
+    /// the CPU has it: the scan by 8×8 blocks, the resolve's runs of up to four pixels still
+    /// on four lanes) or 4 (AVX2: the scan by row spans). The same bytes.
+    int lanes = 8;
     /// When set, the frame starts from `fb` cleared to this background (depth 1, id −1, no
     /// overflow, as clearFramebuffer leaves it), done inside the kernel: each pixel is written
     /// once, by the tile that owns it, instead of a clearing pass before the frame. `fb`

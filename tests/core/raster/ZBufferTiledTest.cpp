@@ -287,17 +287,17 @@ TEST_P(ZBufferTiled, SameBytesAndCountersAsTheReferenceScan) {
             totalPassed += refC.depthPassed;
             totalFailed += refC.depthTests - refC.depthPassed;
             for (int run = 0; run < 5; ++run) {
-                // 1, 2, 4 threads with the span loop and the widest resolve lanes, 2 with four
-                // resolve lanes (AVX2), then 2 with the per-pixel loops.
+                // 1, 2, 4 threads with the widest lanes (the AVX-512 block scan and resolve),
+                // 2 with four lanes (AVX2: the span scan), then 2 with the per-pixel loops.
                 const int threads = run < 3 ? 1 << run : 2;
                 s.vectorScan = run < 4;
-                s.resolveLanes = run == 3 ? 4 : 8;
+                s.lanes = run == 3 ? 4 : 8;
                 const std::string what = std::string(sceneName(kind)) + " option " +
                                          std::to_string(option) + ", " + std::to_string(threads) +
                                          " threads" +
-                                         (!s.vectorScan         ? ", per-pixel scan"
-                                          : s.resolveLanes == 4 ? ", four resolve lanes"
-                                                                : "");
+                                         (!s.vectorScan  ? ", per-pixel scan"
+                                          : s.lanes == 4 ? ", four lanes"
+                                                         : "");
                 s.threads = threads;
                 Framebuffer fb = startFramebuffer(w, h, seed, field);
                 ZBufferCounters c;
