@@ -1012,6 +1012,10 @@ struct FrameContext {
     Vec3f background;    ///< when clear
     bool gbuffer;        ///< fb.triangle gets each shaded pixel's triangle
     uint64_t frame;      ///< this call's number, which the resolve's cache entries carry
+    /// With clear and a usable ZBufferClearRecord: its flags, per pixel row tilesX of them
+    /// (a row of a tile known to hold the cleared values is not cleared again); else null.
+    uint8_t* clean;
+    size_t tilesX;
 };
 
 // What the resolve looks up for a winning triangle (its id, colours, 1/w and unsnapped
@@ -1423,10 +1427,15 @@ template <SurfaceShading::Kind K, int W>
                 seen = t;
             }
     }
+    // The row of the tile is known to hold the cleared values (background, far, no id, no
+    // overflow): only the pixels won are written.
+    uint8_t* const clean =
+        f.clean ? &f.clean[size_t(py) * f.tilesX + size_t(st.rect.x0 / kTile)] : nullptr;
+    const bool wasClean = clean && *clean;
     // When the frame clears, every pixel of the row is written below; the kinds that never
     // overflow then clear the row's flags in one call rather than one per run.
     const bool overflowCleared = K != SurfaceShading::Kind::Custom && f.clear;
-    if (overflowCleared)
+    if (overflowCleared && !wasClean)
         std::memset(&fb.overflow[fb.index(st.rect.x0, py)], 0, size_t(st.rect.width()));
     for (int px = st.rect.x0; px < st.rect.x1;) {
         const Setup* t = winner[px];
@@ -1434,7 +1443,7 @@ template <SurfaceShading::Kind K, int W>
         while (end < st.rect.x1 && winner[end] == t)
             ++end;
         if (!t) {
-            if (f.clear)
+            if (f.clear && !wasClean)
                 clearRow(fb, py, px, end, f.background);
             px = end;
             continue;
@@ -1450,6 +1459,8 @@ template <SurfaceShading::Kind K, int W>
             shadeRun<K, W>(f, st, *t, *e, py, px, end - px, overflowCleared);
         px = end;
     }
+    if (clean)
+        *clean = shaded == 0 ? 1 : 0;
     return shaded;
 }
 
@@ -1793,8 +1804,18 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                    ZBufferWorkspace& workspace) {
     const Mesh& mesh = screenMesh;
     bool clear = settings.clearTo.has_value();
+    // The record describes the framebuffer again only when this frame has run to its end.
+    ZBufferClearRecord* const record = settings.clearRecord;
+    ZBufferClearRecord known;
+    if (record) {
+        known = std::move(*record);
+        record->forget();
+    }
     if (clear && fb.width >= 0 && fb.height >= 0) {
         const size_t pixels = size_t(fb.width) * size_t(fb.height);
+        if (fb.color.size() != pixels || fb.depth.size() != pixels || fb.primId.size() != pixels ||
+            fb.overflow.size() != pixels)
+            known.forget(); // arrays that were not the frame's: nothing known of them
         fb.color.resize(pixels);
         fb.depth.resize(pixels);
         fb.primId.resize(pixels);
@@ -1859,6 +1880,20 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     const int tilesX = (rect.width() + kTile - 1) / kTile;
     const int tilesY = (rect.height() + kTile - 1) / kTile;
     const size_t tileCount = size_t(tilesX) * size_t(tilesY);
+    // The record applies to a frame that clears the whole framebuffer to its background with
+    // the same planes; any other frame starts it afresh (nothing known).
+    const bool recording = record && clear && fb.width > 0 && fb.height > 0;
+    if (recording) {
+        const size_t flags = size_t(tilesX) * size_t(fb.height);
+        if (known.width != fb.width || known.height != fb.height ||
+            known.background != *settings.clearTo || known.gbuffer != settings.gbuffer ||
+            known.clean.size() != flags)
+            known.clean.assign(flags, 0);
+        known.width = fb.width;
+        known.height = fb.height;
+        known.background = *settings.clearTo;
+        known.gbuffer = settings.gbuffer;
+    }
 
     // Pass 1: set up, classify and bin every triangle once, in fixed chunks of consecutive
     // triangles. An error names the first bad triangle: chunks start in order, so every chunk
@@ -1982,7 +2017,9 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f)),
                         settings.gbuffer,
-                        ++resolveFrames};
+                        ++resolveFrames,
+                        recording ? known.clean.data() : nullptr,
+                        size_t(tilesX)};
         ResolveFn resolve = nullptr;
         switch (shading.kind) {
         case SurfaceShading::Kind::White:
@@ -2107,8 +2144,14 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                     const TileState& st = states[size_t(tx)];
                     if (drawn[size_t(tx)] == 1)
                         shaded += resolve(fc, st, py, prefetch);
-                    else if (drawn[size_t(tx)] == 0 && clear)
-                        clearRow(fb, py, st.rect.x0, st.rect.x1, fc.background);
+                    else if (drawn[size_t(tx)] == 0 && clear) {
+                        uint8_t* const clean =
+                            fc.clean ? &fc.clean[size_t(py) * fc.tilesX + size_t(tx)] : nullptr;
+                        if (!clean || !*clean)
+                            clearRow(fb, py, st.rect.x0, st.rect.x1, fc.background);
+                        if (clean)
+                            *clean = 1;
+                    }
                 }
             tileCounters[ty * size_t(tilesX)].shaded = shaded;
         });
@@ -2116,8 +2159,12 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             total += c;
     } else if (clear) {
         clearFramebuffer(fb, *settings.clearTo, threads);
+        if (recording)
+            std::fill(known.clean.begin(), known.clean.end(), uint8_t(1));
     }
     counters = total;
+    if (recording)
+        *record = std::move(known);
 }
 
 } // namespace rf

@@ -15,6 +15,20 @@
 
 namespace rf {
 
+/// What a framebuffer kept from frame to frame holds where it is cleared, so that the next
+/// frame cleared inside the kernel (ZBufferSettings::clearTo) does not write those pixels
+/// again: per tile column (64 pixels) and pixel row, whether that row of the tile holds exactly
+/// what clearPixels(background) writes. Only for a framebuffer that nothing but renderZBuffer
+/// with this record has written since the record's frame (the visibility node's pool hands out
+/// framebuffers no one else holds). width −1: nothing known.
+struct ZBufferClearRecord {
+    int width = -1, height = -1;
+    Vec3f background{0.0f};
+    bool gbuffer = false;
+    std::vector<uint8_t> clean;
+    void forget() { width = height = -1; }
+};
+
 /// @brief Defaults: 8 subpixel bits, perspective-correct, float32 depth, `less`, depth writes
 /// on, no culling, one thread. Back faces are those whose screen winding differs from
 /// `frontFace`.
@@ -42,6 +56,9 @@ struct ZBufferSettings {
     /// once, by the tile that owns it, instead of a clearing pass before the frame. `fb`
     /// needs only its width and height; its arrays are resized.
     std::optional<Vec3f> clearTo;
+    /// With clearTo: what `fb` is known to hold from the frame before (read and updated; see
+    /// ZBufferClearRecord). Null: every pixel is written.
+    ZBufferClearRecord* clearRecord = nullptr;
     /// Also write the G-buffer (fb.triangle: the winning triangle of screenMesh per pixel, −1
     /// for none, with the raster settings that pixelWeights needs); off: fb.triangle is left
     /// empty.

@@ -79,40 +79,58 @@ inline std::shared_ptr<Framebuffer> clearedFramebuffer(const NodeContext& ctx) {
 class FramebufferPool {
 public:
     static constexpr size_t kKeep = 2;
-    std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) { return get(ctx, true); }
+    /// A framebuffer and, when the pool keeps it, the record of what it holds where it is
+    /// cleared (ZBufferClearRecord): only the holder of `fb` uses it, and only renderZBuffer
+    /// may write `fb` while the record is kept (null: a framebuffer the pool does not keep).
+    struct Lease {
+        std::shared_ptr<Framebuffer> fb;
+        ZBufferClearRecord* record = nullptr;
+    };
+    std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) { return get(ctx, true).fb; }
     /// The same without clearing a reused framebuffer: for a kernel that clears as it draws
-    /// (ZBufferSettings::clearTo), so the frame pays one pass over its pixels, not two.
-    std::shared_ptr<Framebuffer> uncleared(const NodeContext& ctx) { return get(ctx, false); }
+    /// (ZBufferSettings::clearTo), so the frame pays one pass over its pixels, not two; with
+    /// the record, the next frame skips the rows that stayed cleared.
+    Lease uncleared(const NodeContext& ctx) { return get(ctx, false); }
 
 private:
-    std::shared_ptr<Framebuffer> get(const NodeContext& ctx, bool clear) {
+    struct Kept {
+        std::shared_ptr<Framebuffer> fb;
+        std::unique_ptr<ZBufferClearRecord> record;
+    };
+    Lease get(const NodeContext& ctx, bool clear) {
         auto camera = ctx.input<Camera>("camera");
         const Vec3f background(toVec3(ctx.json("background")));
-        std::shared_ptr<Framebuffer> fb;
+        Lease lease;
         {
             const std::lock_guard<std::mutex> lock(mutex_);
-            for (const auto& kept : kept_)
+            for (const Kept& kept : kept_)
                 // use_count 1: the pool's is the only reference, and only the pool (under
                 // this lock) hands out new ones.
-                if (kept.use_count() == 1 && kept->width == camera->width &&
-                    kept->height == camera->height) {
-                    fb = kept;
+                if (kept.fb.use_count() == 1 && kept.fb->width == camera->width &&
+                    kept.fb->height == camera->height) {
+                    lease = {kept.fb, kept.record.get()};
                     break;
                 }
-            if (!fb) {
-                fb = std::make_shared<Framebuffer>(camera->width, camera->height, background);
-                if (kept_.size() < kKeep)
-                    kept_.push_back(fb);
-                return fb;
+            if (!lease.fb) {
+                lease.fb = std::make_shared<Framebuffer>(camera->width, camera->height, background);
+                if (kept_.size() < kKeep) {
+                    kept_.push_back({lease.fb, std::make_unique<ZBufferClearRecord>()});
+                    lease.record = kept_.back().record.get();
+                }
+                return lease;
             }
         }
-        if (clear)
-            clearFramebuffer(*fb, background, ctx.threads());
-        return fb;
+        if (clear) {
+            // Drawn by another kernel: the record would no longer describe it.
+            lease.record->forget();
+            lease.record = nullptr;
+            clearFramebuffer(*lease.fb, background, ctx.threads());
+        }
+        return lease;
     }
 
     std::mutex mutex_;
-    std::vector<std::shared_ptr<Framebuffer>> kept_;
+    std::vector<Kept> kept_;
 };
 
 } // namespace rf::nodes

@@ -82,7 +82,8 @@ void registerZBuffer(Registry& registry) {
         settings.cullBackFaces = ctx.boolean("cull_backfaces");
         settings.gbuffer = ctx.boolean("gbuffer");
         settings.threads = ctx.threads();
-        auto fb = framebuffers->uncleared(ctx);
+        const FramebufferPool::Lease lease = framebuffers->uncleared(ctx);
+        const std::shared_ptr<Framebuffer>& fb = lease.fb;
         settings.clearTo = Vec3f(toVec3(ctx.json("background")));
         ZBufferCounters counters;
         std::atomic<uint64_t> pixelLighting{0};
@@ -98,6 +99,8 @@ void registerZBuffer(Registry& registry) {
                 throw InputError("the G-buffer is kept on the ordered sample grid only: "
                                  "gbuffer needs the camera's sample_pattern ordered");
             SamplePassCounters passes;
+            if (lease.record)
+                lease.record->forget(); // drawn pass by pass, without the record
             renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
                                  shading, counters, &passes);
             ctx.count("sample_passes", double(passes.passes));
@@ -111,6 +114,7 @@ void registerZBuffer(Registry& registry) {
                          std::to_string(passes.passes) + " sample passes");
             }
         } else {
+            settings.clearRecord = lease.record;
             renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
         }
         ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));

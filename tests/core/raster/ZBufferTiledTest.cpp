@@ -569,5 +569,110 @@ TEST(ZBufferTiledClear, ClearedFramebufferEqualsANewOne) {
     }
 }
 
+// Frames drawn one after another into one framebuffer with a ZBufferClearRecord (the rows
+// that stayed cleared are not cleared again) give, frame by frame, the bytes and counters of
+// drawing into a new framebuffer: across scenes that cover different pixels, a frame with no
+// triangles, a change of background, the G-buffer on and off, a custom shader's overflow, a
+// scissor and a frame that fails.
+TEST(ZBufferTiledClear, RecordedFramesEqualFreshOnes) {
+    const int w = 203, h = 141;
+    const Vec3f a(0.1f, 0.2f, 0.3f), b(0.5f, 0.4f, 0.3f);
+    struct Frame {
+        SceneKind kind;
+        uint32_t seed;
+        Vec3f background;
+        bool gbuffer = false;
+        bool custom = false;
+        bool scissor = false;
+        bool empty = false;
+        bool bad = false;
+    };
+    const Frame frames[] = {
+        {SceneKind::Sphere, 1, a},
+        {SceneKind::Soup, 2, a},
+        {SceneKind::Sphere, 3, a},
+        {SceneKind::Sphere, 3, a, false, false, false, true}, // no triangles
+        {SceneKind::Grid, 4, a},
+        {SceneKind::Grid, 4, b},
+        {SceneKind::Sphere, 5, b, true},
+        {SceneKind::Overdraw, 6, b, true, true},
+        {SceneKind::Sphere, 7, b},
+        {SceneKind::Soup, 8, b, false, false, true}, // scissor: the record is not used
+        {SceneKind::Sphere, 9, b},
+        {SceneKind::Soup, 10, b, false, false, false, false, true}, // fails
+        {SceneKind::Sphere, 11, b},
+        {SceneKind::Sphere, 11, b},
+    };
+    for (int threads : {1, 2}) {
+        Framebuffer fb(w, h, a);
+        ZBufferClearRecord record;
+        for (size_t i = 0; i < std::size(frames); ++i) {
+            const Frame& fr = frames[i];
+            Mesh m = makeScene(fr.kind, w, h, fr.seed);
+            if (fr.empty)
+                m = Mesh{};
+            if (fr.bad)
+                m.positions[m.indices[3 * (m.triangleCount() / 2)]].x = std::nan("");
+            ZBufferSettings s;
+            s.threads = threads;
+            s.clearTo = fr.background;
+            s.gbuffer = fr.gbuffer;
+            s.cullBackFaces = fr.kind == SceneKind::Sphere;
+            if (fr.scissor)
+                s.raster.scissor = PixelRect{17, 9, 190, 130};
+            SurfaceShading shading = defaultSurfaceShading(m);
+            if (fr.custom) {
+                shading.kind = SurfaceShading::Kind::Custom;
+                shading.mesh = &m;
+                shading.custom = customShade;
+            }
+            const std::string what =
+                "frame " + std::to_string(i) + ", " + std::to_string(threads) + " threads";
+            ZBufferCounters c, freshC;
+            Framebuffer fresh = startFramebuffer(w, h, fr.seed);
+            if (fr.bad) {
+                s.clearRecord = &record;
+                EXPECT_THROW(renderZBuffer(m, fb, s, shading, c), InputError) << what;
+                EXPECT_EQ(record.width, -1) << what << ": a failed frame leaves nothing known";
+                continue;
+            }
+            renderZBuffer(m, fresh, s, shading, freshC);
+            s.clearRecord = &record;
+            renderZBuffer(m, fb, s, shading, c);
+            expectSameBytes(fb, fresh, what);
+            EXPECT_EQ(fb.triangle, fresh.triangle) << what << ": G-buffer";
+            expectSameCounters(c, freshC, what);
+            EXPECT_EQ(record.width, fr.scissor ? -1 : w) << what;
+            if (::testing::Test::HasFailure())
+                return;
+        }
+    }
+}
+
+// The record is what lets a frame skip the rows that stayed cleared: a pixel changed behind
+// its back in such a row keeps the change (which is why only the node's pool, which hands out
+// framebuffers no one else holds, passes one), and without the record it is cleared.
+TEST(ZBufferTiledClear, RecordSkipsRowsThatStayedCleared) {
+    const int w = 203, h = 141;
+    const Vec3f background(0.1f, 0.2f, 0.3f), poked(0.9f, 0.0f, 0.9f);
+    const Mesh m = makeScene(SceneKind::Sphere, w, h, 1);
+    Framebuffer fb(w, h, background);
+    ZBufferSettings s;
+    s.clearTo = background;
+    s.cullBackFaces = true;
+    ZBufferClearRecord record;
+    s.clearRecord = &record;
+    ZBufferCounters c;
+    renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+    renderZBuffer(m, fb, s, defaultSurfaceShading(m), c); // the rows it cleared are recorded
+    ASSERT_EQ(fb.primId[fb.index(0, 0)], -1) << "the corner is background";
+    fb.color[fb.index(0, 0)] = poked;
+    renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+    EXPECT_EQ(fb.color[fb.index(0, 0)], poked) << "a recorded cleared row is not written";
+    s.clearRecord = nullptr;
+    renderZBuffer(m, fb, s, defaultSurfaceShading(m), c);
+    EXPECT_EQ(fb.color[fb.index(0, 0)], background);
+}
+
 } // namespace
 } // namespace rf
