@@ -633,6 +633,29 @@ struct RowEnds {
     }
 };
 
+// Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
+// rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
+// than that and inside [0,1] (on), no fragment is clipped and none is nearer than the widened
+// range's near end, stored as lo. Where even lo fails against a block's bound, every fragment
+// there fails.
+template <DepthFormat F, DepthCompare C> struct BlockReject {
+    bool on = false;
+    uint32_t lo = 0;
+    explicit BlockReject(const Setup& t) {
+        const double zMin = std::min({t.z[0], t.z[1], t.z[2]});
+        const double zMax = std::max({t.z[0], t.z[1], t.z[2]});
+        const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
+        on = zMin - tol >= 0.0 && zMax + tol <= 1.0;
+        lo = on ? encodeInRange<F>(zMin - tol) : 0;
+    }
+    bool rejects(uint32_t far) const {
+        if constexpr (F == DepthFormat::Float32Reversed)
+            return C == DepthCompare::Less ? lo <= far : lo < far;
+        else
+            return C == DepthCompare::Less ? lo >= far : lo > far;
+    }
+};
+
 // Row spans: per row the covered pixels [lo, hi) are found from the three edge functions
 // (RowEnds), so only covered pixels are visited and counted. With the block reject below, a span's
 // part in an 8×8 block where no fragment of the triangle can pass is only counted.
@@ -668,21 +691,9 @@ template <int W, DepthFormat F, DepthCompare C>
     const int tx = st.rect.x0, ty = st.rect.y0;
     const int64_t width = r.width();
     const L self = L{} + int64_t(reinterpret_cast<intptr_t>(&t));
-    // Block reject: every fragment's depth Σ λ_i z_i lies within the vertices' range up to
-    // rounding (λ_i ≥ 0 summing to 1, a few ulps each), so with the range widened by far more
-    // than that and inside [0,1], no fragment is clipped and none is nearer than zLo. Where
-    // even zLo fails against a block's bound, every fragment there fails.
-    const double zMin = std::min({z0, z1, z2}), zMax = std::max({z0, z1, z2});
-    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
-    const double zLo = zMin - tol, zHi = zMax + tol;
-    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
-    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
-    const auto rejects = [lo](uint32_t far) {
-        if constexpr (F == DepthFormat::Float32Reversed)
-            return C == DepthCompare::Less ? lo <= far : lo < far;
-        else
-            return C == DepthCompare::Less ? lo >= far : lo > far;
-    };
+    const BlockReject<F, C> reject(t);
+    const bool blockReject = reject.on;
+    const auto rejects = [&reject](uint32_t far) { return reject.rejects(far); };
     uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
     uint64_t fragments = 0;
     L clipped = {}, passed = {}, over = {};
@@ -870,19 +881,9 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
                   z2 = _mm512_set1_pd(t.z[2]);
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512i self = _mm512_set1_epi64(int64_t(reinterpret_cast<intptr_t>(&t)));
-    // Block reject, as in the span loop.
-    const double zMin = std::min({t.z[0], t.z[1], t.z[2]}),
-                 zMax = std::max({t.z[0], t.z[1], t.z[2]});
-    const double tol = 1e-12 * (1.0 + std::max(std::abs(zMin), std::abs(zMax)));
-    const double zLo = zMin - tol, zHi = zMax + tol;
-    const bool blockReject = zLo >= 0.0 && zHi <= 1.0;
-    const uint32_t lo = blockReject ? encodeInRange<F>(zLo) : 0;
-    const auto rejects = [lo](uint32_t far) {
-        if constexpr (F == DepthFormat::Float32Reversed)
-            return C == DepthCompare::Less ? lo <= far : lo < far;
-        else
-            return C == DepthCompare::Less ? lo >= far : lo > far;
-    };
+    const BlockReject<F, C> reject(t);
+    const bool blockReject = reject.on;
+    const auto rejects = [&reject](uint32_t far) { return reject.rejects(far); };
     const int cols = (bx1 - bx0) >> 3;
     const int col0 = (bx0 - tx) >> 3;
     // The lanes of the first and last block column inside r.
