@@ -3,14 +3,15 @@
 // one run, as the table of RasterFlow's frame time over llvmpipe's; both pictures are saved and
 // their coverage compared.
 //
-//   rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] [--seconds S]
+//   rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] [--seconds S] [--cpu N]
 //   rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]
 //   rasterflow_bench_mesa --textures GRAPH [--size WxH] [--out DIR] [--seconds S]
 //   rasterflow_bench_mesa --antialiasing GRAPH [--size WxH] [--out DIR] [--seconds S]
 //
 // The second form renders one scene with the GL driver its environment selects (Mesa reads
 // GALLIUM_DRIVER and LP_NUM_THREADS when the first context is created), so the first form runs
-// it as a child process per driver configuration.
+// it as a child process per driver configuration. --cpu N: the CPU on which every one-thread
+// run of either side runs alone (default: the first CPU the process may use).
 #include "core/Memory.h"
 #include "core/engine/Engine.h"
 #include "core/io/ImageFile.h"
@@ -26,10 +27,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <dirent.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sched.h>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -49,6 +53,84 @@ double processCpuMs() {
     timespec t{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One CPU for the one-thread runs
+//
+// The one-thread runs of both sides are pinned to the same CPU. Unpinned, the scheduler puts
+// each run where it likes, and the two CPUs of a virtual machine need not be alike (on this
+// machine one of them ran both renderers 30–45 % slower than the other), and llvmpipe with
+// LP_NUM_THREADS=1 still has two threads (the application's, which transforms and bins, and
+// one rasterizer thread) that overlap on two CPUs: up to 1.5 CPUs for a "one-thread" frame.
+
+/// The CPUs the process was allowed at its start (the two-thread runs use them all).
+cpu_set_t& startCpus() {
+    static cpu_set_t mask = [] {
+        cpu_set_t m;
+        CPU_ZERO(&m);
+        if (sched_getaffinity(0, sizeof m, &m) != 0)
+            throw rf::RunError("cannot read the process's CPU affinity");
+        return m;
+    }();
+    return mask;
+}
+
+/// The CPU of the one-thread runs: --cpu, or the first the process may use.
+int& oneThreadCpu() {
+    static int cpu = -1;
+    return cpu;
+}
+
+int firstCpu(const cpu_set_t& mask) {
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &mask))
+            return c;
+    return 0;
+}
+
+/// Sets the affinity of every thread of this process (a thread pool's workers included; a
+/// thread created later inherits its creator's).
+void setProcessCpus(const cpu_set_t& mask) {
+    DIR* tasks = opendir("/proc/self/task");
+    if (!tasks)
+        throw rf::RunError("cannot list /proc/self/task to set the CPU affinity");
+    while (dirent* e = readdir(tasks)) {
+        const int tid = std::atoi(e->d_name);
+        if (tid > 0 && sched_setaffinity(tid, sizeof mask, &mask) != 0) {
+            closedir(tasks);
+            throw rf::RunError("cannot set the CPU affinity of thread " + std::to_string(tid));
+        }
+    }
+    closedir(tasks);
+}
+
+/// While alive, with threads == 1, every thread of the process runs on oneThreadCpu().
+class OneCpu {
+public:
+    explicit OneCpu(int threads) : pinned_(threads == 1) {
+        if (!pinned_)
+            return;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(oneThreadCpu(), &one);
+        setProcessCpus(one);
+    }
+    ~OneCpu() {
+        if (pinned_)
+            setProcessCpus(startCpus());
+    }
+    OneCpu(const OneCpu&) = delete;
+    OneCpu& operator=(const OneCpu&) = delete;
+
+private:
+    bool pinned_;
+};
+
+/// What a child peer is given on its command line so that it pins itself (before its GL
+/// context makes llvmpipe's threads) as the one-thread RasterFlow run is pinned.
+std::string cpuOption(int threads) {
+    return threads == 1 ? " --cpu " + std::to_string(oneThreadCpu()) : "";
 }
 
 /// Frames (or repeats) to time: enough to fill `seconds` at `msEach`, within [minimum, 40].
@@ -189,7 +271,8 @@ PeerTiming timePeer(const fs::path& graphFile, const std::string& driver, int th
                     const fs::path& saveDir, double seconds) {
     std::string cmd = "GALLIUM_DRIVER=" + driver + " LP_NUM_THREADS=" + std::to_string(threads) +
                       " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) + " --peer " +
-                      shellQuote(graphFile.string()) + " --seconds " + std::to_string(seconds);
+                      shellQuote(graphFile.string()) + " --seconds " + std::to_string(seconds) +
+                      cpuOption(threads);
     if (!saveDir.empty())
         cmd += " --save " + shellQuote(saveDir.string());
     int status = 0;
@@ -246,6 +329,7 @@ RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& 
     options.cache = &sceneCache;
     options.cacheable = isSceneBuilding; // the stages under test always run
     options.outputDir = fs::temp_directory_path();
+    const OneCpu pin(threads);
     const double cpuStart = processCpuMs();
     rf::RunResult run = execute(registry(), graph, probes, options);
     RfTiming t;
@@ -427,7 +511,9 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
         "RasterFlow 2T | ratio 2T | softpipe |";
     std::ostringstream md;
     md << "Mesa peer benchmark, " << utcNow() << ", " << machine() << "; GL " << mesa
-       << "; load average " << loadBefore << " before, " << loadAverage() << " after\n\n"
+       << "; load average " << loadBefore << " before, " << loadAverage() << " after; "
+       << "the one-thread runs of both sides (and softpipe) pinned to CPU " << oneThreadCpu()
+       << ", the two-thread runs free on every CPU\n\n"
        << "Frame time in ms, median: RasterFlow = the stages from transform.model to the "
           "framebuffer, GL = glClear + glDrawElements + glFinish; ratio = RasterFlow / "
           "llvmpipe.\n\n"
@@ -638,7 +724,7 @@ struct GlPeerResult {
 GlPeerResult runGlPeerChild(const std::string& args, int threads, const char* what) {
     const std::string cmd = "GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=" + std::to_string(threads) +
                             " " + shellQuote(fs::read_symlink("/proc/self/exe").string()) + " " +
-                            args;
+                            args + cpuOption(threads);
     int status = 0;
     const std::string out = runChild(cmd, status);
     GlPeerResult r;
@@ -688,7 +774,8 @@ int printSideBySide(const fs::path& scene, int width, int height, const std::str
                     const fs::path& file, const char* per) {
     std::cout << "\n"
               << scene.filename().string() << " at " << width << "×" << height << ", " << utcNow()
-              << ", " << machine() << ", load average " << loadAverage() << "\n\n"
+              << ", " << machine() << ", load average " << loadAverage()
+              << "; one-thread runs pinned to CPU " << oneThreadCpu() << "\n\n"
               << table;
     rf::writeFileChecked(file, table);
     std::cout << "\nwritten: " << file.string() << ", reference.png and each side's image per "
@@ -1018,7 +1105,7 @@ int benchAntialiasing(const fs::path& file, const fs::path& outDir, int width, i
 
 int usage() {
     std::cerr << "usage: rasterflow_bench_mesa [--scenes DIR] [--out DIR] [--only NAME,...] "
-                 "[--seconds S]\n"
+                 "[--seconds S] [--cpu N]\n"
                  "       rasterflow_bench_mesa --peer GRAPH [--save DIR] [--seconds S]\n"
                  "       rasterflow_bench_mesa --textures GRAPH [--size WxH] [--out DIR] "
                  "[--seconds S]\n"
@@ -1037,6 +1124,7 @@ int main(int argc, char** argv) {
     int width = 0, height = 0, samples = 0;
     std::set<std::string> only;
     double seconds = 2.0;
+    int cpu = -1;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (i + 1 >= argc)
@@ -1068,7 +1156,13 @@ int main(int argc, char** argv) {
                 return usage();
         } else if (arg == "--reference")
             reference = value;
-        else if (arg == "--size") {
+        else if (arg == "--cpu") {
+            char* end = nullptr;
+            const long c = std::strtol(value.c_str(), &end, 10);
+            if (end == value.c_str() || *end != '\0' || c < 0 || c >= CPU_SETSIZE)
+                return usage();
+            cpu = int(c);
+        } else if (arg == "--size") {
             if (std::sscanf(value.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
                 height < 1 || width > 8192 || height > 8192)
                 return usage();
@@ -1082,6 +1176,15 @@ int main(int argc, char** argv) {
     if (!(seconds > 0))
         return usage();
     try {
+        if (cpu >= 0 && !CPU_ISSET(cpu, &startCpus())) {
+            std::cerr << "error: --cpu " << cpu << ": the process may not run on that CPU\n";
+            return 2;
+        }
+        oneThreadCpu() = cpu >= 0 ? cpu : firstCpu(startCpus());
+        // A peer child given --cpu runs on that CPU alone (a one-thread run of its parent).
+        std::optional<OneCpu> pinnedChild;
+        if (cpu >= 0 && (!peer.empty() || !texturePeer.empty() || !aaPeer.empty()))
+            pinnedChild.emplace(1);
         if (!peer.empty())
             return runPeer(peer, save, seconds);
         if (!texturePeer.empty())
