@@ -54,7 +54,7 @@ double cornerAngle(const Vec3& p1, const Vec3& p2, const Vec3& p3) {
 }
 
 /// What triangle (p[0], p[1], p[2]) adds to the normal of its corner k.
-Vec3 contribution(NormalWeighting weighting, const Vec3 p[3], int k) {
+[[gnu::always_inline]] inline Vec3 contribution(NormalWeighting weighting, const Vec3 p[3], int k) {
     switch (weighting) {
     case NormalWeighting::Area: {
         // |(p2 − p1) × (p3 − p1)| = 2·area: the plain cross product weights by area.
@@ -118,18 +118,45 @@ void computeVertexNormals(Mesh& mesh, bool areaWeighted, int threads) {
                          threads);
 }
 
-void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads) {
-    const Mesh& in = mesh;
-    const size_t faces = in.triangleCount(), vertices = in.vertexCount();
-    const Vec4* p = in.positions.data();
-    const uint32_t* idx = in.indices.data();
-    std::vector<Vec3> normals(vertices, Vec3(0.0)); // the sums, normalized in place at the end
-    Vec3* sum = normals.data();
-    // Part k owns vertices [k·V/parts, (k+1)·V/parts) and walks every triangle in order, adding
-    // each contribution only to the vertices it owns: every vertex gets its additions in
-    // triangle order, the order (and rounding) of one serial pass, for any number of parts.
-    const size_t parts = std::max<size_t>(
-        1, std::min<size_t>(vertices / 4096 + 1, size_t(parallelWorkers(threads))));
+namespace {
+
+/// What triangle f adds to its corners (the same at every corner unless the weighting is by
+/// angle); corners whose vertex `adds` rejects are left out.
+template <class Adds>
+[[gnu::always_inline]] inline void addTriangle(NormalWeighting weighting, const Vec4* p,
+                                               const uint32_t* t, Vec3* sum, Adds adds) {
+    const Vec3 corners[3] = {xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]])};
+    if (weighting == NormalWeighting::Angle) {
+        for (int k = 0; k < 3; ++k)
+            if (adds(t[k]))
+                sum[t[k]] += contribution(weighting, corners, k);
+        return;
+    }
+    const Vec3 c = contribution(weighting, corners, 0); // the same at every corner
+    for (int k = 0; k < 3; ++k)
+        if (adds(t[k]))
+            sum[t[k]] += c;
+}
+
+/// Throws unless every index names a vertex of the mesh.
+void checkIndices(const Mesh& mesh) {
+    const uint32_t* idx = mesh.indices.data();
+    const size_t n = mesh.indices.size(), vertices = mesh.vertexCount();
+    if (const size_t i = firstIndexAtLeast(idx, n, vertices); i < n)
+        throw InputError("triangle " + std::to_string(i / 3) + " uses vertex " +
+                         std::to_string(idx[i]) + " of " + std::to_string(vertices));
+}
+
+/// Fewest triangles per part of the cut by triangle ranges.
+constexpr size_t kNormalFacesPerPart = 32768;
+
+/// The sums by vertex ranges: part k owns vertices [k·V/parts, (k+1)·V/parts) and walks every
+/// triangle in order, adding each contribution only to the vertices it owns.
+void sumsByVertexRanges(const Mesh& mesh, NormalWeighting weighting, size_t parts, int threads,
+                        Vec3* sum) {
+    const size_t faces = mesh.triangleCount(), vertices = mesh.vertexCount();
+    const Vec4* p = mesh.positions.data();
+    const uint32_t* idx = mesh.indices.data();
     parallelFor(
         parts, threads,
         [&](size_t firstPart, size_t endPart) {
@@ -139,28 +166,114 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads) {
                 auto owned = [&](uint32_t v) { return v >= lo && v < hi; };
                 for (size_t f = 0; f < faces; ++f) {
                     const uint32_t* t = idx + 3 * f;
-                    if (!owned(t[0]) && !owned(t[1]) && !owned(t[2]))
-                        continue;
-                    const Vec3 corners[3] = {xyz(p[t[0]]), xyz(p[t[1]]), xyz(p[t[2]])};
-                    if (weighting == NormalWeighting::Angle) {
-                        for (int k = 0; k < 3; ++k)
-                            if (owned(t[k]))
-                                sum[t[k]] += contribution(weighting, corners, k);
-                        continue;
-                    }
-                    const Vec3 c = contribution(weighting, corners, 0); // the same at every corner
-                    for (int k = 0; k < 3; ++k)
-                        if (owned(t[k]))
-                            sum[t[k]] += c;
+                    if (owned(t[0]) || owned(t[1]) || owned(t[2]))
+                        addTriangle(weighting, p, t, sum, owned);
                 }
-                if (weighting == NormalWeighting::Angle)
-                    for (uint64_t v = lo; v < hi; ++v)
-                        sum[v] = normalizeSum(weighting, sum[v]);
-                else // normalizeOrZero, four at a time
-                    normalizeAll(nullptr, sum + lo, sum + lo, size_t(hi - lo));
             }
         },
         1);
+}
+
+} // namespace
+
+namespace detail {
+
+size_t vertexNormalSums(const Mesh& mesh, NormalWeighting weighting, size_t parts, int threads,
+                        Vec3* sum) {
+    const size_t faces = mesh.triangleCount(), vertices = mesh.vertexCount();
+    const Vec4* p = mesh.positions.data();
+    const uint32_t* idx = mesh.indices.data();
+    parts = std::clamp<size_t>(parts, 1, std::max<size_t>(faces, 1));
+    if (parts == 1) {
+        for (size_t f = 0; f < faces; ++f)
+            addTriangle(weighting, p, idx + 3 * f, sum, [](uint32_t) { return true; });
+        return 0;
+    }
+    // Part k takes triangles [k·F/parts, (k+1)·F/parts). A vertex that only one part's
+    // triangles use gets all its additions there, in triangle order. A vertex shared by two
+    // parts (a seam) gets none there: its triangles are listed, and after the parts they add
+    // to it one part after another, so in triangle order too. A mesh whose triangles come in
+    // patches has few seams (an icosphere cut in two: its equator); where most vertices are
+    // seams, the vertex ranges do better, and give the same sums.
+    auto range = [&](size_t k) {
+        return std::pair<size_t, size_t>(faces * k / parts, faces * (k + 1) / parts);
+    };
+    // used[k·V + v]: part k uses vertex v (plain stores, no read: marking has no chain of
+    // dependent updates); seam[v]: more than one part does.
+    std::vector<uint8_t> used(parts * vertices, 0), seam(vertices);
+    parallelFor(
+        parts, threads,
+        [&](size_t k0, size_t k1) {
+            for (size_t k = k0; k < k1; ++k) {
+                uint8_t* mark = &used[k * vertices];
+                const auto [f0, f1] = range(k);
+                for (size_t c = 3 * f0; c < 3 * f1; ++c)
+                    mark[idx[c]] = 1;
+            }
+        },
+        1);
+    std::vector<size_t> seamsIn((vertices + kParallelGrain - 1) / kParallelGrain, 0);
+    parallelFor(vertices, threads, [&](size_t begin, size_t end) {
+        size_t n = 0;
+        for (size_t v = begin; v < end; ++v) {
+            unsigned partsUsing = 0;
+            for (size_t k = 0; k < parts; ++k)
+                partsUsing += used[k * vertices + v];
+            seam[v] = partsUsing > 1 ? 1 : 0;
+            n += seam[v];
+        }
+        seamsIn[begin / kParallelGrain] = n;
+    });
+    size_t seams = 0;
+    for (size_t n : seamsIn)
+        seams += n;
+    if (seams > vertices / 8) {
+        sumsByVertexRanges(mesh, weighting, parts, threads, sum);
+        return seams;
+    }
+    const uint8_t* seamOf = seam.data();
+    auto isSeam = [seamOf](uint32_t v) { return seamOf[v] != 0; };
+    std::vector<std::vector<uint32_t>> seamFaces(parts);
+    parallelFor(
+        parts, threads,
+        [&](size_t k0, size_t k1) {
+            for (size_t k = k0; k < k1; ++k) {
+                const auto [f0, f1] = range(k);
+                for (size_t f = f0; f < f1; ++f) {
+                    const uint32_t* t = idx + 3 * f;
+                    if (isSeam(t[0]) || isSeam(t[1]) || isSeam(t[2])) {
+                        seamFaces[k].push_back(uint32_t(f));
+                        addTriangle(weighting, p, t, sum, [&](uint32_t v) { return !isSeam(v); });
+                    } else {
+                        addTriangle(weighting, p, t, sum, [](uint32_t) { return true; });
+                    }
+                }
+            }
+        },
+        1);
+    for (size_t k = 0; k < parts; ++k)
+        for (const uint32_t f : seamFaces[k])
+            addTriangle(weighting, p, idx + 3 * size_t(f), sum, isSeam);
+    return seams;
+}
+
+} // namespace detail
+
+void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads) {
+    const size_t faces = mesh.triangleCount(), vertices = mesh.vertexCount();
+    checkIndices(mesh);
+    std::vector<Vec3> normals(vertices, Vec3(0.0)); // the sums, normalized in place at the end
+    Vec3* sum = normals.data();
+    const size_t parts = std::max<size_t>(
+        1, std::min<size_t>(faces / kNormalFacesPerPart, size_t(parallelWorkers(threads))));
+    detail::vertexNormalSums(mesh, weighting, parts, threads, sum);
+    parallelFor(vertices, threads, [&](size_t begin, size_t end) {
+        if (weighting == NormalWeighting::Angle)
+            for (size_t v = begin; v < end; ++v)
+                sum[v] = normalizeSum(weighting, sum[v]);
+        else // normalizeOrZero, four at a time
+            normalizeAll(nullptr, sum + begin, sum + begin, end - begin);
+    });
     mesh.normals = std::move(normals);
     mesh.normalsGiven = false;
 }
@@ -174,9 +287,6 @@ size_t computeCreaseNormals(Mesh& mesh, double creaseAngleDeg, NormalWeighting w
     const size_t faces = in.triangleCount(), vertices = in.vertexCount();
     const Vec4* p = in.positions.data();
     const uint32_t* idx = in.indices.data();
-    if (const size_t i = firstIndexAtLeast(idx, in.indices.size(), vertices); i < in.indices.size())
-        throw InputError("triangle " + std::to_string(i / 3) + " uses vertex " +
-                         std::to_string(idx[i]) + " of " + std::to_string(vertices));
     if (creaseAngleDeg == 180.0) { // no two triangles bend by more: nothing is split
         computeVertexNormals(mesh, weighting, threads);
         return 0;
@@ -184,6 +294,7 @@ size_t computeCreaseNormals(Mesh& mesh, double creaseAngleDeg, NormalWeighting w
     if (3 * uint64_t(faces) > std::numeric_limits<uint32_t>::max())
         throw InputError("crease splitting takes at most 2^32 triangle corners, the mesh has " +
                          std::to_string(3 * uint64_t(faces)));
+    checkIndices(mesh);
     const double cosLimit = cosDegrees(creaseAngleDeg);
 
     std::vector<Vec3> faceN(faces);

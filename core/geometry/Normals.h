@@ -38,12 +38,26 @@ template <> struct ChoiceNames<NormalWeighting> {
 /// axis or a diagonal gives exactly normalize(±1, ±1, ±1) (its direction, in any case, does not
 /// change, and nothing overflows). A vertex used by no triangle, only by zero-area triangles,
 /// or whose normals cancel exactly gets (0,0,0); the lighting treats a zero normal as "ambient
-/// only". On several `threads` each worker owns a range of vertices and walks all triangles,
-/// so every vertex still adds its triangles' contributions in triangle order: the serial sum,
-/// bit for bit, on any number of threads. Only normals is replaced; normalsGiven is cleared.
+/// only". On several `threads` the triangles are cut into one range per worker, and every
+/// vertex still adds its triangles' contributions in triangle order (see
+/// detail::vertexNormalSums): the serial sum, bit for bit, on any number of threads. Only
+/// normals is replaced; normalsGiven is cleared. Throws InputError when an index names no
+/// vertex.
 void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, int threads = 1);
 /// The same with NormalWeighting::Area (areaWeighted) or NormalWeighting::Plain.
 void computeVertexNormals(Mesh& mesh, bool areaWeighted = true, int threads = 1);
+
+namespace detail {
+/// computeVertexNormals' sums (before normalizing) added into sum[0, vertices), which must
+/// hold zeros, with the triangles cut into `parts` ranges, one per task on `threads`. A vertex
+/// that only one range uses is summed there; a vertex that several use (a seam) is summed
+/// after them, range after range, so every vertex adds in triangle order whatever `parts` is.
+/// Where more than an eighth of the vertices are seams, each part owns a range of vertices and
+/// walks every triangle instead, with the same sums. Returns the number of seam vertices. The
+/// indices must name vertices of the mesh.
+size_t vertexNormalSums(const Mesh& mesh, NormalWeighting weighting, size_t parts, int threads,
+                        Vec3* sum);
+} // namespace detail
 
 /// Vertex normals with creases: where the triangles around a vertex bend by more than
 /// `creaseAngleDeg` (degrees, in [0, 180]), the vertex is split into one copy per smooth group,

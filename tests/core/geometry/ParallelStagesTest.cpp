@@ -160,6 +160,89 @@ TEST(ParallelNormals, VertexNormalsAreTheSerialSumOnEveryThreadCount) {
     }
 }
 
+/// The sums, before normalizing, one triangle after another: the order every vertex must add
+/// in. Each corner's contribution as computeVertexNormals defines it (Area: the cross
+/// product, the unit normal where it overflows; Plain: the unit normal; Angle: the unit normal
+/// times the corner's angle, the edges scaled by their largest component).
+std::vector<Vec3> serialSums(const Mesh& mesh, NormalWeighting weighting) {
+    auto maxAbs = [](const Vec3& v) {
+        return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    };
+    std::vector<Vec3> sum(mesh.vertexCount(), Vec3(0.0));
+    for (size_t f = 0; f < mesh.triangleCount(); ++f) {
+        const uint32_t* t = &mesh.indices[3 * f];
+        const Vec3 p[3] = {Vec3(mesh.positions[t[0]]), Vec3(mesh.positions[t[1]]),
+                           Vec3(mesh.positions[t[2]])};
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 n = faceNormal(p[0], p[1], p[2]);
+            Vec3 c = n;
+            if (weighting == NormalWeighting::Area) {
+                c = glm::cross(p[1] - p[0], p[2] - p[0]);
+                if (!isFinite(c))
+                    c = n;
+            } else if (weighting == NormalWeighting::Angle && n != Vec3(0.0)) {
+                Vec3 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+                e1 /= maxAbs(e1);
+                e2 /= maxAbs(e2);
+                c = n * std::atan2(glm::length(glm::cross(e1, e2)), glm::dot(e1, e2));
+            }
+            sum[t[k]] += c;
+        }
+    }
+    return sum;
+}
+
+/// The sphere's triangles in another order: `stride` apart, so nearly every vertex is used by
+/// several parts of any cut into triangle ranges.
+Mesh interleaved(const Mesh& in, size_t stride) {
+    Mesh m = in;
+    std::vector<uint32_t> idx;
+    const size_t faces = in.triangleCount();
+    for (size_t start = 0; start < stride; ++start)
+        for (size_t f = start; f < faces; f += stride)
+            idx.insert(idx.end(), &in.indices[3 * f], &in.indices[3 * f] + 3);
+    m.indices = std::move(idx);
+    return m;
+}
+
+// Cut into triangle ranges, with seams summed after the ranges (the sphere: a few seam
+// vertices), or, where most vertices are seams, by vertex ranges (the interleaved sphere): the
+// serial sums, bit for bit, for every number of parts and every weighting.
+TEST(ParallelNormals, SumsAreTheSerialOnesForAnyCutIntoParts) {
+    const Mesh meshes[] = {sphere(), interleaved(sphere(), 7)};
+    for (auto weighting : {NormalWeighting::Area, NormalWeighting::Plain, NormalWeighting::Angle})
+        for (int which = 0; which < 2; ++which) {
+            const Mesh& mesh = meshes[which];
+            const std::vector<Vec3> expected = serialSums(mesh, weighting);
+            for (size_t parts : {size_t(1), size_t(2), size_t(3), size_t(5), size_t(16)}) {
+                std::vector<Vec3> sum(mesh.vertexCount(), Vec3(0.0));
+                const size_t seams =
+                    detail::vertexNormalSums(mesh, weighting, parts, 2, sum.data());
+                const std::string what = std::string(choiceName(weighting)) + " mesh " +
+                                         std::to_string(which) + ", " + std::to_string(parts) +
+                                         " parts";
+                EXPECT_EQ(std::memcmp(sum.data(), expected.data(), sum.size() * sizeof(Vec3)), 0)
+                    << what;
+                if (parts == 1)
+                    EXPECT_EQ(seams, 0u) << what;
+                else if (which == 0) // the seam path, with seams to sum after the parts
+                    EXPECT_TRUE(seams > 0 && seams <= mesh.vertexCount() / 8)
+                        << what << ": " << seams;
+                else // the vertex ranges
+                    EXPECT_GT(seams, mesh.vertexCount() / 8) << what;
+            }
+        }
+}
+
+TEST(ParallelNormals, AnIndexOutsideTheVerticesIsRefused) {
+    Mesh m = sphere();
+    std::vector<uint32_t> idx(m.indices.begin(), m.indices.end());
+    idx[3 * 100 + 1] = uint32_t(m.vertexCount());
+    m.indices = std::move(idx);
+    for (int threads : kThreadCounts)
+        EXPECT_THROW(computeVertexNormals(m, NormalWeighting::Area, threads), InputError);
+}
+
 TEST(ParallelFor, ChunksDoNotDependOnTheThreadCount) {
     for (int threads : kThreadCounts) {
         std::vector<int> chunkOf(100000, -1);
