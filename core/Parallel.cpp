@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <map>
@@ -35,6 +36,21 @@ int parallelWorkers(int threads) {
     // More workers than cores would only wait on each other (and TBB warns about them).
     const int cores = std::max(1, tbb::info::default_concurrency());
     return threads <= 0 ? cores : std::min(threads, cores);
+}
+
+void runOnWorkers(int workers, const std::function<void()>& each) {
+    workers = parallelWorkers(std::max(1, workers));
+    if (workers == 1) {
+        each();
+        return;
+    }
+    arenaFor(workers).execute([&] {
+        tbb::task_group group;
+        for (int k = 1; k < workers; ++k)
+            group.run([&] { each(); });
+        each();
+        group.wait();
+    });
 }
 
 void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)>& body,

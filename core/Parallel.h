@@ -23,4 +23,10 @@ void parallelFor(size_t n, int threads, const std::function<void(size_t, size_t)
 /// How many workers parallelFor uses for `threads` (at least 1).
 int parallelWorkers(int threads);
 
+/// Calls each() parallelWorkers(workers) times, on threads of the persistent pool (the calling
+/// thread among them), as many at once as are free, and returns when every call has returned. For
+/// calls that share the work out among themselves (a counter of work items, say): how many of them
+/// run at the same time changes only how fast the work is done. each() must not throw.
+void runOnWorkers(int workers, const std::function<void()>& each);
+
 } // namespace rf

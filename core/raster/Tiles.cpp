@@ -1,9 +1,10 @@
 #include "core/raster/Tiles.h"
 
+#include "core/Parallel.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
-#include <thread>
 
 namespace rf {
 
@@ -41,13 +42,7 @@ void runBands(size_t bandCount, int threads, const std::function<void(size_t)>& 
             }
         }
     };
-    std::vector<std::thread> pool;
-    pool.reserve(workers - 1);
-    for (size_t k = 1; k < workers; ++k)
-        pool.emplace_back(loop);
-    loop();
-    for (auto& t : pool)
-        t.join();
+    runOnWorkers(int(workers), loop);
     for (auto& e : errors)
         if (e)
             std::rethrow_exception(e);

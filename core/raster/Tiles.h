@@ -13,8 +13,9 @@ namespace rf {
 /// every row of the rect is in exactly one band. Empty rect → no bands.
 std::vector<PixelRect> horizontalBands(const PixelRect& rect, int rowsPerBand);
 
-/// Runs work(bandIndex) for every band index in [0, bandCount) on `threads` std::threads
-/// (1: on the calling thread), handing out bands in order as workers become free. The first
+/// Runs work(bandIndex) for every band index in [0, bandCount) on up to `threads` workers of
+/// the persistent pool (runOnWorkers; 1: on the calling thread), handing out bands in order as
+/// workers become free. The first
 /// exception a band throws (lowest band index) is rethrown on the calling thread after all
 /// workers stop; bands not yet started are skipped once one has failed.
 void runBands(size_t bandCount, int threads, const std::function<void(size_t)>& work);

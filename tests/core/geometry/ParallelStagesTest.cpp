@@ -5,13 +5,16 @@
 #include "core/geometry/Procedural.h"
 #include "core/geometry/Transform.h"
 #include "core/geometry/Viewport.h"
+#include "core/raster/Tiles.h"
 #include "core/Error.h"
 #include "core/shade/Lighting.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -241,6 +244,49 @@ TEST(ParallelNormals, AnIndexOutsideTheVerticesIsRefused) {
     m.indices = std::move(idx);
     for (int threads : kThreadCounts)
         EXPECT_THROW(computeVertexNormals(m, NormalWeighting::Area, threads), InputError);
+}
+
+TEST(RunBands, EveryBandRunsOnceOnThePool) {
+    for (int threads : kThreadCounts) {
+        std::vector<std::atomic<int>> runs(257);
+        runBands(runs.size(), threads, [&](size_t band) { ++runs[band]; });
+        for (size_t b = 0; b < runs.size(); ++b)
+            ASSERT_EQ(runs[b].load(), 1) << "band " << b << ", " << threads << " threads";
+    }
+}
+
+// Bands are handed out in order, so every band below the first failing one has run to its
+// end, and that band's exception (not a later one's) reaches the caller.
+TEST(RunBands, TheLowestFailingBandsErrorIsRethrown) {
+    for (int threads : kThreadCounts) {
+        std::vector<std::atomic<int>> done(64);
+        try {
+            runBands(done.size(), threads, [&](size_t band) {
+                if (band == 20 || band == 21 || band == 40)
+                    throw std::runtime_error("band " + std::to_string(band));
+                ++done[band];
+            });
+            ADD_FAILURE() << "no exception, " << threads << " threads";
+        } catch (const std::runtime_error& e) {
+            EXPECT_STREQ(e.what(), "band 20") << threads << " threads";
+        }
+        for (size_t b = 0; b < 20; ++b)
+            EXPECT_EQ(done[b].load(), 1) << "band " << b << ", " << threads << " threads";
+    }
+}
+
+TEST(RunOnWorkers, OneCallPerWorkerAndAllOfTheSharedWorkDone) {
+    for (int workers : kThreadCounts) {
+        std::atomic<int> calls{0};
+        std::atomic<size_t> next{0}, sum{0};
+        runOnWorkers(workers, [&] {
+            ++calls;
+            for (size_t i; (i = next.fetch_add(1)) < 100000;)
+                sum += i;
+        });
+        EXPECT_EQ(calls.load(), parallelWorkers(workers));
+        EXPECT_EQ(sum.load(), size_t(100000) * 99999 / 2) << workers << " workers";
+    }
 }
 
 TEST(ParallelFor, ChunksDoNotDependOnTheThreadCount) {
