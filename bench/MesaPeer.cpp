@@ -23,6 +23,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -90,14 +91,14 @@ int firstCpu(const cpu_set_t& mask) {
 }
 
 /// Sets the affinity of every thread of this process (a thread pool's workers included; a
-/// thread created later inherits its creator's).
+/// thread created later inherits its creator's; one that has ended meanwhile is skipped).
 void setProcessCpus(const cpu_set_t& mask) {
     DIR* tasks = opendir("/proc/self/task");
     if (!tasks)
         throw rf::RunError("cannot list /proc/self/task to set the CPU affinity");
     while (dirent* e = readdir(tasks)) {
         const int tid = std::atoi(e->d_name);
-        if (tid > 0 && sched_setaffinity(tid, sizeof mask, &mask) != 0) {
+        if (tid > 0 && sched_setaffinity(tid, sizeof mask, &mask) != 0 && errno != ESRCH) {
             closedir(tasks);
             throw rf::RunError("cannot set the CPU affinity of thread " + std::to_string(tid));
         }
@@ -117,8 +118,13 @@ public:
         setProcessCpus(one);
     }
     ~OneCpu() {
-        if (pinned_)
+        if (!pinned_)
+            return;
+        try {
             setProcessCpus(startCpus());
+        } catch (const std::exception& e) {
+            std::cerr << "warning: " << e.what() << "; the runs after this one stay pinned\n";
+        }
     }
     OneCpu(const OneCpu&) = delete;
     OneCpu& operator=(const OneCpu&) = delete;
