@@ -102,6 +102,9 @@ std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, 
         }
         consumers.push_back(std::move(c));
     }
+    for (const Endpoint& probe : plan.probes)
+        if (probe.node == graph.nodes[size_t(node)].id)
+            consumers.push_back(Consumer{"--probe", "probe", probe.port, Json::object(), {}});
     return consumers;
 }
 

@@ -71,6 +71,61 @@ std::vector<ParamDecl> placementParams(const char* frame) {
     };
 }
 
+/// M = T · P · R · S · P⁻¹ · F · C, once per instance, applied to `in`.
+void placeMesh(NodeContext& ctx, const Mesh& mesh) {
+    // C and F: from the model's own bounding box.
+    Mat4 framing(1.0);
+    const bool center = ctx.boolean("center");
+    const double fit = ctx.number("fit");
+    if (center || fit > 0) {
+        const Bounds b = boundsOf(mesh);
+        if (b.empty())
+            throw InputError("center/fit: the mesh has no finite vertex");
+        if (center)
+            framing = translation(-b.centre());
+        if (fit > 0) {
+            const double extent = b.largestExtent();
+            if (!(extent > 0))
+                throw InputError("fit: the mesh's bounding box has no extent (one point)");
+            framing = glm::scale(Mat4(1.0), Vec3(fit / extent)) * framing;
+        }
+        ctx.note("bbox " + boundsText(b) + " in object space");
+    }
+    const Mat4 worldFromGroup = placement(ctx);
+    std::vector<Mat4> worldFromObject;
+    for (auto& instance : ctx.json("instances"))
+        worldFromObject.push_back(worldFromGroup *
+                                  modelMatrix(member(instance, "translate", Vec3(0.0)),
+                                              member(instance, "rotate_deg", Vec3(0.0)),
+                                              member(instance, "scale", Vec3(1.0))) *
+                                  framing);
+    if (worldFromObject.empty())
+        worldFromObject.push_back(worldFromGroup * framing);
+    Mesh out = instanceMesh(mesh, worldFromObject, Space::World, ctx.precision(), ctx.threads());
+    ctx.count("instances", double(worldFromObject.size()));
+    ctx.count("vertices", double(out.vertexCount()));
+    ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+}
+
+/// Which of the model's normals every consumer computes anew from the positions, so that
+/// transforming them is wasted: geometry.normals computing vertex normals (unless it keeps
+/// the ones a file gave) or face normals. Nothing when another node or a probe reads the mesh.
+struct Recomputed {
+    bool vertex = false, face = false;
+};
+Recomputed recomputedDownstream(const Mesh& in, const std::vector<Consumer>& consumers) {
+    Recomputed r{!consumers.empty(), !consumers.empty()};
+    for (const Consumer& c : consumers) {
+        if (c.type != "geometry.normals")
+            return {};
+        const std::string compute = c.params.value("compute", "both");
+        const bool keepsGiven = in.normalsGiven && !c.params.value("recompute", false);
+        r.vertex = r.vertex && compute != "face" && !keepsGiven;
+        r.face = r.face && compute != "vertex";
+    }
+    return r;
+}
+
 } // namespace
 
 void registerModelTransform(Registry& registry) {
@@ -97,40 +152,29 @@ void registerModelTransform(Registry& registry) {
                                        checkInstances));
     d.params.push_back(precisionParam());
     d.checkParams = checkScale;
-    d.execute = [](NodeContext& ctx) {
-        auto in = ctx.input<Mesh>("mesh");
-        // C and F: from the model's own bounding box.
-        Mat4 framing(1.0);
-        const bool center = ctx.boolean("center");
-        const double fit = ctx.number("fit");
-        if (center || fit > 0) {
-            const Bounds b = boundsOf(*in);
-            if (b.empty())
-                throw InputError("center/fit: the mesh has no finite vertex");
-            if (center)
-                framing = translation(-b.centre());
-            if (fit > 0) {
-                const double extent = b.largestExtent();
-                if (!(extent > 0))
-                    throw InputError("fit: the mesh's bounding box has no extent (one point)");
-                framing = glm::scale(Mat4(1.0), Vec3(fit / extent)) * framing;
-            }
-            ctx.note("bbox " + boundsText(b) + " in object space");
-        }
-        const Mat4 worldFromGroup = placement(ctx);
-        std::vector<Mat4> worldFromObject;
-        for (auto& instance : ctx.json("instances"))
-            worldFromObject.push_back(worldFromGroup *
-                                      modelMatrix(member(instance, "translate", Vec3(0.0)),
-                                                  member(instance, "rotate_deg", Vec3(0.0)),
-                                                  member(instance, "scale", Vec3(1.0))) *
-                                      framing);
-        if (worldFromObject.empty())
-            worldFromObject.push_back(worldFromGroup * framing);
-        Mesh out = instanceMesh(*in, worldFromObject, Space::World, ctx.precision(), ctx.threads());
-        ctx.count("instances", double(worldFromObject.size()));
-        ctx.count("vertices", double(out.vertexCount()));
-        ctx.setOutput("mesh", std::make_shared<Mesh>(std::move(out)));
+    d.execute = [](NodeContext& ctx) { placeMesh(ctx, *ctx.input<Mesh>("mesh")); };
+    // Planner rule: normals that the next stage computes anew from the positions are not
+    // transformed (the model's own normals, a procedural shape's, are replaced there).
+    d.shortcut = [](const NodeContext& ctx,
+                    const std::vector<Consumer>& consumers) -> std::optional<Shortcut> {
+        const Mesh& in = *ctx.input<Mesh>("mesh");
+        const Recomputed r = recomputedDownstream(in, consumers);
+        const bool vertex = r.vertex && !in.normals.empty();
+        const bool face = r.face && !in.faceNormals.empty();
+        if (!vertex && !face)
+            return std::nullopt;
+        const std::string which = vertex && face ? "vertex and face normals"
+                                  : vertex       ? "vertex normals"
+                                                 : "face normals";
+        return Shortcut{which + " not transformed: geometry.normals computes them anew",
+                        [vertex, face](NodeContext& run) {
+                            Mesh stripped = *run.input<Mesh>("mesh"); // arrays shared
+                            if (vertex)
+                                stripped.normals.clear();
+                            if (face)
+                                stripped.faceNormals.clear();
+                            placeMesh(run, stripped);
+                        }};
     };
     d.exact = float64Counterpart();
     d.estimateSize = [](const Json& p, const SizeEstimate& in, const std::filesystem::path&) {

@@ -69,6 +69,37 @@ TEST(Planner, LitSceneIsNotShortCut) {
     EXPECT_GT(counter(r.pruned, "lighting", "specular_terms"), 0);
 }
 
+// The icosphere comes with normals; geometry.normals (compute: both) computes them anew, so
+// the model transform does not transform them, and the picture is the same.
+TEST(Planner, NormalsTheNextStageComputesAreNotTransformed) {
+    Runs r = runBoth("lit");
+    EXPECT_TRUE(r.sameImage);
+    ASSERT_TRUE(shortcut(r.pruned, "model"));
+    EXPECT_EQ(r.pruned["nodes"]["model"]["shortcut"],
+              "vertex normals not transformed: geometry.normals computes them anew");
+    EXPECT_FALSE(shortcut(r.full, "model"));
+}
+
+// Where the normals node keeps the vertex normals (compute: face), or a probe reads the model's
+// mesh, they are transformed.
+TEST(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
+    const fs::path out = fs::path(RF_BUILD_DIR) / "planner-test-tmp" / "model-normals";
+    for (const std::vector<std::string>& extra :
+         {std::vector<std::string>{"--set", "normals.compute=face"},
+          std::vector<std::string>{"--probe", "model.mesh"}}) {
+        fs::remove_all(out);
+        std::vector<std::string> args{"run", "tests/planner/graphs/lit.json", "-q", "-o",
+                                      out.string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        auto run = rasterflow(args);
+        ASSERT_EQ(run.exitCode, 0) << describe(run);
+        std::ifstream in(out / "stats.json");
+        const json stats = json::parse(in);
+        EXPECT_FALSE(shortcut(stats, "model")) << extra[1];
+        EXPECT_EQ(counter(stats, "model", "vertices"), 162) << extra[1];
+    }
+}
+
 TEST(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
     Runs r = runBoth("no_specular");
     EXPECT_TRUE(r.sameImage);
