@@ -33,8 +33,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <sched.h>
 #include <optional>
+#include <sched.h>
 #include <set>
 #include <sstream>
 #include <string>

@@ -71,7 +71,7 @@ std::vector<ParamDecl> placementParams(const char* frame) {
     };
 }
 
-/// M = T · P · R · S · P⁻¹ · F · C, once per instance, applied to `in`.
+/// M = T · P · R · S · P⁻¹ · F · C, once per instance, applied to `mesh`.
 void placeMesh(NodeContext& ctx, const Mesh& mesh) {
     // C and F: from the model's own bounding box.
     Mat4 framing(1.0);
