@@ -692,8 +692,6 @@ template <int W, DepthFormat F, DepthCompare C>
     const int64_t width = r.width();
     const L self = L{} + int64_t(reinterpret_cast<intptr_t>(&t));
     const BlockReject<F, C> reject(t);
-    const bool blockReject = reject.on;
-    const auto rejects = [&reject](uint32_t far) { return reject.rejects(far); };
     uint64_t dirty = 0; // blocks where a fragment passed: their bounds are refreshed at the end
     uint64_t fragments = 0;
     L clipped = {}, passed = {}, over = {};
@@ -727,13 +725,14 @@ template <int W, DepthFormat F, DepthCompare C>
             };
             for (int sx = r.x0 + int(kLo); sx < spanEnd;) {
                 int segEnd = spanEnd;
-                if (blockReject) {
-                    if (rejects(st.bound[blockRow + ((sx - tx) >> 3)])) {
+                if (reject.on) {
+                    if (reject.rejects(st.bound[blockRow + ((sx - tx) >> 3)])) {
                         sx = blockEnd(sx);
                         continue;
                     }
                     segEnd = blockEnd(sx);
-                    while (segEnd < spanEnd && !rejects(st.bound[blockRow + ((segEnd - tx) >> 3)]))
+                    while (segEnd < spanEnd &&
+                           !reject.rejects(st.bound[blockRow + ((segEnd - tx) >> 3)]))
                         segEnd = blockEnd(segEnd);
                 }
                 // E + bias at sx: the row's start plus (sx − x0)·dEx, then W·dEx a step. All
@@ -774,7 +773,7 @@ template <int W, DepthFormat F, DepthCompare C>
                         std::memcpy(winner + px, &nextWho, sizeof nextWho);
                         // The blocks of the group's first and last pixel (one or two).
                         const int last = std::min(px + W, segEnd) - 1;
-                        if (blockReject)
+                        if (reject.on)
                             dirty |= (uint64_t(1) << (blockRow + ((px - tx) >> 3))) |
                                      (uint64_t(1) << (blockRow + ((last - tx) >> 3)));
                         else
@@ -882,19 +881,17 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
     const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
     const __m512i self = _mm512_set1_epi64(int64_t(reinterpret_cast<intptr_t>(&t)));
     const BlockReject<F, C> reject(t);
-    const bool blockReject = reject.on;
-    const auto rejects = [&reject](uint32_t far) { return reject.rejects(far); };
     const int cols = (bx1 - bx0) >> 3;
     const int col0 = (bx0 - tx) >> 3;
     // The lanes of the first and last block column inside r.
     const __mmask8 firstMask = __mmask8(0xffu << (r.x0 - bx0));
     const __mmask8 lastMask = __mmask8(0xffu >> (bx1 - r.x1));
     uint64_t rejected = 0; // per block of the tile (the bounds do not change until the end)
-    if (blockReject)
+    if (reject.on)
         for (int by = (r.y0 - ty) >> 3; by <= (r.y1 - 1 - ty) >> 3; ++by)
             for (int j = 0; j < cols; ++j) {
                 const int b = by * (kTile / 8) + col0 + j;
-                if (rejects(st.bound[b]))
+                if (reject.rejects(st.bound[b]))
                     rejected |= uint64_t(1) << b;
             }
     uint64_t dirty = 0;
