@@ -1,5 +1,6 @@
 // The planner's rules: where a rule applies the image is byte-identical with and without
 // --no-prune and stats.json shows the work skipped; where it does not apply, nothing is skipped.
+#include "tests/TempDirTest.h"
 #include "tests/cli/RunProcess.h"
 
 #include <gtest/gtest.h>
@@ -22,9 +23,10 @@ struct Runs {
     bool sameImage = false;
 };
 
-Runs runBoth(const std::string& name) {
-    fs::path out = fs::path(RF_BUILD_DIR) / "planner-test-tmp" / name;
-    fs::remove_all(out);
+// Each test writes in its own folder: ctest runs tests in parallel, and two may run one graph.
+class Planner : public rf::test::TempDirTest {};
+
+Runs runBoth(const std::string& name, const fs::path& out) {
     std::string graph = "tests/planner/graphs/" + name + ".json";
     Runs runs;
     for (bool noPrune : {false, true}) {
@@ -48,8 +50,8 @@ bool shortcut(const json& stats, const std::string& node) {
     return stats["nodes"][node].contains("shortcut");
 }
 
-TEST(Planner, AmbientOnlySkipsNormalsAndPerPixelLighting) {
-    Runs r = runBoth("ambient_only");
+TEST_F(Planner, AmbientOnlySkipsNormalsAndPerPixelLighting) {
+    Runs r = runBoth("ambient_only", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_TRUE(shortcut(r.pruned, "normals"));
     EXPECT_TRUE(shortcut(r.pruned, "lighting"));
@@ -61,8 +63,8 @@ TEST(Planner, AmbientOnlySkipsNormalsAndPerPixelLighting) {
     EXPECT_GT(counter(r.full, "visibility", "pixel_lighting_evaluations"), 320);
 }
 
-TEST(Planner, LitSceneIsNotShortCut) {
-    Runs r = runBoth("lit");
+TEST_F(Planner, LitSceneIsNotShortCut) {
+    Runs r = runBoth("lit", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_FALSE(shortcut(r.pruned, "normals"));
     EXPECT_FALSE(shortcut(r.pruned, "lighting"));
@@ -71,8 +73,8 @@ TEST(Planner, LitSceneIsNotShortCut) {
 
 // The icosphere comes with normals; geometry.normals (compute: both) computes them anew, so
 // the model transform does not transform them, and the picture is the same.
-TEST(Planner, NormalsTheNextStageComputesAreNotTransformed) {
-    Runs r = runBoth("lit");
+TEST_F(Planner, NormalsTheNextStageComputesAreNotTransformed) {
+    Runs r = runBoth("lit", tmp_);
     EXPECT_TRUE(r.sameImage);
     ASSERT_TRUE(shortcut(r.pruned, "model"));
     EXPECT_EQ(r.pruned["nodes"]["model"]["shortcut"],
@@ -82,8 +84,8 @@ TEST(Planner, NormalsTheNextStageComputesAreNotTransformed) {
 
 // Where the normals node keeps the vertex normals (compute: face), or a probe reads the model's
 // mesh, they are transformed.
-TEST(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
-    const fs::path out = fs::path(RF_BUILD_DIR) / "planner-test-tmp" / "model-normals";
+TEST_F(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
+    const fs::path out = tmp_ / "run";
     for (const std::vector<std::string>& extra :
          {std::vector<std::string>{"--set", "normals.compute=face"},
           std::vector<std::string>{"--probe", "model.mesh"}}) {
@@ -100,8 +102,8 @@ TEST(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
     }
 }
 
-TEST(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
-    Runs r = runBoth("no_specular");
+TEST_F(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
+    Runs r = runBoth("no_specular", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_EQ(counter(r.pruned, "lighting", "specular_terms"), 0);
     EXPECT_GT(counter(r.pruned, "lighting", "diffuse_terms"), 0);
@@ -109,23 +111,23 @@ TEST(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
               "every material has ks = 0: no specular term evaluated");
 }
 
-TEST(Planner, MeshInsideTheVolumeIsNotClipped) {
-    Runs r = runBoth("inside");
+TEST_F(Planner, MeshInsideTheVolumeIsNotClipped) {
+    Runs r = runBoth("inside", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_TRUE(shortcut(r.pruned, "clip"));
     EXPECT_EQ(counter(r.pruned, "clip", "trivially_accepted"), 320);
     EXPECT_FALSE(shortcut(r.full, "clip"));
 }
 
-TEST(Planner, MeshCrossingTheVolumeIsClipped) {
-    Runs r = runBoth("straddles");
+TEST_F(Planner, MeshCrossingTheVolumeIsClipped) {
+    Runs r = runBoth("straddles", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_FALSE(shortcut(r.pruned, "clip"));
     EXPECT_GT(counter(r.pruned, "clip", "clipped"), 0);
 }
 
-TEST(Planner, MeshOutsideTheVolumeDrawsNothing) {
-    Runs r = runBoth("outside");
+TEST_F(Planner, MeshOutsideTheVolumeDrawsNothing) {
+    Runs r = runBoth("outside", tmp_);
     EXPECT_TRUE(r.sameImage);
     EXPECT_TRUE(shortcut(r.pruned, "clip"));
     EXPECT_EQ(counter(r.pruned, "clip", "primitives_out"), 0);
@@ -133,8 +135,8 @@ TEST(Planner, MeshOutsideTheVolumeDrawsNothing) {
     EXPECT_EQ(counter(r.pruned, "visibility", "triangles_in"), 0);
 }
 
-TEST(Planner, CulledTrianglesNeverReachTheRasterizer) {
-    Runs r = runBoth("culled");
+TEST_F(Planner, CulledTrianglesNeverReachTheRasterizer) {
+    Runs r = runBoth("culled", tmp_);
     EXPECT_TRUE(r.sameImage);
     double culled = counter(r.pruned, "visibility", "culled");
     EXPECT_GT(culled, 0);

@@ -152,7 +152,11 @@ TEST(Png, FastLevelsSplitIntoStripsGiveTheSameBytesOnEveryThreadCount) {
 
 // `image` written with writePng's defaults and read back by libpng.
 Image writtenAndRead(const Image& image) {
-    const fs::path file = fs::temp_directory_path() / "rasterflow-png-round-trip.png";
+    // One file per test: ctest runs the tests that call this in parallel.
+    const fs::path file =
+        fs::temp_directory_path() /
+        ("rasterflow-png-round-trip-" +
+         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".png");
     writePng(file, image);
     Image back = readPng(file);
     fs::remove(file);
