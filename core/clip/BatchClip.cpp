@@ -48,97 +48,47 @@ void checkMesh(const char* fn, const Mesh& in) {
 }
 
 /// Builds the output mesh: shared copies of input vertices, interpolated cut vertices, and
-/// per-face data copied from the source triangle. The arrays grow as plain vectors and are
-/// handed to the mesh by finish().
+/// per-face data copied from the source triangle. The walk over the triangles only numbers
+/// the output's vertices and records where each comes from (an input vertex, or a cut); the
+/// arrays are then filled one at a time by finish() (one pass per array instead of a
+/// push_back into every array per vertex and per face).
 struct MeshBuilder {
     const Mesh& in;
     Mesh& out;
     std::vector<uint32_t> remap;
-    std::vector<Vec4> positions;
-    std::vector<Vec3> normals, colors, shadePositions, shadeNormals;
-    std::vector<Vec2> texcoords;
-    std::vector<uint32_t> indices, faceIds;
-    std::vector<Vec3> faceNormals, faceColors;
-    std::vector<uint32_t> faceMaterials;
-    // The input's arrays, null where empty: read through a SharedArray, each access would
-    // load its buffer's address again.
-    const Vec4* inPositions;
-    const Vec3 *inNormals, *inColors, *inShadePositions, *inShadeNormals;
-    const Vec2* inTexcoords;
-    const uint32_t* inFaceIds;
-    const Vec3 *inFaceNormals, *inFaceColors;
-    const uint32_t* inFaceMaterials;
-
-    template <class A> static const typename A::value_type* dataOrNull(const A& a) {
-        return a.empty() ? nullptr : a.data();
-    }
+    /// Per output vertex, the input vertex it copies, or kUnassigned for the next cut.
+    std::vector<uint32_t> sources;
+    struct Cut {
+        uint32_t tri[3];
+        Vec3 b;       ///< the cut's weights of tri's vertices
+        Vec4 position; ///< the clipper's
+    };
+    std::vector<Cut> cuts;
+    std::vector<uint32_t> indices;
+    std::vector<uint32_t> faces; ///< per output triangle, the input's face it comes from
 
     MeshBuilder(const Mesh& input, Mesh& output)
-        : in(input), out(output), remap(input.vertexCount(), kUnassigned),
-          inPositions(input.positions.data()), inNormals(dataOrNull(input.normals)),
-          inColors(dataOrNull(input.colors)), inShadePositions(dataOrNull(input.shadePositions)),
-          inShadeNormals(dataOrNull(input.shadeNormals)), inTexcoords(dataOrNull(input.texcoords)),
-          inFaceIds(dataOrNull(input.faceIds)), inFaceNormals(dataOrNull(input.faceNormals)),
-          inFaceColors(dataOrNull(input.faceColors)),
-          inFaceMaterials(dataOrNull(input.faceMaterials)) {
+        : in(input), out(output), remap(input.vertexCount(), kUnassigned) {
         out = meshSettingsOf(in);
         // Room for the common case, most triangles kept whole: no regrowth and copying.
-        const size_t nv = in.vertexCount(), nf = in.triangleCount();
-        positions.reserve(nv);
-        for (auto [array, source] : {std::pair{&normals, &in.normals},
-                                     {&colors, &in.colors},
-                                     {&shadePositions, &in.shadePositions},
-                                     {&shadeNormals, &in.shadeNormals}})
-            if (!source->empty())
-                array->reserve(nv);
-        if (!in.texcoords.empty())
-            texcoords.reserve(nv);
-        indices.reserve(3 * nf);
-        faceIds.reserve(nf);
-        if (!in.faceNormals.empty())
-            faceNormals.reserve(nf);
-        if (!in.faceColors.empty())
-            faceColors.reserve(nf);
-        if (!in.faceMaterials.empty())
-            faceMaterials.reserve(nf);
+        sources.reserve(in.vertexCount());
+        indices.reserve(in.indices.size());
+        faces.reserve(in.triangleCount());
     }
 
-    [[gnu::flatten]] uint32_t shareVertex(uint32_t i) {
-        if (remap[i] != kUnassigned)
-            return remap[i];
-        const auto index = uint32_t(positions.size());
-        positions.push_back(inPositions[i]);
-        if (inNormals)
-            normals.push_back(inNormals[i]);
-        if (inColors)
-            colors.push_back(inColors[i]);
-        if (inTexcoords)
-            texcoords.push_back(inTexcoords[i]);
-        if (inShadePositions)
-            shadePositions.push_back(inShadePositions[i]);
-        if (inShadeNormals)
-            shadeNormals.push_back(inShadeNormals[i]);
-        remap[i] = index;
-        return index;
+    uint32_t shareVertex(uint32_t i) {
+        if (remap[i] == kUnassigned) {
+            remap[i] = uint32_t(sources.size());
+            sources.push_back(i);
+        }
+        return remap[i];
     }
 
-    /// a = b0·a0 + b1·a1 + b2·a2 for every per-vertex array; `position` is the clipper's.
+    /// A vertex at weights b of tri's, at the clipper's `position`.
     uint32_t cutVertex(const uint32_t tri[3], const Vec3& b, const Vec4& position) {
-        auto mix = [&](const auto& a) {
-            return b.x * a[tri[0]] + b.y * a[tri[1]] + b.z * a[tri[2]];
-        };
-        const auto index = uint32_t(positions.size());
-        positions.push_back(position);
-        if (inNormals)
-            normals.push_back(mix(inNormals));
-        if (inColors)
-            colors.push_back(mix(inColors));
-        if (inTexcoords)
-            texcoords.push_back(mix(inTexcoords));
-        if (inShadePositions)
-            shadePositions.push_back(mix(inShadePositions));
-        if (inShadeNormals)
-            shadeNormals.push_back(mix(inShadeNormals));
+        const auto index = uint32_t(sources.size());
+        sources.push_back(kUnassigned);
+        cuts.push_back({{tri[0], tri[1], tri[2]}, b, position});
         return index;
     }
 
@@ -146,13 +96,7 @@ struct MeshBuilder {
         indices.push_back(a); // push_back inlines; a range insert is a call per triangle
         indices.push_back(b);
         indices.push_back(c);
-        faceIds.push_back(inFaceIds ? inFaceIds[face] : uint32_t(face));
-        if (inFaceNormals)
-            faceNormals.push_back(inFaceNormals[face]);
-        if (inFaceColors)
-            faceColors.push_back(inFaceColors[face]);
-        if (inFaceMaterials)
-            faceMaterials.push_back(inFaceMaterials[face]);
+        faces.push_back(uint32_t(face));
     }
 
     void addPolygon(size_t face, const uint32_t tri[3], const ClippedPolygon& poly) {
@@ -166,18 +110,54 @@ struct MeshBuilder {
             addTriangle(face, ids[0], ids[size_t(i)], ids[size_t(i + 1)]);
     }
 
+    /// The output's per-vertex array of `from` (empty stays empty): a copy of the input
+    /// vertex's value, or a = b0·a0 + b1·a1 + b2·a2 at a cut.
+    template <class V> std::vector<V> vertexArray(const SharedArray<V>& from) const {
+        std::vector<V> a;
+        if (from.empty())
+            return a;
+        const V* v = from.data();
+        a.resize(sources.size());
+        size_t cut = 0;
+        for (size_t k = 0; k < sources.size(); ++k) {
+            if (const uint32_t i = sources[k]; i != kUnassigned) {
+                a[k] = v[i];
+            } else {
+                const Cut& c = cuts[cut++];
+                a[k] = c.b.x * v[c.tri[0]] + c.b.y * v[c.tri[1]] + c.b.z * v[c.tri[2]];
+            }
+        }
+        return a;
+    }
+
+    /// The output's per-face array of `from`: the source triangle's value.
+    template <class V> std::vector<V> faceArray(const SharedArray<V>& from) const {
+        std::vector<V> a;
+        if (from.empty())
+            return a;
+        const V* v = from.data();
+        a.resize(faces.size());
+        for (size_t t = 0; t < faces.size(); ++t)
+            a[t] = v[faces[t]];
+        return a;
+    }
+
     void finish() {
+        std::vector<Vec4> positions(sources.size());
+        const Vec4* p = in.positions.data();
+        for (size_t k = 0, cut = 0; k < sources.size(); ++k)
+            positions[k] = sources[k] != kUnassigned ? p[sources[k]] : cuts[cut++].position;
         out.positions = std::move(positions);
-        out.normals = std::move(normals);
-        out.colors = std::move(colors);
-        out.texcoords = std::move(texcoords);
-        out.shadePositions = std::move(shadePositions);
-        out.shadeNormals = std::move(shadeNormals);
+        out.normals = vertexArray(in.normals);
+        out.colors = vertexArray(in.colors);
+        out.texcoords = vertexArray(in.texcoords);
+        out.shadePositions = vertexArray(in.shadePositions);
+        out.shadeNormals = vertexArray(in.shadeNormals);
         out.indices = std::move(indices);
-        out.faceIds = std::move(faceIds);
-        out.faceNormals = std::move(faceNormals);
-        out.faceColors = std::move(faceColors);
-        out.faceMaterials = std::move(faceMaterials);
+        out.faceNormals = faceArray(in.faceNormals);
+        out.faceColors = faceArray(in.faceColors);
+        out.faceMaterials = faceArray(in.faceMaterials);
+        out.faceIds = in.faceIds.empty() ? std::move(faces) : faceArray(in.faceIds);
     }
 };
 
