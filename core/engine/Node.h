@@ -128,6 +128,12 @@ struct Consumer {
     std::string port;                       ///< the consumer's input port
     Json params;                            ///< defaults filled in
     std::map<std::string, ValuePtr> inputs; ///< its input values already computed, by port
+    /// The consumers of this consumer's outputs (probes included), each with its own: what a
+    /// rule needs to see past the node after it. Where a graph branches too much to follow,
+    /// downstreamKnown is false and downstream is empty (a rule must then assume that
+    /// everything is read).
+    std::vector<Consumer> downstream;
+    bool downstreamKnown = true;
 };
 
 /// A shortcut the planner takes for one run of a node: why, and the cheaper path that sets the

@@ -85,27 +85,56 @@ Plan planGraph(const Graph& graph, const Registry& registry, const std::vector<s
     return plan;
 }
 
-std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
-                                  const LinkIndex& links, int node,
-                                  const std::map<std::string, ValuePtr>& values) {
+namespace {
+
+// Consumers of `node`'s outputs with their downstream, while `budget` (consumers still to
+// make) lasts: a graph whose paths multiply stops being followed there.
+std::vector<Consumer> consumersWithin(const Graph& graph, const Registry& registry,
+                                      const Plan& plan, const LinkIndex& links, int node,
+                                      const std::map<std::string, ValuePtr>& values, int& budget) {
     std::vector<Consumer> consumers;
     for (auto& out : links.outgoing[size_t(node)]) {
         if (!plan.runs[size_t(out.to)])
             continue;
         const GraphNode& reader = graph.nodes[size_t(out.to)];
         const NodeDecl* decl = registry.find(reader.type);
-        Consumer c{reader.id, reader.type, out.link->to.port, effectiveParams(reader, *decl), {}};
+        Consumer c;
+        c.id = reader.id;
+        c.type = reader.type;
+        c.port = out.link->to.port;
+        c.params = effectiveParams(reader, *decl);
         for (auto& in : links.incoming[size_t(out.to)]) {
             auto it = values.find(in.link->from.str());
             if (it != values.end())
                 c.inputs[in.link->to.port] = it->second;
         }
+        --budget;
+        if (budget > 0)
+            c.downstream = consumersWithin(graph, registry, plan, links, out.to, values, budget);
+        c.downstreamKnown = budget > 0;
+        if (!c.downstreamKnown)
+            c.downstream.clear();
         consumers.push_back(std::move(c));
     }
     for (const Endpoint& probe : plan.probes)
-        if (probe.node == graph.nodes[size_t(node)].id)
-            consumers.push_back(Consumer{"--probe", "probe", probe.port, Json::object(), {}});
+        if (probe.node == graph.nodes[size_t(node)].id) {
+            Consumer c;
+            c.id = "--probe";
+            c.type = "probe";
+            c.port = probe.port;
+            c.params = Json::object();
+            consumers.push_back(std::move(c));
+        }
     return consumers;
+}
+
+} // namespace
+
+std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
+                                  const LinkIndex& links, int node,
+                                  const std::map<std::string, ValuePtr>& values) {
+    int budget = 256; // consumers followed, in all
+    return consumersWithin(graph, registry, plan, links, node, values, budget);
 }
 
 std::optional<Shortcut> decideShortcut(const NodeDecl& decl, const NodeContext& ctx,

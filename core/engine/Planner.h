@@ -28,6 +28,7 @@ Plan planGraph(const Graph& graph, const Registry& registry, const std::vector<s
 /// The running nodes that read node `node`'s outputs, each with its params and those of its
 /// inputs already computed (by "node.port" in `values`), and one of type "probe" (id
 /// "--probe", no params) per probe on its outputs: a probe reads everything the port holds.
+/// Each consumer holds its own consumers in turn (Consumer::downstream), up to 256 in all.
 std::vector<Consumer> consumersOf(const Graph& graph, const Registry& registry, const Plan& plan,
                                   const LinkIndex& links, int node,
                                   const std::map<std::string, ValuePtr>& values);

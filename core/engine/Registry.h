@@ -13,7 +13,7 @@
 namespace rf {
 
 /// Bumped whenever NodeDecl, NodeContext or the value types change layout.
-constexpr int kPluginAbiVersion = 6;
+constexpr int kPluginAbiVersion = 7;
 
 class Registry {
 public:

@@ -102,6 +102,33 @@ TEST_F(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
     }
 }
 
+// After the view, the projection, the clipper and the viewport carry the camera-space normals
+// to a z-buffer, which never reads them: the view does not make them, and the picture is the
+// same.
+TEST_F(Planner, NormalsNothingAfterTheViewReadsAreNotTransformed) {
+    Runs r = runBoth("lit", tmp_);
+    EXPECT_TRUE(r.sameImage);
+    ASSERT_TRUE(shortcut(r.pruned, "view"));
+    EXPECT_EQ(r.pruned["nodes"]["view"]["shortcut"],
+              "normals not transformed: nothing after the view reads them");
+    EXPECT_FALSE(shortcut(r.full, "view"));
+}
+
+// A probe on the view's mesh, or on any mesh after it, reads the normals: they are transformed.
+TEST_F(Planner, NormalsAProbeReadsAfterTheViewAreTransformed) {
+    for (const char* probe : {"view.mesh", "projection.mesh", "viewport.mesh"}) {
+        const fs::path out = tmp_ / "run";
+        fs::remove_all(out);
+        auto run = rasterflow(
+            {"run", "tests/planner/graphs/lit.json", "-q", "-o", out.string(), "--probe", probe});
+        ASSERT_EQ(run.exitCode, 0) << describe(run);
+        std::ifstream in(out / "stats.json");
+        const json stats = json::parse(in);
+        EXPECT_FALSE(shortcut(stats, "view")) << probe;
+        EXPECT_EQ(counter(stats, "view", "vertices"), 162) << probe;
+    }
+}
+
 TEST_F(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {
     Runs r = runBoth("no_specular", tmp_);
     EXPECT_TRUE(r.sameImage);
