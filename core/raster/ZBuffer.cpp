@@ -322,6 +322,13 @@ struct TileState {
     /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
     /// values nearer, so the bound stays true between refreshes.
     uint32_t bound[(kTile / 8) * (kTile / 8)];
+    /// Per 8×8 block, the pixels (bit 8·row + column) that may hold a value nearer than far:
+    /// those a fragment wrote since the tile started at the far plane, and those outside the
+    /// rect. While a bit is clear the block's farthest value is far, which `bound` already
+    /// says, so the scans that keep these bits (the per-pixel and the eight-lane one) refresh
+    /// a block's bound only once all its bits are set. (A bit set too early would only cost a
+    /// refresh; the bound stays true either way.)
+    uint64_t written[(kTile / 8) * (kTile / 8)];
 };
 
 // The farthest stored value of the 8×8 block at `origin` (row pitch kTile): the block's eight
@@ -399,8 +406,12 @@ void scanInTile(const Setup& t, const PixelRect& r, int s, TileState& st, TileCo
                         ++passed;
                         over += winner[px] != nullptr;
                         winner[px] = &t;
-                        if (st.depthWrite)
+                        if (st.depthWrite) {
                             stored[px] = incoming;
+                            const int bx = px - tx, by = py - ty;
+                            st.written[(by >> 3) * (kTile / 8) + (bx >> 3)] |=
+                                uint64_t(1) << ((by & 7) * 8 + (bx & 7));
+                        }
                     }
                 }
             }
@@ -896,6 +907,10 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
             }
     uint64_t dirty = 0;
     uint64_t fragments = 0, clipped = 0, passed = 0, over = 0;
+    // A triangle of one or two block columns keeps the written bits pixel by pixel; a wider
+    // one covers most of the blocks it reaches, which then count as written whole (at worst a
+    // refresh too many, where the bits were worth less than they cost).
+    const bool track = cols <= 2;
     for (int py = r.y0; py < r.y1; ++py) {
         uint32_t* stored = st.stored + (py - ty) * kTile + (bx0 - tx);
         const Setup** winner = st.winner + (py - ty) * kTile + (bx0 - tx);
@@ -937,8 +952,11 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
                                                        C == DepthCompare::Less ? _CMP_LT_OQ
                                                                                : _CMP_LE_OQ);
                     if (pass) {
-                        if (st.depthWrite)
+                        if (st.depthWrite) {
                             _mm256_mask_storeu_epi32(stored + 8 * j, pass, packLanes8<F>(incoming));
+                            if (track)
+                                st.written[b] |= uint64_t(pass) << (8 * ((py - ty) & 7));
+                        }
                         const __m512i who = _mm512_loadu_si512(winner + 8 * j);
                         passed += uint64_t(std::popcount(unsigned(pass)));
                         over += uint64_t(
@@ -958,7 +976,10 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
     }
     for (; dirty; dirty &= dirty - 1) {
         const int b = std::countr_zero(dirty);
-        st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
+        if (!track && st.depthWrite)
+            st.written[b] = ~uint64_t(0);
+        if (st.written[b] == ~uint64_t(0))
+            st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
     }
     c.fragments += fragments;
     c.depthClipped += clipped;
@@ -2070,6 +2091,20 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 st.bound[b] = startFar && b % (kTile / 8) < blocksX && b / (kTile / 8) < blocksY
                                   ? far
                                   : blockFarthest(blockOrigin(st, b), reversed);
+            // At the far plane only the pixels outside the rect (nearest) are set.
+            if (!startFar)
+                std::fill(std::begin(st.written), std::end(st.written), ~uint64_t(0));
+            else if (st.rect.width() == kTile && st.rect.height() == kTile)
+                std::fill(std::begin(st.written), std::end(st.written), uint64_t(0));
+            else
+                for (int b = 0; b < (kTile / 8) * (kTile / 8); ++b) {
+                    const int cols = std::clamp(st.rect.width() - 8 * (b % (kTile / 8)), 0, 8);
+                    const int rows = std::clamp(st.rect.height() - 8 * (b / (kTile / 8)), 0, 8);
+                    uint64_t inside = 0;
+                    for (int y = 0; y < rows; ++y)
+                        inside |= ((uint64_t(1) << cols) - 1) << (8 * y);
+                    st.written[b] = ~inside;
+                }
             TileCounters c;
             for (size_t ci = 0; ci < chunkCount; ++ci) {
                 const Chunk& ch = chunks[ci];
