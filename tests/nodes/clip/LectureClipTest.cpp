@@ -6,6 +6,8 @@
 
 #include <map>
 
+#include <unistd.h>
+
 namespace rf {
 namespace {
 
@@ -15,6 +17,16 @@ protected:
         loadPlugin(registry_, RF_BIN_DIR "/rfplugin_nodes.so");
         result_ = run("float64");
         result32_ = run("float32");
+    }
+    static void TearDownTestSuite() {
+        std::error_code ec;
+        std::filesystem::remove_all(outputDir(), ec);
+    }
+    // The graph's sinks write here. ctest runs each test in a process of its own, each
+    // running the suite's set-up, in parallel: a folder per process.
+    static std::filesystem::path outputDir() {
+        return std::filesystem::path(RF_BUILD_DIR) / "lecture-clip-test" /
+               std::to_string(::getpid());
     }
     static RunResult run(const std::string& precision) {
         std::vector<Diagnostic> diagnostics;
@@ -27,7 +39,7 @@ protected:
                       false, diagnostics);
         EXPECT_TRUE(diagnostics.empty());
         ExecOptions exec;
-        exec.outputDir = std::filesystem::path(RF_BUILD_DIR) / "lecture-clip-test";
+        exec.outputDir = outputDir();
         std::filesystem::create_directories(exec.outputDir);
         return executeGraph(graph, registry_, plan, exec);
     }
