@@ -50,6 +50,17 @@ bool shortcut(const json& stats, const std::string& node) {
     return stats["nodes"][node].contains("shortcut");
 }
 
+// stats.json of tests/planner/graphs/lit.json run into `out` with the `extra` arguments.
+json litStats(const fs::path& out, const std::vector<std::string>& extra) {
+    fs::remove_all(out);
+    std::vector<std::string> args{"run", "tests/planner/graphs/lit.json", "-q", "-o", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto run = rasterflow(args);
+    EXPECT_EQ(run.exitCode, 0) << describe(run);
+    std::ifstream in(out / "stats.json");
+    return json::parse(in);
+}
+
 TEST_F(Planner, AmbientOnlySkipsNormalsAndPerPixelLighting) {
     Runs r = runBoth("ambient_only", tmp_);
     EXPECT_TRUE(r.sameImage);
@@ -85,18 +96,10 @@ TEST_F(Planner, NormalsTheNextStageComputesAreNotTransformed) {
 // Where the normals node keeps the vertex normals (compute: face), or a probe reads the model's
 // mesh, they are transformed.
 TEST_F(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
-    const fs::path out = tmp_ / "run";
     for (const std::vector<std::string>& extra :
          {std::vector<std::string>{"--set", "normals.compute=face"},
           std::vector<std::string>{"--probe", "model.mesh"}}) {
-        fs::remove_all(out);
-        std::vector<std::string> args{"run", "tests/planner/graphs/lit.json", "-q", "-o",
-                                      out.string()};
-        args.insert(args.end(), extra.begin(), extra.end());
-        auto run = rasterflow(args);
-        ASSERT_EQ(run.exitCode, 0) << describe(run);
-        std::ifstream in(out / "stats.json");
-        const json stats = json::parse(in);
+        const json stats = litStats(tmp_ / "run", extra);
         EXPECT_FALSE(shortcut(stats, "model")) << extra[1];
         EXPECT_EQ(counter(stats, "model", "vertices"), 162) << extra[1];
     }
@@ -117,13 +120,7 @@ TEST_F(Planner, NormalsNothingAfterTheViewReadsAreNotTransformed) {
 // A probe on the view's mesh, or on any mesh after it, reads the normals: they are transformed.
 TEST_F(Planner, NormalsAProbeReadsAfterTheViewAreTransformed) {
     for (const char* probe : {"view.mesh", "projection.mesh", "viewport.mesh"}) {
-        const fs::path out = tmp_ / "run";
-        fs::remove_all(out);
-        auto run = rasterflow(
-            {"run", "tests/planner/graphs/lit.json", "-q", "-o", out.string(), "--probe", probe});
-        ASSERT_EQ(run.exitCode, 0) << describe(run);
-        std::ifstream in(out / "stats.json");
-        const json stats = json::parse(in);
+        const json stats = litStats(tmp_ / "run", {"--probe", probe});
         EXPECT_FALSE(shortcut(stats, "view")) << probe;
         EXPECT_EQ(counter(stats, "view", "vertices"), 162) << probe;
     }
