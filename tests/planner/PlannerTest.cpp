@@ -50,6 +50,15 @@ bool shortcut(const json& stats, const std::string& node) {
     return stats["nodes"][node].contains("shortcut");
 }
 
+// The normal run took node's shortcut for `reason`, the --no-prune run did not, and the
+// picture is the same.
+void expectShortcut(const Runs& r, const std::string& node, const std::string& reason) {
+    EXPECT_TRUE(r.sameImage);
+    ASSERT_TRUE(shortcut(r.pruned, node));
+    EXPECT_EQ(r.pruned["nodes"][node]["shortcut"], reason);
+    EXPECT_FALSE(shortcut(r.full, node));
+}
+
 // stats.json of tests/planner/graphs/lit.json run into `out` with the `extra` arguments.
 json litStats(const fs::path& out, const std::vector<std::string>& extra) {
     fs::remove_all(out);
@@ -85,12 +94,8 @@ TEST_F(Planner, LitSceneIsNotShortCut) {
 // The icosphere comes with normals; geometry.normals (compute: both) computes them anew, so
 // the model transform does not transform them, and the picture is the same.
 TEST_F(Planner, NormalsTheNextStageComputesAreNotTransformed) {
-    Runs r = runBoth("lit", tmp_);
-    EXPECT_TRUE(r.sameImage);
-    ASSERT_TRUE(shortcut(r.pruned, "model"));
-    EXPECT_EQ(r.pruned["nodes"]["model"]["shortcut"],
-              "vertex normals not transformed: geometry.normals computes them anew");
-    EXPECT_FALSE(shortcut(r.full, "model"));
+    expectShortcut(runBoth("lit", tmp_), "model",
+                   "vertex normals not transformed: geometry.normals computes them anew");
 }
 
 // Where the normals node keeps the vertex normals (compute: face), or a probe reads the model's
@@ -109,12 +114,8 @@ TEST_F(Planner, NormalsThatAreReadAfterTheModelAreTransformed) {
 // to a z-buffer, which never reads them: the view does not make them, and the picture is the
 // same.
 TEST_F(Planner, NormalsNothingAfterTheViewReadsAreNotTransformed) {
-    Runs r = runBoth("lit", tmp_);
-    EXPECT_TRUE(r.sameImage);
-    ASSERT_TRUE(shortcut(r.pruned, "view"));
-    EXPECT_EQ(r.pruned["nodes"]["view"]["shortcut"],
-              "normals not transformed: nothing after the view reads them");
-    EXPECT_FALSE(shortcut(r.full, "view"));
+    expectShortcut(runBoth("lit", tmp_), "view",
+                   "normals not transformed: nothing after the view reads them");
 }
 
 // A probe on the view's mesh, or on any mesh after it, reads the normals: they are transformed.
