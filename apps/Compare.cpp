@@ -314,6 +314,22 @@ std::set<std::string> changedNodes(const Graph& base, const Graph& g, const Regi
     return changed;
 }
 
+/// The nodes whose outputs a sink reads: compare diffs those values itself (every plane of a
+/// framebuffer), so the planner is told that the caller reads them too, and the timed rounds
+/// do the work whose result is compared.
+std::function<bool(int)> sinkFeeders(const Graph& graph, const Registry& registry) {
+    std::set<int> feeders;
+    for (auto& node : graph.nodes) {
+        const NodeDecl* decl = registry.find(node.type);
+        if (!decl || !decl->sink)
+            continue;
+        for (auto& link : graph.links)
+            if (link.to.node == node.id)
+                feeders.insert(graph.findNode(link.from.node));
+    }
+    return [feeders](int node) { return feeders.count(node) > 0; };
+}
+
 /// Fills p.sinkFramebuffers from the first run's values: per sink, the value of the first link
 /// into it that has one, when that is a framebuffer.
 void keepSinkFramebuffers(PreparedVariant& p, const Registry& registry) {
@@ -410,6 +426,7 @@ void timeInRounds(std::vector<PreparedVariant>& prepared, const Graph& base,
                             std::min(0.99, (double(n) * double(1 + round) + double(k)) / expected));
             ExecOptions exec;
             exec.threads = options.threads;
+            exec.readByCaller = sinkFeeders(p.graph, registry);
             RunResult r;
             try {
                 r = executeGraph(p.graph, registry, plans[i], exec);
@@ -727,6 +744,7 @@ std::string CompareJob::runVariant(size_t index, ValueCache& cache,
     exec.repeat = 1; // the timed rounds below repeat
     exec.cache = &cache;
     exec.outputDir = dir;
+    exec.readByCaller = sinkFeeders(p.graph, st.registry);
     std::filesystem::create_directories(dir);
     // As compareCommand: a variant that fails is reported in its row.
     try {
@@ -849,6 +867,7 @@ int compareCommand(const CompareOptions& options, std::ostream& out) {
         exec.repeat = 1; // the timed rounds below repeat, interleaved
         exec.cache = &cache;
         exec.outputDir = staging.path() / "variants" / p.name();
+        exec.readByCaller = sinkFeeders(p.graph, registry);
         std::filesystem::create_directories(exec.outputDir);
         // A variant that fails is reported in its row; the others still run.
         try {

@@ -179,6 +179,8 @@ int distributedRunCommand(const RunOptions& options, std::ostream& out, const Mp
         report.triangles += double(end - begin);
         return std::make_shared<Mesh>(sliceFaces(*mesh, begin, end));
     };
+    // The composite reads every plane of the visibility's framebuffer.
+    exec.readByCaller = [&chainOf](int node) { return chainOf.count(node) > 0; };
     exec.adaptOutputs = [&](int node, std::map<std::string, ValuePtr>& outputs) {
         const auto it = chainOf.find(node);
         if (it == chainOf.end())

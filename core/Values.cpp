@@ -74,9 +74,12 @@ void Framebuffer::clearPixels(size_t i0, size_t i1, Vec3f background) {
         std::memcpy(c + i, four, sizeof four);
     for (; i < i1; ++i)
         c[i] = background;
-    std::fill(depth.begin() + ptrdiff_t(i0), depth.begin() + ptrdiff_t(i1), 1.0);
-    std::memset(primId.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t)); // −1
-    std::memset(overflow.data() + i0, 0, i1 - i0);
+    if (!depth.empty())
+        std::fill(depth.begin() + ptrdiff_t(i0), depth.begin() + ptrdiff_t(i1), 1.0);
+    if (!primId.empty())
+        std::memset(primId.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t)); // −1
+    if (!overflow.empty())
+        std::memset(overflow.data() + i0, 0, i1 - i0);
     if (!triangle.empty())
         std::memset(triangle.data() + i0, 0xff, (i1 - i0) * sizeof(int32_t));
 }
@@ -100,8 +103,15 @@ size_t firstIndexAtLeast(const uint32_t* idx, size_t n, size_t limit) {
 }
 
 std::string Framebuffer::describe() const {
-    return "framebuffer: " + std::to_string(width) + "x" + std::to_string(height) +
-           " (colour, depth, primitive id)";
+    std::string planes = "colour";
+    if (!depth.empty())
+        planes += ", depth";
+    if (!primId.empty())
+        planes += ", primitive id";
+    if (!triangle.empty())
+        planes += ", G-buffer";
+    return "framebuffer: " + std::to_string(width) + "x" + std::to_string(height) + " (" + planes +
+           ")";
 }
 
 std::string Image::describe() const {

@@ -248,7 +248,10 @@ struct Camera : Value {
 struct Framebuffer : Value {
     int width = 0;
     int height = 0;
-    std::vector<Vec3f> color;      ///< linear RGB in [0,1]
+    /// Linear RGB in [0,1]. The other planes hold one entry per pixel too, or are empty
+    /// where the visibility left them out because nothing after it reads them (a planner
+    /// rule of visibility.zbuffer; describe() names the planes there are).
+    std::vector<Vec3f> color;
     std::vector<double> depth;     ///< stored depth, decoded to [0,1] (1 = far)
     std::vector<int32_t> primId;   ///< face id of the visible triangle, −1 for none
     std::vector<uint8_t> overflow; ///< 1 where lighting exceeded 1 before clamping
@@ -268,7 +271,7 @@ struct Framebuffer : Value {
     Framebuffer(int w, int h, Vec3f background = Vec3f(0.0f));
     /// Pixels [i0, i1) (row-major indices) as a new framebuffer has them: `background`, depth
     /// 1 (far), id −1, no overflow, and no triangle where there is a G-buffer. The arrays
-    /// must hold i1 entries.
+    /// must hold i1 entries, or none (a plane left out, which stays empty).
     void clearPixels(size_t i0, size_t i1, Vec3f background);
     size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
     PortType type() const override { return {PayloadKind::Framebuffer, Space::None}; }

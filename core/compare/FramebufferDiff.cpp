@@ -15,6 +15,10 @@ void checkSizes(const Framebuffer& a, const Framebuffer& b) {
         throw InputError("framebuffers differ in size: " + std::to_string(a.width) + "x" +
                          std::to_string(a.height) + " and " + std::to_string(b.width) + "x" +
                          std::to_string(b.height));
+    for (const Framebuffer* fb : {&a, &b})
+        if (fb->depth.size() != fb->color.size() || fb->primId.size() != fb->color.size())
+            throw InputError("a framebuffer without its depth and primitive-id planes cannot be "
+                             "compared (its visibility left out the planes nothing read)");
 }
 
 bool colorDiffers(const Vec3f& a, const Vec3f& b, const DiffThresholds& t) {

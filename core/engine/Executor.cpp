@@ -208,8 +208,16 @@ RunResult executeGraph(const Graph& graph, const Registry& registry, const Plan&
             probe.setFaceShare(faceShare);
             try {
                 std::vector<Consumer> consumers;
-                if (decl->shortcut && !options.noPrune)
+                if (decl->shortcut && !options.noPrune) {
                     consumers = consumersOf(graph, registry, plan, links, i, values);
+                    if (options.readByCaller && options.readByCaller(i)) {
+                        Consumer caller;
+                        caller.id = "--caller";
+                        caller.type = "caller";
+                        caller.params = Json::object();
+                        consumers.push_back(std::move(caller));
+                    }
+                }
                 shortcut = decideShortcut(*decl, probe, consumers, options.noPrune);
             } catch (const InputError& e) {
                 throw InputError(fail(e.what()));

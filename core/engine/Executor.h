@@ -69,6 +69,11 @@ struct ExecOptions {
     /// Which nodes use the cache (unset: every node but sinks, which never do).
     std::function<bool(const GraphNode&)> cacheable;
     bool noPrune = false; ///< never take a planner shortcut
+    /// When set, true for the nodes (by index) whose outputs the caller reads itself, beyond
+    /// the graph's links and probes (compare's diffs of what reaches a sink, a sort-last
+    /// composite): the planner's rules then see a consumer of type "caller" there, which reads
+    /// everything.
+    std::function<bool(int node)> readByCaller;
     /// Called before each node that runs: how many of the `total` running nodes are done.
     std::function<void(size_t done, size_t total, const GraphNode& node)> progress;
     /// When set, the value a link brings to input `port` of node `node` (its index) is

@@ -13,7 +13,7 @@
 namespace rf {
 
 /// Bumped whenever NodeDecl, NodeContext or the value types change layout.
-constexpr int kPluginAbiVersion = 7;
+constexpr int kPluginAbiVersion = 8;
 
 class Registry {
 public:

@@ -429,10 +429,20 @@ RF_TARGET_SSSE3 size_t linearColorBytes(const float* color, size_t begin, size_t
 
 Image imageFromFramebuffer(const Framebuffer& fb, FramebufferPlane plane, int threads,
                            ColorEncoding encoding) {
+    const size_t pixels = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
+    if (fb.color.size() != pixels ||
+        (plane == FramebufferPlane::Depth && fb.depth.size() != pixels) ||
+        ((plane == FramebufferPlane::Depth || plane == FramebufferPlane::PrimitiveId) &&
+         fb.primId.size() != pixels))
+        throw InputError("the framebuffer has no " +
+                         std::string(plane == FramebufferPlane::Depth ? "depth and id planes"
+                                     : plane == FramebufferPlane::PrimitiveId ? "id plane"
+                                                                              : "colour plane") +
+                         " to write (its visibility leaves out the planes nothing reads)");
     Image image;
     image.width = fb.width;
     image.height = fb.height;
-    image.rgba.assign(size_t(fb.width) * size_t(fb.height) * 4, 255);
+    image.rgba.assign(pixels * 4, 255);
     double nearest = 1.0, farthest = 0.0;
     if (plane == FramebufferPlane::Depth)
         for (size_t i = 0; i < fb.depth.size(); ++i)

@@ -42,6 +42,8 @@ void renderZBufferSamples(const Mesh& sampleMesh, Framebuffer& fb, int n, Sample
                          std::to_string(settings.raster.subpixelBits));
     if (settings.raster.scissor)
         throw InputError("the rotated sample grid draws no scissor rectangle");
+    if (!settings.planes.all())
+        throw InputError("the rotated sample grid writes every plane of the framebuffer");
     if (fb.width % n != 0 || fb.height % n != 0 || fb.width <= 0 || fb.height <= 0)
         throw InputError("a framebuffer of " + std::to_string(fb.width) + "x" +
                          std::to_string(fb.height) + " samples is not " + std::to_string(n) + "x" +

@@ -31,8 +31,8 @@ struct SamplePassCounters {
 /// at that position would be, and a watertight mesh still covers every sample once. The
 /// passes' planes are interleaved into `fb` (G-buffer too, its triangles the mesh's); counters
 /// summed over the passes. Throws InputError for a rotated pattern with n not a power of two,
-/// subpixel bits + log2 n > 16, a scissor, or fb not width·n × height·n of whole pixels; and
-/// whatever renderZBuffer throws.
+/// subpixel bits + log2 n > 16, a scissor, planes left out (ZBufferSettings::planes), or fb not
+/// width·n × height·n of whole pixels; and whatever renderZBuffer throws.
 void renderZBufferSamples(const Mesh& sampleMesh, Framebuffer& fb, int n, SamplePattern pattern,
                           const ZBufferSettings& settings, const SurfaceShading& shading,
                           ZBufferCounters& counters, SamplePassCounters* passes = nullptr);

@@ -1030,6 +1030,7 @@ struct FrameContext {
     bool clear;          ///< pixels no fragment reached get the background: the frame clears
     Vec3f background;    ///< when clear
     bool gbuffer;        ///< fb.triangle gets each shaded pixel's triangle
+    ZBufferPlanes planes; ///< the planes written besides colour
     uint64_t frame;      ///< this call's number, which the resolve's cache entries carry
     /// With clear and a usable ZBufferClearRecord: its flags, per pixel row tilesX of them
     /// (a row of a tile known to hold the cleared values is not cleared again); else null.
@@ -1339,7 +1340,7 @@ template <SurfaceShading::Kind K, int W>
         }
     }
     Vec3f* color = &fb.color[at];
-    uint8_t* overflow = &fb.overflow[at];
+    uint8_t* overflow = f.planes.overflow ? &fb.overflow[at] : nullptr;
     if constexpr (K == SurfaceShading::Kind::VertexColors) {
         const Vec3* vc = e.vc;
         if constexpr (kLanes)
@@ -1347,22 +1348,25 @@ template <SurfaceShading::Kind K, int W>
         else
             for (int k = 0; k < n; ++k)
                 color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
-        if (!overflowCleared)
+        if (overflow && !overflowCleared)
             std::fill(overflow, overflow + n, uint8_t(0));
     } else if constexpr (K == SurfaceShading::Kind::Custom) {
         for (int k = 0; k < n; ++k) {
             bool over = false;
             color[k] = f.shading->custom(face, b0[k], b1[k], b2[k], &over);
-            overflow[k] = over ? 1 : 0;
+            if (overflow)
+                overflow[k] = over ? 1 : 0;
         }
     } else {
         std::fill(color, color + n, e.faceColor);
-        if (!overflowCleared)
+        if (overflow && !overflowCleared)
             std::fill(overflow, overflow + n, uint8_t(0));
     }
-    double* depth = &fb.depth[at];
+    double* depth = f.planes.depth ? &fb.depth[at] : nullptr;
     const uint32_t* from = st.stored + (py - st.rect.y0) * kTile + (px - st.rect.x0);
-    if (!f.depthWrite) {
+    if (!depth) {
+        // left out: nothing after the visibility reads it
+    } else if (!f.depthWrite) {
         if (f.clear)
             std::fill(depth, depth + n, 1.0);
     } else if constexpr (kLanes) {
@@ -1394,7 +1398,8 @@ template <SurfaceShading::Kind K, int W>
             for (int k = 0; k < n; ++k)
                 depth[k] = 1.0 - depth[k];
     }
-    std::fill(&fb.primId[at], &fb.primId[at] + n, e.id);
+    if (f.planes.primId)
+        std::fill(&fb.primId[at], &fb.primId[at] + n, e.id);
     if (f.gbuffer)
         std::fill(&fb.triangle[at], &fb.triangle[at] + n, int32_t(face));
 }
@@ -1454,7 +1459,7 @@ template <SurfaceShading::Kind K, int W>
     // When the frame clears, every pixel of the row is written below; the kinds that never
     // overflow then clear the row's flags in one call rather than one per run.
     const bool overflowCleared = K != SurfaceShading::Kind::Custom && f.clear;
-    if (overflowCleared && !wasClean)
+    if (overflowCleared && !wasClean && f.planes.overflow)
         std::memset(&fb.overflow[fb.index(st.rect.x0, py)], 0, size_t(st.rect.width()));
     for (int px = st.rect.x0; px < st.rect.x1;) {
         const Setup* t = winner[px];
@@ -1590,12 +1595,13 @@ void scanFunctions(DepthFormat format, DepthCompare compare, int lanes, ScanFns&
     }
 }
 
-void checkInputs(const Mesh& mesh, const Framebuffer& fb) {
+void checkInputs(const Mesh& mesh, const Framebuffer& fb, const ZBufferPlanes& planes) {
     if (fb.width < 0 || fb.height < 0)
         throw InputError("z-buffer: framebuffer size " + std::to_string(fb.width) + "x" +
                          std::to_string(fb.height) + " is negative");
     const size_t n = size_t(fb.width) * size_t(fb.height);
-    if (fb.color.size() != n || fb.depth.size() != n || fb.primId.size() != n)
+    if (fb.color.size() != n || fb.depth.size() != (planes.depth ? n : 0) ||
+        fb.primId.size() != (planes.primId ? n : 0))
         throw InputError("z-buffer: framebuffer arrays do not match its size " +
                          std::to_string(fb.width) + "x" + std::to_string(fb.height));
     if (mesh.indices.size() % 3 != 0)
@@ -1708,14 +1714,10 @@ ZBufferWorkspacePool::Lease ZBufferWorkspacePool::acquire() {
     return lease;
 }
 
-void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
-    const size_t n = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
-    fb.color.resize(n);
-    fb.depth.resize(n);
-    fb.primId.resize(n);
-    fb.overflow.resize(n);
-    if (!fb.triangle.empty())
-        fb.triangle.resize(n);
+namespace {
+
+// clearFramebuffer's pass over the pixels, on the planes fb has (sized already).
+void clearPlanes(Framebuffer& fb, Vec3f background, int threads) {
     if (threads <= 0)
         threads = int(std::max(1u, std::thread::hardware_concurrency()));
     constexpr size_t kRows = 64;
@@ -1724,6 +1726,19 @@ void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
         fb.clearPixels(band * kRows * width, std::min(rows, (band + 1) * kRows) * width,
                        background);
     });
+}
+
+} // namespace
+
+void clearFramebuffer(Framebuffer& fb, Vec3f background, int threads) {
+    const size_t n = size_t(std::max(0, fb.width)) * size_t(std::max(0, fb.height));
+    fb.color.resize(n);
+    fb.depth.resize(n);
+    fb.primId.resize(n);
+    fb.overflow.resize(n);
+    if (!fb.triangle.empty())
+        fb.triangle.resize(n);
+    clearPlanes(fb, background, threads);
 }
 
 void pixelWeights(const Mesh& screenMesh, size_t face, int px, int py, int subpixelBits,
@@ -1830,17 +1845,22 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         known = std::move(*record);
         record->forget();
     }
+    const ZBufferPlanes planes = settings.planes;
+    if (!planes.all() && !clear)
+        throw InputError("z-buffer: a frame that leaves out planes must clear (clearTo)");
     if (clear && fb.width >= 0 && fb.height >= 0) {
         const size_t pixels = size_t(fb.width) * size_t(fb.height);
-        if (fb.color.size() != pixels || fb.depth.size() != pixels || fb.primId.size() != pixels ||
-            fb.overflow.size() != pixels)
+        const size_t depths = planes.depth ? pixels : 0, ids = planes.primId ? pixels : 0,
+                     flags = planes.overflow ? pixels : 0;
+        if (fb.color.size() != pixels || fb.depth.size() != depths || fb.primId.size() != ids ||
+            fb.overflow.size() != flags)
             known.forget(); // arrays that were not the frame's: nothing known of them
         fb.color.resize(pixels);
-        fb.depth.resize(pixels);
-        fb.primId.resize(pixels);
-        fb.overflow.resize(pixels);
+        fb.depth.resize(depths);
+        fb.primId.resize(ids);
+        fb.overflow.resize(flags);
     }
-    checkInputs(mesh, fb);
+    checkInputs(mesh, fb, planes);
     if (settings.threads < 0)
         throw InputError("z-buffer: threads must be >= 0, got " + std::to_string(settings.threads));
     if (shading.kind == SurfaceShading::Kind::Custom && !shading.custom)
@@ -1851,7 +1871,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         checkVertexColors(mesh);
     const size_t faces = mesh.triangleCount();
     const size_t n = size_t(fb.width) * size_t(fb.height);
-    if (fb.overflow.size() != n)
+    if (planes.overflow && fb.overflow.size() != n)
         fb.overflow.assign(n, 0);
     if (!settings.gbuffer) {
         fb.triangle.clear();
@@ -1869,7 +1889,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     if (s < 0 || s > 16) { // setupTriangle's message for the first triangle, as it would fail
         if (faces == 0) {
             if (clear)
-                clearFramebuffer(fb, *settings.clearTo, settings.threads);
+                clearPlanes(fb, *settings.clearTo, settings.threads);
             counters = ZBufferCounters{};
             return;
         }
@@ -1892,7 +1912,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
     const bool startFar = clear;
     const bool reversedRange = mesh.depthRange == DepthRange::Reversed;
     if (clear && rect != PixelRect::ofSize(fb.width, fb.height)) {
-        clearFramebuffer(fb, *settings.clearTo, threads);
+        clearPlanes(fb, *settings.clearTo, threads);
         clear = false;
     }
 
@@ -1906,12 +1926,13 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         const size_t flags = size_t(tilesX) * size_t(fb.height);
         if (known.width != fb.width || known.height != fb.height ||
             known.background != *settings.clearTo || known.gbuffer != settings.gbuffer ||
-            known.clean.size() != flags)
+            known.planes != planes || known.clean.size() != flags)
             known.clean.assign(flags, 0);
         known.width = fb.width;
         known.height = fb.height;
         known.background = *settings.clearTo;
         known.gbuffer = settings.gbuffer;
+        known.planes = planes;
     }
 
     // Pass 1: set up, classify and bin every triangle once, in fixed chunks of consecutive
@@ -2036,6 +2057,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                         clear,
                         settings.clearTo.value_or(Vec3f(0.0f)),
                         settings.gbuffer,
+                        planes,
                         ++resolveFrames,
                         recording ? known.clean.data() : nullptr,
                         size_t(tilesX)};
@@ -2191,7 +2213,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         for (const ZBufferCounters& c : tileCounters)
             total += c;
     } else if (clear) {
-        clearFramebuffer(fb, *settings.clearTo, threads);
+        clearPlanes(fb, *settings.clearTo, threads);
         if (recording)
             std::fill(known.clean.begin(), known.clean.end(), uint8_t(1));
     }

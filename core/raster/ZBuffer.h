@@ -21,10 +21,23 @@ namespace rf {
 /// what clearPixels(background) writes. Only for a framebuffer that nothing but renderZBuffer
 /// with this record has written since the record's frame (the visibility node's pool hands out
 /// framebuffers no one else holds). width −1: nothing known.
+/// The framebuffer planes a frame writes besides colour (and the G-buffer, which
+/// ZBufferSettings::gbuffer decides). A plane left out is emptied (size 0) and stays so: for a
+/// frame whose readers take only some planes (visibility.zbuffer's planner rule). Leaving out
+/// a plane needs ZBufferSettings::clearTo: the frame then starts from nothing it lacks.
+struct ZBufferPlanes {
+    bool depth = true;
+    bool primId = true;
+    bool overflow = true;
+    bool all() const { return depth && primId && overflow; }
+    bool operator==(const ZBufferPlanes&) const = default;
+};
+
 struct ZBufferClearRecord {
     int width = -1, height = -1;
     Vec3f background{0.0f};
     bool gbuffer = false;
+    ZBufferPlanes planes;
     std::vector<uint8_t> clean;
     void forget() { width = height = -1; }
 };
@@ -63,6 +76,8 @@ struct ZBufferSettings {
     /// for none, with the raster settings that pixelWeights needs); off: fb.triangle is left
     /// empty.
     bool gbuffer = false;
+    /// The planes written besides colour; by default all of them.
+    ZBufferPlanes planes;
 };
 
 /// What renderZBuffer did. Every triangle is in exactly one of culled, degenerate, offscreen,

@@ -19,8 +19,16 @@ std::string checkFileName(const Json& v) {
     return "";
 }
 
+void checkRawPlanes(const Framebuffer& fb) {
+    const size_t pixels = size_t(fb.width) * size_t(fb.height);
+    if (fb.depth.size() != pixels || fb.primId.size() != pixels)
+        throw InputError("the framebuffer on \"image\" has no depth and id planes for the raw "
+                         "file (its visibility leaves out the planes nothing reads)");
+}
+
 void writeRaw(const std::filesystem::path& file, const Framebuffer& fb) {
     // Little-endian planes after a one-line text header, for scripts that want exact values.
+    checkRawPlanes(fb);
     CheckedFile out(file);
     out.write("RFBUF1 " + std::to_string(fb.width) + " " + std::to_string(fb.height) +
               " depth:f64 primid:i32\n");
@@ -60,6 +68,8 @@ void registerImageSink(Registry& registry) {
         const int compression = int(ctx.integer("compression"));
         std::filesystem::create_directories(file.parent_path());
         if (auto fb = std::dynamic_pointer_cast<const Framebuffer>(value)) {
+            if (ctx.boolean("raw"))
+                checkRawPlanes(*fb); // before the picture is written
             const ColorEncoding encoding =
                 ctx.boolean("srgb") ? ColorEncoding::Srgb : ColorEncoding::Linear;
             writePng(file,

@@ -8,6 +8,112 @@
 
 namespace rf::nodes {
 
+namespace {
+
+// Whether the frame is drawn pass by pass (a rotated sample grid), which writes every plane.
+bool drawnInPasses(const NodeContext& ctx) {
+    auto camera = ctx.input<Camera>("camera");
+    return camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated;
+}
+
+// One frame: the params' z-buffer into a framebuffer of the pool, writing `planes` besides
+// colour.
+void drawFrame(NodeContext& ctx, ZBufferWorkspacePool& workspaces, FramebufferPool& framebuffers,
+               const ZBufferPlanes& planes) {
+    auto mesh = ctx.input<Mesh>("mesh");
+    ZBufferSettings settings;
+    settings.format = *parseDepthFormat(ctx.string("depth_format"));
+    if (settings.format == DepthFormat::Decimal)
+        settings.decimalDigits = int(ctx.integer("decimal_digits"));
+    settings.compare = *parseDepthCompare(ctx.string("compare"));
+    settings.depthWrite = ctx.boolean("depth_write");
+    settings.raster = rasterSettings(ctx);
+    if (const Json scissor = ctx.json("scissor"); !scissor.is_null()) {
+        const int x = scissor[0].get<int>(), y = scissor[1].get<int>();
+        settings.raster.scissor =
+            PixelRect{x, y, x + scissor[2].get<int>(), y + scissor[3].get<int>()};
+    }
+    settings.cullBackFaces = ctx.boolean("cull_backfaces");
+    settings.gbuffer = ctx.boolean("gbuffer");
+    settings.threads = ctx.threads();
+    settings.planes = planes;
+    const FramebufferPool::Lease lease = framebuffers.uncleared(ctx);
+    const std::shared_ptr<Framebuffer>& fb = lease.fb;
+    settings.clearTo = Vec3f(toVec3(ctx.json("background")));
+    ZBufferCounters counters;
+    std::atomic<uint64_t> pixelLighting{0};
+    const ZBufferWorkspacePool::Lease workspace = workspaces.acquire();
+    // Unshaded: the kernel's white kind, no colour work per pixel.
+    const bool shade = !settings.gbuffer || ctx.boolean("shade");
+    const SurfaceShading shading = shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{};
+    if (drawnInPasses(ctx)) {
+        auto camera = ctx.input<Camera>("camera");
+        // The G-buffer's weights (pixelWeights) are those of the ordered sample positions.
+        if (settings.gbuffer)
+            throw InputError("the G-buffer is kept on the ordered sample grid only: "
+                             "gbuffer needs the camera's sample_pattern ordered");
+        SamplePassCounters passes;
+        if (lease.record)
+            lease.record->forget(); // drawn pass by pass, without the record
+        renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
+                             shading, counters, &passes);
+        ctx.count("sample_passes", double(passes.passes));
+        // Every pass takes every triangle: triangles_in counts them once; what becomes of
+        // each (culled, degenerate, offscreen, rasterized: each pass snaps it anew) and
+        // the fragment counters are summed over the passes.
+        if (passes.passes > 1) {
+            counters.trianglesIn /= uint64_t(passes.passes);
+            ctx.note("rotated grid: culled, degenerate, offscreen, rasterized and the "
+                     "fragment counters are summed over the " +
+                     std::to_string(passes.passes) + " sample passes");
+        }
+    } else {
+        settings.clearRecord = lease.record;
+        renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
+    }
+    ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
+    if (settings.cullBackFaces)
+        ctx.note("back-face culling: " + std::to_string(counters.culled) +
+                 " triangles dropped before rasterization");
+    ctx.count("triangles_in", double(counters.trianglesIn));
+    ctx.count("culled", double(counters.culled));
+    ctx.count("degenerate", double(counters.degenerate));
+    ctx.count("offscreen", double(counters.offscreen));
+    ctx.count("rasterized", double(counters.rasterized));
+    ctx.count("fragments", double(counters.fragments));
+    ctx.count("depth_clipped", double(counters.depthClipped));
+    ctx.count("depth_tests", double(counters.depthTests));
+    ctx.count("depth_passed", double(counters.depthPassed));
+    ctx.count("overdraw", double(counters.overdraw));
+    ctx.count("shaded_pixels", double(counters.shaded));
+    ctx.setOutput("framebuffer", fb);
+}
+
+// The planes besides colour that the framebuffer's readers read: sink.image those its
+// `buffer` and `raw` write (the depth picture is stretched over the pixels an id marks);
+// any other node, a probe or the caller reads all of them.
+ZBufferPlanes planesRead(const std::vector<Consumer>& consumers) {
+    if (consumers.empty())
+        return ZBufferPlanes{};
+    ZBufferPlanes read{false, false, false};
+    for (const Consumer& c : consumers) {
+        if (c.type != "sink.image" || c.port != "image")
+            return ZBufferPlanes{};
+        const std::string buffer = c.params.at("buffer").get<std::string>();
+        if (buffer == "depth" || c.params.at("raw").get<bool>())
+            read.depth = read.primId = true;
+        if (buffer == "id")
+            read.primId = true;
+        else if (buffer == "overflow")
+            read.overflow = true;
+        else if (buffer != "color" && buffer != "depth")
+            return ZBufferPlanes{};
+    }
+    return read;
+}
+
+} // namespace
+
 void registerZBuffer(Registry& registry) {
     NodeDecl d;
     d.type = "visibility.zbuffer";
@@ -66,73 +172,26 @@ void registerZBuffer(Registry& registry) {
     auto workspaces = std::make_shared<ZBufferWorkspacePool>();
     auto framebuffers = std::make_shared<FramebufferPool>();
     d.execute = [workspaces, framebuffers](NodeContext& ctx) {
-        auto mesh = ctx.input<Mesh>("mesh");
-        ZBufferSettings settings;
-        settings.format = *parseDepthFormat(ctx.string("depth_format"));
-        if (settings.format == DepthFormat::Decimal)
-            settings.decimalDigits = int(ctx.integer("decimal_digits"));
-        settings.compare = *parseDepthCompare(ctx.string("compare"));
-        settings.depthWrite = ctx.boolean("depth_write");
-        settings.raster = rasterSettings(ctx);
-        if (const Json scissor = ctx.json("scissor"); !scissor.is_null()) {
-            const int x = scissor[0].get<int>(), y = scissor[1].get<int>();
-            settings.raster.scissor =
-                PixelRect{x, y, x + scissor[2].get<int>(), y + scissor[3].get<int>()};
-        }
-        settings.cullBackFaces = ctx.boolean("cull_backfaces");
-        settings.gbuffer = ctx.boolean("gbuffer");
-        settings.threads = ctx.threads();
-        const FramebufferPool::Lease lease = framebuffers->uncleared(ctx);
-        const std::shared_ptr<Framebuffer>& fb = lease.fb;
-        settings.clearTo = Vec3f(toVec3(ctx.json("background")));
-        ZBufferCounters counters;
-        std::atomic<uint64_t> pixelLighting{0};
-        const ZBufferWorkspacePool::Lease workspace = workspaces->acquire();
-        // Unshaded: the kernel's white kind, no colour work per pixel.
-        const bool shade = !settings.gbuffer || ctx.boolean("shade");
-        const SurfaceShading shading =
-            shade ? surfaceShading(*mesh, &pixelLighting) : SurfaceShading{};
-        auto camera = ctx.input<Camera>("camera");
-        if (camera->supersample > 1 && camera->samplePattern == SamplePattern::Rotated) {
-            // The G-buffer's weights (pixelWeights) are those of the ordered sample positions.
-            if (settings.gbuffer)
-                throw InputError("the G-buffer is kept on the ordered sample grid only: "
-                                 "gbuffer needs the camera's sample_pattern ordered");
-            SamplePassCounters passes;
-            if (lease.record)
-                lease.record->forget(); // drawn pass by pass, without the record
-            renderZBufferSamples(*mesh, *fb, camera->supersample, camera->samplePattern, settings,
-                                 shading, counters, &passes);
-            ctx.count("sample_passes", double(passes.passes));
-            // Every pass takes every triangle: triangles_in counts them once; what becomes of
-            // each (culled, degenerate, offscreen, rasterized: each pass snaps it anew) and
-            // the fragment counters are summed over the passes.
-            if (passes.passes > 1) {
-                counters.trianglesIn /= uint64_t(passes.passes);
-                ctx.note("rotated grid: culled, degenerate, offscreen, rasterized and the "
-                         "fragment counters are summed over the " +
-                         std::to_string(passes.passes) + " sample passes");
-            }
-        } else {
-            settings.clearRecord = lease.record;
-            renderZBuffer(*mesh, *fb, settings, shading, counters, *workspace);
-        }
-        ctx.count("pixel_lighting_evaluations", double(pixelLighting.load()));
-        if (settings.cullBackFaces)
-            ctx.note("back-face culling: " + std::to_string(counters.culled) +
-                     " triangles dropped before rasterization");
-        ctx.count("triangles_in", double(counters.trianglesIn));
-        ctx.count("culled", double(counters.culled));
-        ctx.count("degenerate", double(counters.degenerate));
-        ctx.count("offscreen", double(counters.offscreen));
-        ctx.count("rasterized", double(counters.rasterized));
-        ctx.count("fragments", double(counters.fragments));
-        ctx.count("depth_clipped", double(counters.depthClipped));
-        ctx.count("depth_tests", double(counters.depthTests));
-        ctx.count("depth_passed", double(counters.depthPassed));
-        ctx.count("overdraw", double(counters.overdraw));
-        ctx.count("shaded_pixels", double(counters.shaded));
-        ctx.setOutput("framebuffer", fb);
+        drawFrame(ctx, *workspaces, *framebuffers, ZBufferPlanes{});
+    };
+    // Planner rule: the planes besides colour that nothing after the visibility reads are not
+    // written (the z-buffer itself is the tiles' own; these are its copies for the readers).
+    d.shortcut = [workspaces,
+                  framebuffers](const NodeContext& ctx,
+                                const std::vector<Consumer>& consumers) -> std::optional<Shortcut> {
+        const ZBufferPlanes read = planesRead(consumers);
+        if (read.all() || drawnInPasses(ctx))
+            return std::nullopt;
+        std::string left;
+        for (const auto& [in, name] :
+             {std::pair{read.depth, "depth"}, std::pair{read.primId, "primitive id"},
+              std::pair{read.overflow, "overflow"}})
+            if (!in)
+                left += (left.empty() ? "" : ", ") + std::string(name);
+        return Shortcut{"planes not written: nothing after the visibility reads " + left,
+                        [workspaces, framebuffers, read](NodeContext& run) {
+                            drawFrame(run, *workspaces, *framebuffers, read);
+                        }};
     };
     // With a G-buffer (a shade.* node reads it) the reference stays a z-buffer, at its most
     // exact settings: ray casting keeps no G-buffer.

@@ -26,12 +26,14 @@ struct Runs {
 // Each test writes in its own folder: ctest runs tests in parallel, and two may run one graph.
 class Planner : public rf::test::TempDirTest {};
 
-Runs runBoth(const std::string& name, const fs::path& out) {
+Runs runBoth(const std::string& name, const fs::path& out,
+             const std::vector<std::string>& extra = {}) {
     std::string graph = "tests/planner/graphs/" + name + ".json";
     Runs runs;
     for (bool noPrune : {false, true}) {
         std::string dir = (out / (noPrune ? "full" : "pruned")).string();
         std::vector<std::string> args{"run", graph, "-q", "-o", dir};
+        args.insert(args.end(), extra.begin(), extra.end());
         if (noPrune)
             args.push_back("--no-prune");
         auto r = rasterflow(args);
@@ -125,6 +127,40 @@ TEST_F(Planner, NormalsAProbeReadsAfterTheViewAreTransformed) {
         EXPECT_FALSE(shortcut(stats, "view")) << probe;
         EXPECT_EQ(counter(stats, "view", "vertices"), 162) << probe;
     }
+}
+
+// The colour picture reads no other plane of the framebuffer: the z-buffer's depth, ids and
+// overflow flags are not copied into it, and the picture is the same.
+TEST_F(Planner, FramebufferPlanesNothingAfterTheVisibilityReadsAreNotWritten) {
+    expectShortcut(runBoth("lit", tmp_), "visibility",
+                   "planes not written: nothing after the visibility reads depth, primitive id, "
+                   "overflow");
+}
+
+// The depth picture reads depth and ids (stretched over the pixels an id marks), the id
+// picture the ids, the overflow picture the flags, a raw file depth and ids: those are written,
+// the same bytes as without the rule. A probe reads every plane.
+TEST_F(Planner, FramebufferPlanesThatAreReadAreWritten) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"image.buffer=depth", "overflow"},
+        {"image.buffer=id", "depth, overflow"},
+        {"image.buffer=overflow", "depth, primitive id"},
+        {"image.raw=true", "overflow"},
+    };
+    for (const auto& [set, left] : cases) {
+        const fs::path out = tmp_ / set;
+        const Runs r = runBoth("lit", out, {"--set", set});
+        expectShortcut(r, "visibility",
+                       std::string("planes not written: nothing after the visibility reads ") +
+                           left);
+        if (std::string(set) == "image.raw=true") {
+            const std::string raw = readText(out / "pruned" / "image.png.raw");
+            EXPECT_GT(raw.size(), size_t(1000));
+            EXPECT_TRUE(raw == readText(out / "full" / "image.png.raw"));
+        }
+    }
+    const json probed = litStats(tmp_ / "probe", {"--probe", "visibility.framebuffer"});
+    EXPECT_FALSE(shortcut(probed, "visibility"));
 }
 
 TEST_F(Planner, NoSpecularMaterialEvaluatesNoSpecularTerm) {

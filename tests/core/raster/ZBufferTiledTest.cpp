@@ -649,6 +649,68 @@ TEST(ZBufferTiledClear, RecordedFramesEqualFreshOnes) {
     }
 }
 
+// A frame that leaves out planes (ZBufferSettings::planes) writes the full frame's colour,
+// the planes it keeps and its counters, and empties the others. Frames drawn one after another
+// into one framebuffer with a record, with every set of planes in turn, equal fresh ones.
+TEST(ZBufferTiledClear, PlanesLeftOutAreEmptyAndTheRestIsTheFullFrame) {
+    const int w = 203, h = 141;
+    const Vec3f background(0.1f, 0.2f, 0.3f);
+    for (int threads : {1, 2}) {
+        Framebuffer fb(w, h, background);
+        ZBufferClearRecord record;
+        for (int i = 0; i < 24; ++i) {
+            const int mask = (i * 5) % 8; // every set of planes, three times, in changing order
+            const ZBufferPlanes planes{(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
+            const SceneKind kind = i % 3 == 0   ? SceneKind::Sphere
+                                   : i % 3 == 1 ? SceneKind::Soup
+                                                : SceneKind::Overdraw;
+            Mesh m = makeScene(kind, w, h, uint32_t(1 + i / 2));
+            SurfaceShading shading = defaultSurfaceShading(m);
+            if (i % 4 == 3) {
+                shading.kind = SurfaceShading::Kind::Custom;
+                shading.mesh = &m;
+                shading.custom = customShade;
+            }
+            ZBufferSettings s;
+            s.threads = threads;
+            s.clearTo = background;
+            s.cullBackFaces = kind == SceneKind::Sphere;
+            Framebuffer full = startFramebuffer(w, h, 1);
+            ZBufferCounters fullC, c;
+            renderZBuffer(m, full, s, shading, fullC);
+            s.planes = planes;
+            s.clearRecord = &record;
+            renderZBuffer(m, fb, s, shading, c);
+            const std::string what = "frame " + std::to_string(i) + ", planes " +
+                                     std::to_string(mask) + ", " + std::to_string(threads) +
+                                     " threads";
+            ASSERT_EQ(fb.color.size(), full.color.size()) << what;
+            EXPECT_EQ(std::memcmp(fb.color.data(), full.color.data(), fb.color.size() * 12), 0)
+                << what << ": colour";
+            if (planes.depth) {
+                EXPECT_EQ(std::memcmp(fb.depth.data(), full.depth.data(),
+                                      full.depth.size() * sizeof(double)),
+                          0)
+                    << what << ": depth";
+            }
+            EXPECT_EQ(fb.depth.size(), planes.depth ? full.depth.size() : 0) << what;
+            EXPECT_EQ(fb.primId, planes.primId ? full.primId : std::vector<int32_t>{}) << what;
+            EXPECT_EQ(fb.overflow, planes.overflow ? full.overflow : std::vector<uint8_t>{})
+                << what;
+            expectSameCounters(c, fullC, what);
+            if (::testing::Test::HasFailure())
+                return;
+        }
+    }
+    // Without clearing, the frame would start from the planes it leaves out.
+    const Mesh m = makeScene(SceneKind::Sphere, w, h, 1);
+    Framebuffer fb(w, h, background);
+    ZBufferSettings s;
+    s.planes.overflow = false;
+    ZBufferCounters c;
+    EXPECT_THROW(renderZBuffer(m, fb, s, defaultSurfaceShading(m), c), InputError);
+}
+
 // The record is what lets a frame skip the rows that stayed cleared: a pixel changed behind
 // its back in such a row keeps the change (which is why only the node's pool, which hands out
 // framebuffers no one else holds, passes one), and without the record it is cleared.
