@@ -1209,26 +1209,86 @@ template <int W>
     }
 }
 
+// Channels r, g, b of W pixels as W Vec3fs in two vectors: lo the first floats (16 of 24, 8
+// of 12), hi the rest.
+template <int W> struct Interleaved;
+template <> struct Interleaved<4> {
+    typedef float Lo __attribute__((vector_size(32)));
+    typedef float Hi __attribute__((vector_size(16)));
+    typedef int32_t LoI __attribute__((vector_size(32)));
+    typedef int32_t HiI __attribute__((vector_size(16)));
+    Lo lo;
+    Hi hi;
+    [[gnu::always_inline]] Interleaved(Lanes<4>::F r, Lanes<4>::F g, Lanes<4>::F b) {
+        const Lo rg = __builtin_shufflevector(r, g, 0, 1, 2, 3, 4, 5, 6, 7);
+        const Lo bb = __builtin_shufflevector(b, b, 0, 1, 2, 3, 4, 5, 6, 7);
+        // r_p at p, g_p at 4 + p, b_p at 8 + p of (rg, bb)
+        lo = __builtin_shufflevector(rg, bb, 0, 4, 8, 1, 5, 9, 2, 6);
+        hi = __builtin_shufflevector(rg, bb, 10, 3, 7, 11);
+    }
+};
+template <> struct Interleaved<8> {
+    typedef float Lo __attribute__((vector_size(64)));
+    typedef float Hi __attribute__((vector_size(32)));
+    typedef int32_t LoI __attribute__((vector_size(64)));
+    typedef int32_t HiI __attribute__((vector_size(32)));
+    Lo lo;
+    Hi hi;
+    [[gnu::always_inline]] Interleaved(Lanes<8>::F r, Lanes<8>::F g, Lanes<8>::F b) {
+        const Lo rg =
+            __builtin_shufflevector(r, g, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        const Lo bb =
+            __builtin_shufflevector(b, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        // r_p at p, g_p at 8 + p, b_p at 16 + p of (rg, bb)
+        lo =
+            __builtin_shufflevector(rg, bb, 0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
+        hi = __builtin_shufflevector(rg, bb, 13, 21, 6, 14, 22, 7, 15, 23);
+    }
+};
+
 // color[k] = Vec3f(b0[k]·vc[0] + b1[k]·vc[1] + b2[k]·vc[2]) for k < n, W pixels at a time:
 // per channel the same products and sums in the same order as the Vec3 expression, then the
-// same rounding to float.
+// same rounding to float. The pixels are stored W at a time as two vectors; a run of at least
+// W pixels ends with the group of its last W, which rewrites some pixels with the same values,
+// and a shorter one is stored a pixel at a time.
 template <int W>
 [[gnu::always_inline]] inline void vertexColorLanes(const double* b0, const double* b1,
                                                     const double* b2, const Vec3 vc[3], int n,
                                                     Vec3f* color) {
     using D = typename Lanes<W>::D;
     using F = typename Lanes<W>::F;
-    for (int k = 0; k < n; k += W) {
+    using Lo = typename Interleaved<W>::Lo;
+    using Hi = typename Interleaved<W>::Hi;
+    static_assert(sizeof(Vec3f) == 12 && sizeof(Lo) + sizeof(Hi) == size_t(W) * 12);
+    const auto group = [&](int k, F ch[3]) {
         D l0, l1, l2;
         std::memcpy(&l0, b0 + k, sizeof l0);
         std::memcpy(&l1, b1 + k, sizeof l1);
         std::memcpy(&l2, b2 + k, sizeof l2);
-        F ch[3];
         for (int c = 0; c < 3; ++c)
             ch[c] = __builtin_convertvector(l0 * vc[0][c] + l1 * vc[1][c] + l2 * vc[2][c], F);
-        const int m = std::min(W, n - k);
-        for (int j = 0; j < m; ++j)
-            color[k + j] = Vec3f(ch[0][j], ch[1][j], ch[2][j]);
+    };
+    const auto store = [&](int k, F ch[3]) {
+        const Interleaved<W> v(ch[0], ch[1], ch[2]);
+        char* out = reinterpret_cast<char*>(color + k);
+        std::memcpy(out, &v.lo, sizeof v.lo);
+        std::memcpy(out + sizeof(Lo), &v.hi, sizeof v.hi);
+    };
+    F ch[3];
+    if (n < W) {
+        group(0, ch);
+        for (int j = 0; j < n; ++j)
+            color[j] = Vec3f(ch[0][j], ch[1][j], ch[2][j]);
+        return;
+    }
+    int k = 0;
+    for (; k + W <= n; k += W) {
+        group(k, ch);
+        store(k, ch);
+    }
+    if (k < n) {
+        group(n - W, ch);
+        store(n - W, ch);
     }
 }
 
