@@ -324,26 +324,35 @@ struct RfTiming {
     std::vector<StageTime> stages;
 };
 
-/// RasterFlow's side: the graph without its sink, each node run `repeat` times in a row; the
-/// scene-building nodes come from `sceneCache` (computed once), so only the stages from the
-/// model transform to the framebuffer are run and summed.
+/// RasterFlow's side: each node of `graph` run `repeat` times in a row; the scene-building
+/// nodes come from `sceneCache` (computed once), so only the stages from the model transform to
+/// the framebuffer are run and summed. The graph as it is (its sink runs too, into `outputDir`,
+/// and is neither timed nor counted in the CPU time: it runs last), or without its sink and
+/// with `probes` on what the sink read, which then holds every framebuffer plane.
 RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& probes,
-                        rf::ValueCache& sceneCache, int threads, int repeat) {
+                        rf::ValueCache& sceneCache, int threads, int repeat,
+                        const fs::path& outputDir) {
     rf::ExecOptions options;
     options.threads = threads;
     options.repeat = repeat;
     options.cache = &sceneCache;
     options.cacheable = isSceneBuilding; // the stages under test always run
-    options.outputDir = fs::temp_directory_path();
+    options.outputDir = outputDir;
+    std::optional<double> cpuAtSink;
+    options.progress = [&](size_t, size_t, const rf::GraphNode& node) {
+        if (!cpuAtSink && registry().find(node.type)->sink)
+            cpuAtSink = processCpuMs();
+    };
     const OneCpu pin(threads);
     const double cpuStart = processCpuMs();
     rf::RunResult run = execute(registry(), graph, probes, options);
     RfTiming t;
-    t.cpuMs = (processCpuMs() - cpuStart) / repeat;
+    t.cpuMs = (cpuAtSink.value_or(processCpuMs()) - cpuStart) / repeat;
     t.repeat = repeat;
     for (size_t i = 0; i < graph.nodes.size(); ++i) {
         const rf::NodeRun& node = run.nodes[i];
-        if (!node.ran || node.cached || isSceneBuilding(graph.nodes[i]))
+        if (!node.ran || node.cached || isSceneBuilding(graph.nodes[i]) ||
+            registry().find(node.type)->sink)
             continue;
         t.stages.push_back({node.id, node.type, rf::median(node.ms),
                             *std::min_element(node.ms.begin(), node.ms.end())});
@@ -357,7 +366,8 @@ struct SceneResult {
     std::string name;
     size_t triangles = 0;
     PeerTiming llvmpipe1, llvmpipe2, softpipe;
-    RfTiming rf1, rf2;
+    RfTiming rf1, rf2;       ///< the graph as it runs (the planner's rules as in `run`)
+    RfTiming rf1All, rf2All; ///< every framebuffer plane written (a probe reads the framebuffer)
     double coverageAgreement = 0; ///< % of pixels where both agree on drawn vs background
     size_t coverageDiffers = 0;   ///< pixels drawn by one side only
     size_t rfDrawn = 0, glDrawn = 0;
@@ -420,6 +430,12 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
     once.outputDir = rfOut;
     once.cache = &sceneCache;
     once.cacheable = isSceneBuilding;
+    // The coverage below reads the primitive ids of what reaches the sink.
+    std::set<int> sinkFeeders;
+    for (const rf::GraphLink& link : graph.links)
+        if (registry().find(graph.nodes[size_t(graph.findNode(link.to.node))].type)->sink)
+            sinkFeeders.insert(graph.findNode(link.from.node));
+    once.readByCaller = [&sinkFeeders](int node) { return sinkFeeders.count(node) > 0; };
     const rf::RunResult first = execute(registry(), graph, {}, once);
     std::vector<std::string> probes;
     const rf::Graph timed = withoutSinks(registry(), graph, probes);
@@ -442,12 +458,18 @@ SceneResult benchScene(const fs::path& file, const fs::path& outDir, double seco
     result.llvmpipe1 = timePeer(file, "llvmpipe", 1, outDir, seconds);
     compareImages(*fb, outDir / (graph.name + "-mesa.png"),
                   outDir / (graph.name + "-mesa-coverage.png"), result);
+    const fs::path scratch = rfOut / "timed";
     std::cerr << "  rasterflow, 1 thread\n";
-    result.rf1 = timeRasterFlow(timed, probes, sceneCache, 1, repeat);
+    result.rf1 = timeRasterFlow(graph, {}, sceneCache, 1, repeat, scratch);
+    std::cerr << "  rasterflow, 1 thread, every plane\n";
+    result.rf1All = timeRasterFlow(timed, probes, sceneCache, 1, repeat, scratch);
     std::cerr << "  mesa llvmpipe, 2 threads\n";
     result.llvmpipe2 = timePeer(file, "llvmpipe", 2, {}, seconds);
     std::cerr << "  rasterflow, 2 threads\n";
-    result.rf2 = timeRasterFlow(timed, probes, sceneCache, 2, repeat);
+    result.rf2 = timeRasterFlow(graph, {}, sceneCache, 2, repeat, scratch);
+    std::cerr << "  rasterflow, 2 threads, every plane\n";
+    result.rf2All = timeRasterFlow(timed, probes, sceneCache, 2, repeat, scratch);
+    fs::remove_all(scratch);
     std::cerr << "  mesa softpipe\n";
     result.softpipe = timePeer(file, "softpipe", 1, {}, seconds);
 
@@ -497,15 +519,18 @@ std::string utcNow() {
 
 double ratio(double rf, double peer) { return peer > 0 ? rf / peer : 0.0; }
 
-/// One row of the ratio table, from medians or from minimums.
-std::string ratioRow(const SceneResult& r, bool minimum) {
+/// One row of the ratio table, from medians or from minimums; RasterFlow as the graph runs or
+/// with every plane.
+std::string ratioRow(const SceneResult& r, bool minimum, bool everyPlane = false) {
     auto gl = [&](const PeerTiming& t) { return minimum ? t.minMs : t.medianMs; };
     auto rf = [&](const RfTiming& t) { return minimum ? t.stagesMinMs : t.stagesMs; };
+    const RfTiming& rf1 = everyPlane ? r.rf1All : r.rf1;
+    const RfTiming& rf2 = everyPlane ? r.rf2All : r.rf2;
     std::ostringstream row;
     row << "| " << r.name << " | " << r.triangles << " | " << fixed(gl(r.llvmpipe1)) << " | "
-        << fixed(rf(r.rf1)) << " | " << fixed(ratio(rf(r.rf1), gl(r.llvmpipe1))) << " | "
-        << fixed(gl(r.llvmpipe2)) << " | " << fixed(rf(r.rf2)) << " | "
-        << fixed(ratio(rf(r.rf2), gl(r.llvmpipe2))) << " | " << fixed(gl(r.softpipe)) << " |";
+        << fixed(rf(rf1)) << " | " << fixed(ratio(rf(rf1), gl(r.llvmpipe1))) << " | "
+        << fixed(gl(r.llvmpipe2)) << " | " << fixed(rf(rf2)) << " | "
+        << fixed(ratio(rf(rf2), gl(r.llvmpipe2))) << " | " << fixed(gl(r.softpipe)) << " |";
     return row.str();
 }
 
@@ -521,7 +546,9 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
        << "the one-thread runs of both sides (and softpipe) pinned to CPU " << oneThreadCpu()
        << ", the two-thread runs free on every CPU\n\n"
        << "Frame time in ms, median: RasterFlow = the stages from transform.model to the "
-          "framebuffer, GL = glClear + glDrawElements + glFinish; ratio = RasterFlow / "
+          "framebuffer of the graph as `rasterflow run` runs it (its sink writes the colour "
+          "picture, so the z-buffer does not copy its depth, ids and overflow flags into the "
+          "framebuffer), GL = glClear + glDrawElements + glFinish; ratio = RasterFlow / "
           "llvmpipe.\n\n"
        << header << " coverage agreement |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (auto& r : results)
@@ -530,6 +557,11 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
        << header << "\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (auto& r : results)
         md << ratioRow(r, true) << "\n";
+    md << "\nRasterFlow with every framebuffer plane written (a probe on the framebuffer, as "
+          "compare and a sort-last composite read it), medians:\n\n"
+       << header << "\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (auto& r : results)
+        md << ratioRow(r, false, true) << "\n";
     md << "\nCPU time per frame, 1 thread (the process's CPU clock, mean; other load on the "
           "machine does not stretch it):\n\n| scene | llvmpipe 1T | RasterFlow 1T | ratio 1T | "
           "softpipe |\n|---|---:|---:|---:|---:|\n";
@@ -575,7 +607,8 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
            "llvmpipe_2t_min_ms,rasterflow_2t_min_ms,softpipe_min_ms,llvmpipe_frames,"
            "rasterflow_repeats,softpipe_frames,llvmpipe_1t_cpu_ms,rasterflow_1t_cpu_ms,"
            "llvmpipe_2t_cpu_ms,rasterflow_2t_cpu_ms,softpipe_cpu_ms,coverage_agreement_percent,"
-           "coverage_differs_pixels,mean_color_error\n";
+           "coverage_differs_pixels,mean_color_error,rasterflow_every_plane_1t_ms,"
+           "rasterflow_every_plane_2t_ms\n";
     for (auto& r : results)
         csv << r.name << "," << r.triangles << "," << r.llvmpipe1.medianMs << "," << r.rf1.stagesMs
             << "," << ratio(r.rf1.stagesMs, r.llvmpipe1.medianMs) << "," << r.llvmpipe2.medianMs
@@ -585,7 +618,8 @@ void writeResults(const std::vector<SceneResult>& results, const fs::path& outDi
             << r.llvmpipe1.frames << "," << r.rf1.repeat << "," << r.softpipe.frames << ","
             << r.llvmpipe1.cpuMs << "," << r.rf1.cpuMs << "," << r.llvmpipe2.cpuMs << ","
             << r.rf2.cpuMs << "," << r.softpipe.cpuMs << "," << r.coverageAgreement << ","
-            << r.coverageDiffers << "," << r.meanColorError << "\n";
+            << r.coverageDiffers << "," << r.meanColorError << "," << r.rf1All.stagesMs << ","
+            << r.rf2All.stagesMs << "\n";
 
     std::cout << "\n" << md.str();
     for (auto& [name, text] :
@@ -833,10 +867,10 @@ int benchTextures(const fs::path& file, const fs::path& outDir, int width, int h
         const GlPeerResult gl1 =
             timeGlPeer("--texture-peer", file, "--filter " + filter, 1, width, height, reference,
                        outDir / ("llvmpipe-" + filter + ".png"), seconds);
-        const RfTiming rf1 = timeRasterFlow(timed, p, cache, 1, repeat);
+        const RfTiming rf1 = timeRasterFlow(timed, p, cache, 1, repeat, fs::temp_directory_path());
         const GlPeerResult gl2 = timeGlPeer("--texture-peer", file, "--filter " + filter, 2, width,
                                             height, reference, {}, seconds);
-        const RfTiming rf2 = timeRasterFlow(timed, p, cache, 2, repeat);
+        const RfTiming rf2 = timeRasterFlow(timed, p, cache, 2, repeat, fs::temp_directory_path());
         const auto glCell = [](const GlPeerResult& r, double v) {
             return r.supported ? fixed(v, 2) : std::string("n/a");
         };
@@ -1089,8 +1123,10 @@ int benchAntialiasing(const fs::path& file, const fs::path& outDir, int width, i
                          image);
             const double rfError = meanByteError(image.rgba, refImage.rgba);
             const int repeat = countFor(seconds, firstMs, 5);
-            const RfTiming rf1 = timeRasterFlow(timed, probes, cache, 1, repeat);
-            const RfTiming rf2 = timeRasterFlow(timed, probes, cache, 2, repeat);
+            const RfTiming rf1 =
+                timeRasterFlow(timed, probes, cache, 1, repeat, fs::temp_directory_path());
+            const RfTiming rf2 =
+                timeRasterFlow(timed, probes, cache, 2, repeat, fs::temp_directory_path());
             const std::string glSampleName =
                 gl1.supported && glSamples && gl1.samples != glSamples
                     ? glName + " (GL gave " + std::to_string(gl1.samples) + ")"
