@@ -1916,9 +1916,16 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
             fb.overflow.size() != flags)
             known.forget(); // arrays that were not the frame's: nothing known of them
         fb.color.resize(pixels);
-        fb.depth.resize(depths);
-        fb.primId.resize(ids);
-        fb.overflow.resize(flags);
+        // A plane left out gives its memory back.
+        const auto size = [](auto& plane, size_t n) {
+            if (n == 0)
+                std::decay_t<decltype(plane)>().swap(plane);
+            else
+                plane.resize(n);
+        };
+        size(fb.depth, depths);
+        size(fb.primId, ids);
+        size(fb.overflow, flags);
     }
     checkInputs(mesh, fb, planes);
     if (settings.threads < 0)

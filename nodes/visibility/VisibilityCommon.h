@@ -89,7 +89,8 @@ public:
     std::shared_ptr<Framebuffer> cleared(const NodeContext& ctx) { return get(ctx, true).fb; }
     /// The same without clearing a reused framebuffer: for a kernel that clears as it draws
     /// (ZBufferSettings::clearTo), so the frame pays one pass over its pixels, not two; with
-    /// the record, the next frame skips the rows that stayed cleared.
+    /// the record, the next frame skips the rows that stayed cleared. A new framebuffer comes
+    /// with its size only: the kernel makes the planes it writes.
     Lease uncleared(const NodeContext& ctx) { return get(ctx, false); }
 
 private:
@@ -112,7 +113,14 @@ private:
                     break;
                 }
             if (!lease.fb) {
-                lease.fb = std::make_shared<Framebuffer>(camera->width, camera->height, background);
+                if (clear) {
+                    lease.fb =
+                        std::make_shared<Framebuffer>(camera->width, camera->height, background);
+                } else { // the kernel sizes and clears the planes it writes
+                    lease.fb = std::make_shared<Framebuffer>();
+                    lease.fb->width = camera->width;
+                    lease.fb->height = camera->height;
+                }
                 if (kept_.size() < kKeep) {
                     kept_.push_back({lease.fb, std::make_unique<ZBufferClearRecord>()});
                     lease.record = kept_.back().record.get();
