@@ -1072,8 +1072,6 @@ void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
     fb.clearPixels(fb.index(x0, y), fb.index(x1, y), background);
 }
 
-// Above this many bytes of setups binned into a band, its tiles are resolved one at a time.
-constexpr size_t kBandResolveBytes = 256 * 1024;
 // Above this many, the resolve prefetches each row's winners before shading it.
 constexpr size_t kBandPrefetchBytes = 2 * 1024 * 1024;
 
@@ -1697,16 +1695,15 @@ struct Chunk {
     ZBufferCounters counters;
 };
 
-// What one worker keeps while it draws a band: a tile state per tile of the band.
+// What one worker keeps while it draws a band: the state of the tile it draws.
 struct BandState {
-    std::vector<TileState> tiles;
-    std::vector<uint8_t> drawn; ///< per tile: 1 when it had triangles to draw
+    TileState tile;
 };
 
 // Band states handed to workers one at a time and kept from frame to frame.
 class BandStates {
 public:
-    std::unique_ptr<BandState> take(size_t tiles) {
+    std::unique_ptr<BandState> take() {
         std::unique_ptr<BandState> band;
         {
             const std::lock_guard<std::mutex> lock(mutex_);
@@ -1717,9 +1714,6 @@ public:
         }
         if (!band)
             band = std::make_unique<BandState>();
-        if (band->tiles.size() < tiles)
-            band->tiles.resize(tiles);
-        band->drawn.assign(tiles, 0);
         return band;
     }
     void give(std::unique_ptr<BandState> band) {
@@ -1733,7 +1727,7 @@ private:
 };
 
 struct BandLease {
-    BandLease(BandStates& from, size_t tiles) : states(from), band(from.take(tiles)) {}
+    explicit BandLease(BandStates& from) : states(from), band(from.take()) {}
     ~BandLease() { states.give(std::move(band)); }
     BandLease(const BandLease&) = delete;
     BandLease& operator=(const BandLease&) = delete;
@@ -2222,27 +2216,23 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
         };
         // Pass 2: bands (a row of tiles) handed out as workers become free. A tile's pixels
         // belong to it alone, and it draws its triangles in mesh order, so the hand-out order
-        // never shows. A band's tiles are drawn first, then resolved into the framebuffer row
-        // by row across the band, so the framebuffer is written in address order and no
-        // cache line of it is written by two workers.
+        // never shows. Each tile of a band is drawn and then resolved into the framebuffer at
+        // once, in the one tile state the band reuses, whose depths and winners are still in
+        // the cache (drawing a whole band first, a state per tile, and resolving it row by row
+        // across: `sphere82k`'s visibility 12.7 ms against 11.4 at one thread). A band's rows
+        // are one worker's, so no cache line of the framebuffer is written by two.
         runBands(size_t(tilesY), threads, [&](size_t ty) {
-            const BandLease lease(workspace.impl_->bands, size_t(tilesX));
-            std::vector<TileState>& states = lease.band->tiles;
-            std::vector<uint8_t>& drawn = lease.band->drawn;
+            const BandLease lease(workspace.impl_->bands);
+            TileState& st = lease.band->tile;
             const int y0 = rect.y0 + int(ty) * kTile, y1 = std::min(rect.y1, y0 + kTile);
-            // Resolving reads the winners' setups; when the band's setups no longer fit in
-            // the cache, each tile is resolved right after it is drawn, while its setups are
-            // still there (the framebuffer is then written a tile at a time).
             size_t bandSetups = 0;
             for (int tx = 0; tx < tilesX; ++tx)
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     bandSetups += chunks[ci].bins[ty * size_t(tilesX) + size_t(tx)].size();
-            const bool tileAtATime = bandSetups * sizeof(Setup) > kBandResolveBytes;
             const bool prefetch = bandSetups * sizeof(Setup) > kBandPrefetchBytes;
             uint64_t shaded = 0;
             for (int tx = 0; tx < tilesX; ++tx) {
                 const size_t ti = ty * size_t(tilesX) + size_t(tx);
-                TileState& st = states[size_t(tx)];
                 st.rect = {rect.x0 + tx * kTile, y0, std::min(rect.x1, rect.x0 + (tx + 1) * kTile),
                            y1};
                 st.depthWrite = settings.depthWrite;
@@ -2251,22 +2241,12 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                 bool any = false;
                 for (size_t ci = 0; ci < chunkCount; ++ci)
                     any = any || !chunks[ci].bins[ti].empty();
-                drawn[size_t(tx)] = any ? 1 : 0;
-                if (!any)
-                    continue;
-                drawTile(st, ti);
-                if (tileAtATime) {
+                if (any) {
+                    drawTile(st, ti);
                     for (int py = y0; py < y1; ++py)
                         shaded += resolve(fc, st, py, prefetch);
-                    drawn[size_t(tx)] = 2; // resolved
-                }
-            }
-            for (int py = y0; py < y1; ++py)
-                for (int tx = 0; tx < tilesX; ++tx) {
-                    const TileState& st = states[size_t(tx)];
-                    if (drawn[size_t(tx)] == 1)
-                        shaded += resolve(fc, st, py, prefetch);
-                    else if (drawn[size_t(tx)] == 0 && clear) {
+                } else if (clear) {
+                    for (int py = y0; py < y1; ++py) {
                         uint8_t* const clean =
                             fc.clean ? &fc.clean[size_t(py) * fc.tilesX + size_t(tx)] : nullptr;
                         if (!clean || !*clean)
@@ -2275,6 +2255,7 @@ void renderZBuffer(const Mesh& screenMesh, Framebuffer& fb, const ZBufferSetting
                             *clean = 1;
                     }
                 }
+            }
             tileCounters[ty * size_t(tilesX)].shaded = shaded;
         });
         for (const ZBufferCounters& c : tileCounters)
