@@ -1213,8 +1213,6 @@ template <int W> struct Interleaved;
 template <> struct Interleaved<4> {
     typedef float Lo __attribute__((vector_size(32)));
     typedef float Hi __attribute__((vector_size(16)));
-    typedef int32_t LoI __attribute__((vector_size(32)));
-    typedef int32_t HiI __attribute__((vector_size(16)));
     Lo lo;
     Hi hi;
     [[gnu::always_inline]] Interleaved(Lanes<4>::F r, Lanes<4>::F g, Lanes<4>::F b) {
@@ -1228,8 +1226,6 @@ template <> struct Interleaved<4> {
 template <> struct Interleaved<8> {
     typedef float Lo __attribute__((vector_size(64)));
     typedef float Hi __attribute__((vector_size(32)));
-    typedef int32_t LoI __attribute__((vector_size(64)));
-    typedef int32_t HiI __attribute__((vector_size(32)));
     Lo lo;
     Hi hi;
     [[gnu::always_inline]] Interleaved(Lanes<8>::F r, Lanes<8>::F g, Lanes<8>::F b) {
