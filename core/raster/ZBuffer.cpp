@@ -1123,7 +1123,7 @@ void unsnappedLanes(const UnsnappedWeights& u, const double invW[3], int px0, in
                     bool perspective, double* b0, double* b1, double* b2);
 template <int W>
 void vertexColorLanes(const double* b0, const double* b1, const double* b2, const Vec3 vc[3], int n,
-                      Vec3f* color);
+                      int room, Vec3f* color);
 template <int W>
 void decodeDepthLanes(DepthFormat format, const uint32_t* from, int n, bool reversedRange,
                       double decimalScale, double* depth);
@@ -1207,6 +1207,21 @@ template <int W>
     }
 }
 
+// Bit i set where w[i] (i < width ≤ 64) starts a run: i = 0 or w[i] ≠ w[i − 1]. Reads
+// w[0 .. 63] whatever the width.
+RF_TARGET_AVX512 uint64_t runStarts8(const Setup* const* w, int width) {
+    uint64_t starts = 0;
+    for (int g = 0; g < 8; ++g) {
+        const __m512i cur = _mm512_loadu_si512(w + 8 * g);
+        // w[8g − 1 .. 8g + 6]; for g = 0 lane 0 is zero, and bit 0 is set below
+        const __m512i left =
+            g == 0 ? _mm512_maskz_expandloadu_epi64(0xfe, w) : _mm512_loadu_si512(w + 8 * g - 1);
+        starts |= uint64_t(_mm512_cmpneq_epi64_mask(cur, left)) << (8 * g);
+    }
+    const uint64_t inside = width >= 64 ? ~uint64_t(0) : (uint64_t(1) << width) - 1;
+    return (starts | 1) & inside;
+}
+
 // Channels r, g, b of W pixels as W Vec3fs in two vectors: lo the first floats (16 of 24, 8
 // of 12), hi the rest.
 template <int W> struct Interleaved;
@@ -1242,13 +1257,15 @@ template <> struct Interleaved<8> {
 
 // color[k] = Vec3f(b0[k]·vc[0] + b1[k]·vc[1] + b2[k]·vc[2]) for k < n, W pixels at a time:
 // per channel the same products and sums in the same order as the Vec3 expression, then the
-// same rounding to float. The pixels are stored W at a time as two vectors; a run of at least
-// W pixels ends with the group of its last W, which rewrites some pixels with the same values,
-// and a shorter one is stored a pixel at a time.
+// same rounding to float. The pixels are stored W at a time as two vectors. color[n .. room)
+// (room ≥ n) may be written with anything: the caller writes them again later. A last group
+// that does not fit in room ends the run with the group of its last W pixels when n ≥ W
+// (which rewrites some pixels with the same values), and a shorter run without room is stored
+// a pixel at a time.
 template <int W>
 [[gnu::always_inline]] inline void vertexColorLanes(const double* b0, const double* b1,
                                                     const double* b2, const Vec3 vc[3], int n,
-                                                    Vec3f* color) {
+                                                    int room, Vec3f* color) {
     using D = typename Lanes<W>::D;
     using F = typename Lanes<W>::F;
     using Lo = typename Interleaved<W>::Lo;
@@ -1269,7 +1286,7 @@ template <int W>
         std::memcpy(out + sizeof(Lo), &v.hi, sizeof v.hi);
     };
     F ch[3];
-    if (n < W) {
+    if (n < W && room < W) {
         group(0, ch);
         for (int j = 0; j < n; ++j)
             color[j] = Vec3f(ch[0][j], ch[1][j], ch[2][j]);
@@ -1281,8 +1298,9 @@ template <int W>
         store(k, ch);
     }
     if (k < n) {
-        group(n - W, ch);
-        store(n - W, ch);
+        const int at = k + W <= room ? k : n - W;
+        group(at, ch);
+        store(at, ch);
     }
 }
 
@@ -1363,12 +1381,14 @@ resolveEntry(const FrameContext& f, ResolveEntry* cache, const Setup* t) {
 
 // Shades pixels [px, px + n) of row py (n ≤ kTile), all won by t (whose entry is e): colour
 // with t's weights there, depth from the tile's stored value, id, overflow and the G-buffer.
+// The colours of pixels [px + n, px + room) may be written with anything (the row's later
+// runs write them again).
 // W: the lane loops' width (0: none, 4: AVX2, 8: AVX-512), inlined here; the callers are
 // compiled once per entry point below, whose target attribute decides the code.
 template <SurfaceShading::Kind K, int W>
 [[gnu::always_inline]] inline void shadeRun(const FrameContext& f, const TileState& st,
                                             const Setup& t, const ResolveEntry& e, int py, int px,
-                                            int n, bool overflowCleared) {
+                                            int n, int room, bool overflowCleared) {
     constexpr bool kWeights =
         K == SurfaceShading::Kind::VertexColors || K == SurfaceShading::Kind::Custom;
     constexpr bool kLanes = W > 0;
@@ -1398,7 +1418,7 @@ template <SurfaceShading::Kind K, int W>
     if constexpr (K == SurfaceShading::Kind::VertexColors) {
         const Vec3* vc = e.vc;
         if constexpr (kLanes)
-            vertexColorLanes<W>(b0, b1, b2, vc, n, color);
+            vertexColorLanes<W>(b0, b1, b2, vc, n, room, color);
         else
             for (int k = 0; k < n; ++k)
                 color[k] = Vec3f(b0[k] * vc[0] + b1[k] * vc[1] + b2[k] * vc[2]);
@@ -1515,15 +1535,25 @@ template <SurfaceShading::Kind K, int W>
     const bool overflowCleared = K != SurfaceShading::Kind::Custom && f.clear;
     if (overflowCleared && !wasClean && f.planes.overflow)
         std::memset(&fb.overflow[fb.index(st.rect.x0, py)], 0, size_t(st.rect.width()));
-    for (int px = st.rect.x0; px < st.rect.x1;) {
+    // Bit i: pixel x0 + i starts a run (its winner is not its left neighbour's). Found
+    // without a branch per pixel, so the runs' ends cost no mispredicted loop exit.
+    const int x0 = st.rect.x0, width = st.rect.width();
+    const Setup* const* w = winner + x0;
+    uint64_t starts = 1;
+    if constexpr (W == 8) {
+        starts = runStarts8(w, width);
+    } else {
+        for (int i = 1; i < width; ++i)
+            starts |= uint64_t(w[i] != w[i - 1]) << i;
+    }
+    while (starts) {
+        const int px = x0 + std::countr_zero(starts);
+        starts &= starts - 1;
+        const int end = starts ? x0 + std::countr_zero(starts) : x0 + width;
         const Setup* t = winner[px];
-        int end = px + 1;
-        while (end < st.rect.x1 && winner[end] == t)
-            ++end;
         if (!t) {
             if (f.clear && !wasClean)
                 clearRow(fb, py, px, end, f.background);
-            px = end;
             continue;
         }
         shaded += uint64_t(end - px);
@@ -1531,11 +1561,13 @@ template <SurfaceShading::Kind K, int W>
             last = t;
             e = &resolveEntry<K>(f, cache, t);
         }
+        // Every pixel after the run is written again by a later run of the row, unless it is
+        // neither won nor cleared.
+        const int room = f.clear && !wasClean ? st.rect.x1 - px : end - px;
         if (W == 8 && end - px <= 4) // eight lanes would compute mostly padding
-            shadeRun<K, W == 8 ? 4 : W>(f, st, *t, *e, py, px, end - px, overflowCleared);
+            shadeRun<K, W == 8 ? 4 : W>(f, st, *t, *e, py, px, end - px, room, overflowCleared);
         else
-            shadeRun<K, W>(f, st, *t, *e, py, px, end - px, overflowCleared);
-        px = end;
+            shadeRun<K, W>(f, st, *t, *e, py, px, end - px, room, overflowCleared);
     }
     if (clean)
         *clean = shaded == 0 ? 1 : 0;
