@@ -316,8 +316,8 @@ struct TileState {
     // Padding: a group of lanes starting in the last column reads (and the scan's writes back
     // unchanged) the entries after it, up to kMaxLanes − 1 of winner and, as the resolve
     // decodes the depths, kResolveLanes − 1 of stored.
-    uint32_t stored[kTile * kTile + kResolveLanes];
-    const Setup* winner[kTile * kTile + kMaxLanes];
+    alignas(64) uint32_t stored[kTile * kTile + kResolveLanes];
+    alignas(64) const Setup* winner[kTile * kTile + kMaxLanes];
     /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
     /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
     /// values nearer, so the bound stays true between refreshes.
@@ -328,7 +328,9 @@ struct TileState {
     /// says, so the scans that keep these bits (the per-pixel and the eight-lane one) refresh
     /// a block's bound only once all its bits are set. (A bit set too early would only cost a
     /// refresh; the bound stays true either way.)
-    uint64_t written[(kTile / 8) * (kTile / 8)];
+    /// (One more: the narrow scan ors a row's bits into the block after its first without a
+    /// branch, none when that block is past the tile's last.)
+    uint64_t written[(kTile / 8) * (kTile / 8) + 1];
 };
 
 // The farthest stored value of the 8×8 block at `origin` (row pitch kTile): the block's eight
@@ -859,6 +861,132 @@ template <DepthFormat F>
         return _mm256_castps_si256(_mm512_cvtpd_ps(v));
 }
 
+// The three edge functions of t on eight pixels of a row from the pixel centre (cx0, cy0)
+// (units of TriangleSetup), lane k at pixel k: unbiased, with a row's step, a block's step
+// (eight pixels) and the bias of the fill rule (inside ⇔ E ≥ bias). Exact where lanesExact
+// holds over the pixels scanned.
+struct Edges8 {
+    __m512d row[3], dRow[3], dBlock[3], bias[3];
+    [[gnu::always_inline]] RF_TARGET_AVX512 Edges8(const Setup& t, int64_t cx0, int64_t cy0,
+                                                   int64_t step, FillRule rule) {
+        const __m512d index = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
+        for (int i = 0; i < 3; ++i) {
+            const int a = (i + 1) % 3, b = (i + 2) % 3;
+            const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+            const int64_t bi = detail::ownsEdge(rule, dx, dy) ? 0 : 1;
+            const int64_t e = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]);
+            const double dEx = double(-dy * step);
+            // Lane k: E + k·dEx, all integers below 2^51 (exact).
+            row[i] =
+                _mm512_add_pd(_mm512_set1_pd(double(e)), _mm512_mul_pd(index, _mm512_set1_pd(dEx)));
+            dRow[i] = _mm512_set1_pd(double(dx * step));
+            dBlock[i] = _mm512_set1_pd(8.0 * dEx);
+            bias[i] = _mm512_set1_pd(double(bi));
+        }
+    }
+    [[gnu::always_inline]] RF_TARGET_AVX512 __mmask8 covered(__m512d e0, __m512d e1,
+                                                             __m512d e2) const {
+        return _mm512_cmp_pd_mask(e0, bias[0], _CMP_GE_OQ) &
+               _mm512_cmp_pd_mask(e1, bias[1], _CMP_GE_OQ) &
+               _mm512_cmp_pd_mask(e2, bias[2], _CMP_GE_OQ);
+    }
+};
+
+// The depth test of eight pixels of a row that t covers (cov) from their edge functions:
+// the depth, the clip to [0,1], the encode and compare against the stored values, then the
+// stores of the passing ones' depth and winner. Returns the passing pixels.
+template <DepthFormat F, DepthCompare C> struct DepthLanes8 {
+    __m512d invArea, z0, z1, z2;
+    __m512i self;
+    uint64_t clipped = 0, passed = 0, over = 0;
+    [[gnu::always_inline]] RF_TARGET_AVX512 explicit DepthLanes8(const Setup& t)
+        : invArea(_mm512_set1_pd(t.invArea)), z0(_mm512_set1_pd(t.z[0])),
+          z1(_mm512_set1_pd(t.z[1])), z2(_mm512_set1_pd(t.z[2])),
+          self(_mm512_set1_epi64(int64_t(reinterpret_cast<intptr_t>(&t)))) {}
+    template <bool kBranches = true>
+    [[gnu::always_inline]] RF_TARGET_AVX512 __mmask8 test(__m512d e0, __m512d e1, __m512d e2,
+                                                          __mmask8 cov, bool depthWrite,
+                                                          uint32_t* stored, const Setup** winner) {
+        const __m512d l0 = _mm512_mul_pd(e0, invArea);
+        const __m512d l1 = _mm512_mul_pd(e1, invArea);
+        const __m512d l2 = _mm512_mul_pd(e2, invArea);
+        const __m512d depth = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(l0, z0), _mm512_mul_pd(l1, z1)), _mm512_mul_pd(l2, z2));
+        const __mmask8 inRange = _mm512_mask_cmp_pd_mask(
+            _mm512_mask_cmp_pd_mask(cov, depth, _mm512_setzero_pd(), _CMP_GE_OQ), depth,
+            _mm512_set1_pd(1.0), _CMP_LE_OQ);
+        clipped += uint64_t(std::popcount(unsigned(cov & ~inRange)));
+        const __m256i old = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(stored));
+        const __m512d oldValue = storedLanes8<F>(old);
+        const __m512d incoming = encodedLanes8<F>(_mm512_maskz_mov_pd(inRange, depth));
+        __mmask8 pass;
+        if constexpr (F == DepthFormat::Float32Reversed)
+            pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
+                                           C == DepthCompare::Less ? _CMP_GT_OQ : _CMP_GE_OQ);
+        else
+            pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
+                                           C == DepthCompare::Less ? _CMP_LT_OQ : _CMP_LE_OQ);
+        if (!kBranches || pass) {
+            if (depthWrite)
+                _mm256_mask_storeu_epi32(stored, pass, packLanes8<F>(incoming));
+            const __m512i who = _mm512_loadu_si512(winner);
+            passed += uint64_t(std::popcount(unsigned(pass)));
+            over += uint64_t(std::popcount(unsigned(_mm512_mask_test_epi64_mask(pass, who, who))));
+            _mm512_mask_storeu_epi64(winner, pass, self);
+        }
+        return pass;
+    }
+    [[gnu::always_inline]] void count(TileCounters& c, uint64_t fragments) const {
+        c.fragments += fragments;
+        c.depthClipped += clipped;
+        c.depthTests += fragments - clipped;
+        c.depthPassed += passed;
+        c.overdraw += over;
+    }
+};
+
+// A triangle whose pixels in the tile lie in one row of eight from r.x0 (r no wider than
+// kBlockScanMinWidth): each row is one group of lanes, starting at r.x0 rather than at a block
+// (where such a triangle would often straddle two). As scanInTile, the written bits are kept
+// and the blocks' bounds are not refreshed.
+template <DepthFormat F, DepthCompare C>
+RF_TARGET_AVX512 void scanInTileRow8(const Setup& t, const PixelRect& r, int s, TileState& st,
+                                     TileCounters& c) {
+    const int64_t step = int64_t(1) << (s + 1);
+    const int64_t half = int64_t(1) << s;
+    if (!lanesExact(t, {r.x0, r.y0, r.x0 + 8, r.y1}, step, half, 0))
+        return scanInTile<int64_t, F, C>(t, r, s, st, c);
+    const int tx = st.rect.x0, ty = st.rect.y0;
+    const Edges8 edges(t, int64_t(r.x0) * step + half, int64_t(r.y0) * step + half, step,
+                       st.fillRule);
+    DepthLanes8<F, C> lanes(t);
+    const __mmask8 inside = __mmask8(0xffu >> (8 - r.width()));
+    const int column = r.x0 - tx;                       // in the tile
+    const int block0 = column >> 3, shift = column & 7; // the lanes' first block, lane 0's bit
+    __m512d e0 = edges.row[0], e1 = edges.row[1], e2 = edges.row[2];
+    uint64_t fragments = 0;
+    for (int py = r.y0; py < r.y1; ++py) {
+        const __mmask8 cov = edges.covered(e0, e1, e2) & inside;
+        {
+            fragments += uint64_t(std::popcount(unsigned(cov)));
+            const int offset = (py - ty) * kTile + column;
+            const unsigned pass = lanes.template test<false>(
+                e0, e1, e2, cov, st.depthWrite, st.stored + offset, st.winner + offset);
+            if (st.depthWrite) {
+                // The pixels' bits in the two blocks the lanes reach.
+                const int b = ((py - ty) >> 3) * (kTile / 8) + block0, bit = 8 * ((py - ty) & 7);
+                const unsigned bits = pass << shift;
+                st.written[b] |= uint64_t(bits & 0xffu) << bit;
+                st.written[b + 1] |= uint64_t(bits >> 8) << bit;
+            }
+        }
+        e0 = _mm512_add_pd(e0, edges.dRow[0]);
+        e1 = _mm512_add_pd(e1, edges.dRow[1]);
+        e2 = _mm512_add_pd(e2, edges.dRow[2]);
+    }
+    lanes.count(c, fragments);
+}
+
 template <DepthFormat F, DepthCompare C>
 RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int s, TileState& st,
                                         TileCounters& c) {
@@ -867,30 +995,14 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
     const int tx = st.rect.x0, ty = st.rect.y0;
     // The blocks' columns over r: [bx0, bx1), in whole blocks of the tile.
     const int bx0 = tx + ((r.x0 - tx) & ~7), bx1 = tx + ((r.x1 - tx + 7) & ~7);
-    if (r.width() < kBlockScanMinWidth || !lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
+    if (r.width() < kBlockScanMinWidth)
+        return scanInTileRow8<F, C>(t, r, s, st, c);
+    if (!lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
-    const int64_t cx0 = int64_t(bx0) * step + half;
-    const int64_t cy0 = int64_t(r.y0) * step + half;
-    __m512d rowE[3], dRow[3], dBlock[3], biasV[3];
-    const __m512d index = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        const int64_t bi = detail::ownsEdge(st.fillRule, dx, dy) ? 0 : 1;
-        const int64_t e = dx * (cy0 - t.y[a]) - dy * (cx0 - t.x[a]); // unbiased, at (bx0, y0)
-        const double dEx = double(-dy * step);
-        // Lane k: E + k·dEx, all integers below 2^51 (exact).
-        rowE[i] =
-            _mm512_add_pd(_mm512_set1_pd(double(e)), _mm512_mul_pd(index, _mm512_set1_pd(dEx)));
-        dRow[i] = _mm512_set1_pd(double(dx * step));
-        dBlock[i] = _mm512_set1_pd(8.0 * dEx);
-        biasV[i] = _mm512_set1_pd(double(bi));
-    }
-    const __m512d invArea = _mm512_set1_pd(t.invArea);
-    const __m512d z0 = _mm512_set1_pd(t.z[0]), z1 = _mm512_set1_pd(t.z[1]),
-                  z2 = _mm512_set1_pd(t.z[2]);
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-    const __m512i self = _mm512_set1_epi64(int64_t(reinterpret_cast<intptr_t>(&t)));
+    const Edges8 edges(t, int64_t(bx0) * step + half, int64_t(r.y0) * step + half, step,
+                       st.fillRule);
+    __m512d rowE[3] = {edges.row[0], edges.row[1], edges.row[2]};
+    DepthLanes8<F, C> lanes(t);
     const BlockReject<F, C> reject(t);
     const int cols = (bx1 - bx0) >> 3;
     const int col0 = (bx0 - tx) >> 3;
@@ -906,7 +1018,7 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
                     rejected |= uint64_t(1) << b;
             }
     uint64_t dirty = 0;
-    uint64_t fragments = 0, clipped = 0, passed = 0, over = 0;
+    uint64_t fragments = 0;
     // A triangle of one or two block columns keeps the written bits pixel by pixel; a wider
     // one covers most of the blocks it reaches, which then count as written whole (at worst a
     // refresh too many, where the bits were worth less than they cost).
@@ -917,9 +1029,7 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
         const int blockRow = ((py - ty) >> 3) * (kTile / 8) + col0;
         __m512d e0 = rowE[0], e1 = rowE[1], e2 = rowE[2];
         for (int j = 0; j < cols; ++j) {
-            __mmask8 cov = _mm512_cmp_pd_mask(e0, biasV[0], _CMP_GE_OQ) &
-                           _mm512_cmp_pd_mask(e1, biasV[1], _CMP_GE_OQ) &
-                           _mm512_cmp_pd_mask(e2, biasV[2], _CMP_GE_OQ);
+            __mmask8 cov = edges.covered(e0, e1, e2);
             if (j == 0)
                 cov &= firstMask;
             if (j == cols - 1)
@@ -928,51 +1038,22 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
                 fragments += uint64_t(std::popcount(unsigned(cov)));
                 const int b = blockRow + j;
                 if (!((rejected >> b) & 1)) {
-                    const __m512d l0 = _mm512_mul_pd(e0, invArea);
-                    const __m512d l1 = _mm512_mul_pd(e1, invArea);
-                    const __m512d l2 = _mm512_mul_pd(e2, invArea);
-                    const __m512d depth =
-                        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(l0, z0), _mm512_mul_pd(l1, z1)),
-                                      _mm512_mul_pd(l2, z2));
-                    const __mmask8 inRange = _mm512_mask_cmp_pd_mask(
-                        _mm512_mask_cmp_pd_mask(cov, depth, zero, _CMP_GE_OQ), depth, one,
-                        _CMP_LE_OQ);
-                    clipped += uint64_t(std::popcount(unsigned(cov & ~inRange)));
-                    const __m256i old =
-                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(stored + 8 * j));
-                    const __m512d oldValue = storedLanes8<F>(old);
-                    const __m512d incoming = encodedLanes8<F>(_mm512_maskz_mov_pd(inRange, depth));
-                    __mmask8 pass;
-                    if constexpr (F == DepthFormat::Float32Reversed)
-                        pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
-                                                       C == DepthCompare::Less ? _CMP_GT_OQ
-                                                                               : _CMP_GE_OQ);
-                    else
-                        pass = _mm512_mask_cmp_pd_mask(inRange, incoming, oldValue,
-                                                       C == DepthCompare::Less ? _CMP_LT_OQ
-                                                                               : _CMP_LE_OQ);
+                    const __mmask8 pass =
+                        lanes.test(e0, e1, e2, cov, st.depthWrite, stored + 8 * j, winner + 8 * j);
                     if (pass) {
-                        if (st.depthWrite) {
-                            _mm256_mask_storeu_epi32(stored + 8 * j, pass, packLanes8<F>(incoming));
-                            if (track)
-                                st.written[b] |= uint64_t(pass) << (8 * ((py - ty) & 7));
-                        }
-                        const __m512i who = _mm512_loadu_si512(winner + 8 * j);
-                        passed += uint64_t(std::popcount(unsigned(pass)));
-                        over += uint64_t(
-                            std::popcount(unsigned(_mm512_mask_test_epi64_mask(pass, who, who))));
-                        _mm512_mask_storeu_epi64(winner + 8 * j, pass, self);
+                        if (st.depthWrite && track)
+                            st.written[b] |= uint64_t(pass) << (8 * ((py - ty) & 7));
                         dirty |= uint64_t(1) << b;
                     }
                 }
             }
-            e0 = _mm512_add_pd(e0, dBlock[0]);
-            e1 = _mm512_add_pd(e1, dBlock[1]);
-            e2 = _mm512_add_pd(e2, dBlock[2]);
+            e0 = _mm512_add_pd(e0, edges.dBlock[0]);
+            e1 = _mm512_add_pd(e1, edges.dBlock[1]);
+            e2 = _mm512_add_pd(e2, edges.dBlock[2]);
         }
-        rowE[0] = _mm512_add_pd(rowE[0], dRow[0]);
-        rowE[1] = _mm512_add_pd(rowE[1], dRow[1]);
-        rowE[2] = _mm512_add_pd(rowE[2], dRow[2]);
+        rowE[0] = _mm512_add_pd(rowE[0], edges.dRow[0]);
+        rowE[1] = _mm512_add_pd(rowE[1], edges.dRow[1]);
+        rowE[2] = _mm512_add_pd(rowE[2], edges.dRow[2]);
     }
     for (; dirty; dirty &= dirty - 1) {
         const int b = std::countr_zero(dirty);
@@ -981,11 +1062,7 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
         if (st.written[b] == ~uint64_t(0))
             st.bound[b] = blockFarthest(blockOrigin(st, b), F == DepthFormat::Float32Reversed);
     }
-    c.fragments += fragments;
-    c.depthClipped += clipped;
-    c.depthTests += fragments - clipped;
-    c.depthPassed += passed;
-    c.overdraw += over;
+    lanes.count(c, fragments);
 }
 
 #endif // RF_ZBUFFER_AVX2
@@ -1724,7 +1801,7 @@ struct Chunk {
 };
 
 // What one worker keeps while it draws a band: the state of the tile it draws.
-struct BandState {
+struct alignas(4096) BandState {
     TileState tile;
 };
 
