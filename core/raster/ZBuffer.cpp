@@ -823,8 +823,9 @@ RF_TARGET_AVX2 void scanInTileSpans(const Setup& t, const PixelRect& r, int s, T
 // on the block-aligned rect), so every lane holds E_i exactly and λ_i = E_i · invArea, the
 // depth, the encode and the compare are the same IEEE operations as scanInTile's. The order
 // of a triangle's pixels does not show: each is tested once, against a value no other pixel
-// of the triangle changes, and the block bounds are refreshed after the triangle.
-constexpr int kBlockScanMinWidth = 4; // narrower triangles take the per-pixel loop
+// of the triangle changes, and the block bounds are refreshed after the triangle. Triangles
+// at most 8 pixels wide in the tile, and at most 16 where no block rejects them, take the
+// lane groups from their first column instead (scanInTileRows8).
 
 template <DepthFormat F>
 [[gnu::always_inline]] RF_TARGET_AVX512 inline __m512d storedLanes8(__m256i raw) {
@@ -945,39 +946,49 @@ template <DepthFormat F, DepthCompare C> struct DepthLanes8 {
     }
 };
 
-// A triangle whose pixels in the tile lie in one row of eight from r.x0 (r no wider than
-// kBlockScanMinWidth): each row is one group of lanes, starting at r.x0 rather than at a block
-// (where such a triangle would often straddle two). As scanInTile, the written bits are kept
-// and the blocks' bounds are not refreshed.
-template <DepthFormat F, DepthCompare C>
-RF_TARGET_AVX512 void scanInTileRow8(const Setup& t, const PixelRect& r, int s, TileState& st,
-                                     TileCounters& c) {
+// A triangle whose pixels in the tile lie in G groups of eight lanes from r.x0 (r no wider
+// than 8G): each row is G groups, starting at r.x0 rather than at a block (where such a
+// triangle would often straddle one more), without a branch on the coverage. As scanInTile,
+// the written bits are kept and the blocks' bounds are not refreshed (refreshed here, the
+// grid's visibility took 6 % longer).
+template <DepthFormat F, DepthCompare C, int G>
+RF_TARGET_AVX512 void scanInTileRows8(const Setup& t, const PixelRect& r, int s, TileState& st,
+                                      TileCounters& c) {
     const int64_t step = int64_t(1) << (s + 1);
     const int64_t half = int64_t(1) << s;
-    if (!lanesExact(t, {r.x0, r.y0, r.x0 + 8, r.y1}, step, half, 0))
+    if (!lanesExact(t, {r.x0, r.y0, r.x0 + 8 * G, r.y1}, step, half, 0))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
     const int tx = st.rect.x0, ty = st.rect.y0;
     const Edges8 edges(t, int64_t(r.x0) * step + half, int64_t(r.y0) * step + half, step,
                        st.fillRule);
     DepthLanes8<F, C> lanes(t);
-    const __mmask8 inside = __mmask8(0xffu >> (8 - r.width()));
+    __mmask8 inside[G];
+    for (int g = 0; g < G; ++g)
+        inside[g] = __mmask8(0xffu >> std::clamp(8 * (g + 1) - r.width(), 0, 8));
     const int column = r.x0 - tx;                       // in the tile
     const int block0 = column >> 3, shift = column & 7; // the lanes' first block, lane 0's bit
     __m512d e0 = edges.row[0], e1 = edges.row[1], e2 = edges.row[2];
     uint64_t fragments = 0;
     for (int py = r.y0; py < r.y1; ++py) {
-        const __mmask8 cov = edges.covered(e0, e1, e2) & inside;
-        {
+        __m512d g0 = e0, g1 = e1, g2 = e2;
+        for (int g = 0; g < G; ++g) {
+            const __mmask8 cov = edges.covered(g0, g1, g2) & inside[g];
             fragments += uint64_t(std::popcount(unsigned(cov)));
-            const int offset = (py - ty) * kTile + column;
+            const int offset = (py - ty) * kTile + column + 8 * g;
             const unsigned pass = lanes.template test<false>(
-                e0, e1, e2, cov, st.depthWrite, st.stored + offset, st.winner + offset);
+                g0, g1, g2, cov, st.depthWrite, st.stored + offset, st.winner + offset);
             if (st.depthWrite) {
-                // The pixels' bits in the two blocks the lanes reach.
-                const int b = ((py - ty) >> 3) * (kTile / 8) + block0, bit = 8 * ((py - ty) & 7);
+                // The pixels' bits in the two blocks the group reaches.
+                const int b = ((py - ty) >> 3) * (kTile / 8) + block0 + g;
+                const int bit = 8 * ((py - ty) & 7);
                 const unsigned bits = pass << shift;
                 st.written[b] |= uint64_t(bits & 0xffu) << bit;
                 st.written[b + 1] |= uint64_t(bits >> 8) << bit;
+            }
+            if (G > 1) {
+                g0 = _mm512_add_pd(g0, edges.dBlock[0]);
+                g1 = _mm512_add_pd(g1, edges.dBlock[1]);
+                g2 = _mm512_add_pd(g2, edges.dBlock[2]);
             }
         }
         e0 = _mm512_add_pd(e0, edges.dRow[0]);
@@ -995,8 +1006,8 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
     const int tx = st.rect.x0, ty = st.rect.y0;
     // The blocks' columns over r: [bx0, bx1), in whole blocks of the tile.
     const int bx0 = tx + ((r.x0 - tx) & ~7), bx1 = tx + ((r.x1 - tx + 7) & ~7);
-    if (r.width() < kBlockScanMinWidth)
-        return scanInTileRow8<F, C>(t, r, s, st, c);
+    if (r.width() <= 8)
+        return scanInTileRows8<F, C, 1>(t, r, s, st, c);
     if (!lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
     const Edges8 edges(t, int64_t(bx0) * step + half, int64_t(r.y0) * step + half, step,
@@ -1017,6 +1028,8 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
                 if (reject.rejects(st.bound[b]))
                     rejected |= uint64_t(1) << b;
             }
+    if (r.width() <= 16 && rejected == 0)
+        return scanInTileRows8<F, C, 2>(t, r, s, st, c);
     uint64_t dirty = 0;
     uint64_t fragments = 0;
     // A triangle of one or two block columns keeps the written bits pixel by pixel; a wider
