@@ -1312,6 +1312,19 @@ RF_TARGET_AVX512 uint64_t runStarts8(const Setup* const* w, int width) {
     return (starts | 1) & inside;
 }
 
+// Bit i set where pixel x0 + i of row py of the tile starts a run of one winner (or of none):
+// found without a branch per pixel, so a run's end costs no mispredicted loop exit.
+template <int W> [[gnu::always_inline]] inline uint64_t runStarts(const TileState& st, int py) {
+    const Setup* const* w = st.winner + (py - st.rect.y0) * kTile;
+    const int width = st.rect.width();
+    if constexpr (W == 8)
+        return runStarts8(w, width);
+    uint64_t starts = 1;
+    for (int i = 1; i < width; ++i)
+        starts |= uint64_t(w[i] != w[i - 1]) << i;
+    return starts;
+}
+
 // Channels r, g, b of W pixels as W Vec3fs in two vectors: lo the first floats (16 of 24, 8
 // of 12), hi the rest.
 template <int W> struct Interleaved;
@@ -1586,34 +1599,46 @@ template <SurfaceShading::Kind K, int W>
     const Setup* const* winner = st.winner + (py - st.rect.y0) * kTile - st.rect.x0;
     if (K == SurfaceShading::Kind::VertexColors && prefetch) {
         // Small triangles give a new winner every pixel or two, and each needs its setup, its
-        // indices, then its vertices: a chain of cache misses. Walking the row once per link
+        // indices, then its vertices: a chain of cache misses. Walking a row once per link
         // first lets the misses of different winners overlap (where the setups fit in the
-        // cache, the walks cost more than they save).
+        // cache, the walks cost more than they save). The walks run ahead of the resolve:
+        // the indices two rows ahead, the vertices (whose indices arrived meanwhile) one row
+        // ahead, so a row's time passes between each fetch and its use.
         const auto cached = [&](const Setup* t) {
             const ResolveEntry& c = cache[resolveSlot(t)];
             return c.key == t && c.frame == f.frame;
         };
         const uint32_t* faceIds = mesh.faceIds.empty() ? nullptr : mesh.faceIds.data();
-        const Setup* seen = nullptr;
-        for (int px = st.rect.x0; px < st.rect.x1; ++px)
-            if (const Setup* t = winner[px]; t && t != seen) {
-                if (!cached(t)) {
+        const auto fetchIndices = [&](int row) {
+            const Setup* const* w = st.winner + (row - st.rect.y0) * kTile;
+            for (uint64_t m = runStarts<W>(st, row); m; m &= m - 1)
+                if (const Setup* t = w[std::countr_zero(m)]; t && !cached(t)) {
                     __builtin_prefetch(&indices[3 * size_t(t->face)]);
                     if (faceIds)
                         __builtin_prefetch(&faceIds[t->face]);
                 }
-                seen = t;
-            }
-        seen = nullptr;
-        for (int px = st.rect.x0; px < st.rect.x1; ++px)
-            if (const Setup* t = winner[px]; t && t != seen && !cached(t)) {
-                const uint32_t* v = &indices[3 * size_t(t->face)];
-                for (int k = 0; k < 3; ++k) {
-                    __builtin_prefetch(&mesh.colors[v[k]]);
-                    __builtin_prefetch(&pos[v[k]]);
+        };
+        const auto fetchVertices = [&](int row) {
+            const Setup* const* w = st.winner + (row - st.rect.y0) * kTile;
+            for (uint64_t m = runStarts<W>(st, row); m; m &= m - 1)
+                if (const Setup* t = w[std::countr_zero(m)]; t && !cached(t)) {
+                    const uint32_t* v = &indices[3 * size_t(t->face)];
+                    for (int k = 0; k < 3; ++k) {
+                        __builtin_prefetch(&mesh.colors[v[k]]);
+                        __builtin_prefetch(&pos[v[k]]);
+                    }
                 }
-                seen = t;
-            }
+        };
+        if (py == st.rect.y0) {
+            fetchIndices(py);
+            if (py + 1 < st.rect.y1)
+                fetchIndices(py + 1);
+            fetchVertices(py);
+        }
+        if (py + 2 < st.rect.y1)
+            fetchIndices(py + 2);
+        if (py + 1 < st.rect.y1)
+            fetchVertices(py + 1);
     }
     // The row of the tile is known to hold the cleared values (background, far, no id, no
     // overflow): only the pixels won are written.
@@ -1625,21 +1650,12 @@ template <SurfaceShading::Kind K, int W>
     const bool overflowCleared = K != SurfaceShading::Kind::Custom && f.clear;
     if (overflowCleared && !wasClean && f.planes.overflow)
         std::memset(&fb.overflow[fb.index(st.rect.x0, py)], 0, size_t(st.rect.width()));
-    // Bit i: pixel x0 + i starts a run (its winner is not its left neighbour's). Found
-    // without a branch per pixel, so the runs' ends cost no mispredicted loop exit.
-    const int x0 = st.rect.x0, width = st.rect.width();
-    const Setup* const* w = winner + x0;
-    uint64_t starts = 1;
-    if constexpr (W == 8) {
-        starts = runStarts8(w, width);
-    } else {
-        for (int i = 1; i < width; ++i)
-            starts |= uint64_t(w[i] != w[i - 1]) << i;
-    }
+    const int x0 = st.rect.x0;
+    uint64_t starts = runStarts<W>(st, py);
     while (starts) {
         const int px = x0 + std::countr_zero(starts);
         starts &= starts - 1;
-        const int end = starts ? x0 + std::countr_zero(starts) : x0 + width;
+        const int end = starts ? x0 + std::countr_zero(starts) : st.rect.x1;
         const Setup* t = winner[px];
         if (!t) {
             if (f.clear && !wasClean)
