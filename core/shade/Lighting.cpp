@@ -147,35 +147,104 @@ struct V8x3 {
     return (x > one) ? one : ((x >= 0.0f) ? x : V8f{});
 }
 
+// The loads of a group's doubles into x, y, z float lanes (float(double) per element, as
+// one vertex at a time) and the stores of its colours back, four vertices at a time: written
+// lane by lane into arrays and read back as vectors, each load waited for the stores.
+typedef double V4d __attribute__((vector_size(32)));
+typedef int64_t V4l __attribute__((vector_size(32)));
+typedef float V4f __attribute__((vector_size(16)));
+typedef int32_t V4i __attribute__((vector_size(16)));
+struct V4dx3 {
+    V4d x, y, z;
+};
+[[gnu::always_inline]] RF_LANES_TARGET inline V4d loadV4d(const double* p) {
+    V4d v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+// x, y, z of four Vec3s at p (12 doubles).
+[[gnu::always_inline]] RF_LANES_TARGET inline V4dx3 loadVec3s(const Vec3* p) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    const double* d = &p->x;
+    // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
+    const V4d a = loadV4d(d), b = loadV4d(d + 4), c = loadV4d(d + 8);
+    const V4d x = __builtin_shufflevector(a, b, 0, 3, 6, 0); // x0 x1 x2 -
+    const V4d y = __builtin_shufflevector(a, b, 1, 4, 7, 0); // y0 y1 y2 -
+    const V4d z = __builtin_shufflevector(a, b, 2, 5, 0, 0); // z0 z1 - -
+    return {__builtin_shufflevector(x, c, 0, 1, 2, 5), __builtin_shufflevector(y, c, 0, 1, 2, 6),
+            __builtin_shufflevector(z, c, 0, 1, 4, 7)};
+}
+[[gnu::always_inline]] RF_LANES_TARGET inline V8f floats(V4d lo, V4d hi) {
+    const V4f a = __builtin_convertvector(lo, V4f), b = __builtin_convertvector(hi, V4f);
+    return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+[[gnu::always_inline]] RF_LANES_TARGET inline V8i maskLanes(V4l lo, V4l hi) {
+    const V4i a = __builtin_convertvector(lo, V4i), b = __builtin_convertvector(hi, V4i);
+    return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+// Stores x, y, z of four vertices as four Vec3s at p.
+[[gnu::always_inline]] RF_LANES_TARGET inline void storeVec3s(Vec3* p, V4d x, V4d y, V4d z) {
+    const V4d xy = __builtin_shufflevector(x, y, 0, 4, 1, 5); // x0 y0 x1 y1
+    const V4d yz = __builtin_shufflevector(y, z, 1, 5, 2, 6); // y1 z1 y2 z2
+    const V4d zx = __builtin_shufflevector(z, x, 2, 7, 3, 3); // z2 x3 z3 z3
+    const V4d a = __builtin_shufflevector(xy, z, 0, 1, 4, 2); // x0 y0 z0 x1
+    const V4d b = __builtin_shufflevector(yz, x, 0, 1, 6, 2); // y1 z1 x2 y2
+    const V4d c = __builtin_shufflevector(zx, y, 0, 1, 7, 2); // z2 x3 y3 z3
+    double* d = &p->x;
+    std::memcpy(d, &a, sizeof a);
+    std::memcpy(d + 4, &b, sizeof b);
+    std::memcpy(d + 8, &c, sizeof c);
+}
+
 // Lights vertices [v0, v0 + 8) of `in` (every one with material 0, kd per vertex when
 // vertexKd), into dst as finish() leaves them.
 RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, const Vec3* vertexKd,
                                   const LightSet& lights, const Vec3& eye, ReflectionModel model,
                                   bool clamp, bool markOverflow, size_t v0, Vec3* dst,
                                   LightingCounters& counters) {
-    float px[8], py[8], pz[8], nx[8], ny[8], nz[8], kr[8], kg[8], kb[8];
-    V8i slow{};
-    int32_t diffuseLane[8];
-    for (int j = 0; j < kLightLanes; ++j) {
-        const Vec4& p = in.positions[v0 + size_t(j)];
-        const Vec3& n = in.normals[v0 + size_t(j)];
-        const Vec3& kd = vertexKd ? vertexKd[v0 + size_t(j)] : material.kd;
-        px[j] = float(p.x), py[j] = float(p.y), pz[j] = float(p.z);
-        nx[j] = float(n.x), ny[j] = float(n.y), nz[j] = float(n.z);
-        kr[j] = float(kd.x), kg[j] = float(kd.y), kb[j] = float(kd.z);
-        diffuseLane[j] = nonZero(kd) ? -1 : 0;
-        slow[j] = isFinite(n) ? 0 : -1;
+    // The inputs a group of four vertices at a time, as lanes.
+    const Vec4* pos = in.positions.data() + v0;
+    V4d pxyz[2][3];
+    for (int h = 0; h < 2; ++h) {
+        const double* d = &pos[4 * h].x;
+        const V4d p0 = loadV4d(d), p1 = loadV4d(d + 4), p2 = loadV4d(d + 8), p3 = loadV4d(d + 12);
+        const V4d t01 = __builtin_shufflevector(p0, p1, 0, 4, 1, 5); // x0 x1 y0 y1
+        const V4d t23 = __builtin_shufflevector(p2, p3, 0, 4, 1, 5);
+        const V4d u01 = __builtin_shufflevector(p0, p1, 2, 6, 3, 7); // z0 z1 w0 w1
+        const V4d u23 = __builtin_shufflevector(p2, p3, 2, 6, 3, 7);
+        pxyz[h][0] = __builtin_shufflevector(t01, t23, 0, 1, 4, 5);
+        pxyz[h][1] = __builtin_shufflevector(t01, t23, 2, 3, 6, 7);
+        pxyz[h][2] = __builtin_shufflevector(u01, u23, 0, 1, 4, 5);
     }
-    const auto load = [](const float* a) {
-        V8f v;
-        std::memcpy(&v, a, sizeof v);
-        return v;
-    };
+    const V4dx3 n0 = loadVec3s(in.normals.data() + v0), n1 = loadVec3s(in.normals.data() + v0 + 4);
+    // nonZero(kd) per vertex: |x| + |y| + |z| ≠ 0 (a sum of magnitudes is 0 only when each is;
+    // NaN is not 0), on the doubles, which may be nonzero below float's range.
     V8i diffuse;
-    std::memcpy(&diffuse, diffuseLane, sizeof diffuse);
-    const V8x3 kd{load(kr), load(kg), load(kb)};
-    const V8x3 p{load(px), load(py), load(pz)};
-    V8x3 N{load(nx), load(ny), load(nz)};
+    V8x3 kd;
+    if (vertexKd) {
+        const V4dx3 k0 = loadVec3s(vertexKd + v0), k1 = loadVec3s(vertexKd + v0 + 4);
+        const auto mag = [](const V4dx3& k) {
+            const V4d ax = (V4d)((V4l)k.x & INT64_MAX), ay = (V4d)((V4l)k.y & INT64_MAX),
+                      az = (V4d)((V4l)k.z & INT64_MAX);
+            return (V4l)(ax + ay + az != 0.0);
+        };
+        diffuse = maskLanes(mag(k0), mag(k1));
+        kd = {floats(k0.x, k1.x), floats(k0.y, k1.y), floats(k0.z, k1.z)};
+    } else {
+        diffuse = V8i{} - (nonZero(material.kd) ? 1 : 0);
+        const V3<float> k(material.kd);
+        kd = {V8f{} + k.x, V8f{} + k.y, V8f{} + k.z};
+    }
+    const V8x3 p{floats(pxyz[0][0], pxyz[1][0]), floats(pxyz[0][1], pxyz[1][1]),
+                 floats(pxyz[0][2], pxyz[1][2])};
+    V8x3 N{floats(n0.x, n1.x), floats(n0.y, n1.y), floats(n0.z, n1.z)};
+    // isFinite(n) per vertex, on the doubles.
+    const auto finite = [](const V4dx3& n) {
+        const V4d big = V4d{} + std::numeric_limits<double>::max();
+        const auto ok = [&](V4d v) { return (v == v) & (v <= big) & (v >= -big); };
+        return ok(n.x) & ok(n.y) & ok(n.z);
+    };
+    V8i slow = ~maskLanes(finite(n0), finite(n1));
     const V3<float> ka(material.ka), ks(material.ks);
     const float q = float(material.shininess);
     const V3<float> ambient = V3<float>(lights.ambient) * ka;
@@ -237,6 +306,30 @@ RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, cons
     const V8f oneF = V8f{} + 1.0f;
     const V8i over = (color.x > oneF) | (color.y > oneF) | (color.z > oneF);
     const V8x3 shown = clamp ? V8x3{clamp01(color.x), clamp01(color.y), clamp01(color.z)} : color;
+    // Every lane's colour stored four vertices at a time, then the lanes that are not that
+    // colour (slow, or marked as overflowing) rewritten one by one.
+    const auto half = [](V8f v, int h) {
+        const V4f quad = h == 0 ? __builtin_shufflevector(v, v, 0, 1, 2, 3)
+                                : __builtin_shufflevector(v, v, 4, 5, 6, 7);
+        return __builtin_convertvector(quad, V4d);
+    };
+    for (int h = 0; h < 2; ++h)
+        storeVec3s(dst + v0 + size_t(4 * h), half(shown.x, h), half(shown.y, h), half(shown.z, h));
+    uint64_t evaluations = 0, diffuseSum = 0, specularSum = 0, overflows = 0;
+    for (int j = 0; j < kLightLanes; ++j) {
+        const uint64_t fast = slow[j] ? 0 : 1;
+        evaluations += fast;
+        diffuseSum += fast * uint64_t(uint32_t(diffuseTerms[j]));
+        specularSum += fast * uint64_t(uint32_t(specularTerms[j]));
+        overflows += fast & (over[j] ? 1 : 0);
+    }
+    counters.evaluations += evaluations;
+    counters.diffuseTerms += diffuseSum;
+    counters.specularTerms += specularSum;
+    counters.overflows += overflows;
+    const V8i rewrite = slow | (markOverflow ? over : V8i{});
+    if (_mm256_movemask_ps(__m256(rewrite)) == 0)
+        return;
     for (int j = 0; j < kLightLanes; ++j) {
         const size_t v = v0 + size_t(j);
         if (slow[j]) {
@@ -246,15 +339,9 @@ RF_LANES_TARGET void gouraudLanes(const Mesh& in, const Material& material, cons
             const Vec3 lit = evaluate<float>(m, lights, xyz(in.positions[v]), in.normals[v], eye,
                                              model, &counters);
             dst[v] = finish(lit, clamp, markOverflow, &counters, nullptr);
-            continue;
+        } else if (over[j] && markOverflow) {
+            dst[v] = kOverflowColor;
         }
-        ++counters.evaluations;
-        counters.diffuseTerms += diffuseTerms[j] ? uint64_t(diffuseTerms[j]) : 0;
-        counters.specularTerms += specularTerms[j] ? uint64_t(specularTerms[j]) : 0;
-        counters.overflows += over[j] ? 1 : 0;
-        dst[v] = over[j] && markOverflow
-                     ? kOverflowColor
-                     : Vec3(double(shown.x[j]), double(shown.y[j]), double(shown.z[j]));
     }
 }
 

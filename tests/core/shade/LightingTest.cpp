@@ -367,7 +367,8 @@ TEST(ShadeMesh, GouraudLightsVertices) {
 // Gouraud in float32 lights eight vertices at a time where the CPU has AVX2: every colour and
 // counter must be what evaluateLighting gives vertex by vertex, also for the vertices that
 // leave the common path (zero, tiny, huge and non-finite normals, the eye or a point light at
-// the vertex, L = −V in Blinn, kd = 0), for both models, q = 0 and several lights.
+// the vertex, L = −V in Blinn, kd = 0 and kd below float's range), for both models, q = 0 and
+// several lights.
 TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-2.0, 2.0);
@@ -392,6 +393,8 @@ TEST(ShadeMesh, GouraudFloat32MatchesEvaluatePerVertex) {
     m.positions[33] = Vec4(1.0, 2.0, 3.0, 1.0); // the point light at the vertex
     m.colors[40] = Vec3(0.0);                   // kd = 0: no diffuse term
     m.colors[41] = Vec3(0.0, 0.0, 0.0);
+    m.colors[42] = Vec3(1e-300, 0.0, 0.0); // kd ≠ 0 that float rounds to 0: a diffuse term
+    m.normals[11] = Vec3(1e300, 0.0, 1.0); // finite, but not in float
     // L = −V for the directional light at vertex 50 (Blinn's H = 0).
     const Vec3 p50(0.25, 0.5, -0.75);
     m.positions[50] = Vec4(p50, 1.0);
