@@ -111,7 +111,13 @@ struct Setup {
     uint32_t face;
     bool wide;
     bool swapped;
+    /// Its vertices span at most kCompactUnits in x and in y: the edge functions over every
+    /// lane group of a tile that its bounds reach are integers below 2^51 (lanesExact holds).
+    bool compact;
 };
+// |E| ≤ |dx|·|cy − y_a| + |dy|·|cx − x_a| + step with |dx|, |dy| ≤ 2^24 and every lane's
+// centre within 2^24 + 16 pixels (2^21 units at most) of each vertex: below 2^50.
+constexpr int64_t kCompactUnits = int64_t(1) << 24;
 
 // How many triangles ahead a tile's loop fetches setups, and the fetch of every cache line
 // of one (a Setup spans two or three).
@@ -259,6 +265,7 @@ Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Se
     t.bounds = {int(px0), int(py0), int(px1), int(py1)};
     t.offset = 0.0;
     t.wide = wide;
+    t.compact = !wide && maxX - minX <= kCompactUnits && maxY - minY <= kCompactUnits;
     t.face = face;
     t.swapped = sign < 0;
     // The depths are worked on in a local array and stored once, in their final order: a
@@ -956,7 +963,7 @@ RF_TARGET_AVX512 void scanInTileRows8(const Setup& t, const PixelRect& r, int s,
                                       TileCounters& c) {
     const int64_t step = int64_t(1) << (s + 1);
     const int64_t half = int64_t(1) << s;
-    if (!lanesExact(t, {r.x0, r.y0, r.x0 + 8 * G, r.y1}, step, half, 0))
+    if (!t.compact && !lanesExact(t, {r.x0, r.y0, r.x0 + 8 * G, r.y1}, step, half, 0))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
     const int tx = st.rect.x0, ty = st.rect.y0;
     const Edges8 edges(t, int64_t(r.x0) * step + half, int64_t(r.y0) * step + half, step,
@@ -1008,7 +1015,7 @@ RF_TARGET_AVX512 void scanInTileBlocks8(const Setup& t, const PixelRect& r, int 
     const int bx0 = tx + ((r.x0 - tx) & ~7), bx1 = tx + ((r.x1 - tx + 7) & ~7);
     if (r.width() <= 8)
         return scanInTileRows8<F, C, 1>(t, r, s, st, c);
-    if (!lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
+    if (!t.compact && !lanesExact(t, {bx0, r.y0, bx1, r.y1}, step, half, 0))
         return scanInTile<int64_t, F, C>(t, r, s, st, c);
     const Edges8 edges(t, int64_t(bx0) * step + half, int64_t(r.y0) * step + half, step,
                        st.fillRule);
