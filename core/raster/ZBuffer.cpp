@@ -228,7 +228,8 @@ inline SnappedVertex snapVertex(const SetupContext& c, const Vec4& p) {
 }
 
 // Classification and what the scan needs, from the triangle's snapped vertices (none bad).
-Fate prepare(const SetupContext& c, const SnappedVertex* v[3], uint32_t face, Setup& t) {
+[[gnu::always_inline]] inline Fate prepare(const SetupContext& c, const SnappedVertex* v[3],
+                                           uint32_t face, Setup& t) {
     const bool wide = ((v[0]->flags | v[1]->flags | v[2]->flags) & kVertexWide) != 0;
     for (int i = 0; i < 3; ++i) {
         t.x[i] = v[i]->x;
