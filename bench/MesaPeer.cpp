@@ -328,7 +328,10 @@ struct RfTiming {
 /// nodes come from `sceneCache` (computed once), so only the stages from the model transform to
 /// the framebuffer are run and summed. The graph as it is (its sink runs too, into `outputDir`,
 /// and is neither timed nor counted in the CPU time: it runs last), or without its sink and
-/// with `probes` on what the sink read, which then holds every framebuffer plane.
+/// with `probes` on what the sink read, which then holds every framebuffer plane. A run of one
+/// repeat goes first, untimed, as GL's warm-up frames do: the CPU time is a mean over every
+/// repeat, and a node's first run in a process touches its arrays' pages for the first time
+/// (the medians leave that run out anyway).
 RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& probes,
                         rf::ValueCache& sceneCache, int threads, int repeat,
                         const fs::path& outputDir) {
@@ -344,6 +347,10 @@ RfTiming timeRasterFlow(const rf::Graph& graph, const std::vector<std::string>& 
             cpuAtSink = processCpuMs();
     };
     const OneCpu pin(threads);
+    rf::ExecOptions warmUp = options;
+    warmUp.repeat = 1;
+    warmUp.progress = nullptr;
+    execute(registry(), graph, probes, warmUp);
     const double cpuStart = processCpuMs();
     rf::RunResult run = execute(registry(), graph, probes, options);
     RfTiming t;
