@@ -1320,19 +1320,6 @@ RF_TARGET_AVX512 uint64_t runStarts8(const Setup* const* w, int width) {
     return (starts | 1) & inside;
 }
 
-// Bit i set where pixel x0 + i of row py of the tile starts a run of one winner (or of none):
-// found without a branch per pixel, so a run's end costs no mispredicted loop exit.
-template <int W> [[gnu::always_inline]] inline uint64_t runStarts(const TileState& st, int py) {
-    const Setup* const* w = st.winner + (py - st.rect.y0) * kTile;
-    const int width = st.rect.width();
-    if constexpr (W == 8)
-        return runStarts8(w, width);
-    uint64_t starts = 1;
-    for (int i = 1; i < width; ++i)
-        starts |= uint64_t(w[i] != w[i - 1]) << i;
-    return starts;
-}
-
 // Channels r, g, b of W pixels as W Vec3fs in two vectors: lo the first floats (16 of 24, 8
 // of 12), hi the rest.
 template <int W> struct Interleaved;
@@ -1447,6 +1434,21 @@ template <int W>
 }
 
 #endif
+
+// Bit i set where pixel x0 + i of row py of the tile starts a run of one winner (or of none):
+// found without a branch per pixel, so a run's end costs no mispredicted loop exit.
+template <int W> [[gnu::always_inline]] inline uint64_t runStarts(const TileState& st, int py) {
+    const Setup* const* w = st.winner + (py - st.rect.y0) * kTile;
+    const int width = st.rect.width();
+#if RF_ZBUFFER_AVX2
+    if constexpr (W == 8)
+        return runStarts8(w, width);
+#endif
+    uint64_t starts = 1;
+    for (int i = 1; i < width; ++i)
+        starts |= uint64_t(w[i] != w[i - 1]) << i;
+    return starts;
+}
 
 // What the resolve needs of winning triangle t (its id, colours, 1/w and unsnapped weights),
 // from the worker's cache, filled from the mesh on t's first run in this call.
