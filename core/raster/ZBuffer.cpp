@@ -95,10 +95,8 @@ using detail::Int128;
 
 // Tiles of kTile × kTile pixels; each is owned by one worker for the whole frame.
 constexpr int kTile = 64;
-// The pixels a lane loop handles at once (AVX2).
-constexpr int kMaxLanes = 4;
-// The pixels the resolve's lane loops handle at once (AVX-512; four with AVX2).
-constexpr int kResolveLanes = 8;
+// The most pixels a lane loop handles at once (AVX-512; four with AVX2).
+constexpr int kMaxLanes = 8;
 
 // A triangle set up for scanning, kept once per frame in mesh order. Vertices are in the
 // units of TriangleSetup (2^-(s+1) pixel, oriented so the doubled area is positive).
@@ -321,10 +319,10 @@ struct TileState {
     bool depthWrite = true;    ///< a passing fragment stores its depth (glDepthMask)
     double decimalScale = 0.0; ///< 10^digits for the decimal depth format
     FillRule fillRule = FillRule::TopLeft;
-    // Padding: a group of lanes starting in the last column reads (and the scan's writes back
-    // unchanged) the entries after it, up to kMaxLanes − 1 of winner and, as the resolve
-    // decodes the depths, kResolveLanes − 1 of stored.
-    alignas(64) uint32_t stored[kTile * kTile + kResolveLanes];
+    // Padding: a group of lanes starting in the last column reads the entries after it, up
+    // to kMaxLanes − 1 of each (the eight-lane scans from a triangle's first column, the
+    // resolve as it decodes the depths); the four-lane span loop writes back what it read.
+    alignas(64) uint32_t stored[kTile * kTile + kMaxLanes];
     alignas(64) const Setup* winner[kTile * kTile + kMaxLanes];
     /// Per 8×8 block, a stored value at least as far as every stored value of the block (the
     /// largest bits; the smallest for reversed float32). Passing fragments only bring stored
@@ -1174,7 +1172,7 @@ void clearRow(Framebuffer& fb, int y, int x0, int x1, Vec3f background) {
 constexpr size_t kBandPrefetchBytes = 2 * 1024 * 1024;
 
 // Longest run of pixels resolveRow handles at once (a tile row), plus lane padding.
-constexpr int kRunBuffer = kTile + kResolveLanes;
+constexpr int kRunBuffer = kTile + kMaxLanes;
 
 // The weights weightsAt gives at pixels px0 … px0 + n − 1 of row py, into b0, b1, b2.
 void runWeightsScalar(const Setup& t, const double invW[3], int px0, int n, int py, int s,
